@@ -2,6 +2,7 @@
 
 pub mod geometry;
 pub mod mesh;
+pub mod workload;
 
 pub use geometry::{Hit, Ray};
 pub use mesh::TriangleMesh;

@@ -1,0 +1,1 @@
+//! Test and benchmark workloads: scene loading, the standard views and the four ray kinds.

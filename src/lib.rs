@@ -1,8 +1,47 @@
 //! kdrt: a kd-tree ray-tracing kernel with an Embree-3-style C API.
+//!
+//! The safe core builds a kd-tree over triangle meshes with the surface-area cost model of
+//! the reference paper and answers closest-hit and any-hit ray queries; the C API in
+//! [`capi`] is a thin layer over it with Embree 3's names, types and semantics.
+//!
+//! | module | what it holds |
+//! |---|---|
+//! | [`geometry`] | bounds, rays, hits, the scalar ray/triangle test |
+//! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernel, validation |
+//! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`] |
+//! | [`workload`] | scene loading, the standard views and ray kinds of tests and benchmarks |
+//! | [`capi`] | every `extern "C"` function and `#[repr(C)]` type |
+//!
+//! ```
+//! use kdrt::{Ray, Scene, TriangleMesh};
+//! use glam::Vec3;
+//! let mut scene = Scene::new();
+//! scene.attach(TriangleMesh::new(vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2]]));
+//! let committed = scene.commit().unwrap();
+//! let hit = committed.intersect(&Ray::new(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z)).unwrap();
+//! assert_eq!((hit.t, hit.geom_id, hit.prim_id), (1.0, 0, 0));
+//! ```
 
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+#![warn(missing_docs)]
+
+pub mod capi;
+/// cbindgen:ignore
+mod error;
+/// cbindgen:ignore
 pub mod geometry;
+/// cbindgen:ignore
+pub mod kdtree;
+/// cbindgen:ignore
 pub mod mesh;
+/// cbindgen:ignore
+pub mod scene;
+/// cbindgen:ignore
 pub mod workload;
 
-pub use geometry::{Hit, Ray};
+pub use error::{Error, ErrorKind};
+pub use geometry::{Aabb, Hit, Ray};
+pub use kdtree::BuildConfig;
 pub use mesh::TriangleMesh;
+pub use scene::{CommittedScene, Scene, SceneGeometry, SceneStats};

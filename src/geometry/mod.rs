@@ -1,7 +1,11 @@
-//! Safe geometric primitives: bounds, rays, hits and ray/triangle tests.
+//! Safe geometric primitives: bounds, rays, hits and the scalar ray/triangle test.
 
+mod aabb;
 mod hit;
 mod ray;
+mod triangle;
 
+pub use aabb::Aabb;
 pub use hit::Hit;
 pub use ray::Ray;
+pub use triangle::{PreparedTriangle, TriangleHit};

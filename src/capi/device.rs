@@ -1,0 +1,195 @@
+//! Devices: `kdrtNewDevice`, refcounting, errors and properties.
+
+use super::boundary::guard;
+use super::error::{ErrorState, report, take_global};
+use super::handle::{borrow, into_handle, release, retain};
+use super::types::*;
+use std::ffi::{CStr, c_char, c_void};
+use std::sync::Arc;
+
+/// A device: the root object that owns error state. Opaque to C.
+pub struct KDRTDeviceTy {
+    pub(crate) errors: ErrorState,
+}
+
+/// Handle to a device (Embree's `RTCDevice`).
+pub type KDRTDevice = *mut KDRTDeviceTy;
+
+/// Parses a configuration string: comma-separated `key=value` pairs. `threads` and `verbose`
+/// take unsigned integers; unknown keys are ignored. Returns the offending pair on error.
+fn parse_config(config: &str) -> Result<(u32, u32), String> {
+    let (mut threads, mut verbose) = (0, 0);
+    for item in config.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = match item.split_once('=') {
+            Some((k, v)) => (k.trim(), Some(v.trim())),
+            None => (item, None),
+        };
+        let target = match key {
+            "threads" => &mut threads,
+            "verbose" => &mut verbose,
+            _ => continue,
+        };
+        *target = value.and_then(|v| v.parse::<u32>().ok()).ok_or_else(|| item.to_string())?;
+    }
+    Ok((threads, verbose))
+}
+
+/// Creates a device.
+///
+/// `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
+/// `verbose=N` (unsigned integers) are understood, unknown keys are ignored. Returns NULL and
+/// sets the thread's global error (`kdrtGetDeviceError(NULL)`) to
+/// `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a malformed value. The caller owns one
+/// reference. Thread-safe.
+///
+/// # Safety
+/// `config` is NULL or points to a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
+    guard(None, "kdrtNewDevice", std::ptr::null_mut(), || {
+        let text = if config.is_null() {
+            String::new()
+        } else {
+            // SAFETY: the caller passes a NUL-terminated string.
+            unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned()
+        };
+        match parse_config(&text) {
+            Ok(_) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default() })),
+            Err(item) => {
+                let message = format!("kdrtNewDevice: config: malformed value in '{item}'");
+                report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+                std::ptr::null_mut()
+            }
+        }
+    })
+}
+
+/// Adds a reference to `device`. NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
+    if !device.is_null() {
+        // SAFETY: a live, non-NULL handle.
+        unsafe { retain(device) }
+    }
+}
+
+/// Drops a reference to `device`; the last reference frees it (scenes and geometries keep
+/// their device alive). NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `device` is NULL or a live device handle whose reference the caller gives up.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
+    if !device.is_null() {
+        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
+        unsafe { release(device) }
+    }
+}
+
+/// Returns the calling thread's first unread error on `device` and clears it; with NULL, the
+/// thread's global error (from calls that had no device). Thread-safe.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
+    // SAFETY: NULL or live, per the contract.
+    match unsafe { borrow(device) } {
+        Some(device) => device.errors.take(),
+        None => take_global(),
+    }
+}
+
+/// Sets the function called with every error reported on `device` (NULL removes it), with
+/// `userPtr` passed back untouched. The callback may be called from any thread that calls kdrt.
+///
+/// # Safety
+/// `device` is NULL or a live device handle; `error` is NULL or a function with the
+/// `KDRTErrorFunction` signature.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
+    device: KDRTDevice,
+    error: KDRTErrorFunction,
+    userPtr: *mut c_void,
+) {
+    // SAFETY: NULL or live, per the contract.
+    match unsafe { borrow(device) } {
+        Some(device) => device.errors.set_callback(error, userPtr),
+        None => report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtSetDeviceErrorFunction: device is NULL"),
+    }
+}
+
+/// The value of a device property: versions of kdrt (`VERSION` is
+/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles and ray masks are; packets, filters,
+/// other geometry types are not, yet). An unknown property or a NULL device sets
+/// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty) -> SsizeT {
+    // SAFETY: NULL or live, per the contract.
+    let Some(dev) = (unsafe { borrow(device) }) else {
+        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtGetDeviceProperty: device is NULL");
+        return 0;
+    };
+    guard(Some(dev), "kdrtGetDeviceProperty", 0, || {
+        use KDRTDeviceProperty::*;
+        const TASKING_SYSTEM_INTERNAL: SsizeT = 0;
+        let value: Option<SsizeT> = match prop.0 {
+            p if p == KDRT_DEVICE_PROPERTY_VERSION as u32 => Some(KDRT_VERSION as SsizeT),
+            p if p == KDRT_DEVICE_PROPERTY_VERSION_MAJOR as u32 => Some(KDRT_VERSION_MAJOR as SsizeT),
+            p if p == KDRT_DEVICE_PROPERTY_VERSION_MINOR as u32 => Some(KDRT_VERSION_MINOR as SsizeT),
+            p if p == KDRT_DEVICE_PROPERTY_VERSION_PATCH as u32 => Some(KDRT_VERSION_PATCH as SsizeT),
+            p if p == KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_TASKING_SYSTEM as u32 => Some(TASKING_SYSTEM_INTERNAL),
+            p if [
+                KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
+                KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
+                KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED,
+                KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED,
+                KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED,
+                KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED,
+            ]
+            .iter()
+            .any(|&q| q as u32 == p) =>
+            {
+                Some(0)
+            }
+            _ => None,
+        };
+        value.unwrap_or_else(|| {
+            let message = format!("kdrtGetDeviceProperty: prop {} is not a device property", prop.0);
+            report(Some(dev), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            0
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_config;
+
+    #[test]
+    fn parses_known_keys_and_ignores_others() {
+        assert_eq!(parse_config(""), Ok((0, 0)));
+        assert_eq!(parse_config("threads=2, verbose=1,isa=avx2,frobnicate"), Ok((2, 1)));
+        assert!(parse_config("threads=abc").is_err());
+        assert!(parse_config("threads").is_err());
+        assert!(parse_config("verbose=-1").is_err());
+    }
+}

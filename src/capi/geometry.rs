@@ -1,0 +1,379 @@
+//! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
+
+use super::boundary::guard;
+use super::buffer::{Binding, Slot, check_layout};
+use super::device::KDRTDevice;
+use super::device::KDRTDeviceTy;
+use super::error::{lock, report};
+use super::handle::{borrow, into_handle, release, retain, share};
+use super::types::*;
+use crate::TriangleMesh;
+use std::ffi::c_void;
+use std::sync::{Arc, Mutex};
+
+/// The user's opaque pointer, stored and handed back, never dereferenced.
+#[derive(Clone, Copy)]
+struct UserPtr(*mut c_void);
+
+// SAFETY: kdrt never dereferences the pointer; it only returns it to the user.
+unsafe impl Send for UserPtr {}
+
+/// What a geometry holds, behind its lock.
+struct GeometryState {
+    bindings: [Option<Binding>; 2],
+    committed: Option<Arc<TriangleMesh>>,
+    mask: u32,
+    enabled: bool,
+    user_data: UserPtr,
+}
+
+/// A triangle geometry. Opaque to C.
+pub struct KDRTGeometryTy {
+    pub(crate) device: Arc<KDRTDeviceTy>,
+    state: Mutex<GeometryState>,
+}
+
+/// Handle to a geometry (Embree's `RTCGeometry`).
+pub type KDRTGeometry = *mut KDRTGeometryTy;
+
+/// What a scene commit takes from a geometry.
+pub(crate) struct GeometrySnapshot {
+    /// The mesh as of the last `kdrtCommitGeometry`, `None` if never committed.
+    pub(crate) mesh: Option<Arc<TriangleMesh>>,
+    pub(crate) mask: u32,
+    pub(crate) enabled: bool,
+}
+
+impl KDRTGeometryTy {
+    /// The state a scene commit uses.
+    pub(crate) fn snapshot(&self) -> GeometrySnapshot {
+        let state = lock(&self.state);
+        GeometrySnapshot { mesh: state.committed.clone(), mask: state.mask, enabled: state.enabled }
+    }
+
+    fn fail(&self, function: &str, code: KDRTError, message: &str) {
+        report(Some(&self.device), code, &format!("{function}: {message}"));
+    }
+}
+
+/// Runs `body` on a borrowed geometry inside the panic boundary, or reports a NULL handle.
+fn with_geometry<T>(
+    geometry: Option<&KDRTGeometryTy>,
+    function: &str,
+    default: T,
+    body: impl FnOnce(&KDRTGeometryTy) -> T,
+) -> T {
+    match geometry {
+        Some(g) => guard(Some(&g.device), function, default, || body(g)),
+        None => {
+            report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{function}: geometry is NULL"));
+            default
+        }
+    }
+}
+
+/// Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
+/// any other type sets `KDRT_ERROR_INVALID_ARGUMENT` and returns NULL, as does a NULL device.
+/// The new geometry is enabled, has mask `0xFFFFFFFF` and no buffers; the caller owns one
+/// reference. Thread-safe.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
+    // SAFETY: NULL or live, per the contract.
+    let Some(dev) = (unsafe { borrow(device) }) else {
+        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtNewGeometry: device is NULL");
+        return std::ptr::null_mut();
+    };
+    guard(Some(dev), "kdrtNewGeometry", std::ptr::null_mut(), || {
+        if r#type.0 != KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 {
+            let message = format!(
+                "kdrtNewGeometry: type {} is not supported: kdrt supports KDRT_GEOMETRY_TYPE_TRIANGLE only",
+                r#type.0
+            );
+            report(Some(dev), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            return std::ptr::null_mut();
+        }
+        let state = GeometryState {
+            bindings: [None, None],
+            committed: None,
+            mask: u32::MAX,
+            enabled: true,
+            user_data: UserPtr(std::ptr::null_mut()),
+        };
+        // SAFETY: `device` is live and non-NULL (borrowed above).
+        let device = unsafe { share(device) };
+        into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) }))
+    })
+}
+
+/// Adds a reference to `geometry`. NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
+    if !geometry.is_null() {
+        // SAFETY: a live, non-NULL handle.
+        unsafe { retain(geometry) }
+    }
+}
+
+/// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
+/// Thread-safe.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
+    if !geometry.is_null() {
+        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
+        unsafe { release(geometry) }
+    }
+}
+
+/// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
+/// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
+/// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
+/// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
+/// must be multiples of 4 and strides at least 12; any other value, another type, slot or
+/// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
+/// binding unchanged. Not thread-safe for one geometry.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
+/// the items described.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
+    geometry: KDRTGeometry,
+    r#type: RawBufferType,
+    slot: u32,
+    format: RawFormat,
+    ptr: *const c_void,
+    byteOffset: usize,
+    byteStride: usize,
+    itemCount: usize,
+) {
+    const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+        let checked = Slot::from_raw(r#type, slot).and_then(|s| {
+            check_layout(s, format, byteOffset, byteStride, itemCount)?;
+            if ptr.is_null() && itemCount > 0 {
+                return Err("ptr is NULL".to_string());
+            }
+            Ok(s)
+        });
+        match checked {
+            Ok(s) => {
+                lock(&g.state).bindings[s.index()] =
+                    Some(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount));
+            }
+            Err(message) => g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message),
+        }
+    })
+}
+
+/// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
+/// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
+/// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
+/// the binding is replaced or the geometry freed). Returns NULL with
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
+/// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
+    geometry: KDRTGeometry,
+    r#type: RawBufferType,
+    slot: u32,
+    format: RawFormat,
+    byteStride: usize,
+    itemCount: usize,
+) -> *mut c_void {
+    const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+        let checked =
+            Slot::from_raw(r#type, slot).and_then(|s| check_layout(s, format, 0, byteStride, itemCount).map(|_| s));
+        let s = match checked {
+            Ok(s) => s,
+            Err(message) => {
+                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+                return std::ptr::null_mut();
+            }
+        };
+        let Some(mut binding) = Binding::allocate(byteStride, itemCount) else {
+            let message = format!("cannot allocate {itemCount} items of {byteStride} bytes");
+            g.fail(FUNCTION, KDRTError::KDRT_ERROR_OUT_OF_MEMORY, &message);
+            return std::ptr::null_mut();
+        };
+        let data = binding.data().cast();
+        lock(&g.state).bindings[s.index()] = Some(binding);
+        data
+    })
+}
+
+/// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
+/// `ptr + byteOffset`). NULL with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad
+/// or nothing is bound there.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetGeometryBufferData(
+    geometry: KDRTGeometry,
+    r#type: RawBufferType,
+    slot: u32,
+) -> *mut c_void {
+    const FUNCTION: &str = "kdrtGetGeometryBufferData";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+        let s = match Slot::from_raw(r#type, slot) {
+            Ok(s) => s,
+            Err(message) => {
+                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+                return std::ptr::null_mut();
+            }
+        };
+        match lock(&g.state).bindings[s.index()].as_mut() {
+            Some(binding) => binding.data().cast(),
+            None => {
+                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "no buffer is bound to this type and slot");
+                std::ptr::null_mut()
+            }
+        }
+    })
+}
+
+/// Marks a bound buffer of `geometry` as changed; the change reaches the tree after
+/// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
+/// slot or an unbound buffer.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
+    const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+        let bound = Slot::from_raw(r#type, slot).and_then(|s| {
+            let state = lock(&g.state);
+            state.bindings[s.index()]
+                .as_ref()
+                .map(|_| ())
+                .ok_or_else(|| "no buffer is bound to this type and slot".to_string())
+        });
+        if let Err(message) = bound {
+            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        }
+    })
+}
+
+/// Copies the vertex and index buffers of `geometry` into kdrt; the copy is what the next
+/// `kdrtCommitScene` of any scene holding the geometry builds from. Without both buffers,
+/// sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with indices
+/// out of range or vertices that are not finite are kept here and left out of trees.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle; shared buffers are still valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
+    const FUNCTION: &str = "kdrtCommitGeometry";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+        let mut state = lock(&g.state);
+        let [Some(index), Some(vertex)] = &state.bindings else {
+            drop(state);
+            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the vertex and index buffers must both be set");
+            return;
+        };
+        let mesh = TriangleMesh::new(vertex.read(), index.read());
+        state.committed = Some(Arc::new(mesh));
+    })
+}
+
+/// Sets whether `geometry` takes part in the scenes it is attached to, from their next
+/// `kdrtCommitScene` on.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, function, (), |g| lock(&g.state).enabled = enabled)
+}
+
+/// Enables `geometry` (the default) from the next scene commit on.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
+    // SAFETY: forwarded contract.
+    unsafe { set_enabled(geometry, "kdrtEnableGeometry", true) }
+}
+
+/// Disables `geometry`: it vanishes from its scenes at their next commit.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
+    // SAFETY: forwarded contract.
+    unsafe { set_enabled(geometry, "kdrtDisableGeometry", false) }
+}
+
+/// Sets the mask of `geometry`: a ray hits it only when `ray.mask & mask != 0`. Takes effect
+/// at the next scene commit.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+}
+
+/// Stores a user pointer in `geometry`; kdrt never dereferences it.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, "kdrtSetGeometryUserData", (), |g| {
+        lock(&g.state).user_data = UserPtr(ptr)
+    })
+}
+
+/// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| {
+        lock(&g.state).user_data.0
+    })
+}
+
+/// Sets the build quality of `geometry`. kdrt builds one tree per scene, so the scene's
+/// quality decides; the value is checked (`LOW`, `MEDIUM`, `HIGH` or `REFIT`, else
+/// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
+    const FUNCTION: &str = "kdrtSetGeometryBuildQuality";
+    // SAFETY: NULL or live, per the contract.
+    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+        if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
+            let message = format!("quality {} is not a build quality", quality.0);
+            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        }
+    })
+}

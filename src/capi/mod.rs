@@ -1,0 +1,23 @@
+//! The C API: Embree 3's functions and types with the `kdrt` / `KDRT` prefix.
+//!
+//! A thin layer over the safe core: each module holds the functions of one handle type,
+//! every exported body runs inside the panic boundary ([`boundary`]), and errors reach the
+//! per-thread device error and the user's callback through one function ([`error`]).
+//! `include/kdrt.h` is generated from these files by cbindgen.
+#![allow(non_snake_case)]
+
+mod boundary;
+mod buffer;
+pub mod device;
+mod error;
+pub mod geometry;
+mod handle;
+pub mod query;
+pub mod scene;
+pub mod types;
+
+pub use device::*;
+pub use geometry::*;
+pub use query::*;
+pub use scene::*;
+pub use types::*;

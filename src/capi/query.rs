@@ -1,0 +1,113 @@
+//! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
+
+use super::handle::borrow;
+use super::scene::{KDRTScene, with_scene};
+use super::types::*;
+use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{Hit, Ray};
+use glam::Vec3;
+
+/// Resets `context` as Embree's inline function does: incoherent flags, no filter, no
+/// instance. NULL is ignored.
+///
+/// # Safety
+/// `context` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectContext) {
+    let fresh = KDRTIntersectContext {
+        flags: RawEnum(KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT),
+        filter: None,
+        instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    };
+    if !context.is_null() {
+        // SAFETY: non-NULL and writable, per the contract.
+        unsafe { context.write_unaligned(fresh) }
+    }
+}
+
+/// The core ray of a C ray.
+fn core_ray(ray: &KDRTRay) -> Ray {
+    Ray {
+        origin: Vec3::new(ray.org_x, ray.org_y, ray.org_z),
+        direction: Vec3::new(ray.dir_x, ray.dir_y, ray.dir_z),
+        tnear: ray.tnear,
+        tfar: ray.tfar,
+        mask: ray.mask,
+    }
+}
+
+/// Writes a hit in Embree's conventions.
+fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
+    rayhit.ray.tfar = hit.t;
+    rayhit.hit = KDRTHit {
+        Ng_x: hit.ng.x,
+        Ng_y: hit.ng.y,
+        Ng_z: hit.ng.z,
+        u: hit.u,
+        v: hit.v,
+        primID: hit.prim_id,
+        geomID: hit.geom_id,
+        instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    };
+}
+
+/// Finds the closest hit of `rayhit->ray` in the committed `scene` over `(tnear, tfar]`. On a
+/// hit writes `ray.tfar`, `Ng` (unnormalised `cross(p1 - p0, p2 - p0)`), `u`, `v`, `primID`,
+/// `geomID` and `instID[0] = KDRT_INVALID_GEOMETRY_ID`; on a miss writes nothing. Rays with
+/// NaN or infinite components, a zero direction, `tnear < 0` or `tnear > tfar` miss. Only
+/// geometries with `mask & ray.mask != 0` are hit. `context` may be NULL (kdrt calls no
+/// filters). NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
+/// for a committed scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `rayhit` is NULL or points to a writable
+/// `KDRTRayHit` (16-byte aligned, as Embree requires).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit) {
+    const FUNCTION: &str = "kdrtIntersect1";
+    let _ = context;
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        // SAFETY: NULL or valid and writable, per the contract.
+        let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
+            super::error::report(
+                Some(s.device()),
+                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
+                "kdrtIntersect1: rayhit is NULL",
+            );
+            return;
+        };
+        let Some(committed) = s.committed(FUNCTION) else { return };
+        if let Some(hit) = committed.intersect(&core_ray(&rayhit.ray)) {
+            write_hit(rayhit, &hit);
+        }
+    })
+}
+
+/// Tests whether anything blocks `ray` in the committed `scene` over `(tnear, tfar]`; if so
+/// sets `ray->tfar = -inf` and touches nothing else, otherwise writes nothing. Same rules for
+/// invalid rays, masks, NULL arguments and threads as [`kdrtIntersect1`].
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `ray` is NULL or points to a writable `KDRTRay`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay) {
+    const FUNCTION: &str = "kdrtOccluded1";
+    let _ = context;
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        // SAFETY: NULL or valid and writable, per the contract.
+        let Some(ray) = (unsafe { ray.as_mut() }) else {
+            super::error::report(
+                Some(s.device()),
+                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
+                "kdrtOccluded1: ray is NULL",
+            );
+            return;
+        };
+        let Some(committed) = s.committed(FUNCTION) else { return };
+        if committed.occluded(&core_ray(ray)) {
+            ray.tfar = f32::NEG_INFINITY;
+        }
+    })
+}

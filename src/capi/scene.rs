@@ -1,0 +1,325 @@
+//! Scenes: attaching geometries, flags, build quality, commit and bounds.
+
+use super::boundary::guard;
+use super::device::{KDRTDevice, KDRTDeviceTy};
+use super::error::{lock, report, report_error};
+use super::geometry::{KDRTGeometry, KDRTGeometryTy};
+use super::handle::{borrow, into_handle, release, retain, share};
+use super::types::*;
+use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
+use crate::{CommittedScene, Scene, SceneGeometry};
+use std::sync::{Arc, Mutex, RwLock};
+
+/// What a scene holds between commits, behind its lock.
+struct SceneState {
+    geometries: IdTable<Arc<KDRTGeometryTy>>,
+    flags: u32,
+    quality: u32,
+}
+
+/// A scene. Opaque to C.
+pub struct KDRTSceneTy {
+    device: Arc<KDRTDeviceTy>,
+    state: Mutex<SceneState>,
+    committed: RwLock<Option<Arc<CommittedScene>>>,
+}
+
+/// Handle to a scene (Embree's `RTCScene`).
+pub type KDRTScene = *mut KDRTSceneTy;
+
+impl KDRTSceneTy {
+    /// The last committed state, or an error report naming `function` when there is none.
+    pub(crate) fn committed(&self, function: &str) -> Option<Arc<CommittedScene>> {
+        let committed = self.committed.read().unwrap_or_else(|p| p.into_inner()).clone();
+        if committed.is_none() {
+            self.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+        }
+        committed
+    }
+
+    /// The device errors go to.
+    pub(crate) fn device(&self) -> &KDRTDeviceTy {
+        &self.device
+    }
+
+    fn fail(&self, function: &str, code: KDRTError, message: &str) {
+        report(Some(&self.device), code, &format!("{function}: {message}"));
+    }
+}
+
+/// Runs `body` on a borrowed scene inside the panic boundary, or reports a NULL handle.
+pub(crate) fn with_scene<T>(
+    scene: Option<&KDRTSceneTy>,
+    function: &str,
+    default: T,
+    body: impl FnOnce(&KDRTSceneTy) -> T,
+) -> T {
+    match scene {
+        Some(s) => guard(Some(&s.device), function, default, || body(s)),
+        None => {
+            report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{function}: scene is NULL"));
+            default
+        }
+    }
+}
+
+/// Creates an empty, uncommitted scene on `device` (flags `NONE`, quality `MEDIUM`). NULL
+/// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
+    if device.is_null() {
+        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtNewScene: device is NULL");
+        return std::ptr::null_mut();
+    }
+    // SAFETY: live and non-NULL, per the contract.
+    let device = unsafe { share(device) };
+    let state = SceneState {
+        geometries: IdTable::default(),
+        flags: KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32,
+        quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
+    };
+    into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: RwLock::new(None) }))
+}
+
+/// Adds a reference to `scene`. NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
+    if !scene.is_null() {
+        // SAFETY: a live, non-NULL handle.
+        unsafe { retain(scene) }
+    }
+}
+
+/// Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
+/// ignored. Thread-safe.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle whose reference the caller gives up.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
+    if !scene.is_null() {
+        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
+        unsafe { release(scene) }
+    }
+}
+
+/// Checks that `geometry` is non-NULL and on the scene's device, and returns an owning
+/// reference to it.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometry) -> Option<Arc<KDRTGeometryTy>> {
+    // SAFETY: NULL or live, per the contract.
+    let Some(g) = (unsafe { borrow(geometry) }) else {
+        scene.fail(function, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "geometry is NULL");
+        return None;
+    };
+    if !Arc::ptr_eq(&g.device, &scene.device) {
+        scene.fail(function, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "geometry belongs to another device");
+        return None;
+    }
+    // SAFETY: live and non-NULL (borrowed above).
+    Some(unsafe { share(geometry) })
+}
+
+/// Attaches `geometry` to `scene` at the lowest free ID (from 0; detached IDs are reused)
+/// and returns the ID; the scene holds a reference. The change shows at the next commit.
+/// `KDRT_INVALID_GEOMETRY_ID` with `KDRT_ERROR_INVALID_ARGUMENT` for NULL handles or a
+/// geometry of another device.
+///
+/// # Safety
+/// `scene` and `geometry` are NULL or live handles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
+    const FUNCTION: &str = "kdrtAttachGeometry";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, INVALID_GEOMETRY_ID, |s| {
+        // SAFETY: NULL or live, per the contract.
+        match unsafe { geometry_of(s, FUNCTION, geometry) } {
+            Some(g) => lock(&s.state).geometries.insert(g),
+            None => INVALID_GEOMETRY_ID,
+        }
+    })
+}
+
+/// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_ARGUMENT` when the ID is
+/// taken or invalid, or for NULL handles.
+///
+/// # Safety
+/// `scene` and `geometry` are NULL or live handles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
+    const FUNCTION: &str = "kdrtAttachGeometryByID";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        // SAFETY: NULL or live, per the contract.
+        if let Some(g) = unsafe { geometry_of(s, FUNCTION, geometry) }
+            && let Err(e) = lock(&s.state).geometries.insert_at(geomID, g)
+        {
+            report_error(Some(&s.device), FUNCTION, &e);
+        }
+    })
+}
+
+/// Detaches the geometry at `geomID` from `scene`, dropping the scene's reference; the ID
+/// becomes free. `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
+    const FUNCTION: &str = "kdrtDetachGeometry";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        let removed = lock(&s.state).geometries.remove(geomID);
+        if let Err(e) = removed {
+            report_error(Some(&s.device), FUNCTION, &e);
+        }
+    })
+}
+
+/// The geometry attached at `geomID`, without adding a reference; NULL with
+/// `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
+    const FUNCTION: &str = "kdrtGetGeometry";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, std::ptr::null_mut(), |s| {
+        match lock(&s.state).geometries.get(geomID) {
+            Some(g) => Arc::as_ptr(g).cast_mut(),
+            None => {
+                s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("geomID {geomID} is not attached"));
+                std::ptr::null_mut()
+            }
+        }
+    })
+}
+
+/// Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
+/// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags`; the robust flag's
+/// watertight mode is not built yet, so all flags currently trace alike.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
+    const FUNCTION: &str = "kdrtSetSceneFlags";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
+            s.fail(
+                FUNCTION,
+                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
+                &format!("flags 0x{:x} has unknown bits", flags.0),
+            );
+        } else {
+            lock(&s.state).flags = flags.0;
+        }
+    })
+}
+
+/// The scene flags last set (`KDRT_SCENE_FLAG_NONE` for a NULL scene, with an error).
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
+}
+
+/// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
+/// values set `KDRT_ERROR_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
+    const FUNCTION: &str = "kdrtSetSceneBuildQuality";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 {
+            let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
+            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        } else {
+            lock(&s.state).quality = quality.0;
+        }
+    })
+}
+
+/// Builds the kd-tree over the committed triangles of all enabled attached geometries and
+/// makes it the one queries use. A geometry never committed is left out with
+/// `KDRT_ERROR_INVALID_OPERATION`. Must not run while other threads query the same scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
+    const FUNCTION: &str = "kdrtCommitScene";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        let mut core = Scene::new();
+        for (id, geometry) in lock(&s.state).geometries.iter() {
+            let snapshot = geometry.snapshot();
+            if !snapshot.enabled {
+                continue;
+            }
+            let Some(mesh) = snapshot.mesh else {
+                s.fail(
+                    FUNCTION,
+                    KDRTError::KDRT_ERROR_INVALID_OPERATION,
+                    &format!("geometry {id} was never committed"),
+                );
+                continue;
+            };
+            let entry = SceneGeometry { mesh, mask: snapshot.mask, enabled: true };
+            core.attach_at(id, entry).expect("IDs of one table are distinct");
+        }
+        match core.commit() {
+            Ok(built) => *s.committed.write().unwrap_or_else(|p| p.into_inner()) = Some(Arc::new(built)),
+            Err(e) => report_error(Some(&s.device), FUNCTION, &e),
+        }
+    })
+}
+
+/// Writes the bounds of the committed scene to `bounds_o` (lower `+inf`, upper `-inf` when
+/// empty). `KDRT_ERROR_INVALID_OPERATION` for an uncommitted scene,
+/// `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `bounds_o` is then untouched.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
+    const FUNCTION: &str = "kdrtGetSceneBounds";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        if bounds_o.is_null() {
+            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "bounds_o is NULL");
+            return;
+        }
+        let Some(committed) = s.committed(FUNCTION) else { return };
+        let b = committed.bounds();
+        let bounds = KDRTBounds {
+            lower_x: b.min.x,
+            lower_y: b.min.y,
+            lower_z: b.min.z,
+            align0: 0.0,
+            upper_x: b.max.x,
+            upper_y: b.max.y,
+            upper_z: b.max.z,
+            align1: 0.0,
+        };
+        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
+        // of its alignment.
+        unsafe { bounds_o.write_unaligned(bounds) };
+    })
+}

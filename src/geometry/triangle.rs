@@ -1,0 +1,100 @@
+//! The scalar ray/triangle test, the reference every faster path must agree with.
+
+use glam::Vec3;
+
+/// A triangle prepared for intersection: `p0` and the two edges from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedTriangle {
+    /// First vertex.
+    pub p0: Vec3,
+    /// `p1 - p0`.
+    pub e1: Vec3,
+    /// `p2 - p0`.
+    pub e2: Vec3,
+}
+
+/// Where a ray meets a triangle: ray parameter and barycentrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Weight of `p1`.
+    pub u: f32,
+    /// Weight of `p2`.
+    pub v: f32,
+}
+
+impl PreparedTriangle {
+    /// Prepares the triangle `(p0, p1, p2)`.
+    pub fn new(p0: Vec3, p1: Vec3, p2: Vec3) -> Self {
+        PreparedTriangle { p0, e1: p1 - p0, e2: p2 - p0 }
+    }
+
+    /// The unnormalised geometric normal `cross(p1 - p0, p2 - p0)` (Embree's `Ng`).
+    pub fn normal(&self) -> Vec3 {
+        self.e1.cross(self.e2)
+    }
+
+    /// Möller-Trumbore, in the division-free form: the edge tests compare the unscaled
+    /// barycentrics against the determinant, so that the inside test does not depend on the
+    /// rounding of a reciprocal, and only a surviving candidate pays for the division.
+    ///
+    /// Both faces are hit. Returns `None` for a ray parallel to the plane (determinant 0) and
+    /// whenever any quantity is NaN (every comparison with NaN is false), and only reports
+    /// `t` with `tnear < t <= tfar`.
+    #[inline(always)]
+    pub fn intersect(&self, origin: Vec3, dir: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
+        let pvec = dir.cross(self.e2);
+        let det = self.e1.dot(pvec);
+        let sign = if det < 0.0 { -1.0 } else { 1.0 };
+        let abs_det = det * sign;
+        let tvec = origin - self.p0;
+        let u_scaled = tvec.dot(pvec) * sign;
+        let qvec = tvec.cross(self.e1);
+        let v_scaled = dir.dot(qvec) * sign;
+        let inside = abs_det > 0.0 && u_scaled >= 0.0 && v_scaled >= 0.0 && u_scaled + v_scaled <= abs_det;
+        if !inside {
+            return None;
+        }
+        let inv_det = 1.0 / abs_det;
+        let t = self.e2.dot(qvec) * sign * inv_det;
+        (t > tnear && t <= tfar).then_some(TriangleHit { t, u: u_scaled * inv_det, v: v_scaled * inv_det })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit() -> PreparedTriangle {
+        PreparedTriangle::new(Vec3::ZERO, Vec3::X, Vec3::Y)
+    }
+
+    #[test]
+    fn hits_front_and_back_with_barycentrics() {
+        let tri = unit();
+        let front = tri.intersect(Vec3::new(0.25, 0.5, 1.0), -Vec3::Z, 0.0, f32::INFINITY).unwrap();
+        assert_eq!(front, TriangleHit { t: 1.0, u: 0.25, v: 0.5 });
+        let back = tri.intersect(Vec3::new(0.25, 0.5, -2.0), Vec3::Z, 0.0, f32::INFINITY).unwrap();
+        assert_eq!(back.t, 2.0);
+        assert_eq!(tri.normal(), Vec3::Z);
+    }
+
+    #[test]
+    fn respects_the_segment() {
+        let tri = unit();
+        let o = Vec3::new(0.25, 0.25, 1.0);
+        assert!(tri.intersect(o, -Vec3::Z, 0.0, 0.999).is_none());
+        assert!(tri.intersect(o, -Vec3::Z, 0.0, 1.0).is_some());
+        assert!(tri.intersect(o, -Vec3::Z, 1.0, 2.0).is_none());
+    }
+
+    #[test]
+    fn misses_outside_parallel_and_nan() {
+        let tri = unit();
+        assert!(tri.intersect(Vec3::new(0.75, 0.75, 1.0), -Vec3::Z, 0.0, f32::INFINITY).is_none());
+        assert!(tri.intersect(Vec3::new(0.2, 0.2, 1.0), Vec3::X, 0.0, f32::INFINITY).is_none());
+        let nan = Vec3::new(f32::NAN, 0.2, 1.0);
+        assert!(tri.intersect(nan, -Vec3::Z, 0.0, f32::INFINITY).is_none());
+    }
+}

@@ -1,0 +1,37 @@
+//! The kd-tree: packed nodes, the builder, the one traversal kernel and the invariant checks.
+
+pub mod build;
+mod node;
+mod traverse;
+pub mod validate;
+
+pub use build::{BuildConfig, build};
+pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
+pub use traverse::{Leaves, STACK_CAPACITY, traverse};
+
+use crate::geometry::Aabb;
+
+/// A built kd-tree over a list of triangles.
+#[derive(Clone, Debug, Default)]
+pub struct KdTree {
+    /// Nodes; the root is node 0 and an interior node's children are adjacent.
+    pub nodes: Vec<Node>,
+    /// Triangle references of all leaves, leaf after leaf (a leaf's `first_ref` indexes this).
+    pub refs: Vec<u32>,
+    /// The root cell: the bounds of all triangles.
+    pub bounds: Aabb,
+    /// Depth of the deepest node (the root is at depth 0).
+    pub depth: u32,
+}
+
+impl KdTree {
+    /// Number of leaves.
+    pub fn leaf_count(&self) -> usize {
+        self.nodes.iter().filter(|n| n.is_leaf()).count()
+    }
+
+    /// Bytes used by nodes and references.
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of_val(self.nodes.as_slice()) + std::mem::size_of_val(self.refs.as_slice())
+    }
+}

@@ -1,0 +1,1 @@
+//! Invariants of a built tree, checked by the tests after every build.

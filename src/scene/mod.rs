@@ -1,0 +1,101 @@
+//! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`].
+
+mod committed;
+mod ids;
+mod leaf;
+
+pub use committed::{CommittedScene, SceneStats};
+pub use ids::{INVALID_GEOMETRY_ID, IdTable};
+pub use leaf::{LeafHit, LeafTriangle, TriangleLeaves};
+
+use crate::kdtree::BuildConfig;
+use crate::{Error, TriangleMesh};
+use std::sync::Arc;
+
+/// A geometry as a scene holds it: its mesh, mask and whether it takes part in the next commit.
+#[derive(Clone, Debug)]
+pub struct SceneGeometry {
+    /// The triangles.
+    pub mesh: Arc<TriangleMesh>,
+    /// Ray mask bits; a ray hits the geometry only when `ray.mask & mask != 0`.
+    pub mask: u32,
+    /// Disabled geometries are left out of the next commit.
+    pub enabled: bool,
+}
+
+impl SceneGeometry {
+    /// An enabled geometry with every mask bit set.
+    pub fn new(mesh: impl Into<Arc<TriangleMesh>>) -> Self {
+        SceneGeometry { mesh: mesh.into(), mask: u32::MAX, enabled: true }
+    }
+}
+
+/// Geometries by ID and the build configuration; [`Scene::commit`] builds the kd-tree.
+///
+/// IDs are assigned from 0 upward, the lowest free one first, so an ID freed by
+/// [`Scene::detach`] is reused (Embree's rule).
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    geometries: IdTable<SceneGeometry>,
+    config: BuildConfig,
+}
+
+impl Scene {
+    /// An empty scene with the default build configuration.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Attaches an enabled mesh with every mask bit set; returns its ID.
+    pub fn attach(&mut self, mesh: impl Into<Arc<TriangleMesh>>) -> u32 {
+        self.attach_geometry(SceneGeometry::new(mesh))
+    }
+
+    /// Attaches `geometry` at the lowest free ID and returns it.
+    pub fn attach_geometry(&mut self, geometry: SceneGeometry) -> u32 {
+        self.geometries.insert(geometry)
+    }
+
+    /// Attaches `geometry` at `id`; fails when `id` is taken or is the invalid ID `u32::MAX`.
+    pub fn attach_at(&mut self, id: u32, geometry: SceneGeometry) -> Result<(), Error> {
+        self.geometries.insert_at(id, geometry)
+    }
+
+    /// Detaches the geometry at `id` and returns it.
+    pub fn detach(&mut self, id: u32) -> Result<SceneGeometry, Error> {
+        self.geometries.remove(id)
+    }
+
+    /// The geometry at `id`, if any.
+    pub fn geometry(&self, id: u32) -> Option<&SceneGeometry> {
+        self.geometries.get(id)
+    }
+
+    /// The geometry at `id`, to change its mask or enabled state before the next commit.
+    pub fn geometry_mut(&mut self, id: u32) -> Option<&mut SceneGeometry> {
+        self.geometries.get_mut(id)
+    }
+
+    /// The attached geometries with their IDs.
+    pub fn geometries(&self) -> impl Iterator<Item = (u32, &SceneGeometry)> {
+        self.geometries.iter()
+    }
+
+    /// The build configuration used by [`Scene::commit`].
+    pub fn build_config(&self) -> &BuildConfig {
+        &self.config
+    }
+
+    /// Sets the build configuration; an invalid one is refused with an error naming the field.
+    pub fn set_build_config(&mut self, config: BuildConfig) -> Result<(), Error> {
+        config.validate()?;
+        self.config = config;
+        Ok(())
+    }
+
+    /// Builds the kd-tree over the triangles of all enabled geometries. Triangles with an
+    /// index out of range or a vertex that is NaN or infinite are left out.
+    pub fn commit(&self) -> Result<CommittedScene, Error> {
+        CommittedScene::build(self.geometries().filter(|(_, g)| g.enabled), &self.config)
+    }
+}

@@ -1,0 +1,116 @@
+//! A committed scene answers queries from many threads at once, through the C API, exactly as
+//! it answers them from one.
+
+use kdrt::capi::*;
+use kdrt::workload::{RANDOM_SEED, View, load_scene, primary_rays, random_rays};
+use kdrt::{Ray, TriangleMesh};
+use std::ffi::c_void;
+
+const THREADS: usize = 4;
+const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
+const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
+
+/// A committed scene handle over `mesh` (shared buffers stay borrowed from `mesh`).
+fn c_scene(device: KDRTDevice, mesh: &TriangleMesh) -> KDRTScene {
+    // SAFETY: every handle is used while alive; the buffers outlive the commit that copies them.
+    unsafe {
+        let scene = kdrtNewScene(device);
+        let geometry = kdrtNewGeometry(device, RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32));
+        let (index, vertex) = (KDRTBufferType::KDRT_BUFFER_TYPE_INDEX, KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX);
+        let indices = mesh.indices.as_ptr().cast::<c_void>();
+        let positions = mesh.positions.as_ptr().cast::<c_void>();
+        kdrtSetSharedGeometryBuffer(geometry, RawEnum(index as u32), 0, UINT3, indices, 0, 12, mesh.indices.len());
+        kdrtSetSharedGeometryBuffer(
+            geometry,
+            RawEnum(vertex as u32),
+            0,
+            FLOAT3,
+            positions,
+            0,
+            12,
+            mesh.positions.len(),
+        );
+        kdrtCommitGeometry(geometry);
+        kdrtAttachGeometry(scene, geometry);
+        kdrtReleaseGeometry(geometry);
+        kdrtCommitScene(scene);
+        scene
+    }
+}
+
+fn trace(scene: KDRTScene, rays: &[Ray]) -> Vec<KDRTRayHit> {
+    rays.iter()
+        .map(|r| {
+            let mut rayhit = KDRTRayHit::default();
+            rayhit.ray = KDRTRay {
+                org_x: r.origin.x,
+                org_y: r.origin.y,
+                org_z: r.origin.z,
+                tnear: r.tnear,
+                dir_x: r.direction.x,
+                dir_y: r.direction.y,
+                dir_z: r.direction.z,
+                tfar: r.tfar,
+                mask: u32::MAX,
+                ..KDRTRay::default()
+            };
+            rayhit.hit.geomID = u32::MAX;
+            // SAFETY: a live committed scene and a valid, aligned ray/hit.
+            unsafe { kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit) };
+            rayhit
+        })
+        .collect()
+}
+
+/// The scene handle, sent to worker threads: kdrt promises committed scenes are thread-safe.
+#[derive(Clone, Copy)]
+struct SharedScene(KDRTScene);
+// SAFETY: queries on a committed scene are thread-safe (the C API's contract), and the handle
+// outlives the scope the threads run in.
+unsafe impl Send for SharedScene {}
+// SAFETY: as above.
+unsafe impl Sync for SharedScene {}
+
+impl SharedScene {
+    /// The handle (a method, so closures capture the whole `Send` wrapper).
+    fn get(self) -> KDRTScene {
+        self.0
+    }
+}
+
+#[test]
+fn four_threads_answer_as_one() {
+    let mesh = load_scene("bunny").unwrap();
+    let view = View::for_scene("bunny", &mesh);
+    // SAFETY: NULL config is allowed.
+    let device = unsafe { kdrtNewDevice(std::ptr::null()) };
+    let scene = SharedScene(c_scene(device, &mesh));
+    let bounds = kdrt::workload::mesh_bounds(&mesh).unwrap();
+    let mut rays = primary_rays(&view);
+    rays.extend(random_rays(bounds.0, bounds.1, 100_000, RANDOM_SEED));
+
+    let alone = trace(scene.0, &rays);
+    let chunk = rays.len().div_ceil(THREADS);
+    let together: Vec<KDRTRayHit> = std::thread::scope(|s| {
+        let workers: Vec<_> = rays
+            .chunks(chunk)
+            .map(|part| {
+                let scene = scene;
+                s.spawn(move || trace(scene.get(), part))
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+    });
+    assert_eq!(alone.len(), together.len());
+    let hits = alone.iter().filter(|h| h.hit.geomID != u32::MAX).count();
+    assert!(hits > rays.len() / 10, "too few hits ({hits}) to mean anything");
+    for (i, (a, b)) in alone.iter().zip(&together).enumerate() {
+        assert_eq!(a, b, "ray {i} differs between one thread and {THREADS}");
+    }
+    // SAFETY: handles are released once, after all use.
+    unsafe {
+        kdrtReleaseScene(scene.0);
+        kdrtReleaseDevice(device);
+        assert_eq!(kdrtGetDeviceError(std::ptr::null_mut()), KDRTError::KDRT_ERROR_NONE);
+    }
+}

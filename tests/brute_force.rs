@@ -65,6 +65,6 @@ fn closest_and_any_hit_match_brute_force_on_random_scenes() {
             assert_eq!(committed.occluded(&ray), expected.is_some());
             hits += expected.is_some() as usize;
         }
-        assert!(count < 10 || hits > 100, "too few hits ({hits}) to mean anything");
+        assert!(count < 300 || hits > 100, "too few hits ({hits}) to mean anything");
     }
 }

@@ -503,8 +503,8 @@ void kdrtSetSharedGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type
 void *kdrtSetNewGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, uintptr_t byteStride, uintptr_t itemCount);
 
 // The address of the first item of a bound buffer of `geometry` (for a shared buffer,
-// `ptr + byteOffset`). NULL with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad
-// or nothing is bound there.
+// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
+// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -623,15 +623,15 @@ void kdrtReleaseScene(KDRTScene scene);
 // `scene` and `geometry` are NULL or live handles.
 uint32_t kdrtAttachGeometry(KDRTScene scene, KDRTGeometry geometry);
 
-// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_ARGUMENT` when the ID is
-// taken or invalid, or for NULL handles.
+// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_OPERATION` when the ID is
+// taken, `KDRT_ERROR_INVALID_ARGUMENT` when it is `KDRT_INVALID_GEOMETRY_ID` or for NULL handles.
 //
 // # Safety
 // `scene` and `geometry` are NULL or live handles.
 void kdrtAttachGeometryByID(KDRTScene scene, KDRTGeometry geometry, uint32_t geomID);
 
 // Detaches the geometry at `geomID` from `scene`, dropping the scene's reference; the ID
-// becomes free. `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
+// becomes free. `KDRT_ERROR_INVALID_OPERATION` when nothing is attached there.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.

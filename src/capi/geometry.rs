@@ -217,8 +217,8 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
 }
 
 /// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
-/// `ptr + byteOffset`). NULL with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad
-/// or nothing is bound there.
+/// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
+/// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
@@ -238,13 +238,7 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
                 return std::ptr::null_mut();
             }
         };
-        match lock(&g.state).bindings[s.index()].as_mut() {
-            Some(binding) => binding.data().cast(),
-            None => {
-                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "no buffer is bound to this type and slot");
-                std::ptr::null_mut()
-            }
-        }
+        lock(&g.state).bindings[s.index()].as_mut().map_or(std::ptr::null_mut(), |b| b.data().cast())
     })
 }
 

@@ -148,8 +148,8 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
     })
 }
 
-/// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_ARGUMENT` when the ID is
-/// taken or invalid, or for NULL handles.
+/// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_OPERATION` when the ID is
+/// taken, `KDRT_ERROR_INVALID_ARGUMENT` when it is `KDRT_INVALID_GEOMETRY_ID` or for NULL handles.
 ///
 /// # Safety
 /// `scene` and `geometry` are NULL or live handles.
@@ -168,7 +168,7 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 }
 
 /// Detaches the geometry at `geomID` from `scene`, dropping the scene's reference; the ID
-/// becomes free. `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
+/// becomes free. `KDRT_ERROR_INVALID_OPERATION` when nothing is attached there.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.

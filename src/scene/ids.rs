@@ -29,7 +29,8 @@ impl<T> IdTable<T> {
         id as u32
     }
 
-    /// Stores `value` at `id`; fails when `id` is taken or is [`INVALID_GEOMETRY_ID`].
+    /// Stores `value` at `id`; fails when `id` is [`INVALID_GEOMETRY_ID`] (an invalid
+    /// argument) or taken (an invalid operation, as Embree reports it).
     pub fn insert_at(&mut self, id: u32, value: T) -> Result<(), Error> {
         if id == INVALID_GEOMETRY_ID {
             return Err(Error::invalid_argument("geomID is the invalid geometry ID"));
@@ -39,16 +40,16 @@ impl<T> IdTable<T> {
             self.slots.resize_with(slot + 1, || None);
         }
         if self.slots[slot].is_some() {
-            return Err(Error::invalid_argument(format!("geomID {id} is already in use")));
+            return Err(Error::invalid_operation(format!("geomID {id} is already in use")));
         }
         self.slots[slot] = Some(value);
         Ok(())
     }
 
-    /// Removes and returns the value at `id`.
+    /// Removes and returns the value at `id`; an invalid operation when there is none.
     pub fn remove(&mut self, id: u32) -> Result<T, Error> {
         let taken = self.slots.get_mut(id as usize).and_then(Option::take);
-        let value = taken.ok_or_else(|| Error::invalid_argument(format!("geomID {id} is not attached")))?;
+        let value = taken.ok_or_else(|| Error::invalid_operation(format!("geomID {id} is not attached")))?;
         while matches!(self.slots.last(), Some(None)) {
             self.slots.pop();
         }

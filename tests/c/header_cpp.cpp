@@ -1,0 +1,76 @@
+// header_cpp.cpp: kdrt.h compiles on its own as C++11 with every warning an
+// error (-std=c++11 -Wall -Wextra -Werror), its structs keep their C layout
+// in C++, and its functions have C linkage: this program links against the
+// library and runs one ray. Compiled with -DKDRT_TEST_AGAINST_EMBREE it does
+// the same with Embree 3's header.
+#ifdef KDRT_TEST_AGAINST_EMBREE
+#include "embree_as_kdrt.h"
+#else
+#include <kdrt.h>
+#endif
+
+#include <cmath>
+#include <cstdio>
+
+static_assert(sizeof(KDRTRay) == 48 && alignof(KDRTRay) == 16, "KDRTRay: 48 bytes, aligned to 16");
+static_assert(sizeof(KDRTHit) == 32 && alignof(KDRTHit) == 16, "KDRTHit: 32 bytes, aligned to 16");
+static_assert(sizeof(KDRTRayHit) == 80, "KDRTRayHit: 80 bytes");
+static_assert(sizeof(KDRTIntersectContext) == 24, "KDRTIntersectContext: 24 bytes");
+static_assert(sizeof(KDRTBounds) == 32 && alignof(KDRTBounds) == 16, "KDRTBounds: 32 bytes, aligned to 16");
+static_assert(sizeof(KDRTRayHit16) == 1280 && alignof(KDRTRayHit16) == 64, "KDRTRayHit16: 1280 bytes, aligned to 64");
+
+static int passed = 0;
+static int failed = 0;
+
+static void check(bool ok, const char *what)
+{
+    std::printf("%s %s\n", ok ? "ok  " : "FAIL", what);
+    (ok ? passed : failed)++;
+}
+
+int main()
+{
+    KDRTDevice device = kdrtNewDevice(nullptr);
+    check(device != nullptr, "kdrtNewDevice links with C linkage and returns a device");
+    if (device == nullptr)
+        return 1;
+
+    KDRTScene scene = kdrtNewScene(device);
+    KDRTGeometry geometry = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_TRIANGLE);
+    float *v = static_cast<float *>(kdrtSetNewGeometryBuffer(geometry, KDRT_BUFFER_TYPE_VERTEX, 0,
+                                                             KDRT_FORMAT_FLOAT3, 3 * sizeof(float), 3));
+    unsigned *i = static_cast<unsigned *>(kdrtSetNewGeometryBuffer(geometry, KDRT_BUFFER_TYPE_INDEX, 0,
+                                                                   KDRT_FORMAT_UINT3, 3 * sizeof(unsigned), 1));
+    check(v != nullptr && i != nullptr, "kdrtSetNewGeometryBuffer returns buffers");
+    if (v == nullptr || i == nullptr)
+        return 1;
+    const float corners[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    for (int k = 0; k < 9; k++)
+        v[k] = corners[k];
+    i[0] = 0;
+    i[1] = 1;
+    i[2] = 2;
+    kdrtCommitGeometry(geometry);
+    kdrtAttachGeometry(scene, geometry);
+    kdrtReleaseGeometry(geometry);
+    kdrtCommitScene(scene);
+
+    KDRTRayHit rayhit{};
+    rayhit.ray.org_x = 0.25f;
+    rayhit.ray.org_y = 0.25f;
+    rayhit.ray.org_z = -1.0f;
+    rayhit.ray.dir_z = 1.0f;
+    rayhit.ray.tfar = INFINITY;
+    rayhit.ray.mask = 0xFFFFFFFFu;
+    rayhit.hit.geomID = KDRT_INVALID_GEOMETRY_ID;
+    KDRTIntersectContext context;
+    kdrtInitIntersectContext(&context);
+    kdrtIntersect1(scene, &context, &rayhit);
+    check(rayhit.hit.geomID == 0 && rayhit.ray.tfar == 1.0f, "a ray traced from C++ hits at t = 1");
+    check(kdrtGetDeviceError(device) == KDRT_ERROR_NONE, "no error");
+
+    kdrtReleaseScene(scene);
+    kdrtReleaseDevice(device);
+    std::printf("%d passed, %d failed\n", passed, failed);
+    return failed == 0 ? 0 : 1;
+}

@@ -41,8 +41,7 @@ fn c_scene(device: KDRTDevice, mesh: &TriangleMesh) -> KDRTScene {
 fn trace(scene: KDRTScene, rays: &[Ray]) -> Vec<KDRTRayHit> {
     rays.iter()
         .map(|r| {
-            let mut rayhit = KDRTRayHit::default();
-            rayhit.ray = KDRTRay {
+            let ray = KDRTRay {
                 org_x: r.origin.x,
                 org_y: r.origin.y,
                 org_z: r.origin.z,
@@ -54,7 +53,8 @@ fn trace(scene: KDRTScene, rays: &[Ray]) -> Vec<KDRTRayHit> {
                 mask: u32::MAX,
                 ..KDRTRay::default()
             };
-            rayhit.hit.geomID = u32::MAX;
+            let hit = KDRTHit { geomID: u32::MAX, ..KDRTHit::default() };
+            let mut rayhit = KDRTRayHit { ray, hit };
             // SAFETY: a live committed scene and a valid, aligned ray/hit.
             unsafe { kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit) };
             rayhit
@@ -92,13 +92,7 @@ fn four_threads_answer_as_one() {
     let alone = trace(scene.0, &rays);
     let chunk = rays.len().div_ceil(THREADS);
     let together: Vec<KDRTRayHit> = std::thread::scope(|s| {
-        let workers: Vec<_> = rays
-            .chunks(chunk)
-            .map(|part| {
-                let scene = scene;
-                s.spawn(move || trace(scene.get(), part))
-            })
-            .collect();
+        let workers: Vec<_> = rays.chunks(chunk).map(|part| s.spawn(move || trace(scene.get(), part))).collect();
         workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
     });
     assert_eq!(alone.len(), together.len());

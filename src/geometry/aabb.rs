@@ -88,8 +88,9 @@ impl Aabb {
     ///
     /// `inv_dir` is `1 / direction` per component (infinite for zero components). Where a
     /// slab bound coincides with the origin on an axis of zero direction the product is NaN;
-    /// `f32::min`/`max` then return the other operand, so that slab does not clip: a ray lying
-    /// in a face of the box counts as inside it. Returns `None` when the interval is empty.
+    /// that slab then does not clip (the other bound is infinite and the ray runs in the face),
+    /// so a ray lying in a face of the box counts as inside it. Returns `None` when the
+    /// interval is empty.
     pub fn clip(&self, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
         let t0 = (self.min - origin) * inv_dir;
         let t1 = (self.max - origin) * inv_dir;
@@ -97,6 +98,9 @@ impl Aabb {
         let mut hi = tmax;
         for axis in 0..3 {
             let (a, b) = (t0[axis], t1[axis]);
+            if a.is_nan() || b.is_nan() {
+                continue;
+            }
             lo = lo.max(a.min(b));
             hi = hi.min(a.max(b));
         }

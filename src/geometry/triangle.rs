@@ -35,30 +35,36 @@ impl PreparedTriangle {
         self.e1.cross(self.e2)
     }
 
-    /// Möller-Trumbore, in the division-free form: the edge tests compare the unscaled
-    /// barycentrics against the determinant, so that the inside test does not depend on the
-    /// rounding of a reciprocal, and only a surviving candidate pays for the division.
+    /// Möller-Trumbore in the form Embree uses: the determinant is the dot product of the
+    /// geometric normal with the direction, the barycentrics are scaled by it (so the inside
+    /// test does not depend on the rounding of a reciprocal), and the distance is the plane
+    /// distance `dot(Ng, p0 - origin)`, which stays accurate for slivers where the edge-based
+    /// form of the textbook loses digits. Only a surviving candidate pays for the division.
     ///
-    /// Both faces are hit. Returns `None` for a ray parallel to the plane (determinant 0) and
+    /// With `c = p0 - origin`, `r = c x d` and `den = Ng . d`, Cramer's rule on
+    /// `origin + t d = p0 + u e1 + v e2` gives `u = (e2 . r) / den`, `v = -(e1 . r) / den` and
+    /// `t = (Ng . c) / den`.
+    ///
+    /// Both faces are hit. Returns `None` for a ray parallel to the plane (`den` = 0) and
     /// whenever any quantity is NaN (every comparison with NaN is false), and only reports
     /// `t` with `tnear < t <= tfar`.
     #[inline(always)]
     pub fn intersect(&self, origin: Vec3, dir: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
-        let pvec = dir.cross(self.e2);
-        let det = self.e1.dot(pvec);
-        let sign = if det < 0.0 { -1.0 } else { 1.0 };
-        let abs_det = det * sign;
-        let tvec = origin - self.p0;
-        let u_scaled = tvec.dot(pvec) * sign;
-        let qvec = tvec.cross(self.e1);
-        let v_scaled = dir.dot(qvec) * sign;
-        let inside = abs_det > 0.0 && u_scaled >= 0.0 && v_scaled >= 0.0 && u_scaled + v_scaled <= abs_det;
+        let ng = self.normal();
+        let c = self.p0 - origin;
+        let r = c.cross(dir);
+        let den = ng.dot(dir);
+        let sign = if den < 0.0 { -1.0 } else { 1.0 };
+        let abs_den = den * sign;
+        let u_scaled = self.e2.dot(r) * sign;
+        let v_scaled = -self.e1.dot(r) * sign;
+        let inside = abs_den > 0.0 && u_scaled >= 0.0 && v_scaled >= 0.0 && u_scaled + v_scaled <= abs_den;
         if !inside {
             return None;
         }
-        let inv_det = 1.0 / abs_det;
-        let t = self.e2.dot(qvec) * sign * inv_det;
-        (t > tnear && t <= tfar).then_some(TriangleHit { t, u: u_scaled * inv_det, v: v_scaled * inv_det })
+        let inv_den = 1.0 / abs_den;
+        let t = ng.dot(c) * sign * inv_den;
+        (t > tnear && t <= tfar).then_some(TriangleHit { t, u: u_scaled * inv_den, v: v_scaled * inv_den })
     }
 }
 

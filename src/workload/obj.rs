@@ -65,12 +65,11 @@ fn concatenate(models: &[tobj::Model]) -> Result<TriangleMesh, LoadErrorKind> {
     let mut mesh = TriangleMesh::default();
     for model in models {
         let first_vertex = vertex_index(mesh.positions.len())?;
-        let positions = &model.mesh.positions;
-        mesh.positions.extend(positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+        mesh.positions.extend(model.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+        // Every shifted index is below the new vertex count, so this check rules out overflow.
         vertex_index(mesh.positions.len())?;
-        mesh.indices.extend(
-            model.mesh.indices.chunks_exact(3).map(|t| [t[0] + first_vertex, t[1] + first_vertex, t[2] + first_vertex]),
-        );
+        let shifted = |t: &[u32]| [t[0] + first_vertex, t[1] + first_vertex, t[2] + first_vertex];
+        mesh.indices.extend(model.mesh.indices.chunks_exact(3).map(shifted));
     }
     Ok(mesh)
 }

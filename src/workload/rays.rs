@@ -11,7 +11,7 @@ use crate::{Hit, Ray};
 
 /// Secondary rays start this far off the surface, relative to the scale of the hit
 /// (see [`surface_origin`]): far above the rounding error of a float hit point (about 1e-7
-/// relative), small enough not to leak through any wall of the test scenes.
+/// relative), and still small next to the scene (about 2e-3 on sponza, which is 35 units long).
 pub const SURFACE_OFFSET_RELATIVE: f32 = 1e-4;
 /// Shadow rays end this fraction of their length short of the light, so a light placed on a
 /// surface does not shadow itself.
@@ -109,9 +109,9 @@ mod tests {
     /// Slack for "is a unit vector" after rounding.
     const UNIT_TOLERANCE: f32 = 1e-5;
 
-    /// A floor `y = 0` seen from above and, from below, a ceiling: rays straight down and up
-    /// from `y = +-2`, hitting at `t = 2`, plus one miss. The normal of the floor triangle
-    /// points down (-y) so that one of the two hits sees it from the back.
+    /// One triangle in the plane `y = 0`, hit at `t = 2` from above (from `y = 2`, looking
+    /// down) and from below (from `y = -2`, looking up), plus a miss. Its normal points down
+    /// (-y), so the hit from above sees its back.
     fn floor_hits() -> (Vec<Ray>, Vec<Option<Hit>>) {
         let hit = Hit { t: 2.0, u: 0.25, v: 0.25, ng: Vec3::new(0.0, -3.0, 0.0), geom_id: 0, prim_id: 7 };
         let primaries = vec![

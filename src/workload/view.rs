@@ -82,15 +82,14 @@ impl View {
     /// `centre + EYE_OFFSET_IN_DIAGONALS * |diagonal|`, lit from
     /// `(centre.x, max.y + LIGHT_HEIGHT_IN_DIAGONALS * |diagonal|, centre.z)`.
     ///
-    /// A box whose diagonal is zero or not finite is given a diagonal of length 1, so the
-    /// camera is always well defined.
+    /// A single point (a box of zero diagonal) is framed as if its diagonal were 1, so the eye
+    /// never coincides with the look-at point. The corners must be finite.
     pub fn from_bounds(min: Vec3, max: Vec3) -> View {
         let centre = (min + max) * 0.5;
         let length = (max - min).length();
-        let diagonal = if length.is_finite() && length > 0.0 { length } else { 1.0 };
-        let top = if max.y.is_finite() { max.y } else { centre.y };
+        let diagonal = if length > 0.0 { length } else { 1.0 };
         let eye = centre + EYE_OFFSET_IN_DIAGONALS * diagonal;
-        let light = Vec3::new(centre.x, top + LIGHT_HEIGHT_IN_DIAGONALS * diagonal, centre.z);
+        let light = Vec3::new(centre.x, max.y + LIGHT_HEIGHT_IN_DIAGONALS * diagonal, centre.z);
         View::looking(eye, centre, light)
     }
 

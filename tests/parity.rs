@@ -1,0 +1,340 @@
+//! Ray-by-ray parity of kdrt with Embree 3 on the five test scenes, through the C API.
+//!
+//! For each scene this test loads the mesh, traces the primary rays of its standard view with
+//! kdrt's Rust API, derives shadow and diffuse rays from those hits, adds random rays up to at
+//! least [`MIN_RAYS_PER_SCENE`], writes mesh and rays to a fresh folder under Cargo's
+//! `target/tmp/`, and runs `tests/c/parity.c` (compiled once, linked against `libkdrt.a` and
+//! Embree). The C program traces every ray through both `rtc*` and `kdrt*` calls and compares
+//! them ray by ray (see its header comment for the rules and the file formats). The test passes
+//! when, on every scene, at least [`MIN_AGREEMENT_PERCENT`] of the rays agree and no kdrt hit on a
+//! disagreeing ray fails the C program's double-precision check.
+//!
+//! Needs the system Embree 3 (`-lembree3`) and a C compiler. The folder of a failing scene is
+//! kept for inspection (its path is printed); the others are removed.
+
+use std::fs::{self, File};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
+use kdrt::{Hit, Ray, Scene, TriangleMesh};
+
+/// Every scene is checked on at least this many rays, all kinds together.
+const MIN_RAYS_PER_SCENE: usize = 1_000_000;
+/// Every scene gets at least this many random rays, however many the other kinds give.
+const MIN_RANDOM_RAYS: usize = 100_000;
+/// The pass threshold, as in `parity.c`: the percentage of a scene's rays that must agree.
+const MIN_AGREEMENT_PERCENT: f64 = 99.99;
+
+/// The C harness, relative to the crate root.
+const HARNESS_SOURCE: &str = "tests/c/parity.c";
+/// Optimisation level of the harness (it traces millions of rays through Embree).
+const HARNESS_OPT_LEVEL: u32 = 2;
+/// The C standard the harness is written in.
+const HARNESS_C_STANDARD: &str = "-std=c11";
+/// The static library Cargo builds next to the test executables.
+const STATIC_LIBRARY: &str = "libkdrt.a";
+/// What the harness links besides kdrt: Embree, and what Rust's standard library needs.
+const SYSTEM_LIBRARIES: [&str; 4] = ["-lembree3", "-lpthread", "-ldl", "-lm"];
+
+/// First bytes of the mesh file (format in `parity.c`).
+const MESH_MAGIC: &[u8; 8] = b"KDRTMSH1";
+/// First bytes of the rays file (format in `parity.c`).
+const RAYS_MAGIC: &[u8; 8] = b"KDRTRAY1";
+/// Prefix of the harness's per-kind result lines.
+const RESULT_PREFIX: &str = "PARITY";
+/// Prefix of the harness's timing lines (build and trace seconds per engine).
+const TIMING_PREFIX: &str = "TIMING";
+/// The kind name of the harness's per-scene total line.
+const TOTAL_KIND: &str = "total";
+
+// ---- rays ------------------------------------------------------------------------------------
+
+/// A scene's mesh and its rays, indexed by `RayKind as usize`.
+struct Workload {
+    mesh: TriangleMesh,
+    rays: [Vec<Ray>; RayKind::ALL.len()],
+}
+
+/// Loads scene `name` and makes its four kinds of rays, primary hits from kdrt's Rust API.
+fn workload(name: &str) -> Workload {
+    let mesh = workload::load_scene(name).unwrap_or_else(|e| panic!("{e}"));
+    let view = View::standard(name, &mesh).unwrap_or_else(|| panic!("{name} has no standard view"));
+    let primary = workload::primary_rays(&view);
+    let hits = trace_with_kdrt(&mesh, &primary);
+    let shadow = workload::shadow_rays(&primary, &hits, view.light);
+    let diffuse = workload::diffuse_rays(&primary, &hits, DIFFUSE_SEED);
+    let traced = primary.len() + shadow.len() + diffuse.len();
+    let random_count = MIN_RANDOM_RAYS.max(MIN_RAYS_PER_SCENE.saturating_sub(traced));
+    let (min, max) = workload::mesh_bounds(&mesh).expect("a test scene has vertices");
+    let random = workload::random_rays(min, max, random_count, RANDOM_SEED);
+    Workload { mesh, rays: [primary, shadow, diffuse, random] }
+}
+
+/// The closest hit of every ray in `rays`, from kdrt's Rust API.
+fn trace_with_kdrt(mesh: &TriangleMesh, rays: &[Ray]) -> Vec<Option<Hit>> {
+    let mut scene = Scene::new();
+    scene.attach(mesh.clone());
+    let committed = scene.commit().unwrap_or_else(|e| panic!("kdrt commit failed: {e}"));
+    rays.iter().map(|ray| committed.intersect(ray)).collect()
+}
+
+// ---- files -----------------------------------------------------------------------------------
+
+/// Writes little-endian 4-byte words.
+fn put_words(out: &mut impl Write, words: impl IntoIterator<Item = [u8; 4]>) -> io::Result<()> {
+    words.into_iter().try_for_each(|word| out.write_all(&word))
+}
+
+/// A length as the files' `u32` count.
+fn count(n: usize) -> [u8; 4] {
+    u32::try_from(n).expect("counts fit in u32").to_le_bytes()
+}
+
+/// Writes `mesh` in the harness's mesh format.
+fn write_mesh(path: &Path, mesh: &TriangleMesh) -> io::Result<()> {
+    let mut out = BufWriter::new(File::create(path)?);
+    out.write_all(MESH_MAGIC)?;
+    put_words(&mut out, [count(mesh.positions.len()), count(mesh.triangle_count())])?;
+    put_words(&mut out, mesh.positions.iter().flatten().map(|x| x.to_le_bytes()))?;
+    put_words(&mut out, mesh.indices.iter().flatten().map(|i| i.to_le_bytes()))?;
+    out.flush()
+}
+
+/// One ray as the harness's 9-word record: origin, tnear, direction, tfar, mask.
+fn ray_words(ray: &Ray) -> [[u8; 4]; 9] {
+    let (o, d) = (ray.origin, ray.direction);
+    let floats = [o.x, o.y, o.z, ray.tnear, d.x, d.y, d.z, ray.tfar];
+    let mut words = [ray.mask.to_le_bytes(); 9];
+    for (word, x) in words.iter_mut().zip(floats) {
+        *word = x.to_le_bytes();
+    }
+    words
+}
+
+/// Writes the rays of every kind, in `RayKind` order, in the harness's rays format.
+fn write_rays(path: &Path, rays: &[Vec<Ray>]) -> io::Result<()> {
+    let mut out = BufWriter::new(File::create(path)?);
+    out.write_all(RAYS_MAGIC)?;
+    put_words(&mut out, rays.iter().map(|kind| count(kind.len())))?;
+    put_words(&mut out, rays.iter().flatten().flat_map(ray_words))?;
+    out.flush()
+}
+
+/// A new, empty folder for this run under Cargo's `target/tmp/`.
+fn fresh_dir(label: &str) -> PathBuf {
+    let nanos = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("parity-{label}-{}-{nanos}", std::process::id()));
+    fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+// ---- the C harness ---------------------------------------------------------------------------
+
+/// The target triple of the machine running the test (the harness is built for it).
+fn host_triple() -> String {
+    match std::env::consts::OS {
+        "linux" => format!("{}-unknown-linux-gnu", std::env::consts::ARCH),
+        "macos" => format!("{}-apple-darwin", std::env::consts::ARCH),
+        os => panic!("the parity test does not know the C target of {os}"),
+    }
+}
+
+/// The newest `libkdrt.a` Cargo built for this profile. The test executable is
+/// `target/<profile>/deps/NAME-HASH`; `cargo test` leaves the library in that `deps/` folder
+/// (as `libkdrt.a` or `libkdrt-HASH.a`, depending on the crate types), `cargo build` also copies
+/// it up to `target/<profile>/libkdrt.a`. The newest is the one built from the current sources.
+fn static_library() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test knows its own path");
+    let deps = exe.parent().expect("tests run from target/<profile>/deps");
+    let profile_dir = deps.parent().expect("tests run from target/<profile>/deps");
+    let (stem, extension) = STATIC_LIBRARY.rsplit_once('.').expect("a library file name");
+    let is_static_library = |path: &PathBuf| {
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        name == STATIC_LIBRARY || (name.starts_with(&format!("{stem}-")) && name.ends_with(&format!(".{extension}")))
+    };
+    let in_deps = fs::read_dir(deps).into_iter().flatten().flatten().map(|entry| entry.path());
+    let modified = |path: &PathBuf| fs::metadata(path).and_then(|m| m.modified()).ok();
+    std::iter::once(profile_dir.join(STATIC_LIBRARY))
+        .chain(in_deps.filter(is_static_library))
+        .filter(|path| path.is_file())
+        .max_by_key(modified)
+        .unwrap_or_else(|| panic!("no {STATIC_LIBRARY} in {} or its deps/", profile_dir.display()))
+}
+
+/// Compiles and links the harness into `dir`; returns the executable's path.
+///
+/// `cc` is used outside a build script, so target, host and optimisation level are given
+/// explicitly and no Cargo metadata is printed.
+fn compile_harness(dir: &Path) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let exe = dir.join("parity");
+    let triple = host_triple();
+    let compiler = cc::Build::new()
+        .target(&triple)
+        .host(&triple)
+        .opt_level(HARNESS_OPT_LEVEL)
+        .debug(false)
+        .cargo_metadata(false)
+        .emit_rerun_if_env_changed(false)
+        .warnings(true)
+        .flag(HARNESS_C_STANDARD)
+        .include(root.join("include"))
+        .include(root.join("tests").join("c"))
+        .get_compiler();
+    let mut command = compiler.to_command();
+    command.arg(root.join(HARNESS_SOURCE)).arg("-o").arg(&exe);
+    command.arg(static_library()).args(SYSTEM_LIBRARIES);
+    let output = command.output().unwrap_or_else(|e| panic!("cannot run the C compiler: {e}"));
+    assert!(
+        output.status.success(),
+        "compiling {HARNESS_SOURCE} failed:\n{command:?}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    exe
+}
+
+/// One `PARITY` line of the harness: the counters of one scene and ray kind.
+#[derive(Debug)]
+struct Row {
+    scene: String,
+    kind: String,
+    rays: u64,
+    agree: u64,
+    disagree: u64,
+    kdrt_only: u64,
+    embree_only: u64,
+    t_diff: u64,
+    false_kdrt: u64,
+    unchecked: u64,
+    checker_rejects_embree: u64,
+}
+
+impl Row {
+    /// Parses `PARITY scene kind n1 .. n9`; `None` for any other line.
+    fn parse(line: &str) -> Option<Row> {
+        let mut fields = line.split_whitespace();
+        if fields.next()? != RESULT_PREFIX {
+            return None;
+        }
+        let (scene, kind) = (fields.next()?.to_owned(), fields.next()?.to_owned());
+        let n: Vec<u64> = fields.map(|f| f.parse().ok()).collect::<Option<_>>()?;
+        let [rays, agree, disagree, kdrt_only, embree_only, t_diff, false_kdrt, unchecked, rejects] = n[..] else {
+            return None;
+        };
+        Some(Row {
+            scene,
+            kind,
+            rays,
+            agree,
+            disagree,
+            kdrt_only,
+            embree_only,
+            t_diff,
+            false_kdrt,
+            unchecked,
+            checker_rejects_embree: rejects,
+        })
+    }
+
+    fn agreement_percent(&self) -> f64 {
+        if self.rays == 0 { 100.0 } else { 100.0 * self.agree as f64 / self.rays as f64 }
+    }
+
+    /// The test's own verdict on a total line (the harness's exit status says the same).
+    fn passes(&self) -> bool {
+        self.agreement_percent() >= MIN_AGREEMENT_PERCENT && self.false_kdrt == 0 && self.unchecked == 0
+    }
+}
+
+/// What the harness said about one scene.
+struct Report {
+    rows: Vec<Row>,
+    harness_passed: bool,
+    output: String,
+}
+
+/// Writes the workload of `name` to a fresh folder and runs the harness on it. The folder is
+/// removed when the scene passes.
+fn run_scene(harness: &Path, name: &str) -> Report {
+    let workload = workload(name);
+    let dir = fresh_dir(name);
+    let (mesh_path, rays_path) = (dir.join("mesh.bin"), dir.join("rays.bin"));
+    write_mesh(&mesh_path, &workload.mesh).unwrap_or_else(|e| panic!("{}: {e}", mesh_path.display()));
+    write_rays(&rays_path, &workload.rays).unwrap_or_else(|e| panic!("{}: {e}", rays_path.display()));
+    let output = Command::new(harness)
+        .args([std::ffi::OsStr::new(name), mesh_path.as_os_str(), rays_path.as_os_str()])
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", harness.display()));
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let rows: Vec<Row> = stdout.lines().filter_map(Row::parse).collect();
+    let harness_passed = output.status.success();
+    if harness_passed {
+        fs::remove_dir_all(&dir).ok();
+    } else {
+        eprintln!("{name}: harness exited with {}; inputs kept in {}", output.status, dir.display());
+    }
+    Report { rows, harness_passed, output: format!("{stdout}{stderr}") }
+}
+
+/// Prints every row as one table.
+fn print_table(rows: &[&Row]) {
+    println!(
+        "{:<12} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9} {:>9}",
+        "scene",
+        "kind",
+        "rays",
+        "agree",
+        "disagree",
+        "kdrt-only",
+        "embree-only",
+        "t-diff",
+        "false-kdrt",
+        "unchecked",
+        "agree-%",
+        "chk-rej-e"
+    );
+    for r in rows {
+        println!(
+            "{:<12} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9.4} {:>9}",
+            r.scene,
+            r.kind,
+            r.rays,
+            r.agree,
+            r.disagree,
+            r.kdrt_only,
+            r.embree_only,
+            r.t_diff,
+            r.false_kdrt,
+            r.unchecked,
+            r.agreement_percent(),
+            r.checker_rejects_embree
+        );
+    }
+}
+
+#[test]
+fn kdrt_agrees_with_embree_ray_by_ray_on_every_scene() {
+    let build_dir = fresh_dir("harness");
+    let harness = compile_harness(&build_dir);
+    let reports: Vec<(&str, Report)> = SCENE_NAMES.iter().map(|&name| (name, run_scene(&harness, name))).collect();
+    fs::remove_dir_all(&build_dir).ok();
+
+    print_table(&reports.iter().flat_map(|(_, report)| &report.rows).collect::<Vec<_>>());
+    println!("{TIMING_PREFIX} scene engine build-s primary-s shadow-s diffuse-s random-s");
+    for (_, report) in &reports {
+        report.output.lines().filter(|l| l.starts_with(TIMING_PREFIX)).for_each(|l| println!("{l}"));
+    }
+    let mut failures = Vec::new();
+    for (name, report) in &reports {
+        let total = report.rows.iter().find(|r| r.kind == TOTAL_KIND);
+        match total {
+            Some(total) if total.rays >= MIN_RAYS_PER_SCENE as u64 && total.passes() && report.harness_passed => {}
+            _ => failures.push(format!("{name}:\n{}", report.output)),
+        }
+    }
+    assert!(failures.is_empty(), "parity failed on {} scene(s):\n{}", failures.len(), failures.join("\n"));
+}

@@ -77,8 +77,7 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
             );
             return;
         };
-        let Some(committed) = s.committed(FUNCTION) else { return };
-        if let Some(hit) = committed.intersect(&core_ray(&rayhit.ray)) {
+        if let Some(hit) = s.with_committed(FUNCTION, None, |c| c.intersect(&core_ray(&rayhit.ray))) {
             write_hit(rayhit, &hit);
         }
     })
@@ -105,8 +104,7 @@ pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTInter
             );
             return;
         };
-        let Some(committed) = s.committed(FUNCTION) else { return };
-        if committed.occluded(&core_ray(ray)) {
+        if s.with_committed(FUNCTION, false, |c| c.occluded(&core_ray(ray))) {
             ray.tfar = f32::NEG_INFINITY;
         }
     })

@@ -21,20 +21,25 @@ struct SceneState {
 pub struct KDRTSceneTy {
     device: Arc<KDRTDeviceTy>,
     state: Mutex<SceneState>,
-    committed: RwLock<Option<Arc<CommittedScene>>>,
+    committed: RwLock<Option<CommittedScene>>,
 }
 
 /// Handle to a scene (Embree's `RTCScene`).
 pub type KDRTScene = *mut KDRTSceneTy;
 
 impl KDRTSceneTy {
-    /// The last committed state, or an error report naming `function` when there is none.
-    pub(crate) fn committed(&self, function: &str) -> Option<Arc<CommittedScene>> {
-        let committed = self.committed.read().unwrap_or_else(|p| p.into_inner()).clone();
-        if committed.is_none() {
-            self.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+    /// Runs `body` on the last committed state, holding a read lock (no reference count is
+    /// touched, so queries from many threads share the cache line only for reading), or
+    /// reports an error naming `function` and returns `default` when there is none.
+    pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&CommittedScene) -> T) -> T {
+        let committed = self.committed.read().unwrap_or_else(|p| p.into_inner());
+        match committed.as_ref() {
+            Some(c) => body(c),
+            None => {
+                self.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+                default
+            }
         }
-        committed
     }
 
     /// The device errors go to.
@@ -285,7 +290,7 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
             core.attach_at(id, entry).expect("IDs of one table are distinct");
         }
         match core.commit() {
-            Ok(built) => *s.committed.write().unwrap_or_else(|p| p.into_inner()) = Some(Arc::new(built)),
+            Ok(built) => *s.committed.write().unwrap_or_else(|p| p.into_inner()) = Some(built),
             Err(e) => report_error(Some(&s.device), FUNCTION, &e),
         }
     })
@@ -306,8 +311,7 @@ pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDR
             s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "bounds_o is NULL");
             return;
         }
-        let Some(committed) = s.committed(FUNCTION) else { return };
-        let b = committed.bounds();
+        let Some(b) = s.with_committed(FUNCTION, None, |c| Some(c.bounds())) else { return };
         let bounds = KDRTBounds {
             lower_x: b.min.x,
             lower_y: b.min.y,

@@ -1,0 +1,165 @@
+//! The few calls of the system's Embree 3 (`-lembree3`) the benchmark needs, and a scene that
+//! owns its device, its handle and the buffers it shares with Embree.
+//!
+//! The ray, hit and context structs are kdrt's `#[repr(C)]` twins (`KDRTRay`, `KDRTRayHit`,
+//! `KDRTIntersectContext`), whose layouts are Embree's exactly (kdrt asserts the sizes and
+//! alignments at compile time). Enum arguments are passed as the `u32` values of
+//! `/usr/include/embree3/rtcore_common.h`, written out here rather than taken from kdrt, so
+//! that a wrong kdrt value cannot leak into the Embree side.
+
+use kdrt::TriangleMesh;
+use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit};
+use std::ffi::{CStr, c_char, c_void};
+use std::time::{Duration, Instant};
+
+/// Opaque Embree device.
+pub enum RTCDeviceTy {}
+/// Opaque Embree scene.
+pub enum RTCSceneTy {}
+/// Opaque Embree geometry.
+pub enum RTCGeometryTy {}
+/// `RTCDevice`.
+pub type RTCDevice = *mut RTCDeviceTy;
+/// `RTCScene`.
+pub type RTCScene = *mut RTCSceneTy;
+/// `RTCGeometry`.
+pub type RTCGeometry = *mut RTCGeometryTy;
+
+/// `RTC_GEOMETRY_TYPE_TRIANGLE`.
+const RTC_GEOMETRY_TYPE_TRIANGLE: u32 = 0;
+/// `RTC_BUFFER_TYPE_INDEX`.
+const RTC_BUFFER_TYPE_INDEX: u32 = 0;
+/// `RTC_BUFFER_TYPE_VERTEX`.
+const RTC_BUFFER_TYPE_VERTEX: u32 = 1;
+/// `RTC_FORMAT_UINT3`.
+const RTC_FORMAT_UINT3: u32 = 0x5003;
+/// `RTC_FORMAT_FLOAT3`.
+const RTC_FORMAT_FLOAT3: u32 = 0x9003;
+/// `RTC_ERROR_NONE`.
+const RTC_ERROR_NONE: u32 = 0;
+/// `RTC_DEVICE_PROPERTY_VERSION`: `major * 10000 + minor * 100 + patch`.
+const RTC_DEVICE_PROPERTY_VERSION: u32 = 0;
+/// `RTC_INVALID_GEOMETRY_ID`: `geomID` of a ray that hit nothing.
+pub const RTC_INVALID_GEOMETRY_ID: u32 = u32::MAX;
+
+/// Device configuration: one build thread, like kdrt's single-threaded builder, so the build
+/// times compare like with like. Tracing is single-threaded either way (the calling thread).
+const DEVICE_CONFIG: &CStr = c"threads=1";
+/// Bytes of one shared vertex or index triple.
+const ITEM_BYTES: usize = 12;
+/// Floats of padding after the last vertex: Embree may read a vertex with a 16-byte load.
+const VERTEX_PADDING_FLOATS: usize = 1;
+
+#[link(name = "embree3")]
+unsafe extern "C" {
+    fn rtcNewDevice(config: *const c_char) -> RTCDevice;
+    fn rtcReleaseDevice(device: RTCDevice);
+    fn rtcGetDeviceError(device: RTCDevice) -> u32;
+    fn rtcGetDeviceProperty(device: RTCDevice, prop: u32) -> isize;
+    fn rtcNewScene(device: RTCDevice) -> RTCScene;
+    fn rtcReleaseScene(scene: RTCScene);
+    fn rtcNewGeometry(device: RTCDevice, geometry_type: u32) -> RTCGeometry;
+    #[allow(clippy::too_many_arguments)]
+    fn rtcSetSharedGeometryBuffer(
+        geometry: RTCGeometry,
+        buffer_type: u32,
+        slot: u32,
+        format: u32,
+        ptr: *const c_void,
+        byte_offset: usize,
+        byte_stride: usize,
+        item_count: usize,
+    );
+    fn rtcCommitGeometry(geometry: RTCGeometry);
+    fn rtcAttachGeometry(scene: RTCScene, geometry: RTCGeometry) -> u32;
+    fn rtcReleaseGeometry(geometry: RTCGeometry);
+    fn rtcCommitScene(scene: RTCScene);
+    fn rtcIntersect1(scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit);
+    fn rtcOccluded1(scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay);
+}
+
+/// A committed Embree scene of one triangle mesh (build quality MEDIUM, no scene flags: the
+/// defaults), with the device and the shared buffers it reads. Released on drop.
+pub struct EmbreeScene {
+    device: RTCDevice,
+    scene: RTCScene,
+    /// Shared with Embree: must outlive `scene` and never move (a `Vec`'s heap block does not).
+    _vertices: Vec<f32>,
+    /// Shared with Embree, as `_vertices`.
+    _indices: Vec<[u32; 3]>,
+}
+
+impl EmbreeScene {
+    /// Builds `mesh` and returns the scene with the time from `rtcNewScene` to the end of
+    /// `rtcCommitScene`. Panics if Embree reports an error.
+    pub fn build(mesh: &TriangleMesh) -> (EmbreeScene, Duration) {
+        let mut vertices: Vec<f32> = mesh.positions.iter().flatten().copied().collect();
+        vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
+        let indices = mesh.indices.clone();
+        // SAFETY: a NUL-terminated configuration string.
+        let device = unsafe { rtcNewDevice(DEVICE_CONFIG.as_ptr()) };
+        assert!(!device.is_null(), "rtcNewDevice failed");
+        let start = Instant::now();
+        // SAFETY: `device` is live. The shared buffers hold `positions.len()` (padded) vertices
+        // and `indices.len()` triples of 12 bytes; they live in `self` as long as the scene.
+        // The geometry reference is given up after attaching (the scene keeps its own).
+        let scene = unsafe {
+            let scene = rtcNewScene(device);
+            let geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            let (vertex_ptr, index_ptr) = (vertices.as_ptr().cast(), indices.as_ptr().cast());
+            let (vertex, index) = (RTC_BUFFER_TYPE_VERTEX, RTC_BUFFER_TYPE_INDEX);
+            rtcSetSharedGeometryBuffer(
+                geometry,
+                vertex,
+                0,
+                RTC_FORMAT_FLOAT3,
+                vertex_ptr,
+                0,
+                ITEM_BYTES,
+                mesh.positions.len(),
+            );
+            rtcSetSharedGeometryBuffer(geometry, index, 0, RTC_FORMAT_UINT3, index_ptr, 0, ITEM_BYTES, indices.len());
+            rtcCommitGeometry(geometry);
+            rtcAttachGeometry(scene, geometry);
+            rtcReleaseGeometry(geometry);
+            rtcCommitScene(scene);
+            scene
+        };
+        let elapsed = start.elapsed();
+        let built = EmbreeScene { device, scene, _vertices: vertices, _indices: indices };
+        // SAFETY: `device` is live.
+        let error = unsafe { rtcGetDeviceError(built.device) };
+        assert_eq!(error, RTC_ERROR_NONE, "Embree reported error {error} building the scene");
+        (built, elapsed)
+    }
+
+    /// Embree's version as `major.minor.patch`.
+    pub fn version(&self) -> String {
+        // SAFETY: `self.device` is live.
+        let version = unsafe { rtcGetDeviceProperty(self.device, RTC_DEVICE_PROPERTY_VERSION) };
+        format!("{}.{}.{}", version / 10000, version / 100 % 100, version % 100)
+    }
+
+    /// `rtcIntersect1` on this scene.
+    pub fn intersect(&self, context: &mut KDRTIntersectContext, rayhit: &mut KDRTRayHit) {
+        // SAFETY: `self.scene` is live and committed; both pointers come from references to
+        // structs laid out as Embree's (`KDRTRayHit` is 16-byte aligned, as Embree requires).
+        unsafe { rtcIntersect1(self.scene, context, rayhit) }
+    }
+
+    /// `rtcOccluded1` on this scene.
+    pub fn occluded(&self, context: &mut KDRTIntersectContext, ray: &mut KDRTRay) {
+        // SAFETY: as in `intersect`; `KDRTRay` is 16-byte aligned.
+        unsafe { rtcOccluded1(self.scene, context, ray) }
+    }
+}
+
+impl Drop for EmbreeScene {
+    fn drop(&mut self) {
+        // SAFETY: both handles are live and owned by `self`; the scene goes before its device.
+        unsafe {
+            rtcReleaseScene(self.scene);
+            rtcReleaseDevice(self.device);
+        }
+    }
+}

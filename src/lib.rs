@@ -42,6 +42,6 @@ pub mod workload;
 
 pub use error::{Error, ErrorKind};
 pub use geometry::{Aabb, Hit, Ray};
-pub use kdtree::BuildConfig;
+pub use kdtree::{BuildConfig, BuildQuality};
 pub use mesh::TriangleMesh;
 pub use scene::{CommittedScene, Scene, SceneGeometry, SceneStats};

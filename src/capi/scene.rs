@@ -7,7 +7,7 @@ use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, release, retain, share};
 use super::types::*;
 use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
-use crate::{CommittedScene, Scene, SceneGeometry};
+use crate::{BuildConfig, BuildQuality, CommittedScene, Scene, SceneGeometry};
 use std::sync::{Arc, Mutex, RwLock};
 
 /// What a scene holds between commits, behind its lock.
@@ -15,6 +15,8 @@ struct SceneState {
     geometries: IdTable<Arc<KDRTGeometryTy>>,
     flags: u32,
     quality: u32,
+    /// A configuration set explicitly; it overrides the quality's preset.
+    config: Option<BuildConfig>,
 }
 
 /// A scene. Opaque to C.
@@ -52,6 +54,15 @@ impl KDRTSceneTy {
     }
 }
 
+/// The core quality of a checked `KDRT_BUILD_QUALITY_*` value.
+fn quality_of(raw: u32) -> BuildQuality {
+    match raw {
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => BuildQuality::Low,
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => BuildQuality::High,
+        _ => BuildQuality::Medium,
+    }
+}
+
 /// Runs `body` on a borrowed scene inside the panic boundary, or reports a NULL handle.
 pub(crate) fn with_scene<T>(
     scene: Option<&KDRTSceneTy>,
@@ -85,6 +96,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
         geometries: IdTable::default(),
         flags: KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32,
         quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
+        config: None,
     };
     into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: RwLock::new(None) }))
 }
@@ -273,21 +285,28 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
     // SAFETY: NULL or live, per the contract.
     with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         let mut core = Scene::new();
-        for (id, geometry) in lock(&s.state).geometries.iter() {
-            let snapshot = geometry.snapshot();
-            if !snapshot.enabled {
-                continue;
+        let mut uncommitted = Vec::new();
+        {
+            // Errors are reported after the lock is released: the user's callback may call kdrt.
+            let state = lock(&s.state);
+            let config = state.config.unwrap_or_else(|| BuildConfig::preset(quality_of(state.quality)));
+            core.set_build_config(config).expect("scene configurations are validated when set");
+            for (id, geometry) in state.geometries.iter() {
+                let snapshot = geometry.snapshot();
+                if !snapshot.enabled {
+                    continue;
+                }
+                let Some(mesh) = snapshot.mesh else {
+                    uncommitted.push(id);
+                    continue;
+                };
+                let entry = SceneGeometry { mesh, mask: snapshot.mask, enabled: true };
+                core.attach_at(id, entry).expect("IDs of one table are distinct");
             }
-            let Some(mesh) = snapshot.mesh else {
-                s.fail(
-                    FUNCTION,
-                    KDRTError::KDRT_ERROR_INVALID_OPERATION,
-                    &format!("geometry {id} was never committed"),
-                );
-                continue;
-            };
-            let entry = SceneGeometry { mesh, mask: snapshot.mask, enabled: true };
-            core.attach_at(id, entry).expect("IDs of one table are distinct");
+        }
+        for id in uncommitted {
+            let message = format!("geometry {id} was never committed");
+            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_OPERATION, &message);
         }
         match core.commit() {
             Ok(built) => *s.committed.write().unwrap_or_else(|p| p.into_inner()) = Some(built),

@@ -1,11 +1,12 @@
 //! The kd-tree: packed nodes, the builder, the one traversal kernel and the invariant checks.
 
 pub mod build;
+pub mod counters;
 mod node;
 mod traverse;
 pub mod validate;
 
-pub use build::{BuildConfig, build};
+pub use build::{BuildConfig, BuildQuality, build};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
 

@@ -7,6 +7,7 @@
 
 use super::KdTree;
 use super::build::MAX_DEPTH_LIMIT;
+use super::counters;
 use crate::geometry::Ray;
 use glam::Vec3;
 
@@ -47,6 +48,7 @@ pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves
     let mut tfar = ray.tfar;
     let mut found = false;
     loop {
+        counters::record_step();
         if !node.is_leaf() {
             let axis = node.axis();
             let split = node.split();
@@ -68,6 +70,7 @@ pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves
             }
             continue;
         }
+        counters::record_tests(node.count());
         if node.count() > 0 && leaves.intersect::<ANY_HIT>(node.first_ref(), node.count(), ray, &mut tfar) {
             found = true;
             if ANY_HIT || tfar <= tmax {

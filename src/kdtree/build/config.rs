@@ -14,6 +14,17 @@ pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
 /// that 20% less cost gives about 5% overall improvement (section 3.2, criterion 4).
 pub const DEFAULT_EMPTY_BONUS: f32 = 0.2;
 
+/// The build qualities of Embree's API, each mapped to a documented [`BuildConfig`] preset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BuildQuality {
+    /// Fastest build.
+    Low,
+    /// The default.
+    Medium,
+    /// The best tree.
+    High,
+}
+
 /// Parameters of the cost model and termination criteria.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BuildConfig {
@@ -39,6 +50,13 @@ impl Default for BuildConfig {
 }
 
 impl BuildConfig {
+    /// The preset for `quality`. All qualities currently use the exact sweep with the defaults
+    /// above.
+    pub fn preset(quality: BuildQuality) -> Self {
+        let _ = quality;
+        BuildConfig::default()
+    }
+
     /// Checks every field, naming the first one out of range.
     pub fn validate(&self) -> Result<(), Error> {
         let ratio = self.traversal_over_intersection;

@@ -10,7 +10,9 @@ mod cost;
 mod split;
 mod sweep;
 
-pub use config::{BuildConfig, DEFAULT_EMPTY_BONUS, DEFAULT_TRAVERSAL_OVER_INTERSECTION, MAX_DEPTH_LIMIT};
+pub use config::{
+    BuildConfig, BuildQuality, DEFAULT_EMPTY_BONUS, DEFAULT_TRAVERSAL_OVER_INTERSECTION, MAX_DEPTH_LIMIT,
+};
 pub use cost::CostModel;
 pub use split::{PlanarSide, Side, Split};
 

@@ -2,7 +2,7 @@
 //! threads. Queries are `&self` and take no lock.
 
 use super::SceneGeometry;
-use super::leaf::{LeafTriangle, TriangleLeaves};
+use super::leaf::{LeafHit, LeafTriangle, TriangleLeaves};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
@@ -89,11 +89,7 @@ impl CommittedScene {
         if !ray.is_valid() {
             return None;
         }
-        let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
-        if !kdtree::traverse::<_, false>(&self.tree, ray, &mut leaves) {
-            return None;
-        }
-        let found = leaves.hit?;
+        let found = self.trace::<false>(ray)?;
         let tri = &self.triangles[found.reference];
         Some(Hit {
             t: found.t,
@@ -107,11 +103,15 @@ impl CommittedScene {
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        if !ray.is_valid() {
-            return false;
-        }
+        ray.is_valid() && self.trace::<true>(ray).is_some()
+    }
+
+    /// Runs the traversal kernel with this scene's leaf test; the hit recorded, if any.
+    #[inline(always)]
+    fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
         let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
-        kdtree::traverse::<_, true>(&self.tree, ray, &mut leaves)
+        kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
+        leaves.hit
     }
 
     /// Bounds of all triangles in the tree (empty for an empty scene).

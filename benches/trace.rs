@@ -24,6 +24,7 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 mod embree;
+mod packets;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
@@ -35,7 +36,7 @@ use kdrt::capi::{
     kdrtReleaseDevice, kdrtReleaseGeometry, kdrtReleaseScene, kdrtSetSharedGeometryBuffer,
 };
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
-use kdrt::{CommittedScene, Hit, Ray, Scene, TriangleMesh};
+use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -44,6 +45,9 @@ use std::time::{Duration, Instant};
 const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
 /// Environment variable holding a comma-separated list of scenes to benchmark instead.
 const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
+/// Environment variable naming the leaf-test path kdrt uses (`scalar`, `portable`, `sse4.2`,
+/// `avx2`, `avx512`; the device config key `isa=`); unset, the widest the CPU supports.
+const ISA_VARIABLE: &str = "KDRT_BENCH_ISA";
 /// Random rays per scene.
 const RANDOM_RAY_COUNT: usize = 262_144;
 /// The least fraction of a run's rays on which kdrt and Embree must agree.
@@ -139,8 +143,9 @@ impl KdrtScene {
     /// Builds `mesh` as a C program would and returns the scene with the time from
     /// `kdrtNewScene` to the end of `kdrtCommitScene`. Panics if kdrt reports an error.
     fn build(mesh: &TriangleMesh) -> (KdrtScene, Duration) {
-        // SAFETY: a NULL configuration is allowed.
-        let device = unsafe { kdrtNewDevice(std::ptr::null()) };
+        let config = std::ffi::CString::new(format!("isa={}", bench_isa())).expect("no NUL in the name");
+        // SAFETY: a NUL-terminated configuration string.
+        let device = unsafe { kdrtNewDevice(config.as_ptr()) };
         assert!(!device.is_null(), "kdrtNewDevice failed");
         let start = Instant::now();
         // SAFETY: `device` is live; the shared buffers hold `positions.len()` and
@@ -356,6 +361,8 @@ struct SceneBench {
     embree_build: Duration,
     rust: CommittedScene,
     runs: Vec<Run>,
+    /// Pixels across the primary rays' image.
+    width: usize,
 }
 
 impl SceneBench {
@@ -367,6 +374,7 @@ impl SceneBench {
         let (embree, embree_build) = best_build(|| EmbreeScene::build(&mesh));
         let mut scene = Scene::new();
         scene.attach(mesh.clone());
+        scene.set_isa(bench_isa()).expect("the CPU supports the path");
         let rust = scene.commit().expect("kdrt builds the scene");
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
         eprintln!(
@@ -384,6 +392,7 @@ impl SceneBench {
             embree_build,
             rust,
             runs: Vec::new(),
+            width: View::for_scene(name, &mesh).width as usize,
         };
         bench.runs =
             ray_kinds(name, &mesh, &bench.rust).into_iter().map(|(kind, rays)| bench.check(kind, rays)).collect();
@@ -427,6 +436,18 @@ impl SceneBench {
             bench_tracer(&mut group, "embree", &self.embree, &run.rays, run.time.embree);
             group.finish();
         }
+    }
+
+    /// The summary's packet rows for this scene: coherent tiles of its primary rays; panics
+    /// unless kdrt's packets find the hits its single rays found.
+    fn packet_rows(&self) -> Vec<packets::PacketRow> {
+        let primary = self.runs.iter().find(|run| run.rays.kind == RayKind::Primary).expect("primary rays");
+        let rows = packets::rows(self.kdrt.scene, &self.embree, &primary.rays.c, self.width);
+        for row in &rows {
+            let (name, width) = (&self.name, row.width);
+            assert_eq!(row.hits.0, primary.hits.kdrt, "{name}: kdrt's packets of {width} found other hits");
+        }
+        rows
     }
 
     /// The summary's rows for this scene: each library's best of [`SUMMARY_PASSES`] passes.
@@ -518,7 +539,11 @@ fn summary(benches: &[SceneBench]) -> String {
     let embree_version = benches.first().map_or("3".into(), |b| b.embree.version());
     let _ = writeln!(md, "## kdrt vs Embree {embree_version}: single-thread tracing\n");
     let _ = writeln!(md, "Machine: {}. Date: {}. Command: `cargo bench --bench trace`.", machine(), now());
-    let _ = writeln!(md, "Best of {SUMMARY_PASSES} full passes, one ray at a time; kdrt through its C API.\n");
+    let isa = bench_isa();
+    let _ = writeln!(
+        md,
+        "Best of {SUMMARY_PASSES} full passes, one ray at a time; kdrt through its C API, leaf test `{isa}`.\n"
+    );
     md.push_str(
         "| scene | kind | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree | kdrt Rust API Mrays/s | agree % |\n",
     );
@@ -533,6 +558,17 @@ fn summary(benches: &[SceneBench]) -> String {
                 md,
                 "| {scene} | {kind} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} | {rust:.2} | {agree:.3} |"
             );
+        }
+    }
+    md.push_str("\nCoherent primary packets (the same rays in tiles, every lane active), best of 3 passes:\n\n");
+    md.push_str("| scene | packet | tile | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree |\n");
+    md.push_str("|---|---:|---|---:|---:|---:|---:|\n");
+    for bench in benches {
+        for row in bench.packet_rows() {
+            let ((kdrt, embree), (tx, ty)) = (row.mrays, row.tile);
+            let ratio = kdrt / embree;
+            let (name, width, rays) = (&bench.name, row.width, row.rays);
+            let _ = writeln!(md, "| {name} | {width} | {tx}x{ty} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} |");
         }
     }
     let _ = writeln!(
@@ -574,6 +610,11 @@ fn selected_scenes() -> Vec<String> {
         assert!(known, "{SCENES_VARIABLE}: unknown scene {name:?}; scenes: {:?}", workload::SCENE_NAMES);
     }
     names
+}
+
+/// The leaf-test path: `KDRT_BENCH_ISA` when set, else the widest the CPU supports.
+fn bench_isa() -> Isa {
+    std::env::var(ISA_VARIABLE).map_or_else(|_| Isa::best(), |name| name.parse().unwrap_or_else(|e| panic!("{e}")))
 }
 
 /// True when criterion measures (`cargo bench`), false in its test or list modes

@@ -22,6 +22,31 @@ typedef struct KDRTSceneTy* KDRTScene;
 typedef struct KDRTGeometryTy* KDRTGeometry;
 
 
+// `KDRTBuildConfig::builder`: the spatial median of the longest side, the cost model deciding
+// between it and a leaf.
+#define KDRT_BUILDER_MEDIAN 0
+
+// `KDRTBuildConfig::builder`: binned selection with `2^bin_exponent` bins per axis.
+#define KDRT_BUILDER_BINNED 1
+
+// `KDRTBuildConfig::builder`: the exact sweep, sorting each node's events (`O(N log^2 N)`).
+#define KDRT_BUILDER_SWEEP 2
+
+// `KDRTBuildConfig::builder`: the exact sweep over events sorted once (Wald and Havran 2006,
+// `O(N log N)`); the same tree as `KDRT_BUILDER_SWEEP`.
+#define KDRT_BUILDER_SORTED_EVENTS 3
+
+// `KDRTBuildConfig::candidates`: candidates from the triangles' bounds clipped to the cell.
+#define KDRT_CANDIDATES_BOUNDS 0
+
+// `KDRTBuildConfig::candidates`: candidates from the triangles clipped to the cell ("perfect
+// splits").
+#define KDRT_CANDIDATES_PERFECT 1
+
+// `KDRTBuildConfig::candidates`: bounds in cells of more than `hybrid_threshold` triangles,
+// perfect splits below.
+#define KDRT_CANDIDATES_HYBRID 2
+
 // Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
 #define KDRT_MAX_INSTANCE_LEVEL_COUNT 1
 
@@ -231,6 +256,60 @@ struct KDRTHitN;
 // Opaque packet of N rays handed to filter functions (kdrt calls none).
 struct KDRTRayN;
 
+// Every parameter of the kd-tree builder (kdrt extension). Start from
+// `kdrtGetDefaultBuildConfig`, change fields, pass to `kdrtSetSceneBuildConfig`. The ranges are
+// those of the Rust `BuildConfig`, whose documentation gives each default and its source.
+struct KDRTBuildConfig {
+  // `tt / tx`: cost of a traversal step in ray/triangle tests; finite, positive.
+  float traversal_over_intersection;
+  // Fraction taken off the cost of splits that cut off an empty cell, in `[0, 1)`.
+  float empty_bonus;
+  // Exponent `p` of the cell areas that estimate ray counts, in `(0, 4]`.
+  float area_exponent;
+  // Deepest level of the tree, at most 64; 0 picks `8 + 1.3 log2(N)`.
+  uint32_t max_depth;
+  // Thinnest child along the split axis, as a fraction of the root's longest side, in `[0, 1)`.
+  float min_cell_extent;
+  // Smallest child surface area, as a fraction of the root's, in `[0, 1)`.
+  float min_cell_area;
+  // Cells of more triangles are split while a split shrinks both children; 0 for no limit.
+  uint32_t max_leaf_size;
+  // 1 to collapse subtrees that cost more than a leaf, 0 not to.
+  uint32_t retract;
+  // One of `KDRT_BUILDER_*`.
+  uint32_t builder;
+  // `k` of `KDRT_BUILDER_BINNED`'s `2^k` bins, in `[1, 12]`.
+  uint32_t bin_exponent;
+  // One of `KDRT_CANDIDATES_*`.
+  uint32_t candidates;
+  // Triangle count at or below which `KDRT_CANDIDATES_HYBRID` uses perfect splits.
+  uint32_t hybrid_threshold;
+};
+
+// Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.
+struct KDRTSceneStats {
+  // Nodes of the kd-tree, interior and leaf.
+  uintptr_t nodes;
+  // Leaves.
+  uintptr_t leaves;
+  // Triangles in the tree (invalid ones are left out).
+  uintptr_t triangles;
+  // Triangle references held by the leaves.
+  uintptr_t references;
+  // Bytes of nodes, references and leaf triangle data.
+  uintptr_t bytes;
+  // Depth of the deepest node (the root is at depth 0).
+  uint32_t depth;
+  // Always 0.
+  uint32_t reserved;
+  // References per leaf.
+  double mean_leaf_size;
+  // Wall-clock seconds the build took.
+  double build_seconds;
+  // Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH).
+  double sah_cost;
+};
+
 // The error callback (Embree's `RTCErrorFunction`).
 typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char *str);
 
@@ -253,52 +332,6 @@ struct KDRTIntersectContext {
   enum KDRTIntersectContextFlags flags;
   KDRTFilterFunctionN filter;
   uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
-};
-
-// A single ray (Embree's `RTCRay`): 48 bytes, aligned to 16.
-struct KDRT_ALIGN(16) KDRTRay {
-  float org_x;
-  float org_y;
-  float org_z;
-  float tnear;
-  float dir_x;
-  float dir_y;
-  float dir_z;
-  float time;
-  float tfar;
-  uint32_t mask;
-  uint32_t id;
-  uint32_t flags;
-};
-
-// A single hit (Embree's `RTCHit`): 32 bytes, aligned to 16.
-struct KDRT_ALIGN(16) KDRTHit {
-  float Ng_x;
-  float Ng_y;
-  float Ng_z;
-  float u;
-  float v;
-  uint32_t primID;
-  uint32_t geomID;
-  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
-};
-
-// A ray with its hit (Embree's `RTCRayHit`): 80 bytes.
-struct KDRTRayHit {
-  struct KDRTRay ray;
-  struct KDRTHit hit;
-};
-
-// Bounding box (Embree's `RTCBounds`).
-struct KDRT_ALIGN(16) KDRTBounds {
-  float lower_x;
-  float lower_y;
-  float lower_z;
-  float align0;
-  float upper_x;
-  float upper_y;
-  float upper_z;
-  float align1;
 };
 
 // A packet of 4 rays in structure-of-arrays layout (Embree's `RTCRay4`).
@@ -403,16 +436,95 @@ struct KDRTRayHit16 {
   struct KDRTHit16 hit;
 };
 
+// A single ray (Embree's `RTCRay`): 48 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTRay {
+  float org_x;
+  float org_y;
+  float org_z;
+  float tnear;
+  float dir_x;
+  float dir_y;
+  float dir_z;
+  float time;
+  float tfar;
+  uint32_t mask;
+  uint32_t id;
+  uint32_t flags;
+};
+
+// A single hit (Embree's `RTCHit`): 32 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTHit {
+  float Ng_x;
+  float Ng_y;
+  float Ng_z;
+  float u;
+  float v;
+  uint32_t primID;
+  uint32_t geomID;
+  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+};
+
+// A ray with its hit (Embree's `RTCRayHit`): 80 bytes.
+struct KDRTRayHit {
+  struct KDRTRay ray;
+  struct KDRTHit hit;
+};
+
+// Bounding box (Embree's `RTCBounds`).
+struct KDRT_ALIGN(16) KDRTBounds {
+  float lower_x;
+  float lower_y;
+  float lower_z;
+  float align0;
+  float upper_x;
+  float upper_y;
+  float upper_z;
+  float align1;
+};
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
 
+// Sets every builder parameter of `scene` for its next commits, overriding the preset of the
+// build quality (`kdrtSetSceneBuildQuality` no longer matters for this scene). The
+// configuration is copied; the caller keeps ownership of `config`. An invalid configuration
+// sets `KDRT_ERROR_INVALID_ARGUMENT` with a message naming the first bad field and changes
+// nothing; so does a NULL `config`. Not thread-safe against a commit of the same scene.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `config` is NULL or points to a readable
+// `KDRTBuildConfig`.
+void kdrtSetSceneBuildConfig(KDRTScene scene, const struct KDRTBuildConfig *config);
+
+// Writes the preset of `quality` (`KDRT_BUILD_QUALITY_LOW`, `MEDIUM` or `HIGH`) to `config_o`,
+// the starting point for `kdrtSetSceneBuildConfig`. `REFIT`, unknown qualities and a NULL
+// `config_o` set the thread's `KDRT_ERROR_INVALID_ARGUMENT` (read with
+// `kdrtGetDeviceError(NULL)`: there is no device) and leave `config_o` untouched. Thread-safe.
+//
+// # Safety
+// `config_o` is NULL or points to a writable `KDRTBuildConfig`.
+void kdrtGetDefaultBuildConfig(enum KDRTBuildQuality quality, struct KDRTBuildConfig *config_o);
+
+// Writes the figures of the last commit of `scene` to `stats_o`. `KDRT_ERROR_INVALID_OPERATION`
+// for a scene never committed, `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `stats_o` is
+// then untouched. Thread-safe with queries; not with a commit of the same scene.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `stats_o` is NULL or points to a writable
+// `KDRTSceneStats`.
+void kdrtGetSceneStats(KDRTScene scene, struct KDRTSceneStats *stats_o);
+
 // Creates a device.
 //
 // `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
-// `verbose=N` (unsigned integers) are understood, unknown keys are ignored. Returns NULL and
-// sets the thread's global error (`kdrtGetDeviceError(NULL)`) to
-// `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a malformed value. The caller owns one
+// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
+// forces the leaf-test path of the device's scenes (default: the widest the CPU supports;
+// `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
+// same answers); unknown keys are ignored. Returns NULL and sets the thread's global error
+// (`kdrtGetDeviceError(NULL)`) to `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a
+// malformed value (an unknown ISA name too), or to `KDRT_ERROR_UNSUPPORTED_CPU` when the CPU
+// lacks the ISA asked for. The caller owns one
 // reference. Thread-safe.
 //
 // # Safety
@@ -448,8 +560,8 @@ enum KDRTError kdrtGetDeviceError(KDRTDevice device);
 void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void *userPtr);
 
 // The value of a device property: versions of kdrt (`VERSION` is
-// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles and ray masks are; packets, filters,
-// other geometry types are not, yet). An unknown property or a NULL device sets
+// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
+// and the packets of 4, 8 and 16 are; streams, filters, other geometry types are not, yet). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
 // # Safety
@@ -566,6 +678,53 @@ void *kdrtGetGeometryUserData(KDRTGeometry geometry);
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryBuildQuality(KDRTGeometry geometry, enum KDRTBuildQuality quality);
 
+// Finds the closest hit of each active ray of a packet of 4 in the committed `scene`: lane
+// `i` is active when `valid[i] == -1` and then gets exactly what `kdrtIntersect1` writes for
+// the same ray (on a hit `ray.tfar`, `Ng`, `u`, `v`, `primID`, `geomID`,
+// `instID[0] = KDRT_INVALID_GEOMETRY_ID`; nothing on a miss). Inactive lanes are neither read
+// nor written. `context` may be NULL. A NULL `scene`, a NULL or not 16-byte aligned `valid` or
+// `rayhit` set `KDRT_ERROR_INVALID_ARGUMENT` (the packet is untouched); an uncommitted scene
+// `KDRT_ERROR_INVALID_OPERATION`. Thread-safe for a committed scene.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
+// `rayhit` is NULL or points to a writable `KDRTRayHit4`.
+void kdrtIntersect4(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit4 *rayhit);
+
+// [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
+//
+// # Safety
+// As for [`kdrtIntersect4`], with 8 lanes and a `KDRTRayHit8`.
+void kdrtIntersect8(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit8 *rayhit);
+
+// [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
+//
+// # Safety
+// As for [`kdrtIntersect4`], with 16 lanes and a `KDRTRayHit16`.
+void kdrtIntersect16(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit16 *rayhit);
+
+// Tests each active ray of a packet of 4 for occlusion in the committed `scene`: lane `i` is
+// active when `valid[i] == -1`, and a blocked active lane gets `tfar = -inf`, as
+// `kdrtOccluded1` does; nothing else is written. Inactive lanes are neither read nor written.
+// Same rules for NULL, alignment (16 bytes), errors and threads as [`kdrtIntersect4`].
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
+// `ray` is NULL or points to a writable `KDRTRay4`.
+void kdrtOccluded4(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay4 *ray);
+
+// [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
+//
+// # Safety
+// As for [`kdrtOccluded4`], with 8 lanes and a `KDRTRay8`.
+void kdrtOccluded8(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay8 *ray);
+
+// [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
+//
+// # Safety
+// As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
+void kdrtOccluded16(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay16 *ray);
+
 // Resets `context` as Embree's inline function does: incoherent flags, no filter, no
 // instance. NULL is ignored.
 //
@@ -645,8 +804,9 @@ void kdrtDetachGeometry(KDRTScene scene, uint32_t geomID);
 KDRTGeometry kdrtGetGeometry(KDRTScene scene, uint32_t geomID);
 
 // Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
-// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags`; the robust flag's
-// watertight mode is not built yet, so all flags currently trace alike.
+// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags` and take effect at
+// the next commit: `KDRT_SCENE_FLAG_ROBUST` selects robust mode (watertight triangle test,
+// conservative traversal; see `docs/robustness.md`); the others trace alike.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.

@@ -9,6 +9,7 @@
 //! | [`geometry`] | bounds, rays, hits, the scalar ray/triangle test |
 //! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernel, validation |
 //! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`] |
+//! | [`simd`] | leaf triangles packed in groups of 4, 8, 16 and the 1:4/8/16 SIMD tests, chosen at run time |
 //! | [`workload`] | scene loading, the standard views and ray kinds of tests and benchmarks |
 //! | [`capi`] | every `extern "C"` function and `#[repr(C)]` type |
 //!
@@ -38,6 +39,8 @@ pub mod mesh;
 /// cbindgen:ignore
 pub mod scene;
 /// cbindgen:ignore
+pub mod simd;
+/// cbindgen:ignore
 pub mod workload;
 
 pub use error::{Error, ErrorKind};
@@ -45,3 +48,4 @@ pub use geometry::{Aabb, Hit, Ray};
 pub use kdtree::{BuildConfig, BuildQuality};
 pub use mesh::TriangleMesh;
 pub use scene::{CommittedScene, Scene, SceneGeometry, SceneStats};
+pub use simd::Isa;

@@ -36,6 +36,7 @@ kdrt_and_embree!(api_device, "tests/c/api_device.c");
 kdrt_and_embree!(api_scene, "tests/c/api_scene.c");
 kdrt_and_embree!(api_buffers, "tests/c/api_buffers.c");
 kdrt_and_embree!(api_hit, "tests/c/api_hit.c");
+kdrt_and_embree!(api_packets, "tests/c/api_packets.c");
 kdrt_and_embree!(header_c, "tests/c/header_c.c");
 kdrt_and_embree!(header_cpp, "tests/c/header_cpp.cpp");
 
@@ -54,6 +55,16 @@ mod api_bad_data {
     #[test]
     fn kdrt() {
         run_c_test("tests/c/api_bad_data.c", Backend::Kdrt);
+    }
+}
+
+/// kdrt's builder extension (no Embree twin).
+mod api_build_config {
+    use super::*;
+
+    #[test]
+    fn kdrt() {
+        run_c_test("tests/c/api_build_config.c", Backend::Kdrt);
     }
 }
 

@@ -9,6 +9,9 @@
 //! when, on every scene, at least [`MIN_AGREEMENT_PERCENT`] of the rays agree and no kdrt hit on a
 //! disagreeing ray fails the C program's double-precision check.
 //!
+//! Each scene is checked at every build quality of [`QUALITIES`] (both engines build at it;
+//! kdrt maps each to a builder preset), so every preset's tree is held to Embree's answers.
+//!
 //! Needs the system Embree 3 (`-lembree3`) and a C compiler. The folder of a failing scene is
 //! kept for inspection (its path is printed); the others are removed.
 
@@ -256,16 +259,26 @@ struct Report {
     output: String,
 }
 
-/// Writes the workload of `name` to a fresh folder and runs the harness on it. The folder is
-/// removed when the scene passes.
-fn run_scene(harness: &Path, name: &str) -> Report {
+/// The build qualities checked (the harness's fourth argument; kdrt maps each to a builder
+/// preset) and the scenes each is checked on: MEDIUM, the default, on all; LOW and HIGH on all
+/// but the dragon, to keep the run short.
+const QUALITIES: [(&str, &[&str]); 3] = [
+    ("medium", &SCENE_NAMES),
+    ("low", &["cornell_box", "bunny", "sponza", "sibenik"]),
+    ("high", &["cornell_box", "bunny", "sponza", "sibenik"]),
+];
+
+/// Writes the workload of `name` to a fresh folder and runs the harness on it at `quality`,
+/// labelling its output `name/quality`. The folder is removed when the scene passes.
+fn run_scene(harness: &Path, name: &str, quality: &str) -> Report {
     let workload = workload(name);
-    let dir = fresh_dir(name);
+    let label = format!("{name}/{quality}");
+    let dir = fresh_dir(&format!("{name}-{quality}"));
     let (mesh_path, rays_path) = (dir.join("mesh.bin"), dir.join("rays.bin"));
     write_mesh(&mesh_path, &workload.mesh).unwrap_or_else(|e| panic!("{}: {e}", mesh_path.display()));
     write_rays(&rays_path, &workload.rays).unwrap_or_else(|e| panic!("{}: {e}", rays_path.display()));
     let output = Command::new(harness)
-        .args([std::ffi::OsStr::new(name), mesh_path.as_os_str(), rays_path.as_os_str()])
+        .args([std::ffi::OsStr::new(&label), mesh_path.as_os_str(), rays_path.as_os_str(), quality.as_ref()])
         .output()
         .unwrap_or_else(|e| panic!("cannot run {}: {e}", harness.display()));
     let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
@@ -275,7 +288,7 @@ fn run_scene(harness: &Path, name: &str) -> Report {
     if harness_passed {
         fs::remove_dir_all(&dir).ok();
     } else {
-        eprintln!("{name}: harness exited with {}; inputs kept in {}", output.status, dir.display());
+        eprintln!("{label}: harness exited with {}; inputs kept in {}", output.status, dir.display());
     }
     Report { rows, harness_passed, output: format!("{stdout}{stderr}") }
 }
@@ -283,7 +296,7 @@ fn run_scene(harness: &Path, name: &str) -> Report {
 /// Prints every row as one table.
 fn print_table(rows: &[&Row]) {
     println!(
-        "{:<12} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9} {:>9}",
+        "{:<20} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9} {:>9}",
         "scene",
         "kind",
         "rays",
@@ -299,7 +312,7 @@ fn print_table(rows: &[&Row]) {
     );
     for r in rows {
         println!(
-            "{:<12} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9.4} {:>9}",
+            "{:<20} {:<8} {:>9} {:>9} {:>8} {:>9} {:>11} {:>7} {:>10} {:>9} {:>9.4} {:>9}",
             r.scene,
             r.kind,
             r.rays,
@@ -320,7 +333,11 @@ fn print_table(rows: &[&Row]) {
 fn kdrt_agrees_with_embree_ray_by_ray_on_every_scene() {
     let build_dir = fresh_dir("harness");
     let harness = compile_harness(&build_dir);
-    let reports: Vec<(&str, Report)> = SCENE_NAMES.iter().map(|&name| (name, run_scene(&harness, name))).collect();
+    let reports: Vec<(String, Report)> = QUALITIES
+        .iter()
+        .flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality)))
+        .map(|(name, quality)| (format!("{name}/{quality}"), run_scene(&harness, name, quality)))
+        .collect();
     fs::remove_dir_all(&build_dir).ok();
 
     print_table(&reports.iter().flat_map(|(_, report)| &report.rows).collect::<Vec<_>>());

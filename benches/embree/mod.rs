@@ -8,7 +8,7 @@
 //! that a wrong kdrt value cannot leak into the Embree side.
 
 use kdrt::TriangleMesh;
-use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit};
+use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTRayHit8, KDRTRayHit16};
 use std::ffi::{CStr, c_char, c_void};
 use std::time::{Duration, Instant};
 
@@ -76,6 +76,13 @@ unsafe extern "C" {
     fn rtcCommitScene(scene: RTCScene);
     fn rtcIntersect1(scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit);
     fn rtcOccluded1(scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay);
+    fn rtcIntersect8(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit8);
+    fn rtcIntersect16(
+        valid: *const i32,
+        scene: RTCScene,
+        context: *mut KDRTIntersectContext,
+        rayhit: *mut KDRTRayHit16,
+    );
 }
 
 /// A committed Embree scene of one triangle mesh (build quality MEDIUM, no scene flags: the
@@ -145,6 +152,21 @@ impl EmbreeScene {
         // SAFETY: `self.scene` is live and committed; both pointers come from references to
         // structs laid out as Embree's (`KDRTRayHit` is 16-byte aligned, as Embree requires).
         unsafe { rtcIntersect1(self.scene, context, rayhit) }
+    }
+
+    /// `rtcIntersect8` on this scene; `valid` is 32-byte aligned.
+    pub fn intersect8(&self, valid: &[i32; 8], context: &mut KDRTIntersectContext, rayhit: &mut KDRTRayHit8) {
+        assert!(valid.as_ptr().addr().is_multiple_of(32), "Embree needs a 32-byte aligned valid mask");
+        // SAFETY: `self.scene` is live and committed; the pointers come from references, to an
+        // aligned mask and to a packet laid out as Embree's (`KDRTRayHit8` is 32-byte aligned).
+        unsafe { rtcIntersect8(valid.as_ptr(), self.scene, context, rayhit) }
+    }
+
+    /// `rtcIntersect16` on this scene; `valid` is 64-byte aligned.
+    pub fn intersect16(&self, valid: &[i32; 16], context: &mut KDRTIntersectContext, rayhit: &mut KDRTRayHit16) {
+        assert!(valid.as_ptr().addr().is_multiple_of(64), "Embree needs a 64-byte aligned valid mask");
+        // SAFETY: as in `intersect8`, with 64-byte alignment.
+        unsafe { rtcIntersect16(valid.as_ptr(), self.scene, context, rayhit) }
     }
 
     /// `rtcOccluded1` on this scene.

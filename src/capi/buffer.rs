@@ -94,10 +94,10 @@ pub(crate) fn check_layout(
             slot.format()
         ));
     }
-    if offset % REQUIRED_ALIGNMENT != 0 {
+    if !offset.is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(format!("byteOffset {offset} is not a multiple of {REQUIRED_ALIGNMENT}"));
     }
-    if stride % REQUIRED_ALIGNMENT != 0 {
+    if !stride.is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}"));
     }
     if stride < ITEM_BYTES {

@@ -4,12 +4,15 @@ use super::boundary::guard;
 use super::error::{ErrorState, report, take_global};
 use super::handle::{borrow, into_handle, release, retain};
 use super::types::*;
+use crate::Isa;
 use std::ffi::{CStr, c_char, c_void};
 use std::sync::Arc;
 
 /// A device: the root object that owns error state. Opaque to C.
 pub struct KDRTDeviceTy {
     pub(crate) errors: ErrorState,
+    /// The leaf-test path of the device's scene commits (`isa=`); `None` for [`Isa::best`].
+    pub(crate) isa: Option<Isa>,
 }
 
 /// Handle to a device (Embree's `RTCDevice`).
@@ -34,12 +37,29 @@ fn parse_config(config: &str) -> Result<(u32, u32), String> {
     Ok((threads, verbose))
 }
 
+/// The path named by the last `isa=NAME` pair of `config`, if any; the offending pair when
+/// NAME is not one of [`Isa::name`]'s.
+fn config_isa(config: &str) -> Result<Option<Isa>, String> {
+    let mut isa = None;
+    for item in config.split(',').map(str::trim) {
+        let (key, value) = item.split_once('=').map_or((item, None), |(k, v)| (k.trim(), Some(v.trim())));
+        if key == "isa" {
+            isa = Some(value.and_then(Isa::from_name).ok_or_else(|| item.to_string())?);
+        }
+    }
+    Ok(isa)
+}
+
 /// Creates a device.
 ///
 /// `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
-/// `verbose=N` (unsigned integers) are understood, unknown keys are ignored. Returns NULL and
-/// sets the thread's global error (`kdrtGetDeviceError(NULL)`) to
-/// `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a malformed value. The caller owns one
+/// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
+/// forces the leaf-test path of the device's scenes (default: the widest the CPU supports;
+/// `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
+/// same answers); unknown keys are ignored. Returns NULL and sets the thread's global error
+/// (`kdrtGetDeviceError(NULL)`) to `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a
+/// malformed value (an unknown ISA name too), or to `KDRT_ERROR_UNSUPPORTED_CPU` when the CPU
+/// lacks the ISA asked for. The caller owns one
 /// reference. Thread-safe.
 ///
 /// # Safety
@@ -53,8 +73,13 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
             // SAFETY: the caller passes a NUL-terminated string.
             unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned()
         };
-        match parse_config(&text) {
-            Ok(_) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default() })),
+        match parse_config(&text).and_then(|_| config_isa(&text)) {
+            Ok(Some(isa)) if !isa.is_supported() => {
+                let message = format!("kdrtNewDevice: config: this CPU does not support isa={isa}");
+                report(None, KDRTError::KDRT_ERROR_UNSUPPORTED_CPU, &message);
+                std::ptr::null_mut()
+            }
+            Ok(isa) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default(), isa })),
             Err(item) => {
                 let message = format!("kdrtNewDevice: config: malformed value in '{item}'");
                 report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
@@ -123,8 +148,8 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
-/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles and ray masks are; packets, filters,
-/// other geometry types are not, yet). An unknown property or a NULL device sets
+/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
+/// and the packets of 4, 8 and 16 are; streams, filters, other geometry types are not, yet). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
 /// # Safety
@@ -146,11 +171,11 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             p if p == KDRT_DEVICE_PROPERTY_VERSION_PATCH as u32 => Some(KDRT_VERSION_PATCH as SsizeT),
             p if p == KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_TASKING_SYSTEM as u32 => Some(TASKING_SYSTEM_INTERNAL),
             p if [
-                KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED,
                 KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED,
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
@@ -191,5 +216,15 @@ mod tests {
         assert!(parse_config("threads=abc").is_err());
         assert!(parse_config("threads").is_err());
         assert!(parse_config("verbose=-1").is_err());
+    }
+
+    #[test]
+    fn parses_the_isa_key() {
+        use super::{Isa, config_isa};
+        assert_eq!(config_isa("threads=2"), Ok(None));
+        assert_eq!(config_isa("isa=avx2, threads=1"), Ok(Some(Isa::Avx2)));
+        assert_eq!(config_isa("isa=scalar,isa = sse4.2"), Ok(Some(Isa::Sse42)));
+        assert_eq!(config_isa("isa=avx1024"), Err("isa=avx1024".to_string()));
+        assert!(config_isa("isa").is_err());
     }
 }

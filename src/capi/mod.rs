@@ -8,16 +8,20 @@
 
 mod boundary;
 mod buffer;
+pub mod build_config;
 pub mod device;
 mod error;
 pub mod geometry;
 mod handle;
+pub mod packet;
 pub mod query;
 pub mod scene;
 pub mod types;
 
+pub use build_config::*;
 pub use device::*;
 pub use geometry::*;
+pub use packet::*;
 pub use query::*;
 pub use scene::*;
 pub use types::*;

@@ -49,6 +49,11 @@ impl KDRTSceneTy {
         &self.device
     }
 
+    /// Sets the (validated) configuration of the next commits; it overrides the quality's preset.
+    pub(crate) fn set_build_config(&self, config: BuildConfig) {
+        lock(&self.state).config = Some(config);
+    }
+
     fn fail(&self, function: &str, code: KDRTError, message: &str) {
         report(Some(&self.device), code, &format!("{function}: {message}"));
     }
@@ -222,8 +227,9 @@ pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTG
 }
 
 /// Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
-/// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags`; the robust flag's
-/// watertight mode is not built yet, so all flags currently trace alike.
+/// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags` and take effect at
+/// the next commit: `KDRT_SCENE_FLAG_ROBUST` selects robust mode (watertight triangle test,
+/// conservative traversal; see `docs/robustness.md`); the others trace alike.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
@@ -291,6 +297,10 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
             let state = lock(&s.state);
             let config = state.config.unwrap_or_else(|| BuildConfig::preset(quality_of(state.quality)));
             core.set_build_config(config).expect("scene configurations are validated when set");
+            core.set_robust(state.flags & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
+            if let Some(isa) = s.device().isa {
+                core.set_isa(isa).expect("a device's ISA is checked when the device is made");
+            }
             for (id, geometry) in state.geometries.iter() {
                 let snapshot = geometry.snapshot();
                 if !snapshot.enabled {

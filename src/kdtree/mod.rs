@@ -4,11 +4,13 @@ pub mod build;
 pub mod counters;
 mod node;
 mod traverse;
+mod traverse_packet;
 pub mod validate;
 
 pub use build::{BuildConfig, BuildQuality, build};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
-pub use traverse::{Leaves, STACK_CAPACITY, traverse};
+pub use traverse::{Leaves, STACK_CAPACITY, traverse, traverse_with};
+pub use traverse_packet::{PACKET_STACK_CAPACITY, traverse_packet};
 
 use crate::geometry::Aabb;
 

@@ -8,7 +8,7 @@
 use super::KdTree;
 use super::build::MAX_DEPTH_LIMIT;
 use super::counters;
-use crate::geometry::Ray;
+use crate::geometry::{Aabb, Ray};
 use glam::Vec3;
 
 /// Entries the traversal stack can hold: at most one far child per level.
@@ -22,6 +22,23 @@ pub trait Leaves {
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool;
 }
 
+/// [`crate::geometry::Aabb::clip`] with each slab's entry widened by [`WIDEN_DOWN`] and exit by
+/// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by rounding.
+fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
+    let t0 = (bounds.min - origin) * inv_dir;
+    let t1 = (bounds.max - origin) * inv_dir;
+    let (mut lo, mut hi) = (tmin * WIDEN_DOWN, tmax * WIDEN_UP);
+    for axis in 0..3 {
+        let (a, b) = (t0[axis], t1[axis]);
+        if a.is_nan() || b.is_nan() {
+            continue;
+        }
+        lo = lo.max(a.min(b) * WIDEN_DOWN);
+        hi = hi.min(a.max(b) * WIDEN_UP);
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
 #[derive(Clone, Copy, Default)]
 struct StackEntry {
     node: u32,
@@ -29,13 +46,46 @@ struct StackEntry {
     tmax: f32,
 }
 
+/// `gamma(3) = 3u / (1 - 3u)` with `u = 2^-24`: the relative error bound of a slab distance
+/// `(plane - origin) * (1 / direction)` (three roundings; pbrt, section 3.9).
+const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+/// Robust traversal multiplies a computed entry distance by this, an exit distance by
+/// [`WIDEN_UP`]: `1 -/+ 2 gamma(3)` (Ize, "Robust BVH Ray Traversal", JCGT 2013) bounds the
+/// error of both the plane distance and the interval end it is compared with; twice that also
+/// covers the rounding of the multiplication itself.
+const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
+/// See [`WIDEN_DOWN`].
+const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
+
 /// Traces `ray` through `tree`, calling `leaves` for each leaf it meets front to back.
 /// Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must pass
-/// a valid ray (see [`Ray::is_valid`]).
+/// a valid ray (see [`Ray::is_valid`]). The default, fast form of [`traverse_with`].
 #[inline(always)]
 pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves: &mut L) -> bool {
+    traverse_with::<L, ANY_HIT, false>(tree, ray, leaves)
+}
+
+/// The kernel. With `ROBUST` (the scene flag `KDRT_SCENE_FLAG_ROBUST`), every distance is
+/// widened by its rounding error bound before the kernel decides which children a ray
+/// visits, so rounding never drops a cell the ray touches: entry distances are scaled by
+/// [`WIDEN_DOWN`], exit distances by [`WIDEN_UP`] (distances are never negative here, as
+/// `tmin >= tnear >= 0`). Cases that need no widening are exact in both modes: an origin on a
+/// split plane (`t_plane` is +-0 and the ray goes to the side its direction points to), a
+/// direction component of +-0 (`t_plane` is +-inf, or NaN for an origin in the plane, which
+/// visits both children, so triangles lying in the plane are found from either side).
+#[inline(always)]
+pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
+    tree: &KdTree,
+    ray: &Ray,
+    leaves: &mut L,
+) -> bool {
     let inv_dir = Vec3::ONE / ray.direction;
-    let Some((mut tmin, mut tmax)) = tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar) else {
+    let clipped = if ROBUST {
+        clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)
+    } else {
+        tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
+    };
+    let Some((mut tmin, mut tmax)) = clipped else {
         return false;
     };
     let origin = ray.origin.to_array();
@@ -56,16 +106,18 @@ pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves
             let below_first = origin[axis] < split || (origin[axis] == split && dir[axis] <= 0.0);
             let child = node.first_child();
             let (near, far) = if below_first { (child, child + 1) } else { (child + 1, child) };
-            if t_plane > tmax || t_plane <= 0.0 {
+            let (t_enter, t_exit) =
+                if ROBUST { (t_plane * WIDEN_DOWN, t_plane * WIDEN_UP) } else { (t_plane, t_plane) };
+            if t_enter > tmax || t_plane <= 0.0 {
                 node = nodes[near];
-            } else if t_plane < tmin {
+            } else if t_exit < tmin {
                 node = nodes[far];
             } else {
                 // A ray lying in the plane (origin on it, direction parallel) gives a NaN
                 // t_plane; min/max then keep the whole interval for both children.
-                stack[depth] = StackEntry { node: far as u32, tmin: t_plane.max(tmin), tmax };
+                stack[depth] = StackEntry { node: far as u32, tmin: t_enter.max(tmin), tmax };
                 depth += 1;
-                tmax = t_plane.min(tmax);
+                tmax = t_exit.min(tmax);
                 node = nodes[near];
             }
             continue;

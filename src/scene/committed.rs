@@ -3,9 +3,11 @@
 
 use super::SceneGeometry;
 use super::leaf::{LeafHit, LeafTriangle, TriangleLeaves};
+use super::watertight_leaves::WatertightLeaves;
 use crate::Error;
 use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
+use crate::simd::{Isa, PackedLeaves};
 use glam::Vec3;
 use std::time::Instant;
 
@@ -26,6 +28,8 @@ pub struct SceneStats {
     pub bytes: usize,
     /// Wall-clock seconds the build took.
     pub build_seconds: f64,
+    /// Normalised SAH cost of the tree under the build's cost model (see `KdTree::sah_cost`).
+    pub sah_cost: f64,
 }
 
 /// The result of [`super::Scene::commit`]: answers ray queries.
@@ -34,6 +38,12 @@ pub struct CommittedScene {
     tree: KdTree,
     triangles: Vec<LeafTriangle>,
     stats: SceneStats,
+    /// Robust mode (`KDRT_SCENE_FLAG_ROBUST`): watertight leaf test, conservative traversal.
+    robust: bool,
+    /// In robust mode, the exact vertices of every reference in leaf order; else empty.
+    robust_vertices: Vec<[Vec3; 3]>,
+    /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path.
+    packed: Option<PackedLeaves>,
 }
 
 /// Triangle `prim` of `mesh` as three vertices, or `None` when an index is out of range or a
@@ -44,10 +54,11 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<[Vec3; 3]
 }
 
 impl CommittedScene {
-    /// Builds the tree over the given `(geomID, geometry)` pairs.
+    /// Builds the tree over the given `(geomID, geometry)` pairs; `robust` selects robust mode.
     pub(super) fn build<'a>(
         geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>,
         config: &BuildConfig,
+        robust: bool,
     ) -> Result<Self, Error> {
         let start = Instant::now();
         let mut vertices = Vec::new();
@@ -71,16 +82,21 @@ impl CommittedScene {
                 LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id, prim_id, mask }
             })
             .collect();
+        let robust_vertices: Vec<[Vec3; 3]> =
+            if robust { tree.refs.iter().map(|&r| vertices[r as usize]).collect() } else { Vec::new() };
         let stats = SceneStats {
             triangles: vertices.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
             references: tree.refs.len(),
             depth: tree.depth,
-            bytes: tree.bytes() + std::mem::size_of_val(triangles.as_slice()),
+            bytes: tree.bytes()
+                + std::mem::size_of_val(triangles.as_slice())
+                + std::mem::size_of_val(robust_vertices.as_slice()),
             build_seconds: start.elapsed().as_secs_f64(),
+            sah_cost: tree.sah_cost(config),
         };
-        Ok(CommittedScene { tree, triangles, stats })
+        Ok(CommittedScene { tree, triangles, stats, robust, robust_vertices, packed: None })
     }
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
@@ -90,15 +106,20 @@ impl CommittedScene {
             return None;
         }
         let found = self.trace::<false>(ray)?;
+        Some(self.hit_of(&found))
+    }
+
+    /// The hit reported for a recorded leaf hit.
+    fn hit_of(&self, found: &LeafHit) -> Hit {
         let tri = &self.triangles[found.reference];
-        Some(Hit {
+        Hit {
             t: found.t,
             u: found.u,
             v: found.v,
             ng: tri.triangle.normal(),
             geom_id: tri.geom_id,
             prim_id: tri.prim_id,
-        })
+        }
     }
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.
@@ -106,12 +127,72 @@ impl CommittedScene {
         ray.is_valid() && self.trace::<true>(ray).is_some()
     }
 
+    /// The closest hits of the rays of a packet of `P` (at most 32) whose bits are set in
+    /// `lanes`, traced together through the tree on the packed paths
+    /// ([`kdtree::traverse_packet`]): exactly [`Self::intersect`] of each ray. Other lanes and
+    /// invalid rays get `None`.
+    pub fn intersect_packet<const P: usize>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
+        self.trace_packet::<P, false>(rays, lanes).map(|found| found.map(|f| self.hit_of(&f)))
+    }
+
+    /// The lanes among `lanes` of a packet of `P` (at most 32) whose rays are blocked, traced
+    /// together: exactly [`Self::occluded`] of each ray.
+    pub fn occluded_packet<const P: usize>(&self, rays: &[Ray; P], lanes: u32) -> u32 {
+        let found = self.trace_packet::<P, true>(rays, lanes);
+        (0..P).fold(0, |bits, i| bits | (u32::from(found[i].is_some()) << i))
+    }
+
+    /// The packet form of [`Self::trace`]: together on the packed paths, else lane by lane.
+    fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<LeafHit>; P] {
+        let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
+        match &self.packed {
+            Some(packed) if !self.robust => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, valid),
+            _ => std::array::from_fn(|i| if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }),
+        }
+    }
+
     /// Runs the traversal kernel with this scene's leaf test; the hit recorded, if any.
     #[inline(always)]
     fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
+        if self.robust {
+            return self.trace_robust::<ANY_HIT>(ray);
+        }
+        if let Some(packed) = &self.packed {
+            return packed.trace::<ANY_HIT>(&self.tree, ray);
+        }
         let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
+    }
+
+    /// [`Self::trace`] in robust mode: the watertight leaf test and the conservative kernel.
+    #[inline(never)]
+    fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
+        let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
+        kdtree::traverse_with::<_, ANY_HIT, true>(&self.tree, ray, &mut leaves);
+        leaves.hit
+    }
+
+    /// Packs the leaves for `isa` (nothing for [`Isa::Scalar`], and nothing in robust mode,
+    /// whose watertight test is scalar), adding the time and bytes to the stats. An
+    /// invalid-argument error when this CPU lacks `isa`.
+    pub(super) fn with_isa(mut self, isa: Isa) -> Result<Self, Error> {
+        let start = Instant::now();
+        self.packed = if self.robust { None } else { PackedLeaves::new(isa.checked()?, &self.tree, &self.triangles)? };
+        self.stats.bytes += self.packed.as_ref().map_or(0, PackedLeaves::bytes);
+        self.stats.build_seconds += start.elapsed().as_secs_f64();
+        Ok(self)
+    }
+
+    /// The leaf-test path queries take: the one committed with (see [`super::Scene::set_isa`]),
+    /// or [`Isa::Scalar`] in robust mode.
+    pub fn isa(&self) -> Isa {
+        self.packed.as_ref().map_or(Isa::Scalar, PackedLeaves::isa)
+    }
+
+    /// True when the scene was committed in robust mode (see [`super::Scene::set_robust`]).
+    pub fn is_robust(&self) -> bool {
+        self.robust
     }
 
     /// Bounds of all triangles in the tree (empty for an empty scene).

@@ -3,12 +3,15 @@
 mod committed;
 mod ids;
 mod leaf;
+mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use leaf::{LeafHit, LeafTriangle, TriangleLeaves};
+pub use watertight_leaves::WatertightLeaves;
 
 use crate::kdtree::BuildConfig;
+use crate::simd::Isa;
 use crate::{Error, TriangleMesh};
 use std::sync::Arc;
 
@@ -38,6 +41,9 @@ impl SceneGeometry {
 pub struct Scene {
     geometries: IdTable<SceneGeometry>,
     config: BuildConfig,
+    robust: bool,
+    /// The leaf-test path of the next commit; `None` for [`Isa::best`].
+    isa: Option<Isa>,
 }
 
 impl Scene {
@@ -93,9 +99,37 @@ impl Scene {
         Ok(())
     }
 
+    /// Selects robust mode for the next commit (Embree's `RTC_SCENE_FLAG_ROBUST`; off by
+    /// default): the watertight ray/triangle test of Woop, Benthin and Wald and a
+    /// conservative traversal, so no ray slips through a closed mesh and rounding never drops
+    /// a cell. Slower, and 36 more bytes a triangle reference; see `docs/robustness.md`.
+    pub fn set_robust(&mut self, robust: bool) {
+        self.robust = robust;
+    }
+
+    /// True when the next commit builds a robust scene.
+    pub fn is_robust(&self) -> bool {
+        self.robust
+    }
+
+    /// Selects the leaf-test path of the next commit (default [`Isa::best`], the widest this
+    /// CPU supports). All paths give the same answers; [`Isa::Scalar`] is the unpacked
+    /// reference. Fails with an invalid-argument error, changing nothing, when this CPU lacks
+    /// `isa`.
+    pub fn set_isa(&mut self, isa: Isa) -> Result<(), Error> {
+        self.isa = Some(isa.checked()?);
+        Ok(())
+    }
+
+    /// The leaf-test path the next commit uses.
+    pub fn isa(&self) -> Isa {
+        self.isa.unwrap_or_else(Isa::best)
+    }
+
     /// Builds the kd-tree over the triangles of all enabled geometries. Triangles with an
     /// index out of range or a vertex that is NaN or infinite are left out.
     pub fn commit(&self) -> Result<CommittedScene, Error> {
-        CommittedScene::build(self.geometries().filter(|(_, g)| g.enabled), &self.config)
+        let geometries = self.geometries().filter(|(_, g)| g.enabled);
+        CommittedScene::build(geometries, &self.config, self.robust)?.with_isa(self.isa())
     }
 }

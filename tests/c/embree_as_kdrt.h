@@ -116,5 +116,11 @@
 #define kdrtInitIntersectContext rtcInitIntersectContext
 #define kdrtIntersect1 rtcIntersect1
 #define kdrtOccluded1 rtcOccluded1
+#define kdrtIntersect4 rtcIntersect4
+#define kdrtIntersect8 rtcIntersect8
+#define kdrtIntersect16 rtcIntersect16
+#define kdrtOccluded4 rtcOccluded4
+#define kdrtOccluded8 rtcOccluded8
+#define kdrtOccluded16 rtcOccluded16
 
 #endif /* KDRT_TESTS_EMBREE_AS_KDRT_H */

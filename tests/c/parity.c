@@ -1,10 +1,11 @@
 /*
  * parity.c: ray-by-ray parity of kdrt against Embree 3 on one scene.
  *
- * Usage: parity SCENE_NAME MESH_FILE RAYS_FILE
+ * Usage: parity SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high]
  *
  * Reads a triangle mesh and a set of rays written by tests/parity.rs (formats below), builds the
- * scene in Embree (rtc* calls) and in kdrt (the same calls with the kdrt prefix), traces every
+ * scene in Embree (rtc* calls) and in kdrt (the same calls with the kdrt prefix) at the given
+ * build quality (default medium; kdrt maps each to a builder preset), traces every
  * ray through both, and compares them ray by ray:
  *
  *   - closest-hit kinds (primary, diffuse, random): rtcIntersect1 / kdrtIntersect1. A ray agrees
@@ -56,6 +57,10 @@
 /* The kdrt API, played by Embree: every kdrt name mapped to its rtc twin. KDRT_TEST_AGAINST_EMBREE
  * is the switch of the other C tests (tests/common/mod.rs, Backend::Embree); it does the same. */
 #include "embree_as_kdrt.h"
+#ifndef kdrtSetSceneBuildQuality
+#define kdrtSetSceneBuildQuality rtcSetSceneBuildQuality
+#define KDRTBuildQuality RTCBuildQuality
+#endif
 #define KDRT_ENGINE_NAME "kdrt(=embree)"
 #else
 #include "kdrt.h"
@@ -93,6 +98,11 @@
 
 #define EXIT_PARITY_FAILED 1
 #define EXIT_ERROR 2
+
+/* The build quality both engines build at (0 low, 1 medium, 2 high: the values of both APIs'
+ * enums), from the optional fourth argument. */
+static int build_quality = 1;
+static const char* const QUALITY_NAMES[] = {"low", "medium", "high"};
 
 /* ---- data ------------------------------------------------------------------------------- */
 
@@ -235,6 +245,7 @@ static int read_rays(const char* path, RaySet* set) {
                                                                                                 \
   static TY##Scene NAME##_build(TY##Device device, const Mesh* mesh) {                          \
     TY##Scene scene = fn##NewScene(device);                                                     \
+    fn##SetSceneBuildQuality(scene, (enum TY##BuildQuality)build_quality);                     \
     TY##Geometry geometry = fn##NewGeometry(device, TY##_GEOMETRY_TYPE_TRIANGLE);               \
     fn##SetSharedGeometryBuffer(geometry, TY##_BUFFER_TYPE_VERTEX, 0, TY##_FORMAT_FLOAT3,       \
                                 mesh->positions, 0, 3 * sizeof(float), mesh->vertex_count);     \
@@ -572,8 +583,13 @@ static int compare_and_report(const char* scene, const Mesh* mesh, const RaySet*
 }
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE\n", argv[0]);
+  if (argc == 5) {
+    build_quality = -1;
+    for (int q = 0; q < 3; ++q)
+      if (strcmp(argv[4], QUALITY_NAMES[q]) == 0) build_quality = q;
+  }
+  if ((argc != 4 && argc != 5) || build_quality < 0) {
+    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high]\n", argv[0]);
     return EXIT_ERROR;
   }
   const char* scene = argv[1];

@@ -2,8 +2,16 @@
 //!
 //! - `kdrt render` renders the embedded Cornell box (or `--scene FILE.obj`) with a point light
 //!   and shadow rays to a PNG, printing build time and rays per second.
+//! - `kdrt calibrate --scene FILE` fits the paper's `Tr = Nt * tt + Nx * tx` over many trees
+//!   (needs the cargo feature `counters`).
+//! - `kdrt trade` measures every builder configuration on the test scenes and writes a Markdown
+//!   report with plots.
 
+mod calibrate;
+mod configs;
 mod render;
+mod trade;
+mod workset;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,12 +27,20 @@ struct Cli {
 enum Command {
     /// Render a scene with a point light and shadow rays to a PNG.
     Render(render::RenderArgs),
+    /// Measure tt and tx, the costs of a traversal step and a triangle test (needs the
+    /// `counters` feature).
+    Calibrate(calibrate::CalibrateArgs),
+    /// Measure build time, tree size and trace speed of every builder configuration, and write
+    /// a Markdown report with plots.
+    Trade(trade::TradeArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
+        Command::Trade(args) => trade::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,4 +1,5 @@
-//! Parameters of the kd-tree builder, with their documented defaults.
+//! Parameters of the kd-tree builder, with their documented defaults and the presets of the
+//! three build qualities.
 
 use crate::Error;
 
@@ -14,6 +15,26 @@ pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
 /// that 20% less cost gives about 5% overall improvement (section 3.2, criterion 4).
 pub const DEFAULT_EMPTY_BONUS: f32 = 0.2;
 
+/// Default area exponent `p` (the paper's criterion 6, `area^p`): 1, the plain surface area
+/// heuristic (ray counts proportional to cell areas, as for uniformly distributed rays).
+pub const DEFAULT_AREA_EXPONENT: f32 = 1.0;
+
+/// Default bin exponent `k` of the binned builder: 2^5 = 32 bins, from which on the paper found
+/// no effect on run time (section 3.3, Figure 5).
+pub const DEFAULT_BIN_EXPONENT: u32 = 5;
+
+/// Smallest and largest bin exponent `k` (2 to 4096 bins).
+pub const BIN_EXPONENT_RANGE: std::ops::RangeInclusive<u32> = 1..=12;
+
+/// Default hybrid threshold: cells of at most this many triangles use perfect splits when
+/// [`Candidates::Hybrid`] is chosen. The paper gives no number ("lower levels of the tree");
+/// with 1024, sponza's tree comes within 0.2% of the all-perfect tree's SAH cost (not tuned
+/// further).
+pub const DEFAULT_HYBRID_THRESHOLD: u32 = 1024;
+
+/// Largest area exponent accepted: beyond it `area^p` underflows for small cells.
+pub const MAX_AREA_EXPONENT: f32 = 4.0;
+
 /// The build qualities of Embree's API, each mapped to a documented [`BuildConfig`] preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BuildQuality {
@@ -25,7 +46,37 @@ pub enum BuildQuality {
     High,
 }
 
-/// Parameters of the cost model and termination criteria.
+/// How split candidates are chosen (the reference paper, section 3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplitMethod {
+    /// The spatial median of the cell's longest side; the cost model still decides between
+    /// that split and a leaf (the paper's cheapest approach).
+    Median,
+    /// `2^k` equal bins per axis; per bin boundary the candidate nearest to it is evaluated
+    /// with exact counts ("pigeonhole" selection).
+    Binned,
+    /// Every candidate, by sorting the cell's events on all three axes at each node
+    /// (`O(N log^2 N)`).
+    Sweep,
+    /// Every candidate, like [`SplitMethod::Sweep`], from event lists sorted once at the root
+    /// and split down the tree (Wald and Havran 2006, `O(N log N)`); gives the same tree.
+    SortedEvents,
+}
+
+/// Where candidate positions and the left/right counts come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Candidates {
+    /// The triangle's bounding box clipped to the cell (cheap; counts can be too high).
+    Bounds,
+    /// The bounds of the triangle clipped to the cell ("perfect splits"): exact positions and
+    /// counts, rounded outward.
+    Perfect,
+    /// [`Candidates::Bounds`] in cells of more than [`BuildConfig::hybrid_threshold`]
+    /// triangles, [`Candidates::Perfect`] below (the paper's hybrid).
+    Hybrid,
+}
+
+/// Parameters of the cost model, split search and termination criteria.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BuildConfig {
     /// `tt / tx`, the cost of traversing a node in units of one ray/triangle test.
@@ -34,44 +85,114 @@ pub struct BuildConfig {
     /// Fraction (in `[0, 1)`) taken off the cost of a split with an empty child.
     /// Default [`DEFAULT_EMPTY_BONUS`].
     pub empty_bonus: f32,
+    /// Exponent `p` of the cell areas that estimate ray counts (the paper's `area^p`).
+    /// Default [`DEFAULT_AREA_EXPONENT`]; must lie in `(0, MAX_AREA_EXPONENT]`.
+    pub area_exponent: f32,
     /// Deepest level of the tree; `None` picks `8 + 1.3 log2(N)` (pbrt's rule), at most
     /// [`MAX_DEPTH_LIMIT`].
     pub max_depth: Option<u32>,
+    /// No split makes a child thinner along the split axis than this fraction of the root
+    /// cell's longest side (the paper's criterion 2). Default 0 (no limit); in `[0, 1)`.
+    pub min_cell_extent: f32,
+    /// No split makes a child whose surface area is below this fraction of the root cell's
+    /// (the paper's criterion 3). Default 0 (no limit); in `[0, 1)`.
+    pub min_cell_area: f32,
+    /// Cells of more triangles than this are split even when the cost model prefers a leaf,
+    /// as long as a split leaves both children with fewer triangles (and the depth limit
+    /// allows). `None` (the default) never forces a split; `Some(0)` is refused.
+    pub max_leaf_size: Option<u32>,
+    /// After building a subtree, compare its expected cost with a leaf's and collapse it into
+    /// a leaf when it did not pay for itself (only the empty bonus and forced splits make such
+    /// subtrees). Default false.
+    pub retract: bool,
+    /// How split candidates are searched. Default [`SplitMethod::Sweep`].
+    pub method: SplitMethod,
+    /// Bin exponent `k` of [`SplitMethod::Binned`]: `2^k` bins. Default
+    /// [`DEFAULT_BIN_EXPONENT`]; in [`BIN_EXPONENT_RANGE`].
+    pub bin_exponent: u32,
+    /// Where candidates come from. Default [`Candidates::Bounds`].
+    pub candidates: Candidates,
+    /// Cells of at most this many triangles use perfect splits under [`Candidates::Hybrid`].
+    /// Default [`DEFAULT_HYBRID_THRESHOLD`].
+    pub hybrid_threshold: u32,
 }
 
 impl Default for BuildConfig {
+    /// The exact sweep over clipped triangle bounds, with the paper's cost model.
     fn default() -> Self {
         BuildConfig {
             traversal_over_intersection: DEFAULT_TRAVERSAL_OVER_INTERSECTION,
             empty_bonus: DEFAULT_EMPTY_BONUS,
+            area_exponent: DEFAULT_AREA_EXPONENT,
             max_depth: None,
+            min_cell_extent: 0.0,
+            min_cell_area: 0.0,
+            max_leaf_size: None,
+            retract: false,
+            method: SplitMethod::Sweep,
+            bin_exponent: DEFAULT_BIN_EXPONENT,
+            candidates: Candidates::Bounds,
+            hybrid_threshold: DEFAULT_HYBRID_THRESHOLD,
         }
     }
 }
 
 impl BuildConfig {
-    /// The preset for `quality`. All qualities currently use the exact sweep with the defaults
-    /// above.
+    /// The preset for `quality`; every other field keeps its [`Default`].
+    ///
+    /// - `Low`: [`SplitMethod::Binned`] with 2^4 = 16 bins over triangle bounds
+    ///   ([`Candidates::Bounds`]): the fastest build.
+    /// - `Medium`: [`SplitMethod::Binned`] with 2^6 = 64 bins, over triangle bounds with
+    ///   perfect splits in cells of at most [`DEFAULT_HYBRID_THRESHOLD`] triangles
+    ///   ([`Candidates::Hybrid`]): nearly the best tree's SAH cost, for less build time.
+    /// - `High`: [`SplitMethod::SortedEvents`] (the exact sweep's tree, built in
+    ///   `O(N log N)`) with perfect splits everywhere ([`Candidates::Perfect`]): the best tree.
     pub fn preset(quality: BuildQuality) -> Self {
-        let _ = quality;
-        BuildConfig::default()
+        let base = BuildConfig::default();
+        match quality {
+            BuildQuality::Low => {
+                BuildConfig { method: SplitMethod::Binned, bin_exponent: 4, candidates: Candidates::Bounds, ..base }
+            }
+            BuildQuality::Medium => {
+                BuildConfig { method: SplitMethod::Binned, bin_exponent: 6, candidates: Candidates::Hybrid, ..base }
+            }
+            BuildQuality::High => {
+                BuildConfig { method: SplitMethod::SortedEvents, candidates: Candidates::Perfect, ..base }
+            }
+        }
     }
 
     /// Checks every field, naming the first one out of range.
     pub fn validate(&self) -> Result<(), Error> {
+        let refuse = |message: String| Err(Error::invalid_argument(message));
         let ratio = self.traversal_over_intersection;
         if !(ratio.is_finite() && ratio > 0.0) {
-            return Err(Error::invalid_argument(format!(
-                "traversal_over_intersection must be finite and positive, got {ratio}"
-            )));
+            return refuse(format!("traversal_over_intersection must be finite and positive, got {ratio}"));
         }
         if !(0.0..1.0).contains(&self.empty_bonus) {
-            return Err(Error::invalid_argument(format!("empty_bonus must be in [0, 1), got {}", self.empty_bonus)));
+            return refuse(format!("empty_bonus must be in [0, 1), got {}", self.empty_bonus));
+        }
+        let p = self.area_exponent;
+        if !(p > 0.0 && p <= MAX_AREA_EXPONENT) {
+            return refuse(format!("area_exponent must be in (0, {MAX_AREA_EXPONENT}], got {p}"));
         }
         if let Some(depth) = self.max_depth
             && depth > MAX_DEPTH_LIMIT
         {
-            return Err(Error::invalid_argument(format!("max_depth must be at most {MAX_DEPTH_LIMIT}, got {depth}")));
+            return refuse(format!("max_depth must be at most {MAX_DEPTH_LIMIT}, got {depth}"));
+        }
+        if !(0.0..1.0).contains(&self.min_cell_extent) {
+            return refuse(format!("min_cell_extent must be in [0, 1), got {}", self.min_cell_extent));
+        }
+        if !(0.0..1.0).contains(&self.min_cell_area) {
+            return refuse(format!("min_cell_area must be in [0, 1), got {}", self.min_cell_area));
+        }
+        if self.max_leaf_size == Some(0) {
+            return refuse("max_leaf_size must be at least 1 (or unset)".to_string());
+        }
+        if !BIN_EXPONENT_RANGE.contains(&self.bin_exponent) {
+            let (lo, hi) = (BIN_EXPONENT_RANGE.start(), BIN_EXPONENT_RANGE.end());
+            return refuse(format!("bin_exponent must be in [{lo}, {hi}], got {}", self.bin_exponent));
         }
         Ok(())
     }
@@ -82,5 +203,77 @@ impl BuildConfig {
             let automatic = 8.0 + 1.3 * (triangles.max(1) as f32).log2();
             (automatic.round() as u32).min(MAX_DEPTH_LIMIT)
         })
+    }
+
+    /// True when a cell of `count` triangles takes its candidates from clipped triangles.
+    pub fn perfect_for(&self, count: usize) -> bool {
+        match self.candidates {
+            Candidates::Bounds => false,
+            Candidates::Perfect => true,
+            Candidates::Hybrid => count <= self.hybrid_threshold as usize,
+        }
+    }
+}
+
+/// Reading the ratio `tt / tx` measured by `kdrt calibrate --store FILE`.
+impl BuildConfig {
+    /// The key of the measured ratio in a calibration file: a line `traversal_over_intersection = 1.52`.
+    pub const CALIBRATION_KEY: &'static str = "traversal_over_intersection";
+
+    /// The default configuration with `traversal_over_intersection` taken from the calibration
+    /// file at `path`, as written by `kdrt calibrate --store FILE`: lines `key = value`, the key
+    /// [`BuildConfig::CALIBRATION_KEY`] required, every other line ignored.
+    ///
+    /// Errors (invalid argument, the message naming the file): the file cannot be read, lacks the
+    /// key, or its value is not a finite positive number.
+    pub fn from_calibration(path: impl AsRef<std::path::Path>) -> Result<BuildConfig, Error> {
+        let path = path.as_ref();
+        let fail = |what: String| Error::invalid_argument(format!("calibration file {}: {what}", path.display()));
+        let text = std::fs::read_to_string(path).map_err(|e| fail(e.to_string()))?;
+        let value = text
+            .lines()
+            .filter_map(|line| line.split_once('='))
+            .find(|(key, _)| key.trim() == Self::CALIBRATION_KEY)
+            .map(|(_, value)| value.trim())
+            .ok_or_else(|| fail(format!("no `{}`", Self::CALIBRATION_KEY)))?;
+        let ratio: f32 = value.parse().map_err(|_| fail(format!("`{value}` is not a number")))?;
+        let config = BuildConfig { traversal_over_intersection: ratio, ..BuildConfig::default() };
+        config.validate().map_err(|e| fail(e.message))?;
+        Ok(config)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_are_valid_and_distinct() {
+        let presets = [BuildQuality::Low, BuildQuality::Medium, BuildQuality::High].map(BuildConfig::preset);
+        for p in &presets {
+            p.validate().unwrap();
+        }
+        assert_ne!(presets[0], presets[1]);
+        assert_ne!(presets[1], presets[2]);
+    }
+
+    #[test]
+    fn invalid_fields_are_named() {
+        let cases: [(&str, BuildConfig); 7] = [
+            (
+                "traversal_over_intersection",
+                BuildConfig { traversal_over_intersection: f32::NAN, ..Default::default() },
+            ),
+            ("empty_bonus", BuildConfig { empty_bonus: 1.0, ..Default::default() }),
+            ("area_exponent", BuildConfig { area_exponent: 0.0, ..Default::default() }),
+            ("max_depth", BuildConfig { max_depth: Some(65), ..Default::default() }),
+            ("min_cell_extent", BuildConfig { min_cell_extent: -1.0, ..Default::default() }),
+            ("max_leaf_size", BuildConfig { max_leaf_size: Some(0), ..Default::default() }),
+            ("bin_exponent", BuildConfig { bin_exponent: 13, ..Default::default() }),
+        ];
+        for (field, config) in cases {
+            let error = config.validate().expect_err(field);
+            assert!(error.message.starts_with(field), "{field}: {}", error.message);
+        }
     }
 }

@@ -1,20 +1,34 @@
-//! Building the kd-tree: a recursive top-down driver over a split heuristic.
+//! Building the kd-tree: top-down drivers over a choice of split searches, one cost model.
 //!
-//! Each node's triangles carry their bounding boxes clipped to the node's cell. The driver
-//! asks the heuristic for the cheapest split; when none beats a leaf (the paper's "no
-//! positive Cost_delta") or the depth limit is reached, the node becomes a leaf. Children are
-//! allocated as adjacent pairs so a node stores one child index.
+//! Each node's triangles carry their bounds clipped to the node's cell (box against cell, or
+//! the triangle itself against the cell for perfect splits, see [`clip`]). A search offers
+//! candidate planes to a [`Best`]; the node becomes a leaf when none beats a leaf (the paper's
+//! "no positive Cost_delta") unless it holds more than the maximum leaf size and a split
+//! shrinks both children, and always at the depth limit. Children are allocated as adjacent
+//! pairs so a node stores one child index.
+//!
+//! Searches, one file each: [`median`] (spatial median of the longest side), [`binned`]
+//! (`2^k` bins), [`sweep`] (every candidate, sorting per node); these share the recursive
+//! driver here. [`events`] sorts the events once and splits the sorted lists down the tree
+//! (Wald and Havran 2006), with a driver of its own over the same [`Context`] and [`Output`].
 
+mod binned;
+mod clip;
 mod config;
 mod cost;
+mod events;
+mod median;
 mod split;
 mod sweep;
 
+pub use clip::clipped_bounds;
 pub use config::{
-    BuildConfig, BuildQuality, DEFAULT_EMPTY_BONUS, DEFAULT_TRAVERSAL_OVER_INTERSECTION, MAX_DEPTH_LIMIT,
+    BIN_EXPONENT_RANGE, BuildConfig, BuildQuality, Candidates, DEFAULT_AREA_EXPONENT, DEFAULT_BIN_EXPONENT,
+    DEFAULT_EMPTY_BONUS, DEFAULT_HYBRID_THRESHOLD, DEFAULT_TRAVERSAL_OVER_INTERSECTION, MAX_AREA_EXPONENT,
+    MAX_DEPTH_LIMIT, SplitMethod,
 };
 pub use cost::CostModel;
-pub use split::{PlanarSide, Side, Split};
+pub use split::{Best, Counts, PlanarSide, Side, Split};
 
 use super::KdTree;
 use super::node::{MAX_PAYLOAD, Node};
@@ -22,67 +36,94 @@ use crate::Error;
 use crate::geometry::Aabb;
 use glam::Vec3;
 
-/// Builds a kd-tree over `triangles` (each three finite vertices). References in the leaves
-/// are indices into `triangles`.
+/// Builds a kd-tree over `triangles` (each three finite vertices) as `config` says.
+/// References in the leaves are indices into `triangles`. The same input and configuration
+/// always give the same tree. Fails on an invalid configuration (naming the field) or when the
+/// tree outgrows the node format.
 pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Error> {
     config.validate()?;
     let boxes: Vec<Aabb> = triangles.iter().map(|t| Aabb::from_points(t)).collect();
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
-    let mut builder = Builder {
-        model: CostModel::new(config),
+    let context = Context {
+        triangles,
+        config: *config,
+        model: CostModel::for_root(config, &bounds),
         depth_limit: config.depth_limit(triangles.len()),
-        nodes: vec![Node::leaf(0, 0)],
-        refs: Vec::new(),
-        events: Vec::new(),
-        depth: 0,
     };
+    let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
     let prims: Vec<u32> = (0..triangles.len() as u32).collect();
-    builder.build_node(0, bounds, prims, boxes, 0)?;
-    Ok(KdTree { nodes: builder.nodes, refs: builder.refs, bounds, depth: builder.depth })
+    if config.method == SplitMethod::SortedEvents {
+        events::build(&context, &mut out, bounds, prims, boxes)?;
+    } else {
+        let mut driver = TopDown { context: &context, out: &mut out, scratch: Scratch::default() };
+        driver.node(0, bounds, prims, boxes, 0)?;
+    }
+    let mut tree = KdTree { nodes: out.nodes, refs: out.refs, bounds, depth: 0 };
+    tree.depth = depth_of(&tree);
+    Ok(tree)
 }
 
-struct Builder {
+/// What every driver needs to know about the build.
+pub(super) struct Context<'a> {
+    triangles: &'a [[Vec3; 3]],
+    config: BuildConfig,
     model: CostModel,
     depth_limit: u32,
-    nodes: Vec<Node>,
-    refs: Vec<u32>,
-    events: Vec<u64>,
-    depth: u32,
 }
 
-impl Builder {
-    fn build_node(
-        &mut self,
-        index: usize,
-        cell: Aabb,
-        prims: Vec<u32>,
-        boxes: Vec<Aabb>,
-        depth: u32,
-    ) -> Result<(), Error> {
-        self.depth = self.depth.max(depth);
-        let split = if depth < self.depth_limit && !prims.is_empty() {
-            sweep::find_split(&cell, &boxes, &self.model, &mut self.events)
-        } else {
-            None
-        };
-        let Some(split) = split else {
-            return self.make_leaf(index, &prims);
-        };
-        let (left_cell, right_cell) = split.cells(&cell);
-        let mut left = (Vec::new(), Vec::new());
-        let mut right = (Vec::new(), Vec::new());
-        for (&prim, b) in prims.iter().zip(&boxes) {
-            let side = split.side(b);
-            if side != Side::Right {
-                left.0.push(prim);
-                left.1.push(b.intersection(left_cell));
-            }
-            if side != Side::Left {
-                right.0.push(prim);
-                right.1.push(b.intersection(right_cell));
-            }
+impl Context<'_> {
+    /// True when a node at `depth` with `n` triangles may be split at all.
+    fn may_split(&self, cell: &Aabb, n: usize, depth: u32) -> bool {
+        n > 0 && depth < self.depth_limit && sweep::splittable(cell)
+    }
+
+    /// The split to make in a cell of `n` triangles, given the search's `best`: the cheapest
+    /// when it beats a leaf, else the cheapest useful one above the maximum leaf size.
+    fn choose(&self, best: &Best, n: usize) -> Option<Split> {
+        if let Some(s) = best.cheapest
+            && s.cost < self.model.leaf(n)
+        {
+            return Some(s);
         }
-        drop((prims, boxes));
+        match self.config.max_leaf_size {
+            Some(limit) if n > limit as usize => best.useful,
+            _ => None,
+        }
+    }
+
+    /// The bounds of triangle `prim` (whose bounds in the parent cell are `b`) in the child
+    /// cell `child`; `None` when a perfect clip shows it does not meet the child.
+    fn child_box(&self, prim: u32, b: &Aabb, child: &Aabb, perfect: bool) -> Option<Aabb> {
+        if perfect { clip::clipped_bounds(&self.triangles[prim as usize], child) } else { Some(b.intersection(*child)) }
+    }
+
+    /// The weight `area^p` of the rays through `cell`, in f64 (costs of whole subtrees).
+    fn weight(&self, cell: &Aabb) -> f64 {
+        (cell.surface_area() as f64).powf(self.config.area_exponent as f64)
+    }
+}
+
+/// The tree being written: nodes in depth-first order, leaf references leaf after leaf.
+pub(super) struct Output {
+    nodes: Vec<Node>,
+    refs: Vec<u32>,
+}
+
+impl Output {
+    /// Makes node `index` a leaf over `prims`; returns its weighted cost.
+    fn leaf(&mut self, context: &Context, index: usize, cell: &Aabb, prims: &[u32]) -> Result<f64, Error> {
+        let first = self.refs.len();
+        if prims.len() > MAX_PAYLOAD as usize || first + prims.len() > u32::MAX as usize {
+            return Err(Error::out_of_memory("kd-tree reference count exceeds the node format's limit"));
+        }
+        self.refs.extend_from_slice(prims);
+        self.nodes[index] = Node::leaf(first as u32, prims.len() as u32);
+        Ok(context.weight(cell) * context.model.leaf(prims.len()) as f64)
+    }
+
+    /// Makes node `index` an interior node for `split` with two fresh children; returns the
+    /// index of the first and the reference count so far (for [`Output::finish`]).
+    fn split(&mut self, index: usize, split: &Split) -> Result<(usize, usize), Error> {
         let first_child = self.nodes.len();
         if first_child + 1 > MAX_PAYLOAD as usize {
             return Err(Error::out_of_memory("kd-tree node count exceeds the node format's limit"));
@@ -90,17 +131,115 @@ impl Builder {
         self.nodes.push(Node::leaf(0, 0));
         self.nodes.push(Node::leaf(0, 0));
         self.nodes[index] = Node::interior(split.axis, split.position, first_child as u32);
-        self.build_node(first_child, left_cell, left.0, left.1, depth + 1)?;
-        self.build_node(first_child + 1, right_cell, right.0, right.1, depth + 1)
+        Ok((first_child, self.refs.len()))
     }
 
-    fn make_leaf(&mut self, index: usize, prims: &[u32]) -> Result<(), Error> {
-        let first = self.refs.len();
-        if prims.len() > MAX_PAYLOAD as usize || first + prims.len() > u32::MAX as usize {
-            return Err(Error::out_of_memory("kd-tree reference count exceeds the node format's limit"));
+    /// Completes the interior node `index` whose subtree (nodes from `first_child`, references
+    /// from `refs_mark`) costs `children` (weighted); with retraction on, collapses it into a
+    /// leaf when a leaf of its `n` triangles would be cheaper (but never above the maximum
+    /// leaf size, whose forced splits would all be undone). Returns the node's cost.
+    fn finish(
+        &mut self,
+        context: &Context,
+        index: usize,
+        cell: &Aabb,
+        n: usize,
+        (first_child, refs_mark): (usize, usize),
+        children: f64,
+    ) -> Result<f64, Error> {
+        let weight = context.weight(cell);
+        let cost = weight * context.model.traversal() as f64 + children;
+        let forced = context.config.max_leaf_size.is_some_and(|limit| n > limit as usize);
+        if !context.config.retract || forced || cost <= weight * context.model.leaf(n) as f64 {
+            return Ok(cost);
         }
-        self.refs.extend_from_slice(prims);
-        self.nodes[index] = Node::leaf(first as u32, prims.len() as u32);
-        Ok(())
+        // The subtree's nodes and references are the last ones written (depth-first order).
+        let mut prims = self.refs.split_off(refs_mark);
+        prims.sort_unstable();
+        prims.dedup();
+        self.nodes.truncate(first_child);
+        self.leaf(context, index, cell, &prims)
     }
+}
+
+/// Scratch space of the searches, reused across nodes.
+#[derive(Default)]
+struct Scratch {
+    events: Vec<u64>,
+    bins: binned::BinScratch,
+}
+
+/// The recursive driver of the median, binned and sweep searches.
+struct TopDown<'a, 'b> {
+    context: &'a Context<'b>,
+    out: &'a mut Output,
+    scratch: Scratch,
+}
+
+impl TopDown<'_, '_> {
+    /// Builds node `index` over `prims` with their clipped `boxes`; returns its weighted cost.
+    fn node(&mut self, index: usize, cell: Aabb, prims: Vec<u32>, boxes: Vec<Aabb>, depth: u32) -> Result<f64, Error> {
+        let context = self.context;
+        let n = prims.len();
+        let split = if context.may_split(&cell, n, depth) {
+            let mut best = Best::new(n);
+            let model = &context.model;
+            match context.config.method {
+                SplitMethod::Median => median::find_split(&cell, &boxes, model, &mut best),
+                SplitMethod::Binned => {
+                    let k = context.config.bin_exponent;
+                    binned::find_split(&cell, &boxes, k, model, &mut self.scratch.bins, &mut best)
+                }
+                SplitMethod::Sweep | SplitMethod::SortedEvents => {
+                    sweep::find_split(&cell, &boxes, model, &mut self.scratch.events, &mut best)
+                }
+            }
+            context.choose(&best, n)
+        } else {
+            None
+        };
+        let Some(split) = split else {
+            return self.out.leaf(context, index, &cell, &prims);
+        };
+        let perfect = context.config.perfect_for(n);
+        let (left_cell, right_cell) = split.cells(&cell);
+        let mut left = (Vec::new(), Vec::new());
+        let mut right = (Vec::new(), Vec::new());
+        for (&prim, b) in prims.iter().zip(&boxes) {
+            match split.side(b) {
+                Side::Left => (left.0.push(prim), left.1.push(*b)).1,
+                Side::Right => (right.0.push(prim), right.1.push(*b)).1,
+                Side::Both => {
+                    if let Some(lb) = context.child_box(prim, b, &left_cell, perfect) {
+                        left.0.push(prim);
+                        left.1.push(lb);
+                    }
+                    if let Some(rb) = context.child_box(prim, b, &right_cell, perfect) {
+                        right.0.push(prim);
+                        right.1.push(rb);
+                    }
+                }
+            }
+        }
+        drop((prims, boxes));
+        let mark = self.out.split(index, &split)?;
+        let l = self.node(mark.0, left_cell, left.0, left.1, depth + 1)?;
+        let r = self.node(mark.0 + 1, right_cell, right.0, right.1, depth + 1)?;
+        self.out.finish(context, index, &cell, n, mark, l + r)
+    }
+}
+
+/// Depth of the deepest node of `tree`.
+fn depth_of(tree: &KdTree) -> u32 {
+    let mut deepest = 0;
+    let mut pending = vec![(0usize, 0u32)];
+    while let Some((index, depth)) = pending.pop() {
+        deepest = deepest.max(depth);
+        let node = tree.nodes[index];
+        if !node.is_leaf() {
+            pending.push((node.first_child(), depth + 1));
+            pending.push((node.first_child() + 1, depth + 1));
+        }
+    }
+    deepest
 }

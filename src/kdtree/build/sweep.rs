@@ -6,13 +6,13 @@
 //! triangles lie left of it, right of it and in it.
 
 use super::CostModel;
-use super::split::{PlanarSide, Split};
+use super::split::{Best, Counts};
 use crate::geometry::Aabb;
 
 /// Event kinds, in the order they sort at equal positions.
-const EVENT_END: u64 = 0;
-const EVENT_PLANAR: u64 = 1;
-const EVENT_START: u64 = 2;
+pub(super) const EVENT_END: u64 = 0;
+pub(super) const EVENT_PLANAR: u64 = 1;
+pub(super) const EVENT_START: u64 = 2;
 /// Bits of an event key that hold the kind.
 const KIND_BITS: u32 = 2;
 const KIND_MASK: u64 = (1 << KIND_BITS) - 1;
@@ -29,89 +29,77 @@ fn from_ordered_bits(key: u32) -> f32 {
     f32::from_bits(bits)
 }
 
-fn event(position: f32, kind: u64) -> u64 {
+/// The sort key of an event of `kind` at `position`.
+#[inline]
+pub(super) fn event(position: f32, kind: u64) -> u64 {
     ((ordered_bits(position) as u64) << KIND_BITS) | kind
 }
 
-/// The cheapest split of `cell` for triangles with the given clipped `boxes`, if any split
-/// costs less than a leaf. `events` is scratch space reused across calls.
-pub fn find_split(cell: &Aabb, boxes: &[Aabb], model: &CostModel, events: &mut Vec<u64>) -> Option<Split> {
-    let parent_area = cell.surface_area();
-    if parent_area.is_nan() || parent_area <= 0.0 {
-        return None;
+/// Calls `push` with the events of a box on `axis`: one planar event for a flat box, a start
+/// and an end otherwise.
+#[inline]
+pub(super) fn box_events(b: &Aabb, axis: usize, mut push: impl FnMut(u64)) {
+    let (lo, hi) = (b.min[axis], b.max[axis]);
+    if lo == hi {
+        push(event(lo, EVENT_PLANAR));
+    } else {
+        push(event(lo, EVENT_START));
+        push(event(hi, EVENT_END));
     }
-    let n = boxes.len();
-    let mut best: Option<Split> = None;
-    let mut best_cost = model.leaf(n);
+}
+
+/// Offers to `best` every plane of `axis` in `cell` given the cell's `n` triangles' events
+/// sorted by key (`key` reads one from an element of `events`): one pass knows, at every plane,
+/// how many triangles lie left of it, right of it and in it.
+#[inline]
+pub(super) fn sweep_sorted<T>(
+    cell: &Aabb,
+    axis: usize,
+    n: usize,
+    events: &[T],
+    key: impl Fn(&T) -> u64,
+    model: &CostModel,
+    best: &mut Best,
+) {
+    let parent_area = cell.surface_area();
+    let (mut n_left, mut n_right) = (0usize, n);
+    let mut i = 0;
+    while i < events.len() {
+        let position_key = key(&events[i]) >> KIND_BITS;
+        let mut counts = [0usize; 3];
+        while i < events.len() && key(&events[i]) >> KIND_BITS == position_key {
+            counts[(key(&events[i]) & KIND_MASK) as usize] += 1;
+            i += 1;
+        }
+        let [ending, planar, starting] = counts;
+        let position = from_ordered_bits(position_key as u32);
+        n_right -= ending + planar;
+        best.consider(cell, axis, position, parent_area, Counts { left: n_left, planar, right: n_right }, model);
+        n_left += starting + planar;
+    }
+}
+
+/// True when `cell` can be split at all (a positive, finite surface area).
+#[inline]
+pub(super) fn splittable(cell: &Aabb) -> bool {
+    let area = cell.surface_area();
+    area.is_finite() && area > 0.0
+}
+
+/// Offers to `best` every candidate of `cell` for triangles with the given clipped `boxes`,
+/// sorting their events on each axis. `events` is scratch space reused across calls.
+pub fn find_split(cell: &Aabb, boxes: &[Aabb], model: &CostModel, events: &mut Vec<u64>, best: &mut Best) {
+    if !splittable(cell) {
+        return;
+    }
     for axis in 0..3 {
         events.clear();
         for b in boxes {
-            let (lo, hi) = (b.min[axis], b.max[axis]);
-            if lo == hi {
-                events.push(event(lo, EVENT_PLANAR));
-            } else {
-                events.push(event(lo, EVENT_START));
-                events.push(event(hi, EVENT_END));
-            }
+            box_events(b, axis, |e| events.push(e));
         }
         events.sort_unstable();
-        let (lower, upper) = (cell.min[axis], cell.max[axis]);
-        let (mut n_left, mut n_right) = (0usize, n);
-        let mut i = 0;
-        while i < events.len() {
-            let key = events[i] >> KIND_BITS;
-            let mut counts = [0usize; 3];
-            while i < events.len() && events[i] >> KIND_BITS == key {
-                counts[(events[i] & KIND_MASK) as usize] += 1;
-                i += 1;
-            }
-            let [ending, planar, starting] = counts;
-            let position = from_ordered_bits(key as u32);
-            n_right -= ending + planar;
-            if position > lower && position < upper {
-                let candidate = evaluate(cell, axis, position, parent_area, n_left, planar, n_right, model);
-                if candidate.cost < best_cost {
-                    best_cost = candidate.cost;
-                    best = Some(candidate);
-                }
-            }
-            n_left += starting + planar;
-        }
+        sweep_sorted(cell, axis, boxes.len(), events, |&e| e, model, best);
     }
-    best
-}
-
-/// Cost of the plane at `position`, with the paper's rule for the `planar` triangles lying
-/// in it: they go into the child of smaller area, unless sending them to the larger one
-/// leaves the smaller child empty.
-#[allow(clippy::too_many_arguments)]
-fn evaluate(
-    cell: &Aabb,
-    axis: usize,
-    position: f32,
-    parent_area: f32,
-    n_left: usize,
-    planar: usize,
-    n_right: usize,
-    model: &CostModel,
-) -> Split {
-    let mut probe = Split { axis, position, planar: PlanarSide::Left, cost: 0.0 };
-    let (left_cell, right_cell) = probe.cells(cell);
-    let left_fraction = left_cell.surface_area() / parent_area;
-    let right_fraction = right_cell.surface_area() / parent_area;
-    let left_is_smaller = left_fraction <= right_fraction;
-    let smaller_count = if left_is_smaller { n_left } else { n_right };
-    let to_smaller = !(planar > 0 && smaller_count == 0);
-    probe.planar = match (left_is_smaller, to_smaller) {
-        (true, true) | (false, false) => PlanarSide::Left,
-        _ => PlanarSide::Right,
-    };
-    let (nl, nr) = match probe.planar {
-        PlanarSide::Left => (n_left + planar, n_right),
-        PlanarSide::Right => (n_left, n_right + planar),
-    };
-    probe.cost = model.split(left_fraction, right_fraction, nl, nr);
-    probe
 }
 
 #[cfg(test)]
@@ -141,7 +129,9 @@ mod tests {
             })
             .collect();
         let model = CostModel::new(&BuildConfig::default());
-        let split = find_split(&cell, &boxes, &model, &mut Vec::new()).expect("a split pays");
+        let mut best = Best::new(boxes.len());
+        find_split(&cell, &boxes, &model, &mut Vec::new(), &mut best);
+        let split = best.cheapest.expect("a candidate");
         assert!(split.cost < model.leaf(boxes.len()));
         assert!(split.position > 0.0 && split.position < 10.0);
     }
@@ -150,6 +140,8 @@ mod tests {
     fn no_split_for_one_triangle_filling_the_cell() {
         let cell = Aabb::new(Vec3::ZERO, Vec3::ONE);
         let model = CostModel::new(&BuildConfig::default());
-        assert_eq!(find_split(&cell, &[cell], &model, &mut Vec::new()), None);
+        let mut best = Best::new(1);
+        find_split(&cell, &[cell], &model, &mut Vec::new(), &mut best);
+        assert!(best.cheapest.is_none_or(|s| s.cost >= model.leaf(1)));
     }
 }

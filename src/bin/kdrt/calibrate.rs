@@ -1,0 +1,241 @@
+//! `kdrt calibrate`: the paper's equation (2). Builds many different trees of one scene, traces
+//! the same rays through each while counting traversal steps `Nt` and triangle tests `Nx`, and
+//! fits `Tr = Nt * tt + Nx * tx` by least squares (section 3.2 of the reference paper).
+//!
+//! Needs the cargo feature `counters`:
+//! `cargo run --release --features counters -- calibrate --scene tests/scenes/sponza.obj.gz`.
+//! Time and counts come from the same pass, so the counters' own cost (a thread-local add per
+//! node and per leaf) is part of the measured `tt` and `tx`.
+
+mod fit;
+
+use crate::configs::{NamedConfig, calibration_configs};
+use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, parse_isa, time_closest};
+use clap::Args;
+use fit::{Experiment, Fit};
+use kdrt::BuildConfig;
+use kdrt::kdtree::counters;
+use std::path::{Path, PathBuf};
+
+/// The paper's figures for its Image 1 (54k triangles): tt and tx in CPU cycles.
+const PAPER_TT_CYCLES: f64 = 70.91;
+/// See [`PAPER_TT_CYCLES`].
+const PAPER_TX_CYCLES: f64 = 49.33;
+/// The paper's fit error over its 150 experiments.
+const PAPER_ERROR: f64 = 0.02;
+/// The paper's number of experiments.
+const PAPER_EXPERIMENTS: usize = 150;
+/// Nanoseconds per second.
+const NS: f64 = 1e9;
+
+/// Options of `kdrt calibrate`.
+#[derive(Args)]
+pub struct CalibrateArgs {
+    /// The OBJ scene (`.obj` or `.obj.gz`) to build the trees of.
+    #[arg(long)]
+    scene: PathBuf,
+    /// How many different trees to build (at least 2; the family is cut to this length).
+    #[arg(long, default_value_t = 60)]
+    trees: usize,
+    /// Image width of the primary rays (the standard view of the scene).
+    #[arg(long, default_value_t = 512)]
+    width: u32,
+    /// Image height of the primary rays.
+    #[arg(long, default_value_t = 384)]
+    height: u32,
+    /// Times each tree's rays are traced; the fastest pass counts.
+    #[arg(long, default_value_t = 3)]
+    passes: usize,
+    /// How Tr is timed: `on-cpu` (wall time less the time the thread waited for a CPU; the
+    /// default where Linux reports it) or `wall`.
+    #[arg(long, value_enum)]
+    clock: Option<Clock>,
+    /// CPU clock in GHz for the cycle figures; read from /proc/cpuinfo ("cpu MHz") when absent.
+    #[arg(long)]
+    ghz: Option<f64>,
+    /// The leaf-test path (`scalar` for the paper's 1:1 test, `portable`, `sse4.2`, `avx2`,
+    /// `avx512`); the library's default, the widest this CPU has, when absent.
+    #[arg(long)]
+    isa: Option<String>,
+    /// Write the measured tt/tx to this file, for `BuildConfig::from_calibration(FILE)` and
+    /// `kdrt trade --calibration FILE`.
+    #[arg(long)]
+    store: Option<PathBuf>,
+}
+
+/// Runs the calibration and prints (and optionally stores) the result.
+pub fn run(args: &CalibrateArgs) -> Result<(), String> {
+    if !counters::ENABLED {
+        return Err("calibrate needs the traversal counters: rebuild with the `counters` feature, e.g. \
+             `cargo run --release --features counters -- calibrate --scene FILE`"
+            .into());
+    }
+    if args.trees < 2 || args.width == 0 || args.height == 0 {
+        return Err("--trees must be at least 2 and --width, --height positive".into());
+    }
+    let mut scene = LoadedScene::load(&args.scene)?;
+    scene.isa = args.isa.as_deref().map(parse_isa).transpose()?;
+    let reference = scene.build(&BuildConfig::default())?;
+    if let Some(warning) = busy_machine_warning() {
+        eprintln!("{warning}");
+    }
+    let rays = FrameRays::new(&reference, &scene.view(args.width, args.height));
+    let configs = calibration_configs(reference.stats().triangles, args.trees);
+    println!(
+        "calibrate  {}: {} triangles, {} trees, {} primary + {} diffuse rays, fastest of {} passes, one thread, {} leaf test",
+        scene.name,
+        reference.stats().triangles,
+        configs.len(),
+        rays.primary.len(),
+        rays.diffuse.len(),
+        args.passes.max(1),
+        reference.isa().name()
+    );
+    let clock = args.clock.unwrap_or_else(Clock::best);
+    let mut experiments = Vec::with_capacity(configs.len());
+    for named in &configs {
+        experiments.push(measure(clock, &scene, named, &rays, args.passes)?);
+    }
+    let fit = fit::fit(&experiments.iter().map(|(_, e)| *e).collect::<Vec<_>>())?;
+    print_experiments(&experiments, &fit);
+    let ghz = match args.ghz {
+        Some(ghz) if ghz > 0.0 => ghz,
+        Some(_) => return Err("--ghz must be positive".into()),
+        None => cpu_ghz().ok_or("cannot read the CPU clock from /proc/cpuinfo; pass --ghz")?,
+    };
+    print_fit(&fit, ghz, experiments.len());
+    println!("Tr timed on the {} clock", clock.name());
+    if let Some(path) = &args.store {
+        if !(fit.ratio().is_finite() && fit.ratio() > 0.0 && fit.tt > 0.0) {
+            return Err(format!(
+                "not storing tt/tx = {:.4}: not usable as a cost ratio (a noisy machine, or too few or too \
+                 similar trees; try --passes 5 or more --trees)",
+                fit.ratio()
+            ));
+        }
+        store(path, &fit, &scene.name, experiments.len())?;
+        println!("stored     tt/tx = {:.4} in {}", fit.ratio(), path.display());
+    }
+    Ok(())
+}
+
+/// Builds one tree and times its rays, counting steps and tests in the timed pass.
+fn measure(
+    clock: Clock,
+    scene: &LoadedScene,
+    named: &NamedConfig,
+    rays: &FrameRays,
+    passes: usize,
+) -> Result<(String, Experiment), String> {
+    let tree = scene.build(&named.config)?;
+    let mut best: Option<Experiment> = None;
+    for _ in 0..passes.max(1) {
+        counters::take();
+        let seconds = time_closest(clock, &tree, &rays.primary) + time_closest(clock, &tree, &rays.diffuse);
+        let counts = counters::take();
+        let pass = Experiment { seconds, steps: counts.traversal_steps as f64, tests: counts.triangle_tests as f64 };
+        if best.is_none_or(|b| pass.seconds < b.seconds) {
+            best = Some(pass);
+        }
+    }
+    let nodes = tree.stats().nodes;
+    Ok((format!("{} ({nodes} nodes)", named.name), best.expect("at least one pass")))
+}
+
+/// One line per tree: its counts, measured and modelled time.
+fn print_experiments(experiments: &[(String, Experiment)], fit: &Fit) {
+    println!("{:<40} {:>12} {:>12} {:>10} {:>10} {:>7}", "tree", "Nt", "Nx", "Tr ms", "model ms", "error");
+    for (name, e) in experiments {
+        let model = fit.predict(e.steps, e.tests);
+        println!(
+            "{name:<40} {:>12} {:>12} {:>10.2} {:>10.2} {:>6.1}%",
+            e.steps,
+            e.tests,
+            e.seconds * 1e3,
+            model * 1e3,
+            (model - e.seconds) / e.seconds * 100.0
+        );
+    }
+}
+
+/// The fitted costs next to the paper's.
+fn print_fit(fit: &Fit, ghz: f64, experiments: usize) {
+    let paper_ratio = PAPER_TT_CYCLES / PAPER_TX_CYCLES;
+    println!("                      {:>10} {:>10} {:>10}", "kdrt", "", "paper");
+    println!(
+        "tt                    {:>7.2} ns {:>7.2} cyc {:>7.2} cyc",
+        fit.tt * NS,
+        fit.tt * NS * ghz,
+        PAPER_TT_CYCLES
+    );
+    println!(
+        "tx                    {:>7.2} ns {:>7.2} cyc {:>7.2} cyc",
+        fit.tx * NS,
+        fit.tx * NS * ghz,
+        PAPER_TX_CYCLES
+    );
+    println!("tt/tx                 {:>10.4} {:>10} {:>10.4}", fit.ratio(), "", paper_ratio);
+    println!(
+        "fit error (RMS rel.)  {:>9.1}% {:>10} {:>9.0}%   (max {:.1}%; {experiments} vs {PAPER_EXPERIMENTS} experiments)",
+        fit.rms_relative_error * 100.0,
+        "",
+        PAPER_ERROR * 100.0,
+        fit.max_relative_error * 100.0
+    );
+    println!("cycles at {ghz:.3} GHz; tt and tx include the counters' own cost");
+}
+
+/// The CPU clock in GHz: the first "cpu MHz" line of /proc/cpuinfo.
+fn cpu_ghz() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    parse_cpu_mhz(&text).map(|mhz| mhz / 1000.0)
+}
+
+/// The value of the first "cpu MHz" line of a /proc/cpuinfo text.
+fn parse_cpu_mhz(cpuinfo: &str) -> Option<f64> {
+    let line = cpuinfo.lines().find(|l| l.starts_with("cpu MHz"))?;
+    line.split_once(':')?.1.trim().parse().ok().filter(|mhz: &f64| *mhz > 0.0)
+}
+
+/// Writes the calibration file `BuildConfig::from_calibration` reads.
+fn store(path: &Path, fit: &Fit, scene: &str, experiments: usize) -> Result<(), String> {
+    let text = calibration_text(fit, scene, experiments);
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The calibration file: comments saying where it comes from, then the key.
+fn calibration_text(fit: &Fit, scene: &str, experiments: usize) -> String {
+    format!(
+        "# kdrt calibrate on {scene}: {experiments} trees, tt {:.3} ns, tx {:.3} ns, RMS relative error {:.2}%\n\
+         # read by BuildConfig::from_calibration(path) and `kdrt trade --calibration FILE`\n\
+         {} = {:.4}\n",
+        fit.tt * NS,
+        fit.tx * NS,
+        fit.rms_relative_error * 100.0,
+        BuildConfig::CALIBRATION_KEY,
+        fit.ratio()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cpu_mhz_is_read_from_the_first_matching_line() {
+        let text = "processor\t: 0\nmodel name\t: Xeon\ncpu MHz\t\t: 2600.000\ncpu MHz\t\t: 1200.0\n";
+        assert_eq!(parse_cpu_mhz(text), Some(2600.0));
+        assert_eq!(parse_cpu_mhz("model name : arm\n"), None);
+    }
+
+    #[test]
+    fn a_stored_calibration_is_what_the_builders_read_back() {
+        let fit = Fit { tt: 3.0e-9, tx: 2.0e-9, rms_relative_error: 0.01, max_relative_error: 0.03 };
+        let path = std::env::temp_dir().join(format!("kdrt-calibration-{}.txt", std::process::id()));
+        store(&path, &fit, "sponza", 60).unwrap();
+        let config = BuildConfig::from_calibration(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(config.traversal_over_intersection, 1.5);
+        assert_eq!(config.empty_bonus, BuildConfig::default().empty_bonus);
+    }
+}

@@ -1,0 +1,194 @@
+//! The builder configurations the tool compares, each with a short name for tables and plots.
+//!
+//! New builders and parameters slot in here: [`trade_configs`] is the list `kdrt trade` measures
+//! and [`calibration_configs`] the family of trees `kdrt calibrate` fits its model to.
+
+use kdrt::kdtree::build::{Candidates, SplitMethod};
+use kdrt::{BuildConfig, BuildQuality};
+
+/// A build configuration with the name it goes by in tables and plots.
+#[derive(Clone, Debug)]
+pub struct NamedConfig {
+    /// Short, unique within a list: `LOW`, `tt/tx=2 bonus=0.2`, ...
+    pub name: String,
+    /// What is built.
+    pub config: BuildConfig,
+}
+
+impl NamedConfig {
+    /// `config` called `name`.
+    pub fn new(name: impl Into<String>, config: BuildConfig) -> Self {
+        NamedConfig { name: name.into(), config }
+    }
+}
+
+/// The presets of Embree's three build qualities, fastest build first.
+pub fn presets() -> Vec<NamedConfig> {
+    [(BuildQuality::Low, "LOW"), (BuildQuality::Medium, "MEDIUM"), (BuildQuality::High, "HIGH")]
+        .into_iter()
+        .map(|(quality, name)| NamedConfig::new(name, BuildConfig::preset(quality)))
+        .collect()
+}
+
+/// Every split method of the library, cheapest first.
+const METHODS: [SplitMethod; 4] =
+    [SplitMethod::Median, SplitMethod::Binned, SplitMethod::Sweep, SplitMethod::SortedEvents];
+
+/// The short name of a split method (a new method makes this match fail to compile, so it
+/// cannot be left out of the lists below).
+fn method_name(method: SplitMethod) -> &'static str {
+    match method {
+        SplitMethod::Median => "median",
+        SplitMethod::Binned => "binned",
+        SplitMethod::Sweep => "sweep",
+        SplitMethod::SortedEvents => "sorted events",
+    }
+}
+
+/// Each split method once, with every other field at its default (binned: 2^5 = 32 bins).
+pub fn builder_kinds() -> Vec<NamedConfig> {
+    METHODS
+        .into_iter()
+        .map(|method| {
+            let config = BuildConfig { method, ..Default::default() };
+            let name = match method {
+                SplitMethod::Binned => format!("binned {}", 1u32 << config.bin_exponent),
+                _ => method_name(method).to_string(),
+            };
+            NamedConfig::new(name, config)
+        })
+        .collect()
+}
+
+/// What `kdrt trade` measures on every scene: the presets, then each split method once, then
+/// `extra` (e.g. the calibrated tt/tx ratio).
+pub fn trade_configs(extra: Vec<NamedConfig>) -> Vec<NamedConfig> {
+    let mut configs = presets();
+    configs.extend(builder_kinds());
+    configs.extend(extra);
+    configs
+}
+
+/// The bin exponents of Figure 5: 2^1 to 2^10 bins.
+const FIGURE5_BIN_EXPONENTS: std::ops::RangeInclusive<u32> = 1..=10;
+
+/// Figure 5's family: the binned builder (over triangle bounds, other fields at their defaults)
+/// with 2^1 to 2^10 bins, each with its number of bins.
+pub fn bin_sweep() -> Result<Vec<(u32, NamedConfig)>, String> {
+    Ok(FIGURE5_BIN_EXPONENTS
+        .map(|k| {
+            let config = BuildConfig { method: SplitMethod::Binned, bin_exponent: k, ..Default::default() };
+            (1 << k, NamedConfig::new(format!("binned {}", 1 << k), config))
+        })
+        .collect())
+}
+
+/// The ratios tt/tx the calibration family spans, around the paper's 1.4375.
+const CALIBRATION_RATIOS: [f32; 8] = [0.25, 0.5, 1.0, 1.4375, 2.0, 3.0, 5.0, 8.0];
+/// The empty-space bonuses of the calibration family (the paper's 0.2 among them).
+const CALIBRATION_BONUSES: [f32; 3] = [0.0, 0.2, 0.6];
+/// The depth caps of the calibration family, as fractions of the automatic depth limit: shallow
+/// trees test many triangles per ray, deep ones traverse many nodes, which the fit needs.
+const CALIBRATION_DEPTH_FRACTIONS: [f32; 5] = [0.35, 0.45, 0.55, 0.7, 0.85];
+/// The area exponents `p` of the calibration family (1 is the default).
+const CALIBRATION_AREA_EXPONENTS: [f32; 2] = [0.75, 1.5];
+
+/// The calibration family for `triangles` triangles, cut to `count`: groups of trees (the
+/// ratio x bonus grid; depth caps; the other split methods and candidates; area exponents),
+/// each crossed with the ratios, taken in turn from every group so any prefix spans them all.
+/// Every configuration differs from every other; 112 of them before cutting on a scene of
+/// 76k triangles (fewer depth caps on small scenes).
+pub fn calibration_configs(triangles: usize, count: usize) -> Vec<NamedConfig> {
+    let base = BuildConfig::default();
+    let automatic = base.depth_limit(triangles);
+    let with_ratios = |label: String, config: BuildConfig| -> Vec<NamedConfig> {
+        let ratio = |r: f32| BuildConfig { traversal_over_intersection: r, ..config };
+        CALIBRATION_RATIOS.iter().map(|&r| NamedConfig::new(format!("tt/tx={r} {label}"), ratio(r))).collect()
+    };
+    let mut groups: Vec<Vec<NamedConfig>> = Vec::new();
+    groups.push(
+        CALIBRATION_BONUSES
+            .iter()
+            .flat_map(|&b| with_ratios(format!("bonus={b}"), BuildConfig { empty_bonus: b, ..base }))
+            .collect(),
+    );
+    let mut depths: Vec<u32> =
+        CALIBRATION_DEPTH_FRACTIONS.iter().map(|f| ((automatic as f32) * f).round().max(1.0) as u32).collect();
+    depths.dedup();
+    groups.push(
+        depths
+            .iter()
+            .flat_map(|&d| with_ratios(format!("depth={d}"), BuildConfig { max_depth: Some(d), ..base }))
+            .collect(),
+    );
+    let others = [
+        ("median", BuildConfig { method: SplitMethod::Median, ..base }),
+        ("binned 8", BuildConfig { method: SplitMethod::Binned, bin_exponent: 3, ..base }),
+        ("binned 64", BuildConfig { method: SplitMethod::Binned, bin_exponent: 6, ..base }),
+        ("perfect", BuildConfig { candidates: Candidates::Perfect, ..base }),
+    ];
+    groups.push(others.into_iter().flat_map(|(label, c)| with_ratios(label.to_string(), c)).collect());
+    groups.push(
+        CALIBRATION_AREA_EXPONENTS
+            .iter()
+            .flat_map(|&p| with_ratios(format!("area^{p}"), BuildConfig { area_exponent: p, ..base }))
+            .collect(),
+    );
+    round_robin(groups, count.max(1))
+}
+
+/// Up to `count` items taken one from each group in turn, in order.
+fn round_robin<T>(groups: Vec<Vec<T>>, count: usize) -> Vec<T> {
+    let mut iters: Vec<std::vec::IntoIter<T>> = groups.into_iter().map(Vec::into_iter).collect();
+    let mut out = Vec::new();
+    while out.len() < count {
+        let before = out.len();
+        for iter in &mut iters {
+            if out.len() < count
+                && let Some(item) = iter.next()
+            {
+                out.push(item);
+            }
+        }
+        if out.len() == before {
+            break;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_come_fastest_build_first_with_distinct_names() {
+        let names: Vec<String> = presets().into_iter().map(|c| c.name).collect();
+        assert_eq!(names, ["LOW", "MEDIUM", "HIGH"]);
+    }
+
+    #[test]
+    fn calibration_family_has_fifty_valid_distinct_configurations() {
+        let configs = calibration_configs(76_154, 1000);
+        assert_eq!(configs.len(), 112);
+        for (i, a) in configs.iter().enumerate() {
+            a.config.validate().unwrap();
+            assert!(configs[..i].iter().all(|b| b.config != a.config && b.name != a.name), "{}", a.name);
+        }
+        assert_eq!(calibration_configs(76_154, 10).len(), 10);
+    }
+
+    #[test]
+    fn round_robin_takes_from_every_group_in_turn() {
+        assert_eq!(round_robin(vec![vec![1, 2, 3], vec![10], vec![20, 21]], 5), [1, 10, 20, 2, 21]);
+        assert_eq!(round_robin(vec![vec![1], vec![]], 9), [1]);
+    }
+
+    #[test]
+    fn trade_lists_presets_then_every_method_and_figure5_sweeps_ten_bin_counts() {
+        let names: Vec<String> = trade_configs(Vec::new()).into_iter().map(|c| c.name).collect();
+        assert_eq!(names, ["LOW", "MEDIUM", "HIGH", "median", "binned 32", "sweep", "sorted events"]);
+        let bins: Vec<u32> = bin_sweep().unwrap().into_iter().map(|(b, _)| b).collect();
+        assert_eq!(bins, [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]);
+    }
+}

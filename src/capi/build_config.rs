@@ -1,0 +1,295 @@
+//! kdrt's extension of Embree's API: every parameter of the kd-tree builder, the presets of the
+//! build qualities, and the figures of a committed scene's build.
+//!
+//! Not in Embree: there is no `rtc` twin of these functions or types.
+
+use super::boundary::guard;
+use super::error::report;
+use super::handle::borrow;
+use super::scene::{KDRTScene, with_scene};
+use super::types::{KDRTBuildQuality, KDRTError, RawBuildQuality};
+use crate::kdtree::build::{Candidates, SplitMethod};
+use crate::{BuildConfig, BuildQuality, Error};
+
+/// `KDRTBuildConfig::builder`: the spatial median of the longest side, the cost model deciding
+/// between it and a leaf.
+pub const KDRT_BUILDER_MEDIAN: u32 = 0;
+/// `KDRTBuildConfig::builder`: binned selection with `2^bin_exponent` bins per axis.
+pub const KDRT_BUILDER_BINNED: u32 = 1;
+/// `KDRTBuildConfig::builder`: the exact sweep, sorting each node's events (`O(N log^2 N)`).
+pub const KDRT_BUILDER_SWEEP: u32 = 2;
+/// `KDRTBuildConfig::builder`: the exact sweep over events sorted once (Wald and Havran 2006,
+/// `O(N log N)`); the same tree as `KDRT_BUILDER_SWEEP`.
+pub const KDRT_BUILDER_SORTED_EVENTS: u32 = 3;
+
+/// `KDRTBuildConfig::candidates`: candidates from the triangles' bounds clipped to the cell.
+pub const KDRT_CANDIDATES_BOUNDS: u32 = 0;
+/// `KDRTBuildConfig::candidates`: candidates from the triangles clipped to the cell ("perfect
+/// splits").
+pub const KDRT_CANDIDATES_PERFECT: u32 = 1;
+/// `KDRTBuildConfig::candidates`: bounds in cells of more than `hybrid_threshold` triangles,
+/// perfect splits below.
+pub const KDRT_CANDIDATES_HYBRID: u32 = 2;
+
+/// Every parameter of the kd-tree builder (kdrt extension). Start from
+/// `kdrtGetDefaultBuildConfig`, change fields, pass to `kdrtSetSceneBuildConfig`. The ranges are
+/// those of the Rust `BuildConfig`, whose documentation gives each default and its source.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KDRTBuildConfig {
+    /// `tt / tx`: cost of a traversal step in ray/triangle tests; finite, positive.
+    pub traversal_over_intersection: f32,
+    /// Fraction taken off the cost of splits that cut off an empty cell, in `[0, 1)`.
+    pub empty_bonus: f32,
+    /// Exponent `p` of the cell areas that estimate ray counts, in `(0, 4]`.
+    pub area_exponent: f32,
+    /// Deepest level of the tree, at most 64; 0 picks `8 + 1.3 log2(N)`.
+    pub max_depth: u32,
+    /// Thinnest child along the split axis, as a fraction of the root's longest side, in `[0, 1)`.
+    pub min_cell_extent: f32,
+    /// Smallest child surface area, as a fraction of the root's, in `[0, 1)`.
+    pub min_cell_area: f32,
+    /// Cells of more triangles are split while a split shrinks both children; 0 for no limit.
+    pub max_leaf_size: u32,
+    /// 1 to collapse subtrees that cost more than a leaf, 0 not to.
+    pub retract: u32,
+    /// One of `KDRT_BUILDER_*`.
+    pub builder: u32,
+    /// `k` of `KDRT_BUILDER_BINNED`'s `2^k` bins, in `[1, 12]`.
+    pub bin_exponent: u32,
+    /// One of `KDRT_CANDIDATES_*`.
+    pub candidates: u32,
+    /// Triangle count at or below which `KDRT_CANDIDATES_HYBRID` uses perfect splits.
+    pub hybrid_threshold: u32,
+}
+
+/// Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KDRTSceneStats {
+    /// Nodes of the kd-tree, interior and leaf.
+    pub nodes: usize,
+    /// Leaves.
+    pub leaves: usize,
+    /// Triangles in the tree (invalid ones are left out).
+    pub triangles: usize,
+    /// Triangle references held by the leaves.
+    pub references: usize,
+    /// Bytes of nodes, references and leaf triangle data.
+    pub bytes: usize,
+    /// Depth of the deepest node (the root is at depth 0).
+    pub depth: u32,
+    /// Always 0.
+    pub reserved: u32,
+    /// References per leaf.
+    pub mean_leaf_size: f64,
+    /// Wall-clock seconds the build took.
+    pub build_seconds: f64,
+    /// Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH).
+    pub sah_cost: f64,
+}
+
+const _: () = {
+    use std::mem::{align_of, size_of};
+    assert!(size_of::<KDRTBuildConfig>() == 48 && align_of::<KDRTBuildConfig>() == 4);
+    assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8);
+    assert!(align_of::<KDRTSceneStats>() == 8);
+};
+
+impl From<&BuildConfig> for KDRTBuildConfig {
+    fn from(c: &BuildConfig) -> Self {
+        KDRTBuildConfig {
+            traversal_over_intersection: c.traversal_over_intersection,
+            empty_bonus: c.empty_bonus,
+            area_exponent: c.area_exponent,
+            max_depth: c.max_depth.unwrap_or(0),
+            min_cell_extent: c.min_cell_extent,
+            min_cell_area: c.min_cell_area,
+            max_leaf_size: c.max_leaf_size.unwrap_or(0),
+            retract: u32::from(c.retract),
+            builder: match c.method {
+                SplitMethod::Median => KDRT_BUILDER_MEDIAN,
+                SplitMethod::Binned => KDRT_BUILDER_BINNED,
+                SplitMethod::Sweep => KDRT_BUILDER_SWEEP,
+                SplitMethod::SortedEvents => KDRT_BUILDER_SORTED_EVENTS,
+            },
+            bin_exponent: c.bin_exponent,
+            candidates: match c.candidates {
+                Candidates::Bounds => KDRT_CANDIDATES_BOUNDS,
+                Candidates::Perfect => KDRT_CANDIDATES_PERFECT,
+                Candidates::Hybrid => KDRT_CANDIDATES_HYBRID,
+            },
+            hybrid_threshold: c.hybrid_threshold,
+        }
+    }
+}
+
+impl TryFrom<&KDRTBuildConfig> for BuildConfig {
+    type Error = Error;
+
+    /// The core configuration, validated; the error names the first bad field.
+    fn try_from(c: &KDRTBuildConfig) -> Result<Self, Error> {
+        let bad = |field: &str, value: u32, what: &str| {
+            Err(Error::invalid_argument(format!("{field} {value} is not {what}")))
+        };
+        let method = match c.builder {
+            KDRT_BUILDER_MEDIAN => SplitMethod::Median,
+            KDRT_BUILDER_BINNED => SplitMethod::Binned,
+            KDRT_BUILDER_SWEEP => SplitMethod::Sweep,
+            KDRT_BUILDER_SORTED_EVENTS => SplitMethod::SortedEvents,
+            other => return bad("builder", other, "a KDRT_BUILDER_* value"),
+        };
+        let candidates = match c.candidates {
+            KDRT_CANDIDATES_BOUNDS => Candidates::Bounds,
+            KDRT_CANDIDATES_PERFECT => Candidates::Perfect,
+            KDRT_CANDIDATES_HYBRID => Candidates::Hybrid,
+            other => return bad("candidates", other, "a KDRT_CANDIDATES_* value"),
+        };
+        let retract = match c.retract {
+            0 => false,
+            1 => true,
+            other => return bad("retract", other, "0 or 1"),
+        };
+        let config = BuildConfig {
+            traversal_over_intersection: c.traversal_over_intersection,
+            empty_bonus: c.empty_bonus,
+            area_exponent: c.area_exponent,
+            max_depth: (c.max_depth != 0).then_some(c.max_depth),
+            min_cell_extent: c.min_cell_extent,
+            min_cell_area: c.min_cell_area,
+            max_leaf_size: (c.max_leaf_size != 0).then_some(c.max_leaf_size),
+            retract,
+            method,
+            bin_exponent: c.bin_exponent,
+            candidates,
+            hybrid_threshold: c.hybrid_threshold,
+        };
+        config.validate()?;
+        Ok(config)
+    }
+}
+
+/// Sets every builder parameter of `scene` for its next commits, overriding the preset of the
+/// build quality (`kdrtSetSceneBuildQuality` no longer matters for this scene). The
+/// configuration is copied; the caller keeps ownership of `config`. An invalid configuration
+/// sets `KDRT_ERROR_INVALID_ARGUMENT` with a message naming the first bad field and changes
+/// nothing; so does a NULL `config`. Not thread-safe against a commit of the same scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `config` is NULL or points to a readable
+/// `KDRTBuildConfig`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
+    const FUNCTION: &str = "kdrtSetSceneBuildConfig";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        let sink = Some(s.device());
+        if config.is_null() {
+            report(sink, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{FUNCTION}: config is NULL"));
+            return;
+        }
+        // SAFETY: non-NULL and readable, per the contract; `read_unaligned` asks nothing of its
+        // alignment.
+        let raw = unsafe { config.read_unaligned() };
+        match BuildConfig::try_from(&raw) {
+            Ok(c) => s.set_build_config(c),
+            Err(e) => {
+                let message = format!("{FUNCTION}: config.{}", e.message);
+                report(sink, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            }
+        }
+    })
+}
+
+/// Writes the preset of `quality` (`KDRT_BUILD_QUALITY_LOW`, `MEDIUM` or `HIGH`) to `config_o`,
+/// the starting point for `kdrtSetSceneBuildConfig`. `REFIT`, unknown qualities and a NULL
+/// `config_o` set the thread's `KDRT_ERROR_INVALID_ARGUMENT` (read with
+/// `kdrtGetDeviceError(NULL)`: there is no device) and leave `config_o` untouched. Thread-safe.
+///
+/// # Safety
+/// `config_o` is NULL or points to a writable `KDRTBuildConfig`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
+    const FUNCTION: &str = "kdrtGetDefaultBuildConfig";
+    guard(None, FUNCTION, (), || {
+        let invalid = |message: String| report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        let quality = match quality.0 {
+            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => BuildQuality::Low,
+            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => BuildQuality::Medium,
+            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => BuildQuality::High,
+            q => return invalid(format!("{FUNCTION}: quality {q} has no preset (LOW, MEDIUM or HIGH)")),
+        };
+        if config_o.is_null() {
+            return invalid(format!("{FUNCTION}: config_o is NULL"));
+        }
+        let preset = KDRTBuildConfig::from(&BuildConfig::preset(quality));
+        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
+        // alignment.
+        unsafe { config_o.write_unaligned(preset) };
+    })
+}
+
+/// Writes the figures of the last commit of `scene` to `stats_o`. `KDRT_ERROR_INVALID_OPERATION`
+/// for a scene never committed, `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `stats_o` is
+/// then untouched. Thread-safe with queries; not with a commit of the same scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `stats_o` is NULL or points to a writable
+/// `KDRTSceneStats`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
+    const FUNCTION: &str = "kdrtGetSceneStats";
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+        if stats_o.is_null() {
+            let message = format!("{FUNCTION}: stats_o is NULL");
+            report(Some(s.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            return;
+        }
+        let Some(stats) = s.with_committed(FUNCTION, None, |c| Some(c.stats())) else { return };
+        let out = KDRTSceneStats {
+            nodes: stats.nodes,
+            leaves: stats.leaves,
+            triangles: stats.triangles,
+            references: stats.references,
+            bytes: stats.bytes,
+            depth: stats.depth,
+            reserved: 0,
+            mean_leaf_size: if stats.leaves == 0 { 0.0 } else { stats.references as f64 / stats.leaves as f64 },
+            build_seconds: stats.build_seconds,
+            sah_cost: stats.sah_cost,
+        };
+        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
+        // alignment.
+        unsafe { stats_o.write_unaligned(out) };
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_round_trip_through_the_c_struct() {
+        for q in [BuildQuality::Low, BuildQuality::Medium, BuildQuality::High] {
+            let preset = BuildConfig::preset(q);
+            assert_eq!(BuildConfig::try_from(&KDRTBuildConfig::from(&preset)).unwrap(), preset);
+        }
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let good = KDRTBuildConfig::from(&BuildConfig::default());
+        let cases = [
+            ("builder", KDRTBuildConfig { builder: 9, ..good }),
+            ("candidates", KDRTBuildConfig { candidates: 3, ..good }),
+            ("retract", KDRTBuildConfig { retract: 2, ..good }),
+            ("bin_exponent", KDRTBuildConfig { bin_exponent: 0, ..good }),
+            ("empty_bonus", KDRTBuildConfig { empty_bonus: -0.5, ..good }),
+        ];
+        for (field, c) in cases {
+            let e = BuildConfig::try_from(&c).unwrap_err();
+            assert!(e.message.starts_with(field), "{field}: {}", e.message);
+        }
+    }
+}

@@ -1,0 +1,291 @@
+//! Packet queries: `kdrtIntersect4/8/16` and `kdrtOccluded4/8/16`, Embree's ray packets.
+//!
+//! A packet of `W` rays in structure-of-arrays layout (`KDRTRay4`, `KDRTRayHit8`, ...) comes
+//! with a `valid` array of `W` ints; lane `i` is traced only when `valid[i] == -1`, and the
+//! fields of every other lane are neither read nor written. Each active lane gets exactly the
+//! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). Packets
+//! of 16 walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
+//! leaf test per lane); narrower packets are traced lane after lane, which measured as fast.
+
+use super::error::report;
+use super::handle::borrow;
+use super::scene::{KDRTScene, KDRTSceneTy, with_scene};
+use super::types::*;
+use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{Hit, Ray};
+use glam::Vec3;
+use std::ffi::c_int;
+
+/// Lane access to one packet type; `W` lanes, to be `ALIGN`-byte aligned.
+trait Packet<const W: usize> {
+    /// Alignment Embree requires of the packet and of its `valid` array.
+    const ALIGN: usize;
+    /// Lane `i` as a core ray.
+    fn ray(&self, i: usize) -> Ray;
+    /// Sets lane `i`'s `tfar`.
+    fn set_tfar(&mut self, i: usize, tfar: f32);
+}
+
+/// A packet of rays with hits.
+trait HitPacket<const W: usize>: Packet<W> {
+    /// Writes `hit` to lane `i` in Embree's conventions (as `kdrtIntersect1` does).
+    fn write_hit(&mut self, i: usize, hit: &Hit);
+}
+
+macro_rules! packet {
+    ($ray:ty, $rayhit:ty, $w:literal) => {
+        impl Packet<$w> for $ray {
+            const ALIGN: usize = std::mem::align_of::<$ray>();
+            #[inline]
+            fn ray(&self, i: usize) -> Ray {
+                Ray {
+                    origin: Vec3::new(self.org_x[i], self.org_y[i], self.org_z[i]),
+                    direction: Vec3::new(self.dir_x[i], self.dir_y[i], self.dir_z[i]),
+                    tnear: self.tnear[i],
+                    tfar: self.tfar[i],
+                    mask: self.mask[i],
+                }
+            }
+            #[inline]
+            fn set_tfar(&mut self, i: usize, tfar: f32) {
+                self.tfar[i] = tfar;
+            }
+        }
+
+        impl Packet<$w> for $rayhit {
+            const ALIGN: usize = std::mem::align_of::<$ray>();
+            #[inline]
+            fn ray(&self, i: usize) -> Ray {
+                self.ray.ray(i)
+            }
+            #[inline]
+            fn set_tfar(&mut self, i: usize, tfar: f32) {
+                self.ray.set_tfar(i, tfar);
+            }
+        }
+
+        impl HitPacket<$w> for $rayhit {
+            #[inline]
+            fn write_hit(&mut self, i: usize, hit: &Hit) {
+                self.ray.tfar[i] = hit.t;
+                let h = &mut self.hit;
+                (h.Ng_x[i], h.Ng_y[i], h.Ng_z[i]) = (hit.ng.x, hit.ng.y, hit.ng.z);
+                (h.u[i], h.v[i]) = (hit.u, hit.v);
+                (h.primID[i], h.geomID[i]) = (hit.prim_id, hit.geom_id);
+                for level in h.instID.iter_mut() {
+                    level[i] = INVALID_GEOMETRY_ID;
+                }
+            }
+        }
+    };
+}
+
+packet!(KDRTRay4, KDRTRayHit4, 4);
+packet!(KDRTRay8, KDRTRayHit8, 8);
+packet!(KDRTRay16, KDRTRayHit16, 16);
+
+/// The valid array and the packet behind checked pointers, or `None` after reporting
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or misaligned one.
+///
+/// # Safety
+/// Each pointer is NULL, misaligned, or points to a readable `[c_int; W]` and a writable `P`
+/// that nothing else accesses during the call.
+unsafe fn checked<'a, P: Packet<W>, const W: usize>(
+    scene: &KDRTSceneTy,
+    function: &str,
+    valid: *const c_int,
+    packet: *mut P,
+) -> Option<(&'a [c_int; W], &'a mut P)> {
+    let problem = [
+        (valid.is_null(), "valid is NULL"),
+        (packet.is_null(), "the packet is NULL"),
+        (!(valid as usize).is_multiple_of(P::ALIGN), "valid is not aligned"),
+        (!(packet as usize).is_multiple_of(P::ALIGN), "the packet is not aligned"),
+    ]
+    .into_iter()
+    .find_map(|(bad, what)| bad.then_some(what));
+    if let Some(what) = problem {
+        let message = format!("{function}: {what} (it must be {}-byte aligned)", P::ALIGN);
+        report(Some(scene.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        return None;
+    }
+    // SAFETY: both are non-NULL and aligned, hence (per the contract) valid for the call.
+    unsafe { Some((&*valid.cast::<[c_int; W]>(), &mut *packet)) }
+}
+
+/// Packets at least this wide walk the tree together ([`crate::kdtree::traverse_packet`]);
+/// narrower ones are traced lane after lane. Both give the same answers; the choice is by speed
+/// (`cargo bench --bench trace`, packet rows: together, 16 coherent primary rays gain; 4 and 8
+/// do not).
+const TOGETHER_FROM_WIDTH: usize = 16;
+
+/// The active lanes (`valid[i] == -1`) as a bit mask, and their rays (other lanes: a
+/// placeholder, never read from the packet).
+fn active_rays<P: Packet<W>, const W: usize>(valid: &[c_int; W], packet: &P) -> (u32, [Ray; W]) {
+    let lanes = (0..W).fold(0, |bits, i| bits | (u32::from(valid[i] == -1) << i));
+    let placeholder = Ray::new(Vec3::ZERO, Vec3::X);
+    (lanes, std::array::from_fn(|i| if lanes & (1 << i) != 0 { packet.ray(i) } else { placeholder }))
+}
+
+/// The body of `kdrtIntersectW`: each active lane through the closest-hit query.
+///
+/// # Safety
+/// As for [`kdrtIntersect4`], with `W` lanes.
+unsafe fn intersect<P: HitPacket<W>, const W: usize>(
+    function: &str,
+    valid: *const c_int,
+    scene: KDRTScene,
+    rayhit: *mut P,
+) {
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, function, (), |s| {
+        // SAFETY: per the contract.
+        let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
+        let (lanes, rays) = active_rays(valid, rayhit);
+        s.with_committed(function, (), |c| {
+            if W >= TOGETHER_FROM_WIDTH {
+                for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
+                    if let Some(hit) = hit {
+                        rayhit.write_hit(i, hit);
+                    }
+                }
+                return;
+            }
+            for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                if let Some(hit) = c.intersect(&rays[i]) {
+                    rayhit.write_hit(i, &hit);
+                }
+            }
+        })
+    })
+}
+
+/// The body of `kdrtOccludedW`: each active lane through the any-hit query.
+///
+/// # Safety
+/// As for [`kdrtOccluded4`], with `W` lanes.
+unsafe fn occluded<P: Packet<W>, const W: usize>(function: &str, valid: *const c_int, scene: KDRTScene, ray: *mut P) {
+    // SAFETY: NULL or live, per the contract.
+    with_scene(unsafe { borrow(scene) }, function, (), |s| {
+        // SAFETY: per the contract.
+        let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
+        let (lanes, rays) = active_rays(valid, ray);
+        s.with_committed(function, (), |c| {
+            let blocked = if W >= TOGETHER_FROM_WIDTH {
+                c.occluded_packet(&rays, lanes)
+            } else {
+                (0..W).filter(|&i| lanes & (1 << i) != 0 && c.occluded(&rays[i])).fold(0, |bits, i| bits | (1 << i))
+            };
+            for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
+                ray.set_tfar(i, f32::NEG_INFINITY);
+            }
+        })
+    })
+}
+
+/// Finds the closest hit of each active ray of a packet of 4 in the committed `scene`: lane
+/// `i` is active when `valid[i] == -1` and then gets exactly what `kdrtIntersect1` writes for
+/// the same ray (on a hit `ray.tfar`, `Ng`, `u`, `v`, `primID`, `geomID`,
+/// `instID[0] = KDRT_INVALID_GEOMETRY_ID`; nothing on a miss). Inactive lanes are neither read
+/// nor written. `context` may be NULL. A NULL `scene`, a NULL or not 16-byte aligned `valid` or
+/// `rayhit` set `KDRT_ERROR_INVALID_ARGUMENT` (the packet is untouched); an uncommitted scene
+/// `KDRT_ERROR_INVALID_OPERATION`. Thread-safe for a committed scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
+/// `rayhit` is NULL or points to a writable `KDRTRayHit4`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect4(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut KDRTRayHit4,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { intersect::<_, 4>("kdrtIntersect4", valid, scene, rayhit) }
+}
+
+/// [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
+///
+/// # Safety
+/// As for [`kdrtIntersect4`], with 8 lanes and a `KDRTRayHit8`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect8(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut KDRTRayHit8,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { intersect::<_, 8>("kdrtIntersect8", valid, scene, rayhit) }
+}
+
+/// [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
+///
+/// # Safety
+/// As for [`kdrtIntersect4`], with 16 lanes and a `KDRTRayHit16`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect16(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut KDRTRayHit16,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { intersect::<_, 16>("kdrtIntersect16", valid, scene, rayhit) }
+}
+
+/// Tests each active ray of a packet of 4 for occlusion in the committed `scene`: lane `i` is
+/// active when `valid[i] == -1`, and a blocked active lane gets `tfar = -inf`, as
+/// `kdrtOccluded1` does; nothing else is written. Inactive lanes are neither read nor written.
+/// Same rules for NULL, alignment (16 bytes), errors and threads as [`kdrtIntersect4`].
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
+/// `ray` is NULL or points to a writable `KDRTRay4`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded4(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut KDRTRay4,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { occluded::<_, 4>("kdrtOccluded4", valid, scene, ray) }
+}
+
+/// [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
+///
+/// # Safety
+/// As for [`kdrtOccluded4`], with 8 lanes and a `KDRTRay8`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded8(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut KDRTRay8,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { occluded::<_, 8>("kdrtOccluded8", valid, scene, ray) }
+}
+
+/// [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
+///
+/// # Safety
+/// As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded16(
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut KDRTRay16,
+) {
+    let _ = context;
+    // SAFETY: the caller's contract is the helper's.
+    unsafe { occluded::<_, 16>("kdrtOccluded16", valid, scene, ray) }
+}

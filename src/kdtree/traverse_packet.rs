@@ -1,0 +1,133 @@
+//! Packet traversal: `W` rays walk the tree together (N:1, the hybrid the reference paper's
+//! conclusion proposes, with the 1:W leaf test per lane).
+//!
+//! Each lane makes exactly the decisions [`super::traverse`] makes for it alone (the same
+//! interval arithmetic, the same near child first, the same early exit and the same culling of
+//! popped cells against its `tfar`), so it meets the same leaves in the same order and gets the
+//! same answer bit for bit. What the packet shares is the node fetch and the loop: at a node,
+//! the active lanes that need only the near child, only the far one or both are found as lane
+//! masks; the packet goes to the near child with the lanes that need it and pushes the far one
+//! with the lanes that need that. Lanes that disagree on which child is near (origins on
+//! different sides of the plane) are split: one side's lanes are pushed at the same node and
+//! processed later, so diverging lanes continue correctly.
+
+use super::KdTree;
+use super::traverse::{Leaves, STACK_CAPACITY};
+use crate::geometry::Ray;
+use glam::Vec3;
+
+/// Entries the packet stack can hold: per level, one far child and one split-off group of lanes.
+pub const PACKET_STACK_CAPACITY: usize = 2 * STACK_CAPACITY + 1;
+
+#[derive(Clone, Copy)]
+struct Entry<const W: usize> {
+    node: u32,
+    lanes: u32,
+    tmin: [f32; W],
+    tmax: [f32; W],
+}
+
+/// Bit `i` set where `f(i)`, for `i < W`.
+#[inline(always)]
+fn lanes_where<const W: usize>(f: impl Fn(usize) -> bool) -> u32 {
+    let flags: [bool; W] = std::array::from_fn(f);
+    let mut bits = 0u32;
+    for (i, &flag) in flags.iter().enumerate() {
+        bits |= u32::from(flag) << i;
+    }
+    bits
+}
+
+/// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
+/// through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front to back, as
+/// [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
+/// most 32.
+#[inline(always)]
+pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
+    tree: &KdTree,
+    rays: &[Ray; W],
+    valid: u32,
+    leaves: &mut [L; W],
+) -> u32 {
+    const { assert!(W <= 32, "lane masks are 32 bits") };
+    let mut tmin = [0.0f32; W];
+    let mut tmax = [0.0f32; W];
+    let mut tfar = [0.0f32; W];
+    let mut origin = [[0.0f32; W]; 3];
+    let mut dir = [[0.0f32; W]; 3];
+    let mut inv = [[0.0f32; W]; 3];
+    let mut active = 0u32;
+    for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
+        let inv_dir = Vec3::ONE / ray.direction;
+        let Some((t0, t1)) = tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar) else { continue };
+        (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
+        for axis in 0..3 {
+            (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);
+        }
+        active |= 1 << i;
+    }
+    let nodes = tree.nodes.as_slice();
+    let mut stack = [Entry { node: 0, lanes: 0, tmin: [0.0; W], tmax: [0.0; W] }; PACKET_STACK_CAPACITY];
+    let mut depth = 0usize;
+    let mut node_index = 0usize;
+    let (mut found, mut done) = (0u32, 0u32);
+    loop {
+        let node = nodes[node_index];
+        if active != 0 && !node.is_leaf() {
+            let (axis, split, child) = (node.axis(), node.split(), node.first_child());
+            let (o, d) = (&origin[axis], &dir[axis]);
+            let t_plane: [f32; W] = std::array::from_fn(|i| (split - o[i]) * inv[axis][i]);
+            let below = active & lanes_where::<W>(|i| o[i] < split || (o[i] == split && d[i] <= 0.0));
+            if below != 0 && below != active {
+                // Lanes disagree on the near child: finish the lanes below first, the others later.
+                stack[depth] = Entry { node: node_index as u32, lanes: active & !below, tmin, tmax };
+                depth += 1;
+                active = below;
+                continue;
+            }
+            let (near, far) = if below != 0 { (child, child + 1) } else { (child + 1, child) };
+            let near_only = lanes_where::<W>(|i| t_plane[i] > tmax[i] || t_plane[i] <= 0.0);
+            let far_only = !near_only & lanes_where::<W>(|i| t_plane[i] < tmin[i]);
+            let (to_near, to_far) = (active & !far_only, active & !near_only);
+            if to_far == 0 {
+                (node_index, active) = (near, to_near);
+            } else if to_near == 0 {
+                (node_index, active) = (far, to_far);
+            } else {
+                // The lanes that need both children cut their interval at the plane; a ray lying
+                // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
+                let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
+                for i in (0..W).filter(|&i| to_near & to_far & (1 << i) != 0) {
+                    entry.tmin[i] = t_plane[i].max(tmin[i]);
+                    tmax[i] = t_plane[i].min(tmax[i]);
+                }
+                stack[depth] = entry;
+                depth += 1;
+                (node_index, active) = (near, to_near);
+            }
+            continue;
+        }
+        if node.is_leaf() && node.count() > 0 {
+            for i in (0..W).filter(|&i| active & (1 << i) != 0) {
+                if leaves[i].intersect::<ANY_HIT>(node.first_ref(), node.count(), &rays[i], &mut tfar[i]) {
+                    found |= 1 << i;
+                    if ANY_HIT || tfar[i] <= tmax[i] {
+                        done |= 1 << i;
+                    }
+                }
+            }
+        }
+        loop {
+            if depth == 0 {
+                return found;
+            }
+            depth -= 1;
+            let entry = &stack[depth];
+            let lanes = entry.lanes & !done & lanes_where::<W>(|i| entry.tmin[i] <= tfar[i]);
+            if lanes != 0 {
+                (node_index, active, tmin, tmax) = (entry.node as usize, lanes, entry.tmin, entry.tmax);
+                break;
+            }
+        }
+    }
+}

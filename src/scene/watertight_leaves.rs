@@ -1,0 +1,56 @@
+//! The leaf test of robust mode (`KDRT_SCENE_FLAG_ROBUST`): the watertight ray/triangle test
+//! of Woop, Benthin and Wald on the triangles' exact vertices.
+//!
+//! The default leaves hold `p0` and two edges; `p0 + e1` is not always `p1` in `f32`, and the
+//! watertight test needs the very same vertex values in every triangle sharing them, so robust
+//! scenes keep a copy of the three vertices of every reference, in leaf order (36 more bytes a
+//! reference). IDs and masks still come from the default leaf data.
+
+use super::leaf::{LeafHit, LeafTriangle};
+use crate::geometry::{Ray, WatertightRay};
+use crate::kdtree::Leaves;
+use glam::Vec3;
+
+/// The leaves of one robust committed scene, with the per-ray precomputation and the hit
+/// recorded during one query.
+pub struct WatertightLeaves<'a> {
+    /// The default leaf data (IDs, masks), in leaf order.
+    pub triangles: &'a [LeafTriangle],
+    /// The exact vertices of each reference, in the same order.
+    pub vertices: &'a [[Vec3; 3]],
+    /// The ray, prepared for the watertight test.
+    pub ray: WatertightRay,
+    /// The hit recorded so far, if any.
+    pub hit: Option<LeafHit>,
+}
+
+impl<'a> WatertightLeaves<'a> {
+    /// Prepares `ray` for the leaves `triangles` with their `vertices`.
+    pub fn new(triangles: &'a [LeafTriangle], vertices: &'a [[Vec3; 3]], ray: &Ray) -> Self {
+        debug_assert_eq!(triangles.len(), vertices.len());
+        WatertightLeaves { triangles, vertices, ray: WatertightRay::new(ray.origin, ray.direction), hit: None }
+    }
+}
+
+impl Leaves for WatertightLeaves<'_> {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
+        let mut found = false;
+        let range = first..first + count;
+        for (offset, (tri, p)) in self.triangles[range.clone()].iter().zip(&self.vertices[range]).enumerate() {
+            let Some(h) = self.ray.intersect(p[0], p[1], p[2], ray.tnear, *tfar) else {
+                continue;
+            };
+            if tri.mask & ray.mask == 0 {
+                continue;
+            }
+            *tfar = h.t;
+            self.hit = Some(LeafHit { reference: first + offset, t: h.t, u: h.u, v: h.v });
+            found = true;
+            if ANY_HIT {
+                return true;
+            }
+        }
+        found
+    }
+}

@@ -1,0 +1,275 @@
+//! The 1:W ray/triangle test, written once over [`Lanes`], and the [`Leaves`] of packed groups
+//! that the traversal kernel calls.
+//!
+//! The arithmetic is [`PreparedTriangle::intersect`]'s, operation for operation and in the same
+//! order (so every lane computes the scalar test's bits): `c = p0 - o`, `r = c x d`,
+//! `den = Ng . d`, the sign of `den` folded into `u`, `v` and `t` by flipping sign bits (exact,
+//! like the scalar multiply by -1), the inside test on the scaled barycentrics, and only when
+//! a lane survives, a correctly rounded division. Within a leaf, the closest hit wins and among
+//! equal distances the later reference, as in the scalar loop (which accepts `t <= tfar`).
+//!
+//! [`PreparedTriangle::intersect`]: crate::geometry::PreparedTriangle::intersect
+
+use super::lanes::{Lanes, SIGN_BIT};
+use super::pack::{Group, PackedGroups};
+use crate::geometry::Ray;
+use crate::kdtree::{self, KdTree, Leaves, traverse_packet};
+use crate::scene::LeafHit;
+
+/// The ray's components in every lane, made once per query.
+#[derive(Clone, Copy)]
+pub struct RayLanes<F> {
+    origin: [F; 3],
+    dir: [F; 3],
+    tnear: F,
+    mask: u32,
+}
+
+impl<F: Copy> RayLanes<F> {
+    /// `ray` splatted with `lanes`.
+    #[inline(always)]
+    pub fn new<L: Lanes<W, F = F>, const W: usize>(lanes: L, ray: &Ray) -> Self {
+        let splat = |v: glam::Vec3| [lanes.splat(v.x), lanes.splat(v.y), lanes.splat(v.z)];
+        RayLanes { origin: splat(ray.origin), dir: splat(ray.direction), tnear: lanes.splat(ray.tnear), mask: ray.mask }
+    }
+}
+
+/// A hit in one lane of a group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneHit {
+    /// The lane.
+    pub lane: usize,
+    /// Ray parameter.
+    pub t: f32,
+    /// Barycentric `u`.
+    pub u: f32,
+    /// Barycentric `v`.
+    pub v: f32,
+}
+
+/// `a . b` as glam computes it: `(a.x b.x + a.y b.y) + a.z b.z`.
+#[inline(always)]
+fn dot<L: Lanes<W>, const W: usize>(l: L, a: [L::F; 3], b: [L::F; 3]) -> L::F {
+    l.add(l.add(l.mul(a[0], b[0]), l.mul(a[1], b[1])), l.mul(a[2], b[2]))
+}
+
+/// The three axes of `a`, loaded.
+#[inline(always)]
+fn load3<L: Lanes<W>, const W: usize>(l: L, a: &[[f32; W]; 3]) -> [L::F; 3] {
+    [l.load(&a[0]), l.load(&a[1]), l.load(&a[2])]
+}
+
+/// Tests one ray against the `W` triangles of `group` over `(tnear, tfar]`. Returns the
+/// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
+#[inline(always)]
+pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
+    l: L,
+    group: &Group<W>,
+    ray: &RayLanes<L::F>,
+    tfar: f32,
+) -> Option<LaneHit> {
+    let [dx, dy, dz] = ray.dir;
+    let p0 = load3(l, &group.p0);
+    let c = [l.sub(p0[0], ray.origin[0]), l.sub(p0[1], ray.origin[1]), l.sub(p0[2], ray.origin[2])];
+    // r = c x d, with glam's operand order.
+    let r = [
+        l.sub(l.mul(c[1], dz), l.mul(dy, c[2])),
+        l.sub(l.mul(c[2], dx), l.mul(dz, c[0])),
+        l.sub(l.mul(c[0], dy), l.mul(dx, c[1])),
+    ];
+    let ng = load3(l, &group.ng);
+    let den = dot(l, ng, ray.dir);
+    let sign = l.sign_bits(den);
+    let abs_den = l.xor(den, sign);
+    let u_scaled = l.xor(dot(l, load3(l, &group.e2), r), sign);
+    // v = -(e1 . r) * sign: flip the sign bit once more.
+    let v_scaled = l.xor(dot(l, load3(l, &group.e1), r), l.xor(sign, l.splat(f32::from_bits(SIGN_BIT))));
+    let zero = l.splat(0.0);
+    let inside = l.and(
+        l.and(l.gt(abs_den, zero), l.ge(u_scaled, zero)),
+        l.and(l.ge(v_scaled, zero), l.le(l.add(u_scaled, v_scaled), abs_den)),
+    );
+    let candidates = l.bits(inside) & l.mask_bits(&group.mask, ray.mask);
+    if candidates == 0 {
+        return None;
+    }
+    let inv_den = l.div(l.splat(1.0), abs_den);
+    let t = l.mul(l.xor(dot(l, ng, c), sign), inv_den);
+    let in_segment = l.and(l.gt(t, ray.tnear), l.le(t, l.splat(tfar)));
+    let mut hits = candidates & l.bits(in_segment);
+    if hits == 0 {
+        return None;
+    }
+    let t = l.store(t);
+    let mut lane = hits.trailing_zeros() as usize;
+    if !ANY_HIT {
+        hits &= hits - 1;
+        while hits != 0 {
+            let next = hits.trailing_zeros() as usize;
+            if t[next] <= t[lane] {
+                lane = next;
+            }
+            hits &= hits - 1;
+        }
+    }
+    let inv_den = l.store(inv_den)[lane];
+    Some(LaneHit { lane, t: t[lane], u: l.store(u_scaled)[lane] * inv_den, v: l.store(v_scaled)[lane] * inv_den })
+}
+
+/// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
+pub struct GroupLeaves<'a, L: Lanes<W>, const W: usize> {
+    lanes: L,
+    groups: &'a PackedGroups<W>,
+    ray: RayLanes<L::F>,
+    /// The hit recorded so far; its `reference` indexes the scene's leaf triangles.
+    pub hit: Option<LeafHit>,
+}
+
+impl<L: Lanes<W>, const W: usize> Leaves for GroupLeaves<'_, L, W> {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
+        let mut found = false;
+        for (index, group) in self.groups.leaf(first, count).iter().enumerate() {
+            let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.ray, *tfar) else {
+                continue;
+            };
+            *tfar = h.t;
+            self.hit = Some(LeafHit { reference: first + index * W + h.lane, t: h.t, u: h.u, v: h.v });
+            found = true;
+            if ANY_HIT {
+                return true;
+            }
+        }
+        found
+    }
+}
+
+impl<'a, L: Lanes<W>, const W: usize> GroupLeaves<'a, L, W> {
+    /// The leaves `groups` for one query of `ray`, with no hit yet.
+    #[inline(always)]
+    pub fn new(lanes: L, groups: &'a PackedGroups<W>, ray: &Ray) -> Self {
+        GroupLeaves { lanes, groups, ray: RayLanes::new(lanes, ray), hit: None }
+    }
+}
+
+/// Traces a valid `ray` through `tree` with the packed leaves `groups` (packed from the same
+/// tree) and the lanes `l`; the hit recorded, if any.
+#[inline(always)]
+pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
+    l: L,
+    groups: &PackedGroups<W>,
+    tree: &KdTree,
+    ray: &Ray,
+) -> Option<LeafHit> {
+    let mut leaves = GroupLeaves::new(l, groups, ray);
+    kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
+    leaves.hit
+}
+
+/// Traces the lanes `valid` of a packet of `P` valid rays through `tree` together
+/// ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
+#[inline(always)]
+pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
+    l: L,
+    groups: &PackedGroups<W>,
+    tree: &KdTree,
+    rays: &[Ray; P],
+    valid: u32,
+) -> [Option<LeafHit>; P] {
+    let mut leaves: [GroupLeaves<'_, L, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
+    traverse_packet::<_, P, ANY_HIT>(tree, rays, valid, &mut leaves);
+    leaves.map(|lane| lane.hit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::PreparedTriangle;
+    use crate::scene::LeafTriangle;
+    use crate::simd::Portable;
+    use crate::workload::SplitMix64;
+    use glam::Vec3;
+
+    fn point(rng: &mut SplitMix64) -> Vec3 {
+        Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32())
+    }
+
+    /// Random triangles around the origin, some degenerate, some sharing the plane of others.
+    fn triangles(rng: &mut SplitMix64, n: usize) -> Vec<LeafTriangle> {
+        (0..n)
+            .map(|i| {
+                let p0 = point(rng);
+                let p1 = if i % 7 == 3 { p0 } else { point(rng) };
+                let p2 = point(rng);
+                let mask = if i % 5 == 4 { 2 } else { u32::MAX };
+                LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id: 0, prim_id: i as u32, mask }
+            })
+            .collect()
+    }
+
+    /// The scalar loop over `tris`, as `TriangleLeaves` runs it: index and hit.
+    fn scalar(tris: &[LeafTriangle], ray: &Ray, any: bool) -> Option<(usize, f32, f32, f32)> {
+        let mut best = None;
+        let mut tfar = ray.tfar;
+        for (i, tri) in tris.iter().enumerate() {
+            let Some(h) = tri.triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar) else { continue };
+            if tri.mask & ray.mask == 0 {
+                continue;
+            }
+            tfar = h.t;
+            best = Some((i, h.t, h.u, h.v));
+            if any {
+                break;
+            }
+        }
+        best
+    }
+
+    /// `lanes` agrees with the scalar test bit for bit on random groups and rays.
+    fn agrees_with_scalar<L: Lanes<W>, const W: usize>(lanes: L) {
+        let mut rng = SplitMix64::new(42 + W as u64);
+        let mut hits = 0;
+        for round in 0..4000 {
+            let tris = triangles(&mut rng, 1 + round % W);
+            let group = Group::<W>::pack(&tris);
+            let target = point(&mut rng) * 0.5;
+            let origin = point(&mut rng) * 3.0;
+            let mut ray = Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
+            ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
+            let ray_lanes = RayLanes::new(lanes, &ray);
+            for any in [false, true] {
+                let got = if any {
+                    intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                } else {
+                    intersect_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                };
+                let want = scalar(&tris, &ray, any);
+                let got = got.map(|h| (h.lane, h.t.to_bits(), h.u.to_bits(), h.v.to_bits()));
+                let want = want.map(|(i, t, u, v)| (i, t.to_bits(), u.to_bits(), v.to_bits()));
+                assert_eq!(got, want, "W = {W}, round {round}, any hit {any}");
+                hits += usize::from(got.is_some());
+            }
+        }
+        assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
+    }
+
+    #[test]
+    fn portable_agrees_with_scalar() {
+        agrees_with_scalar::<Portable, 4>(Portable);
+        agrees_with_scalar::<Portable, 8>(Portable);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn x86_paths_agree_with_scalar() {
+        if let Some(l) = super::super::Sse42::detect() {
+            agrees_with_scalar(l);
+        }
+        if let Some(l) = super::super::Avx2::detect() {
+            agrees_with_scalar(l);
+        }
+        if let Some(l) = super::super::Avx512::detect() {
+            agrees_with_scalar(l);
+        }
+    }
+}

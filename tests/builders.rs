@@ -1,0 +1,168 @@
+//! Every split search and every kind of candidate, on the shared scenes: the tree keeps its
+//! invariants (`kdtree::validate`), answers what brute force answers on a sample of rays, and
+//! the same input gives the same tree. The sorted-events builder gives the exact sweep's tree.
+
+use glam::Vec3;
+use kdrt::geometry::{Aabb, PreparedTriangle};
+use kdrt::kdtree::build::{Candidates, SplitMethod};
+use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
+use kdrt::workload::{View, load_scene, primary_rays, random_rays};
+use kdrt::{Ray, TriangleMesh};
+
+fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
+    mesh.indices.iter().map(|idx| idx.map(|i| Vec3::from(mesh.positions[i as usize]))).collect()
+}
+
+/// The closest t of `ray` over all triangles.
+fn brute_force(tris: &[PreparedTriangle], ray: &Ray) -> Option<f32> {
+    let mut best: Option<f32> = None;
+    for tri in tris {
+        if let Some(h) = tri.intersect(ray.origin, ray.direction, ray.tnear, best.unwrap_or(ray.tfar)) {
+            best = Some(h.t);
+        }
+    }
+    best
+}
+
+/// The leaf test over a tree's references, recording the closest t.
+struct Closest<'a> {
+    tree: &'a KdTree,
+    tris: &'a [PreparedTriangle],
+    t: Option<f32>,
+}
+
+impl Leaves for Closest<'_> {
+    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
+        let mut hit = false;
+        for &r in &self.tree.refs[first..first + count] {
+            if let Some(h) = self.tris[r as usize].intersect(ray.origin, ray.direction, ray.tnear, *tfar) {
+                *tfar = h.t;
+                self.t = Some(h.t);
+                hit = true;
+            }
+        }
+        hit
+    }
+}
+
+fn trace(tree: &KdTree, tris: &[PreparedTriangle], ray: &Ray) -> Option<f32> {
+    let mut leaves = Closest { tree, tris, t: None };
+    traverse::<_, false>(tree, ray, &mut leaves);
+    leaves.t
+}
+
+const METHODS: [SplitMethod; 4] =
+    [SplitMethod::Median, SplitMethod::Binned, SplitMethod::Sweep, SplitMethod::SortedEvents];
+const CANDIDATES: [Candidates; 3] = [Candidates::Bounds, Candidates::Perfect, Candidates::Hybrid];
+
+/// Every search, each with one kind of candidates: the kind rotates with `scene_index`, so over
+/// the four scenes every search meets every kind. With `extras`, also the parameters' extremes.
+fn configs(scene_index: usize, extras: bool) -> Vec<(String, BuildConfig)> {
+    let mut out = Vec::new();
+    for (m, &method) in METHODS.iter().enumerate() {
+        let candidates = CANDIDATES[(m + scene_index) % CANDIDATES.len()];
+        let config = BuildConfig { method, candidates, hybrid_threshold: 256, ..Default::default() };
+        out.push((format!("{method:?}/{candidates:?}"), config));
+    }
+    if extras {
+        let extremes = [
+            ("binned k=1", BuildConfig { method: SplitMethod::Binned, bin_exponent: 1, ..Default::default() }),
+            ("binned k=12", BuildConfig { method: SplitMethod::Binned, bin_exponent: 12, ..Default::default() }),
+            ("leaf size 2 + retract", BuildConfig { max_leaf_size: Some(2), retract: true, ..Default::default() }),
+            (
+                "p=1.5, min cells",
+                BuildConfig { area_exponent: 1.5, min_cell_extent: 1e-4, min_cell_area: 1e-6, ..Default::default() },
+            ),
+        ];
+        out.extend(extremes.into_iter().map(|(n, c)| (n.to_string(), c)));
+    }
+    out
+}
+
+/// Builds `name` with the configurations of [`configs`] and checks each tree.
+fn check_scene(name: &str, scene_index: usize, extras: bool, stride: usize) {
+    let mesh = load_scene(name).unwrap();
+    let tris = triangles(&mesh);
+    let prepared: Vec<PreparedTriangle> = tris.iter().map(|&[a, b, c]| PreparedTriangle::new(a, b, c)).collect();
+    let bounds = tris.iter().fold(Aabb::EMPTY, |acc, t| acc.union(Aabb::from_points(t)));
+    let mut rays = primary_rays(&View::for_scene(name, &mesh));
+    rays.extend(random_rays(bounds.min, bounds.max, 20_000, 7));
+    let sample: Vec<Ray> = rays.into_iter().step_by(stride).collect();
+    let expected: Vec<Option<f32>> = sample.iter().map(|r| brute_force(&prepared, r)).collect();
+    for (label, config) in configs(scene_index, extras) {
+        let tree = build(&tris, &config).unwrap_or_else(|e| panic!("{name} {label}: {e}"));
+        validate(&tree, &tris).unwrap_or_else(|e| panic!("{name} {label}: {e}"));
+        for (ray, want) in sample.iter().zip(&expected) {
+            assert_eq!(trace(&tree, &prepared, ray), *want, "{name} {label}: ray {ray:?}");
+        }
+        let again = build(&tris, &config).unwrap();
+        assert!(again.nodes == tree.nodes && again.refs == tree.refs, "{name} {label}: the rebuild differs");
+    }
+}
+
+#[test]
+fn cornell_box() {
+    check_scene("cornell_box", 0, true, 1);
+}
+
+#[test]
+fn bunny() {
+    check_scene("bunny", 1, true, 211);
+}
+
+#[test]
+fn sponza() {
+    check_scene("sponza", 2, false, 211);
+}
+
+#[test]
+fn sibenik() {
+    check_scene("sibenik", 3, false, 211);
+}
+
+/// The sorted-events builder sorts once, the sweep at every node; the trees are the same.
+#[test]
+fn sorted_events_give_the_sweeps_tree() {
+    for name in ["bunny"] {
+        let tris = triangles(&load_scene(name).unwrap());
+        for candidates in [Candidates::Bounds, Candidates::Hybrid] {
+            let sweep = BuildConfig { method: SplitMethod::Sweep, candidates, ..Default::default() };
+            let events = BuildConfig { method: SplitMethod::SortedEvents, ..sweep };
+            let (a, b) = (build(&tris, &sweep).unwrap(), build(&tris, &events).unwrap());
+            assert!(a.nodes == b.nodes && a.refs == b.refs, "{name} {candidates:?}");
+        }
+    }
+}
+
+/// The presets are ordered as they promise on a real scene: HIGH's tree is the cheapest.
+#[test]
+fn presets_order_the_sah_cost() {
+    let tris = triangles(&load_scene("sponza").unwrap());
+    let cost = |q| {
+        let config = BuildConfig::preset(q);
+        let tree = build(&tris, &config).unwrap();
+        validate(&tree, &tris).unwrap();
+        tree.sah_cost(&BuildConfig::default())
+    };
+    let (low, medium, high) = (cost(BuildQuality::Low), cost(BuildQuality::Medium), cost(BuildQuality::High));
+    assert!(high <= medium && medium <= low, "SAH: low {low}, medium {medium}, high {high}");
+}
+
+/// The dragon (the large scene) with the fast presets: valid and deterministic.
+#[test]
+fn dragon_with_the_low_preset() {
+    let tris = triangles(&load_scene("dragon").unwrap());
+    let config = BuildConfig::preset(BuildQuality::Low);
+    let tree = build(&tris, &config).unwrap();
+    validate(&tree, &tris).unwrap();
+    let again = build(&tris, &config).unwrap();
+    assert!(again.nodes == tree.nodes && again.refs == tree.refs);
+}
+
+#[test]
+fn invalid_configurations_are_refused_naming_the_field() {
+    let tris = [[Vec3::ZERO, Vec3::X, Vec3::Y]];
+    let bad = BuildConfig { bin_exponent: 0, ..Default::default() };
+    let error = build(&tris, &bad).unwrap_err();
+    assert!(error.message.contains("bin_exponent"), "{}", error.message);
+}

@@ -1,0 +1,144 @@
+//! Shared helpers of the `tests/robust_*.rs` tests: meshes, scenes in either mode, a
+//! double-precision brute-force reference and Embree through its C API.
+
+// Each test crate that declares `mod robust_support;` uses part of this.
+#![allow(dead_code)]
+
+use glam::{DVec3, Vec3};
+use kdrt::{CommittedScene, Ray, Scene, TriangleMesh};
+
+/// `mesh` committed in default (`robust = false`) or robust mode.
+pub fn commit(mesh: &TriangleMesh, robust: bool) -> CommittedScene {
+    let mut scene = Scene::new();
+    scene.set_robust(robust);
+    scene.attach(mesh.clone());
+    scene.commit().expect("the scene builds")
+}
+
+/// A UV sphere of radius 1 around the origin: `segments` around, `segments / 2` rings, poles
+/// as fans; every vertex shared by index (closed).
+pub fn uv_sphere(segments: u32) -> TriangleMesh {
+    let rings = segments / 2;
+    let mut positions = vec![[0.0, 0.0, 1.0]];
+    for r in 1..rings {
+        let theta = std::f64::consts::PI * r as f64 / rings as f64;
+        for s in 0..segments {
+            let phi = std::f64::consts::TAU * s as f64 / segments as f64;
+            let p = [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()];
+            positions.push(p.map(|c| c as f32));
+        }
+    }
+    positions.push([0.0, 0.0, -1.0]);
+    let south = positions.len() as u32 - 1;
+    let at = |r: u32, s: u32| 1 + (r - 1) * segments + s % segments;
+    let mut indices = Vec::new();
+    for s in 0..segments {
+        indices.push([0, at(1, s), at(1, s + 1)]);
+        indices.push([south, at(rings - 1, s + 1), at(rings - 1, s)]);
+        for r in 1..rings - 1 {
+            indices.push([at(r, s), at(r + 1, s), at(r + 1, s + 1)]);
+            indices.push([at(r, s), at(r + 1, s + 1), at(r, s + 1)]);
+        }
+    }
+    TriangleMesh::new(positions, indices)
+}
+
+/// The cube `[-1, 1]^3` with each face cut into `n x n` squares of two triangles; vertices on
+/// shared edges are shared by index (closed).
+pub fn subdivided_cube(n: u32) -> TriangleMesh {
+    let mut ids = std::collections::HashMap::new();
+    let mut positions = Vec::new();
+    let mut vertex = |g: [u32; 3]| {
+        *ids.entry(g).or_insert_with(|| {
+            positions.push(g.map(|c| 2.0 * c as f32 / n as f32 - 1.0));
+            positions.len() as u32 - 1
+        })
+    };
+    let mut indices = Vec::new();
+    for axis in 0..3 {
+        for side in [0, n] {
+            for i in 0..n {
+                for j in 0..n {
+                    let g = |a: u32, b: u32| {
+                        let mut c = [0; 3];
+                        c[axis] = side;
+                        c[(axis + 1) % 3] = a;
+                        c[(axis + 2) % 3] = b;
+                        c
+                    };
+                    let [p00, p10, p01, p11] = [g(i, j), g(i + 1, j), g(i, j + 1), g(i + 1, j + 1)].map(&mut vertex);
+                    indices.push([p00, p10, p11]);
+                    indices.push([p00, p11, p01]);
+                }
+            }
+        }
+    }
+    TriangleMesh::new(positions, indices)
+}
+
+/// The valid triangles of `mesh` (indices in range, finite vertices) with their indices.
+pub fn triangles(mesh: &TriangleMesh) -> Vec<(u32, [Vec3; 3])> {
+    mesh.indices
+        .iter()
+        .enumerate()
+        .filter_map(|(i, tri)| {
+            let v = tri.map(|k| mesh.positions.get(k as usize).map(|&p| Vec3::from(p)));
+            let [Some(a), Some(b), Some(c)] = v else { return None };
+            [a, b, c].iter().all(|p| p.is_finite()).then_some((i as u32, [a, b, c]))
+        })
+        .collect()
+}
+
+/// The ray/triangle test in `f64` on the stored `f32` vertices (Möller-Trumbore, both faces,
+/// `tnear < t <= tfar`): the reference answer.
+pub fn hit_f64(o: DVec3, d: DVec3, tri: &[Vec3; 3], tnear: f64, tfar: f64) -> Option<f64> {
+    let [p0, p1, p2] = tri.map(|p| p.as_dvec3());
+    let (e1, e2) = (p1 - p0, p2 - p0);
+    let pvec = d.cross(e2);
+    let det = e1.dot(pvec);
+    if det == 0.0 || det.is_nan() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - p0;
+    let u = s.dot(pvec) * inv;
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    let t = e2.dot(q) * inv;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > tnear && t <= tfar).then_some(t)
+}
+
+/// The closest hit of `ray` among `tris` in `f64`: `(t, index into mesh)`.
+pub fn brute_force(tris: &[(u32, [Vec3; 3])], ray: &Ray) -> Option<(f64, u32)> {
+    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
+    let mut best: Option<(f64, u32)> = None;
+    for (prim, tri) in tris {
+        let tfar = best.map_or(ray.tfar as f64, |b| b.0);
+        if let Some(t) = hit_f64(o, d, tri, ray.tnear as f64, tfar) {
+            best = Some((t, *prim));
+        }
+    }
+    best
+}
+
+/// True when kdrt's answer `(t, prim)` matches the brute-force one: both miss, or both hit at
+/// distances within `1e-4` relative (a hit on another triangle at the same distance, a tie on a
+/// shared edge, agrees).
+pub fn agrees(kdrt: Option<(f32, u32)>, reference: Option<(f64, u32)>) -> bool {
+    match (kdrt, reference) {
+        (None, None) => true,
+        (Some((t, p)), Some((tr, pr))) => p == pr || (t as f64 - tr).abs() <= 1e-4 * tr.abs().max(1e-30),
+        _ => false,
+    }
+}
+
+/// A uniform direction (rejection sampling in the unit ball).
+pub fn random_direction(rng: &mut kdrt::workload::SplitMix64) -> Vec3 {
+    loop {
+        let v = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32());
+        let l = v.length_squared();
+        if l > 1e-4 && l <= 1.0 {
+            return v / l.sqrt();
+        }
+    }
+}

@@ -46,7 +46,7 @@ const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
 /// Environment variable holding a comma-separated list of scenes to benchmark instead.
 const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
 /// Environment variable naming the leaf-test path kdrt uses (`scalar`, `portable`, `sse4.2`,
-/// `avx2`, `avx512`; the device config key `isa=`); unset, the widest the CPU supports.
+/// `avx2`, `avx512`; the device config key `isa=`); unset, `Isa::best()`.
 const ISA_VARIABLE: &str = "KDRT_BENCH_ISA";
 /// Random rays per scene.
 const RANDOM_RAY_COUNT: usize = 262_144;
@@ -612,7 +612,7 @@ fn selected_scenes() -> Vec<String> {
     names
 }
 
-/// The leaf-test path: `KDRT_BENCH_ISA` when set, else the widest the CPU supports.
+/// The leaf-test path: `KDRT_BENCH_ISA` when set, else `Isa::best()`.
 fn bench_isa() -> Isa {
     std::env::var(ISA_VARIABLE).map_or_else(|_| Isa::best(), |name| name.parse().unwrap_or_else(|e| panic!("{e}")))
 }

@@ -101,12 +101,19 @@ fn hostile_vertices_and_rays_get_the_documented_answer_at_clean_speed() {
     }
 }
 
-/// Known failure (issue 5, left for the builder's owners): with a triangle of extent 1e38 the
-/// builder's surface areas overflow, the root stays one leaf of every triangle, and default
-/// mode's f32 cross product overflows (the huge triangle is never hit). Measured: default mode
-/// 6523 of 20000 rays wrong and 1039x slower. Run with `--ignored`.
+/// A triangle with vertices of 1e38 beside the bunny: the build stays as good as without it
+/// (the builder's areas are computed in f64, so they do not overflow) and no run is more than
+/// 2.5x slower. Robust mode hits the huge triangle wherever it should. Default mode's f32 test
+/// cannot: the normal `cross(e1, e2)` of edges near 1e38 overflows to infinity, so the fast path
+/// misses triangles with edges beyond about 1.8e19 (Embree drops vertices beyond 1.8e18 outright);
+/// its wrong answers are printed, not asserted.
+///
+/// Known failure, so ignored: robust mode misses it too (3827 of 20000 rays wrong), because the
+/// watertight test's f32 products overflow as well; it needs a scaled or f64 path for such
+/// triangles. The slowdown part passes (1.1x to 2.4x on a loaded machine; 1039x before the
+/// builder's areas moved to f64). Run with `--ignored --nocapture`.
 #[test]
-#[ignore = "known failure: builder SAH overflows at 1e38 extents; see docs/robustness.md"]
+#[ignore = "known failure: f32 intersection products overflow for edges near 1e38, in both modes"]
 fn vertices_of_1e38_are_traced() {
     let mesh = workload::load_scene("bunny").unwrap();
     let (min, max) = workload::mesh_bounds(&mesh).unwrap();
@@ -133,7 +140,9 @@ fn vertices_of_1e38_are_traced() {
         let (_, big_time) = best_of(5, || hits(&scene, &rays));
         let ratio = big_time.as_secs_f64() / clean_time.as_secs_f64();
         println!("robust {robust}: 1e38 triangle: {wrong} of {} rays wrong, {ratio:.2}x the clean time", rays.len());
-        assert!(wrong as f64 <= 1e-4 * rays.len() as f64, "{wrong} wrong");
+        if robust {
+            assert!(wrong as f64 <= 1e-4 * rays.len() as f64, "{wrong} wrong");
+        }
         assert!(ratio <= MAX_SLOWDOWN, "{ratio}");
     }
 }

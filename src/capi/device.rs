@@ -54,7 +54,7 @@ fn config_isa(config: &str) -> Result<Option<Isa>, String> {
 ///
 /// `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
 /// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
-/// forces the leaf-test path of the device's scenes (default: the widest the CPU supports;
+/// forces the leaf-test path of the device's scenes (default: the fastest the CPU supports;
 /// `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
 /// same answers); unknown keys are ignored. Returns NULL and sets the thread's global error
 /// (`kdrtGetDeviceError(NULL)`) to `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a

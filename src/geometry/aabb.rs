@@ -72,6 +72,17 @@ impl Aabb {
         2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
     }
 
+    /// Surface area in double precision: finite for any finite box, where the f32 area of a box
+    /// with sides near `f32::MAX` would overflow (so the builder's area ratios stay meaningful
+    /// for scenes with huge coordinates). 0 for an empty box.
+    pub fn surface_area_f64(&self) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let e = self.max.as_dvec3() - self.min.as_dvec3();
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+
     /// The axis (0, 1 or 2) along which the box is longest.
     pub fn longest_axis(&self) -> usize {
         let e = self.extent();

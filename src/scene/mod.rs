@@ -112,7 +112,7 @@ impl Scene {
         self.robust
     }
 
-    /// Selects the leaf-test path of the next commit (default [`Isa::best`], the widest this
+    /// Selects the leaf-test path of the next commit (default [`Isa::best`], the fastest this
     /// CPU supports). All paths give the same answers; [`Isa::Scalar`] is the unpacked
     /// reference. Fails with an invalid-argument error, changing nothing, when this CPU lacks
     /// `isa`.

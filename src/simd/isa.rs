@@ -1,6 +1,6 @@
 //! Which leaf test a committed scene runs: the instruction set, chosen at run time.
 //!
-//! [`Isa::best`] picks the widest path the CPU supports (`is_x86_feature_detected!`, cached by
+//! [`Isa::best`] picks the fastest path the CPU supports (`is_x86_feature_detected!`, cached by
 //! the standard library); [`Isa::from_name`] parses the names of the device config key
 //! `isa=...`, so tests and benchmarks can force a path, as Embree's `isa=` does.
 
@@ -75,10 +75,13 @@ impl Isa {
         Isa::ALL.into_iter().filter(|isa| isa.is_supported()).collect()
     }
 
-    /// The default path: the widest this CPU supports among SSE4.2, AVX2 and AVX-512, else
-    /// the portable one.
+    /// The default path: the fastest this CPU supports, in the order AVX2, SSE4.2, AVX-512, else
+    /// the portable one. AVX-512 comes last because the leaves hold about 3.4 triangles on the
+    /// shared scenes, so a group of 16 is mostly padding: measured single-thread (thread CPU
+    /// time, Xeon with AVX-512, 2026-12-12), AVX2 and SSE4.2 trace 4 to 10% faster than AVX-512
+    /// on sponza, sibenik, bunny and dragon, and 8 to 58% faster than [`Isa::Scalar`].
     pub fn best() -> Isa {
-        [Isa::Avx512, Isa::Avx2, Isa::Sse42].into_iter().find(|isa| isa.is_supported()).unwrap_or(Isa::Portable)
+        [Isa::Avx2, Isa::Sse42, Isa::Avx512].into_iter().find(|isa| isa.is_supported()).unwrap_or(Isa::Portable)
     }
 
     /// `self`, or an [`crate::ErrorKind::InvalidArgument`] error when this CPU lacks it.

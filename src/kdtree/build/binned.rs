@@ -81,7 +81,7 @@ pub fn find_split(
     }
     for axis in 0..3 {
         bin_axis(cell, boxes, axis, bin_count, &mut scratch.bins);
-        let area = cell.surface_area();
+        let area = cell.surface_area_f64();
         candidates(boxes.len(), &scratch.bins, |position, counts| {
             best.consider(cell, axis, position, area, counts, model)
         });

@@ -17,9 +17,9 @@ pub struct CostModel {
     empty_factor: f32,
     area_exponent: f32,
     /// Thinnest child allowed along the split axis (world units).
-    min_extent: f32,
+    min_extent: f64,
     /// Smallest child surface area allowed (world units).
-    min_area: f32,
+    min_area: f64,
 }
 
 impl CostModel {
@@ -39,8 +39,8 @@ impl CostModel {
     pub fn for_root(config: &BuildConfig, root: &Aabb) -> Self {
         let longest = root.extent().max_element();
         CostModel {
-            min_extent: config.min_cell_extent * longest,
-            min_area: config.min_cell_area * root.surface_area(),
+            min_extent: f64::from(config.min_cell_extent * longest),
+            min_area: f64::from(config.min_cell_area) * root.surface_area_f64(),
             ..CostModel::new(config)
         }
     }
@@ -48,7 +48,7 @@ impl CostModel {
     /// `area^p` of `cell`: the weight of the rays through it.
     #[inline]
     pub fn weight(&self, cell: &Aabb) -> f32 {
-        self.power(cell.surface_area())
+        self.power(cell.surface_area_f64() as f32)
     }
 
     /// `fraction^p`.
@@ -83,7 +83,7 @@ impl CostModel {
     /// True when a child cell of the given extent along the split axis and surface area is too
     /// small to create (criteria 2 and 3 of the paper).
     #[inline]
-    pub fn too_small(&self, extent: f32, area: f32) -> bool {
+    pub fn too_small(&self, extent: f64, area: f64) -> bool {
         extent < self.min_extent || area < self.min_area
     }
 }
@@ -98,10 +98,10 @@ impl KdTree {
             return 0.0;
         }
         let model = CostModel::new(config);
-        let root_area = self.bounds.surface_area() as f64;
+        let root_area = self.bounds.surface_area_f64();
         let fraction = |cell: &Aabb| -> f64 {
             if root_area > 0.0 && root_area.is_finite() {
-                (cell.surface_area() as f64 / root_area).powf(config.area_exponent as f64)
+                (cell.surface_area_f64() / root_area).powf(config.area_exponent as f64)
             } else {
                 1.0
             }

@@ -24,7 +24,7 @@ pub fn find_split(cell: &Aabb, boxes: &[Aabb], model: &CostModel, best: &mut Bes
             counts.right += usize::from(hi > position);
         }
     }
-    best.consider(cell, axis, position, cell.surface_area(), counts, model);
+    best.consider(cell, axis, position, cell.surface_area_f64(), counts, model);
 }
 
 #[cfg(test)]

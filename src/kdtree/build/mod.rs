@@ -99,7 +99,7 @@ impl Context<'_> {
 
     /// The weight `area^p` of the rays through `cell`, in f64 (costs of whole subtrees).
     fn weight(&self, cell: &Aabb) -> f64 {
-        (cell.surface_area() as f64).powf(self.config.area_exponent as f64)
+        cell.surface_area_f64().powf(self.config.area_exponent as f64)
     }
 }
 

@@ -91,7 +91,7 @@ pub fn evaluate(
     cell: &Aabb,
     axis: usize,
     position: f32,
-    parent_area: f32,
+    parent_area: f64,
     counts: Counts,
     model: &CostModel,
 ) -> Option<Split> {
@@ -100,16 +100,18 @@ pub fn evaluate(
     }
     let mut split = Split { axis, position, planar: PlanarSide::Left, cost: 0.0, n_left: 0, n_right: 0 };
     // Child areas without building the cells: the two other sides stay, this one is cut.
-    let extent = cell.extent();
+    // In f64, so that the areas of cells with huge coordinates do not overflow.
+    let extent = cell.max.as_dvec3() - cell.min.as_dvec3();
     let (b, c) = (extent[(axis + 1) % 3], extent[(axis + 2) % 3]);
-    let (left_side, right_side) = (position - cell.min[axis], cell.max[axis] - position);
+    let (min, max, at) = (f64::from(cell.min[axis]), f64::from(cell.max[axis]), f64::from(position));
+    let (left_side, right_side) = (at - min, max - at);
     let left_area = 2.0 * (b * c + left_side * (b + c));
     let right_area = 2.0 * (b * c + right_side * (b + c));
     if model.too_small(left_side, left_area) || model.too_small(right_side, right_area) {
         return None;
     }
-    let left_fraction = left_area / parent_area;
-    let right_fraction = right_area / parent_area;
+    let left_fraction = (left_area / parent_area) as f32;
+    let right_fraction = (right_area / parent_area) as f32;
     let left_is_smaller = left_fraction <= right_fraction;
     let smaller_count = if left_is_smaller { counts.left } else { counts.right };
     let to_smaller = !(counts.planar > 0 && smaller_count == 0);
@@ -158,7 +160,7 @@ impl Best {
 
     /// Evaluates the plane at `position` and takes it into account.
     #[inline]
-    pub fn consider(&mut self, cell: &Aabb, axis: usize, position: f32, area: f32, counts: Counts, model: &CostModel) {
+    pub fn consider(&mut self, cell: &Aabb, axis: usize, position: f32, area: f64, counts: Counts, model: &CostModel) {
         self.offer(evaluate(cell, axis, position, area, counts, model));
     }
 }
@@ -173,7 +175,7 @@ mod tests {
     fn planar_triangles_go_to_the_smaller_child_unless_that_empties_it() {
         let cell = Aabb::new(Vec3::ZERO, Vec3::splat(4.0));
         let model = CostModel::new(&BuildConfig::default());
-        let area = cell.surface_area();
+        let area = cell.surface_area_f64();
         let counts = Counts { left: 3, planar: 2, right: 5 };
         let s = evaluate(&cell, 0, 1.0, area, counts, &model).unwrap();
         assert_eq!((s.planar, s.n_left, s.n_right), (PlanarSide::Left, 5, 5));
@@ -188,7 +190,7 @@ mod tests {
         let cell = Aabb::new(Vec3::ZERO, Vec3::splat(4.0));
         let model = CostModel::new(&BuildConfig::default());
         let mut best = Best::new(4);
-        let area = cell.surface_area();
+        let area = cell.surface_area_f64();
         best.consider(&cell, 0, 0.5, area, Counts { left: 0, planar: 0, right: 4 }, &model);
         assert!(best.cheapest.is_some() && best.useful.is_none());
         best.consider(&cell, 1, 2.0, area, Counts { left: 2, planar: 0, right: 2 }, &model);

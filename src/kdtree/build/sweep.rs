@@ -61,7 +61,7 @@ pub(super) fn sweep_sorted<T>(
     model: &CostModel,
     best: &mut Best,
 ) {
-    let parent_area = cell.surface_area();
+    let parent_area = cell.surface_area_f64();
     let (mut n_left, mut n_right) = (0usize, n);
     let mut i = 0;
     while i < events.len() {
@@ -82,7 +82,7 @@ pub(super) fn sweep_sorted<T>(
 /// True when `cell` can be split at all (a positive, finite surface area).
 #[inline]
 pub(super) fn splittable(cell: &Aabb) -> bool {
-    let area = cell.surface_area();
+    let area = cell.surface_area_f64();
     area.is_finite() && area > 0.0
 }
 

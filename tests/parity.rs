@@ -18,9 +18,11 @@
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::{SystemTime, UNIX_EPOCH};
 
+mod common;
+
+use common::{Backend, CProgram, Executable};
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
 use kdrt::{Hit, Ray, Scene, TriangleMesh};
 
@@ -33,14 +35,8 @@ const MIN_AGREEMENT_PERCENT: f64 = 99.99;
 
 /// The C harness, relative to the crate root.
 const HARNESS_SOURCE: &str = "tests/c/parity.c";
-/// Optimisation level of the harness (it traces millions of rays through Embree).
-const HARNESS_OPT_LEVEL: u32 = 2;
 /// The C standard the harness is written in.
-const HARNESS_C_STANDARD: &str = "-std=c11";
-/// The static library Cargo builds next to the test executables.
-const STATIC_LIBRARY: &str = "libkdrt.a";
-/// What the harness links besides kdrt: Embree, and what Rust's standard library needs.
-const SYSTEM_LIBRARIES: [&str; 4] = ["-lembree3", "-lpthread", "-ldl", "-lm"];
+const HARNESS_C_STANDARD: &str = "c11";
 
 /// First bytes of the mesh file (format in `parity.c`).
 const MESH_MAGIC: &[u8; 8] = b"KDRTMSH1";
@@ -136,69 +132,6 @@ fn fresh_dir(label: &str) -> PathBuf {
 
 // ---- the C harness ---------------------------------------------------------------------------
 
-/// The target triple of the machine running the test (the harness is built for it).
-fn host_triple() -> String {
-    match std::env::consts::OS {
-        "linux" => format!("{}-unknown-linux-gnu", std::env::consts::ARCH),
-        "macos" => format!("{}-apple-darwin", std::env::consts::ARCH),
-        os => panic!("the parity test does not know the C target of {os}"),
-    }
-}
-
-/// The newest `libkdrt.a` Cargo built for this profile. The test executable is
-/// `target/<profile>/deps/NAME-HASH`; `cargo test` leaves the library in that `deps/` folder
-/// (as `libkdrt.a` or `libkdrt-HASH.a`, depending on the crate types), `cargo build` also copies
-/// it up to `target/<profile>/libkdrt.a`. The newest is the one built from the current sources.
-fn static_library() -> PathBuf {
-    let exe = std::env::current_exe().expect("the test knows its own path");
-    let deps = exe.parent().expect("tests run from target/<profile>/deps");
-    let profile_dir = deps.parent().expect("tests run from target/<profile>/deps");
-    let (stem, extension) = STATIC_LIBRARY.rsplit_once('.').expect("a library file name");
-    let is_static_library = |path: &PathBuf| {
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-        name == STATIC_LIBRARY || (name.starts_with(&format!("{stem}-")) && name.ends_with(&format!(".{extension}")))
-    };
-    let in_deps = fs::read_dir(deps).into_iter().flatten().flatten().map(|entry| entry.path());
-    let modified = |path: &PathBuf| fs::metadata(path).and_then(|m| m.modified()).ok();
-    std::iter::once(profile_dir.join(STATIC_LIBRARY))
-        .chain(in_deps.filter(is_static_library))
-        .filter(|path| path.is_file())
-        .max_by_key(modified)
-        .unwrap_or_else(|| panic!("no {STATIC_LIBRARY} in {} or its deps/", profile_dir.display()))
-}
-
-/// Compiles and links the harness into `dir`; returns the executable's path.
-///
-/// `cc` is used outside a build script, so target, host and optimisation level are given
-/// explicitly and no Cargo metadata is printed.
-fn compile_harness(dir: &Path) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let exe = dir.join("parity");
-    let triple = host_triple();
-    let compiler = cc::Build::new()
-        .target(&triple)
-        .host(&triple)
-        .opt_level(HARNESS_OPT_LEVEL)
-        .debug(false)
-        .cargo_metadata(false)
-        .emit_rerun_if_env_changed(false)
-        .warnings(true)
-        .flag(HARNESS_C_STANDARD)
-        .include(root.join("include"))
-        .include(root.join("tests").join("c"))
-        .get_compiler();
-    let mut command = compiler.to_command();
-    command.arg(root.join(HARNESS_SOURCE)).arg("-o").arg(&exe);
-    command.arg(static_library()).args(SYSTEM_LIBRARIES);
-    let output = command.output().unwrap_or_else(|e| panic!("cannot run the C compiler: {e}"));
-    assert!(
-        output.status.success(),
-        "compiling {HARNESS_SOURCE} failed:\n{command:?}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    exe
-}
-
 /// One `PARITY` line of the harness: the counters of one scene and ray kind.
 #[derive(Debug)]
 struct Row {
@@ -270,19 +203,20 @@ const QUALITIES: [(&str, &[&str]); 3] = [
 
 /// Writes the workload of `name` to a fresh folder and runs the harness on it at `quality`,
 /// labelling its output `name/quality`. The folder is removed when the scene passes.
-fn run_scene(harness: &Path, name: &str, quality: &str) -> Report {
+fn run_scene(harness: &Executable, name: &str, quality: &str) -> Report {
     let workload = workload(name);
     let label = format!("{name}/{quality}");
     let dir = fresh_dir(&format!("{name}-{quality}"));
     let (mesh_path, rays_path) = (dir.join("mesh.bin"), dir.join("rays.bin"));
     write_mesh(&mesh_path, &workload.mesh).unwrap_or_else(|e| panic!("{}: {e}", mesh_path.display()));
     write_rays(&rays_path, &workload.rays).unwrap_or_else(|e| panic!("{}: {e}", rays_path.display()));
-    let output = Command::new(harness)
-        .args([std::ffi::OsStr::new(&label), mesh_path.as_os_str(), rays_path.as_os_str(), quality.as_ref()])
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {}: {e}", harness.display()));
-    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let output = harness.run_with_args(&[
+        std::ffi::OsStr::new(&label),
+        mesh_path.as_os_str(),
+        rays_path.as_os_str(),
+        quality.as_ref(),
+    ]);
+    let (stdout, stderr) = (output.stdout, output.stderr);
     let rows: Vec<Row> = stdout.lines().filter_map(Row::parse).collect();
     let harness_passed = output.status.success();
     if harness_passed {
@@ -331,14 +265,14 @@ fn print_table(rows: &[&Row]) {
 
 #[test]
 fn kdrt_agrees_with_embree_ray_by_ray_on_every_scene() {
-    let build_dir = fresh_dir("harness");
-    let harness = compile_harness(&build_dir);
+    let harness =
+        CProgram::new(HARNESS_SOURCE, Backend::KdrtAndEmbree).c_standard(HARNESS_C_STANDARD).optimised().build();
     let reports: Vec<(String, Report)> = QUALITIES
         .iter()
         .flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality)))
         .map(|(name, quality)| (format!("{name}/{quality}"), run_scene(&harness, name, quality)))
         .collect();
-    fs::remove_dir_all(&build_dir).ok();
+    harness.remove();
 
     print_table(&reports.iter().flat_map(|(_, report)| &report.rows).collect::<Vec<_>>());
     println!("{TIMING_PREFIX} scene engine build-s primary-s shadow-s diffuse-s random-s");

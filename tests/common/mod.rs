@@ -37,6 +37,9 @@ pub enum Backend {
     /// is compiled with `-DKDRT_TEST_AGAINST_EMBREE` and linked with
     /// `-lembree3`. Fails, never skips, when Embree is not installed.
     Embree,
+    /// Both, side by side (the parity harness): `include/kdrt.h`, Embree's own header,
+    /// `libkdrt.a` and `-lembree3`.
+    KdrtAndEmbree,
 }
 
 impl Backend {
@@ -44,6 +47,7 @@ impl Backend {
         match self {
             Backend::Kdrt => "kdrt",
             Backend::Embree => "embree",
+            Backend::KdrtAndEmbree => "kdrt-embree",
         }
     }
 }
@@ -55,6 +59,8 @@ pub struct CProgram {
     source: PathBuf,
     backend: Backend,
     cpp: bool,
+    opt_level: u32,
+    c_standard: &'static str,
 }
 
 /// A built program, in its own directory.
@@ -79,7 +85,19 @@ impl CProgram {
         let source = crate_root().join(source);
         assert!(source.is_file(), "no C source at {}", source.display());
         let cpp = source.extension().is_some_and(|e| e == "cpp");
-        CProgram { source, backend, cpp }
+        CProgram { source, backend, cpp, opt_level: 0, c_standard: "c99" }
+    }
+
+    /// Compiles with `-O2` (for programs that trace millions of rays).
+    pub fn optimised(mut self) -> CProgram {
+        self.opt_level = 2;
+        self
+    }
+
+    /// Compiles C sources as `standard` (e.g. `"c11"`) instead of C99.
+    pub fn c_standard(mut self, standard: &'static str) -> CProgram {
+        self.c_standard = standard;
+        self
     }
 
     /// Compiles and links the program. Panics with the compiler's or the
@@ -96,14 +114,12 @@ impl CProgram {
 
         let mut link = self.compiler().to_command();
         link.arg(&object).arg("-o").arg(&path);
-        match self.backend {
-            Backend::Kdrt => {
-                link.arg(kdrt_static_library());
-                link.args(RUST_STATICLIB_DEPENDENCIES);
-            }
-            Backend::Embree => {
-                link.args(["-lembree3", "-lm"]);
-            }
+        if self.backend != Backend::Embree {
+            link.arg(kdrt_static_library());
+            link.args(RUST_STATICLIB_DEPENDENCIES);
+        }
+        if self.backend != Backend::Kdrt {
+            link.args(["-lembree3", "-lm"]);
         }
         self.run_tool("linking", link);
         Executable { path, dir }
@@ -115,18 +131,18 @@ impl CProgram {
         build
             .target(&host)
             .host(&host)
-            .opt_level(0)
+            .opt_level(self.opt_level)
             .debug(true)
             .cargo_metadata(false)
             .cargo_warnings(false)
             .emit_rerun_if_env_changed(false)
             .cpp(self.cpp)
-            .std(if self.cpp { "c++11" } else { "c99" })
+            .std(if self.cpp { "c++11" } else { self.c_standard })
             .warnings(true)
             .extra_warnings(true)
             .warnings_into_errors(true);
         match self.backend {
-            Backend::Kdrt => {
+            Backend::Kdrt | Backend::KdrtAndEmbree => {
                 build.include(crate_root().join("include"));
             }
             Backend::Embree => {
@@ -144,7 +160,9 @@ impl CProgram {
         if !output.status.success() {
             let hint = match self.backend {
                 Backend::Kdrt => "kdrt's header is include/kdrt.h and its library target/<profile>/libkdrt.a",
-                Backend::Embree => "these tests need Embree 3 (Debian: apt-get install libembree-dev)",
+                Backend::Embree | Backend::KdrtAndEmbree => {
+                    "these tests need Embree 3 (Debian: apt-get install libembree-dev)"
+                }
             };
             panic!(
                 "{what} {} failed ({}); {hint}\n--- command\n{shown}\n--- stderr\n{}--- stdout\n{}",
@@ -160,8 +178,14 @@ impl CProgram {
 impl Executable {
     /// Runs the program, killing it after [`RUN_TIMEOUT`].
     pub fn run(&self) -> RunOutput {
+        self.run_with_args(&[])
+    }
+
+    /// Runs the program with `args`, killing it after [`RUN_TIMEOUT`].
+    pub fn run_with_args(&self, args: &[&std::ffi::OsStr]) -> RunOutput {
         let command = self.path.display().to_string();
         let mut child = Command::new(&self.path)
+            .args(args)
             .current_dir(&self.dir)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())

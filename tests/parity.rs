@@ -24,7 +24,7 @@ mod common;
 
 use common::{Backend, CProgram, Executable};
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
-use kdrt::{Hit, Ray, Scene, TriangleMesh};
+use kdrt::{Hit, Isa, Ray, Scene, TriangleMesh};
 
 /// Every scene is checked on at least this many rays, all kinds together.
 const MIN_RAYS_PER_SCENE: usize = 1_000_000;
@@ -201,12 +201,19 @@ const QUALITIES: [(&str, &[&str]); 3] = [
     ("high", &["cornell_box", "bunny", "sponza", "sibenik"]),
 ];
 
+/// The leaf-test paths forced through kdrt's device configuration (`isa=NAME`; the runs above
+/// use the CPU's default); each is checked at medium quality on [`FORCED_ISA_SCENES`]. A path
+/// the CPU lacks is skipped with a note, since the device refuses it.
+const FORCED_ISAS: [&str; 5] = ["scalar", "portable", "sse4.2", "avx2", "avx512"];
+/// The scenes each forced path is checked on.
+const FORCED_ISA_SCENES: [&str; 2] = ["cornell_box", "sponza"];
+
 /// Writes the workload of `name` to a fresh folder and runs the harness on it at `quality`,
 /// labelling its output `name/quality`. The folder is removed when the scene passes.
-fn run_scene(harness: &Executable, name: &str, quality: &str) -> Report {
+fn run_scene(harness: &Executable, name: &str, quality: &str, config: &str) -> Report {
     let workload = workload(name);
-    let label = format!("{name}/{quality}");
-    let dir = fresh_dir(&format!("{name}-{quality}"));
+    let label = if config.is_empty() { format!("{name}/{quality}") } else { format!("{name}/{quality}/{config}") };
+    let dir = fresh_dir(&label.replace('/', "-"));
     let (mesh_path, rays_path) = (dir.join("mesh.bin"), dir.join("rays.bin"));
     write_mesh(&mesh_path, &workload.mesh).unwrap_or_else(|e| panic!("{}: {e}", mesh_path.display()));
     write_rays(&rays_path, &workload.rays).unwrap_or_else(|e| panic!("{}: {e}", rays_path.display()));
@@ -215,6 +222,7 @@ fn run_scene(harness: &Executable, name: &str, quality: &str) -> Report {
         mesh_path.as_os_str(),
         rays_path.as_os_str(),
         quality.as_ref(),
+        config.as_ref(),
     ]);
     let (stdout, stderr) = (output.stdout, output.stderr);
     let rows: Vec<Row> = stdout.lines().filter_map(Row::parse).collect();
@@ -267,10 +275,27 @@ fn print_table(rows: &[&Row]) {
 fn kdrt_agrees_with_embree_ray_by_ray_on_every_scene() {
     let harness =
         CProgram::new(HARNESS_SOURCE, Backend::KdrtAndEmbree).c_standard(HARNESS_C_STANDARD).optimised().build();
-    let reports: Vec<(String, Report)> = QUALITIES
+    let by_quality =
+        QUALITIES.iter().flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality, "")));
+    let forced_isas: Vec<String> = FORCED_ISAS
         .iter()
-        .flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality)))
-        .map(|(name, quality)| (format!("{name}/{quality}"), run_scene(&harness, name, quality)))
+        .filter(|name| {
+            let supported = Isa::from_name(name).is_some_and(Isa::is_supported);
+            if !supported {
+                println!("note: this CPU lacks the {name} path; parity with it forced is not checked");
+            }
+            supported
+        })
+        .map(|name| format!("isa={name}"))
+        .collect();
+    let by_isa = forced_isas
+        .iter()
+        .flat_map(|config| FORCED_ISA_SCENES.iter().map(move |&name| (name, "medium", config.as_str())));
+    let reports: Vec<(String, Report)> = by_quality
+        .chain(by_isa)
+        .map(|(name, quality, config)| {
+            (format!("{name}/{quality} {config}"), run_scene(&harness, name, quality, config))
+        })
         .collect();
     harness.remove();
 

@@ -102,6 +102,10 @@
 /* The build quality both engines build at (0 low, 1 medium, 2 high: the values of both APIs'
  * enums), from the optional fourth argument. */
 static int build_quality = 1;
+
+/* The configuration string of kdrt's device (e.g. "isa=scalar" to force a leaf-test path);
+ * the optional fifth argument. Embree's device always gets the default. */
+static const char* kdrt_config = NULL;
 static const char* const QUALITY_NAMES[] = {"low", "medium", "high"};
 
 /* ---- data ------------------------------------------------------------------------------- */
@@ -226,14 +230,14 @@ static int read_rays(const char* path, RaySet* set) {
 /* ---- the two engines -------------------------------------------------------------------- */
 
 /*
- * DEFINE_ENGINE(NAME, fn, TY) defines `int NAME(const Mesh*, const RaySet*, Outcome* out[],
+ * DEFINE_ENGINE(NAME, fn, TY, CONFIG) defines `int NAME(const Mesh*, const RaySet*, Outcome* out[],
  * Timing*)`, which builds the mesh as a triangle geometry with shared buffers in a new device
  * and scene of the API whose functions start with `fn` and types with `TY` (rtc/RTC or
  * kdrt/KDRT), traces every ray, and stores one Outcome per ray in out[kind][i]. One body serves
  * both APIs: their types are distinct but have the same shape, and the harness must call each
  * exactly the same way. Returns 0, or -1 after printing the device error.
  */
-#define DEFINE_ENGINE(NAME, fn, TY)                                                             \
+#define DEFINE_ENGINE(NAME, fn, TY, CONFIG)                                                     \
   static int NAME##_check(TY##Device device, const char* step) {                               \
     int error = (int)fn##GetDeviceError(device);                                                \
     if (error != (int)TY##_ERROR_NONE) {                                                        \
@@ -292,7 +296,7 @@ static int read_rays(const char* path, RaySet* set) {
   }                                                                                             \
                                                                                                 \
   static int NAME(const Mesh* mesh, const RaySet* set, Outcome* out[KIND_COUNT], Timing* time) { \
-    TY##Device device = fn##NewDevice(NULL);                                                    \
+    TY##Device device = fn##NewDevice(CONFIG);                                                  \
     if (!device) {                                                                              \
       fprintf(stderr, "parity: %s: cannot create a device\n", #fn);                             \
       return -1;                                                                                \
@@ -314,8 +318,8 @@ static int read_rays(const char* path, RaySet* set) {
     return status;                                                                              \
   }
 
-DEFINE_ENGINE(run_embree, rtc, RTC)
-DEFINE_ENGINE(run_kdrt, kdrt, KDRT)
+DEFINE_ENGINE(run_embree, rtc, RTC, NULL)
+DEFINE_ENGINE(run_kdrt, kdrt, KDRT, kdrt_config)
 
 /* ---- the double-precision checker ------------------------------------------------------- */
 
@@ -583,13 +587,14 @@ static int compare_and_report(const char* scene, const Mesh* mesh, const RaySet*
 }
 
 int main(int argc, char** argv) {
-  if (argc == 5) {
+  if (argc == 6) kdrt_config = argv[5];
+  if (argc >= 5) {
     build_quality = -1;
     for (int q = 0; q < 3; ++q)
       if (strcmp(argv[4], QUALITY_NAMES[q]) == 0) build_quality = q;
   }
-  if ((argc != 4 && argc != 5) || build_quality < 0) {
-    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high]\n", argv[0]);
+  if (argc < 4 || argc > 6 || build_quality < 0) {
+    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high [KDRT_CONFIG]]\n", argv[0]);
     return EXIT_ERROR;
   }
   const char* scene = argv[1];

@@ -83,7 +83,7 @@ pub fn bin_sweep() -> Result<Vec<(u32, NamedConfig)>, String> {
         .collect())
 }
 
-/// The ratios tt/tx the calibration family spans, around the paper's 1.4375.
+/// The ratios tt/tx the calibration family spans: the paper's 1.4375 up to the SIMD default 8.
 const CALIBRATION_RATIOS: [f32; 8] = [0.25, 0.5, 1.0, 1.4375, 2.0, 3.0, 5.0, 8.0];
 /// The empty-space bonuses of the calibration family (the paper's 0.2 among them).
 const CALIBRATION_BONUSES: [f32; 3] = [0.0, 0.2, 0.6];

@@ -7,9 +7,18 @@ use crate::Error;
 /// holds at most one entry per level.
 pub const MAX_DEPTH_LIMIT: u32 = 64;
 
-/// Default `tt / tx`: the reference paper measured tt = 70.91 and tx = 49.33 cycles (section
-/// 3.2, "Image 1"), a ratio of 1.4375. A fast leaf test makes traversal relatively dearer.
-pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
+/// `tt / tx` the reference paper measured for its scalar test: tt = 70.91 and tx = 49.33 cycles
+/// (section 3.2, "Image 1"), a ratio of 1.4375. kdrt's scalar leaf test calibrates near 0.9.
+pub const PAPER_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
+
+/// Default `tt / tx`, for kdrt's SIMD leaf test (the default leaf path). One ray against a
+/// group of 4 to 16 triangles costs little more than against one, so a triangle test is cheap
+/// next to a traversal step and bigger leaves pay, as the paper predicts for its 1:4 test
+/// (section 3.3). Measured on sponza, sibenik and bunny with the AVX2 path (2026-12-12, every
+/// preset, ratios 1.4375, 4, 8 and 16): 8 builds about twice as fast as 1.4375 with a quarter
+/// of the nodes, traces diffuse rays 15-25% faster and primary rays as fast or up to 25% faster;
+/// 16 loses primary speed on sponza. `kdrt calibrate` measures the ratio of a machine.
+pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 8.0;
 
 /// Default reduction of the split cost for splits that cut off an empty cell: the paper found
 /// that 20% less cost gives about 5% overall improvement (section 3.2, criterion 4).

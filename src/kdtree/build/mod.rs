@@ -25,7 +25,7 @@ pub use clip::clipped_bounds;
 pub use config::{
     BIN_EXPONENT_RANGE, BuildConfig, BuildQuality, Candidates, DEFAULT_AREA_EXPONENT, DEFAULT_BIN_EXPONENT,
     DEFAULT_EMPTY_BONUS, DEFAULT_HYBRID_THRESHOLD, DEFAULT_TRAVERSAL_OVER_INTERSECTION, MAX_AREA_EXPONENT,
-    MAX_DEPTH_LIMIT, SplitMethod,
+    MAX_DEPTH_LIMIT, PAPER_TRAVERSAL_OVER_INTERSECTION, SplitMethod,
 };
 pub use cost::CostModel;
 pub use split::{Best, Counts, PlanarSide, Side, Split};

@@ -78,7 +78,7 @@ static void presets(void)
     CHECK_EQ_U(low.builder, KDRT_BUILDER_BINNED, "LOW is the binned builder");
     CHECK_EQ_U(high.builder, KDRT_BUILDER_SORTED_EVENTS, "HIGH is the exact sweep over sorted events");
     CHECK_EQ_U(high.candidates, KDRT_CANDIDATES_PERFECT, "with perfect splits");
-    CHECK_NEAR(low.traversal_over_intersection, 1.4375, 0.0, "presets use the paper's tt/tx");
+    CHECK_NEAR(low.traversal_over_intersection, 8.0, 0.0, "presets use the SIMD leaf test's tt/tx (8)");
     CHECK_NEAR(medium.empty_bonus, 0.2, 1e-7, "and its 20% empty bonus");
     CHECK(low.bin_exponent >= 1 && low.bin_exponent <= 12, "LOW's bin exponent is in range");
 

@@ -72,6 +72,15 @@ impl Aabb {
         2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
     }
 
+    /// The two halves of the box on either side of the plane `axis = position` (a kd-tree
+    /// node's child cells).
+    pub fn split_at(&self, axis: usize, position: f32) -> (Aabb, Aabb) {
+        let (mut below, mut above) = (*self, *self);
+        below.max[axis] = position;
+        above.min[axis] = position;
+        (below, above)
+    }
+
     /// Surface area in double precision: finite for any finite box, where the f32 area of a box
     /// with sides near `f32::MAX` would overflow (so the builder's area ratios stay meaningful
     /// for scenes with huge coordinates). 0 for an empty box.

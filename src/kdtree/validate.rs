@@ -48,9 +48,7 @@ fn check_structure(tree: &KdTree, triangle_count: usize) -> Result<(), String> {
         if child <= index || child + 1 >= tree.nodes.len() {
             return Err(format!("node {index} has children at {child}, out of order or range"));
         }
-        let (mut left, mut right) = (cell, cell);
-        left.max[axis] = split;
-        right.min[axis] = split;
+        let (left, right) = cell.split_at(axis, split);
         pending.push((child, left, depth + 1));
         pending.push((child + 1, right, depth + 1));
     }
@@ -77,9 +75,7 @@ fn check_coverage(tree: &KdTree, index: u32, tri: &[Vec3; 3]) -> Result<(), Stri
             continue;
         }
         let (axis, split, child) = (node.axis(), node.split(), node.first_child());
-        let (mut left, mut right) = (cell, cell);
-        left.max[axis] = split;
-        right.min[axis] = split;
+        let (left, right) = cell.split_at(axis, split);
         pending.push((child, left));
         pending.push((child + 1, right));
     }

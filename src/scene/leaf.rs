@@ -4,7 +4,7 @@
 //! the IDs to report and the geometry mask, so that a leaf's triangles are contiguous in memory
 //! and the test reads nothing else. 48 bytes a reference.
 
-use crate::geometry::{PreparedTriangle, Ray};
+use crate::geometry::{PreparedTriangle, Ray, TriangleHit};
 use crate::kdtree::Leaves;
 use glam::Vec3;
 
@@ -42,25 +42,45 @@ pub struct TriangleLeaves<'a> {
     pub hit: Option<LeafHit>,
 }
 
+/// The closest-hit loop every scalar leaf test shares: runs `test` on references
+/// `first .. first + count` (it returns the hit of reference `i` over `(ray.tnear, tfar]`),
+/// skips triangles whose mask misses the ray's, and lowers `*tfar` to and records each nearer
+/// hit in `hit`. With `ANY_HIT`, returns at the first hit. True when anything was hit.
+#[inline(always)]
+pub fn closest_in_leaf<const ANY_HIT: bool>(
+    triangles: &[LeafTriangle],
+    first: usize,
+    count: usize,
+    ray: &Ray,
+    tfar: &mut f32,
+    hit: &mut Option<LeafHit>,
+    mut test: impl FnMut(usize, f32) -> Option<TriangleHit>,
+) -> bool {
+    let mut found = false;
+    for (offset, tri) in triangles[first..first + count].iter().enumerate() {
+        let Some(h) = test(first + offset, *tfar) else {
+            continue;
+        };
+        if tri.mask & ray.mask == 0 {
+            continue;
+        }
+        *tfar = h.t;
+        *hit = Some(LeafHit { reference: first + offset, t: h.t, u: h.u, v: h.v });
+        found = true;
+        if ANY_HIT {
+            return true;
+        }
+    }
+    found
+}
+
 impl Leaves for TriangleLeaves<'_> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
-        let mut found = false;
-        let origin: Vec3 = ray.origin;
-        for (offset, tri) in self.triangles[first..first + count].iter().enumerate() {
-            let Some(h) = tri.triangle.intersect(origin, ray.direction, ray.tnear, *tfar) else {
-                continue;
-            };
-            if tri.mask & ray.mask == 0 {
-                continue;
-            }
-            *tfar = h.t;
-            self.hit = Some(LeafHit { reference: first + offset, t: h.t, u: h.u, v: h.v });
-            found = true;
-            if ANY_HIT {
-                return true;
-            }
-        }
-        found
+        let triangles = self.triangles;
+        let (origin, direction): (Vec3, Vec3) = (ray.origin, ray.direction);
+        closest_in_leaf::<ANY_HIT>(triangles, first, count, ray, tfar, &mut self.hit, |i, tfar| {
+            triangles[i].triangle.intersect(origin, direction, ray.tnear, tfar)
+        })
     }
 }

@@ -10,7 +10,7 @@ pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use leaf::{LeafHit, LeafTriangle, TriangleLeaves};
 pub use watertight_leaves::WatertightLeaves;
 
-use crate::kdtree::BuildConfig;
+use crate::kdtree::{BuildConfig, BuildQuality};
 use crate::simd::Isa;
 use crate::{Error, TriangleMesh};
 use std::sync::Arc;
@@ -37,7 +37,7 @@ impl SceneGeometry {
 ///
 /// IDs are assigned from 0 upward, the lowest free one first, so an ID freed by
 /// [`Scene::detach`] is reused (Embree's rule).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Scene {
     geometries: IdTable<SceneGeometry>,
     config: BuildConfig,
@@ -46,8 +46,20 @@ pub struct Scene {
     isa: Option<Isa>,
 }
 
+impl Default for Scene {
+    /// An empty scene built with the [`BuildQuality::Medium`] preset, as a C scene is.
+    fn default() -> Self {
+        Scene {
+            geometries: IdTable::default(),
+            config: BuildConfig::preset(BuildQuality::Medium),
+            robust: false,
+            isa: None,
+        }
+    }
+}
+
 impl Scene {
-    /// An empty scene with the default build configuration.
+    /// An empty scene with the [`BuildQuality::Medium`] preset (Embree's default quality).
     pub fn new() -> Self {
         Self::default()
     }

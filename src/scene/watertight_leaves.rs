@@ -6,7 +6,7 @@
 //! scenes keep a copy of the three vertices of every reference, in leaf order (36 more bytes a
 //! reference). IDs and masks still come from the default leaf data.
 
-use super::leaf::{LeafHit, LeafTriangle};
+use super::leaf::{LeafHit, LeafTriangle, closest_in_leaf};
 use crate::geometry::{Ray, WatertightRay};
 use crate::kdtree::Leaves;
 use glam::Vec3;
@@ -35,22 +35,10 @@ impl<'a> WatertightLeaves<'a> {
 impl Leaves for WatertightLeaves<'_> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
-        let mut found = false;
-        let range = first..first + count;
-        for (offset, (tri, p)) in self.triangles[range.clone()].iter().zip(&self.vertices[range]).enumerate() {
-            let Some(h) = self.ray.intersect(p[0], p[1], p[2], ray.tnear, *tfar) else {
-                continue;
-            };
-            if tri.mask & ray.mask == 0 {
-                continue;
-            }
-            *tfar = h.t;
-            self.hit = Some(LeafHit { reference: first + offset, t: h.t, u: h.u, v: h.v });
-            found = true;
-            if ANY_HIT {
-                return true;
-            }
-        }
-        found
+        let (vertices, prepared) = (self.vertices, &self.ray);
+        closest_in_leaf::<ANY_HIT>(self.triangles, first, count, ray, tfar, &mut self.hit, |i, tfar| {
+            let [p0, p1, p2] = vertices[i];
+            prepared.intersect(p0, p1, p2, ray.tnear, tfar)
+        })
     }
 }

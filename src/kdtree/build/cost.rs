@@ -116,9 +116,7 @@ impl KdTree {
             }
             total += fraction(&cell) * model.traversal() as f64;
             let (axis, split, child) = (node.axis(), node.split(), node.first_child());
-            let (mut left, mut right) = (cell, cell);
-            left.max[axis] = split;
-            right.min[axis] = split;
+            let (left, right) = cell.split_at(axis, split);
             pending.push((child, left));
             pending.push((child + 1, right));
         }

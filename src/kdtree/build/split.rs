@@ -63,11 +63,7 @@ impl Split {
 
     /// The two child cells of `cell`.
     pub fn cells(&self, cell: &Aabb) -> (Aabb, Aabb) {
-        let mut left = *cell;
-        let mut right = *cell;
-        left.max[self.axis] = self.position;
-        right.min[self.axis] = self.position;
-        (left, right)
+        cell.split_at(self.axis, self.position)
     }
 }
 

@@ -1,7 +1,11 @@
-//! Geometry IDs: a table of slots where the lowest free slot is taken first, so IDs start at
-//! 0 and an ID freed by a detach is reused (Embree's rule).
+//! Geometry IDs: the lowest free ID is taken first, so IDs start at 0 and an ID freed by a
+//! detach is reused (Embree's rule).
+//!
+//! The table is sparse (an ordered map), so a user attaching at ID 4,000,000,000 costs one
+//! entry, not a slot for every smaller ID.
 
 use crate::Error;
+use std::collections::BTreeMap;
 
 /// The ID no geometry can have (Embree's `RTC_INVALID_GEOMETRY_ID`).
 pub const INVALID_GEOMETRY_ID: u32 = u32::MAX;
@@ -9,24 +13,24 @@ pub const INVALID_GEOMETRY_ID: u32 = u32::MAX;
 /// Values by ID.
 #[derive(Clone, Debug)]
 pub struct IdTable<T> {
-    slots: Vec<Option<T>>,
+    entries: BTreeMap<u32, T>,
 }
 
 impl<T> Default for IdTable<T> {
     fn default() -> Self {
-        IdTable { slots: Vec::new() }
+        IdTable { entries: BTreeMap::new() }
     }
 }
 
 impl<T> IdTable<T> {
-    /// Stores `value` at the lowest free ID and returns it.
+    /// Stores `value` at the lowest free ID and returns it. (All 2^32 - 1 IDs cannot be taken:
+    /// memory runs out long before.)
     pub fn insert(&mut self, value: T) -> u32 {
-        let id = self.slots.iter().position(Option::is_none).unwrap_or(self.slots.len());
-        if id == self.slots.len() {
-            self.slots.push(None);
-        }
-        self.slots[id] = Some(value);
-        id as u32
+        // Keys come in order: the first that differs from its rank is the lowest gap.
+        let gap = self.entries.keys().zip(0u32..).find(|&(&id, rank)| id != rank).map(|(_, rank)| rank);
+        let id = gap.unwrap_or(self.entries.len() as u32);
+        self.entries.insert(id, value);
+        id
     }
 
     /// Stores `value` at `id`; fails when `id` is [`INVALID_GEOMETRY_ID`] (an invalid
@@ -35,40 +39,31 @@ impl<T> IdTable<T> {
         if id == INVALID_GEOMETRY_ID {
             return Err(Error::invalid_argument("geomID is the invalid geometry ID"));
         }
-        let slot = id as usize;
-        if self.slots.len() <= slot {
-            self.slots.resize_with(slot + 1, || None);
-        }
-        if self.slots[slot].is_some() {
+        if self.entries.contains_key(&id) {
             return Err(Error::invalid_operation(format!("geomID {id} is already in use")));
         }
-        self.slots[slot] = Some(value);
+        self.entries.insert(id, value);
         Ok(())
     }
 
     /// Removes and returns the value at `id`; an invalid operation when there is none.
     pub fn remove(&mut self, id: u32) -> Result<T, Error> {
-        let taken = self.slots.get_mut(id as usize).and_then(Option::take);
-        let value = taken.ok_or_else(|| Error::invalid_operation(format!("geomID {id} is not attached")))?;
-        while matches!(self.slots.last(), Some(None)) {
-            self.slots.pop();
-        }
-        Ok(value)
+        self.entries.remove(&id).ok_or_else(|| Error::invalid_operation(format!("geomID {id} is not attached")))
     }
 
     /// The value at `id`.
     pub fn get(&self, id: u32) -> Option<&T> {
-        self.slots.get(id as usize).and_then(Option::as_ref)
+        self.entries.get(&id)
     }
 
     /// The value at `id`, mutably.
     pub fn get_mut(&mut self, id: u32) -> Option<&mut T> {
-        self.slots.get_mut(id as usize).and_then(Option::as_mut)
+        self.entries.get_mut(&id)
     }
 
     /// All values with their IDs, in ID order.
     pub fn iter(&self) -> impl Iterator<Item = (u32, &T)> {
-        self.slots.iter().enumerate().filter_map(|(id, v)| v.as_ref().map(|v| (id as u32, v)))
+        self.entries.iter().map(|(&id, v)| (id, v))
     }
 }
 
@@ -87,5 +82,9 @@ mod tests {
         assert!(table.remove(7).is_err());
         table.insert_at(5, 'f').unwrap();
         assert_eq!(table.insert('g'), 3);
+        // A huge ID costs one entry, not four billion slots.
+        table.insert_at(INVALID_GEOMETRY_ID - 1, 'h').unwrap();
+        assert_eq!(table.get(INVALID_GEOMETRY_ID - 1), Some(&'h'));
+        assert_eq!(table.insert('i'), 4);
     }
 }

@@ -1,0 +1,120 @@
+//! Hostile use of the C API beyond `tests/c/api_bad_args.c`: calls in the wrong order and IDs at
+//! the edge of their range get the documented error, and nothing is written or leaked.
+
+use kdrt::capi::*;
+use std::ffi::c_void;
+
+const TRIANGLE: RawEnum = RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
+const VERTEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
+const INDEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32);
+const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
+const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
+
+const POSITIONS: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+const INDICES: [[u32; 3]; 1] = [[0, 1, 2]];
+
+/// A committed one-triangle geometry on `device`.
+fn triangle(device: KDRTDevice) -> KDRTGeometry {
+    // SAFETY: a live device; the buffers are constants that outlive the commit copying them.
+    unsafe {
+        let g = kdrtNewGeometry(device, TRIANGLE);
+        kdrtSetSharedGeometryBuffer(g, VERTEX, 0, FLOAT3, POSITIONS.as_ptr().cast::<c_void>(), 0, 12, 3);
+        kdrtSetSharedGeometryBuffer(g, INDEX, 0, UINT3, INDICES.as_ptr().cast::<c_void>(), 0, 12, 1);
+        kdrtCommitGeometry(g);
+        g
+    }
+}
+
+/// A ray down -z through (0.25, 0.25), from z = 1.
+fn down_ray() -> KDRTRayHit {
+    let ray = KDRTRay {
+        org_x: 0.25,
+        org_y: 0.25,
+        org_z: 1.0,
+        dir_z: -1.0,
+        tfar: f32::INFINITY,
+        mask: u32::MAX,
+        ..KDRTRay::default()
+    };
+    KDRTRayHit { ray, hit: KDRTHit { geomID: KDRT_INVALID_GEOMETRY_ID, ..KDRTHit::default() } }
+}
+
+const KDRT_INVALID_GEOMETRY_ID: u32 = u32::MAX;
+
+#[test]
+fn the_largest_geometry_id_costs_one_entry_and_is_reported() {
+    // SAFETY: every handle is live while used and released once.
+    unsafe {
+        let device = kdrtNewDevice(std::ptr::null());
+        let scene = kdrtNewScene(device);
+        let g = triangle(device);
+        let id = KDRT_INVALID_GEOMETRY_ID - 1;
+        kdrtAttachGeometryByID(scene, g, id);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
+        assert_eq!(kdrtGetGeometry(scene, id), g);
+        assert_eq!(kdrtAttachGeometry(scene, g), 0, "the lowest free ID is still 0");
+        kdrtCommitScene(scene);
+        let mut rayhit = down_ray();
+        kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);
+        assert_eq!(rayhit.ray.tfar, 1.0);
+        assert!(rayhit.hit.geomID == 0 || rayhit.hit.geomID == id);
+        kdrtDetachGeometry(scene, 0);
+        kdrtCommitScene(scene);
+        let mut rayhit = down_ray();
+        kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);
+        assert_eq!(rayhit.hit.geomID, id);
+        kdrtReleaseGeometry(g);
+        kdrtReleaseScene(scene);
+        kdrtReleaseDevice(device);
+        assert_eq!(kdrtGetDeviceError(std::ptr::null_mut()), KDRTError::KDRT_ERROR_NONE);
+    }
+}
+
+#[test]
+fn calls_in_the_wrong_order_are_refused() {
+    // SAFETY: every handle is live while used and released once.
+    unsafe {
+        let device = kdrtNewDevice(std::ptr::null());
+        let scene = kdrtNewScene(device);
+
+        // A geometry committed without buffers: refused, and a scene holding it leaves it out.
+        let empty = kdrtNewGeometry(device, TRIANGLE);
+        kdrtCommitGeometry(empty);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION);
+        let empty_id = kdrtAttachGeometry(scene, empty);
+        kdrtCommitScene(scene);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION, "an uncommitted geometry");
+        let mut rayhit = down_ray();
+        let before = rayhit;
+        kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);
+        assert_eq!(rayhit, before, "nothing to hit, nothing written");
+
+        // Detaching twice: the second is an invalid operation.
+        kdrtDetachGeometry(scene, empty_id);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
+        kdrtDetachGeometry(scene, empty_id);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION);
+
+        // Buffers set after the geometry was committed take effect only at the next commit.
+        let g = triangle(device);
+        let id = kdrtAttachGeometry(scene, g);
+        kdrtCommitScene(scene);
+        let moved: [[f32; 3]; 3] = [[10.0, 10.0, 0.0], [11.0, 10.0, 0.0], [10.0, 11.0, 0.0]];
+        kdrtSetSharedGeometryBuffer(g, VERTEX, 0, FLOAT3, moved.as_ptr().cast::<c_void>(), 0, 12, 3);
+        kdrtCommitScene(scene);
+        let mut rayhit = down_ray();
+        kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);
+        assert_eq!(rayhit.hit.geomID, id, "the old vertices until the geometry is committed again");
+        kdrtCommitGeometry(g);
+        kdrtCommitScene(scene);
+        let mut rayhit = down_ray();
+        kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);
+        assert_eq!(rayhit.hit.geomID, KDRT_INVALID_GEOMETRY_ID, "the moved triangle is elsewhere");
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
+
+        kdrtReleaseGeometry(empty);
+        kdrtReleaseGeometry(g);
+        kdrtReleaseScene(scene);
+        kdrtReleaseDevice(device);
+    }
+}

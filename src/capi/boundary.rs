@@ -6,20 +6,30 @@
 
 use super::error::{ErrorSink, report};
 use super::types::KDRTError;
+use std::any::Any;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Runs `body`; on a panic reports it to `sink` naming `function`, and returns `default`.
+/// `catch_unwind` costs nothing on the normal path; the report is kept out of line.
+#[inline]
 pub(crate) fn guard<T>(sink: ErrorSink<'_>, function: &str, default: T, body: impl FnOnce() -> T) -> T {
     match catch_unwind(AssertUnwindSafe(body)) {
         Ok(value) => value,
         Err(payload) => {
-            let detail = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown cause".to_string());
-            report(sink, KDRTError::KDRT_ERROR_UNKNOWN, &format!("{function}: internal error: {detail}"));
+            report_panic(sink, function, payload);
             default
         }
     }
+}
+
+/// Reports a caught panic with its message, if it has one.
+#[cold]
+#[inline(never)]
+fn report_panic(sink: ErrorSink<'_>, function: &str, payload: Box<dyn Any + Send>) {
+    let detail = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown cause".to_string());
+    report(sink, KDRTError::KDRT_ERROR_UNKNOWN, &format!("{function}: internal error: {detail}"));
 }

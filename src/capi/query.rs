@@ -1,7 +1,7 @@
 //! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
 
 use super::handle::borrow;
-use super::scene::{KDRTScene, with_scene};
+use super::scene::{KDRTScene, KDRTSceneTy, with_scene};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
@@ -25,7 +25,15 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
     }
 }
 
+/// Reports a NULL ray argument; kept out of the hot path.
+#[cold]
+#[inline(never)]
+fn report_null(scene: &KDRTSceneTy, message: &str) {
+    super::error::report(Some(scene.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, message);
+}
+
 /// The core ray of a C ray.
+#[inline]
 fn core_ray(ray: &KDRTRay) -> Ray {
     Ray {
         origin: Vec3::new(ray.org_x, ray.org_y, ray.org_z),
@@ -37,6 +45,7 @@ fn core_ray(ray: &KDRTRay) -> Ray {
 }
 
 /// Writes a hit in Embree's conventions.
+#[inline]
 fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
     rayhit.ray.tfar = hit.t;
     rayhit.hit = KDRTHit {
@@ -70,11 +79,7 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
     with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
-            super::error::report(
-                Some(s.device()),
-                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
-                "kdrtIntersect1: rayhit is NULL",
-            );
+            report_null(s, "kdrtIntersect1: rayhit is NULL");
             return;
         };
         if let Some(hit) = s.with_committed(FUNCTION, None, |c| c.intersect(&core_ray(&rayhit.ray))) {
@@ -97,11 +102,7 @@ pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTInter
     with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(ray) = (unsafe { ray.as_mut() }) else {
-            super::error::report(
-                Some(s.device()),
-                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
-                "kdrtOccluded1: ray is NULL",
-            );
+            report_null(s, "kdrtOccluded1: ray is NULL");
             return;
         };
         if s.with_committed(FUNCTION, false, |c| c.occluded(&core_ray(ray))) {

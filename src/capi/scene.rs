@@ -31,14 +31,21 @@ pub type KDRTScene = *mut KDRTSceneTy;
 
 impl KDRTSceneTy {
     /// Runs `body` on the last committed state, holding a read lock (no reference count is
-    /// touched, so queries from many threads share the cache line only for reading), or
+    /// touched, but taking and dropping the lock are two atomic read-modify-writes), or
     /// reports an error naming `function` and returns `default` when there is none.
+    #[inline]
     pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&CommittedScene) -> T) -> T {
         let committed = self.committed.read().unwrap_or_else(|p| p.into_inner());
         match committed.as_ref() {
             Some(c) => body(c),
             None => {
-                self.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+                /// The error, kept out of the query path.
+                #[cold]
+                #[inline(never)]
+                fn uncommitted(scene: &KDRTSceneTy, function: &str) {
+                    scene.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+                }
+                uncommitted(self, function);
                 default
             }
         }

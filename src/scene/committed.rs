@@ -101,6 +101,7 @@ impl CommittedScene {
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
     /// [`Ray::is_valid`]) miss.
+    #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         if !ray.is_valid() {
             return None;
@@ -123,6 +124,7 @@ impl CommittedScene {
     }
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.
+    #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         ray.is_valid() && self.trace::<true>(ray).is_some()
     }

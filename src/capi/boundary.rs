@@ -4,6 +4,7 @@
 //! `KDRT_ERROR_UNKNOWN` on the device (or the thread's global error when there is none) and
 //! the function returns its documented default (NULL, 0, nothing).
 
+use super::device::KDRTDeviceTy;
 use super::error::{ErrorSink, report};
 use super::types::KDRTError;
 use std::any::Any;
@@ -17,6 +18,33 @@ pub(crate) fn guard<T>(sink: ErrorSink<'_>, function: &str, default: T, body: im
         Ok(value) => value,
         Err(payload) => {
             report_panic(sink, function, payload);
+            default
+        }
+    }
+}
+
+/// A handle whose errors go to the device that made it (scenes, geometries).
+pub(crate) trait DeviceOwned {
+    /// The argument's name in the message for a NULL handle ("scene is NULL").
+    const ARGUMENT: &'static str;
+    /// The device errors go to.
+    fn device(&self) -> &KDRTDeviceTy;
+}
+
+/// Runs `body` on a borrowed handle inside the panic boundary, with errors going to the
+/// handle's device; a NULL handle sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's global error
+/// ("`function`: scene is NULL") and returns `default`.
+#[inline]
+pub(crate) fn with_handle<H: DeviceOwned, T>(
+    handle: Option<&H>,
+    function: &str,
+    default: T,
+    body: impl FnOnce(&H) -> T,
+) -> T {
+    match handle {
+        Some(h) => guard(Some(h.device()), function, default, || body(h)),
+        None => {
+            report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{function}: {} is NULL", H::ARGUMENT));
             default
         }
     }

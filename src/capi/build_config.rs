@@ -3,10 +3,10 @@
 //!
 //! Not in Embree: there is no `rtc` twin of these functions or types.
 
-use super::boundary::guard;
+use super::boundary::{DeviceOwned, guard, with_handle};
 use super::error::report;
 use super::handle::borrow;
-use super::scene::{KDRTScene, with_scene};
+use super::scene::KDRTScene;
 use super::types::{KDRTBuildQuality, KDRTError, RawBuildQuality};
 use crate::kdtree::build::{Candidates, SplitMethod};
 use crate::{BuildConfig, BuildQuality, Error};
@@ -182,7 +182,7 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
 pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
     const FUNCTION: &str = "kdrtSetSceneBuildConfig";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         let sink = Some(s.device());
         if config.is_null() {
             report(sink, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{FUNCTION}: config is NULL"));
@@ -240,7 +240,7 @@ pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, con
 pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
     const FUNCTION: &str = "kdrtGetSceneStats";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         if stats_o.is_null() {
             let message = format!("{FUNCTION}: stats_o is NULL");
             report(Some(s.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);

@@ -95,10 +95,8 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
-    if !device.is_null() {
-        // SAFETY: a live, non-NULL handle.
-        unsafe { retain(device) }
-    }
+    // SAFETY: NULL or live, per the contract.
+    unsafe { retain(device) }
 }
 
 /// Drops a reference to `device`; the last reference frees it (scenes and geometries keep
@@ -108,10 +106,8 @@ pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
 /// `device` is NULL or a live device handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
-    if !device.is_null() {
-        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
-        unsafe { release(device) }
-    }
+    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
+    unsafe { release(device) }
 }
 
 /// Returns the calling thread's first unread error on `device` and clears it; with NULL, the

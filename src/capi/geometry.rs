@@ -1,6 +1,6 @@
 //! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
 
-use super::boundary::guard;
+use super::boundary::{DeviceOwned, guard, with_handle};
 use super::buffer::{Binding, Slot, check_layout};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
@@ -33,6 +33,14 @@ pub struct KDRTGeometryTy {
     state: Mutex<GeometryState>,
 }
 
+impl DeviceOwned for KDRTGeometryTy {
+    const ARGUMENT: &'static str = "geometry";
+
+    fn device(&self) -> &KDRTDeviceTy {
+        &self.device
+    }
+}
+
 /// Handle to a geometry (Embree's `RTCGeometry`).
 pub type KDRTGeometry = *mut KDRTGeometryTy;
 
@@ -53,22 +61,6 @@ impl KDRTGeometryTy {
 
     fn fail(&self, function: &str, code: KDRTError, message: &str) {
         report(Some(&self.device), code, &format!("{function}: {message}"));
-    }
-}
-
-/// Runs `body` on a borrowed geometry inside the panic boundary, or reports a NULL handle.
-fn with_geometry<T>(
-    geometry: Option<&KDRTGeometryTy>,
-    function: &str,
-    default: T,
-    body: impl FnOnce(&KDRTGeometryTy) -> T,
-) -> T {
-    match geometry {
-        Some(g) => guard(Some(&g.device), function, default, || body(g)),
-        None => {
-            report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{function}: geometry is NULL"));
-            default
-        }
     }
 }
 
@@ -114,10 +106,8 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
-    if !geometry.is_null() {
-        // SAFETY: a live, non-NULL handle.
-        unsafe { retain(geometry) }
-    }
+    // SAFETY: NULL or live, per the contract.
+    unsafe { retain(geometry) }
 }
 
 /// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
@@ -127,10 +117,8 @@ pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
-    if !geometry.is_null() {
-        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
-        unsafe { release(geometry) }
-    }
+    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
+    unsafe { release(geometry) }
 }
 
 /// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
@@ -157,7 +145,7 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
 ) {
     const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
         let checked = Slot::from_raw(r#type, slot).and_then(|s| {
             check_layout(s, format, byteOffset, byteStride, itemCount)?;
             if ptr.is_null() && itemCount > 0 {
@@ -195,7 +183,7 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
         let checked =
             Slot::from_raw(r#type, slot).and_then(|s| check_layout(s, format, 0, byteStride, itemCount).map(|_| s));
         let s = match checked {
@@ -230,7 +218,7 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtGetGeometryBufferData";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
         let s = match Slot::from_raw(r#type, slot) {
             Ok(s) => s,
             Err(message) => {
@@ -252,7 +240,7 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
     const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
         let bound = Slot::from_raw(r#type, slot).and_then(|s| {
             let state = lock(&g.state);
             state.bindings[s.index()]
@@ -277,7 +265,7 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
 pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
     const FUNCTION: &str = "kdrtCommitGeometry";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
         let mut state = lock(&g.state);
         let [Some(index), Some(vertex)] = &state.bindings else {
             drop(state);
@@ -296,7 +284,7 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, function, (), |g| lock(&g.state).enabled = enabled)
+    with_handle(unsafe { borrow(geometry) }, function, (), |g| lock(&g.state).enabled = enabled)
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -327,7 +315,7 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+    with_handle(unsafe { borrow(geometry) }, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.
@@ -337,9 +325,7 @@ pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, "kdrtSetGeometryUserData", (), |g| {
-        lock(&g.state).user_data = UserPtr(ptr)
-    })
+    with_handle(unsafe { borrow(geometry) }, "kdrtSetGeometryUserData", (), |g| lock(&g.state).user_data = UserPtr(ptr))
 }
 
 /// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
@@ -349,7 +335,7 @@ pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *m
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| {
+    with_handle(unsafe { borrow(geometry) }, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| {
         lock(&g.state).user_data.0
     })
 }
@@ -364,7 +350,7 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
     const FUNCTION: &str = "kdrtSetGeometryBuildQuality";
     // SAFETY: NULL or live, per the contract.
-    with_geometry(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
             let message = format!("quality {} is not a build quality", quality.0);
             g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);

@@ -34,20 +34,25 @@ pub(crate) unsafe fn share<T>(handle: *mut T) -> Arc<T> {
     }
 }
 
-/// Adds a reference to a live, non-NULL handle.
+/// Adds a reference to a live handle; NULL is ignored (Embree's `rtcRetain*` of NULL is a
+/// no-op for kdrt).
 ///
 /// # Safety
-/// As for [`share`].
+/// As for [`borrow`].
 pub(crate) unsafe fn retain<T>(handle: *mut T) {
-    // SAFETY: see `share`.
-    unsafe { Arc::increment_strong_count(handle.cast_const()) }
+    if !handle.is_null() {
+        // SAFETY: a non-NULL handle came from `into_handle` and holds a count (see `share`).
+        unsafe { Arc::increment_strong_count(handle.cast_const()) }
+    }
 }
 
-/// Drops a reference of a live, non-NULL handle, freeing the object with the last one.
+/// Drops a reference of a live handle, freeing the object with the last one; NULL is ignored.
 ///
 /// # Safety
-/// As for [`share`]; the caller gives up the reference it releases.
+/// As for [`borrow`]; the caller gives up the reference it releases.
 pub(crate) unsafe fn release<T>(handle: *mut T) {
-    // SAFETY: the caller owned one count of this `Arc`-backed handle and gives it up.
-    unsafe { Arc::decrement_strong_count(handle.cast_const()) }
+    if !handle.is_null() {
+        // SAFETY: the caller owned one count of this `Arc`-backed handle and gives it up.
+        unsafe { Arc::decrement_strong_count(handle.cast_const()) }
+    }
 }

@@ -7,9 +7,10 @@
 //! of 16 walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
 //! leaf test per lane); narrower packets are traced lane after lane, which measured as fast.
 
+use super::boundary::{DeviceOwned, with_handle};
 use super::error::report;
 use super::handle::borrow;
-use super::scene::{KDRTScene, KDRTSceneTy, with_scene};
+use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
@@ -140,7 +141,7 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
     rayhit: *mut P,
 ) {
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, function, (), |s| {
+    with_handle(unsafe { borrow(scene) }, function, (), |s| {
         // SAFETY: per the contract.
         let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
         let (lanes, rays) = active_rays(valid, rayhit);
@@ -168,7 +169,7 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
 /// As for [`kdrtOccluded4`], with `W` lanes.
 unsafe fn occluded<P: Packet<W>, const W: usize>(function: &str, valid: *const c_int, scene: KDRTScene, ray: *mut P) {
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, function, (), |s| {
+    with_handle(unsafe { borrow(scene) }, function, (), |s| {
         // SAFETY: per the contract.
         let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
         let (lanes, rays) = active_rays(valid, ray);

@@ -1,7 +1,8 @@
 //! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
 
+use super::boundary::{DeviceOwned, with_handle};
 use super::handle::borrow;
-use super::scene::{KDRTScene, KDRTSceneTy, with_scene};
+use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
@@ -76,7 +77,7 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
     const FUNCTION: &str = "kdrtIntersect1";
     let _ = context;
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
             report_null(s, "kdrtIntersect1: rayhit is NULL");
@@ -99,7 +100,7 @@ pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTInter
     const FUNCTION: &str = "kdrtOccluded1";
     let _ = context;
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(ray) = (unsafe { ray.as_mut() }) else {
             report_null(s, "kdrtOccluded1: ray is NULL");

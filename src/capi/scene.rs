@@ -1,6 +1,6 @@
 //! Scenes: attaching geometries, flags, build quality, commit and bounds.
 
-use super::boundary::guard;
+use super::boundary::{DeviceOwned, with_handle};
 use super::device::{KDRTDevice, KDRTDeviceTy};
 use super::error::{lock, report, report_error};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
@@ -24,6 +24,14 @@ pub struct KDRTSceneTy {
     device: Arc<KDRTDeviceTy>,
     state: Mutex<SceneState>,
     committed: RwLock<Option<CommittedScene>>,
+}
+
+impl DeviceOwned for KDRTSceneTy {
+    const ARGUMENT: &'static str = "scene";
+
+    fn device(&self) -> &KDRTDeviceTy {
+        &self.device
+    }
 }
 
 /// Handle to a scene (Embree's `RTCScene`).
@@ -51,11 +59,6 @@ impl KDRTSceneTy {
         }
     }
 
-    /// The device errors go to.
-    pub(crate) fn device(&self) -> &KDRTDeviceTy {
-        &self.device
-    }
-
     /// Sets the (validated) configuration of the next commits; it overrides the quality's preset.
     pub(crate) fn set_build_config(&self, config: BuildConfig) {
         lock(&self.state).config = Some(config);
@@ -72,22 +75,6 @@ fn quality_of(raw: u32) -> BuildQuality {
         q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => BuildQuality::Low,
         q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => BuildQuality::High,
         _ => BuildQuality::Medium,
-    }
-}
-
-/// Runs `body` on a borrowed scene inside the panic boundary, or reports a NULL handle.
-pub(crate) fn with_scene<T>(
-    scene: Option<&KDRTSceneTy>,
-    function: &str,
-    default: T,
-    body: impl FnOnce(&KDRTSceneTy) -> T,
-) -> T {
-    match scene {
-        Some(s) => guard(Some(&s.device), function, default, || body(s)),
-        None => {
-            report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{function}: scene is NULL"));
-            default
-        }
     }
 }
 
@@ -119,10 +106,8 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
-    if !scene.is_null() {
-        // SAFETY: a live, non-NULL handle.
-        unsafe { retain(scene) }
-    }
+    // SAFETY: NULL or live, per the contract.
+    unsafe { retain(scene) }
 }
 
 /// Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
@@ -132,10 +117,8 @@ pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
 /// `scene` is NULL or a live scene handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
-    if !scene.is_null() {
-        // SAFETY: a live, non-NULL handle; the caller gives up its reference.
-        unsafe { release(scene) }
-    }
+    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
+    unsafe { release(scene) }
 }
 
 /// Checks that `geometry` is non-NULL and on the scene's device, and returns an owning
@@ -168,7 +151,7 @@ unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometr
 pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
     const FUNCTION: &str = "kdrtAttachGeometry";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, INVALID_GEOMETRY_ID, |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, INVALID_GEOMETRY_ID, |s| {
         // SAFETY: NULL or live, per the contract.
         match unsafe { geometry_of(s, FUNCTION, geometry) } {
             Some(g) => lock(&s.state).geometries.insert(g),
@@ -186,7 +169,7 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
 pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
     const FUNCTION: &str = "kdrtAttachGeometryByID";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         // SAFETY: NULL or live, per the contract.
         if let Some(g) = unsafe { geometry_of(s, FUNCTION, geometry) }
             && let Err(e) = lock(&s.state).geometries.insert_at(geomID, g)
@@ -205,7 +188,7 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     const FUNCTION: &str = "kdrtDetachGeometry";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         let removed = lock(&s.state).geometries.remove(geomID);
         if let Err(e) = removed {
             report_error(Some(&s.device), FUNCTION, &e);
@@ -222,7 +205,7 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
     const FUNCTION: &str = "kdrtGetGeometry";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, std::ptr::null_mut(), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, std::ptr::null_mut(), |s| {
         match lock(&s.state).geometries.get(geomID) {
             Some(g) => Arc::as_ptr(g).cast_mut(),
             None => {
@@ -244,7 +227,7 @@ pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTG
 pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
     const FUNCTION: &str = "kdrtSetSceneFlags";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
             s.fail(
                 FUNCTION,
@@ -264,7 +247,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
+    with_handle(unsafe { borrow(scene) }, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
@@ -276,7 +259,7 @@ pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
 pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
     const FUNCTION: &str = "kdrtSetSceneBuildQuality";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 {
             let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
             s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
@@ -296,7 +279,7 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
     const FUNCTION: &str = "kdrtCommitScene";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         let mut core = Scene::new();
         let mut uncommitted = Vec::new();
         {
@@ -342,7 +325,7 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
 pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
     const FUNCTION: &str = "kdrtGetSceneBounds";
     // SAFETY: NULL or live, per the contract.
-    with_scene(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
         if bounds_o.is_null() {
             s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "bounds_o is NULL");
             return;

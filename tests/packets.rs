@@ -3,38 +3,24 @@
 //! every inactive lane is left exactly as it was, with random valid masks, on real scenes and
 //! with every leaf-test path; misaligned or NULL pointers are refused.
 
+mod common;
+
+use common::capi::committed_scene;
 use kdrt::capi::*;
 use kdrt::workload::{self, RANDOM_SEED, SplitMix64, View};
 use kdrt::{Isa, Ray, TriangleMesh};
-use std::ffi::{CString, c_void};
+use std::ffi::CString;
 
 /// `KDRT_INVALID_GEOMETRY_ID`.
 const INVALID: u32 = u32::MAX;
-const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
-const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
 
 /// A device made with `config`, and a committed scene over `mesh` on it.
 fn c_scene(config: &str, mesh: &TriangleMesh) -> (KDRTDevice, KDRTScene) {
     let config = CString::new(config).unwrap();
-    // SAFETY: every handle is used while alive; the buffers outlive the commit that copies them.
-    unsafe {
-        let device = kdrtNewDevice(config.as_ptr());
-        assert!(!device.is_null(), "kdrtNewDevice({config:?}) failed");
-        let scene = kdrtNewScene(device);
-        let geometry = kdrtNewGeometry(device, RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32));
-        let (index, vertex) = (KDRTBufferType::KDRT_BUFFER_TYPE_INDEX, KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX);
-        let indices = mesh.indices.as_ptr().cast::<c_void>();
-        let positions = mesh.positions.as_ptr().cast::<c_void>();
-        kdrtSetSharedGeometryBuffer(geometry, RawEnum(index as u32), 0, UINT3, indices, 0, 12, mesh.indices.len());
-        let count = mesh.positions.len();
-        kdrtSetSharedGeometryBuffer(geometry, RawEnum(vertex as u32), 0, FLOAT3, positions, 0, 12, count);
-        kdrtCommitGeometry(geometry);
-        kdrtAttachGeometry(scene, geometry);
-        kdrtReleaseGeometry(geometry);
-        kdrtCommitScene(scene);
-        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
-        (device, scene)
-    }
+    // SAFETY: a NUL-terminated configuration string.
+    let device = unsafe { kdrtNewDevice(config.as_ptr()) };
+    assert!(!device.is_null(), "kdrtNewDevice({config:?}) failed");
+    (device, committed_scene(device, mesh))
 }
 
 /// A random 32-bit pattern (any float, NaNs included) for fields the query must not touch.

@@ -1,42 +1,14 @@
 //! A committed scene answers queries from many threads at once, through the C API, exactly as
 //! it answers them from one.
 
+mod common;
+
+use common::capi::committed_scene;
+use kdrt::Ray;
 use kdrt::capi::*;
 use kdrt::workload::{RANDOM_SEED, View, load_scene, primary_rays, random_rays};
-use kdrt::{Ray, TriangleMesh};
-use std::ffi::c_void;
 
 const THREADS: usize = 4;
-const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
-const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
-
-/// A committed scene handle over `mesh` (shared buffers stay borrowed from `mesh`).
-fn c_scene(device: KDRTDevice, mesh: &TriangleMesh) -> KDRTScene {
-    // SAFETY: every handle is used while alive; the buffers outlive the commit that copies them.
-    unsafe {
-        let scene = kdrtNewScene(device);
-        let geometry = kdrtNewGeometry(device, RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32));
-        let (index, vertex) = (KDRTBufferType::KDRT_BUFFER_TYPE_INDEX, KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX);
-        let indices = mesh.indices.as_ptr().cast::<c_void>();
-        let positions = mesh.positions.as_ptr().cast::<c_void>();
-        kdrtSetSharedGeometryBuffer(geometry, RawEnum(index as u32), 0, UINT3, indices, 0, 12, mesh.indices.len());
-        kdrtSetSharedGeometryBuffer(
-            geometry,
-            RawEnum(vertex as u32),
-            0,
-            FLOAT3,
-            positions,
-            0,
-            12,
-            mesh.positions.len(),
-        );
-        kdrtCommitGeometry(geometry);
-        kdrtAttachGeometry(scene, geometry);
-        kdrtReleaseGeometry(geometry);
-        kdrtCommitScene(scene);
-        scene
-    }
-}
 
 fn trace(scene: KDRTScene, rays: &[Ray]) -> Vec<KDRTRayHit> {
     rays.iter()
@@ -84,7 +56,7 @@ fn four_threads_answer_as_one() {
     let view = View::for_scene("bunny", &mesh);
     // SAFETY: NULL config is allowed.
     let device = unsafe { kdrtNewDevice(std::ptr::null()) };
-    let scene = SharedScene(c_scene(device, &mesh));
+    let scene = SharedScene(committed_scene(device, &mesh));
     let bounds = kdrt::workload::mesh_bounds(&mesh).unwrap();
     let mut rays = primary_rays(&view);
     rays.extend(random_rays(bounds.0, bounds.1, 100_000, RANDOM_SEED));

@@ -16,6 +16,8 @@
 // Each integration test crate that declares `mod common;` uses part of this.
 #![allow(dead_code)]
 
+pub mod capi;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};

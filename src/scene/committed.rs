@@ -148,7 +148,7 @@ impl CommittedScene {
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<LeafHit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
         match &self.packed {
-            Some(packed) if !self.robust => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, valid),
+            Some(packed) if !self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
             _ => std::array::from_fn(|i| if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }),
         }
     }
@@ -160,7 +160,7 @@ impl CommittedScene {
             return self.trace_robust::<ANY_HIT>(ray);
         }
         if let Some(packed) = &self.packed {
-            return packed.trace::<ANY_HIT>(&self.tree, ray);
+            return packed.trace::<ANY_HIT>(ray);
         }
         let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);

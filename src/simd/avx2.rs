@@ -7,7 +7,6 @@ use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
 use crate::geometry::Ray;
-use crate::kdtree::KdTree;
 use crate::scene::LeafHit;
 use core::arch::x86_64::*;
 
@@ -114,19 +113,14 @@ impl Lanes<8> for Avx2 {
     }
 }
 
-/// Traces a valid `ray` through `tree` with the packed leaves `groups`, the traversal kernel and
+/// Traces a valid `ray` through the packed tree of `groups`, the traversal kernel and
 /// the 1:8 test compiled together for `avx2`; the hit recorded, if any.
 ///
 /// # Safety
 /// The CPU supports `avx2` (the `Avx2` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx2")]
-pub unsafe fn trace<const ANY_HIT: bool>(
-    lanes: Avx2,
-    groups: &PackedGroups<8>,
-    tree: &KdTree,
-    ray: &Ray,
-) -> Option<LeafHit> {
-    trace_with::<_, 8, ANY_HIT>(lanes, groups, tree, ray)
+pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx2, groups: &PackedGroups<8>, ray: &Ray) -> Option<LeafHit> {
+    trace_with::<_, 8, ANY_HIT>(lanes, groups, ray)
 }
 
 /// [`trace`] for the lanes `valid` of a packet of `P` valid rays walking the tree together.
@@ -137,9 +131,8 @@ pub unsafe fn trace<const ANY_HIT: bool>(
 pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     lanes: Avx2,
     groups: &PackedGroups<8>,
-    tree: &KdTree,
     rays: &[Ray; P],
     valid: u32,
 ) -> [Option<LeafHit>; P] {
-    trace_packet_with::<_, 8, P, ANY_HIT>(lanes, groups, tree, rays, valid)
+    trace_packet_with::<_, 8, P, ANY_HIT>(lanes, groups, rays, valid)
 }

@@ -13,7 +13,7 @@
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::{Group, PackedGroups};
 use crate::geometry::Ray;
-use crate::kdtree::{self, KdTree, Leaves, traverse_packet};
+use crate::kdtree::{self, Leaves, traverse_packet};
 use crate::scene::LeafHit;
 
 /// The ray's components in every lane, made once per query.
@@ -78,12 +78,13 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
         l.sub(l.mul(c[0], dy), l.mul(dx, c[1])),
     ];
     let ng = load3(l, &group.ng);
+    let (e1, e2) = (load3(l, &group.e1), load3(l, &group.e2));
     let den = dot(l, ng, ray.dir);
     let sign = l.sign_bits(den);
     let abs_den = l.xor(den, sign);
-    let u_scaled = l.xor(dot(l, load3(l, &group.e2), r), sign);
+    let u_scaled = l.xor(dot(l, e2, r), sign);
     // v = -(e1 . r) * sign: flip the sign bit once more.
-    let v_scaled = l.xor(dot(l, load3(l, &group.e1), r), l.xor(sign, l.splat(f32::from_bits(SIGN_BIT))));
+    let v_scaled = l.xor(dot(l, e1, r), l.xor(sign, l.splat(f32::from_bits(SIGN_BIT))));
     let zero = l.splat(0.0);
     let inside = l.and(
         l.and(l.gt(abs_den, zero), l.ge(u_scaled, zero)),
@@ -134,7 +135,8 @@ impl<L: Lanes<W>, const W: usize> Leaves for GroupLeaves<'_, L, W> {
                 continue;
             };
             *tfar = h.t;
-            self.hit = Some(LeafHit { reference: first + index * W + h.lane, t: h.t, u: h.u, v: h.v });
+            let reference = self.groups.first_reference[first + index] as usize + h.lane;
+            self.hit = Some(LeafHit { reference, t: h.t, u: h.u, v: h.v });
             found = true;
             if ANY_HIT {
                 return true;
@@ -152,32 +154,30 @@ impl<'a, L: Lanes<W>, const W: usize> GroupLeaves<'a, L, W> {
     }
 }
 
-/// Traces a valid `ray` through `tree` with the packed leaves `groups` (packed from the same
-/// tree) and the lanes `l`; the hit recorded, if any.
+/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l`; the hit
+/// recorded, if any.
 #[inline(always)]
 pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
     groups: &PackedGroups<W>,
-    tree: &KdTree,
     ray: &Ray,
 ) -> Option<LeafHit> {
     let mut leaves = GroupLeaves::new(l, groups, ray);
-    kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
+    kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
     leaves.hit
 }
 
-/// Traces the lanes `valid` of a packet of `P` valid rays through `tree` together
-/// ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
+/// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
+/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
 pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
     l: L,
     groups: &PackedGroups<W>,
-    tree: &KdTree,
     rays: &[Ray; P],
     valid: u32,
 ) -> [Option<LeafHit>; P] {
     let mut leaves: [GroupLeaves<'_, L, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
-    traverse_packet::<_, P, ANY_HIT>(tree, rays, valid, &mut leaves);
+    traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
     leaves.map(|lane| lane.hit)
 }
 

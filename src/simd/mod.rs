@@ -115,44 +115,43 @@ impl PackedLeaves {
         }
     }
 
-    /// Traces a valid `ray` through `tree` (the tree these leaves were packed from); the hit
-    /// recorded, whose `reference` indexes the scene's leaf triangles.
+    /// Traces a valid `ray` through the packed copy of the tree these leaves were packed from;
+    /// the hit recorded, whose `reference` indexes the scene's leaf triangles.
     #[inline]
-    pub fn trace<const ANY_HIT: bool>(&self, tree: &KdTree, ray: &Ray) -> Option<LeafHit> {
+    pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
         match &self.kernel {
-            Kernel::Portable(g) => trace_with::<_, 4, ANY_HIT>(Portable, g, tree, ray),
+            Kernel::Portable(g) => trace_with::<_, 4, ANY_HIT>(Portable, g, ray),
             // SAFETY: the token was made by `detect`, so the CPU supports the instruction set.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Sse42(lanes, g) => unsafe { sse::trace::<ANY_HIT>(*lanes, g, tree, ray) },
+            Kernel::Sse42(lanes, g) => unsafe { sse::trace::<ANY_HIT>(*lanes, g, ray) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2(lanes, g) => unsafe { avx2::trace::<ANY_HIT>(*lanes, g, tree, ray) },
+            Kernel::Avx2(lanes, g) => unsafe { avx2::trace::<ANY_HIT>(*lanes, g, ray) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512(lanes, g) => unsafe { avx512::trace::<ANY_HIT>(*lanes, g, tree, ray) },
+            Kernel::Avx512(lanes, g) => unsafe { avx512::trace::<ANY_HIT>(*lanes, g, ray) },
         }
     }
 
-    /// Traces the lanes `valid` of a packet of `P` valid rays (at most 32) through `tree`
-    /// together; the hit of each lane, exactly as [`PackedLeaves::trace`] finds it.
+    /// Traces the lanes `valid` of a packet of `P` valid rays (at most 32) through the packed
+    /// tree together; the hit of each lane, exactly as [`PackedLeaves::trace`] finds it.
     #[inline]
     pub fn trace_packet<const P: usize, const ANY_HIT: bool>(
         &self,
-        tree: &KdTree,
         rays: &[Ray; P],
         valid: u32,
     ) -> [Option<LeafHit>; P] {
         match &self.kernel {
-            Kernel::Portable(g) => trace_packet_with::<_, 4, P, ANY_HIT>(Portable, g, tree, rays, valid),
+            Kernel::Portable(g) => trace_packet_with::<_, 4, P, ANY_HIT>(Portable, g, rays, valid),
             // SAFETY: the token was made by `detect`, so the CPU supports the instruction set.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Sse42(lanes, g) => unsafe { sse::trace_packet::<P, ANY_HIT>(*lanes, g, tree, rays, valid) },
+            Kernel::Sse42(lanes, g) => unsafe { sse::trace_packet::<P, ANY_HIT>(*lanes, g, rays, valid) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2(lanes, g) => unsafe { avx2::trace_packet::<P, ANY_HIT>(*lanes, g, tree, rays, valid) },
+            Kernel::Avx2(lanes, g) => unsafe { avx2::trace_packet::<P, ANY_HIT>(*lanes, g, rays, valid) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512(lanes, g) => unsafe { avx512::trace_packet::<P, ANY_HIT>(*lanes, g, tree, rays, valid) },
+            Kernel::Avx512(lanes, g) => unsafe { avx512::trace_packet::<P, ANY_HIT>(*lanes, g, rays, valid) },
         }
     }
 }

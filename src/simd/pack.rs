@@ -3,16 +3,21 @@
 //! The reference paper (section 4) formats the triangles of a leaf for the 1:4 test during
 //! preprocessing; here each leaf's references, in leaf order, fill `ceil(count / W)` groups
 //! and the last group's spare lanes are padding that can never be hit (zero edges, so zero
-//! normal and determinant, and mask 0). A leaf's groups are found from the index of its
-//! first reference through [`PackedGroups::first_group`], so the tree keeps its 8-byte nodes.
+//! normal and determinant, and mask 0).
+//!
+//! A group holds only what the test reads for every lane: the vertex, both edges, the normal
+//! and the mask; the IDs are read from the scene's leaf triangles for the one reference a
+//! query reports. (Recomputing the normal instead of loading it measured 2-8% slower on
+//! coherent rays.) The packed copy of the tree points each leaf straight at its first group,
+//! so a leaf costs no lookup on the way to its triangles, and the tree keeps its 8-byte nodes.
 
-use crate::kdtree::KdTree;
+use crate::kdtree::{KdTree, Node};
 use crate::scene::LeafTriangle;
 
-/// `W` triangles in structure-of-arrays layout: for each lane the first vertex, both edges
-/// and the unnormalised normal `cross(e1, e2)` (computed once here with the same operations
-/// as [`crate::geometry::PreparedTriangle::normal`], so the same bits), then the IDs and the
-/// geometry mask. Aligned to a cache line; 60 W bytes of data.
+/// `W` triangles in structure-of-arrays layout: for each lane the first vertex, both edges and
+/// the unnormalised normal `cross(e1, e2)` (computed here with the operations of
+/// [`crate::geometry::PreparedTriangle::normal`], so the same bits), then the geometry mask.
+/// Aligned to a cache line; 52 W bytes.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Group<const W: usize> {
@@ -24,25 +29,14 @@ pub struct Group<const W: usize> {
     pub e2: [[f32; W]; 3],
     /// `cross(e1, e2)`.
     pub ng: [[f32; W]; 3],
-    /// Geometry IDs.
-    pub geom_id: [u32; W],
-    /// Primitive IDs.
-    pub prim_id: [u32; W],
     /// Geometry masks; 0 in padding lanes.
     pub mask: [u32; W],
 }
 
 impl<const W: usize> Group<W> {
     /// A group of padding lanes only.
-    pub const EMPTY: Group<W> = Group {
-        p0: [[0.0; W]; 3],
-        e1: [[0.0; W]; 3],
-        e2: [[0.0; W]; 3],
-        ng: [[0.0; W]; 3],
-        geom_id: [u32::MAX; W],
-        prim_id: [u32::MAX; W],
-        mask: [0; W],
-    };
+    pub const EMPTY: Group<W> =
+        Group { p0: [[0.0; W]; 3], e1: [[0.0; W]; 3], e2: [[0.0; W]; 3], ng: [[0.0; W]; 3], mask: [0; W] };
 
     /// Packs up to `W` triangles; the lanes after them are padding.
     pub fn pack(triangles: &[LeafTriangle]) -> Group<W> {
@@ -52,52 +46,65 @@ impl<const W: usize> Group<W> {
             let t = &tri.triangle;
             let ng = t.normal();
             for axis in 0..3 {
+                group.ng[axis][lane] = ng[axis];
                 group.p0[axis][lane] = t.p0[axis];
                 group.e1[axis][lane] = t.e1[axis];
                 group.e2[axis][lane] = t.e2[axis];
-                group.ng[axis][lane] = ng[axis];
             }
-            group.geom_id[lane] = tri.geom_id;
-            group.prim_id[lane] = tri.prim_id;
             group.mask[lane] = tri.mask;
         }
         group
     }
 }
 
-/// The packed groups of all leaves of one tree.
+/// The packed groups of all leaves of one tree, with the copy of the tree that finds them.
 #[derive(Clone, Debug, Default)]
 pub struct PackedGroups<const W: usize> {
+    /// The tree's nodes and bounds, each leaf's first index naming its first group (its
+    /// count is still the number of triangles); no references.
+    pub tree: KdTree,
     /// Groups, leaf after leaf.
     pub groups: Vec<Group<W>>,
-    /// For each reference index that starts a non-empty leaf, the index of the leaf's first
-    /// group (other entries are unused).
-    pub first_group: Vec<u32>,
+    /// For each group, the index of its first lane's reference in the scene's leaf triangles.
+    pub first_reference: Vec<u32>,
 }
 
 impl<const W: usize> PackedGroups<W> {
     /// Packs the leaves of `tree`, whose references are `triangles` (in the tree's order).
     pub fn new(tree: &KdTree, triangles: &[LeafTriangle]) -> PackedGroups<W> {
-        let mut first_group = vec![0u32; triangles.len()];
         let mut groups = Vec::new();
-        for leaf in tree.nodes.iter().filter(|n| n.is_leaf() && n.count() > 0) {
-            let (first, count) = (leaf.first_ref(), leaf.count());
-            first_group[first] = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-            groups.extend(triangles[first..first + count].chunks(W).map(Group::pack));
-        }
-        PackedGroups { groups, first_group }
+        let mut first_reference = Vec::new();
+        let nodes = tree
+            .nodes
+            .iter()
+            .map(|&node| {
+                if !node.is_leaf() || node.count() == 0 {
+                    return node;
+                }
+                let (first, count) = (node.first_ref(), node.count());
+                let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
+                for (index, chunk) in triangles[first..first + count].chunks(W).enumerate() {
+                    groups.push(Group::pack(chunk));
+                    first_reference.push(u32::try_from(first + index * W).expect("fewer than 2^32 references"));
+                }
+                Node::leaf(first_group, count as u32)
+            })
+            .collect();
+        let tree = KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth };
+        PackedGroups { tree, groups, first_reference }
     }
 
-    /// The groups of the leaf whose references start at `first` and number `count`.
+    /// The groups of the leaf whose first group is `first` and that holds `count` triangles.
     #[inline(always)]
     pub fn leaf(&self, first: usize, count: usize) -> &[Group<W>] {
-        let start = self.first_group[first] as usize;
-        &self.groups[start..start + count.div_ceil(W)]
+        &self.groups[first..first + count.div_ceil(W)]
     }
 
-    /// Bytes of groups and table.
+    /// Bytes of the packed tree, the groups and their table.
     pub fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.groups.as_slice()) + std::mem::size_of_val(self.first_group.as_slice())
+        self.tree.bytes()
+            + std::mem::size_of_val(self.groups.as_slice())
+            + std::mem::size_of_val(self.first_reference.as_slice())
     }
 }
 
@@ -121,14 +128,11 @@ mod tests {
             assert_eq!(group.p0[1][lane], tri.triangle.p0.y);
             assert_eq!(group.e2[0][lane], tri.triangle.e2.x);
             assert_eq!(group.ng[2][lane], tri.triangle.normal().z);
-            assert_eq!(
-                (group.geom_id[lane], group.prim_id[lane], group.mask[lane]),
-                (tri.geom_id, tri.prim_id, tri.mask)
-            );
+            assert_eq!(group.mask[lane], tri.mask);
         }
         assert_eq!(group.mask[3], 0);
-        assert_eq!([group.ng[0][3], group.ng[1][3], group.ng[2][3]], [0.0; 3]);
+        assert_eq!([group.e1[0][3], group.e2[1][3], group.ng[0][3], group.ng[2][3]], [0.0; 4]);
         assert_eq!(std::mem::align_of::<Group<16>>(), 64);
-        assert_eq!(std::mem::size_of::<Group<16>>(), 60 * 16);
+        assert_eq!(std::mem::size_of::<Group<16>>(), 52 * 16);
     }
 }

@@ -4,7 +4,6 @@ use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
 use crate::geometry::Ray;
-use crate::kdtree::KdTree;
 use crate::scene::LeafHit;
 use core::arch::x86_64::*;
 
@@ -110,19 +109,14 @@ impl Lanes<4> for Sse42 {
     }
 }
 
-/// Traces a valid `ray` through `tree` with the packed leaves `groups`, the traversal kernel and
+/// Traces a valid `ray` through the packed tree of `groups`, the traversal kernel and
 /// the 1:4 test compiled together for `sse4.2`; the hit recorded, if any.
 ///
 /// # Safety
 /// The CPU supports `sse4.2` (the `Sse42` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "sse4.2")]
-pub unsafe fn trace<const ANY_HIT: bool>(
-    lanes: Sse42,
-    groups: &PackedGroups<4>,
-    tree: &KdTree,
-    ray: &Ray,
-) -> Option<LeafHit> {
-    trace_with::<_, 4, ANY_HIT>(lanes, groups, tree, ray)
+pub unsafe fn trace<const ANY_HIT: bool>(lanes: Sse42, groups: &PackedGroups<4>, ray: &Ray) -> Option<LeafHit> {
+    trace_with::<_, 4, ANY_HIT>(lanes, groups, ray)
 }
 
 /// [`trace`] for the lanes `valid` of a packet of `P` valid rays walking the tree together.
@@ -133,9 +127,8 @@ pub unsafe fn trace<const ANY_HIT: bool>(
 pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     lanes: Sse42,
     groups: &PackedGroups<4>,
-    tree: &KdTree,
     rays: &[Ray; P],
     valid: u32,
 ) -> [Option<LeafHit>; P] {
-    trace_packet_with::<_, 4, P, ANY_HIT>(lanes, groups, tree, rays, valid)
+    trace_packet_with::<_, 4, P, ANY_HIT>(lanes, groups, rays, valid)
 }

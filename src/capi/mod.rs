@@ -14,6 +14,7 @@ mod error;
 pub mod geometry;
 mod handle;
 pub mod packet;
+mod published;
 pub mod query;
 pub mod scene;
 pub mod types;

@@ -5,10 +5,11 @@ use super::device::{KDRTDevice, KDRTDeviceTy};
 use super::error::{lock, report, report_error};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, release, retain, share};
+use super::published::{Published, forget_on_this_thread};
 use super::types::*;
 use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
 use crate::{BuildConfig, BuildQuality, CommittedScene, Scene, SceneGeometry};
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::{Arc, Mutex};
 
 /// What a scene holds between commits, behind its lock.
 struct SceneState {
@@ -23,7 +24,14 @@ struct SceneState {
 pub struct KDRTSceneTy {
     device: Arc<KDRTDeviceTy>,
     state: Mutex<SceneState>,
-    committed: RwLock<Option<CommittedScene>>,
+    committed: Published,
+}
+
+impl Drop for KDRTSceneTy {
+    fn drop(&mut self) {
+        // This thread's copy of the committed state may be this scene's: let it go now.
+        forget_on_this_thread();
+    }
 }
 
 impl DeviceOwned for KDRTSceneTy {
@@ -38,14 +46,13 @@ impl DeviceOwned for KDRTSceneTy {
 pub type KDRTScene = *mut KDRTSceneTy;
 
 impl KDRTSceneTy {
-    /// Runs `body` on the last committed state, holding a read lock (no reference count is
-    /// touched, but taking and dropping the lock are two atomic read-modify-writes), or
-    /// reports an error naming `function` and returns `default` when there is none.
+    /// Runs `body` on the last committed state (see [`Published`]: no lock and no reference
+    /// count on this path), or reports an error naming `function` and returns `default` when
+    /// there is none.
     #[inline]
     pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&CommittedScene) -> T) -> T {
-        let committed = self.committed.read().unwrap_or_else(|p| p.into_inner());
-        match committed.as_ref() {
-            Some(c) => body(c),
+        match self.committed.with(body) {
+            Some(value) => value,
             None => {
                 /// The error, kept out of the query path.
                 #[cold]
@@ -97,7 +104,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
         quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
         config: None,
     };
-    into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: RwLock::new(None) }))
+    into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: Published::default() }))
 }
 
 /// Adds a reference to `scene`. NULL is ignored. Thread-safe.
@@ -271,7 +278,7 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 
 /// Builds the kd-tree over the committed triangles of all enabled attached geometries and
 /// makes it the one queries use. A geometry never committed is left out with
-/// `KDRT_ERROR_INVALID_OPERATION`. Must not run while other threads query the same scene.
+/// `KDRT_ERROR_INVALID_OPERATION`. Queries on other threads meanwhile see the previous commit, then this one.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
@@ -309,7 +316,7 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
             s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_OPERATION, &message);
         }
         match core.commit() {
-            Ok(built) => *s.committed.write().unwrap_or_else(|p| p.into_inner()) = Some(built),
+            Ok(built) => s.committed.publish(built),
             Err(e) => report_error(Some(&s.device), FUNCTION, &e),
         }
     })

@@ -111,19 +111,16 @@ impl Aabb {
     /// that slab then does not clip (the other bound is infinite and the ray runs in the face),
     /// so a ray lying in a face of the box counts as inside it. Returns `None` when the
     /// interval is empty.
+    #[inline]
     pub fn clip(&self, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
         let t0 = (self.min - origin) * inv_dir;
         let t1 = (self.max - origin) * inv_dir;
-        let mut lo = tmin;
-        let mut hi = tmax;
-        for axis in 0..3 {
-            let (a, b) = (t0[axis], t1[axis]);
-            if a.is_nan() || b.is_nan() {
-                continue;
-            }
-            lo = lo.max(a.min(b));
-            hi = hi.min(a.max(b));
-        }
+        // Selects rather than branches: this runs once per ray.
+        let in_face = t0.is_nan_mask() | t1.is_nan_mask();
+        let near = Vec3::select(in_face, Vec3::NEG_INFINITY, t0.min(t1));
+        let far = Vec3::select(in_face, Vec3::INFINITY, t0.max(t1));
+        let lo = tmin.max(near.max_element());
+        let hi = tmax.min(far.min_element());
         (lo <= hi).then_some((lo, hi))
     }
 }

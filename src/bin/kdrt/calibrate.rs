@@ -10,7 +10,7 @@
 mod fit;
 
 use crate::configs::{NamedConfig, calibration_configs};
-use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, parse_isa, time_closest};
+use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, parse_isa, time_closest};
 use clap::Args;
 use fit::{Experiment, Fit};
 use kdrt::BuildConfig;
@@ -98,11 +98,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), String> {
     }
     let fit = fit::fit(&experiments.iter().map(|(_, e)| *e).collect::<Vec<_>>())?;
     print_experiments(&experiments, &fit);
-    let ghz = match args.ghz {
-        Some(ghz) if ghz > 0.0 => ghz,
-        Some(_) => return Err("--ghz must be positive".into()),
-        None => cpu_ghz().ok_or("cannot read the CPU clock from /proc/cpuinfo; pass --ghz")?,
-    };
+    let ghz = cpu_ghz(args.ghz)?;
     print_fit(&fit, ghz, experiments.len());
     println!("Tr timed on the {} clock", clock.name());
     if let Some(path) = &args.store {
@@ -185,18 +181,6 @@ fn print_fit(fit: &Fit, ghz: f64, experiments: usize) {
     println!("cycles at {ghz:.3} GHz; tt and tx include the counters' own cost");
 }
 
-/// The CPU clock in GHz: the first "cpu MHz" line of /proc/cpuinfo.
-fn cpu_ghz() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    parse_cpu_mhz(&text).map(|mhz| mhz / 1000.0)
-}
-
-/// The value of the first "cpu MHz" line of a /proc/cpuinfo text.
-fn parse_cpu_mhz(cpuinfo: &str) -> Option<f64> {
-    let line = cpuinfo.lines().find(|l| l.starts_with("cpu MHz"))?;
-    line.split_once(':')?.1.trim().parse().ok().filter(|mhz: &f64| *mhz > 0.0)
-}
-
 /// Writes the calibration file `BuildConfig::from_calibration` reads.
 fn store(path: &Path, fit: &Fit, scene: &str, experiments: usize) -> Result<(), String> {
     let text = calibration_text(fit, scene, experiments);
@@ -220,13 +204,6 @@ fn calibration_text(fit: &Fit, scene: &str, experiments: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn cpu_mhz_is_read_from_the_first_matching_line() {
-        let text = "processor\t: 0\nmodel name\t: Xeon\ncpu MHz\t\t: 2600.000\ncpu MHz\t\t: 1200.0\n";
-        assert_eq!(parse_cpu_mhz(text), Some(2600.0));
-        assert_eq!(parse_cpu_mhz("model name : arm\n"), None);
-    }
 
     #[test]
     fn a_stored_calibration_is_what_the_builders_read_back() {

@@ -4,11 +4,14 @@
 //!   and shadow rays to a PNG, printing build time and rays per second.
 //! - `kdrt calibrate --scene FILE` fits the paper's `Tr = Nt * tt + Nx * tx` over many trees
 //!   (needs the cargo feature `counters`).
+//! - `kdrt profile` prints, per scene and ray kind, Mrays/s, CPU cycles per ray and (with the
+//!   cargo feature `counters`) the traversal steps `Nt` and triangle tests `Nx` per ray.
 //! - `kdrt trade` measures every builder configuration on the test scenes and writes a Markdown
 //!   report with plots.
 
 mod calibrate;
 mod configs;
+mod profile;
 mod render;
 mod trade;
 mod workset;
@@ -30,6 +33,9 @@ enum Command {
     /// Measure tt and tx, the costs of a traversal step and a triangle test (needs the
     /// `counters` feature).
     Calibrate(calibrate::CalibrateArgs),
+    /// Print Mrays/s, cycles per ray and (with the `counters` feature) traversal steps and
+    /// triangle tests per ray for each scene and ray kind, as a Markdown table.
+    Profile(profile::ProfileArgs),
     /// Measure build time, tree size and trace speed of every builder configuration, and write
     /// a Markdown report with plots.
     Trade(trade::TradeArgs),
@@ -40,6 +46,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
+        Command::Profile(args) => profile::run(&args),
         Command::Trade(args) => trade::run(&args),
     };
     match result {

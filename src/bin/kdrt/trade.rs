@@ -4,7 +4,7 @@
 //! `trade.md` and SVG plots to a folder.
 
 mod figures;
-mod machine;
+pub mod machine;
 mod measure;
 mod plots;
 mod report;

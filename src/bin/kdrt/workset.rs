@@ -67,6 +67,26 @@ pub fn busy_machine_warning() -> Option<String> {
     })
 }
 
+/// The CPU clock in GHz for cycle figures: `given` (the `--ghz` option) when present, else the
+/// first "cpu MHz" line of /proc/cpuinfo. The error says which to fix.
+pub fn cpu_ghz(given: Option<f64>) -> Result<f64, String> {
+    match given {
+        Some(ghz) if ghz > 0.0 => Ok(ghz),
+        Some(_) => Err("--ghz must be positive".into()),
+        None => std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|text| parse_cpu_mhz(&text))
+            .map(|mhz| mhz / 1000.0)
+            .ok_or_else(|| "cannot read the CPU clock from /proc/cpuinfo; pass --ghz".into()),
+    }
+}
+
+/// The value of the first "cpu MHz" line of a /proc/cpuinfo text.
+fn parse_cpu_mhz(cpuinfo: &str) -> Option<f64> {
+    let line = cpuinfo.lines().find(|l| l.starts_with("cpu MHz"))?;
+    line.split_once(':')?.1.trim().parse().ok().filter(|mhz: &f64| *mhz > 0.0)
+}
+
 /// The scene name of a file: its file name up to the first dot.
 pub fn scene_name(path: &Path) -> String {
     let file = path.file_name().and_then(|f| f.to_str()).unwrap_or_default();
@@ -184,6 +204,15 @@ mod tests {
         assert!(wall > 0.0 && on_cpu > 0.0);
         let (_, both) = Clock::OnCpu.time(|| std::thread::sleep(std::time::Duration::from_millis(20)));
         assert!(both >= 0.019, "sleeping is not waiting for a CPU: {both}");
+    }
+
+    #[test]
+    fn cpu_mhz_is_read_from_the_first_matching_line_unless_given() {
+        let text = "processor\t: 0\nmodel name\t: Xeon\ncpu MHz\t\t: 2600.000\ncpu MHz\t\t: 1200.0\n";
+        assert_eq!(parse_cpu_mhz(text), Some(2600.0));
+        assert_eq!(parse_cpu_mhz("model name : arm\n"), None);
+        assert_eq!(cpu_ghz(Some(2.5)), Ok(2.5));
+        assert!(cpu_ghz(Some(0.0)).is_err());
     }
 
     #[test]

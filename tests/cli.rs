@@ -80,3 +80,45 @@ fn calibrate_fits_with_the_counters_feature_and_says_how_to_get_it_without() {
     }
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// `profile` prints one table row per ray kind with the header's columns and positive speeds;
+/// with the `counters` feature every kind has positive Nt and Nx, without it they are `n/a` and
+/// the output says how to get them.
+#[test]
+fn profile_prints_a_row_per_ray_kind_with_counts_when_the_feature_is_on() {
+    let args = ["profile", "--scene", "cornell_box", "--width", "32", "--height", "24", "--random", "500"];
+    let result = run(&[&args[..], &["--passes", "1", "--ghz", "2.0"]].concat());
+    let stdout = text(&result.stdout);
+    assert!(result.status.success(), "stderr: {}", text(&result.stderr));
+    let header = "| scene | triangles | kind | rays | hit % | Mrays/s | ns/ray | cycles/ray | Nt | Nx |";
+    assert!(stdout.lines().any(|l| l == header), "no table header:\n{stdout}");
+    let rows: Vec<Vec<&str>> = stdout
+        .lines()
+        .filter(|l| l.starts_with("| cornell_box |"))
+        .map(|l| l.trim_matches('|').split('|').map(str::trim).collect())
+        .collect();
+    let kinds: Vec<&str> = rows.iter().map(|r| r[2]).collect();
+    assert_eq!(kinds, ["primary", "shadow", "diffuse", "random"], "{stdout}");
+    let number = |cell: &str| cell.parse::<f64>().unwrap_or_else(|_| panic!("`{cell}` is not a number:\n{stdout}"));
+    for row in &rows {
+        assert_eq!(row.len(), 10, "{row:?}");
+        assert_eq!(row[1], "36");
+        // rays, Mrays/s, ns/ray, cycles/ray
+        for cell in [row[3], row[5], row[6], row[7]] {
+            assert!(number(cell) > 0.0, "{row:?}");
+        }
+        let ns_per_ray = number(row[6]);
+        assert!((number(row[7]) / ns_per_ray - 2.0).abs() < 0.05, "cycles at --ghz 2.0: {row:?}");
+        if cfg!(feature = "counters") {
+            // Rays that miss the scene box take no step, so Nt may be below 1 on average.
+            assert!(number(row[8]) > 0.0 && number(row[9]) > 0.0, "Nt, Nx: {row:?}");
+        } else {
+            assert_eq!((row[8], row[9]), ("n/a", "n/a"), "{row:?}");
+        }
+    }
+    if cfg!(feature = "counters") {
+        assert!(stdout.contains("the timed passes include"), "{stdout}");
+    } else {
+        assert!(stdout.contains("--features counters"), "{stdout}");
+    }
+}

@@ -189,9 +189,10 @@ fn format_row(row: &Row, ghz: f64) -> String {
 /// What the counts and times mean in this build.
 fn counters_note() -> &'static str {
     if counters::ENABLED {
-        "Nt (traversal steps, interior and leaf) and Nx (ray/triangle tests, every lane of a SIMD group) per ray \
-         were counted in an untimed pass. This build has the `counters` feature compiled in: the timed passes \
-         include a thread-local add per traversal step and per leaf; build without it for counter-free times."
+        "Nt (traversal steps, interior and leaf nodes) and Nx (triangles of the leaves visited: all of a leaf \
+         counts, even after an any-hit exit, and SIMD padding lanes do not) per ray were counted in an untimed \
+         pass. This build has the `counters` feature compiled in: the timed passes include a thread-local add \
+         per traversal step and per leaf; build without it for counter-free times."
     } else {
         "Nt and Nx: n/a, this build has no counters (they need the cargo feature `counters`: \
          `cargo run --release --features counters -- profile`). Times are free of counter overhead."

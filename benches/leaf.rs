@@ -142,9 +142,12 @@ fn expected_hits(case: Case, width: usize) -> usize {
     }
 }
 
-/// The scalar reference over every triangle; the number hit.
+/// The scalar reference over every triangle, one test at a time as the scalar leaf loop runs
+/// them; the number hit. Each triangle passes through `black_box`: without it LLVM vectorises
+/// the sweep across triangles (four at a time, one `divps`), which no leaf of a traversal does.
 fn sweep_scalar(triangles: &[PreparedTriangle], ray: &Ray) -> usize {
-    triangles.iter().filter(|t| t.intersect(ray.origin, ray.direction, ray.tnear, ray.tfar).is_some()).count()
+    let test = |t: &PreparedTriangle| t.intersect(ray.origin, ray.direction, ray.tnear, ray.tfar).is_some();
+    triangles.iter().filter(|t| test(black_box(t))).count()
 }
 
 /// The 1:W test over every group, the ray splatted once as a leaf does; the number of groups hit.

@@ -9,6 +9,7 @@ use super::KdTree;
 use super::build::MAX_DEPTH_LIMIT;
 use super::counters;
 use crate::geometry::{Aabb, Ray};
+use arrayvec::ArrayVec;
 use glam::Vec3;
 
 /// Entries the traversal stack can hold: at most one far child per level.
@@ -39,7 +40,7 @@ fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32
     (lo <= hi).then_some((lo, hi))
 }
 
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct StackEntry {
     node: u32,
     tmin: f32,
@@ -92,8 +93,8 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
     let dir = ray.direction.to_array();
     let inv = inv_dir.to_array();
     let nodes = tree.nodes.as_slice();
-    let mut stack = [StackEntry::default(); STACK_CAPACITY];
-    let mut depth = 0usize;
+    // Not zeroed first: clearing all entries measured as much as a tenth of a short query.
+    let mut stack = ArrayVec::<StackEntry, STACK_CAPACITY>::new();
     let mut node = nodes[0];
     let mut tfar = ray.tfar;
     let mut found = false;
@@ -115,8 +116,7 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
             } else {
                 // A ray lying in the plane (origin on it, direction parallel) gives a NaN
                 // t_plane; min/max then keep the whole interval for both children.
-                stack[depth] = StackEntry { node: far as u32, tmin: t_enter.max(tmin), tmax };
-                depth += 1;
+                stack.push(StackEntry { node: far as u32, tmin: t_enter.max(tmin), tmax });
                 tmax = t_exit.min(tmax);
                 node = nodes[near];
             }
@@ -130,11 +130,9 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
             }
         }
         loop {
-            if depth == 0 {
+            let Some(entry) = stack.pop() else {
                 return found;
-            }
-            depth -= 1;
-            let entry = stack[depth];
+            };
             if entry.tmin <= tfar {
                 node = nodes[entry.node as usize];
                 tmin = entry.tmin;

@@ -14,6 +14,7 @@
 use super::KdTree;
 use super::traverse::{Leaves, STACK_CAPACITY};
 use crate::geometry::Ray;
+use arrayvec::ArrayVec;
 use glam::Vec3;
 
 /// Entries the packet stack can hold: per level, one far child and one split-off group of lanes.
@@ -67,8 +68,8 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
         active |= 1 << i;
     }
     let nodes = tree.nodes.as_slice();
-    let mut stack = [Entry { node: 0, lanes: 0, tmin: [0.0; W], tmax: [0.0; W] }; PACKET_STACK_CAPACITY];
-    let mut depth = 0usize;
+    // Not zeroed first: for 16 lanes the stack is 17 KiB.
+    let mut stack = ArrayVec::<Entry<W>, PACKET_STACK_CAPACITY>::new();
     let mut node_index = 0usize;
     let (mut found, mut done) = (0u32, 0u32);
     loop {
@@ -80,8 +81,7 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
             let below = active & lanes_where::<W>(|i| o[i] < split || (o[i] == split && d[i] <= 0.0));
             if below != 0 && below != active {
                 // Lanes disagree on the near child: finish the lanes below first, the others later.
-                stack[depth] = Entry { node: node_index as u32, lanes: active & !below, tmin, tmax };
-                depth += 1;
+                stack.push(Entry { node: node_index as u32, lanes: active & !below, tmin, tmax });
                 active = below;
                 continue;
             }
@@ -101,8 +101,7 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
                     entry.tmin[i] = t_plane[i].max(tmin[i]);
                     tmax[i] = t_plane[i].min(tmax[i]);
                 }
-                stack[depth] = entry;
-                depth += 1;
+                stack.push(entry);
                 (node_index, active) = (near, to_near);
             }
             continue;
@@ -118,11 +117,9 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
             }
         }
         loop {
-            if depth == 0 {
+            let Some(entry) = stack.pop() else {
                 return found;
-            }
-            depth -= 1;
-            let entry = &stack[depth];
+            };
             let lanes = entry.lanes & !done & lanes_where::<W>(|i| entry.tmin[i] <= tfar[i]);
             if lanes != 0 {
                 (node_index, active, tmin, tmax) = (entry.node as usize, lanes, entry.tmin, entry.tmax);

@@ -2,7 +2,7 @@
 //! threads. Queries are `&self` and take no lock.
 
 use super::SceneGeometry;
-use super::leaf::{LeafHit, LeafTriangle, TriangleLeaves};
+use super::leaf::{LeafTriangle, TriangleLeaves};
 use super::watertight_leaves::WatertightLeaves;
 use crate::Error;
 use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
@@ -106,21 +106,7 @@ impl CommittedScene {
         if !ray.is_valid() {
             return None;
         }
-        let found = self.trace::<false>(ray)?;
-        Some(self.hit_of(&found))
-    }
-
-    /// The hit reported for a recorded leaf hit.
-    fn hit_of(&self, found: &LeafHit) -> Hit {
-        let tri = &self.triangles[found.reference];
-        Hit {
-            t: found.t,
-            u: found.u,
-            v: found.v,
-            ng: tri.triangle.normal(),
-            geom_id: tri.geom_id,
-            prim_id: tri.prim_id,
-        }
+        self.trace::<false>(ray)
     }
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.
@@ -134,7 +120,7 @@ impl CommittedScene {
     /// ([`kdtree::traverse_packet`]): exactly [`Self::intersect`] of each ray. Other lanes and
     /// invalid rays get `None`.
     pub fn intersect_packet<const P: usize>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
-        self.trace_packet::<P, false>(rays, lanes).map(|found| found.map(|f| self.hit_of(&f)))
+        self.trace_packet::<P, false>(rays, lanes)
     }
 
     /// The lanes among `lanes` of a packet of `P` (at most 32) whose rays are blocked, traced
@@ -145,7 +131,7 @@ impl CommittedScene {
     }
 
     /// The packet form of [`Self::trace`]: together on the packed paths, else lane by lane.
-    fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<LeafHit>; P] {
+    fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
         match &self.packed {
             Some(packed) if !self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
@@ -155,7 +141,7 @@ impl CommittedScene {
 
     /// Runs the traversal kernel with this scene's leaf test; the hit recorded, if any.
     #[inline(always)]
-    fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
+    fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         if self.robust {
             return self.trace_robust::<ANY_HIT>(ray);
         }
@@ -169,7 +155,7 @@ impl CommittedScene {
 
     /// [`Self::trace`] in robust mode: the watertight leaf test and the conservative kernel.
     #[inline(never)]
-    fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
+    fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
         kdtree::traverse_with::<_, ANY_HIT, true>(&self.tree, ray, &mut leaves);
         leaves.hit

@@ -4,7 +4,7 @@
 //! the IDs to report and the geometry mask, so that a leaf's triangles are contiguous in memory
 //! and the test reads nothing else. 48 bytes a reference.
 
-use crate::geometry::{PreparedTriangle, Ray, TriangleHit};
+use crate::geometry::{Hit, PreparedTriangle, Ray, TriangleHit};
 use crate::kdtree::Leaves;
 use glam::Vec3;
 
@@ -21,17 +21,12 @@ pub struct LeafTriangle {
     pub mask: u32,
 }
 
-/// The closest hit found so far by [`TriangleLeaves`].
-#[derive(Clone, Copy, Debug, Default)]
-pub struct LeafHit {
-    /// Index of the reference hit.
-    pub reference: usize,
-    /// Ray parameter.
-    pub t: f32,
-    /// Barycentric `u`.
-    pub u: f32,
-    /// Barycentric `v`.
-    pub v: f32,
+impl LeafTriangle {
+    /// The answer a query reports for hit `h` of this triangle.
+    #[inline(always)]
+    pub fn hit(&self, h: TriangleHit) -> Hit {
+        Hit { t: h.t, u: h.u, v: h.v, ng: self.triangle.normal(), geom_id: self.geom_id, prim_id: self.prim_id }
+    }
 }
 
 /// The leaves of one committed scene, with the hit recorded during one query.
@@ -39,13 +34,13 @@ pub struct TriangleLeaves<'a> {
     /// All references, in leaf order.
     pub triangles: &'a [LeafTriangle],
     /// The hit recorded so far, if any.
-    pub hit: Option<LeafHit>,
+    pub hit: Option<Hit>,
 }
 
 /// The closest-hit loop every scalar leaf test shares: runs `test` on references
 /// `first .. first + count` (it returns the hit of reference `i` over `(ray.tnear, tfar]`),
 /// skips triangles whose mask misses the ray's, and lowers `*tfar` to and records each nearer
-/// hit in `hit`. With `ANY_HIT`, returns at the first hit. True when anything was hit.
+/// hit in `hit`, with the triangle's normal and IDs (read now, while the triangle is in cache). With `ANY_HIT`, returns at the first hit. True when anything was hit.
 #[inline(always)]
 pub fn closest_in_leaf<const ANY_HIT: bool>(
     triangles: &[LeafTriangle],
@@ -53,7 +48,7 @@ pub fn closest_in_leaf<const ANY_HIT: bool>(
     count: usize,
     ray: &Ray,
     tfar: &mut f32,
-    hit: &mut Option<LeafHit>,
+    hit: &mut Option<Hit>,
     mut test: impl FnMut(usize, f32) -> Option<TriangleHit>,
 ) -> bool {
     let mut found = false;
@@ -65,7 +60,7 @@ pub fn closest_in_leaf<const ANY_HIT: bool>(
             continue;
         }
         *tfar = h.t;
-        *hit = Some(LeafHit { reference: first + offset, t: h.t, u: h.u, v: h.v });
+        *hit = Some(tri.hit(h));
         found = true;
         if ANY_HIT {
             return true;

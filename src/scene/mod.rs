@@ -7,7 +7,7 @@ mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use leaf::{LeafHit, LeafTriangle, TriangleLeaves};
+pub use leaf::{LeafTriangle, TriangleLeaves};
 pub use watertight_leaves::WatertightLeaves;
 
 use crate::kdtree::{BuildConfig, BuildQuality};

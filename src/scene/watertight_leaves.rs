@@ -6,7 +6,8 @@
 //! scenes keep a copy of the three vertices of every reference, in leaf order (36 more bytes a
 //! reference). IDs and masks still come from the default leaf data.
 
-use super::leaf::{LeafHit, LeafTriangle, closest_in_leaf};
+use super::leaf::{LeafTriangle, closest_in_leaf};
+use crate::geometry::Hit;
 use crate::geometry::{Ray, WatertightRay};
 use crate::kdtree::Leaves;
 use glam::Vec3;
@@ -21,7 +22,7 @@ pub struct WatertightLeaves<'a> {
     /// The ray, prepared for the watertight test.
     pub ray: WatertightRay,
     /// The hit recorded so far, if any.
-    pub hit: Option<LeafHit>,
+    pub hit: Option<Hit>,
 }
 
 impl<'a> WatertightLeaves<'a> {

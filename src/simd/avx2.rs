@@ -6,8 +6,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use crate::geometry::Hit;
 use crate::geometry::Ray;
-use crate::scene::LeafHit;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports AVX2; only [`Avx2::detect`] makes one.
@@ -119,7 +119,7 @@ impl Lanes<8> for Avx2 {
 /// # Safety
 /// The CPU supports `avx2` (the `Avx2` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx2")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx2, groups: &PackedGroups<8>, ray: &Ray) -> Option<LeafHit> {
+pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx2, groups: &PackedGroups<8>, ray: &Ray) -> Option<Hit> {
     trace_with::<_, 8, ANY_HIT>(lanes, groups, ray)
 }
 
@@ -133,6 +133,6 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     groups: &PackedGroups<8>,
     rays: &[Ray; P],
     valid: u32,
-) -> [Option<LeafHit>; P] {
+) -> [Option<Hit>; P] {
     trace_packet_with::<_, 8, P, ANY_HIT>(lanes, groups, rays, valid)
 }

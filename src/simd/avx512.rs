@@ -4,8 +4,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use crate::geometry::Hit;
 use crate::geometry::Ray;
-use crate::scene::LeafHit;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports AVX-512F; only [`Avx512::detect`] makes one.
@@ -113,7 +113,7 @@ impl Lanes<16> for Avx512 {
 /// # Safety
 /// The CPU supports `avx512f` (the `Avx512` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx512, groups: &PackedGroups<16>, ray: &Ray) -> Option<LeafHit> {
+pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx512, groups: &PackedGroups<16>, ray: &Ray) -> Option<Hit> {
     trace_with::<_, 16, ANY_HIT>(lanes, groups, ray)
 }
 
@@ -127,6 +127,6 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     groups: &PackedGroups<16>,
     rays: &[Ray; P],
     valid: u32,
-) -> [Option<LeafHit>; P] {
+) -> [Option<Hit>; P] {
     trace_packet_with::<_, 16, P, ANY_HIT>(lanes, groups, rays, valid)
 }

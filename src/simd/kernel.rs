@@ -12,9 +12,9 @@
 
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::{Group, PackedGroups};
+use crate::geometry::Hit;
 use crate::geometry::Ray;
 use crate::kdtree::{self, Leaves, traverse_packet};
-use crate::scene::LeafHit;
 
 /// The ray's components in every lane, made once per query.
 #[derive(Clone, Copy)]
@@ -122,21 +122,20 @@ pub struct GroupLeaves<'a, L: Lanes<W>, const W: usize> {
     lanes: L,
     groups: &'a PackedGroups<W>,
     ray: RayLanes<L::F>,
-    /// The hit recorded so far; its `reference` indexes the scene's leaf triangles.
-    pub hit: Option<LeafHit>,
+    /// The hit recorded so far.
+    pub hit: Option<Hit>,
 }
 
 impl<L: Lanes<W>, const W: usize> Leaves for GroupLeaves<'_, L, W> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
         let mut found = false;
-        for (index, group) in self.groups.leaf(first, count).iter().enumerate() {
+        for group in self.groups.leaf(first, count) {
             let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.ray, *tfar) else {
                 continue;
             };
             *tfar = h.t;
-            let reference = self.groups.first_reference[first + index] as usize + h.lane;
-            self.hit = Some(LeafHit { reference, t: h.t, u: h.u, v: h.v });
+            self.hit = Some(group.hit(h));
             found = true;
             if ANY_HIT {
                 return true;
@@ -161,7 +160,7 @@ pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
     groups: &PackedGroups<W>,
     ray: &Ray,
-) -> Option<LeafHit> {
+) -> Option<Hit> {
     let mut leaves = GroupLeaves::new(l, groups, ray);
     kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
     leaves.hit
@@ -175,7 +174,7 @@ pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_
     groups: &PackedGroups<W>,
     rays: &[Ray; P],
     valid: u32,
-) -> [Option<LeafHit>; P] {
+) -> [Option<Hit>; P] {
     let mut leaves: [GroupLeaves<'_, L, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
     traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
     leaves.map(|lane| lane.hit)

@@ -35,9 +35,10 @@ pub use pack::{Group, PackedGroups};
 pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};
 
 use crate::Error;
+use crate::geometry::Hit;
 use crate::geometry::Ray;
 use crate::kdtree::KdTree;
-use crate::scene::{LeafHit, LeafTriangle};
+use crate::scene::LeafTriangle;
 
 /// The packed leaves of one committed scene for one packed path, with the token of its
 /// instruction set.
@@ -118,7 +119,7 @@ impl PackedLeaves {
     /// Traces a valid `ray` through the packed copy of the tree these leaves were packed from;
     /// the hit recorded, whose `reference` indexes the scene's leaf triangles.
     #[inline]
-    pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<LeafHit> {
+    pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         match &self.kernel {
             Kernel::Portable(g) => trace_with::<_, 4, ANY_HIT>(Portable, g, ray),
             // SAFETY: the token was made by `detect`, so the CPU supports the instruction set.
@@ -136,11 +137,7 @@ impl PackedLeaves {
     /// Traces the lanes `valid` of a packet of `P` valid rays (at most 32) through the packed
     /// tree together; the hit of each lane, exactly as [`PackedLeaves::trace`] finds it.
     #[inline]
-    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(
-        &self,
-        rays: &[Ray; P],
-        valid: u32,
-    ) -> [Option<LeafHit>; P] {
+    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], valid: u32) -> [Option<Hit>; P] {
         match &self.kernel {
             Kernel::Portable(g) => trace_packet_with::<_, 4, P, ANY_HIT>(Portable, g, rays, valid),
             // SAFETY: the token was made by `detect`, so the CPU supports the instruction set.

@@ -5,19 +5,23 @@
 //! and the last group's spare lanes are padding that can never be hit (zero edges, so zero
 //! normal and determinant, and mask 0).
 //!
-//! A group holds only what the test reads for every lane: the vertex, both edges, the normal
-//! and the mask; the IDs are read from the scene's leaf triangles for the one reference a
-//! query reports. (Recomputing the normal instead of loading it measured 2-8% slower on
-//! coherent rays.) The packed copy of the tree points each leaf straight at its first group,
-//! so a leaf costs no lookup on the way to its triangles, and the tree keeps its 8-byte nodes.
+//! A group holds what the test reads for every lane (the vertex, both edges, the normal and
+//! the mask) and, last, the IDs a hit reports, so a query's answer comes from the group it was
+//! found in, already in cache. (Recomputing the normal instead of loading it measured 2-8%
+//! slower on coherent rays.) The packed copy of the tree points each leaf straight at its first
+//! group, so a leaf costs no lookup on the way to its triangles, and the tree keeps its 8-byte
+//! nodes.
 
+use super::kernel::LaneHit;
+use crate::geometry::Hit;
 use crate::kdtree::{KdTree, Node};
 use crate::scene::LeafTriangle;
+use glam::Vec3;
 
 /// `W` triangles in structure-of-arrays layout: for each lane the first vertex, both edges and
 /// the unnormalised normal `cross(e1, e2)` (computed here with the operations of
-/// [`crate::geometry::PreparedTriangle::normal`], so the same bits), then the geometry mask.
-/// Aligned to a cache line; 52 W bytes.
+/// [`crate::geometry::PreparedTriangle::normal`], so the same bits), the geometry mask, and the
+/// IDs. Aligned to a cache line; 60 W bytes.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Group<const W: usize> {
@@ -31,12 +35,23 @@ pub struct Group<const W: usize> {
     pub ng: [[f32; W]; 3],
     /// Geometry masks; 0 in padding lanes.
     pub mask: [u32; W],
+    /// Geometry IDs.
+    pub geom_id: [u32; W],
+    /// Primitive IDs.
+    pub prim_id: [u32; W],
 }
 
 impl<const W: usize> Group<W> {
     /// A group of padding lanes only.
-    pub const EMPTY: Group<W> =
-        Group { p0: [[0.0; W]; 3], e1: [[0.0; W]; 3], e2: [[0.0; W]; 3], ng: [[0.0; W]; 3], mask: [0; W] };
+    pub const EMPTY: Group<W> = Group {
+        p0: [[0.0; W]; 3],
+        e1: [[0.0; W]; 3],
+        e2: [[0.0; W]; 3],
+        ng: [[0.0; W]; 3],
+        mask: [0; W],
+        geom_id: [u32::MAX; W],
+        prim_id: [u32::MAX; W],
+    };
 
     /// Packs up to `W` triangles; the lanes after them are padding.
     pub fn pack(triangles: &[LeafTriangle]) -> Group<W> {
@@ -52,8 +67,18 @@ impl<const W: usize> Group<W> {
                 group.e2[axis][lane] = t.e2[axis];
             }
             group.mask[lane] = tri.mask;
+            group.geom_id[lane] = tri.geom_id;
+            group.prim_id[lane] = tri.prim_id;
         }
         group
+    }
+
+    /// The answer a query reports for hit `h` of one of this group's lanes.
+    #[inline(always)]
+    pub fn hit(&self, h: LaneHit) -> Hit {
+        let lane = h.lane;
+        let ng = Vec3::new(self.ng[0][lane], self.ng[1][lane], self.ng[2][lane]);
+        Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: self.geom_id[lane], prim_id: self.prim_id[lane] }
     }
 }
 
@@ -65,15 +90,12 @@ pub struct PackedGroups<const W: usize> {
     pub tree: KdTree,
     /// Groups, leaf after leaf.
     pub groups: Vec<Group<W>>,
-    /// For each group, the index of its first lane's reference in the scene's leaf triangles.
-    pub first_reference: Vec<u32>,
 }
 
 impl<const W: usize> PackedGroups<W> {
     /// Packs the leaves of `tree`, whose references are `triangles` (in the tree's order).
     pub fn new(tree: &KdTree, triangles: &[LeafTriangle]) -> PackedGroups<W> {
         let mut groups = Vec::new();
-        let mut first_reference = Vec::new();
         let nodes = tree
             .nodes
             .iter()
@@ -83,15 +105,12 @@ impl<const W: usize> PackedGroups<W> {
                 }
                 let (first, count) = (node.first_ref(), node.count());
                 let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-                for (index, chunk) in triangles[first..first + count].chunks(W).enumerate() {
-                    groups.push(Group::pack(chunk));
-                    first_reference.push(u32::try_from(first + index * W).expect("fewer than 2^32 references"));
-                }
+                groups.extend(triangles[first..first + count].chunks(W).map(Group::pack));
                 Node::leaf(first_group, count as u32)
             })
             .collect();
         let tree = KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth };
-        PackedGroups { tree, groups, first_reference }
+        PackedGroups { tree, groups }
     }
 
     /// The groups of the leaf whose first group is `first` and that holds `count` triangles.
@@ -100,11 +119,9 @@ impl<const W: usize> PackedGroups<W> {
         &self.groups[first..first + count.div_ceil(W)]
     }
 
-    /// Bytes of the packed tree, the groups and their table.
+    /// Bytes of the packed tree and the groups.
     pub fn bytes(&self) -> usize {
-        self.tree.bytes()
-            + std::mem::size_of_val(self.groups.as_slice())
-            + std::mem::size_of_val(self.first_reference.as_slice())
+        self.tree.bytes() + std::mem::size_of_val(self.groups.as_slice())
     }
 }
 
@@ -128,11 +145,14 @@ mod tests {
             assert_eq!(group.p0[1][lane], tri.triangle.p0.y);
             assert_eq!(group.e2[0][lane], tri.triangle.e2.x);
             assert_eq!(group.ng[2][lane], tri.triangle.normal().z);
-            assert_eq!(group.mask[lane], tri.mask);
+            assert_eq!(
+                (group.geom_id[lane], group.prim_id[lane], group.mask[lane]),
+                (tri.geom_id, tri.prim_id, tri.mask)
+            );
         }
         assert_eq!(group.mask[3], 0);
         assert_eq!([group.e1[0][3], group.e2[1][3], group.ng[0][3], group.ng[2][3]], [0.0; 4]);
         assert_eq!(std::mem::align_of::<Group<16>>(), 64);
-        assert_eq!(std::mem::size_of::<Group<16>>(), 52 * 16);
+        assert_eq!(std::mem::size_of::<Group<16>>(), 60 * 16);
     }
 }

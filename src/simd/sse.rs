@@ -3,8 +3,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use crate::geometry::Hit;
 use crate::geometry::Ray;
-use crate::scene::LeafHit;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports SSE4.2; only [`Sse42::detect`] makes one.
@@ -115,7 +115,7 @@ impl Lanes<4> for Sse42 {
 /// # Safety
 /// The CPU supports `sse4.2` (the `Sse42` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "sse4.2")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Sse42, groups: &PackedGroups<4>, ray: &Ray) -> Option<LeafHit> {
+pub unsafe fn trace<const ANY_HIT: bool>(lanes: Sse42, groups: &PackedGroups<4>, ray: &Ray) -> Option<Hit> {
     trace_with::<_, 4, ANY_HIT>(lanes, groups, ray)
 }
 
@@ -129,6 +129,6 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     groups: &PackedGroups<4>,
     rays: &[Ray; P],
     valid: u32,
-) -> [Option<LeafHit>; P] {
+) -> [Option<Hit>; P] {
     trace_packet_with::<_, 4, P, ANY_HIT>(lanes, groups, rays, valid)
 }

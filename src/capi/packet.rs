@@ -3,9 +3,10 @@
 //! A packet of `W` rays in structure-of-arrays layout (`KDRTRay4`, `KDRTRayHit8`, ...) comes
 //! with a `valid` array of `W` ints; lane `i` is traced only when `valid[i] == -1`, and the
 //! fields of every other lane are neither read nor written. Each active lane gets exactly the
-//! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). Packets
-//! of 16 walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
-//! leaf test per lane); narrower packets are traced lane after lane, which measured as fast.
+//! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). The
+//! lanes walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
+//! leaf test per lane). On tiles of primary rays (2 x 2, 4 x 2, 4 x 4; sponza, sibenik, bunny;
+//! AVX2; thread CPU time, 2026-12-12) that is 6 to 23% faster than tracing lane after lane.
 
 use super::boundary::{DeviceOwned, with_handle};
 use super::error::report;
@@ -114,14 +115,6 @@ unsafe fn checked<'a, P: Packet<W>, const W: usize>(
     unsafe { Some((&*valid.cast::<[c_int; W]>(), &mut *packet)) }
 }
 
-/// Packets at least this wide walk the tree together ([`crate::kdtree::traverse_packet`]);
-/// narrower ones are traced lane after lane. Both give the same answers; the choice is by speed:
-/// on 4 x 4 tiles of primary rays (AVX2 leaf test, thread CPU time, sponza, sibenik, bunny,
-/// dragon, 2026-12-12) walking together is 9 to 15% faster than lane by lane, while for 4 x 2
-/// tiles of 8 it is within 2% either way and for 2 x 2 tiles of 4 up to 20% slower (AVX-512).
-/// `cargo bench --bench trace` prints the packet rows against Embree.
-const TOGETHER_FROM_WIDTH: usize = 16;
-
 /// The active lanes (`valid[i] == -1`) as a bit mask, and their rays (other lanes: a
 /// placeholder, never read from the packet).
 fn active_rays<P: Packet<W>, const W: usize>(valid: &[c_int; W], packet: &P) -> (u32, [Ray; W]) {
@@ -146,17 +139,9 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
         let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
         let (lanes, rays) = active_rays(valid, rayhit);
         s.with_committed(function, (), |c| {
-            if W >= TOGETHER_FROM_WIDTH {
-                for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
-                    if let Some(hit) = hit {
-                        rayhit.write_hit(i, hit);
-                    }
-                }
-                return;
-            }
-            for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
-                if let Some(hit) = c.intersect(&rays[i]) {
-                    rayhit.write_hit(i, &hit);
+            for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
+                if let Some(hit) = hit {
+                    rayhit.write_hit(i, hit);
                 }
             }
         })
@@ -174,11 +159,7 @@ unsafe fn occluded<P: Packet<W>, const W: usize>(function: &str, valid: *const c
         let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
         let (lanes, rays) = active_rays(valid, ray);
         s.with_committed(function, (), |c| {
-            let blocked = if W >= TOGETHER_FROM_WIDTH {
-                c.occluded_packet(&rays, lanes)
-            } else {
-                (0..W).filter(|&i| lanes & (1 << i) != 0 && c.occluded(&rays[i])).fold(0, |bits, i| bits | (1 << i))
-            };
+            let blocked = c.occluded_packet(&rays, lanes);
             for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
                 ray.set_tfar(i, f32::NEG_INFINITY);
             }

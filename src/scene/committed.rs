@@ -130,7 +130,8 @@ impl CommittedScene {
         (0..P).fold(0, |bits, i| bits | (u32::from(found[i].is_some()) << i))
     }
 
-    /// The packet form of [`Self::trace`]: together on the packed paths, else lane by lane.
+    /// The packet form of [`Self::trace`]: together on the packed paths, else lane by lane (the
+    /// scalar and robust paths have no packet kernel).
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
         match &self.packed {

@@ -1,8 +1,9 @@
 //! A scene's committed state as the queries see it, found without a lock or a reference count
 //! on the query path.
 //!
-//! A ray query through the C API is short (about 100 ns), and taking and dropping a read lock
-//! is two atomic read-modify-writes, which measured about 15 ns of it. So every commit gets a
+//! A ray query through the C API is short (50 to 500 ns), and taking and dropping a read lock
+//! is two atomic read-modify-writes, about 6 ns of the C layer's 16 ns per call when it was
+//! profiled (2026-12-12). So every commit gets a
 //! number no other commit in the process gets, and each thread keeps the committed state it
 //! used last with its number. A query loads the scene's current number (a plain load on x86)
 //! and, when its thread's copy has that number, uses the copy; only the first query of a

@@ -80,3 +80,64 @@ fn four_threads_answer_as_one() {
         assert_eq!(kdrtGetDeviceError(std::ptr::null_mut()), KDRTError::KDRT_ERROR_NONE);
     }
 }
+
+/// Threads that query while another thread commits the same scene again and again see one
+/// commit or the other, whole: every answer is the geometry's hit or, while it is disabled, a
+/// miss, and nothing crashes.
+#[test]
+fn queries_during_commits_see_one_commit_or_the_other() {
+    /// Commits the main thread makes while the workers query.
+    const COMMITS: usize = 16;
+    let mesh = load_scene("bunny").unwrap();
+    let view = View::for_scene("bunny", &mesh).with_size(64, 48);
+    let rays = primary_rays(&view);
+    // SAFETY: NULL config is allowed.
+    let device = unsafe { kdrtNewDevice(std::ptr::null()) };
+    let scene = SharedScene(committed_scene(device, &mesh));
+    let enabled = trace(scene.get(), &rays);
+    let hits = enabled.iter().filter(|h| h.hit.geomID != u32::MAX).count();
+    assert!(hits > rays.len() / 10, "too few hits ({hits}) to mean anything");
+    let done = std::sync::atomic::AtomicBool::new(false);
+    let seen_hits: usize = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..THREADS)
+            .map(|_| {
+                let (enabled, done, rays) = (&enabled, &done, &rays);
+                s.spawn(move || {
+                    let mut seen_hits = 0;
+                    // One more pass after the last commit (which enables the geometry).
+                    let mut last = false;
+                    while !last {
+                        last = done.load(std::sync::atomic::Ordering::Acquire);
+                        for (i, got) in trace(scene.get(), &rays).iter().enumerate() {
+                            let miss = got.hit.geomID == u32::MAX && got.ray.tfar == rays[i].tfar;
+                            assert!(miss || *got == enabled[i], "ray {i}: an answer of neither commit");
+                            seen_hits += usize::from(!miss && enabled[i].hit.geomID != u32::MAX);
+                        }
+                    }
+                    seen_hits
+                })
+            })
+            .collect();
+        // SAFETY: the scene and its geometry 0 are live; commits may race queries (the contract).
+        unsafe {
+            let geometry = kdrtGetGeometry(scene.get(), 0);
+            for commit in 0..COMMITS {
+                if commit % 2 == 0 {
+                    kdrtDisableGeometry(geometry);
+                } else {
+                    kdrtEnableGeometry(geometry);
+                }
+                kdrtCommitScene(scene.get());
+            }
+        }
+        done.store(true, std::sync::atomic::Ordering::Release);
+        workers.into_iter().map(|w| w.join().unwrap()).sum()
+    });
+    assert!(seen_hits >= THREADS * hits, "each worker's last pass sees the last commit's hits");
+    // SAFETY: handles are released once, after all use.
+    unsafe {
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
+        kdrtReleaseScene(scene.0);
+        kdrtReleaseDevice(device);
+    }
+}

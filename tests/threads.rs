@@ -108,7 +108,7 @@ fn queries_during_commits_see_one_commit_or_the_other() {
                     let mut last = false;
                     while !last {
                         last = done.load(std::sync::atomic::Ordering::Acquire);
-                        for (i, got) in trace(scene.get(), &rays).iter().enumerate() {
+                        for (i, got) in trace(scene.get(), rays).iter().enumerate() {
                             let miss = got.hit.geomID == u32::MAX && got.ray.tfar == rays[i].tfar;
                             assert!(miss || *got == enabled[i], "ray {i}: an answer of neither commit");
                             seen_hits += usize::from(!miss && enabled[i].hit.geomID != u32::MAX);

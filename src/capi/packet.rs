@@ -6,7 +6,8 @@
 //! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). The
 //! lanes walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
 //! leaf test per lane). On tiles of primary rays (2 x 2, 4 x 2, 4 x 4; sponza, sibenik, bunny;
-//! AVX2; thread CPU time, 2026-12-12) that is 6 to 23% faster than tracing lane after lane.
+//! AVX2; `cargo bench --bench walk`, 2026-12-12) that is 3 to 30% faster than tracing lane
+//! after lane.
 
 use super::boundary::{DeviceOwned, with_handle};
 use super::error::report;

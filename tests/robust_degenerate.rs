@@ -80,7 +80,6 @@ fn check(name: &str, mesh: &TriangleMesh, rays: usize) {
 }
 
 #[test]
-#[ignore = "known failure: 14 of 4000 rays on needles differ from f64 brute force in robust mode; see docs/robustness.md"]
 fn zero_area_needle_and_collinear_triangles() {
     let mut tris = random_tris(300, 1, |rng| {
         let p = point(rng);

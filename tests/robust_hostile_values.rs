@@ -103,17 +103,13 @@ fn hostile_vertices_and_rays_get_the_documented_answer_at_clean_speed() {
 
 /// A triangle with vertices of 1e38 beside the bunny: the build stays as good as without it
 /// (the builder's areas are computed in f64, so they do not overflow) and no run is more than
-/// 2.5x slower. Robust mode hits the huge triangle wherever it should. Default mode's f32 test
-/// cannot: the normal `cross(e1, e2)` of edges near 1e38 overflows to infinity, so the fast path
-/// misses triangles with edges beyond about 1.8e19 (Embree drops vertices beyond 1.8e18 outright);
-/// its wrong answers are printed, not asserted.
-///
-/// Known failure, so ignored: robust mode misses it too (3827 of 20000 rays wrong), because the
-/// watertight test's f32 products overflow as well; it needs a scaled or f64 path for such
-/// triangles. The slowdown part passes (1.1x to 2.4x on a loaded machine; 1039x before the
-/// builder's areas moved to f64). Run with `--ignored --nocapture`.
+/// 2.5x slower. Robust mode hits the huge triangle wherever it should: the watertight test's
+/// f32 products overflow there, so it takes its f64 path, whose plane-equation distance does
+/// not cancel (see src/geometry/watertight_f64.rs). Default mode's f32 test cannot: the normal
+/// `cross(e1, e2)` of edges near 1e38 overflows to infinity, so the fast path misses triangles
+/// with edges beyond about 1.8e19 (Embree drops vertices beyond 1.8e18 outright); its wrong
+/// answers are printed, not asserted.
 #[test]
-#[ignore = "known failure: f32 intersection products overflow for edges near 1e38, in both modes"]
 fn vertices_of_1e38_are_traced() {
     let mesh = workload::load_scene("bunny").unwrap();
     let (min, max) = workload::mesh_bounds(&mesh).unwrap();

@@ -72,7 +72,6 @@ fn scaled_scenes_hit_the_same_triangles() {
 }
 
 #[test]
-#[ignore = "known failure: robust mode agrees with f64 on 99.90-99.95% (target 99.99%); see docs/robustness.md"]
 fn translated_scenes_agree_with_double_precision() {
     let mut worst = 1.0f64;
     for name in SCENES {

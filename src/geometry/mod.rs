@@ -3,8 +3,10 @@
 mod aabb;
 mod hit;
 mod ray;
+pub mod rounding;
 mod triangle;
 mod watertight;
+mod watertight_f64;
 
 pub use aabb::Aabb;
 pub use hit::Hit;

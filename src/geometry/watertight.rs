@@ -1,37 +1,74 @@
 //! The watertight ray/triangle test of Woop, Benthin and Wald, "Watertight Ray/Triangle
-//! Intersection", JCGT 2(1), 2013.
+//! Intersection", JCGT 2(1), 2013, with error bounds that send every case rounding could
+//! decide wrongly to a double-precision path.
 //!
 //! The ray is turned, once per ray, into a coordinate frame where it runs along +z from the
 //! origin: the axes are permuted so that `kz` is the largest component of the direction, and the
 //! other two are sheared away (`Sx`, `Sy`, `Sz`). Each vertex is transformed on its own, so a
 //! vertex shared by two triangles gets the same coordinates in both, and the 2D edge functions
 //! `U`, `V`, `W` of a shared edge are computed from the same operands in both (one is the exact
-//! negation of the other: no FMA contraction happens in Rust). Since rounding is monotonic, a
-//! non-zero, finite `f32` edge function has the sign of the exact one; where it rounds to zero (or
-//! overflows) all three are recomputed in `f64`, where the products of `f32` values are exact and
-//! the difference is rounded once, so the sign is exact. A ray through a shared edge or vertex
-//! therefore hits at least one of the triangles: no ray escapes a closed mesh.
+//! negation of the other: no FMA contraction happens in Rust).
 //!
-//! The distance is `T / det` with `T` and `det` from the edge functions. When they are not safely
-//! in `f32` range (far tiny or huge scenes) they are recomputed in `f64`, which keeps the test right
-//! at scales of 2^-66 to 2^66 where the `f32` products underflow or overflow.
+//! The paper trusts the sign of any non-zero `f32` edge function. That sign is exact for the
+//! *rounded* sheared vertices, which sit up to a few ulps of `|p - o|` away from the true ones:
+//! a needle thinner than that, or a ray passing that close to an edge, may be judged against a
+//! slightly different triangle. Here each edge function is compared with a bound on its
+//! rounding error against the exact ray and triangle (pbrt, 3rd ed., section 3.9.6, the
+//! bound `deltaE`): a triangle is rejected in `f32` only when one edge is clearly positive and
+//! another clearly negative, accepted only when all three clearly share a sign, and otherwise
+//! (or when the values leave the range where the bounds hold) decided in `f64` by
+//! [`super::watertight_f64`]. The same is done for the distance, with pbrt's `deltaT`: when
+//! `T` or `det` is not known to a small relative error (a ray starting on the surface, where
+//! the `f32` `T` is a rounding residue of either sign), `t` is computed in `f64`.
+//!
+//! The `f64` path rebuilds each vertex's sheared coordinates on its own, so a shared edge still
+//! gets exactly negated values in every triangle that takes it, and its error is far below the
+//! `f32` bound that sent a triangle there: both paths agree on every edge either one decides,
+//! so a ray through a shared edge or vertex still hits at least one of the triangles and no ray
+//! escapes a closed mesh.
 
 use super::TriangleHit;
+use super::rounding::gamma;
+use super::watertight_f64::{RayF64, intersect_f64};
 use glam::Vec3;
 
-/// `|det|` and `|T|` below this are recomputed in `f64`: `f32` products of such values lose
-/// digits to underflow (2^-100, far above the smallest normal 2^-126).
+/// `|det|`, `|T|` and the product of the largest sheared `|x|` and `|y|` below this go to the
+/// `f64` path: `f32` products of such values lose digits to underflow (2^-100, far above the
+/// smallest normal 2^-126), which the error bounds do not cover.
 const SAFE_MIN: f32 = 7.888_609e-31;
-/// `|det|` and `|T|` above this are recomputed in `f64`: their products would overflow (2^100).
+/// Those values above this go to the `f64` path: their products would overflow (2^100).
 const SAFE_MAX: f32 = 1.267_650_6e30;
 
 const _: () = assert!(SAFE_MIN == 1.0 / (1u128 << 100) as f32 && SAFE_MAX == (1u128 << 100) as f32);
+
+/// The first-order error bounds are multiplied by this. It covers the rounding of the bounds'
+/// own arithmetic and the second-order terms they leave out; a looser bound only sends a few
+/// more triangles to the `f64` path, it never changes an answer.
+const BOUND_SAFETY: f32 = 2.0;
+
+/// Rounding error of a sheared `x = (p - o)[kx] - Sx (p - o)[kz]` relative to
+/// `|x| + |(p - o)[kz]|`: one rounding each for `p - o`, `Sx`, the product and the difference
+/// (pbrt's `gamma(5)`, `|Sx| <= 1`).
+const GAMMA_SHEAR: f32 = gamma(5);
+/// Rounding of the two products and the difference in an edge function.
+const GAMMA_EDGE: f32 = gamma(2);
+/// Rounding of a sheared depth `z = Sz (p - o)[kz]`, and of the three products and two sums of
+/// `T` (and of `det`).
+const GAMMA_DEPTH: f32 = gamma(3);
+
+/// The `f32` distance is used only when the error bounds of `T` and `det` are below this
+/// fraction of their values (2^-16), so it lies within about 3e-5 relative of the exact one.
+/// Otherwise, typically when the ray starts on or very near the triangle (`T` is then a
+/// rounding residue whose sign says nothing), the `f64` path computes it.
+const MAX_RELATIVE_ERROR: f32 = 1.0 / 65536.0;
 
 /// The per-ray precomputation of the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WatertightRay {
     /// The ray origin; vertices are taken relative to it.
     pub origin: Vec3,
+    /// The ray direction, for the `f64` path.
+    pub direction: Vec3,
     /// Axis of the largest `|direction|` component, the new z.
     pub kz: usize,
     /// The new x: `(kz + 1) % 3`, swapped with `ky` when `direction[kz] < 0` (keeps the winding).
@@ -52,6 +89,14 @@ struct Sheared {
     x: f32,
     y: f32,
     z: f32,
+    /// `(p - o)[kz]`, before the scaling by `Sz`: the error of `x` and `y` grows with it.
+    along: f32,
+}
+
+/// The largest of three magnitudes (NaN is ignored; callers check NaN separately).
+#[inline(always)]
+fn max_abs(a: f32, b: f32, c: f32) -> f32 {
+    a.abs().max(b.abs()).max(c.abs())
 }
 
 impl WatertightRay {
@@ -72,13 +117,14 @@ impl WatertightRay {
             std::mem::swap(&mut kx, &mut ky);
         }
         let dz = direction[kz];
-        WatertightRay { origin, kz, kx, ky, sx: direction[kx] / dz, sy: direction[ky] / dz, sz: 1.0 / dz }
+        WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] / dz, sy: direction[ky] / dz, sz: 1.0 / dz }
     }
 
     #[inline(always)]
     fn shear(&self, p: Vec3) -> Sheared {
         let a = p - self.origin;
-        Sheared { x: a[self.kx] - self.sx * a[self.kz], y: a[self.ky] - self.sy * a[self.kz], z: self.sz * a[self.kz] }
+        let along = a[self.kz];
+        Sheared { x: a[self.kx] - self.sx * along, y: a[self.ky] - self.sy * along, z: self.sz * along, along }
     }
 
     /// The hit of this ray with the triangle `(p0, p1, p2)` over `tnear < t <= tfar`, or
@@ -88,59 +134,51 @@ impl WatertightRay {
     pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
         let (a, b, c) = (self.shear(p0), self.shear(p1), self.shear(p2));
         // Edge functions: U weights p0 (the edge p1-p2), V weights p1, W weights p2.
-        let mut u = c.x * b.y - c.y * b.x;
-        let mut v = a.x * c.y - a.y * c.x;
-        let mut w = b.x * a.y - b.y * a.x;
-        let exact = !(u != 0.0 && v != 0.0 && w != 0.0 && (u + v + w).is_finite());
-        let wide = if exact { Some(edges_f64(a, b, c)) } else { None };
-        if let Some((u64_, v64, w64)) = wide {
-            // Only the signs matter below; the f64 values are kept for det and T.
-            (u, v, w) = (sign_of(u64_), sign_of(v64), sign_of(w64));
+        let u = c.x * b.y - c.y * b.x;
+        let v = a.x * c.y - a.y * c.x;
+        let w = b.x * a.y - b.y * a.x;
+        let det = u + v + w;
+        let (max_x, max_y) = (max_abs(a.x, b.x, c.x), max_abs(a.y, b.y, c.y));
+        let xy = max_x * max_y;
+        // NaN anywhere makes det NaN; huge or tiny coordinates leave the bounds' range.
+        if !(det.is_finite() && (SAFE_MIN..=SAFE_MAX).contains(&xy)) {
+            return self.exact(p0, p1, p2, tnear, tfar);
         }
-        let front = u >= 0.0 && v >= 0.0 && w >= 0.0;
-        let back = u <= 0.0 && v <= 0.0 && w <= 0.0;
-        if !(front || back) {
+        let max_along = max_abs(a.along, b.along, c.along);
+        let (err_x, err_y) = (GAMMA_SHEAR * (max_x + max_along), GAMMA_SHEAR * (max_y + max_along));
+        // pbrt's deltaE: the products' rounding and the sheared coordinates' errors.
+        let err_e = BOUND_SAFETY * 2.0 * (GAMMA_EDGE * xy + max_x * err_y + max_y * err_x);
+        let (lo, hi) = (u.min(v).min(w), u.max(v).max(w));
+        if lo < -err_e && hi > err_e {
             return None;
         }
-        match wide {
-            None => {
-                let det = u + v + w;
-                let t_scaled = u * a.z + v * b.z + w * c.z;
-                let (abs_det, abs_t) = (det.abs(), t_scaled.abs());
-                let safe = SAFE_MIN..=SAFE_MAX;
-                if safe.contains(&abs_det) && safe.contains(&abs_t) {
-                    return finish_f32(det, t_scaled, v, w, tnear, tfar);
-                }
-                let (u, v, w) = edges_f64(a, b, c);
-                finish_f64(u, v, w, a, b, c, tnear, tfar)
-            }
-            Some((u, v, w)) => finish_f64(u, v, w, a, b, c, tnear, tfar),
+        if !(lo > err_e || hi < -err_e) {
+            return self.exact(p0, p1, p2, tnear, tfar);
         }
+        let t_scaled = u * a.z + v * b.z + w * c.z;
+        let safe = SAFE_MIN..=SAFE_MAX;
+        if !(safe.contains(&det.abs()) && safe.contains(&t_scaled.abs())) {
+            return self.exact(p0, p1, p2, tnear, tfar);
+        }
+        let max_z = max_abs(a.z, b.z, c.z);
+        let max_e = lo.abs().max(hi.abs());
+        // pbrt's deltaT before the division, and the matching bound of det.
+        let err_t = BOUND_SAFETY * 3.0 * (GAMMA_DEPTH * max_e * max_z + err_e * max_z + GAMMA_DEPTH * max_z * max_e);
+        let err_det = 3.0 * err_e + BOUND_SAFETY * 3.0 * GAMMA_DEPTH * max_e;
+        // The choice depends on the ray and the triangle only, never on tnear or tfar, so a
+        // query continued from a hit (tnear = its t) does not find the same triangle again.
+        if !(err_t <= MAX_RELATIVE_ERROR * t_scaled.abs() && err_det <= MAX_RELATIVE_ERROR * det.abs()) {
+            return self.exact(p0, p1, p2, tnear, tfar);
+        }
+        finish_f32(det, t_scaled, v, w, tnear, tfar)
     }
-}
 
-/// +1, -1 or 0 (NaN gives NaN, which fails every comparison).
-#[inline(always)]
-fn sign_of(x: f64) -> f32 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        x as f32
+    /// The `f64` path for this ray.
+    #[inline(always)]
+    fn exact(&self, p0: Vec3, p1: Vec3, p2: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
+        let ray = RayF64 { origin: self.origin, direction: self.direction, axes: [self.kx, self.ky, self.kz] };
+        intersect_f64(&ray, [p0, p1, p2], tnear, tfar)
     }
-}
-
-/// The edge functions in `f64`: each product of two `f32` values is exact there and the
-/// difference is rounded once, so the signs are exact.
-#[cold]
-#[inline(never)]
-fn edges_f64(a: Sheared, b: Sheared, c: Sheared) -> (f64, f64, f64) {
-    let f = |x: f32| x as f64;
-    let u = f(c.x) * f(b.y) - f(c.y) * f(b.x);
-    let v = f(a.x) * f(c.y) - f(a.y) * f(c.x);
-    let w = f(b.x) * f(a.y) - f(b.y) * f(a.x);
-    (u, v, w)
 }
 
 /// The scaled distance test and the division, in `f32`. The test `tnear < T / det <= tfar` is
@@ -156,29 +194,6 @@ fn finish_f32(det: f32, t_scaled: f32, v: f32, w: f32, tnear: f32, tfar: f32) ->
     let inv = 1.0 / det;
     let t = t_scaled * inv;
     (t > tnear && t <= tfar).then_some(TriangleHit { t, u: v * inv, v: w * inv })
-}
-
-/// [`finish_f32`] in `f64`, for `det` or `T` out of safe `f32` range, or exact edge functions.
-#[cold]
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn finish_f64(
-    u: f64,
-    v: f64,
-    w: f64,
-    a: Sheared,
-    b: Sheared,
-    c: Sheared,
-    tnear: f32,
-    tfar: f32,
-) -> Option<TriangleHit> {
-    let det = u + v + w;
-    if det == 0.0 || det.is_nan() {
-        return None;
-    }
-    let t_scaled = u * a.z as f64 + v * b.z as f64 + w * c.z as f64;
-    let t = (t_scaled / det) as f32;
-    (t > tnear && t <= tfar).then_some(TriangleHit { t, u: (v / det) as f32, v: (w / det) as f32 })
 }
 
 #[cfg(test)]
@@ -293,6 +308,73 @@ mod tests {
             let h = hit(o, d, tri).unwrap_or_else(|| panic!("scale {scale}"));
             let reference = hit(o / scale, d / scale, tri.map(|p| p / scale)).unwrap();
             assert!((h.t - reference.t).abs() <= 1e-5 * reference.t, "{h:?} {reference:?}");
+        }
+    }
+    #[test]
+    fn a_ray_starting_on_a_far_wall_does_not_hit_it() {
+        // An axis-aligned wall far from the origin; the ray starts exactly in its plane, where
+        // the f32 T is a rounding residue of either sign and the exact t is 0 (not > tnear).
+        let shift = 348_200.0f32;
+        let wall = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(37.0, 0.0, 0.0), Vec3::new(0.0, 29.0, 0.0)];
+        let wall = wall.map(|p| p + Vec3::splat(shift));
+        for k in 0..1000 {
+            let s = k as f32;
+            let o = Vec3::new(shift + 3.0 + (s * 0.37).fract() * 20.0, shift + 2.0 + (s * 0.61).fract() * 10.0, shift);
+            let d = Vec3::new((s * 0.7).sin(), (s * 1.3).cos(), 0.2 + (s * 0.11).fract());
+            assert!(hit(o, d, wall).is_none(), "ray {k} from the wall hit it");
+            assert!(hit(o, -d, wall).is_none(), "ray {k} from the wall hit it");
+        }
+    }
+
+    #[test]
+    fn a_continued_query_does_not_find_the_same_triangle_again() {
+        let tri = [Vec3::new(-1.0, -1.0, 0.3), Vec3::new(2.0, -0.5, 0.1), Vec3::new(0.1, 1.7, -0.2)];
+        for k in 0..2000 {
+            let s = k as f32;
+            let o = Vec3::new((s * 0.3).sin(), (s * 0.7).cos(), 3.0 + (s * 0.13).sin());
+            let d = Vec3::new((s * 0.17).fract() - 0.5, (s * 0.29).fract() - 0.5, -1.0) * (1.0 + s * 1e-3);
+            let r = WatertightRay::new(o, d);
+            if let Some(h) = r.intersect(tri[0], tri[1], tri[2], 0.0, INF) {
+                assert!(r.intersect(tri[0], tri[1], tri[2], h.t, INF).is_none(), "ray {k} hit twice");
+            }
+        }
+    }
+
+    #[test]
+    fn needles_are_judged_on_their_exact_vertices() {
+        // A needle one ulp wide: rays through its inside hit, rays just beside it miss, as the
+        // exact answer (Möller-Trumbore in f64 on the rounded direction) says, though the f32
+        // rounding of |p - o| is wider than the needle.
+        let (p, q) = (Vec3::new(0.7512, 0.2531, 0.5077), Vec3::new(-0.5123, -0.2467, -0.7539));
+        let needle = [p, q, Vec3::new(f32::from_bits(p.x.to_bits() + 1), p.y, p.z)];
+        let o = Vec3::new(0.3131, 1.7173, 1.9041);
+        let [a, b, c] = needle.map(|v| v.as_dvec3());
+        for k in 1..200 {
+            let s = k as f64 / 200.0;
+            let beside = [0.5, -0.5, 1.5][k % 3];
+            // A point at fraction s along the needle, across it at `beside` of its width.
+            let target = a + (b - a) * s + (c - a) * (1.0 - s) * beside;
+            let d = (target - o.as_dvec3()).as_vec3();
+            let exact = {
+                let (o, d) = (o.as_dvec3(), d.as_dvec3());
+                let (e1, e2) = (b - a, c - a);
+                let pv = d.cross(e2);
+                let det = e1.dot(pv);
+                let (sv, qv) = (o - a, (o - a).cross(e1));
+                let (u, v) = (sv.dot(pv) / det, d.dot(qv) / det);
+                u >= 0.0 && v >= 0.0 && u + v <= 1.0
+            };
+            assert_eq!(hit(o, d, needle).is_some(), exact, "ray {k}");
+        }
+    }
+
+    #[test]
+    fn a_triangle_of_1e38_is_hit_at_the_right_distance() {
+        let huge = [Vec3::new(-1e38, -1e38, -0.5), Vec3::new(1e38, -1e38, -0.5), Vec3::new(0.0, 1e38, -0.5)];
+        for d in [Vec3::new(0.9, 0.1, -0.2), Vec3::new(-0.2, 0.8, -0.1), Vec3::new(0.0, 0.0, -1.0)] {
+            let h = hit(Vec3::new(0.01, 0.02, 0.03), d, huge).expect("the huge triangle is hit");
+            let want = 0.53 / -d.z;
+            assert!((h.t - want).abs() <= 1e-6 * want, "{h:?}, want t = {want}");
         }
     }
 }

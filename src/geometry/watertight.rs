@@ -29,7 +29,7 @@
 
 use super::TriangleHit;
 use super::rounding::gamma;
-use super::watertight_f64::{RayF64, intersect_f64};
+use super::watertight_f64::{RayF64, intersect_f64, plane_hit};
 use glam::Vec3;
 
 /// `|det|`, `|T|` and the product of the largest sheared `|x|` and `|y|` below this go to the
@@ -56,11 +56,19 @@ const GAMMA_EDGE: f32 = gamma(2);
 /// `T` (and of `det`).
 const GAMMA_DEPTH: f32 = gamma(3);
 
-/// The `f32` distance is used only when the error bounds of `T` and `det` are below this
-/// fraction of their values (2^-16), so it lies within about 3e-5 relative of the exact one.
+/// The `f32` distance is used only when its error bound is below this fraction of it (2^-10).
 /// Otherwise, typically when the ray starts on or very near the triangle (`T` is then a
 /// rounding residue whose sign says nothing), the `f64` path computes it.
-const MAX_RELATIVE_ERROR: f32 = 1.0 / 65536.0;
+const MAX_RELATIVE_ERROR: f32 = 1.0 / 1024.0;
+
+/// `|det|` must be at least this many times the edge functions' error bound for the `f32`
+/// distance bound (linear in the edge errors) to hold: the exact `|det|` is then at least
+/// `1 - 3 / 12` of it.
+const DET_OVER_EDGE_ERROR: f32 = 12.0;
+/// The edge errors move `t |det|` by at most `3 err_e span_z |det| / (|det| - 3 err_e)`, which
+/// is at most `4 err_e span_z` when `|det| >= 12 err_e` (`err_e` already holds the safety
+/// factor).
+const EDGE_TO_DISTANCE: f32 = 4.0;
 
 /// The per-ray precomputation of the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,10 +101,24 @@ struct Sheared {
     along: f32,
 }
 
-/// The largest of three magnitudes (NaN is ignored; callers check NaN separately).
+/// The larger of `a` and `b`, one `maxss` (unlike `f32::max`, whose NaN rule costs several
+/// instructions in this hot test). With a NaN operand the result is unspecified; every caller
+/// has already sent NaN input to the `f64` path (a NaN makes `det` NaN).
+#[inline(always)]
+fn max2(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// The smaller of `a` and `b`; see [`max2`].
+#[inline(always)]
+fn min2(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// The largest of three magnitudes; see [`max2`] for NaN.
 #[inline(always)]
 fn max_abs(a: f32, b: f32, c: f32) -> f32 {
-    a.abs().max(b.abs()).max(c.abs())
+    max2(max2(a.abs(), b.abs()), c.abs())
 }
 
 impl WatertightRay {
@@ -148,7 +170,7 @@ impl WatertightRay {
         let (err_x, err_y) = (GAMMA_SHEAR * (max_x + max_along), GAMMA_SHEAR * (max_y + max_along));
         // pbrt's deltaE: the products' rounding and the sheared coordinates' errors.
         let err_e = BOUND_SAFETY * 2.0 * (GAMMA_EDGE * xy + max_x * err_y + max_y * err_x);
-        let (lo, hi) = (u.min(v).min(w), u.max(v).max(w));
+        let (lo, hi) = (min2(min2(u, v), w), max2(max2(u, v), w));
         if lo < -err_e && hi > err_e {
             return None;
         }
@@ -160,24 +182,44 @@ impl WatertightRay {
         if !(safe.contains(&det.abs()) && safe.contains(&t_scaled.abs())) {
             return self.exact(p0, p1, p2, tnear, tfar);
         }
-        let max_z = max_abs(a.z, b.z, c.z);
-        let max_e = lo.abs().max(hi.abs());
-        // pbrt's deltaT before the division, and the matching bound of det.
-        let err_t = BOUND_SAFETY * 3.0 * (GAMMA_DEPTH * max_e * max_z + err_e * max_z + GAMMA_DEPTH * max_z * max_e);
-        let err_det = 3.0 * err_e + BOUND_SAFETY * 3.0 * GAMMA_DEPTH * max_e;
-        // The choice depends on the ray and the triangle only, never on tnear or tfar, so a
-        // query continued from a hit (tnear = its t) does not find the same triangle again.
-        if !(err_t <= MAX_RELATIVE_ERROR * t_scaled.abs() && err_det <= MAX_RELATIVE_ERROR * det.abs()) {
+        let abs_det = det.abs();
+        if !(DET_OVER_EDGE_ERROR * err_e <= abs_det) {
             return self.exact(p0, p1, p2, tnear, tfar);
         }
+        // The bound of |t - t_exact| |det|. t = T / det is the average of the depths z_i
+        // weighted by e_i / det (all of one sign here, summing to 1), so the depths' rounding
+        // and the sum's add up to 2 gamma(3) sum |e_i z_i| / |det|, the division's to
+        // gamma(2) |t|, and the edge errors move the average by at most
+        // sum |de_i| |z_i - t| / |det_exact| <= 3 err_e span_z / (|det| - 3 err_e), which is
+        // at most 4 err_e span_z / |det| since |det| >= 12 err_e.
+        let (z_min, z_max) = (min2(min2(a.z, b.z), c.z), max2(max2(a.z, b.z), c.z));
+        let weighted = u.abs() * a.z.abs() + v.abs() * b.z.abs() + w.abs() * c.z.abs();
+        let err_t = BOUND_SAFETY * (2.0 * GAMMA_DEPTH * weighted + GAMMA_EDGE * t_scaled.abs())
+            + EDGE_TO_DISTANCE * err_e * (z_max - z_min);
+        let t_signed = if det < 0.0 { -t_scaled } else { t_scaled };
+        // Clearly behind the origin: a miss for every tnear >= 0.
+        if t_signed < -err_t && tnear >= 0.0 {
+            return None;
+        }
+        // The choice depends on the ray and the triangle only, never on tnear or tfar, so a
+        // query continued from a hit (tnear = its t) does not find the same triangle again.
+        if !(err_t <= MAX_RELATIVE_ERROR * t_scaled.abs()) {
+            let inv = 1.0 / det;
+            return plane_hit(&self.f64_ray(), [p0, p1, p2], v * inv, w * inv, tnear, tfar);
+        }
         finish_f32(det, t_scaled, v, w, tnear, tfar)
+    }
+
+    /// This ray for the `f64` path.
+    #[inline(always)]
+    fn f64_ray(&self) -> RayF64 {
+        RayF64 { origin: self.origin, direction: self.direction, axes: [self.kx, self.ky, self.kz] }
     }
 
     /// The `f64` path for this ray.
     #[inline(always)]
     fn exact(&self, p0: Vec3, p1: Vec3, p2: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
-        let ray = RayF64 { origin: self.origin, direction: self.direction, axes: [self.kx, self.ky, self.kz] };
-        intersect_f64(&ray, [p0, p1, p2], tnear, tfar)
+        intersect_f64(&self.f64_ray(), [p0, p1, p2], tnear, tfar)
     }
 }
 

@@ -63,6 +63,19 @@ pub(super) fn intersect_f64(ray: &RayF64, p: [Vec3; 3], tnear: f32, tfar: f32) -
     (t32 > tnear && t32 <= tfar).then_some(TriangleHit { t: t32, u: (v / det) as f32, v: (w / det) as f32 })
 }
 
+/// The hit at the plane-equation distance in `f64`, for a triangle the `f32` test found the
+/// ray inside (with barycentrics `u`, `v`) but whose `f32` distance is not known well enough.
+#[cold]
+#[inline(never)]
+pub(super) fn plane_hit(ray: &RayF64, p: [Vec3; 3], u: f32, v: f32, tnear: f32, tfar: f32) -> Option<TriangleHit> {
+    let t = plane_distance(p.map(Vec3::as_dvec3), ray.origin.as_dvec3(), ray.direction.as_dvec3());
+    if !(t > tnear as f64 && t <= tfar as f64) {
+        return None;
+    }
+    let t32 = t as f32;
+    (t32 > tnear && t32 <= tfar).then_some(TriangleHit { t: t32, u, v })
+}
+
 /// `Ng . (q0 - o) / Ng . d` with `Ng = (q1 - q0) x (q2 - q0)`: NaN for a zero normal or a ray
 /// parallel to the plane (which then misses).
 #[inline(always)]

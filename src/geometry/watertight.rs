@@ -183,7 +183,9 @@ impl WatertightRay {
             return self.exact(p0, p1, p2, tnear, tfar);
         }
         let abs_det = det.abs();
-        if !(DET_OVER_EDGE_ERROR * err_e <= abs_det) {
+        // False for NaN too, which then goes to the f64 path.
+        let det_known = DET_OVER_EDGE_ERROR * err_e <= abs_det;
+        if !det_known {
             return self.exact(p0, p1, p2, tnear, tfar);
         }
         // The bound of |t - t_exact| |det|. t = T / det is the average of the depths z_i
@@ -203,7 +205,8 @@ impl WatertightRay {
         }
         // The choice depends on the ray and the triangle only, never on tnear or tfar, so a
         // query continued from a hit (tnear = its t) does not find the same triangle again.
-        if !(err_t <= MAX_RELATIVE_ERROR * t_scaled.abs()) {
+        let t_known = err_t <= MAX_RELATIVE_ERROR * t_scaled.abs();
+        if !t_known {
             let inv = 1.0 / det;
             return plane_hit(&self.f64_ray(), [p0, p1, p2], v * inv, w * inv, tnear, tfar);
         }

@@ -17,9 +17,13 @@
 //! bound `deltaE`): a triangle is rejected in `f32` only when one edge is clearly positive and
 //! another clearly negative, accepted only when all three clearly share a sign, and otherwise
 //! (or when the values leave the range where the bounds hold) decided in `f64` by
-//! [`super::watertight_f64`]. The same is done for the distance, with pbrt's `deltaT`: when
-//! `T` or `det` is not known to a small relative error (a ray starting on the surface, where
-//! the `f32` `T` is a rounding residue of either sign), `t` is computed in `f64`.
+//! [`super::watertight_f64`]. The same is done for the distance: `t = T / det` is the average of
+//! the vertices' depths weighted by `e_i / det`, so its error is bounded by the depths' rounding
+//! plus `err_e` times the triangle's depth span over `|det|` (tighter than pbrt's `deltaT`,
+//! which grows with distance over size). When that bound exceeds 2^-10 of `t` (typically a ray
+//! starting on or very near the triangle, where the `f32` `T` is a rounding residue of either
+//! sign), `t` is computed in `f64`. Which path decides depends on the ray and the triangle only,
+//! never on `tnear` or `tfar`.
 //!
 //! The `f64` path rebuilds each vertex's sheared coordinates on its own, so a shared edge still
 //! gets exactly negated values in every triangle that takes it, and its error is far below the

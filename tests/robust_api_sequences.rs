@@ -24,6 +24,11 @@ proptest! {
     }
 }
 
+/// Hits the fixed-seed run must check at least: it checked 257 when ready meshes were first
+/// attached to scenes, committed and aimed at (1 before), so a change that makes the driver
+/// stop reaching hits fails.
+const MIN_HITS: usize = 200;
+
 /// The figures of a fixed-seed run: calls made and hits checked, so a change that makes the
 /// driver stop reaching hits shows.
 #[test]
@@ -43,5 +48,5 @@ fn driver_reaches_hits() {
         (calls, hits) = (calls + d.calls, hits + d.hits);
     }
     println!("{calls} calls, {hits} hits checked");
-    assert!(hits > 0, "the driver never checked a hit in {calls} calls");
+    assert!(hits >= MIN_HITS, "the driver checked only {hits} hits in {calls} calls");
 }

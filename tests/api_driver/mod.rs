@@ -281,8 +281,26 @@ impl Driver {
         (!self.geoms.is_empty() && !b.u8().is_multiple_of(8)).then(|| b.pick(self.geoms.len()))
     }
 
+    /// Half the time, turns `r` toward a random point of a triangle committed in scene `s`
+    /// (its origin kept), so queries of committed scenes meet their geometry.
+    fn aim(&self, b: &mut Bytes, s: usize, r: &mut KDRTRay) {
+        let Some(snapshot) = &self.scenes[s].committed else { return };
+        if snapshot.is_empty() || b.u8().is_multiple_of(2) {
+            return;
+        }
+        let (mesh, _) = snapshot.values().nth(b.pick(snapshot.len())).expect("picked in range");
+        let Some(p) = tri(mesh, b.pick(mesh.1.len())) else { return };
+        let (x, y) = (f64::from(b.u8()) / 255.0, f64::from(b.u8()) / 255.0);
+        let (x, y) = if x + y > 1.0 { (1.0 - x, 1.0 - y) } else { (x, y) };
+        let target = [0, 1, 2].map(|a| p[0][a] + (p[1][a] - p[0][a]) * x + (p[2][a] - p[0][a]) * y);
+        let o = [r.org_x, r.org_y, r.org_z].map(f64::from);
+        (r.dir_x, r.dir_y, r.dir_z) = ((target[0] - o[0]) as f32, (target[1] - o[1]) as f32, (target[2] - o[2]) as f32);
+    }
+
     fn step(&mut self, b: &mut Bytes) {
-        match b.u8() % 28 {
+        // Queries get a larger share (22, 23 and 28 to 31) than other calls: they check the
+        // most properties once ready meshes are attached and committed.
+        match b.u8() % 32 {
             0 => self.new_device(b),
             1 | 2 => self.retain_release_device(b),
             3 => self.new_scene(b),
@@ -298,14 +316,14 @@ impl Driver {
             18 => self.scene_settings(b),
             19 | 20 => self.commit_scene(b),
             21 => self.bounds(b),
-            22 | 23 => self.query1(b),
+            22 | 23 | 28..=31 => self.query1(b),
             24 => self.packet(b),
             _ => self.ready_mesh(b),
         }
     }
 
-    /// A geometry with a few triangles in [-1, 1]^3, buffers set and committed (so sequences
-    /// reach hits).
+    /// A geometry with a few triangles in [-1, 1]^3, buffers set and committed, and most often
+    /// attached to a scene that is then committed (so sequences reach hits).
     fn ready_mesh(&mut self, b: &mut Bytes) {
         let Some(i) = self.pick_device(b) else { return };
         let dev = self.devices[i].handle;
@@ -342,6 +360,44 @@ impl Driver {
             enabled: true,
         };
         self.geoms.push(Rc::new(RefCell::new(g)));
+        if !b.u8().is_multiple_of(4) {
+            self.attach_and_commit(b, self.geoms.len() - 1);
+        }
+    }
+
+    /// Attaches held geometry `gi` to a scene of its device (a new one when it has none, or
+    /// sometimes anyway) and commits that scene, so that rays meet committed triangles.
+    fn attach_and_commit(&mut self, b: &mut Bytes, gi: usize) {
+        let (gh, dev) = {
+            let g = self.geoms[gi].borrow();
+            (g.handle, g.device)
+        };
+        let same_device: Vec<usize> = (0..self.scenes.len()).filter(|&s| self.scenes[s].device == dev).collect();
+        let s = if same_device.is_empty() || b.u8().is_multiple_of(4) {
+            self.log("kdrtNewScene(device of the ready mesh)".into());
+            // SAFETY: a held device (the geometry holds a reference to it).
+            let handle = unsafe { kdrtNewScene(dev) };
+            self.expect(std::ptr::null_mut(), &[NONE]);
+            if handle.is_null() {
+                self.fail("kdrtNewScene returned NULL for a live device");
+            }
+            self.scenes.push(SceneModel { handle, device: dev, refs: 1, slots: BTreeMap::new(), committed: None });
+            self.scenes.len() - 1
+        } else {
+            same_device[b.pick(same_device.len())]
+        };
+        let sh = self.scenes[s].handle;
+        let free = (0..).find(|k| !self.scenes[s].slots.contains_key(k)).unwrap();
+        self.log(format!("kdrtAttachGeometry(scene{s}, geom{gi})"));
+        // SAFETY: held handles of the same device.
+        let got = unsafe { kdrtAttachGeometry(sh, gh) };
+        if got != free {
+            self.fail(&format!("kdrtAttachGeometry returned {got}, expected {free}"));
+        }
+        self.expect(dev, &[NONE]);
+        let g = self.geoms[gi].clone();
+        self.scenes[s].slots.insert(free, g);
+        self.commit_scene_at(s);
     }
 
     fn new_device(&mut self, b: &mut Bytes) {
@@ -819,6 +875,11 @@ impl Driver {
         }) else {
             return;
         };
+        self.commit_scene_at(s);
+    }
+
+    /// `kdrtCommitScene` on held scene `s`, with its expected error and the model's snapshot.
+    fn commit_scene_at(&mut self, s: usize) {
         self.log(format!("kdrtCommitScene(scene{s})"));
         let (sh, dev) = (self.scenes[s].handle, self.scenes[s].device);
         // SAFETY: a held scene.
@@ -956,7 +1017,7 @@ impl Driver {
 
     fn query1(&mut self, b: &mut Bytes) {
         let occluded = b.u8().is_multiple_of(2);
-        let before = b.ray();
+        let mut before = b.ray();
         let Some(s) = self.scene_or_null(b, "kdrtIntersect1", || {
             let mut rh = before;
             // SAFETY: NULL is refused.
@@ -965,6 +1026,7 @@ impl Driver {
         }) else {
             return;
         };
+        self.aim(b, s, &mut before.ray);
         let (sh, dev) = (self.scenes[s].handle, self.scenes[s].device);
         let mut context = KDRTIntersectContext { flags: RawEnum(0), filter: None, instID: [0] };
         // SAFETY: a writable context.
@@ -1021,6 +1083,9 @@ impl Driver {
         let Some(s) = self.pick_scene(b) else {
             return;
         };
+        for ray in rays.iter_mut().take(width) {
+            self.aim(b, s, &mut ray.ray);
+        }
         let (sh, dev) = (self.scenes[s].handle, self.scenes[s].device);
         let vp = if null_valid { std::ptr::null() } else { valid.0.as_ptr() };
         self.log(format!(

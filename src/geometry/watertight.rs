@@ -426,4 +426,38 @@ mod tests {
             assert!((h.t - want).abs() <= 1e-6 * want, "{h:?}, want t = {want}");
         }
     }
+    /// Random triangles of sizes 1e-3 to 1e3, translated up to 1e5, hit by rays aimed at points
+    /// on and a few ulps beside their edges and vertices (the hardest cases for the bounds),
+    /// and at random points: whenever the f32 test decides, it decides as the f64 path, and
+    /// its distance lies within its stated bound of the f64 one.
+    #[test]
+    fn the_f32_decisions_agree_with_the_f64_path() {
+        let mut rng = crate::workload::SplitMix64::new(17);
+        let mut r = move || rng.next_signed_f32();
+        let mut near_edge = 0;
+        for k in 0..200_000 {
+            let size = 10f32.powf(3.0 * r());
+            let shift = Vec3::new(r(), r(), r()) * 10f32.powf(5.0 * r().abs());
+            let p = [0; 3].map(|_| shift + Vec3::new(r(), r(), r()) * size);
+            let o = shift + Vec3::new(r(), r(), r()) * size * 10f32.powf(2.0 * r());
+            let (a, b) = (r().abs(), r().abs());
+            let target = match k % 4 {
+                0 => p[0].lerp(p[1], a),
+                1 => p[k % 3],
+                2 => p[0].lerp(p[2], a) + Vec3::new(r(), r(), r()) * size * 1e-7,
+                _ => p[0] + (p[1] - p[0]) * a * (1.0 - b) + (p[2] - p[0]) * b,
+            };
+            let d = target - o;
+            let ray = WatertightRay::new(o, d);
+            let fast = ray.intersect(p[0], p[1], p[2], 0.0, INF);
+            let exact = intersect_f64(&ray.f64_ray(), p, 0.0, INF);
+            near_edge += (k % 4 != 3) as usize;
+            assert_eq!(fast.is_some(), exact.is_some(), "case {k}: {fast:?} against f64 {exact:?}");
+            if let (Some(f), Some(e)) = (fast, exact) {
+                let bound = 2.0 * MAX_RELATIVE_ERROR * e.t + f32::EPSILON * e.t;
+                assert!((f.t - e.t).abs() <= bound, "case {k}: t {} against f64 {}", f.t, e.t);
+            }
+        }
+        assert!(near_edge > 100_000);
+    }
 }

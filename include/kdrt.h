@@ -827,7 +827,7 @@ void kdrtSetSceneBuildQuality(KDRTScene scene, enum KDRTBuildQuality quality);
 
 // Builds the kd-tree over the committed triangles of all enabled attached geometries and
 // makes it the one queries use. A geometry never committed is left out with
-// `KDRT_ERROR_INVALID_OPERATION`. Must not run while other threads query the same scene.
+// `KDRT_ERROR_INVALID_OPERATION`. Queries on other threads meanwhile see the previous commit, then this one.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.

@@ -105,10 +105,11 @@ fn hostile_vertices_and_rays_get_the_documented_answer_at_clean_speed() {
 /// (the builder's areas are computed in f64, so they do not overflow) and no run is more than
 /// 2.5x slower. Robust mode hits the huge triangle wherever it should: the watertight test's
 /// f32 products overflow there, so it takes its f64 path, whose plane-equation distance does
-/// not cancel (see src/geometry/watertight_f64.rs). Default mode's f32 test cannot: the normal
-/// `cross(e1, e2)` of edges near 1e38 overflows to infinity, so the fast path misses triangles
-/// with edges beyond about 1.8e19 (Embree drops vertices beyond 1.8e18 outright); its wrong
-/// answers are printed, not asserted.
+/// not cancel (see src/geometry/watertight_f64.rs). Default mode's f32 test could not (the
+/// normal `cross(e1, e2)` of edges near 1e38 overflows; Embree drops vertices beyond 1.8e18
+/// outright), so in default mode a triangle with coordinates beyond 2^42 is kept out of the
+/// tree and tested beside it with the watertight test (the rest of the scene keeps the fast
+/// test): both modes are held to the same answers and the same speed bound.
 #[test]
 fn vertices_of_1e38_are_traced() {
     let mesh = workload::load_scene("bunny").unwrap();
@@ -132,13 +133,18 @@ fn vertices_of_1e38_are_traced() {
             };
             wrong += (scene.intersect(r).map(|h| h.prim_id) != want) as usize;
         }
+        // Packets see the huge triangle too: each lane answers as its single ray does.
+        for chunk in rays.chunks_exact(8).take(500) {
+            let packet: [kdrt::Ray; 8] = std::array::from_fn(|i| chunk[i]);
+            let together = scene.intersect_packet(&packet, 0xff).map(|h| h.map(|h| h.prim_id));
+            assert_eq!(together, packet.map(|r| scene.intersect(&r).map(|h| h.prim_id)), "robust {robust}");
+        }
         let (_, clean_time) = best_of(5, || hits(&clean, &rays));
         let (_, big_time) = best_of(5, || hits(&scene, &rays));
         let ratio = big_time.as_secs_f64() / clean_time.as_secs_f64();
         println!("robust {robust}: 1e38 triangle: {wrong} of {} rays wrong, {ratio:.2}x the clean time", rays.len());
-        if robust {
-            assert!(wrong as f64 <= 1e-4 * rays.len() as f64, "{wrong} wrong");
-        }
+        assert_eq!(scene.is_robust(), robust, "one huge triangle does not make the scene robust");
+        assert!(wrong as f64 <= 1e-4 * rays.len() as f64, "robust {robust}: {wrong} wrong");
         assert!(ratio <= MAX_SLOWDOWN, "{ratio}");
     }
 }

@@ -7,8 +7,8 @@
 //! (coincident faces), or miss in both; and translated by
 //! 1e4 times its size, at least 99.99% of 4,000 rays agree with a double-precision brute-force
 //! answer on the stored (translated, rounded) geometry. Default mode is held to the same
-//! target at 2^+-33 only (at 2^+-66 its `f32` cross products underflow or overflow); its
-//! translated figures are printed.
+//! targets when scaled (at 2^+-66, beyond its `f32` range, the commit chooses robust mode, as
+//! the scenes report); its translated figures are printed.
 
 mod robust_support;
 
@@ -50,12 +50,12 @@ fn scaled_scenes_hit_the_same_triangles() {
         let rays = sample_rays(name, &mesh, 20_000);
         for robust in [true, false] {
             let reference = prims(&commit(&mesh, robust), &rays);
-            // Default mode is not run at 2^+-66: its f32 cross products underflow or overflow
-            // there (8% to 54% agreement when last measured, see docs/robustness.md).
-            let exponents: &[i32] = if robust { &[-66, -33, 33, 66] } else { &[-33, 33] };
-            for &e in exponents {
+            for e in [-66, -33, 33, 66] {
                 let s = 2f32.powi(e);
                 let scene = commit(&scaled(&mesh, s, Vec3::ZERO), robust);
+                // Beyond the default test's f32 range (it agreed on 8% to 54% of the rays at
+                // 2^+-66 before), the commit chooses robust mode itself.
+                assert_eq!(scene.is_robust(), robust || e.abs() > 33, "{name} x 2^{e}: the mode chosen");
                 let moved: Vec<Ray> =
                     rays.iter().map(|r| Ray::segment(r.origin * s, r.direction * s, r.tnear, r.tfar)).collect();
                 let same = prims(&scene, &moved).iter().zip(&reference).filter(|(a, b)| same(a, b)).count();

@@ -1,9 +1,10 @@
 //! A committed scene: the kd-tree and its leaf triangles, immutable and shareable across
 //! threads. Queries are `&self` and take no lock.
 
-use super::SceneGeometry;
 use super::leaf::{LeafTriangle, TriangleLeaves};
+use super::outliers::Outliers;
 use super::watertight_leaves::WatertightLeaves;
+use super::{SceneGeometry, range};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
@@ -44,6 +45,8 @@ pub struct CommittedScene {
     robust_vertices: Vec<[Vec3; 3]>,
     /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path.
     packed: Option<PackedLeaves>,
+    /// In the default mode, the few triangles too large for its test (see [`range`]).
+    outliers: Outliers,
 }
 
 /// Triangle `prim` of `mesh` as three vertices, or `None` when an index is out of range or a
@@ -54,7 +57,8 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<[Vec3; 3]
 }
 
 impl CommittedScene {
-    /// Builds the tree over the given `(geomID, geometry)` pairs; `robust` selects robust mode.
+    /// Builds the tree over the given `(geomID, geometry)` pairs; `robust` selects robust mode,
+    /// which a scene beyond the default test's range gets anyway (see [`range`]).
     pub(super) fn build<'a>(
         geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>,
         config: &BuildConfig,
@@ -72,7 +76,27 @@ impl CommittedScene {
                 }
             }
         }
+        let outlier_count = vertices.iter().filter(|t| range::is_outlier(t)).count();
+        let robust = robust || outlier_count > range::MAX_OUTLIERS;
+        let mut outliers = Outliers::default();
+        if !robust && outlier_count > 0 {
+            let mut kept = 0;
+            for i in 0..vertices.len() {
+                let ((geom_id, prim_id, mask), tri) = (ids[i], vertices[i]);
+                if range::is_outlier(&tri) {
+                    let [p0, p1, p2] = tri;
+                    let triangle = PreparedTriangle::new(p0, p1, p2);
+                    outliers.push(LeafTriangle { triangle, geom_id, prim_id, mask }, tri);
+                } else {
+                    (vertices[kept], ids[kept]) = (tri, ids[i]);
+                    kept += 1;
+                }
+            }
+            vertices.truncate(kept);
+            ids.truncate(kept);
+        }
         let tree = kdtree::build(&vertices, config)?;
+        let robust = robust || range::is_too_small(&tree.bounds);
         let triangles: Vec<LeafTriangle> = tree
             .refs
             .iter()
@@ -85,18 +109,19 @@ impl CommittedScene {
         let robust_vertices: Vec<[Vec3; 3]> =
             if robust { tree.refs.iter().map(|&r| vertices[r as usize]).collect() } else { Vec::new() };
         let stats = SceneStats {
-            triangles: vertices.len(),
+            triangles: vertices.len() + outliers.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
             references: tree.refs.len(),
             depth: tree.depth,
             bytes: tree.bytes()
                 + std::mem::size_of_val(triangles.as_slice())
-                + std::mem::size_of_val(robust_vertices.as_slice()),
+                + std::mem::size_of_val(robust_vertices.as_slice())
+                + outliers.bytes(),
             build_seconds: start.elapsed().as_secs_f64(),
             sah_cost: tree.sah_cost(config),
         };
-        Ok(CommittedScene { tree, triangles, stats, robust, robust_vertices, packed: None })
+        Ok(CommittedScene { tree, triangles, stats, robust, robust_vertices, packed: None, outliers })
     }
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
@@ -135,23 +160,31 @@ impl CommittedScene {
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
         match &self.packed {
-            Some(packed) if !self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+            Some(packed) if !self.robust => {
+                let found = packed.trace_packet::<P, ANY_HIT>(rays, valid);
+                std::array::from_fn(|i| {
+                    if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
+                })
+            }
             _ => std::array::from_fn(|i| if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }),
         }
     }
 
-    /// Runs the traversal kernel with this scene's leaf test; the hit recorded, if any.
+    /// Runs the traversal kernel with this scene's leaf test, then tests the outliers; the hit
+    /// recorded, if any.
     #[inline(always)]
     fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         if self.robust {
             return self.trace_robust::<ANY_HIT>(ray);
         }
-        if let Some(packed) = &self.packed {
-            return packed.trace::<ANY_HIT>(ray);
-        }
-        let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
-        kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
-        leaves.hit
+        let found = if let Some(packed) = &self.packed {
+            packed.trace::<ANY_HIT>(ray)
+        } else {
+            let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
+            kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
+            leaves.hit
+        };
+        self.outliers.trace::<ANY_HIT>(ray, found)
     }
 
     /// [`Self::trace`] in robust mode: the watertight leaf test and the conservative kernel.
@@ -179,7 +212,9 @@ impl CommittedScene {
         self.packed.as_ref().map_or(Isa::Scalar, PackedLeaves::isa)
     }
 
-    /// True when the scene was committed in robust mode (see [`super::Scene::set_robust`]).
+    /// True when the scene was committed in robust mode: asked for (see
+    /// [`super::Scene::set_robust`]), or chosen for a scene beyond the default test's `f32`
+    /// range (more than 16 triangles with coordinates above 2^42, or an extent below 2^-36).
     pub fn is_robust(&self) -> bool {
         self.robust
     }

@@ -3,6 +3,8 @@
 mod committed;
 mod ids;
 mod leaf;
+mod outliers;
+mod range;
 mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
@@ -114,12 +116,17 @@ impl Scene {
     /// Selects robust mode for the next commit (Embree's `RTC_SCENE_FLAG_ROBUST`; off by
     /// default): the watertight ray/triangle test of Woop, Benthin and Wald and a
     /// conservative traversal, so no ray slips through a closed mesh and rounding never drops
-    /// a cell. Slower, and 36 more bytes a triangle reference; see `docs/robustness.md`.
+    /// a cell. Slower, and 36 more bytes a triangle reference; see `docs/robustness.md`. Where
+    /// the default test's `f32` products would overflow or underflow, a default-mode commit
+    /// uses the watertight test anyway: for up to 16 triangles with coordinates beyond 2^42,
+    /// tested beside the tree, and for the whole scene when there are more or when its extent
+    /// is below 2^-36.
     pub fn set_robust(&mut self, robust: bool) {
         self.robust = robust;
     }
 
-    /// True when the next commit builds a robust scene.
+    /// True when robust mode was asked for the next commit (it may also be chosen for the
+    /// scene's size; [`CommittedScene::is_robust`] tells).
     pub fn is_robust(&self) -> bool {
         self.robust
     }

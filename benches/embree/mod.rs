@@ -39,6 +39,12 @@ const RTC_FORMAT_FLOAT3: u32 = 0x9003;
 const RTC_ERROR_NONE: u32 = 0;
 /// `RTC_DEVICE_PROPERTY_VERSION`: `major * 10000 + minor * 100 + patch`.
 const RTC_DEVICE_PROPERTY_VERSION: u32 = 0;
+/// `RTC_BUILD_QUALITY_LOW`: the fastest build (Morton codes).
+pub const RTC_BUILD_QUALITY_LOW: u32 = 0;
+/// `RTC_BUILD_QUALITY_MEDIUM`: the default (binned SAH).
+pub const RTC_BUILD_QUALITY_MEDIUM: u32 = 1;
+/// `RTC_BUILD_QUALITY_HIGH`: binned SAH with spatial splits.
+pub const RTC_BUILD_QUALITY_HIGH: u32 = 2;
 /// `RTC_INVALID_GEOMETRY_ID`: `geomID` of a ray that hit nothing.
 pub const RTC_INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
@@ -74,6 +80,7 @@ unsafe extern "C" {
     fn rtcAttachGeometry(scene: RTCScene, geometry: RTCGeometry) -> u32;
     fn rtcReleaseGeometry(geometry: RTCGeometry);
     fn rtcCommitScene(scene: RTCScene);
+    fn rtcSetSceneBuildQuality(scene: RTCScene, quality: u32);
     fn rtcIntersect1(scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit);
     fn rtcOccluded1(scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay);
     fn rtcIntersect8(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit8);
@@ -85,7 +92,7 @@ unsafe extern "C" {
     );
 }
 
-/// A committed Embree scene of one triangle mesh (build quality MEDIUM, no scene flags: the
+/// A committed Embree scene of one triangle mesh (build quality MEDIUM unless asked, no scene flags: the
 /// defaults), with the device and the shared buffers it reads. Released on drop.
 pub struct EmbreeScene {
     device: RTCDevice,
@@ -97,9 +104,15 @@ pub struct EmbreeScene {
 }
 
 impl EmbreeScene {
-    /// Builds `mesh` and returns the scene with the time from `rtcNewScene` to the end of
-    /// `rtcCommitScene`. Panics if Embree reports an error.
+    /// Builds `mesh` at the default build quality (MEDIUM); see [`EmbreeScene::build_with_quality`].
     pub fn build(mesh: &TriangleMesh) -> (EmbreeScene, Duration) {
+        Self::build_with_quality(mesh, RTC_BUILD_QUALITY_MEDIUM)
+    }
+
+    /// Builds `mesh` at scene build `quality` (an `RTC_BUILD_QUALITY_*` value) and returns the
+    /// scene with the time from `rtcNewScene` to the end of `rtcCommitScene`. Panics if Embree
+    /// reports an error.
+    pub fn build_with_quality(mesh: &TriangleMesh, quality: u32) -> (EmbreeScene, Duration) {
         let mut vertices: Vec<f32> = mesh.positions.iter().flatten().copied().collect();
         vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
         let indices = mesh.indices.clone();
@@ -112,6 +125,7 @@ impl EmbreeScene {
         // The geometry reference is given up after attaching (the scene keeps its own).
         let scene = unsafe {
             let scene = rtcNewScene(device);
+            rtcSetSceneBuildQuality(scene, quality);
             let geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
             let (vertex_ptr, index_ptr) = (vertices.as_ptr().cast(), indices.as_ptr().cast());
             let (vertex, index) = (RTC_BUFFER_TYPE_VERTEX, RTC_BUFFER_TYPE_INDEX);

@@ -1,0 +1,187 @@
+//! Single-threaded build throughput of kdrt and Embree 3, every build quality, in the same run.
+//!
+//! For each scene (`dragon`, `sponza`, `sibenik`; `KDRT_BENCH_SCENES=bunny,sponza` picks
+//! others) the benchmark builds the mesh with kdrt's presets LOW, MEDIUM and HIGH and with
+//! Embree's `RTC_BUILD_QUALITY_LOW`, `_MEDIUM` and `_HIGH` on a `threads=1` device. kdrt is
+//! timed twice: `tree`, the kd-tree alone (`kdrt::kdtree::build` over the triangles' vertices),
+//! and `commit`, a whole `Scene::commit` (the tree, the leaf triangle data and the SIMD leaf
+//! packing), which is what Embree's `rtcCommitScene` is compared with.
+//!
+//! First come criterion's groups (`build-<scene>`, benchmarks `kdrt-commit-LOW`, `embree-LOW`,
+//! ..., throughput in triangles), then a summary: the best of [`SUMMARY_PASSES`] builds of each,
+//! in ms and Mtriangles/s, with kdrt's tree statistics and SAH cost, printed as a Markdown
+//! table and written to `target/criterion/kdrt-build-summary.md`. A criterion filter that
+//! matches nothing (`cargo bench --bench build -- summary-only`) leaves only the summary.
+//!
+//! Run with `cargo bench --bench build`.
+
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+
+// The trace benchmark's query wrappers are not used here.
+#[allow(dead_code)]
+mod embree;
+
+use criterion::{Criterion, SamplingMode, Throughput};
+use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
+use glam::Vec3;
+use kdrt::{BuildConfig, BuildQuality, Scene, TriangleMesh, kdtree, workload};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Scenes benchmarked when `KDRT_BENCH_SCENES` is not set.
+const DEFAULT_SCENES: [&str; 3] = ["dragon", "sponza", "sibenik"];
+/// Environment variable holding a comma-separated list of scenes to benchmark instead.
+const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
+/// Criterion samples per benchmark (its minimum).
+const SAMPLE_SIZE: usize = 10;
+/// Criterion warm-up per benchmark.
+const WARM_UP: Duration = Duration::from_millis(100);
+/// Criterion measurement time per benchmark; builds longer than a tenth of it still get their
+/// [`SAMPLE_SIZE`] samples (criterion then runs over, and says so).
+const MEASUREMENT: Duration = Duration::from_secs(2);
+/// The summary times each build as the best of this many: the first build in the process pays
+/// for faulting in fresh memory.
+const SUMMARY_PASSES: usize = 3;
+/// The summary file, under the target directory.
+const SUMMARY_FILE: &str = "criterion/kdrt-build-summary.md";
+
+/// The three qualities, with kdrt's preset and Embree's `RTC_BUILD_QUALITY_*` value.
+const QUALITIES: [(&str, BuildQuality, u32); 3] = [
+    ("LOW", BuildQuality::Low, RTC_BUILD_QUALITY_LOW),
+    ("MEDIUM", BuildQuality::Medium, RTC_BUILD_QUALITY_MEDIUM),
+    ("HIGH", BuildQuality::High, RTC_BUILD_QUALITY_HIGH),
+];
+
+/// One scene, loaded, with its triangles as vertices for `kdtree::build`.
+struct SceneInput {
+    name: String,
+    mesh: TriangleMesh,
+    triangles: Vec<[Vec3; 3]>,
+}
+
+impl SceneInput {
+    fn load(name: &str) -> SceneInput {
+        let mesh = workload::load_scene(name).unwrap_or_else(|e| panic!("cannot load scene {name}: {e}"));
+        let vertex = |i: u32| Vec3::from(mesh.positions[i as usize]);
+        let triangles = mesh.indices.iter().map(|t| t.map(vertex)).collect();
+        SceneInput { name: name.to_string(), mesh, triangles }
+    }
+
+    /// Builds the kd-tree alone with `config`.
+    fn tree(&self, config: &BuildConfig) -> kdtree::KdTree {
+        kdtree::build(&self.triangles, config).expect("kdrt builds the tree")
+    }
+
+    /// Commits a whole kdrt scene with `config`.
+    fn commit(&self, config: &BuildConfig) -> kdrt::CommittedScene {
+        let mut scene = Scene::new();
+        scene.attach(self.mesh.clone());
+        scene.set_build_config(*config).expect("a valid preset");
+        scene.commit().expect("kdrt builds the scene")
+    }
+}
+
+/// The scenes to benchmark.
+fn scene_names() -> Vec<String> {
+    match std::env::var(SCENES_VARIABLE) {
+        Ok(list) => list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
+        Err(_) => DEFAULT_SCENES.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// Time of the fastest of [`SUMMARY_PASSES`] runs of `f`.
+fn best_of(mut f: impl FnMut()) -> Duration {
+    (0..SUMMARY_PASSES)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed()
+        })
+        .min()
+        .expect("at least one pass")
+}
+
+/// Criterion's groups for one scene.
+fn criterion_groups(c: &mut Criterion, input: &SceneInput) {
+    let mut group = c.benchmark_group(format!("build-{}", input.name));
+    group
+        .sample_size(SAMPLE_SIZE)
+        .warm_up_time(WARM_UP)
+        .measurement_time(MEASUREMENT)
+        .sampling_mode(SamplingMode::Flat)
+        .throughput(Throughput::Elements(input.triangles.len() as u64));
+    for (label, quality, rtc_quality) in QUALITIES {
+        let config = BuildConfig::preset(quality);
+        group.bench_function(format!("kdrt-tree-{label}"), |b| b.iter(|| input.tree(&config)));
+        group.bench_function(format!("kdrt-commit-{label}"), |b| b.iter(|| input.commit(&config)));
+        group.bench_function(format!("embree-{label}"), |b| {
+            b.iter(|| EmbreeScene::build_with_quality(&input.mesh, rtc_quality))
+        });
+    }
+    group.finish();
+}
+
+/// Mtriangles per second for `triangles` built in `time`.
+fn mtris(triangles: usize, time: Duration) -> f64 {
+    triangles as f64 / time.as_secs_f64() / 1e6
+}
+
+/// The summary rows of one scene.
+fn summary_rows(input: &SceneInput, table: &mut String) {
+    let n = input.triangles.len();
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    for (label, quality, rtc_quality) in QUALITIES {
+        let config = BuildConfig::preset(quality);
+        let tree_time = best_of(|| drop(input.tree(&config)));
+        let commit_time = best_of(|| drop(input.commit(&config)));
+        let embree_time = best_of(|| drop(EmbreeScene::build_with_quality(&input.mesh, rtc_quality)));
+        let stats = input.commit(&config).stats();
+        let row = format!(
+            "| {} | {n} | {label} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {} | {} | {:.2} |",
+            input.name,
+            ms(tree_time),
+            mtris(n, tree_time),
+            ms(commit_time),
+            mtris(n, commit_time),
+            ms(embree_time),
+            mtris(n, embree_time),
+            stats.nodes,
+            stats.references,
+            stats.sah_cost,
+        );
+        eprintln!("{row}");
+        writeln!(table, "{row}").expect("writing to a String");
+    }
+}
+
+fn main() {
+    let mut criterion = Criterion::default().configure_from_args();
+    let inputs: Vec<SceneInput> = scene_names().iter().map(|name| SceneInput::load(name)).collect();
+    for input in &inputs {
+        criterion_groups(&mut criterion, input);
+    }
+    criterion.final_summary();
+
+    let mut table = String::new();
+    writeln!(
+        table,
+        "| scene | triangles | quality | kdrt tree ms | Mtris/s | kdrt commit ms | Mtris/s | Embree ms | Mtris/s | nodes | references | SAH cost |"
+    )
+    .expect("writing to a String");
+    writeln!(table, "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|").expect("writing to a String");
+    eprintln!("{table}");
+    for input in &inputs {
+        summary_rows(input, &mut table);
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let path = target.join(SUMMARY_FILE);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).expect("creating the summary folder");
+    }
+    std::fs::write(&path, &table).expect("writing the summary");
+    println!("\n{table}\nsummary written to {}", path.display());
+}

@@ -40,10 +40,12 @@ const RTC_ERROR_NONE: u32 = 0;
 /// `RTC_DEVICE_PROPERTY_VERSION`: `major * 10000 + minor * 100 + patch`.
 const RTC_DEVICE_PROPERTY_VERSION: u32 = 0;
 /// `RTC_BUILD_QUALITY_LOW`: the fastest build (Morton codes).
+#[allow(dead_code)] // the build benchmark's; the trace benchmark builds at MEDIUM only
 pub const RTC_BUILD_QUALITY_LOW: u32 = 0;
 /// `RTC_BUILD_QUALITY_MEDIUM`: the default (binned SAH).
 pub const RTC_BUILD_QUALITY_MEDIUM: u32 = 1;
 /// `RTC_BUILD_QUALITY_HIGH`: binned SAH with spatial splits.
+#[allow(dead_code)] // the build benchmark's, as LOW
 pub const RTC_BUILD_QUALITY_HIGH: u32 = 2;
 /// `RTC_INVALID_GEOMETRY_ID`: `geomID` of a ray that hit nothing.
 pub const RTC_INVALID_GEOMETRY_ID: u32 = u32::MAX;

@@ -18,6 +18,7 @@ mod config;
 mod cost;
 mod events;
 mod median;
+mod refs;
 mod split;
 mod sweep;
 
@@ -31,6 +32,7 @@ pub use cost::CostModel;
 pub use split::{Best, Counts, PlanarSide, Side, Split};
 
 use super::KdTree;
+use refs::RefStack;
 use super::node::{MAX_PAYLOAD, Node};
 use crate::Error;
 use crate::geometry::Aabb;
@@ -55,8 +57,9 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
     if config.method == SplitMethod::SortedEvents {
         events::build(&context, &mut out, bounds, prims, boxes)?;
     } else {
-        let mut driver = TopDown { context: &context, out: &mut out, scratch: Scratch::default() };
-        driver.node(0, bounds, prims, boxes, 0)?;
+        let refs = RefStack::new(prims, boxes);
+        let mut driver = TopDown { context: &context, out: &mut out, refs, scratch: Scratch::default() };
+        driver.node(0, bounds, 0, 0)?;
     }
     let mut tree = KdTree { nodes: out.nodes, refs: out.refs, bounds, depth: 0 };
     tree.depth = depth_of(&tree);
@@ -169,29 +172,33 @@ struct Scratch {
     bins: binned::BinScratch,
 }
 
-/// The recursive driver of the median, binned and sweep searches.
+/// The recursive driver of the median, binned and sweep searches, over one [`RefStack`]:
+/// no allocation per node.
 struct TopDown<'a, 'b> {
     context: &'a Context<'b>,
     out: &'a mut Output,
+    refs: RefStack,
     scratch: Scratch,
 }
 
 impl TopDown<'_, '_> {
-    /// Builds node `index` over `prims` with their clipped `boxes`; returns its weighted cost.
-    fn node(&mut self, index: usize, cell: Aabb, prims: Vec<u32>, boxes: Vec<Aabb>, depth: u32) -> Result<f64, Error> {
+    /// Builds node `index` over the references on top of the stack, from `start` on, and
+    /// drops them; returns the node's weighted cost.
+    fn node(&mut self, index: usize, cell: Aabb, start: usize, depth: u32) -> Result<f64, Error> {
         let context = self.context;
-        let n = prims.len();
+        let n = self.refs.len() - start;
         let split = if context.may_split(&cell, n, depth) {
             let mut best = Best::new(n);
             let model = &context.model;
+            let boxes = &self.refs.boxes[start..];
             match context.config.method {
-                SplitMethod::Median => median::find_split(&cell, &boxes, model, &mut best),
+                SplitMethod::Median => median::find_split(&cell, boxes, model, &mut best),
                 SplitMethod::Binned => {
                     let k = context.config.bin_exponent;
-                    binned::find_split(&cell, &boxes, k, model, &mut self.scratch.bins, &mut best)
+                    binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
                 }
                 SplitMethod::Sweep | SplitMethod::SortedEvents => {
-                    sweep::find_split(&cell, &boxes, model, &mut self.scratch.events, &mut best)
+                    sweep::find_split(&cell, boxes, model, &mut self.scratch.events, &mut best)
                 }
             }
             context.choose(&best, n)
@@ -199,32 +206,16 @@ impl TopDown<'_, '_> {
             None
         };
         let Some(split) = split else {
-            return self.out.leaf(context, index, &cell, &prims);
+            let cost = self.out.leaf(context, index, &cell, &self.refs.prims[start..]);
+            self.refs.truncate(start);
+            return cost;
         };
         let perfect = context.config.perfect_for(n);
         let (left_cell, right_cell) = split.cells(&cell);
-        let mut left = (Vec::new(), Vec::new());
-        let mut right = (Vec::new(), Vec::new());
-        for (&prim, b) in prims.iter().zip(&boxes) {
-            match split.side(b) {
-                Side::Left => (left.0.push(prim), left.1.push(*b)).1,
-                Side::Right => (right.0.push(prim), right.1.push(*b)).1,
-                Side::Both => {
-                    if let Some(lb) = context.child_box(prim, b, &left_cell, perfect) {
-                        left.0.push(prim);
-                        left.1.push(lb);
-                    }
-                    if let Some(rb) = context.child_box(prim, b, &right_cell, perfect) {
-                        right.0.push(prim);
-                        right.1.push(rb);
-                    }
-                }
-            }
-        }
-        drop((prims, boxes));
+        let left_start = self.refs.divide(context, start, &split, (&left_cell, &right_cell), perfect);
         let mark = self.out.split(index, &split)?;
-        let l = self.node(mark.0, left_cell, left.0, left.1, depth + 1)?;
-        let r = self.node(mark.0 + 1, right_cell, right.0, right.1, depth + 1)?;
+        let l = self.node(mark.0, left_cell, left_start, depth + 1)?;
+        let r = self.node(mark.0 + 1, right_cell, start, depth + 1)?;
         self.out.finish(context, index, &cell, n, mark, l + r)
     }
 }

@@ -1,0 +1,125 @@
+//! The triangle references of the nodes still to build, kept in one pair of arrays used as a
+//! stack, so that building allocates nothing per node.
+//!
+//! The node being built owns the top of the stack, `start..len()`: its triangles' IDs in
+//! `prims` and their bounds clipped to its cell in `boxes` (parallel arrays, so the split
+//! searches read the boxes as one slice). Dividing a node partitions its range in place into
+//! the triangles right of the plane, those crossing it and those left of it; the crossing
+//! ones are clipped to the right cell where they are, and their copies clipped to the left cell
+//! (gathered in a scratch array) go on top:
+//!
+//! ```text
+//! before:  ... | node's triangles, any order            |
+//! after:   ... | right only | crossing (right) | left only | crossing (left) |
+//!                 `--- right child's range ---'  `---- left child's range ---'
+//! ```
+//!
+//! The left child is built first, on top; when it is done its range is dropped and the right
+//! child's range is the top. The arrays only grow to the deepest path's needs, and are reused
+//! from node to node and level to level. A parallel build would give each task a stack of its
+//! own, seeded with a copy of its subtree's range.
+
+use super::Context;
+use super::split::{Side, Split};
+use crate::geometry::Aabb;
+
+/// The reference stack and the scratch of one build.
+#[derive(Default)]
+pub(super) struct RefStack {
+    /// Triangle IDs (indices into the build's triangles).
+    pub prims: Vec<u32>,
+    /// Bounds of each reference clipped to its node's cell.
+    pub boxes: Vec<Aabb>,
+    /// The crossing triangles' left copies while a node is divided.
+    straddlers: Vec<(u32, Aabb)>,
+}
+
+impl RefStack {
+    /// A stack holding the root's references `prims` with their `boxes`.
+    pub fn new(prims: Vec<u32>, boxes: Vec<Aabb>) -> Self {
+        debug_assert_eq!(prims.len(), boxes.len());
+        RefStack { prims, boxes, straddlers: Vec::new() }
+    }
+
+    /// Number of references on the stack.
+    pub fn len(&self) -> usize {
+        self.prims.len()
+    }
+
+    /// Drops the references from `start` on (a finished node's range).
+    pub fn truncate(&mut self, start: usize) {
+        self.prims.truncate(start);
+        self.boxes.truncate(start);
+    }
+
+    /// Divides the node on top, `start..len()`, by `split` (its children's cells `left` and
+    /// `right`, crossing triangles clipped by `context`, perfectly when `perfect`). Returns
+    /// where the left child's range starts: the right child's is `start..` that, the left
+    /// child's that`..len()`.
+    pub fn divide(
+        &mut self,
+        context: &Context,
+        start: usize,
+        split: &Split,
+        (left, right): (&Aabb, &Aabb),
+        perfect: bool,
+    ) -> usize {
+        let (right_end, crossing_end) = self.partition(start, split);
+        // Crossing triangles: the right copy stays (compacted when a perfect clip drops one),
+        // the left copy waits in the scratch.
+        self.straddlers.clear();
+        let mut write = right_end;
+        for i in right_end..crossing_end {
+            let (prim, b) = (self.prims[i], self.boxes[i]);
+            if let Some(lb) = context.child_box(prim, &b, left, perfect) {
+                self.straddlers.push((prim, lb));
+            }
+            if let Some(rb) = context.child_box(prim, &b, right, perfect) {
+                self.prims[write] = prim;
+                self.boxes[write] = rb;
+                write += 1;
+            }
+        }
+        if write < crossing_end {
+            // Close the gap the dropped right copies left (perfect splits only).
+            let end = self.len();
+            self.prims.copy_within(crossing_end..end, write);
+            self.boxes.copy_within(crossing_end..end, write);
+            self.truncate(end - (crossing_end - write));
+        }
+        for &(prim, b) in &self.straddlers {
+            self.prims.push(prim);
+            self.boxes.push(b);
+        }
+        write
+    }
+
+    /// Partitions `start..len()` in place into right-only, crossing and left-only references
+    /// (in that order, by [`Split::side`]); returns the ends of the first two groups.
+    fn partition(&mut self, start: usize, split: &Split) -> (usize, usize) {
+        // Dutch national flag: [start, right) right only, [right, next) crossing,
+        // [next, left) not yet seen, [left, len) left only.
+        let (mut right, mut next, mut left) = (start, start, self.len());
+        while next < left {
+            match split.side(&self.boxes[next]) {
+                Side::Right => {
+                    self.swap(right, next);
+                    right += 1;
+                    next += 1;
+                }
+                Side::Both => next += 1,
+                Side::Left => {
+                    left -= 1;
+                    self.swap(next, left);
+                }
+            }
+        }
+        (right, next)
+    }
+
+    #[inline(always)]
+    fn swap(&mut self, a: usize, b: usize) {
+        self.prims.swap(a, b);
+        self.boxes.swap(a, b);
+    }
+}

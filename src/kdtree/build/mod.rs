@@ -13,6 +13,7 @@
 //! (Wald and Havran 2006), with a driver of its own over the same [`Context`] and [`Output`].
 
 mod binned;
+mod binned_flat;
 mod clip;
 mod config;
 mod cost;
@@ -165,11 +166,14 @@ impl Output {
     }
 }
 
+static OLD_BINNED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
 /// Scratch space of the searches, reused across nodes.
 #[derive(Default)]
 struct Scratch {
     events: Vec<u64>,
     bins: binned::BinScratch,
+    flat_bins: binned_flat::FlatBinScratch,
 }
 
 /// The recursive driver of the median, binned and sweep searches, over one [`RefStack`]:
@@ -195,7 +199,11 @@ impl TopDown<'_, '_> {
                 SplitMethod::Median => median::find_split(&cell, boxes, model, &mut best),
                 SplitMethod::Binned => {
                     let k = context.config.bin_exponent;
-                    binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
+                    if *OLD_BINNED.get_or_init(|| std::env::var_os("KDRT_OLD_BINNED").is_some()) {
+                        binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
+                    } else {
+                        binned_flat::find_split(&cell, boxes, k, model, &mut self.scratch.flat_bins, &mut best)
+                    }
                 }
                 SplitMethod::Sweep | SplitMethod::SortedEvents => {
                     sweep::find_split(&cell, boxes, model, &mut self.scratch.events, &mut best)

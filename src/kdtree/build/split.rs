@@ -154,6 +154,22 @@ impl Best {
         }
     }
 
+    /// True when a candidate with `n_left` and `n_right` triangles whose cost is `cost()` could
+    /// change what this holds (a prefilter: `cost` is only called when a cost could matter).
+    #[inline]
+    pub fn may_take(&self, n_left: usize, n_right: usize, cost: impl FnOnce() -> f32) -> bool {
+        let (Some(cheapest), useful) = (self.cheapest, self.useful) else { return true };
+        let bar = if n_left.max(n_right) < self.n {
+            match useful {
+                Some(u) => cheapest.cost.max(u.cost),
+                None => return true,
+            }
+        } else {
+            cheapest.cost
+        };
+        cost() < bar
+    }
+
     /// Evaluates the plane at `position` and takes it into account.
     #[inline]
     pub fn consider(&mut self, cell: &Aabb, axis: usize, position: f32, area: f64, counts: Counts, model: &CostModel) {

@@ -1,0 +1,249 @@
+//! One-pass binned split selection: every axis binned in one pass over the boxes, candidates
+//! snapped to the geometry, counts from the bins alone.
+//!
+//! Each axis of the cell is cut into `2^k` equal bins. Per bin the pass keeps how many boxes
+//! start and end in it, the lowest start and the highest end. At every inner bin boundary two
+//! candidates are evaluated: the highest end below it and the lowest start above it (so the
+//! planes that cut off the empty space around the geometry are exact). A flat box counts as a
+//! start and an end at the same place, which puts triangles lying in a "highest end" plane on
+//! its left and those in a "lowest start" plane on its right; the split is made that way.
+//!
+//! The counts come from the cumulative bin totals: exact on the side the candidate faces
+//! (right of a highest end, left of a lowest start), and on the other side they also count
+//! the boxes that only touch the plane or start (end) between it and the bin boundary. Such a
+//! cost is never too low, so a chosen split is never worse than its cost says. Costs are
+//! compared in f32 first; only a candidate that may beat the best so far goes through
+//! [`super::split::evaluate`].
+
+use super::CostModel;
+use super::split::{Best, Counts, PlanarSide, evaluate};
+use super::sweep::{self, splittable};
+use crate::geometry::Aabb;
+
+/// What one bin of one axis holds.
+#[derive(Clone, Copy, Debug)]
+struct Bin {
+    starts: u32,
+    ends: u32,
+    /// The lowest box start in the bin (`+inf` when none).
+    lowest_start: f32,
+    /// The highest box end in the bin (`-inf` when none).
+    highest_end: f32,
+}
+
+impl Bin {
+    const EMPTY: Bin = Bin { starts: 0, ends: 0, lowest_start: f32::INFINITY, highest_end: f32::NEG_INFINITY };
+}
+
+/// Scratch space of the search, reused across cells: the bins of all three axes.
+#[derive(Default)]
+pub struct FlatBinScratch {
+    bins: Vec<Bin>,
+    events: Vec<u64>,
+}
+
+/// `min` without NaN handling (one instruction); the bins' inputs are never NaN.
+#[inline(always)]
+fn fast_min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+#[inline(always)]
+fn fast_max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// Offers to `best` the candidates nearest to the `2^bin_exponent` bin boundaries of each
+/// axis of `cell`; cells with no more events than bins use the exact sweep.
+pub fn find_split(
+    cell: &Aabb,
+    boxes: &[Aabb],
+    bin_exponent: u32,
+    model: &CostModel,
+    scratch: &mut FlatBinScratch,
+    best: &mut Best,
+) {
+    let bin_count = 1usize << bin_exponent;
+    if 2 * boxes.len() <= bin_count {
+        return sweep::find_split(cell, boxes, model, &mut scratch.events, best);
+    }
+    if !splittable(cell) {
+        return;
+    }
+    bin_all(cell, boxes, bin_count, &mut scratch.bins);
+    let area = cell.surface_area_f64();
+    for axis in 0..3 {
+        let bins = &scratch.bins[axis * bin_count..(axis + 1) * bin_count];
+        candidates(boxes.len(), bins, |position, counts, planar| {
+            offer(cell, axis, position, area, counts, planar, model, best)
+        });
+    }
+}
+
+/// Adding this to an f32 in `[0, 2^22]` leaves its value rounded to the nearest integer in the
+/// low mantissa bits (the float's unit in the last place is then 1): a bin index without a
+/// float-to-integer conversion, which with Rust's saturating `as` costs several instructions.
+const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
+
+/// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes` in one pass.
+///
+/// A position `x` of the cell goes to bin `round((x - lower) * (bin_count - 1) / extent)`:
+/// monotone in `x`, so a lower bin only holds lower positions, which is all the counts need
+/// (the outer bins are half as wide as the others).
+fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
+    bins.clear();
+    bins.resize(3 * bin_count, Bin::EMPTY);
+    let lower = cell.min.to_array();
+    let last = bin_count - 1;
+    let scale: [f32; 3] = std::array::from_fn(|a| last as f32 / (cell.max[a] - cell.min[a]));
+    let magic = ROUNDING_MAGIC.to_bits();
+    // The boxes lie in the cell, so `(x - lower) * scale` is in `[0, last]` up to rounding;
+    // the clamps only keep a stray value from indexing another axis's bins.
+    let bin_of = |x: f32, a: usize| {
+        let v = fast_max((x - lower[a]) * scale[a], 0.0) + ROUNDING_MAGIC;
+        (v.to_bits().wrapping_sub(magic) as usize).min(last) + a * bin_count
+    };
+    for b in boxes {
+        for a in 0..3 {
+            let (lo, hi) = (b.min[a], b.max[a]);
+            let start = &mut bins[bin_of(lo, a)];
+            start.starts += 1;
+            start.lowest_start = fast_min(start.lowest_start, lo);
+            let end = &mut bins[bin_of(hi, a)];
+            end.ends += 1;
+            end.highest_end = fast_max(end.highest_end, hi);
+        }
+    }
+}
+
+/// Calls `visit` with each candidate of one axis's `bins` over `n` boxes: its position, its
+/// counts and the side the boxes lying in it go to.
+fn candidates(n: usize, bins: &[Bin], mut visit: impl FnMut(f32, Counts, PlanarSide)) {
+    let (mut starts_below, mut ends_below) = (0usize, 0usize);
+    for j in 1..bins.len() {
+        let (under, over) = (&bins[j - 1], &bins[j]);
+        starts_below += under.starts as usize;
+        ends_below += under.ends as usize;
+        // Right of the highest end below the boundary: every box ending below it is not; left
+        // of it, at most every box starting below the boundary.
+        if under.ends > 0 {
+            let counts = Counts { left: starts_below, planar: 0, right: n - ends_below };
+            visit(under.highest_end, counts, PlanarSide::Left);
+        }
+        // Left of the lowest start above the boundary: every box starting below the boundary;
+        // right of it, at most every box not ending below the boundary.
+        if over.starts > 0 {
+            let counts = Counts { left: starts_below, planar: 0, right: n - ends_below };
+            visit(over.lowest_start, counts, PlanarSide::Right);
+        }
+    }
+}
+
+/// Offers the candidate to `best` when its cost may beat what `best` holds.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn offer(
+    cell: &Aabb,
+    axis: usize,
+    position: f32,
+    area: f64,
+    counts: Counts,
+    planar: PlanarSide,
+    model: &CostModel,
+    best: &mut Best,
+) {
+    if !best.may_take(counts.left, counts.right, || quick_cost(cell, axis, position, area, counts, model)) {
+        return;
+    }
+    if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
+        // No planar count was given, so the side is free; the counts assumed this one.
+        split.planar = planar;
+        best.offer(Some(split));
+    }
+}
+
+/// The cost [`evaluate`] gives the candidate (computed the same way, for counts without
+/// planar triangles), without its checks: a prefilter.
+#[inline(always)]
+fn quick_cost(cell: &Aabb, axis: usize, position: f32, area: f64, counts: Counts, model: &CostModel) -> f32 {
+    let extent = cell.max.as_dvec3() - cell.min.as_dvec3();
+    let (b, c) = (extent[(axis + 1) % 3], extent[(axis + 2) % 3]);
+    let (min, max, at) = (f64::from(cell.min[axis]), f64::from(cell.max[axis]), f64::from(position));
+    let left_area = 2.0 * (b * c + (at - min) * (b + c));
+    let right_area = 2.0 * (b * c + (max - at) * (b + c));
+    model.split((left_area / area) as f32, (right_area / area) as f32, counts.left, counts.right)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::build::split::{Side, Split};
+    use glam::Vec3;
+
+    /// A few hundred boxes of varied size over a unit-ish cell, deterministic.
+    fn boxes() -> Vec<Aabb> {
+        let mut state = 12345u32;
+        let mut next = move || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1 << 24) as f32
+        };
+        (0..300)
+            .map(|_| {
+                let lo = Vec3::new(next(), next(), next()) * 9.0;
+                let size = Vec3::new(next(), next(), next()) * 0.5;
+                let size = if next() < 0.1 { Vec3::new(0.0, size.y, size.z) } else { size };
+                Aabb::new(lo, lo + size)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn counts_are_exact_on_the_facing_side_and_never_too_low_on_the_other() {
+        let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
+        let boxes = boxes();
+        for k in [1, 3, 5, 8] {
+            let count = 1 << k;
+            let mut bins = Vec::new();
+            bin_all(&cell, &boxes, count, &mut bins);
+            for axis in 0..3 {
+                let mut visited = 0;
+                candidates(boxes.len(), &bins[axis * count..(axis + 1) * count], |position, counts, planar| {
+                    visited += 1;
+                    let split = Split { axis, position, planar, cost: 0.0, n_left: 0, n_right: 0 };
+                    let (left, right) = boxes.iter().fold((0, 0), |(l, r), b| match split.side(b) {
+                        Side::Left => (l + 1, r),
+                        Side::Right => (l, r + 1),
+                        Side::Both => (l + 1, r + 1),
+                    });
+                    let label = format!("k {k} axis {axis} at {position}");
+                    match planar {
+                        PlanarSide::Left => assert!(counts.right == right && counts.left >= left, "{label}"),
+                        PlanarSide::Right => assert!(counts.left == left && counts.right >= right, "{label}"),
+                    }
+                });
+                assert!(visited > 0);
+            }
+        }
+    }
+
+    #[test]
+    fn many_bins_come_close_to_the_exact_sweep() {
+        let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
+        let boxes = boxes();
+        let model = CostModel::new(&BuildConfig::default());
+        let mut exact = Best::new(boxes.len());
+        sweep::find_split(&cell, &boxes, &model, &mut Vec::new(), &mut exact);
+        let exact = exact.cheapest.unwrap().cost;
+        let mut previous = f32::INFINITY;
+        for k in [2, 6, 10] {
+            let mut binned = Best::new(boxes.len());
+            find_split(&cell, &boxes, k, &model, &mut FlatBinScratch::default(), &mut binned);
+            let cost = binned.cheapest.unwrap().cost;
+            assert!(cost >= exact, "binning cannot beat the exact sweep");
+            assert!(cost <= previous * 1.05, "k = {k}: {cost} after {previous}");
+            previous = cost;
+        }
+        assert!(previous <= exact * 1.02, "1024 bins: {previous} against {exact}");
+    }
+}

@@ -3,6 +3,12 @@ use glam::Vec3;
 use kdrt::{BuildConfig, BuildQuality, kdtree, workload};
 use std::time::Instant;
 
+/// Nanoseconds this thread has run on a CPU (Linux schedstat), robust to other load.
+fn on_cpu_ns() -> u64 {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    text.split_whitespace().next().and_then(|v| v.parse().ok()).unwrap_or(0)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let name = args.get(1).map_or("dragon", |s| s.as_str());
@@ -16,9 +22,11 @@ fn main() {
     let tris: Vec<[Vec3; 3]> = mesh.indices.iter().map(|t| t.map(|i| Vec3::from(mesh.positions[i as usize]))).collect();
     let config = BuildConfig::preset(quality);
     for _ in 0..repeats {
-        let start = Instant::now();
+        let (start, cpu) = (Instant::now(), on_cpu_ns());
         let tree = kdtree::build(&tris, &config).unwrap();
-        let s = start.elapsed().as_secs_f64();
+        let wall = start.elapsed().as_secs_f64();
+        let s = (on_cpu_ns() - cpu) as f64 * 1e-9;
+        print!("wall {:.1} ms, on-cpu ", wall * 1e3);
         println!(
             "{name} {quality:?}: {:.1} ms, {:.2} Mtris/s, nodes {}, refs {}, depth {}, SAH {:.2}",
             s * 1e3,

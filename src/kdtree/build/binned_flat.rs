@@ -20,19 +20,56 @@ use super::split::{Best, Counts, PlanarSide, evaluate};
 use super::sweep::{self, splittable};
 use crate::geometry::Aabb;
 
-/// What one bin of one axis holds.
+/// What one bin of one axis holds: its box starts and ends, its lowest and highest event and
+/// how many boxes start exactly at the highest and end exactly at the lowest (flat boxes, which
+/// count as a start and an end, left out of those two).
 #[derive(Clone, Copy, Debug)]
 struct Bin {
     starts: u32,
     ends: u32,
-    /// The lowest box start in the bin (`+inf` when none).
-    lowest_start: f32,
-    /// The highest box end in the bin (`-inf` when none).
-    highest_end: f32,
+    lowest: f32,
+    ends_at_lowest: u32,
+    highest: f32,
+    starts_at_highest: u32,
 }
 
 impl Bin {
-    const EMPTY: Bin = Bin { starts: 0, ends: 0, lowest_start: f32::INFINITY, highest_end: f32::NEG_INFINITY };
+    const EMPTY: Bin = Bin {
+        starts: 0,
+        ends: 0,
+        lowest: f32::INFINITY,
+        ends_at_lowest: 0,
+        highest: f32::NEG_INFINITY,
+        starts_at_highest: 0,
+    };
+
+    /// A box starts at `x`; `solid` is 1 unless the box is flat on this axis. Branch-free.
+    #[inline(always)]
+    fn start(&mut self, x: f32, solid: u32) {
+        self.starts += 1;
+        let (above, at) = (x > self.highest, x == self.highest);
+        self.starts_at_highest = if above { solid } else { self.starts_at_highest + (solid & u32::from(at)) };
+        self.highest = if above { x } else { self.highest };
+        let below = x < self.lowest;
+        self.ends_at_lowest = if below { 0 } else { self.ends_at_lowest };
+        self.lowest = if below { x } else { self.lowest };
+    }
+
+    /// A box ends at `x`; as [`Bin::start`].
+    #[inline(always)]
+    fn end(&mut self, x: f32, solid: u32) {
+        self.ends += 1;
+        let (below, at) = (x < self.lowest, x == self.lowest);
+        self.ends_at_lowest = if below { solid } else { self.ends_at_lowest + (solid & u32::from(at)) };
+        self.lowest = if below { x } else { self.lowest };
+        let above = x > self.highest;
+        self.starts_at_highest = if above { 0 } else { self.starts_at_highest };
+        self.highest = if above { x } else { self.highest };
+    }
+
+    fn is_empty(&self) -> bool {
+        self.starts + self.ends == 0
+    }
 }
 
 /// Scratch space of the search, reused across cells: the bins of all three axes.
@@ -42,12 +79,7 @@ pub struct FlatBinScratch {
     events: Vec<u64>,
 }
 
-/// `min` without NaN handling (one instruction); the bins' inputs are never NaN.
-#[inline(always)]
-fn fast_min(a: f32, b: f32) -> f32 {
-    if a < b { a } else { b }
-}
-
+/// `max` without NaN handling (one instruction); the bins' inputs are never NaN.
 #[inline(always)]
 fn fast_max(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
@@ -87,31 +119,27 @@ const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
 
 /// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes` in one pass.
 ///
-/// A position `x` of the cell goes to bin `round((x - lower) * (bin_count - 1) / extent)`:
-/// monotone in `x`, so a lower bin only holds lower positions, which is all the counts need
-/// (the outer bins are half as wide as the others).
+/// A position `x` goes to bin `floor((x - lower) * bin_count / extent)` of its axis (rounding
+/// `x * scale - lower * scale - 1/2` to the nearest integer, clamped to the bins): monotone in
+/// `x`, so a lower bin only holds lower positions, which is all the counts rely on.
 fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
     bins.clear();
     bins.resize(3 * bin_count, Bin::EMPTY);
-    let lower = cell.min.to_array();
     let last = bin_count - 1;
-    let scale: [f32; 3] = std::array::from_fn(|a| last as f32 / (cell.max[a] - cell.min[a]));
+    let scale: [f32; 3] = std::array::from_fn(|a| bin_count as f32 / (cell.max[a] - cell.min[a]));
+    let offset: [f32; 3] = std::array::from_fn(|a| cell.min[a] * scale[a] + 0.5);
     let magic = ROUNDING_MAGIC.to_bits();
-    // The boxes lie in the cell, so `(x - lower) * scale` is in `[0, last]` up to rounding;
-    // the clamps only keep a stray value from indexing another axis's bins.
+    // The clamps keep positions at the cell's bounds (and rounding strays) in the axis's bins.
     let bin_of = |x: f32, a: usize| {
-        let v = fast_max((x - lower[a]) * scale[a], 0.0) + ROUNDING_MAGIC;
+        let v = fast_max(x * scale[a] - offset[a], 0.0) + ROUNDING_MAGIC;
         (v.to_bits().wrapping_sub(magic) as usize).min(last) + a * bin_count
     };
     for b in boxes {
         for a in 0..3 {
             let (lo, hi) = (b.min[a], b.max[a]);
-            let start = &mut bins[bin_of(lo, a)];
-            start.starts += 1;
-            start.lowest_start = fast_min(start.lowest_start, lo);
-            let end = &mut bins[bin_of(hi, a)];
-            end.ends += 1;
-            end.highest_end = fast_max(end.highest_end, hi);
+            let solid = u32::from(lo != hi);
+            bins[bin_of(lo, a)].start(lo, solid);
+            bins[bin_of(hi, a)].end(hi, solid);
         }
     }
 }
@@ -124,17 +152,17 @@ fn candidates(n: usize, bins: &[Bin], mut visit: impl FnMut(f32, Counts, PlanarS
         let (under, over) = (&bins[j - 1], &bins[j]);
         starts_below += under.starts as usize;
         ends_below += under.ends as usize;
-        // Right of the highest end below the boundary: every box ending below it is not; left
-        // of it, at most every box starting below the boundary.
-        if under.ends > 0 {
-            let counts = Counts { left: starts_below, planar: 0, right: n - ends_below };
-            visit(under.highest_end, counts, PlanarSide::Left);
+        // The highest event below the boundary: the boxes ending up to it are not right of it,
+        // and those starting exactly at it not left (a flat box there goes left).
+        if !under.is_empty() {
+            let left = starts_below - under.starts_at_highest as usize;
+            visit(under.highest, Counts { left, planar: 0, right: n - ends_below }, PlanarSide::Left);
         }
-        // Left of the lowest start above the boundary: every box starting below the boundary;
-        // right of it, at most every box not ending below the boundary.
-        if over.starts > 0 {
-            let counts = Counts { left: starts_below, planar: 0, right: n - ends_below };
-            visit(over.lowest_start, counts, PlanarSide::Right);
+        // The lowest event above the boundary: the boxes starting below it are left of it, and
+        // those ending exactly at it not right (a flat box there goes right).
+        if !over.is_empty() {
+            let right = n - ends_below - over.ends_at_lowest as usize;
+            visit(over.lowest, Counts { left: starts_below, planar: 0, right }, PlanarSide::Right);
         }
     }
 }
@@ -199,7 +227,7 @@ mod tests {
     }
 
     #[test]
-    fn counts_are_exact_on_the_facing_side_and_never_too_low_on_the_other() {
+    fn counts_of_every_candidate_are_exact_with_flat_boxes_on_the_given_side() {
         let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
         let boxes = boxes();
         for k in [1, 3, 5, 8] {
@@ -217,10 +245,7 @@ mod tests {
                         Side::Both => (l + 1, r + 1),
                     });
                     let label = format!("k {k} axis {axis} at {position}");
-                    match planar {
-                        PlanarSide::Left => assert!(counts.right == right && counts.left >= left, "{label}"),
-                        PlanarSide::Right => assert!(counts.left == left && counts.right >= right, "{label}"),
-                    }
+                    assert_eq!((counts.left, counts.right), (left, right), "{label}");
                 });
                 assert!(visited > 0);
             }

@@ -33,11 +33,11 @@ pub use cost::CostModel;
 pub use split::{Best, Counts, PlanarSide, Side, Split};
 
 use super::KdTree;
-use refs::RefStack;
 use super::node::{MAX_PAYLOAD, Node};
 use crate::Error;
 use crate::geometry::Aabb;
 use glam::Vec3;
+use refs::RefStack;
 
 /// Builds a kd-tree over `triangles` (each three finite vertices) as `config` says.
 /// References in the leaves are indices into `triangles`. The same input and configuration

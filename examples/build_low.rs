@@ -36,5 +36,32 @@ fn main() {
             tree.depth,
             tree.sah_cost(&config)
         );
+        if std::env::var_os("VISITS").is_some() {
+            println!("visits (big refs, big nodes, small refs, small nodes): {:?}", visits(&tree, 8));
+        }
     }
+}
+
+/// Sum over the tree's nodes of the references below each (the builder's work), split at `small`.
+#[allow(dead_code)]
+pub fn visits(tree: &kdtree::KdTree, small: usize) -> (usize, usize, usize, usize) {
+    fn walk(tree: &kdtree::KdTree, i: usize, small: usize, acc: &mut (usize, usize, usize, usize)) -> usize {
+        let node = tree.nodes[i];
+        if node.is_leaf() {
+            return node.count();
+        }
+        let n = walk(tree, node.first_child(), small, acc) + walk(tree, node.first_child() + 1, small, acc);
+        // An upper bound: a node holds at most its children's references.
+        if n > small {
+            acc.0 += n;
+            acc.1 += 1
+        } else {
+            acc.2 += n;
+            acc.3 += 1
+        }
+        n
+    }
+    let mut acc = (0, 0, 0, 0);
+    walk(tree, 0, small, &mut acc);
+    acc
 }

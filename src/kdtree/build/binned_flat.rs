@@ -19,6 +19,9 @@ use super::CostModel;
 use super::split::{Best, Counts, PlanarSide, evaluate};
 use super::sweep::{self, splittable};
 use crate::geometry::Aabb;
+use glam::{Vec3, Vec3A};
+
+static APPROX: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
 
 /// What one bin of one axis holds: its box starts and ends, its lowest and highest event and
 /// how many boxes start exactly at the highest and end exactly at the lowest (flat boxes, which
@@ -44,27 +47,42 @@ impl Bin {
     };
 
     /// A box starts at `x`; `solid` is 1 unless the box is flat on this axis. Branch-free.
+    /// Without `EXACT`, only the extremes (not the counts at them) are kept.
     #[inline(always)]
-    fn start(&mut self, x: f32, solid: u32) {
+    fn start<const EXACT: bool>(&mut self, x: f32, solid: u32) {
         self.starts += 1;
-        let (above, at) = (x > self.highest, x == self.highest);
-        self.starts_at_highest = if above { solid } else { self.starts_at_highest + (solid & u32::from(at)) };
-        self.highest = if above { x } else { self.highest };
-        let below = x < self.lowest;
-        self.ends_at_lowest = if below { 0 } else { self.ends_at_lowest };
-        self.lowest = if below { x } else { self.lowest };
+        if !EXACT {
+            self.highest = fast_max(self.highest, x);
+            self.lowest = fast_min(self.lowest, x);
+            return;
+        }
+        // Masks rather than branches: whether a position is a bin's new extreme is as good
+        // as random, so a branch would mispredict about half the time.
+        let above = u32::from(x > self.highest);
+        let at = u32::from(x == self.highest);
+        let keep = above.wrapping_sub(1); // all ones unless `x` is the new highest
+        self.starts_at_highest = (self.starts_at_highest.wrapping_add(solid & at) & keep) | (solid & !keep);
+        self.highest = fast_max(self.highest, x);
+        self.ends_at_lowest &= u32::from(x < self.lowest).wrapping_sub(1);
+        self.lowest = fast_min(self.lowest, x);
     }
 
     /// A box ends at `x`; as [`Bin::start`].
     #[inline(always)]
-    fn end(&mut self, x: f32, solid: u32) {
+    fn end<const EXACT: bool>(&mut self, x: f32, solid: u32) {
         self.ends += 1;
-        let (below, at) = (x < self.lowest, x == self.lowest);
-        self.ends_at_lowest = if below { solid } else { self.ends_at_lowest + (solid & u32::from(at)) };
-        self.lowest = if below { x } else { self.lowest };
-        let above = x > self.highest;
-        self.starts_at_highest = if above { 0 } else { self.starts_at_highest };
-        self.highest = if above { x } else { self.highest };
+        if !EXACT {
+            self.highest = fast_max(self.highest, x);
+            self.lowest = fast_min(self.lowest, x);
+            return;
+        }
+        let below = u32::from(x < self.lowest);
+        let at = u32::from(x == self.lowest);
+        let keep = below.wrapping_sub(1);
+        self.ends_at_lowest = (self.ends_at_lowest.wrapping_add(solid & at) & keep) | (solid & !keep);
+        self.lowest = fast_min(self.lowest, x);
+        self.starts_at_highest &= u32::from(x > self.highest).wrapping_sub(1);
+        self.highest = fast_max(self.highest, x);
     }
 
     fn is_empty(&self) -> bool {
@@ -77,6 +95,12 @@ impl Bin {
 pub struct FlatBinScratch {
     bins: Vec<Bin>,
     events: Vec<u64>,
+}
+
+/// `min` without NaN handling (one instruction); the bins' inputs are never NaN.
+#[inline(always)]
+fn fast_min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
 }
 
 /// `max` without NaN handling (one instruction); the bins' inputs are never NaN.
@@ -102,13 +126,60 @@ pub fn find_split(
     if !splittable(cell) {
         return;
     }
-    bin_all(cell, boxes, bin_count, &mut scratch.bins);
+    if boxes.len()
+        > *APPROX.get_or_init(|| std::env::var("KDRT_APPROX").ok().and_then(|v| v.parse().ok()).unwrap_or(usize::MAX))
+    {
+        bin_all::<false>(cell, boxes, bin_count, &mut scratch.bins);
+    } else {
+        bin_all::<true>(cell, boxes, bin_count, &mut scratch.bins);
+    }
     let area = cell.surface_area_f64();
     for axis in 0..3 {
         let bins = &scratch.bins[axis * bin_count..(axis + 1) * bin_count];
+        let costs = AxisCosts::new(cell, axis, area, model);
+        let mut bars = best.bars();
         candidates(boxes.len(), bins, |position, counts, planar| {
-            offer(cell, axis, position, area, counts, planar, model, best)
+            let bar = if counts.left.max(counts.right) < boxes.len() { bars.1 } else { bars.0 };
+            if costs.cost(position, counts) >= bar {
+                return;
+            }
+            if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
+                // No planar count was given, so the side is free; the counts assumed this one.
+                split.planar = planar;
+                best.offer(Some(split));
+                bars = best.bars();
+            }
         });
+    }
+}
+
+/// The cost of candidates on one axis of a cell, as [`evaluate`] computes it (the same
+/// operations, for counts without planar triangles) but without its checks: a prefilter.
+struct AxisCosts<'a> {
+    min: f64,
+    max: f64,
+    /// Product and sum of the cell's two other sides.
+    product: f64,
+    sum: f64,
+    area: f64,
+    model: &'a CostModel,
+}
+
+impl<'a> AxisCosts<'a> {
+    fn new(cell: &Aabb, axis: usize, area: f64, model: &'a CostModel) -> Self {
+        let extent = cell.max.as_dvec3() - cell.min.as_dvec3();
+        let (b, c) = (extent[(axis + 1) % 3], extent[(axis + 2) % 3]);
+        let (min, max) = (f64::from(cell.min[axis]), f64::from(cell.max[axis]));
+        AxisCosts { min, max, product: b * c, sum: b + c, area, model }
+    }
+
+    #[inline(always)]
+    fn cost(&self, position: f32, counts: Counts) -> f32 {
+        let at = f64::from(position);
+        let left_area = 2.0 * (self.product + (at - self.min) * self.sum);
+        let right_area = 2.0 * (self.product + (self.max - at) * self.sum);
+        let (left, right) = ((left_area / self.area) as f32, (right_area / self.area) as f32);
+        self.model.split(left, right, counts.left, counts.right)
     }
 }
 
@@ -122,26 +193,38 @@ const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
 /// A position `x` goes to bin `floor((x - lower) * bin_count / extent)` of its axis (rounding
 /// `x * scale - lower * scale - 1/2` to the nearest integer, clamped to the bins): monotone in
 /// `x`, so a lower bin only holds lower positions, which is all the counts rely on.
-fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
+#[inline(never)]
+fn bin_all<const EXACT: bool>(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
     bins.clear();
     bins.resize(3 * bin_count, Bin::EMPTY);
-    let last = bin_count - 1;
-    let scale: [f32; 3] = std::array::from_fn(|a| bin_count as f32 / (cell.max[a] - cell.min[a]));
-    let offset: [f32; 3] = std::array::from_fn(|a| cell.min[a] * scale[a] + 0.5);
+    let scale = Vec3A::splat(bin_count as f32) / Vec3A::from(cell.max - cell.min);
+    let offset = Vec3A::from(cell.min) * scale + Vec3A::splat(0.5);
     let magic = ROUNDING_MAGIC.to_bits();
-    // The clamps keep positions at the cell's bounds (and rounding strays) in the axis's bins.
-    let bin_of = |x: f32, a: usize| {
-        let v = fast_max(x * scale[a] - offset[a], 0.0) + ROUNDING_MAGIC;
-        (v.to_bits().wrapping_sub(magic) as usize).min(last) + a * bin_count
+    // The three axes' indices of a corner in a few vector operations (glam's `Vec3A`).
+    let bins_of = |corner: Vec3| {
+        let v = (Vec3A::from(corner) * scale - offset).max(Vec3A::ZERO) + Vec3A::splat(ROUNDING_MAGIC);
+        v.to_array().map(|f| f.to_bits().wrapping_sub(magic) as usize)
     };
+    let (x, rest) = bins.split_at_mut(bin_count);
+    let (y, z) = rest.split_at_mut(bin_count);
     for b in boxes {
-        for a in 0..3 {
-            let (lo, hi) = (b.min[a], b.max[a]);
-            let solid = u32::from(lo != hi);
-            bins[bin_of(lo, a)].start(lo, solid);
-            bins[bin_of(hi, a)].end(hi, solid);
-        }
+        let (lo, hi) = (b.min, b.max);
+        let (lo_bins, hi_bins) = (bins_of(lo), bins_of(hi));
+        bin_box::<EXACT>(x, lo.x, hi.x, lo_bins[0], hi_bins[0]);
+        bin_box::<EXACT>(y, lo.y, hi.y, lo_bins[1], hi_bins[1]);
+        bin_box::<EXACT>(z, lo.z, hi.z, lo_bins[2], hi_bins[2]);
     }
+}
+
+/// Drops a box spanning `[lo, hi]` on one axis into that axis's `bins` (`lo` in bin `lo_bin`,
+/// `hi` in `hi_bin`).
+#[inline(always)]
+fn bin_box<const EXACT: bool>(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
+    let solid = u32::from(lo != hi);
+    // `min` on the slice's own length lets the compiler drop the bounds checks.
+    let last = bins.len() - 1;
+    bins[lo_bin.min(last)].start::<EXACT>(lo, solid);
+    bins[hi_bin.min(last)].end::<EXACT>(hi, solid);
 }
 
 /// Calls `visit` with each candidate of one axis's `bins` over `n` boxes: its position, its
@@ -165,41 +248,6 @@ fn candidates(n: usize, bins: &[Bin], mut visit: impl FnMut(f32, Counts, PlanarS
             visit(over.lowest, Counts { left: starts_below, planar: 0, right }, PlanarSide::Right);
         }
     }
-}
-
-/// Offers the candidate to `best` when its cost may beat what `best` holds.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn offer(
-    cell: &Aabb,
-    axis: usize,
-    position: f32,
-    area: f64,
-    counts: Counts,
-    planar: PlanarSide,
-    model: &CostModel,
-    best: &mut Best,
-) {
-    if !best.may_take(counts.left, counts.right, || quick_cost(cell, axis, position, area, counts, model)) {
-        return;
-    }
-    if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
-        // No planar count was given, so the side is free; the counts assumed this one.
-        split.planar = planar;
-        best.offer(Some(split));
-    }
-}
-
-/// The cost [`evaluate`] gives the candidate (computed the same way, for counts without
-/// planar triangles), without its checks: a prefilter.
-#[inline(always)]
-fn quick_cost(cell: &Aabb, axis: usize, position: f32, area: f64, counts: Counts, model: &CostModel) -> f32 {
-    let extent = cell.max.as_dvec3() - cell.min.as_dvec3();
-    let (b, c) = (extent[(axis + 1) % 3], extent[(axis + 2) % 3]);
-    let (min, max, at) = (f64::from(cell.min[axis]), f64::from(cell.max[axis]), f64::from(position));
-    let left_area = 2.0 * (b * c + (at - min) * (b + c));
-    let right_area = 2.0 * (b * c + (max - at) * (b + c));
-    model.split((left_area / area) as f32, (right_area / area) as f32, counts.left, counts.right)
 }
 
 #[cfg(test)]
@@ -233,7 +281,7 @@ mod tests {
         for k in [1, 3, 5, 8] {
             let count = 1 << k;
             let mut bins = Vec::new();
-            bin_all(&cell, &boxes, count, &mut bins);
+            bin_all::<true>(&cell, &boxes, count, &mut bins);
             for axis in 0..3 {
                 let mut visited = 0;
                 candidates(boxes.len(), &bins[axis * count..(axis + 1) * count], |position, counts, planar| {

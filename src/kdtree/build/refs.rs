@@ -56,6 +56,7 @@ impl RefStack {
     /// `right`, crossing triangles clipped by `context`, perfectly when `perfect`). Returns
     /// where the left child's range starts: the right child's is `start..` that, the left
     /// child's that`..len()`.
+    #[inline(never)]
     pub fn divide(
         &mut self,
         context: &Context,

@@ -154,20 +154,14 @@ impl Best {
         }
     }
 
-    /// True when a candidate with `n_left` and `n_right` triangles whose cost is `cost()` could
-    /// change what this holds (a prefilter: `cost` is only called when a cost could matter).
+    /// The costs a candidate must be under to change what this holds: one that leaves a
+    /// child with all `n` triangles, and one that does not (a "useful" one). Infinite while
+    /// nothing of the kind has been seen.
     #[inline]
-    pub fn may_take(&self, n_left: usize, n_right: usize, cost: impl FnOnce() -> f32) -> bool {
-        let (Some(cheapest), useful) = (self.cheapest, self.useful) else { return true };
-        let bar = if n_left.max(n_right) < self.n {
-            match useful {
-                Some(u) => cheapest.cost.max(u.cost),
-                None => return true,
-            }
-        } else {
-            cheapest.cost
-        };
-        cost() < bar
+    pub fn bars(&self) -> (f32, f32) {
+        let cheapest = self.cheapest.map_or(f32::INFINITY, |s| s.cost);
+        let useful = self.useful.map_or(f32::INFINITY, |s| s.cost);
+        (cheapest, cheapest.max(useful))
     }
 
     /// Evaluates the plane at `position` and takes it into account.

@@ -20,7 +20,19 @@ fn main() {
     let repeats: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3);
     let mesh = workload::load_scene(name).expect("scene");
     let tris: Vec<[Vec3; 3]> = mesh.indices.iter().map(|t| t.map(|i| Vec3::from(mesh.positions[i as usize]))).collect();
-    let config = BuildConfig::preset(quality);
+    let mut config = BuildConfig::preset(quality);
+    match args.get(2).map_or("low", |s| s.as_str()) {
+        "b5" => {
+            config =
+                BuildConfig { method: kdrt::kdtree::build::SplitMethod::Binned, bin_exponent: 5, ..Default::default() }
+        }
+        "b6" => {
+            config =
+                BuildConfig { method: kdrt::kdtree::build::SplitMethod::Binned, bin_exponent: 6, ..Default::default() }
+        }
+        "sweep" => config = BuildConfig::default(),
+        _ => {}
+    }
     for _ in 0..repeats {
         let (start, cpu) = (Instant::now(), on_cpu_ns());
         let tree = kdtree::build(&tris, &config).unwrap();

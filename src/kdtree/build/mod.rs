@@ -13,7 +13,6 @@
 //! (Wald and Havran 2006), with a driver of its own over the same [`Context`] and [`Output`].
 
 mod binned;
-mod binned_flat;
 mod clip;
 mod config;
 mod cost;
@@ -166,14 +165,11 @@ impl Output {
     }
 }
 
-static OLD_BINNED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-
 /// Scratch space of the searches, reused across nodes.
 #[derive(Default)]
 struct Scratch {
     events: Vec<u64>,
     bins: binned::BinScratch,
-    flat_bins: binned_flat::FlatBinScratch,
 }
 
 /// The recursive driver of the median, binned and sweep searches, over one [`RefStack`]:
@@ -199,11 +195,7 @@ impl TopDown<'_, '_> {
                 SplitMethod::Median => median::find_split(&cell, boxes, model, &mut best),
                 SplitMethod::Binned => {
                     let k = context.config.bin_exponent;
-                    if *OLD_BINNED.get_or_init(|| std::env::var_os("KDRT_OLD_BINNED").is_some()) {
-                        binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
-                    } else {
-                        binned_flat::find_split(&cell, boxes, k, model, &mut self.scratch.flat_bins, &mut best)
-                    }
+                    binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
                 }
                 SplitMethod::Sweep | SplitMethod::SortedEvents => {
                     sweep::find_split(&cell, boxes, model, &mut self.scratch.events, &mut best)
@@ -214,6 +206,9 @@ impl TopDown<'_, '_> {
             None
         };
         let Some(split) = split else {
+            // In-place partitions shuffle the references; sorted, a leaf lists them as the
+            // sorted-events builder does (and as any future order of dividing would).
+            self.refs.prims[start..].sort_unstable();
             let cost = self.out.leaf(context, index, &cell, &self.refs.prims[start..]);
             self.refs.truncate(start);
             return cost;

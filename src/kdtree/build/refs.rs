@@ -98,24 +98,31 @@ impl RefStack {
     /// Partitions `start..len()` in place into right-only, crossing and left-only references
     /// (in that order, by [`Split::side`]); returns the ends of the first two groups.
     fn partition(&mut self, start: usize, split: &Split) -> (usize, usize) {
-        // Dutch national flag: [start, right) right only, [right, next) crossing,
-        // [next, left) not yet seen, [left, len) left only.
-        let (mut right, mut next, mut left) = (start, start, self.len());
-        while next < left {
-            match split.side(&self.boxes[next]) {
-                Side::Right => {
-                    self.swap(right, next);
-                    right += 1;
-                    next += 1;
-                }
-                Side::Both => next += 1,
-                Side::Left => {
-                    left -= 1;
-                    self.swap(next, left);
-                }
+        let end = self.len();
+        let not_left = self.partition_by(start, end, |b| split.side(b) != Side::Left);
+        let right = self.partition_by(start, not_left, |b| split.side(b) == Side::Right);
+        (right, not_left)
+    }
+
+    /// Hoare's partition of `start..end`: those for which `first` holds come first, the others
+    /// after; returns where the others start. Swaps only pairs that are both out of place.
+    #[inline(always)]
+    fn partition_by(&mut self, start: usize, end: usize, first: impl Fn(&Aabb) -> bool) -> usize {
+        let (mut lo, mut hi) = (start, end);
+        loop {
+            while lo < hi && first(&self.boxes[lo]) {
+                lo += 1;
             }
+            while lo < hi && !first(&self.boxes[hi - 1]) {
+                hi -= 1;
+            }
+            if lo >= hi {
+                return lo;
+            }
+            self.swap(lo, hi - 1);
+            lo += 1;
+            hi -= 1;
         }
-        (right, next)
     }
 
     #[inline(always)]

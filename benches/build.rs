@@ -13,7 +13,10 @@
 //! table and written to `target/criterion/kdrt-build-summary.md`. A criterion filter that
 //! matches nothing (`cargo bench --bench build -- summary-only`) leaves only the summary.
 //!
-//! Run with `cargo bench --bench build`.
+//! Run with `cargo bench --bench build`. For profiling, `KDRT_BUILD_ONCE=dragon:LOW` (any scene
+//! and quality) builds that kd-tree once, prints its figures and exits, e.g.
+//! `KDRT_BUILD_ONCE=sibenik:LOW valgrind --tool=callgrind --toggle-collect='kdrt::kdtree::build::build'
+//! target/release/deps/build-HASH` counts the instructions of the build alone.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
@@ -44,6 +47,8 @@ const MEASUREMENT: Duration = Duration::from_secs(2);
 /// The summary times each build as the best of this many: the first build in the process pays
 /// for faulting in fresh memory.
 const SUMMARY_PASSES: usize = 3;
+/// Environment variable `SCENE:QUALITY`: build that tree once and exit (for profilers).
+const ONCE_VARIABLE: &str = "KDRT_BUILD_ONCE";
 /// The summary file, under the target directory.
 const SUMMARY_FILE: &str = "criterion/kdrt-build-summary.md";
 
@@ -156,7 +161,33 @@ fn summary_rows(input: &SceneInput, table: &mut String) {
     }
 }
 
+/// Builds the tree `spec` (`SCENE:QUALITY`) names once and prints its figures.
+fn build_once(spec: &str) {
+    let (name, label) = spec.split_once(':').unwrap_or((spec, "LOW"));
+    let (_, quality, _) = QUALITIES
+        .into_iter()
+        .find(|(l, _, _)| l.eq_ignore_ascii_case(label))
+        .unwrap_or_else(|| panic!("{ONCE_VARIABLE}: no quality {label}"));
+    let input = SceneInput::load(name);
+    let config = BuildConfig::preset(quality);
+    let start = Instant::now();
+    let tree = input.tree(&config);
+    let time = start.elapsed();
+    println!(
+        "{name} {label}: {:.1} ms ({:.2} Mtris/s), {} nodes, {} references, depth {}, SAH cost {:.2}",
+        time.as_secs_f64() * 1e3,
+        mtris(input.triangles.len(), time),
+        tree.nodes.len(),
+        tree.refs.len(),
+        tree.depth,
+        tree.sah_cost(&config)
+    );
+}
+
 fn main() {
+    if let Ok(spec) = std::env::var(ONCE_VARIABLE) {
+        return build_once(&spec);
+    }
     let mut criterion = Criterion::default().configure_from_args();
     let inputs: Vec<SceneInput> = scene_names().iter().map(|name| SceneInput::load(name)).collect();
     for input in &inputs {

@@ -29,15 +29,16 @@ use crate::geometry::Aabb;
 use glam::{Vec3, Vec3A};
 
 /// Cells of more boxes than this skip the second pass that counts the boxes starting (ending)
-/// exactly at a bin's highest (lowest) event, and count them on both sides: an error of the
-/// few triangles sharing a vertex, which is nothing next to thousands (dragon: SAH cost 695.8
-/// with exact counts everywhere, 696.7 with this limit, for 11% fewer instructions; sponza and
-/// sibenik come out slightly cheaper).
+/// exactly at a bin's highest (lowest) event: those then count on both sides of the candidate,
+/// and flat boxes in its plane on the side it was found from (the split sends them there). An
+/// error of the few triangles sharing a vertex, nothing next to thousands (dragon LOW: SAH cost
+/// 695.8 with exact counts everywhere, 696.7 with this limit, for 11% fewer instructions;
+/// sponza and sibenik come out slightly cheaper).
 const EXACT_COUNT_LIMIT: usize = 4096;
 
-/// What one bin of one axis holds: its box starts and ends, its lowest and highest event and
-/// how many boxes start exactly at the highest and end exactly at the lowest (flat boxes, which
-/// count as a start and an end, left out of those two).
+/// What one bin of one axis holds: its box starts and ends (a flat box counts as both), its
+/// lowest and highest event, and from the second pass the solid boxes starting exactly at the
+/// highest and ending exactly at the lowest, and the flat boxes lying at either.
 #[derive(Clone, Copy, Debug)]
 struct Bin {
     starts: u32,

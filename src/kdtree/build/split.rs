@@ -154,6 +154,16 @@ impl Best {
         }
     }
 
+    /// The costs a candidate must be under to change what this holds: one that leaves a
+    /// child with all `n` triangles, and one that does not (a "useful" one). Infinite while
+    /// nothing of the kind has been seen.
+    #[inline]
+    pub fn bars(&self) -> (f32, f32) {
+        let cheapest = self.cheapest.map_or(f32::INFINITY, |s| s.cost);
+        let useful = self.useful.map_or(f32::INFINITY, |s| s.cost);
+        (cheapest, cheapest.max(useful))
+    }
+
     /// Evaluates the plane at `position` and takes it into account.
     #[inline]
     pub fn consider(&mut self, cell: &Aabb, axis: usize, position: f32, area: f64, counts: Counts, model: &CostModel) {

@@ -10,7 +10,9 @@
 mod fit;
 
 use crate::configs::{NamedConfig, calibration_configs};
-use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, parse_isa, time_closest};
+use crate::workset::{
+    Clock, FrameRays, LoadedScene, TimingArgs, busy_machine_warning, cpu_ghz, parse_isa, time_closest,
+};
 use clap::Args;
 use fit::{Experiment, Fit};
 use kdrt::BuildConfig;
@@ -43,20 +45,8 @@ pub struct CalibrateArgs {
     /// Image height of the primary rays.
     #[arg(long, default_value_t = 384)]
     height: u32,
-    /// Times each tree's rays are traced; the fastest pass counts.
-    #[arg(long, default_value_t = 3)]
-    passes: usize,
-    /// How Tr is timed: `on-cpu` (wall time less the time the thread waited for a CPU; the
-    /// default where Linux reports it) or `wall`.
-    #[arg(long, value_enum)]
-    clock: Option<Clock>,
-    /// CPU clock in GHz for the cycle figures; read from /proc/cpuinfo ("cpu MHz") when absent.
-    #[arg(long)]
-    ghz: Option<f64>,
-    /// The leaf-test path (`scalar` for the paper's 1:1 test, `portable`, `sse4.2`, `avx2`,
-    /// `avx512`); the library's default, the widest this CPU has, when absent.
-    #[arg(long)]
-    isa: Option<String>,
+    #[command(flatten)]
+    timing: TimingArgs,
     /// Write the measured tt/tx to this file, for `BuildConfig::from_calibration(FILE)` and
     /// `kdrt trade --calibration FILE`.
     #[arg(long)]
@@ -74,7 +64,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), String> {
         return Err("--trees must be at least 2 and --width, --height positive".into());
     }
     let mut scene = LoadedScene::load(&args.scene)?;
-    scene.isa = args.isa.as_deref().map(parse_isa).transpose()?;
+    scene.isa = args.timing.isa.as_deref().map(parse_isa).transpose()?;
     let reference = scene.build(&BuildConfig::default())?;
     if let Some(warning) = busy_machine_warning() {
         eprintln!("{warning}");
@@ -88,17 +78,17 @@ pub fn run(args: &CalibrateArgs) -> Result<(), String> {
         configs.len(),
         rays.primary.len(),
         rays.diffuse.len(),
-        args.passes.max(1),
+        args.timing.passes.max(1),
         reference.isa().name()
     );
-    let clock = args.clock.unwrap_or_else(Clock::best);
+    let clock = args.timing.clock.unwrap_or_else(Clock::best);
     let mut experiments = Vec::with_capacity(configs.len());
     for named in &configs {
-        experiments.push(measure(clock, &scene, named, &rays, args.passes)?);
+        experiments.push(measure(clock, &scene, named, &rays, args.timing.passes)?);
     }
     let fit = fit::fit(&experiments.iter().map(|(_, e)| *e).collect::<Vec<_>>())?;
     print_experiments(&experiments, &fit);
-    let ghz = cpu_ghz(args.ghz)?;
+    let ghz = cpu_ghz(args.timing.ghz)?;
     print_fit(&fit, ghz, experiments.len());
     println!("Tr timed on the {} clock", clock.name());
     if let Some(path) = &args.store {

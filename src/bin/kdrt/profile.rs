@@ -14,7 +14,7 @@
 
 use crate::trade::machine;
 use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, fastest_of, parse_isa};
-use crate::workset::{time_closest, time_occluded};
+use crate::workset::{TimingArgs, time_closest, time_occluded};
 use clap::Args;
 use kdrt::kdtree::counters::{self, Counts};
 use kdrt::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
@@ -49,20 +49,8 @@ pub struct ProfileArgs {
     /// Random rays per scene.
     #[arg(long, default_value_t = RANDOM_RAY_COUNT)]
     random: usize,
-    /// Timed passes over each scene's rays of each kind; the fastest counts.
-    #[arg(long, default_value_t = 3)]
-    passes: usize,
-    /// How passes are timed: `on-cpu` (wall time less the time the thread waited for a CPU; the
-    /// default where Linux reports it) or `wall`.
-    #[arg(long, value_enum)]
-    clock: Option<Clock>,
-    /// CPU clock in GHz for the cycle figures; read from /proc/cpuinfo ("cpu MHz") when absent.
-    #[arg(long)]
-    ghz: Option<f64>,
-    /// The leaf-test path (`scalar`, `portable`, `sse4.2`, `avx2`, `avx512`); the library's
-    /// default (`Isa::best`: AVX2 where the CPU has it) when absent.
-    #[arg(long)]
-    isa: Option<String>,
+    #[command(flatten)]
+    timing: TimingArgs,
 }
 
 /// One scene's rays of one kind, counted and timed.
@@ -81,9 +69,9 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     if args.width == 0 || args.height == 0 {
         return Err("--width and --height must be positive".into());
     }
-    let ghz = cpu_ghz(args.ghz)?;
-    let isa = args.isa.as_deref().map(parse_isa).transpose()?;
-    let clock = args.clock.unwrap_or_else(Clock::best);
+    let ghz = cpu_ghz(args.timing.ghz)?;
+    let isa = args.timing.isa.as_deref().map(parse_isa).transpose()?;
+    let clock = args.timing.clock.unwrap_or_else(Clock::best);
     let names: Vec<String> = if args.scenes.is_empty() {
         DEFAULT_SCENES.iter().map(|s| s.to_string()).collect()
     } else {
@@ -100,7 +88,7 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
         let committed = scene.build(&BuildConfig::default())?;
         leaf_test = Some(committed.isa());
         for (kind, rays) in ray_kinds(&scene, &committed, args) {
-            rows.push(measure(&scene.name, &committed, kind, &rays, clock, args.passes));
+            rows.push(measure(&scene.name, &committed, kind, &rays, clock, args.timing.passes));
         }
     }
     println!("Machine: {}. Date: {}.", machine::describe(), machine::today());
@@ -108,7 +96,7 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
         "kdrt profile: default build, Rust API, one ray at a time on one thread, leaf test `{}`; fastest of {} \
          passes on the {} clock; cycles at {ghz:.3} GHz.",
         leaf_test.map_or("none", |isa| isa.name()),
-        args.passes.max(1),
+        args.timing.passes.max(1),
         clock.name()
     );
     println!();

@@ -49,6 +49,25 @@ impl LoadedScene {
 
 /// The leaf-test path called `name` (`scalar`, `portable`, `sse4.2`, `avx2`, `avx512`), if this
 /// CPU has it.
+/// The timing options `kdrt calibrate` and `kdrt profile` share.
+#[derive(clap::Args)]
+pub struct TimingArgs {
+    /// Timed passes over the rays; the fastest counts.
+    #[arg(long, default_value_t = 3)]
+    pub passes: usize,
+    /// How passes are timed: `on-cpu` (wall time less the time the thread waited for a CPU; the
+    /// default where Linux reports it) or `wall`.
+    #[arg(long, value_enum)]
+    pub clock: Option<Clock>,
+    /// CPU clock in GHz for the cycle figures; read from /proc/cpuinfo ("cpu MHz") when absent.
+    #[arg(long)]
+    pub ghz: Option<f64>,
+    /// The leaf-test path (`scalar` for the paper's 1:1 test, `portable`, `sse4.2`, `avx2`,
+    /// `avx512`); the library's default (`Isa::best`: AVX2 where the CPU has it) when absent.
+    #[arg(long)]
+    pub isa: Option<String>,
+}
+
 pub fn parse_isa(name: &str) -> Result<Isa, String> {
     let names: Vec<&str> = Isa::supported().into_iter().map(Isa::name).collect();
     Isa::from_name(name)

@@ -1,5 +1,6 @@
 //! Every leaf-test path answers exactly what the scalar reference answers, ray by ray and bit
-//! for bit, on every shared scene and the four ray kinds, for closest-hit and any-hit queries.
+//! for bit, on every shared scene and the four ray kinds, for closest-hit and any-hit queries:
+//! in the default mode, and in robust mode (the 1:W watertight test against the scalar one).
 
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
@@ -20,11 +21,18 @@ fn key(hit: Option<Hit>) -> Option<[u32; 8]> {
 }
 
 fn commit(mesh: &TriangleMesh, isa: Isa) -> CommittedScene {
+    commit_in(mesh, isa, false)
+}
+
+/// `mesh` committed for `isa`, in robust mode when `robust`.
+fn commit_in(mesh: &TriangleMesh, isa: Isa, robust: bool) -> CommittedScene {
     let mut scene = Scene::new();
+    scene.set_robust(robust);
     scene.attach(mesh.clone());
     scene.set_isa(isa).expect("the path is supported");
     let committed = scene.commit().expect("the scene builds");
     assert_eq!(committed.isa(), isa);
+    assert_eq!(committed.is_robust(), robust);
     committed
 }
 
@@ -42,15 +50,17 @@ fn rays(name: &str, mesh: &TriangleMesh, reference: &CommittedScene) -> Vec<(&'s
     ]
 }
 
-#[test]
-fn every_path_matches_the_scalar_reference_on_every_scene() {
+/// Every supported path of the mode `robust` answers as that mode's scalar path on every
+/// scene, ray kind and query.
+fn every_path_matches_the_scalar_path(robust: bool) {
     let paths = Isa::supported();
     assert!(paths.contains(&Isa::Portable) && paths.contains(&Isa::Scalar));
     #[cfg(target_arch = "x86_64")]
     assert!(paths.contains(&Isa::Sse42), "every x86-64 CPU this runs on has SSE4.2");
+    let mode = if robust { "robust" } else { "default" };
     for name in workload::SCENE_NAMES {
         let mesh = workload::load_scene(name).expect("the scene loads");
-        let reference = commit(&mesh, Isa::Scalar);
+        let reference = commit_in(&mesh, Isa::Scalar, robust);
         let kinds = rays(name, &mesh, &reference);
         let expected: Vec<(Vec<_>, Vec<bool>)> = kinds
             .iter()
@@ -62,19 +72,33 @@ fn every_path_matches_the_scalar_reference_on_every_scene() {
             })
             .collect();
         for &isa in paths.iter().filter(|&&isa| isa != Isa::Scalar) {
-            let scene = commit(&mesh, isa);
+            let scene = commit_in(&mesh, isa, robust);
             for ((kind, rays), (hits, blocked)) in kinds.iter().zip(&expected) {
                 let mut hit_count = 0;
                 for (i, ray) in rays.iter().enumerate() {
                     let hit = key(scene.intersect(ray));
-                    assert_eq!(hit, hits[i], "{name} {kind} ray {i}: {isa} closest hit differs from scalar");
-                    assert_eq!(scene.occluded(ray), blocked[i], "{name} {kind} ray {i}: {isa} occlusion differs");
+                    assert_eq!(hit, hits[i], "{mode} {name} {kind} ray {i}: {isa} closest hit differs from scalar");
+                    assert_eq!(
+                        scene.occluded(ray),
+                        blocked[i],
+                        "{mode} {name} {kind} ray {i}: {isa} occlusion differs"
+                    );
                     hit_count += usize::from(hit.is_some());
                 }
                 assert!(hit_count > 0 || rays.is_empty(), "{name} {kind}: no ray hit, the test proves nothing");
             }
         }
     }
+}
+
+#[test]
+fn every_path_matches_the_scalar_reference_on_every_scene() {
+    every_path_matches_the_scalar_path(false);
+}
+
+#[test]
+fn every_robust_path_matches_the_scalar_watertight_test_on_every_scene() {
+    every_path_matches_the_scalar_path(true);
 }
 
 /// Packets of `P` consecutive rays, with lanes dropped at random, traced together: each active

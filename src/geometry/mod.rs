@@ -5,7 +5,7 @@ mod hit;
 mod ray;
 pub mod rounding;
 mod triangle;
-mod watertight;
+pub(crate) mod watertight;
 mod watertight_f64;
 
 pub use aabb::Aabb;

@@ -39,40 +39,40 @@ use glam::Vec3;
 /// `|det|`, `|T|` and the product of the largest sheared `|x|` and `|y|` below this go to the
 /// `f64` path: `f32` products of such values lose digits to underflow (2^-100, far above the
 /// smallest normal 2^-126), which the error bounds do not cover.
-const SAFE_MIN: f32 = 7.888_609e-31;
+pub(crate) const SAFE_MIN: f32 = 7.888_609e-31;
 /// Those values above this go to the `f64` path: their products would overflow (2^100).
-const SAFE_MAX: f32 = 1.267_650_6e30;
+pub(crate) const SAFE_MAX: f32 = 1.267_650_6e30;
 
 const _: () = assert!(SAFE_MIN == 1.0 / (1u128 << 100) as f32 && SAFE_MAX == (1u128 << 100) as f32);
 
 /// The first-order error bounds are multiplied by this. It covers the rounding of the bounds'
 /// own arithmetic and the second-order terms they leave out; a looser bound only sends a few
 /// more triangles to the `f64` path, it never changes an answer.
-const BOUND_SAFETY: f32 = 2.0;
+pub(crate) const BOUND_SAFETY: f32 = 2.0;
 
 /// Rounding error of a sheared `x = (p - o)[kx] - Sx (p - o)[kz]` relative to
 /// `|x| + |(p - o)[kz]|`: one rounding each for `p - o`, `Sx`, the product and the difference
 /// (pbrt's `gamma(5)`, `|Sx| <= 1`).
-const GAMMA_SHEAR: f32 = gamma(5);
+pub(crate) const GAMMA_SHEAR: f32 = gamma(5);
 /// Rounding of the two products and the difference in an edge function.
-const GAMMA_EDGE: f32 = gamma(2);
+pub(crate) const GAMMA_EDGE: f32 = gamma(2);
 /// Rounding of a sheared depth `z = Sz (p - o)[kz]`, and of the three products and two sums of
 /// `T` (and of `det`).
-const GAMMA_DEPTH: f32 = gamma(3);
+pub(crate) const GAMMA_DEPTH: f32 = gamma(3);
 
 /// The `f32` distance is used only when its error bound is below this fraction of it (2^-10).
 /// Otherwise, typically when the ray starts on or very near the triangle (`T` is then a
 /// rounding residue whose sign says nothing), the `f64` path computes it.
-const MAX_RELATIVE_ERROR: f32 = 1.0 / 1024.0;
+pub(crate) const MAX_RELATIVE_ERROR: f32 = 1.0 / 1024.0;
 
 /// `|det|` must be at least this many times the edge functions' error bound for the `f32`
 /// distance bound (linear in the edge errors) to hold: the exact `|det|` is then at least
 /// `1 - 3 / 12` of it.
-const DET_OVER_EDGE_ERROR: f32 = 12.0;
+pub(crate) const DET_OVER_EDGE_ERROR: f32 = 12.0;
 /// The edge errors move `t |det|` by at most `3 err_e span_z |det| / (|det| - 3 err_e)`, which
 /// is at most `4 err_e span_z` when `|det| >= 12 err_e` (`err_e` already holds the safety
 /// factor).
-const EDGE_TO_DISTANCE: f32 = 4.0;
+pub(crate) const EDGE_TO_DISTANCE: f32 = 4.0;
 
 /// The per-ray precomputation of the watertight test: the axis permutation and the shear.
 #[derive(Clone, Copy, Debug, PartialEq)]

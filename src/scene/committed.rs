@@ -8,7 +8,7 @@ use super::{SceneGeometry, range};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
-use crate::simd::{Isa, PackedLeaves};
+use crate::simd::{Isa, PackedLeaves, PackedWatertightLeaves};
 use glam::Vec3;
 use std::time::Instant;
 
@@ -43,8 +43,12 @@ pub struct CommittedScene {
     robust: bool,
     /// In robust mode, the exact vertices of every reference in leaf order; else empty.
     robust_vertices: Vec<[Vec3; 3]>,
-    /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path.
+    /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path and
+    /// in robust mode.
     packed: Option<PackedLeaves>,
+    /// In robust mode, the leaves packed for the SIMD watertight test; `None` on the scalar
+    /// path and in the default mode.
+    packed_robust: Option<PackedWatertightLeaves>,
     /// In the default mode, the few triangles too large for its test (see [`range`]).
     outliers: Outliers,
 }
@@ -121,7 +125,16 @@ impl CommittedScene {
             build_seconds: start.elapsed().as_secs_f64(),
             sah_cost: tree.sah_cost(config),
         };
-        Ok(CommittedScene { tree, triangles, stats, robust, robust_vertices, packed: None, outliers })
+        Ok(CommittedScene {
+            tree,
+            triangles,
+            stats,
+            robust,
+            robust_vertices,
+            packed: None,
+            packed_robust: None,
+            outliers,
+        })
     }
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
@@ -187,29 +200,43 @@ impl CommittedScene {
         self.outliers.trace::<ANY_HIT>(ray, found)
     }
 
-    /// [`Self::trace`] in robust mode: the watertight leaf test and the conservative kernel.
+    /// [`Self::trace`] in robust mode: the watertight leaf test (1:W on the packed paths, the
+    /// same answers bit for bit) and the conservative kernel.
     #[inline(never)]
     fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
+        if let Some(packed) = &self.packed_robust {
+            return packed.trace::<ANY_HIT>(ray);
+        }
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
         kdtree::traverse_with::<_, ANY_HIT, true>(&self.tree, ray, &mut leaves);
         leaves.hit
     }
 
-    /// Packs the leaves for `isa` (nothing for [`Isa::Scalar`], and nothing in robust mode,
-    /// whose watertight test is scalar), adding the time and bytes to the stats. An
+    /// Packs the leaves for `isa` (nothing for [`Isa::Scalar`]; in robust mode, with the exact
+    /// vertices for the watertight test), adding the time and bytes to the stats. An
     /// invalid-argument error when this CPU lacks `isa`.
     pub(super) fn with_isa(mut self, isa: Isa) -> Result<Self, Error> {
         let start = Instant::now();
-        self.packed = if self.robust { None } else { PackedLeaves::new(isa.checked()?, &self.tree, &self.triangles)? };
-        self.stats.bytes += self.packed.as_ref().map_or(0, PackedLeaves::bytes);
+        let isa = isa.checked()?;
+        if self.robust {
+            self.packed_robust = PackedWatertightLeaves::new(isa, &self.tree, &self.triangles, &self.robust_vertices)?;
+        } else {
+            self.packed = PackedLeaves::new(isa, &self.tree, &self.triangles)?;
+        }
+        self.stats.bytes += self.packed.as_ref().map_or(0, PackedLeaves::bytes)
+            + self.packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes);
         self.stats.build_seconds += start.elapsed().as_secs_f64();
         Ok(self)
     }
 
     /// The leaf-test path queries take: the one committed with (see [`super::Scene::set_isa`]),
-    /// or [`Isa::Scalar`] in robust mode.
+    /// in robust mode too (whose 1:W watertight test answers as its scalar one, bit for bit).
     pub fn isa(&self) -> Isa {
-        self.packed.as_ref().map_or(Isa::Scalar, PackedLeaves::isa)
+        match (&self.packed, &self.packed_robust) {
+            (Some(packed), _) => packed.isa(),
+            (None, Some(packed)) => packed.isa(),
+            (None, None) => Isa::Scalar,
+        }
     }
 
     /// True when the scene was committed in robust mode: asked for (see

@@ -6,6 +6,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use super::watertight::trace_watertight_with;
+use super::watertight_pack::PackedWatertight;
 use crate::geometry::Hit;
 use crate::geometry::Ray;
 use core::arch::x86_64::*;
@@ -77,6 +79,26 @@ impl Lanes<8> for Avx2 {
         unsafe { _mm256_and_ps(a, _mm256_castsi256_ps(_mm256_set1_epi32(SIGN_BIT as i32))) }
     }
     #[inline(always)]
+    fn abs(self, a: __m256) -> __m256 {
+        // SAFETY: see the impl.
+        unsafe { _mm256_andnot_ps(_mm256_set1_ps(-0.0), a) }
+    }
+    #[inline(always)]
+    fn max(self, a: __m256, b: __m256) -> __m256 {
+        // SAFETY: see the impl. `vmaxps`: `a > b ? a : b`.
+        unsafe { _mm256_max_ps(a, b) }
+    }
+    #[inline(always)]
+    fn min(self, a: __m256, b: __m256) -> __m256 {
+        // SAFETY: see the impl. `vminps`: `a < b ? a : b`.
+        unsafe { _mm256_min_ps(a, b) }
+    }
+    #[inline(always)]
+    fn lt(self, a: __m256, b: __m256) -> __m256 {
+        // SAFETY: see the impl. Ordered, quiet.
+        unsafe { _mm256_cmp_ps::<_CMP_LT_OQ>(a, b) }
+    }
+    #[inline(always)]
     fn gt(self, a: __m256, b: __m256) -> __m256 {
         // SAFETY: see the impl. Ordered, quiet: false for NaN.
         unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(a, b) }
@@ -135,4 +157,19 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     valid: u32,
 ) -> [Option<Hit>; P] {
     trace_packet_with::<_, 8, P, ANY_HIT>(lanes, groups, rays, valid)
+}
+
+/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
+/// traversal, the traversal and the 1:8 watertight test compiled together for `avx2`; the
+/// hit recorded, if any.
+///
+/// # Safety
+/// As for [`trace`].
+#[target_feature(enable = "avx2")]
+pub unsafe fn trace_watertight<const ANY_HIT: bool>(
+    lanes: Avx2,
+    groups: &PackedWatertight<8>,
+    ray: &Ray,
+) -> Option<Hit> {
+    trace_watertight_with::<_, 8, ANY_HIT>(lanes, groups, ray)
 }

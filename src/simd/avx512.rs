@@ -4,6 +4,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use super::watertight::trace_watertight_with;
+use super::watertight_pack::PackedWatertight;
 use crate::geometry::Hit;
 use crate::geometry::Ray;
 use core::arch::x86_64::*;
@@ -75,6 +77,26 @@ impl Lanes<16> for Avx512 {
         unsafe { _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(SIGN_BIT as i32))) }
     }
     #[inline(always)]
+    fn abs(self, a: __m512) -> __m512 {
+        // SAFETY: see the impl. Integer and (`_mm512_and_ps` would need AVX-512DQ).
+        unsafe { _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(!SIGN_BIT as i32))) }
+    }
+    #[inline(always)]
+    fn max(self, a: __m512, b: __m512) -> __m512 {
+        // SAFETY: see the impl. `vmaxps`: `a > b ? a : b`.
+        unsafe { _mm512_max_ps(a, b) }
+    }
+    #[inline(always)]
+    fn min(self, a: __m512, b: __m512) -> __m512 {
+        // SAFETY: see the impl. `vminps`: `a < b ? a : b`.
+        unsafe { _mm512_min_ps(a, b) }
+    }
+    #[inline(always)]
+    fn lt(self, a: __m512, b: __m512) -> __mmask16 {
+        // SAFETY: see the impl. Ordered, quiet.
+        unsafe { _mm512_cmp_ps_mask::<_CMP_LT_OQ>(a, b) }
+    }
+    #[inline(always)]
     fn gt(self, a: __m512, b: __m512) -> __mmask16 {
         // SAFETY: see the impl. Ordered, quiet: false for NaN.
         unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(a, b) }
@@ -129,4 +151,19 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     valid: u32,
 ) -> [Option<Hit>; P] {
     trace_packet_with::<_, 16, P, ANY_HIT>(lanes, groups, rays, valid)
+}
+
+/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
+/// traversal, the traversal and the 1:16 watertight test compiled together for `avx512f`; the
+/// hit recorded, if any.
+///
+/// # Safety
+/// As for [`trace`].
+#[target_feature(enable = "avx512f")]
+pub unsafe fn trace_watertight<const ANY_HIT: bool>(
+    lanes: Avx512,
+    groups: &PackedWatertight<16>,
+    ray: &Ray,
+) -> Option<Hit> {
+    trace_watertight_with::<_, 16, ANY_HIT>(lanes, groups, ray)
 }

@@ -32,6 +32,15 @@ pub trait Lanes<const W: usize>: Copy {
     fn xor(self, a: Self::F, b: Self::F) -> Self::F;
     /// The sign bit of each lane of `a`, every other bit cleared.
     fn sign_bits(self, a: Self::F) -> Self::F;
+    /// `|a|`: the sign bit cleared, as `f32::abs`.
+    fn abs(self, a: Self::F) -> Self::F;
+    /// `if a > b { a } else { b }` in each lane (x86's `maxps`: `b` where either is NaN, and
+    /// for `+-0` against `-+0`), the rule of the watertight test's scalar `max2`.
+    fn max(self, a: Self::F, b: Self::F) -> Self::F;
+    /// `if a < b { a } else { b }` in each lane (x86's `minps`); see [`Lanes::max`].
+    fn min(self, a: Self::F, b: Self::F) -> Self::F;
+    /// `a < b` (false where either is NaN).
+    fn lt(self, a: Self::F, b: Self::F) -> Self::M;
     /// `a > b` (false where either is NaN).
     fn gt(self, a: Self::F, b: Self::F) -> Self::M;
     /// `a >= b` (false where either is NaN).
@@ -102,6 +111,22 @@ impl<const W: usize> Lanes<W> for Portable {
     #[inline(always)]
     fn sign_bits(self, a: [f32; W]) -> [f32; W] {
         a.map(|x| f32::from_bits(x.to_bits() & SIGN_BIT))
+    }
+    #[inline(always)]
+    fn abs(self, a: [f32; W]) -> [f32; W] {
+        a.map(f32::abs)
+    }
+    #[inline(always)]
+    fn max(self, a: [f32; W], b: [f32; W]) -> [f32; W] {
+        map2(a, b, |x, y| if x > y { x } else { y })
+    }
+    #[inline(always)]
+    fn min(self, a: [f32; W], b: [f32; W]) -> [f32; W] {
+        map2(a, b, |x, y| if x < y { x } else { y })
+    }
+    #[inline(always)]
+    fn lt(self, a: [f32; W], b: [f32; W]) -> u32 {
+        compare(a, b, |x, y| x < y)
     }
     #[inline(always)]
     fn gt(self, a: [f32; W], b: [f32; W]) -> u32 {

@@ -10,6 +10,9 @@
 //! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, and [`Portable`] |
 //! | `kernel.rs` | the 1:W test written once over [`Lanes`], and the [`crate::kdtree::Leaves`] it serves |
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16) |
+//! | `watertight_pack.rs` | [`WatertightGroup`], [`PackedWatertight`]: robust scenes' groups (exact vertices) |
+//! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test |
+//! | `robust.rs` | [`PackedWatertightLeaves`]: the per-ISA dispatch of the watertight test |
 //!
 //! Every path computes the scalar reference's bits ([`crate::geometry::PreparedTriangle::intersect`]):
 //! the same operations in the same order, no fused multiply-add, a correctly rounded division.
@@ -18,6 +21,9 @@ mod isa;
 mod kernel;
 mod lanes;
 mod pack;
+mod robust;
+mod watertight;
+mod watertight_pack;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -30,6 +36,11 @@ pub use isa::Isa;
 pub use kernel::{GroupLeaves, LaneHit, RayLanes, intersect_group, trace_packet_with, trace_with};
 pub use lanes::{Lanes, Portable};
 pub use pack::{Group, PackedGroups};
+pub use robust::PackedWatertightLeaves;
+pub use watertight::{
+    LaneDecisions, WatertightGroupLeaves, WatertightLanes, decide, intersect_watertight_group, trace_watertight_with,
+};
+pub use watertight_pack::{PackedWatertight, WatertightGroup};
 
 #[cfg(target_arch = "x86_64")]
 pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};

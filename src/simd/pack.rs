@@ -17,6 +17,7 @@ use crate::geometry::Hit;
 use crate::kdtree::{KdTree, Node};
 use crate::scene::LeafTriangle;
 use glam::Vec3;
+use std::ops::Range;
 
 /// `W` triangles in structure-of-arrays layout: for each lane the first vertex, both edges and
 /// the unnormalised normal `cross(e1, e2)` (computed here with the operations of
@@ -95,21 +96,7 @@ pub struct PackedGroups<const W: usize> {
 impl<const W: usize> PackedGroups<W> {
     /// Packs the leaves of `tree`, whose references are `triangles` (in the tree's order).
     pub fn new(tree: &KdTree, triangles: &[LeafTriangle]) -> PackedGroups<W> {
-        let mut groups = Vec::new();
-        let nodes = tree
-            .nodes
-            .iter()
-            .map(|&node| {
-                if !node.is_leaf() || node.count() == 0 {
-                    return node;
-                }
-                let (first, count) = (node.first_ref(), node.count());
-                let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-                groups.extend(triangles[first..first + count].chunks(W).map(Group::pack));
-                Node::leaf(first_group, count as u32)
-            })
-            .collect();
-        let tree = KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth };
+        let (tree, groups) = pack_leaves(tree, W, |refs| Group::pack(&triangles[refs]));
         PackedGroups { tree, groups }
     }
 
@@ -123,6 +110,29 @@ impl<const W: usize> PackedGroups<W> {
     pub fn bytes(&self) -> usize {
         self.tree.bytes() + std::mem::size_of_val(self.groups.as_slice())
     }
+}
+
+/// The packed copy of `tree` and its groups: each leaf's references, in leaf order, cut into
+/// runs of at most `width` (`pack` makes a group of one run), and each leaf pointed at its
+/// first group (its count is still the number of triangles). The copy has no references.
+pub fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>) -> G) -> (KdTree, Vec<G>) {
+    let mut groups = Vec::new();
+    let nodes = tree
+        .nodes
+        .iter()
+        .map(|&node| {
+            if !node.is_leaf() || node.count() == 0 {
+                return node;
+            }
+            let (first, count) = (node.first_ref(), node.count());
+            let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
+            for start in (first..first + count).step_by(width) {
+                groups.push(pack(start..(start + width).min(first + count)));
+            }
+            Node::leaf(first_group, count as u32)
+        })
+        .collect();
+    (KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth }, groups)
 }
 
 #[cfg(test)]

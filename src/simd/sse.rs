@@ -3,6 +3,8 @@
 use super::kernel::{trace_packet_with, trace_with};
 use super::lanes::{Lanes, SIGN_BIT};
 use super::pack::PackedGroups;
+use super::watertight::trace_watertight_with;
+use super::watertight_pack::PackedWatertight;
 use crate::geometry::Hit;
 use crate::geometry::Ray;
 use core::arch::x86_64::*;
@@ -74,6 +76,26 @@ impl Lanes<4> for Sse42 {
         unsafe { _mm_and_ps(a, _mm_castsi128_ps(_mm_set1_epi32(SIGN_BIT as i32))) }
     }
     #[inline(always)]
+    fn abs(self, a: __m128) -> __m128 {
+        // SAFETY: see the impl.
+        unsafe { _mm_andnot_ps(_mm_set1_ps(-0.0), a) }
+    }
+    #[inline(always)]
+    fn max(self, a: __m128, b: __m128) -> __m128 {
+        // SAFETY: see the impl. `maxps`: `a > b ? a : b`.
+        unsafe { _mm_max_ps(a, b) }
+    }
+    #[inline(always)]
+    fn min(self, a: __m128, b: __m128) -> __m128 {
+        // SAFETY: see the impl. `minps`: `a < b ? a : b`.
+        unsafe { _mm_min_ps(a, b) }
+    }
+    #[inline(always)]
+    fn lt(self, a: __m128, b: __m128) -> __m128 {
+        // SAFETY: see the impl. Ordered.
+        unsafe { _mm_cmplt_ps(a, b) }
+    }
+    #[inline(always)]
     fn gt(self, a: __m128, b: __m128) -> __m128 {
         // SAFETY: see the impl. An ordered comparison: false for NaN.
         unsafe { _mm_cmpgt_ps(a, b) }
@@ -131,4 +153,19 @@ pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
     valid: u32,
 ) -> [Option<Hit>; P] {
     trace_packet_with::<_, 4, P, ANY_HIT>(lanes, groups, rays, valid)
+}
+
+/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
+/// traversal, the traversal and the 1:4 watertight test compiled together for `sse4.2`; the
+/// hit recorded, if any.
+///
+/// # Safety
+/// As for [`trace`].
+#[target_feature(enable = "sse4.2")]
+pub unsafe fn trace_watertight<const ANY_HIT: bool>(
+    lanes: Sse42,
+    groups: &PackedWatertight<4>,
+    ray: &Ray,
+) -> Option<Hit> {
+    trace_watertight_with::<_, 4, ANY_HIT>(lanes, groups, ray)
 }

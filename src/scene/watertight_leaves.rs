@@ -5,6 +5,10 @@
 //! watertight test needs the very same vertex values in every triangle sharing them, so robust
 //! scenes keep a copy of the three vertices of every reference, in leaf order (36 more bytes a
 //! reference). IDs and masks still come from the default leaf data.
+//!
+//! This scalar loop is robust mode's reference path (`isa=scalar`) and the test of the default
+//! mode's outliers; the packed paths run the 1:W form of the same test
+//! ([`crate::simd::intersect_watertight_group`]), which gives this loop's answers bit for bit.
 
 use super::leaf::{LeafTriangle, closest_in_leaf};
 use crate::geometry::Hit;

@@ -120,14 +120,15 @@ fn check_packets<const P: usize>(scene: &CommittedScene, rays: &[Ray], hits: &[O
     }
 }
 
-#[test]
-fn packets_match_the_scalar_reference_on_every_scene() {
+/// Packets on every supported path of the mode `robust` answer as that mode's scalar path
+/// answers each ray.
+fn packets_match_the_scalar_path(robust: bool) {
     for name in workload::SCENE_NAMES {
         let mesh = workload::load_scene(name).expect("the scene loads");
-        let reference = commit(&mesh, Isa::Scalar);
+        let reference = commit_in(&mesh, Isa::Scalar, robust);
         let kinds = rays(name, &mesh, &reference);
         for isa in Isa::supported() {
-            let scene = commit(&mesh, isa);
+            let scene = commit_in(&mesh, isa, robust);
             for (_, rays) in &kinds {
                 let hits: Vec<_> = rays.iter().map(|r| key(reference.intersect(r))).collect();
                 let blocked: Vec<bool> = rays.iter().map(|r| reference.occluded(r)).collect();
@@ -137,6 +138,16 @@ fn packets_match_the_scalar_reference_on_every_scene() {
             }
         }
     }
+}
+
+#[test]
+fn packets_match_the_scalar_reference_on_every_scene() {
+    packets_match_the_scalar_path(false);
+}
+
+#[test]
+fn robust_packets_match_the_scalar_watertight_test_on_every_scene() {
+    packets_match_the_scalar_path(true);
 }
 
 #[test]

@@ -20,12 +20,8 @@ fn key(hit: Option<Hit>) -> Option<[u32; 8]> {
     })
 }
 
-fn commit(mesh: &TriangleMesh, isa: Isa) -> CommittedScene {
-    commit_in(mesh, isa, false)
-}
-
 /// `mesh` committed for `isa`, in robust mode when `robust`.
-fn commit_in(mesh: &TriangleMesh, isa: Isa, robust: bool) -> CommittedScene {
+fn commit(mesh: &TriangleMesh, isa: Isa, robust: bool) -> CommittedScene {
     let mut scene = Scene::new();
     scene.set_robust(robust);
     scene.attach(mesh.clone());
@@ -60,7 +56,7 @@ fn every_path_matches_the_scalar_path(robust: bool) {
     let mode = if robust { "robust" } else { "default" };
     for name in workload::SCENE_NAMES {
         let mesh = workload::load_scene(name).expect("the scene loads");
-        let reference = commit_in(&mesh, Isa::Scalar, robust);
+        let reference = commit(&mesh, Isa::Scalar, robust);
         let kinds = rays(name, &mesh, &reference);
         let expected: Vec<(Vec<_>, Vec<bool>)> = kinds
             .iter()
@@ -72,7 +68,7 @@ fn every_path_matches_the_scalar_path(robust: bool) {
             })
             .collect();
         for &isa in paths.iter().filter(|&&isa| isa != Isa::Scalar) {
-            let scene = commit_in(&mesh, isa, robust);
+            let scene = commit(&mesh, isa, robust);
             for ((kind, rays), (hits, blocked)) in kinds.iter().zip(&expected) {
                 let mut hit_count = 0;
                 for (i, ray) in rays.iter().enumerate() {
@@ -125,10 +121,10 @@ fn check_packets<const P: usize>(scene: &CommittedScene, rays: &[Ray], hits: &[O
 fn packets_match_the_scalar_path(robust: bool) {
     for name in workload::SCENE_NAMES {
         let mesh = workload::load_scene(name).expect("the scene loads");
-        let reference = commit_in(&mesh, Isa::Scalar, robust);
+        let reference = commit(&mesh, Isa::Scalar, robust);
         let kinds = rays(name, &mesh, &reference);
         for isa in Isa::supported() {
-            let scene = commit_in(&mesh, isa, robust);
+            let scene = commit(&mesh, isa, robust);
             for (_, rays) in &kinds {
                 let hits: Vec<_> = rays.iter().map(|r| key(reference.intersect(r))).collect();
                 let blocked: Vec<bool> = rays.iter().map(|r| reference.occluded(r)).collect();

@@ -1,7 +1,7 @@
 //! `kdrt profile`: the reference paper's per-ray figures (section 2: cycles per ray, `Nx`; section
 //! 3.2: `Nt`) for each scene and ray kind, as a Markdown table.
 //!
-//! Each scene is built once with the default configuration through the Rust API
+//! Each scene is built once with the default preset (MEDIUM, as `Scene::new` and the C API build) through the Rust API
 //! (`CommittedScene`) and traced with the rays `cargo bench --bench trace` uses: the primary rays
 //! of the standard view, a shadow (occlusion) and a diffuse ray per primary hit, and
 //! [`RANDOM_RAY_COUNT`] random rays, one ray at a time on one thread.
@@ -18,7 +18,7 @@ use crate::workset::{TimingArgs, time_closest, time_occluded};
 use clap::Args;
 use kdrt::kdtree::counters::{self, Counts};
 use kdrt::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
-use kdrt::{BuildConfig, CommittedScene, Ray};
+use kdrt::{BuildConfig, BuildQuality, CommittedScene, Ray};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -85,7 +85,8 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     for name in &names {
         let mut scene = LoadedScene::load(&scene_file(name))?;
         scene.isa = isa;
-        let committed = scene.build(&BuildConfig::default())?;
+        // The tree `Scene::new` and the C API build by default, as `cargo bench --bench trace` traces.
+        let committed = scene.build(&BuildConfig::preset(BuildQuality::Medium))?;
         leaf_test = Some(committed.isa());
         for (kind, rays) in ray_kinds(&scene, &committed, args) {
             rows.push(measure(&scene.name, &committed, kind, &rays, clock, args.timing.passes));
@@ -93,7 +94,7 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     }
     println!("Machine: {}. Date: {}.", machine::describe(), machine::today());
     println!(
-        "kdrt profile: default build, Rust API, one ray at a time on one thread, leaf test `{}`; fastest of {} \
+        "kdrt profile: default preset (MEDIUM), Rust API, one ray at a time on one thread, leaf test `{}`; fastest of {} \
          passes on the {} clock; cycles at {ghz:.3} GHz.",
         leaf_test.map_or("none", |isa| isa.name()),
         args.timing.passes.max(1),

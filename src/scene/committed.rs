@@ -219,7 +219,8 @@ impl CommittedScene {
         let start = Instant::now();
         let isa = isa.checked()?;
         if self.robust {
-            self.packed_robust = PackedWatertightLeaves::new(isa, &self.tree, &self.triangles, &self.robust_vertices)?;
+            self.packed_robust =
+                PackedWatertightLeaves::new(isa, &self.tree, (&self.triangles, &self.robust_vertices))?;
         } else {
             self.packed = PackedLeaves::new(isa, &self.tree, &self.triangles)?;
         }

@@ -3,13 +3,8 @@
 //! FMA stays off (the entry point enables `avx2` only): a fused multiply-add rounds once where
 //! the scalar reference rounds twice, and the paths must agree bit for bit.
 
-use super::kernel::{trace_packet_with, trace_with};
+use super::dispatch::Query;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::PackedGroups;
-use super::watertight::trace_watertight_with;
-use super::watertight_pack::PackedWatertight;
-use crate::geometry::Hit;
-use crate::geometry::Ray;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports AVX2; only [`Avx2::detect`] makes one.
@@ -135,41 +130,12 @@ impl Lanes<8> for Avx2 {
     }
 }
 
-/// Traces a valid `ray` through the packed tree of `groups`, the traversal kernel and
-/// the 1:8 test compiled together for `avx2`; the hit recorded, if any.
+/// Runs `query` (the traversal and the 1:8 test of one query) with these lanes, compiled
+/// together for `avx2`.
 ///
 /// # Safety
 /// The CPU supports `avx2` (the `Avx2` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx2")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx2, groups: &PackedGroups<8>, ray: &Ray) -> Option<Hit> {
-    trace_with::<_, 8, ANY_HIT>(lanes, groups, ray)
-}
-
-/// [`trace`] for the lanes `valid` of a packet of `P` valid rays walking the tree together.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "avx2")]
-pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
-    lanes: Avx2,
-    groups: &PackedGroups<8>,
-    rays: &[Ray; P],
-    valid: u32,
-) -> [Option<Hit>; P] {
-    trace_packet_with::<_, 8, P, ANY_HIT>(lanes, groups, rays, valid)
-}
-
-/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
-/// traversal, the traversal and the 1:8 watertight test compiled together for `avx2`; the
-/// hit recorded, if any.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "avx2")]
-pub unsafe fn trace_watertight<const ANY_HIT: bool>(
-    lanes: Avx2,
-    groups: &PackedWatertight<8>,
-    ray: &Ray,
-) -> Option<Hit> {
-    trace_watertight_with::<_, 8, ANY_HIT>(lanes, groups, ray)
+pub unsafe fn run<Q: Query<8>>(lanes: Avx2, query: Q) -> Q::Output {
+    query.run(lanes)
 }

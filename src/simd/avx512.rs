@@ -1,13 +1,8 @@
 //! The 1:16 path with AVX-512F: [`Avx512`], a token for [`Lanes<16>`] over `__m512`, with
 //! comparisons into mask registers. No FMA, as in `avx2.rs`.
 
-use super::kernel::{trace_packet_with, trace_with};
+use super::dispatch::Query;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::PackedGroups;
-use super::watertight::trace_watertight_with;
-use super::watertight_pack::PackedWatertight;
-use crate::geometry::Hit;
-use crate::geometry::Ray;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports AVX-512F; only [`Avx512::detect`] makes one.
@@ -129,41 +124,12 @@ impl Lanes<16> for Avx512 {
     }
 }
 
-/// Traces a valid `ray` through the packed tree of `groups`, the traversal kernel and
-/// the 1:16 test compiled together for `avx512f`; the hit recorded, if any.
+/// Runs `query` (the traversal and the 1:16 test of one query) with these lanes, compiled
+/// together for `avx512f`.
 ///
 /// # Safety
 /// The CPU supports `avx512f` (the `Avx512` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Avx512, groups: &PackedGroups<16>, ray: &Ray) -> Option<Hit> {
-    trace_with::<_, 16, ANY_HIT>(lanes, groups, ray)
-}
-
-/// [`trace`] for the lanes `valid` of a packet of `P` valid rays walking the tree together.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "avx512f")]
-pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
-    lanes: Avx512,
-    groups: &PackedGroups<16>,
-    rays: &[Ray; P],
-    valid: u32,
-) -> [Option<Hit>; P] {
-    trace_packet_with::<_, 16, P, ANY_HIT>(lanes, groups, rays, valid)
-}
-
-/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
-/// traversal, the traversal and the 1:16 watertight test compiled together for `avx512f`; the
-/// hit recorded, if any.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "avx512f")]
-pub unsafe fn trace_watertight<const ANY_HIT: bool>(
-    lanes: Avx512,
-    groups: &PackedWatertight<16>,
-    ray: &Ray,
-) -> Option<Hit> {
-    trace_watertight_with::<_, 16, ANY_HIT>(lanes, groups, ray)
+pub unsafe fn run<Q: Query<16>>(lanes: Avx512, query: Q) -> Q::Output {
+    query.run(lanes)
 }

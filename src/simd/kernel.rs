@@ -10,8 +10,9 @@
 //!
 //! [`PreparedTriangle::intersect`]: crate::geometry::PreparedTriangle::intersect
 
+use super::dispatch::Traced;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::{Group, PackedGroups};
+use super::pack::{Group, LaneGroup, Packed, PackedGroups};
 use crate::geometry::Hit;
 use crate::geometry::Ray;
 use crate::kdtree::{self, Leaves, traverse_packet};
@@ -164,6 +165,13 @@ pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     let mut leaves = GroupLeaves::new(l, groups, ray);
     kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
     leaves.hit
+}
+
+impl<const W: usize> Traced<W> for Group<W> {
+    #[inline(always)]
+    fn trace<L: Lanes<W>, const ANY_HIT: bool>(lanes: L, packed: &Packed<Self>, ray: &Ray) -> Option<Hit> {
+        trace_with::<L, W, ANY_HIT>(lanes, packed, ray)
+    }
 }
 
 /// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`

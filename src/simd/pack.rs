@@ -73,37 +73,71 @@ impl<const W: usize> Group<W> {
         }
         group
     }
+}
+
+/// A group of lanes as [`Packed`] stores it: [`Group`] for the default test,
+/// [`super::WatertightGroup`] for robust mode's.
+pub trait LaneGroup: Sized {
+    /// Lanes in a group.
+    const WIDTH: usize;
+    /// What packing reads besides the tree, indexed by reference.
+    type Source<'a>: Copy;
+
+    /// The group of references `refs` (at most [`LaneGroup::WIDTH`]) of `source`; the lanes
+    /// after them are padding.
+    fn pack(source: Self::Source<'_>, refs: Range<usize>) -> Self;
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
+    fn hit(&self, h: LaneHit) -> Hit;
+}
+
+/// The answer for hit `h` in `lane` of a group with normals `ng` and IDs `geom_id`, `prim_id`.
+#[inline(always)]
+pub fn lane_hit<const W: usize>(h: LaneHit, ng: &[[f32; W]; 3], geom_id: &[u32; W], prim_id: &[u32; W]) -> Hit {
+    let lane = h.lane;
+    let ng = Vec3::new(ng[0][lane], ng[1][lane], ng[2][lane]);
+    Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: geom_id[lane], prim_id: prim_id[lane] }
+}
+
+impl<const W: usize> LaneGroup for Group<W> {
+    const WIDTH: usize = W;
+    type Source<'a> = &'a [LeafTriangle];
+
+    #[inline]
+    fn pack(triangles: &[LeafTriangle], refs: Range<usize>) -> Group<W> {
+        Group::pack(&triangles[refs])
+    }
+
     #[inline(always)]
-    pub fn hit(&self, h: LaneHit) -> Hit {
-        let lane = h.lane;
-        let ng = Vec3::new(self.ng[0][lane], self.ng[1][lane], self.ng[2][lane]);
-        Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: self.geom_id[lane], prim_id: self.prim_id[lane] }
+    fn hit(&self, h: LaneHit) -> Hit {
+        lane_hit(h, &self.ng, &self.geom_id, &self.prim_id)
     }
 }
 
 /// The packed groups of all leaves of one tree, with the copy of the tree that finds them.
 #[derive(Clone, Debug, Default)]
-pub struct PackedGroups<const W: usize> {
+pub struct Packed<G> {
     /// The tree's nodes and bounds, each leaf's first index naming its first group (its
     /// count is still the number of triangles); no references.
     pub tree: KdTree,
     /// Groups, leaf after leaf.
-    pub groups: Vec<Group<W>>,
+    pub groups: Vec<G>,
 }
 
-impl<const W: usize> PackedGroups<W> {
-    /// Packs the leaves of `tree`, whose references are `triangles` (in the tree's order).
-    pub fn new(tree: &KdTree, triangles: &[LeafTriangle]) -> PackedGroups<W> {
-        let (tree, groups) = pack_leaves(tree, W, |refs| Group::pack(&triangles[refs]));
-        PackedGroups { tree, groups }
+/// The default test's groups of `W` lanes.
+pub type PackedGroups<const W: usize> = Packed<Group<W>>;
+
+impl<G: LaneGroup> Packed<G> {
+    /// Packs the leaves of `tree`, whose references index `source` (in the tree's order).
+    pub fn new(tree: &KdTree, source: G::Source<'_>) -> Packed<G> {
+        let (tree, groups) = pack_leaves(tree, G::WIDTH, |refs| G::pack(source, refs));
+        Packed { tree, groups }
     }
 
     /// The groups of the leaf whose first group is `first` and that holds `count` triangles.
     #[inline(always)]
-    pub fn leaf(&self, first: usize, count: usize) -> &[Group<W>] {
-        &self.groups[first..first + count.div_ceil(W)]
+    pub fn leaf(&self, first: usize, count: usize) -> &[G] {
+        &self.groups[first..first + count.div_ceil(G::WIDTH)]
     }
 
     /// Bytes of the packed tree and the groups.
@@ -115,7 +149,7 @@ impl<const W: usize> PackedGroups<W> {
 /// The packed copy of `tree` and its groups: each leaf's references, in leaf order, cut into
 /// runs of at most `width` (`pack` makes a group of one run), and each leaf pointed at its
 /// first group (its count is still the number of triangles). The copy has no references.
-pub fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>) -> G) -> (KdTree, Vec<G>) {
+fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>) -> G) -> (KdTree, Vec<G>) {
     let mut groups = Vec::new();
     let nodes = tree
         .nodes

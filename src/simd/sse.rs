@@ -1,12 +1,7 @@
 //! The 1:4 path with SSE4.2: [`Sse42`], a token for [`Lanes<4>`] over `__m128`.
 
-use super::kernel::{trace_packet_with, trace_with};
+use super::dispatch::Query;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::PackedGroups;
-use super::watertight::trace_watertight_with;
-use super::watertight_pack::PackedWatertight;
-use crate::geometry::Hit;
-use crate::geometry::Ray;
 use core::arch::x86_64::*;
 
 /// Proof that the CPU supports SSE4.2; only [`Sse42::detect`] makes one.
@@ -131,41 +126,12 @@ impl Lanes<4> for Sse42 {
     }
 }
 
-/// Traces a valid `ray` through the packed tree of `groups`, the traversal kernel and
-/// the 1:4 test compiled together for `sse4.2`; the hit recorded, if any.
+/// Runs `query` (the traversal and the 1:4 test of one query) with these lanes, compiled
+/// together for `sse4.2`.
 ///
 /// # Safety
 /// The CPU supports `sse4.2` (the `Sse42` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "sse4.2")]
-pub unsafe fn trace<const ANY_HIT: bool>(lanes: Sse42, groups: &PackedGroups<4>, ray: &Ray) -> Option<Hit> {
-    trace_with::<_, 4, ANY_HIT>(lanes, groups, ray)
-}
-
-/// [`trace`] for the lanes `valid` of a packet of `P` valid rays walking the tree together.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "sse4.2")]
-pub unsafe fn trace_packet<const P: usize, const ANY_HIT: bool>(
-    lanes: Sse42,
-    groups: &PackedGroups<4>,
-    rays: &[Ray; P],
-    valid: u32,
-) -> [Option<Hit>; P] {
-    trace_packet_with::<_, 4, P, ANY_HIT>(lanes, groups, rays, valid)
-}
-
-/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
-/// traversal, the traversal and the 1:4 watertight test compiled together for `sse4.2`; the
-/// hit recorded, if any.
-///
-/// # Safety
-/// As for [`trace`].
-#[target_feature(enable = "sse4.2")]
-pub unsafe fn trace_watertight<const ANY_HIT: bool>(
-    lanes: Sse42,
-    groups: &PackedWatertight<4>,
-    ray: &Ray,
-) -> Option<Hit> {
-    trace_watertight_with::<_, 4, ANY_HIT>(lanes, groups, ray)
+pub unsafe fn run<Q: Query<4>>(lanes: Sse42, query: Q) -> Q::Output {
+    query.run(lanes)
 }

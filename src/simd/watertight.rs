@@ -16,8 +16,10 @@
 //! monotone in `tfar`) and then walked in lane order, each re-checked against the running
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
+use super::dispatch::Traced;
 use super::kernel::LaneHit;
 use super::lanes::{Lanes, SIGN_BIT};
+use super::pack::{LaneGroup, Packed};
 use super::watertight_pack::{PackedWatertight, WatertightGroup};
 use crate::geometry::watertight::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
@@ -298,6 +300,13 @@ pub fn trace_watertight_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     let mut leaves = WatertightGroupLeaves::new(l, groups, ray);
     kdtree::traverse_with::<_, ANY_HIT, true>(&groups.tree, ray, &mut leaves);
     leaves.hit
+}
+
+impl<const W: usize> Traced<W> for WatertightGroup<W> {
+    #[inline(always)]
+    fn trace<L: Lanes<W>, const ANY_HIT: bool>(lanes: L, packed: &Packed<Self>, ray: &Ray) -> Option<Hit> {
+        trace_watertight_with::<L, W, ANY_HIT>(lanes, packed, ray)
+    }
 }
 
 #[cfg(test)]

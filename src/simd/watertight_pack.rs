@@ -9,11 +9,11 @@
 //! the mask and the IDs. Padding lanes have mask 0, so the test never looks at them.
 
 use super::kernel::LaneHit;
-use super::pack::pack_leaves;
+use super::pack::{LaneGroup, Packed, lane_hit};
 use crate::geometry::Hit;
-use crate::kdtree::KdTree;
 use crate::scene::LeafTriangle;
 use glam::Vec3;
+use std::ops::Range;
 
 /// `W` triangles for the watertight test in structure-of-arrays layout. Aligned to a cache
 /// line; 60 W bytes, as [`super::Group`].
@@ -66,47 +66,28 @@ impl<const W: usize> WatertightGroup<W> {
     pub fn vertices(&self, lane: usize) -> [Vec3; 3] {
         self.p.map(|v| Vec3::new(v[0][lane], v[1][lane], v[2][lane]))
     }
-
-    /// The answer a query reports for hit `h` of one of this group's lanes.
-    #[inline(always)]
-    pub fn hit(&self, h: LaneHit) -> Hit {
-        let lane = h.lane;
-        let ng = Vec3::new(self.ng[0][lane], self.ng[1][lane], self.ng[2][lane]);
-        Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: self.geom_id[lane], prim_id: self.prim_id[lane] }
-    }
 }
 
-/// The watertight groups of all leaves of one robust tree, with the copy of the tree that
-/// finds them (as [`super::PackedGroups`]).
-#[derive(Clone, Debug, Default)]
-pub struct PackedWatertight<const W: usize> {
-    /// The tree's nodes and bounds, each leaf's first index naming its first group.
-    pub tree: KdTree,
-    /// Groups, leaf after leaf.
-    pub groups: Vec<WatertightGroup<W>>,
-}
+impl<const W: usize> LaneGroup for WatertightGroup<W> {
+    const WIDTH: usize = W;
+    /// The leaf triangles and their exact vertices.
+    type Source<'a> = (&'a [LeafTriangle], &'a [[Vec3; 3]]);
 
-impl<const W: usize> PackedWatertight<W> {
-    /// Packs the leaves of `tree`, whose references are `triangles` with their exact `vertices`
-    /// (both in the tree's order).
-    pub fn new(tree: &KdTree, triangles: &[LeafTriangle], vertices: &[[Vec3; 3]]) -> PackedWatertight<W> {
+    #[inline]
+    fn pack((triangles, vertices): Self::Source<'_>, refs: Range<usize>) -> WatertightGroup<W> {
         assert_eq!(triangles.len(), vertices.len(), "every reference has its vertices");
-        let (tree, groups) =
-            pack_leaves(tree, W, |refs| WatertightGroup::pack(&triangles[refs.clone()], &vertices[refs]));
-        PackedWatertight { tree, groups }
+        WatertightGroup::pack(&triangles[refs.clone()], &vertices[refs])
     }
 
-    /// The groups of the leaf whose first group is `first` and that holds `count` triangles.
     #[inline(always)]
-    pub fn leaf(&self, first: usize, count: usize) -> &[WatertightGroup<W>] {
-        &self.groups[first..first + count.div_ceil(W)]
-    }
-
-    /// Bytes of the packed tree and the groups.
-    pub fn bytes(&self) -> usize {
-        self.tree.bytes() + std::mem::size_of_val(self.groups.as_slice())
+    fn hit(&self, h: LaneHit) -> Hit {
+        lane_hit(h, &self.ng, &self.geom_id, &self.prim_id)
     }
 }
+
+/// The watertight groups of `W` lanes of one robust tree, packed from the leaf triangles and
+/// their exact vertices (both in the tree's order).
+pub type PackedWatertight<const W: usize> = Packed<WatertightGroup<W>>;
 
 #[cfg(test)]
 mod tests {

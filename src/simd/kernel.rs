@@ -193,7 +193,7 @@ mod tests {
     use super::*;
     use crate::geometry::PreparedTriangle;
     use crate::scene::LeafTriangle;
-    use crate::simd::Portable;
+    use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use crate::workload::SplitMix64;
     use glam::Vec3;
 
@@ -214,69 +214,46 @@ mod tests {
             .collect()
     }
 
-    /// The scalar loop over `tris`, as `TriangleLeaves` runs it: index and hit.
-    fn scalar(tris: &[LeafTriangle], ray: &Ray, any: bool) -> Option<(usize, f32, f32, f32)> {
-        let mut best = None;
-        let mut tfar = ray.tfar;
-        for (i, tri) in tris.iter().enumerate() {
-            let Some(h) = tri.triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar) else { continue };
-            if tri.mask & ray.mask == 0 {
-                continue;
-            }
-            tfar = h.t;
-            best = Some((i, h.t, h.u, h.v));
-            if any {
-                break;
-            }
-        }
-        best
-    }
+    /// Each path agrees with the scalar test bit for bit on random groups and rays.
+    struct AgreesWithScalar;
 
-    /// `lanes` agrees with the scalar test bit for bit on random groups and rays.
-    fn agrees_with_scalar<L: Lanes<W>, const W: usize>(lanes: L) {
-        let mut rng = SplitMix64::new(42 + W as u64);
-        let mut hits = 0;
-        for round in 0..4000 {
-            let tris = triangles(&mut rng, 1 + round % W);
-            let group = Group::<W>::pack(&tris);
-            let target = point(&mut rng) * 0.5;
-            let origin = point(&mut rng) * 3.0;
-            let mut ray = Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
-            ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
-            let ray_lanes = RayLanes::new(lanes, &ray);
-            for any in [false, true] {
-                let got = if any {
-                    intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
-                } else {
-                    intersect_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
-                };
-                let want = scalar(&tris, &ray, any);
-                let got = got.map(|h| (h.lane, h.t.to_bits(), h.u.to_bits(), h.v.to_bits()));
-                let want = want.map(|(i, t, u, v)| (i, t.to_bits(), u.to_bits(), v.to_bits()));
-                assert_eq!(got, want, "W = {W}, round {round}, any hit {any}");
-                hits += usize::from(got.is_some());
+    impl PathCheck for AgreesWithScalar {
+        fn check<L: Lanes<W>, const W: usize>(&self, lanes: L) {
+            let mut rng = SplitMix64::new(42 + W as u64);
+            let mut hits = 0;
+            for round in 0..4000 {
+                let tris = triangles(&mut rng, 1 + round % W);
+                let group = Group::<W>::pack(&tris);
+                let target = point(&mut rng) * 0.5;
+                let origin = point(&mut rng) * 3.0;
+                let mut ray =
+                    Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
+                ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
+                let ray_lanes = RayLanes::new(lanes, &ray);
+                for any in [false, true] {
+                    let got = if any {
+                        intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                    } else {
+                        intersect_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                    };
+                    let want = scalar_leaf(
+                        &ray,
+                        any,
+                        tris.len(),
+                        |i| tris[i].mask,
+                        |i, tfar| tris[i].triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar),
+                    );
+                    let got = lane_bits(got);
+                    assert_eq!(got, scalar_bits(want), "W = {W}, round {round}, any hit {any}");
+                    hits += usize::from(got.is_some());
+                }
             }
+            assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
         }
-        assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
     }
 
     #[test]
-    fn portable_agrees_with_scalar() {
-        agrees_with_scalar::<Portable, 4>(Portable);
-        agrees_with_scalar::<Portable, 8>(Portable);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn x86_paths_agree_with_scalar() {
-        if let Some(l) = super::super::Sse42::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = super::super::Avx2::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = super::super::Avx512::detect() {
-            agrees_with_scalar(l);
-        }
+    fn every_path_agrees_with_scalar() {
+        every_path(&AgreesWithScalar);
     }
 }

@@ -22,6 +22,8 @@ mod isa;
 mod kernel;
 mod lanes;
 mod pack;
+#[cfg(test)]
+mod testing;
 mod watertight;
 mod watertight_pack;
 

@@ -314,7 +314,7 @@ mod tests {
     use super::*;
     use crate::geometry::PreparedTriangle;
     use crate::scene::LeafTriangle;
-    use crate::simd::Portable;
+    use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use crate::workload::SplitMix64;
     use glam::Vec3;
 
@@ -347,103 +347,88 @@ mod tests {
         r: &Ray,
         any: bool,
     ) -> Option<(usize, TriangleHit)> {
-        let (mut tfar, mut best) = (r.tfar, None);
-        for (i, p) in tris.iter().enumerate() {
-            let Some(h) = ray.intersect(p[0], p[1], p[2], r.tnear, tfar) else { continue };
-            if masks[i] & r.mask == 0 {
-                continue;
-            }
-            tfar = h.t;
-            best = Some((i, h));
-            if any {
-                break;
-            }
-        }
-        best
+        scalar_leaf(
+            r,
+            any,
+            tris.len(),
+            |i| masks[i],
+            |i, tfar| {
+                let p = tris[i];
+                ray.intersect(p[0], p[1], p[2], r.tnear, tfar)
+            },
+        )
     }
 
-    /// `lanes` agrees with the scalar watertight test bit for bit on random groups and rays
+    /// Each path agrees with the scalar watertight test bit for bit on random groups and rays
     /// aimed at, and a few ulps beside, their edges and vertices, including continued queries
     /// (`tnear` = a hit's `t`) and lanes the scalar test sends to `f64`.
-    fn agrees_with_scalar<L: Lanes<W>, const W: usize>(lanes: L) {
-        let mut rng = SplitMix64::new(97 + W as u64);
-        let mut r = move || rng.next_signed_f32();
-        let (mut hits, mut doubts, mut near_edge) = (0, 0, 0);
-        for k in 0..40_000 {
-            let tris = group_triangles(&mut r, k, 1 + k % W);
-            let masks: Vec<u32> = (0..tris.len()).map(|i| if (i + k) % 7 == 6 { 2 } else { u32::MAX }).collect();
-            let leaf: Vec<LeafTriangle> = tris
-                .iter()
-                .zip(&masks)
-                .enumerate()
-                .map(|(i, (p, &mask))| LeafTriangle {
-                    triangle: PreparedTriangle::new(p[0], p[1], p[2]),
-                    geom_id: 3,
-                    prim_id: i as u32,
-                    mask,
-                })
-                .collect();
-            let group = WatertightGroup::<W>::pack(&leaf, &tris);
-            let p = tris[(k / 3) % tris.len()];
-            let size = (p[1] - p[0]).length().max((p[2] - p[0]).length());
-            let o = p[0] + Vec3::new(r(), r(), r()) * size * 10f32.powf(2.0 * r());
-            let (a, b) = (r().abs(), r().abs());
-            let target = match k % 5 {
-                0 => p[0].lerp(p[1], a),
-                1 => p[k % 3],
-                2 => p[0].lerp(p[2], a) + Vec3::new(r(), r(), r()) * size * 1e-7,
-                3 => p[1].lerp(p[2], a),
-                _ => p[0] + (p[1] - p[0]) * a * (1.0 - b) + (p[2] - p[0]) * b,
-            };
-            near_edge += usize::from(k % 5 != 4);
-            let tfar =
-                if k % 4 == 0 { (target - o).length() / (target - o).length().max(1e-30) } else { f32::INFINITY };
-            let mut ray = Ray::segment(o, target - o, 0.0, tfar);
-            ray.mask = if k % 6 == 0 { 1 } else { u32::MAX };
-            let prepared = WatertightRay::new(ray.origin, ray.direction);
-            // A continued query from the scalar closest hit, half the time.
-            if k % 2 == 1
-                && let Some((_, h)) = scalar(&prepared, &tris, &masks, &ray, false)
-            {
-                ray.tnear = h.t;
-            }
-            let ray_lanes = WatertightLanes::new(lanes, &ray);
-            doubts += decide(lanes, &group, &ray_lanes, ray.tfar).doubt.count_ones();
-            for any in [false, true] {
-                let got = if any {
-                    intersect_watertight_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
-                } else {
-                    intersect_watertight_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+    struct AgreesWithScalar;
+
+    impl PathCheck for AgreesWithScalar {
+        fn check<L: Lanes<W>, const W: usize>(&self, lanes: L) {
+            let mut rng = SplitMix64::new(97 + W as u64);
+            let mut r = move || rng.next_signed_f32();
+            let (mut hits, mut doubts, mut near_edge) = (0, 0, 0);
+            for k in 0..40_000 {
+                let tris = group_triangles(&mut r, k, 1 + k % W);
+                let masks: Vec<u32> = (0..tris.len()).map(|i| if (i + k) % 7 == 6 { 2 } else { u32::MAX }).collect();
+                let leaf: Vec<LeafTriangle> = tris
+                    .iter()
+                    .zip(&masks)
+                    .enumerate()
+                    .map(|(i, (p, &mask))| LeafTriangle {
+                        triangle: PreparedTriangle::new(p[0], p[1], p[2]),
+                        geom_id: 3,
+                        prim_id: i as u32,
+                        mask,
+                    })
+                    .collect();
+                let group = WatertightGroup::<W>::pack(&leaf, &tris);
+                let p = tris[(k / 3) % tris.len()];
+                let size = (p[1] - p[0]).length().max((p[2] - p[0]).length());
+                let o = p[0] + Vec3::new(r(), r(), r()) * size * 10f32.powf(2.0 * r());
+                let (a, b) = (r().abs(), r().abs());
+                let target = match k % 5 {
+                    0 => p[0].lerp(p[1], a),
+                    1 => p[k % 3],
+                    2 => p[0].lerp(p[2], a) + Vec3::new(r(), r(), r()) * size * 1e-7,
+                    3 => p[1].lerp(p[2], a),
+                    _ => p[0] + (p[1] - p[0]) * a * (1.0 - b) + (p[2] - p[0]) * b,
                 };
-                let got = got.map(|h| (h.lane, h.t.to_bits(), h.u.to_bits(), h.v.to_bits()));
-                let want = scalar(&prepared, &tris, &masks, &ray, any)
-                    .map(|(i, h)| (i, h.t.to_bits(), h.u.to_bits(), h.v.to_bits()));
-                assert_eq!(got, want, "W = {W}, case {k}, any hit {any}");
-                hits += usize::from(got.is_some());
+                near_edge += usize::from(k % 5 != 4);
+                let tfar =
+                    if k % 4 == 0 { (target - o).length() / (target - o).length().max(1e-30) } else { f32::INFINITY };
+                let mut ray = Ray::segment(o, target - o, 0.0, tfar);
+                ray.mask = if k % 6 == 0 { 1 } else { u32::MAX };
+                let prepared = WatertightRay::new(ray.origin, ray.direction);
+                // A continued query from the scalar closest hit, half the time.
+                if k % 2 == 1
+                    && let Some((_, h)) = scalar(&prepared, &tris, &masks, &ray, false)
+                {
+                    ray.tnear = h.t;
+                }
+                let ray_lanes = WatertightLanes::new(lanes, &ray);
+                doubts += decide(lanes, &group, &ray_lanes, ray.tfar).doubt.count_ones();
+                for any in [false, true] {
+                    let got = if any {
+                        intersect_watertight_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                    } else {
+                        intersect_watertight_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                    };
+                    let got = lane_bits(got);
+                    let want = scalar_bits(scalar(&prepared, &tris, &masks, &ray, any));
+                    assert_eq!(got, want, "W = {W}, case {k}, any hit {any}");
+                    hits += usize::from(got.is_some());
+                }
             }
+            assert!(hits > 20_000, "the test rays must hit often ({hits} hits)");
+            assert!(doubts > 20_000, "lanes in doubt must be exercised ({doubts})");
+            assert!(near_edge > 30_000);
         }
-        assert!(hits > 20_000, "the test rays must hit often ({hits} hits)");
-        assert!(doubts > 20_000, "lanes in doubt must be exercised ({doubts})");
-        assert!(near_edge > 30_000);
     }
 
     #[test]
-    fn portable_agrees_with_scalar() {
-        agrees_with_scalar::<Portable, 4>(Portable);
-        agrees_with_scalar::<Portable, 8>(Portable);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn x86_paths_agree_with_scalar() {
-        if let Some(l) = crate::simd::Sse42::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = crate::simd::Avx2::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = crate::simd::Avx512::detect() {
-            agrees_with_scalar(l);
-        }
+    fn every_path_agrees_with_scalar() {
+        every_path(&AgreesWithScalar);
     }
 }

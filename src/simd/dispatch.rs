@@ -7,8 +7,8 @@
 //! instruction set; the portable path runs it directly.
 
 use super::isa::Isa;
-use super::kernel::trace_packet_with;
 use super::lanes::{Lanes, Portable};
+use super::leaves::{Traced, trace_packet_with, trace_with};
 use super::pack::{Group, LaneGroup, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
@@ -24,13 +24,7 @@ pub trait Query<const W: usize> {
     fn run<L: Lanes<W>>(self, lanes: L) -> Self::Output;
 }
 
-/// A group layout of width `W` and how one ray is traced through a tree packed with it.
-pub trait Traced<const W: usize>: LaneGroup {
-    /// Traces a valid `ray` through `packed` with `lanes`; the hit recorded, if any.
-    fn trace<L: Lanes<W>, const ANY_HIT: bool>(lanes: L, packed: &Packed<Self>, ray: &Ray) -> Option<Hit>;
-}
-
-/// The query of one ray ([`Traced::trace`]).
+/// The query of one ray ([`trace_with`]).
 struct Trace<'a, G, const ANY_HIT: bool> {
     packed: &'a Packed<G>,
     ray: &'a Ray,
@@ -40,7 +34,7 @@ impl<G: Traced<W>, const W: usize, const ANY_HIT: bool> Query<W> for Trace<'_, G
     type Output = Option<Hit>;
     #[inline(always)]
     fn run<L: Lanes<W>>(self, lanes: L) -> Option<Hit> {
-        G::trace::<L, ANY_HIT>(lanes, self.packed, self.ray)
+        trace_with::<L, G, W, ANY_HIT>(lanes, self.packed, self.ray)
     }
 }
 

@@ -1,5 +1,5 @@
-//! The 1:W ray/triangle test, written once over [`Lanes`], and the [`Leaves`] of packed groups
-//! that the traversal kernel calls.
+//! The 1:W ray/triangle test, written once over [`Lanes`], and the default layout's [`Traced`]
+//! (its packed leaves are `leaves.rs`'s).
 //!
 //! The arithmetic is [`PreparedTriangle::intersect`]'s, operation for operation and in the same
 //! order (so every lane computes the scalar test's bits): `c = p0 - o`, `r = c x d`,
@@ -10,12 +10,10 @@
 //!
 //! [`PreparedTriangle::intersect`]: crate::geometry::PreparedTriangle::intersect
 
-use super::dispatch::Traced;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::{Group, LaneGroup, Packed, PackedGroups};
-use crate::geometry::Hit;
+use super::leaves::Traced;
+use super::pack::Group;
 use crate::geometry::Ray;
-use crate::kdtree::{self, Leaves, traverse_packet};
 
 /// The ray's components in every lane, made once per query.
 #[derive(Clone, Copy)]
@@ -118,74 +116,24 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     Some(LaneHit { lane, t: t[lane], u: l.store(u_scaled)[lane] * inv_den, v: l.store(v_scaled)[lane] * inv_den })
 }
 
-/// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
-pub struct GroupLeaves<'a, L: Lanes<W>, const W: usize> {
-    lanes: L,
-    groups: &'a PackedGroups<W>,
-    ray: RayLanes<L::F>,
-    /// The hit recorded so far.
-    pub hit: Option<Hit>,
-}
-
-impl<L: Lanes<W>, const W: usize> Leaves for GroupLeaves<'_, L, W> {
-    #[inline(always)]
-    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
-        let mut found = false;
-        for group in self.groups.leaf(first, count) {
-            let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.ray, *tfar) else {
-                continue;
-            };
-            *tfar = h.t;
-            self.hit = Some(group.hit(h));
-            found = true;
-            if ANY_HIT {
-                return true;
-            }
-        }
-        found
-    }
-}
-
-impl<'a, L: Lanes<W>, const W: usize> GroupLeaves<'a, L, W> {
-    /// The leaves `groups` for one query of `ray`, with no hit yet.
-    #[inline(always)]
-    pub fn new(lanes: L, groups: &'a PackedGroups<W>, ray: &Ray) -> Self {
-        GroupLeaves { lanes, groups, ray: RayLanes::new(lanes, ray), hit: None }
-    }
-}
-
-/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l`; the hit
-/// recorded, if any.
-#[inline(always)]
-pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
-    l: L,
-    groups: &PackedGroups<W>,
-    ray: &Ray,
-) -> Option<Hit> {
-    let mut leaves = GroupLeaves::new(l, groups, ray);
-    kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
-    leaves.hit
-}
-
 impl<const W: usize> Traced<W> for Group<W> {
-    #[inline(always)]
-    fn trace<L: Lanes<W>, const ANY_HIT: bool>(lanes: L, packed: &Packed<Self>, ray: &Ray) -> Option<Hit> {
-        trace_with::<L, W, ANY_HIT>(lanes, packed, ray)
-    }
-}
+    type Prepared<F> = RayLanes<F>;
+    const ROBUST: bool = false;
 
-/// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
-#[inline(always)]
-pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
-    l: L,
-    groups: &PackedGroups<W>,
-    rays: &[Ray; P],
-    valid: u32,
-) -> [Option<Hit>; P] {
-    let mut leaves: [GroupLeaves<'_, L, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
-    traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
-    leaves.map(|lane| lane.hit)
+    #[inline(always)]
+    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> RayLanes<L::F> {
+        RayLanes::new(lanes, ray)
+    }
+
+    #[inline(always)]
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &RayLanes<L::F>,
+        tfar: f32,
+    ) -> Option<LaneHit> {
+        intersect_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
+    }
 }
 
 #[cfg(test)]

@@ -8,7 +8,8 @@
 //! | `isa.rs` | [`Isa`]: the paths, their names, run-time detection |
 //! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing |
 //! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, and [`Portable`] |
-//! | `kernel.rs` | the 1:W test written once over [`Lanes`], and the [`crate::kdtree::Leaves`] it serves |
+//! | `kernel.rs` | the 1:W test written once over [`Lanes`] |
+//! | `leaves.rs` | [`Traced`], a layout's test and traversal, and [`GroupLeaves`], the [`crate::kdtree::Leaves`] of packed groups, written once for both layouts |
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16), each with one `#[target_feature]` entry point |
 //! | `watertight_pack.rs` | [`WatertightGroup`], [`PackedWatertight`]: robust scenes' groups (exact vertices) |
 //! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test |
@@ -21,6 +22,7 @@ mod dispatch;
 mod isa;
 mod kernel;
 mod lanes;
+mod leaves;
 mod pack;
 #[cfg(test)]
 mod testing;
@@ -34,14 +36,13 @@ mod avx512;
 #[cfg(target_arch = "x86_64")]
 mod sse;
 
-pub use dispatch::{PackedPaths, Query, Traced};
+pub use dispatch::{PackedPaths, Query};
 pub use isa::Isa;
-pub use kernel::{GroupLeaves, LaneHit, RayLanes, intersect_group, trace_packet_with, trace_with};
+pub use kernel::{LaneHit, RayLanes, intersect_group};
 pub use lanes::{Lanes, Portable};
+pub use leaves::{GroupLeaves, Traced, trace_packet_with, trace_with};
 pub use pack::{Group, LaneGroup, Packed, PackedGroups};
-pub use watertight::{
-    LaneDecisions, WatertightGroupLeaves, WatertightLanes, decide, intersect_watertight_group, trace_watertight_with,
-};
+pub use watertight::{LaneDecisions, WatertightLanes, decide, intersect_watertight_group};
 pub use watertight_pack::{PackedWatertight, WatertightGroup};
 
 #[cfg(target_arch = "x86_64")]

@@ -1,5 +1,5 @@
-//! The 1:W watertight test of robust mode, written once over [`Lanes`], and the [`Leaves`]
-//! of watertight groups that the conservative traversal calls.
+//! The 1:W watertight test of robust mode, written once over [`Lanes`], and the watertight
+//! layout's [`Traced`] (the conservative traversal; its packed leaves are `leaves.rs`'s).
 //!
 //! Every lane computes what [`WatertightRay::intersect`] computes in `f32`, operation for
 //! operation and in the same order (no fused multiply-add; `max`/`min` are `maxps`/`minps`,
@@ -16,17 +16,15 @@
 //! monotone in `tfar`) and then walked in lane order, each re-checked against the running
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
-use super::dispatch::Traced;
 use super::kernel::LaneHit;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::{LaneGroup, Packed};
-use super::watertight_pack::{PackedWatertight, WatertightGroup};
+use super::leaves::Traced;
+use super::watertight_pack::WatertightGroup;
 use crate::geometry::watertight::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };
-use crate::geometry::{Hit, Ray, TriangleHit, WatertightRay};
-use crate::kdtree::{self, Leaves};
+use crate::geometry::{Ray, TriangleHit, WatertightRay};
 
 /// The watertight ray in every lane: origin and shear in the ray's permuted axes
 /// (`[kx, ky, kz]`), made once per query from [`WatertightRay::new`].
@@ -252,60 +250,23 @@ pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bo
     best
 }
 
-/// The watertight groups of one robust scene as the traversal kernel sees them, with the hit
-/// of one query.
-pub struct WatertightGroupLeaves<'a, L: Lanes<W>, const W: usize> {
-    lanes: L,
-    groups: &'a PackedWatertight<W>,
-    ray: WatertightLanes<L::F>,
-    /// The hit recorded so far.
-    pub hit: Option<Hit>,
-}
-
-impl<'a, L: Lanes<W>, const W: usize> WatertightGroupLeaves<'a, L, W> {
-    /// The leaves `groups` for one query of `ray`, with no hit yet.
-    #[inline(always)]
-    pub fn new(lanes: L, groups: &'a PackedWatertight<W>, ray: &Ray) -> Self {
-        WatertightGroupLeaves { lanes, groups, ray: WatertightLanes::new(lanes, ray), hit: None }
-    }
-}
-
-impl<L: Lanes<W>, const W: usize> Leaves for WatertightGroupLeaves<'_, L, W> {
-    #[inline(always)]
-    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
-        let mut found = false;
-        for group in self.groups.leaf(first, count) {
-            let Some(h) = intersect_watertight_group::<L, W, ANY_HIT>(self.lanes, group, &self.ray, *tfar) else {
-                continue;
-            };
-            *tfar = h.t;
-            self.hit = Some(group.hit(h));
-            found = true;
-            if ANY_HIT {
-                return true;
-            }
-        }
-        found
-    }
-}
-
-/// Traces a valid `ray` through the packed robust tree of `groups` with the conservative
-/// traversal and the 1:W watertight test; the hit recorded, if any.
-#[inline(always)]
-pub fn trace_watertight_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
-    l: L,
-    groups: &PackedWatertight<W>,
-    ray: &Ray,
-) -> Option<Hit> {
-    let mut leaves = WatertightGroupLeaves::new(l, groups, ray);
-    kdtree::traverse_with::<_, ANY_HIT, true>(&groups.tree, ray, &mut leaves);
-    leaves.hit
-}
-
 impl<const W: usize> Traced<W> for WatertightGroup<W> {
+    type Prepared<F> = WatertightLanes<F>;
+    const ROBUST: bool = true;
+
     #[inline(always)]
-    fn trace<L: Lanes<W>, const ANY_HIT: bool>(lanes: L, packed: &Packed<Self>, ray: &Ray) -> Option<Hit> {
-        trace_watertight_with::<L, W, ANY_HIT>(lanes, packed, ray)
+    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> WatertightLanes<L::F> {
+        WatertightLanes::new(lanes, ray)
+    }
+
+    #[inline(always)]
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &WatertightLanes<L::F>,
+        tfar: f32,
+    ) -> Option<LaneHit> {
+        intersect_watertight_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
     }
 }
 

@@ -1,0 +1,98 @@
+//! The [`Leaves`] of packed groups that the traversal kernel calls, written once over the
+//! group layout ([`Traced`]): the default 1:W test (`kernel.rs`) with the default traversal,
+//! robust mode's watertight test (`watertight.rs`) with the conservative one.
+
+use super::kernel::LaneHit;
+use super::lanes::Lanes;
+use super::pack::{Group, LaneGroup, Packed, PackedGroups};
+use crate::geometry::{Hit, Ray};
+use crate::kdtree::{self, Leaves, traverse_packet};
+
+/// A group layout of width `W` with its 1:W test and the traversal its scenes take.
+pub trait Traced<const W: usize>: LaneGroup {
+    /// The ray in every lane as the test reads it, made once per query.
+    type Prepared<F>;
+    /// True when the layout's scenes take the conservative traversal of robust mode
+    /// ([`kdtree::traverse_with`] with `ROBUST`).
+    const ROBUST: bool;
+
+    /// `ray` prepared for the test with `lanes`.
+    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> Self::Prepared<L::F>;
+
+    /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
+    /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &Self::Prepared<L::F>,
+        tfar: f32,
+    ) -> Option<LaneHit>;
+}
+
+/// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
+pub struct GroupLeaves<'a, L: Lanes<W>, G: Traced<W>, const W: usize> {
+    lanes: L,
+    groups: &'a Packed<G>,
+    ray: G::Prepared<L::F>,
+    /// The hit recorded so far.
+    pub hit: Option<Hit>,
+}
+
+impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
+    /// The leaves `groups` for one query of `ray`, with no hit yet.
+    #[inline(always)]
+    pub fn new(lanes: L, groups: &'a Packed<G>, ray: &Ray) -> Self {
+        GroupLeaves { lanes, groups, ray: G::prepare(lanes, ray), hit: None }
+    }
+}
+
+impl<L: Lanes<W>, G: Traced<W>, const W: usize> Leaves for GroupLeaves<'_, L, G, W> {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
+        let mut found = false;
+        for group in self.groups.leaf(first, count) {
+            let Some(h) = group.intersect::<L, ANY_HIT>(self.lanes, &self.ray, *tfar) else {
+                continue;
+            };
+            *tfar = h.t;
+            self.hit = Some(group.hit(h));
+            found = true;
+            if ANY_HIT {
+                return true;
+            }
+        }
+        found
+    }
+}
+
+/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l` and the
+/// layout's traversal; the hit recorded, if any.
+#[inline(always)]
+pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool>(
+    l: L,
+    groups: &Packed<G>,
+    ray: &Ray,
+) -> Option<Hit> {
+    let mut leaves = GroupLeaves::new(l, groups, ray);
+    if G::ROBUST {
+        kdtree::traverse_with::<_, ANY_HIT, true>(&groups.tree, ray, &mut leaves);
+    } else {
+        kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
+    }
+    leaves.hit
+}
+
+/// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
+/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
+#[inline(always)]
+pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
+    l: L,
+    groups: &PackedGroups<W>,
+    rays: &[Ray; P],
+    valid: u32,
+) -> [Option<Hit>; P] {
+    let mut leaves: [GroupLeaves<'_, L, Group<W>, W>; P] =
+        std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
+    traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
+    leaves.map(|lane| lane.hit)
+}

@@ -1,5 +1,5 @@
-//! The 1:W ray/triangle test, written once over [`Lanes`], and the [`Leaves`] of packed groups
-//! that the traversal kernel calls.
+//! The 1:W ray/triangle test, written once over [`Lanes`], and the default layout's [`Traced`]
+//! (its packed leaves are `leaves.rs`'s).
 //!
 //! The arithmetic is [`PreparedTriangle::intersect`]'s, operation for operation and in the same
 //! order (so every lane computes the scalar test's bits): `c = p0 - o`, `r = c x d`,
@@ -11,10 +11,9 @@
 //! [`PreparedTriangle::intersect`]: crate::geometry::PreparedTriangle::intersect
 
 use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::{Group, PackedGroups};
-use crate::geometry::Hit;
+use super::leaves::Traced;
+use super::pack::Group;
 use crate::geometry::Ray;
-use crate::kdtree::{self, Leaves, traverse_packet};
 
 /// The ray's components in every lane, made once per query.
 #[derive(Clone, Copy)]
@@ -117,67 +116,24 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     Some(LaneHit { lane, t: t[lane], u: l.store(u_scaled)[lane] * inv_den, v: l.store(v_scaled)[lane] * inv_den })
 }
 
-/// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
-pub struct GroupLeaves<'a, L: Lanes<W>, const W: usize> {
-    lanes: L,
-    groups: &'a PackedGroups<W>,
-    ray: RayLanes<L::F>,
-    /// The hit recorded so far.
-    pub hit: Option<Hit>,
-}
+impl<const W: usize> Traced<W> for Group<W> {
+    type Prepared<F> = RayLanes<F>;
+    const ROBUST: bool = false;
 
-impl<L: Lanes<W>, const W: usize> Leaves for GroupLeaves<'_, L, W> {
     #[inline(always)]
-    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
-        let mut found = false;
-        for group in self.groups.leaf(first, count) {
-            let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.ray, *tfar) else {
-                continue;
-            };
-            *tfar = h.t;
-            self.hit = Some(group.hit(h));
-            found = true;
-            if ANY_HIT {
-                return true;
-            }
-        }
-        found
+    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> RayLanes<L::F> {
+        RayLanes::new(lanes, ray)
     }
-}
 
-impl<'a, L: Lanes<W>, const W: usize> GroupLeaves<'a, L, W> {
-    /// The leaves `groups` for one query of `ray`, with no hit yet.
     #[inline(always)]
-    pub fn new(lanes: L, groups: &'a PackedGroups<W>, ray: &Ray) -> Self {
-        GroupLeaves { lanes, groups, ray: RayLanes::new(lanes, ray), hit: None }
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &RayLanes<L::F>,
+        tfar: f32,
+    ) -> Option<LaneHit> {
+        intersect_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
     }
-}
-
-/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l`; the hit
-/// recorded, if any.
-#[inline(always)]
-pub fn trace_with<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
-    l: L,
-    groups: &PackedGroups<W>,
-    ray: &Ray,
-) -> Option<Hit> {
-    let mut leaves = GroupLeaves::new(l, groups, ray);
-    kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
-    leaves.hit
-}
-
-/// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
-#[inline(always)]
-pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
-    l: L,
-    groups: &PackedGroups<W>,
-    rays: &[Ray; P],
-    valid: u32,
-) -> [Option<Hit>; P] {
-    let mut leaves: [GroupLeaves<'_, L, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
-    traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
-    leaves.map(|lane| lane.hit)
 }
 
 #[cfg(test)]
@@ -185,7 +141,7 @@ mod tests {
     use super::*;
     use crate::geometry::PreparedTriangle;
     use crate::scene::LeafTriangle;
-    use crate::simd::Portable;
+    use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use crate::workload::SplitMix64;
     use glam::Vec3;
 
@@ -206,69 +162,46 @@ mod tests {
             .collect()
     }
 
-    /// The scalar loop over `tris`, as `TriangleLeaves` runs it: index and hit.
-    fn scalar(tris: &[LeafTriangle], ray: &Ray, any: bool) -> Option<(usize, f32, f32, f32)> {
-        let mut best = None;
-        let mut tfar = ray.tfar;
-        for (i, tri) in tris.iter().enumerate() {
-            let Some(h) = tri.triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar) else { continue };
-            if tri.mask & ray.mask == 0 {
-                continue;
-            }
-            tfar = h.t;
-            best = Some((i, h.t, h.u, h.v));
-            if any {
-                break;
-            }
-        }
-        best
-    }
+    /// Each path agrees with the scalar test bit for bit on random groups and rays.
+    struct AgreesWithScalar;
 
-    /// `lanes` agrees with the scalar test bit for bit on random groups and rays.
-    fn agrees_with_scalar<L: Lanes<W>, const W: usize>(lanes: L) {
-        let mut rng = SplitMix64::new(42 + W as u64);
-        let mut hits = 0;
-        for round in 0..4000 {
-            let tris = triangles(&mut rng, 1 + round % W);
-            let group = Group::<W>::pack(&tris);
-            let target = point(&mut rng) * 0.5;
-            let origin = point(&mut rng) * 3.0;
-            let mut ray = Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
-            ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
-            let ray_lanes = RayLanes::new(lanes, &ray);
-            for any in [false, true] {
-                let got = if any {
-                    intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
-                } else {
-                    intersect_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
-                };
-                let want = scalar(&tris, &ray, any);
-                let got = got.map(|h| (h.lane, h.t.to_bits(), h.u.to_bits(), h.v.to_bits()));
-                let want = want.map(|(i, t, u, v)| (i, t.to_bits(), u.to_bits(), v.to_bits()));
-                assert_eq!(got, want, "W = {W}, round {round}, any hit {any}");
-                hits += usize::from(got.is_some());
+    impl PathCheck for AgreesWithScalar {
+        fn check<L: Lanes<W>, const W: usize>(&self, lanes: L) {
+            let mut rng = SplitMix64::new(42 + W as u64);
+            let mut hits = 0;
+            for round in 0..4000 {
+                let tris = triangles(&mut rng, 1 + round % W);
+                let group = Group::<W>::pack(&tris);
+                let target = point(&mut rng) * 0.5;
+                let origin = point(&mut rng) * 3.0;
+                let mut ray =
+                    Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
+                ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
+                let ray_lanes = RayLanes::new(lanes, &ray);
+                for any in [false, true] {
+                    let got = if any {
+                        intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                    } else {
+                        intersect_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                    };
+                    let want = scalar_leaf(
+                        &ray,
+                        any,
+                        tris.len(),
+                        |i| tris[i].mask,
+                        |i, tfar| tris[i].triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar),
+                    );
+                    let got = lane_bits(got);
+                    assert_eq!(got, scalar_bits(want), "W = {W}, round {round}, any hit {any}");
+                    hits += usize::from(got.is_some());
+                }
             }
+            assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
         }
-        assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
     }
 
     #[test]
-    fn portable_agrees_with_scalar() {
-        agrees_with_scalar::<Portable, 4>(Portable);
-        agrees_with_scalar::<Portable, 8>(Portable);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn x86_paths_agree_with_scalar() {
-        if let Some(l) = super::super::Sse42::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = super::super::Avx2::detect() {
-            agrees_with_scalar(l);
-        }
-        if let Some(l) = super::super::Avx512::detect() {
-            agrees_with_scalar(l);
-        }
+    fn every_path_agrees_with_scalar() {
+        every_path(&AgreesWithScalar);
     }
 }

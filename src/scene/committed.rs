@@ -82,23 +82,7 @@ impl CommittedScene {
         }
         let outlier_count = vertices.iter().filter(|t| range::is_outlier(t)).count();
         let robust = robust || outlier_count > range::MAX_OUTLIERS;
-        let mut outliers = Outliers::default();
-        if !robust && outlier_count > 0 {
-            let mut kept = 0;
-            for i in 0..vertices.len() {
-                let ((geom_id, prim_id, mask), tri) = (ids[i], vertices[i]);
-                if range::is_outlier(&tri) {
-                    let [p0, p1, p2] = tri;
-                    let triangle = PreparedTriangle::new(p0, p1, p2);
-                    outliers.push(LeafTriangle { triangle, geom_id, prim_id, mask }, tri);
-                } else {
-                    (vertices[kept], ids[kept]) = (tri, ids[i]);
-                    kept += 1;
-                }
-            }
-            vertices.truncate(kept);
-            ids.truncate(kept);
-        }
+        let outliers = if robust { Outliers::default() } else { Outliers::take_from(&mut vertices, &mut ids) };
         let tree = kdtree::build(&vertices, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
         let triangles: Vec<LeafTriangle> = tree

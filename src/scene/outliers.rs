@@ -3,7 +3,9 @@
 //! a query one test instead of turning the whole scene robust.
 
 use super::leaf::LeafTriangle;
+use super::range;
 use super::watertight_leaves::WatertightLeaves;
+use crate::geometry::PreparedTriangle;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::Leaves;
 use glam::Vec3;
@@ -16,10 +18,26 @@ pub struct Outliers {
 }
 
 impl Outliers {
-    /// Adds a triangle.
-    pub fn push(&mut self, triangle: LeafTriangle, vertices: [Vec3; 3]) {
-        self.triangles.push(triangle);
-        self.vertices.push(vertices);
+    /// Moves the triangles beyond the default test's range ([`range::is_outlier`]) out of
+    /// `vertices` and their `(geomID, primID, mask)` out of `ids` (which stay in order).
+    pub fn take_from(vertices: &mut Vec<[Vec3; 3]>, ids: &mut Vec<(u32, u32, u32)>) -> Outliers {
+        let mut outliers = Outliers::default();
+        let mut kept = 0;
+        for i in 0..vertices.len() {
+            let (tri, (geom_id, prim_id, mask)) = (vertices[i], ids[i]);
+            if range::is_outlier(&tri) {
+                let [p0, p1, p2] = tri;
+                let triangle = PreparedTriangle::new(p0, p1, p2);
+                outliers.triangles.push(LeafTriangle { triangle, geom_id, prim_id, mask });
+                outliers.vertices.push(tri);
+            } else {
+                (vertices[kept], ids[kept]) = (tri, ids[i]);
+                kept += 1;
+            }
+        }
+        vertices.truncate(kept);
+        ids.truncate(kept);
+        outliers
     }
 
     /// Number of triangles.
@@ -42,5 +60,26 @@ impl Outliers {
         let mut tfar = found.map_or(ray.tfar, |h| h.t);
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.vertices, ray);
         if leaves.intersect::<ANY_HIT>(0, self.triangles.len(), ray, &mut tfar) { leaves.hit } else { found }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huge_triangles_move_out_and_the_rest_keep_their_order() {
+        let small = |x: f32| [Vec3::new(x, 0.0, 0.0), Vec3::new(x + 1.0, 0.0, 0.0), Vec3::new(x, 1.0, 0.0)];
+        let huge = [Vec3::ZERO, Vec3::new(1e38, 0.0, 0.0), Vec3::new(0.0, 1e38, 0.0)];
+        let mut vertices = vec![small(0.0), huge, small(2.0), huge, small(4.0)];
+        let mut ids: Vec<(u32, u32, u32)> = (0..5).map(|i| (0, i, u32::MAX)).collect();
+        let outliers = Outliers::take_from(&mut vertices, &mut ids);
+        assert_eq!(outliers.len(), 2);
+        assert_eq!(vertices, vec![small(0.0), small(2.0), small(4.0)]);
+        assert_eq!(ids.iter().map(|&(_, p, _)| p).collect::<Vec<_>>(), vec![0, 2, 4]);
+        let ray = Ray::segment(Vec3::new(1e30, 1e30, 1.0), Vec3::NEG_Z, 0.0, f32::INFINITY);
+        let hit = outliers.trace::<false>(&ray, None).expect("the huge triangle is hit");
+        assert!(hit.prim_id == 1 || hit.prim_id == 3);
+        assert!((hit.t - 1.0).abs() < 1e-6);
     }
 }

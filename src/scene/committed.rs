@@ -37,11 +37,14 @@ pub struct SceneStats {
 #[derive(Clone, Debug, Default)]
 pub struct CommittedScene {
     tree: KdTree,
+    /// The leaf triangle data in the order of the tree's references, for the scalar paths;
+    /// empty once the leaves are packed.
     triangles: Vec<LeafTriangle>,
     stats: SceneStats,
     /// Robust mode (`KDRT_SCENE_FLAG_ROBUST`): watertight leaf test, conservative traversal.
     robust: bool,
-    /// In robust mode, the exact vertices of every reference in leaf order; else empty.
+    /// In robust mode on the scalar path, the exact vertices of every reference in leaf order;
+    /// else empty.
     robust_vertices: Vec<[Vec3; 3]>,
     /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path and
     /// in robust mode.
@@ -208,6 +211,12 @@ impl CommittedScene {
         } else {
             self.packed = PackedLeaves::new(isa, &self.tree, &self.triangles)?;
         }
+        if self.packed.is_some() || self.packed_robust.is_some() {
+            // The groups hold all a query reads: the unpacked copies would only take memory.
+            self.stats.bytes -= std::mem::size_of_val(self.triangles.as_slice())
+                + std::mem::size_of_val(self.robust_vertices.as_slice());
+            (self.triangles, self.robust_vertices) = (Vec::new(), Vec::new());
+        }
         self.stats.bytes += self.packed.as_ref().map_or(0, PackedLeaves::bytes)
             + self.packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes);
         self.stats.build_seconds += start.elapsed().as_secs_f64();
@@ -244,10 +253,5 @@ impl CommittedScene {
     /// The kd-tree, for inspection and validation.
     pub fn tree(&self) -> &KdTree {
         &self.tree
-    }
-
-    /// The leaf triangle data, in the order of the tree's references.
-    pub fn leaf_triangles(&self) -> &[LeafTriangle] {
-        &self.triangles
     }
 }

@@ -148,3 +148,26 @@ fn vertices_of_1e38_are_traced() {
         assert!(ratio <= MAX_SLOWDOWN, "{ratio}");
     }
 }
+
+/// A tiny model beside one huge triangle: the huge one is kept out of the tree and the rest of
+/// the scene is too small for the default test, so the commit turns robust; the huge triangle
+/// is still hit, in both modes, by single rays and packets.
+#[test]
+fn a_huge_triangle_beside_a_tiny_model_is_still_hit() {
+    let s = 2f32.powi(-60);
+    let mut positions = vec![[0.0, 0.0, 0.0], [s, 0.0, 0.0], [0.0, s, 0.0]];
+    positions.extend([[-1e38, -1e38, -1.0], [1e38, -1e38, -1.0], [0.0, 1e38, -1.0]]);
+    let mesh = TriangleMesh::new(positions, vec![[0, 1, 2], [3, 4, 5]]);
+    let tiny_hit = Ray::segment(Vec3::new(s / 4.0, s / 4.0, 1.0), Vec3::NEG_Z, 0.0, f32::INFINITY);
+    let huge_hit = Ray::segment(Vec3::new(5.0, 5.0, 1.0), Vec3::NEG_Z, 0.0, f32::INFINITY);
+    for robust in [false, true] {
+        let scene = commit(&mesh, robust);
+        assert!(scene.is_robust(), "robust {robust}: a scene this small is committed robust");
+        assert_eq!(scene.intersect(&tiny_hit).map(|h| h.prim_id), Some(0), "robust {robust}");
+        let hit = scene.intersect(&huge_hit).expect("the huge triangle is hit");
+        assert_eq!((hit.prim_id, hit.t), (1, 2.0), "robust {robust}");
+        assert!(scene.occluded(&huge_hit), "robust {robust}");
+        let packet = scene.intersect_packet(&[huge_hit, tiny_hit, huge_hit, tiny_hit], 0b1111);
+        assert_eq!(packet.map(|h| h.map(|h| h.prim_id)), [Some(1), Some(0), Some(1), Some(0)], "robust {robust}");
+    }
+}

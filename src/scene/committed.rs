@@ -52,7 +52,8 @@ pub struct CommittedScene {
     /// In robust mode, the leaves packed for the SIMD watertight test; `None` on the scalar
     /// path and in the default mode.
     packed_robust: Option<PackedWatertightLeaves>,
-    /// In the default mode, the few triangles too large for its test (see [`range`]).
+    /// The few triangles too large for the default test, kept out of the tree by a commit asked
+    /// for the default mode (see [`range`]); tested beside the tree in either mode.
     outliers: Outliers,
 }
 
@@ -170,14 +171,14 @@ impl CommittedScene {
         }
     }
 
-    /// Runs the traversal kernel with this scene's leaf test, then tests the outliers; the hit
-    /// recorded, if any.
+    /// Runs the traversal kernel with this scene's leaf test, then tests the outliers (in
+    /// either mode: a commit that kept them out of the tree may still have turned robust); the
+    /// hit recorded, if any.
     #[inline(always)]
     fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
-        if self.robust {
-            return self.trace_robust::<ANY_HIT>(ray);
-        }
-        let found = if let Some(packed) = &self.packed {
+        let found = if self.robust {
+            self.trace_robust::<ANY_HIT>(ray)
+        } else if let Some(packed) = &self.packed {
             packed.trace::<ANY_HIT>(ray)
         } else {
             let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };

@@ -86,7 +86,11 @@ impl CommittedScene {
         }
         let outlier_count = vertices.iter().filter(|t| range::is_outlier(t)).count();
         let robust = robust || outlier_count > range::MAX_OUTLIERS;
-        let outliers = if robust { Outliers::default() } else { Outliers::take_from(&mut vertices, &mut ids) };
+        let outliers = if robust || outlier_count == 0 {
+            Outliers::default()
+        } else {
+            Outliers::take_from(&mut vertices, &mut ids)
+        };
         let tree = kdtree::build(&vertices, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
         let triangles: Vec<LeafTriangle> = tree

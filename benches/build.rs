@@ -24,19 +24,17 @@
 // The trace benchmark's query wrappers are not used here.
 #[allow(dead_code)]
 mod embree;
+mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
 use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
 use glam::Vec3;
 use kdrt::{BuildConfig, BuildQuality, Scene, TriangleMesh, kdtree, workload};
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Scenes benchmarked when `KDRT_BENCH_SCENES` is not set.
 const DEFAULT_SCENES: [&str; 3] = ["dragon", "sponza", "sibenik"];
-/// Environment variable holding a comma-separated list of scenes to benchmark instead.
-const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
 /// Criterion samples per benchmark (its minimum).
 const SAMPLE_SIZE: usize = 10;
 /// Criterion warm-up per benchmark.
@@ -85,14 +83,6 @@ impl SceneInput {
         scene.attach(self.mesh.clone());
         scene.set_build_config(*config).expect("a valid preset");
         scene.commit().expect("kdrt builds the scene")
-    }
-}
-
-/// The scenes to benchmark.
-fn scene_names() -> Vec<String> {
-    match std::env::var(SCENES_VARIABLE) {
-        Ok(list) => list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
-        Err(_) => DEFAULT_SCENES.iter().map(|s| s.to_string()).collect(),
     }
 }
 
@@ -189,7 +179,7 @@ fn main() {
         return build_once(&spec);
     }
     let mut criterion = Criterion::default().configure_from_args();
-    let inputs: Vec<SceneInput> = scene_names().iter().map(|name| SceneInput::load(name)).collect();
+    let inputs: Vec<SceneInput> = setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneInput::load(name)).collect();
     for input in &inputs {
         criterion_groups(&mut criterion, input);
     }
@@ -206,10 +196,7 @@ fn main() {
     for input in &inputs {
         summary_rows(input, &mut table);
     }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let path = target.join(SUMMARY_FILE);
+    let path = setup::summary_path(SUMMARY_FILE);
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).expect("creating the summary folder");
     }

@@ -28,6 +28,8 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+mod setup;
+
 use criterion::{Criterion, Throughput};
 use glam::Vec3;
 use kdrt::Ray;
@@ -38,7 +40,6 @@ use kdrt::simd::{Avx2, Avx512, Sse42};
 use kdrt::simd::{Group, Isa, Lanes, Portable, RayLanes, intersect_group};
 use std::fmt::Write as _;
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Triangles per sweep: a multiple of every width, and at 60 bytes a triangle (15 KB) well inside
@@ -316,13 +317,6 @@ fn summary(ghz: Option<f64>) -> String {
     table
 }
 
-/// `target/criterion/kdrt-leaf.md` (or under `CARGO_TARGET_DIR`).
-fn summary_path() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"), PathBuf::from);
-    target.join(SUMMARY_FILE)
-}
-
 fn main() {
     let mut criterion = Criterion::default().configure_from_args();
     for case in Case::ALL {
@@ -338,7 +332,7 @@ fn main() {
     criterion.final_summary();
     let table = summary(cpu_ghz());
     println!("\n{table}");
-    let path = summary_path();
+    let path = setup::summary_path(SUMMARY_FILE);
     if let Some(parent) = path.parent() {
         let _ = std::fs::create_dir_all(parent);
     }

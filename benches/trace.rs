@@ -25,6 +25,7 @@
 
 mod embree;
 mod packets;
+mod setup;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
@@ -38,13 +39,10 @@ use kdrt::capi::{
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Scenes benchmarked when `KDRT_BENCH_SCENES` is not set.
 const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
-/// Environment variable holding a comma-separated list of scenes to benchmark instead.
-const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
 /// Environment variable naming the leaf-test path kdrt uses (`scalar`, `portable`, `sse4.2`,
 /// `avx2`, `avx512`; the device config key `isa=`); unset, `Isa::best()`.
 const ISA_VARIABLE: &str = "KDRT_BENCH_ISA";
@@ -589,28 +587,7 @@ fn summary(benches: &[SceneBench]) -> String {
     md
 }
 
-/// Where the summary is written: `target/criterion/kdrt-summary.md` (or under
-/// `CARGO_TARGET_DIR`).
-fn summary_path() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"), PathBuf::from);
-    target.join(SUMMARY_FILE)
-}
-
 // ---- main --------------------------------------------------------------------------------
-
-/// The scenes to benchmark: `KDRT_BENCH_SCENES` when set, else [`DEFAULT_SCENES`].
-fn selected_scenes() -> Vec<String> {
-    let Ok(list) = std::env::var(SCENES_VARIABLE) else {
-        return DEFAULT_SCENES.map(String::from).to_vec();
-    };
-    let names: Vec<String> = list.split(',').map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
-    for name in &names {
-        let known = workload::SCENE_NAMES.contains(&name.as_str());
-        assert!(known, "{SCENES_VARIABLE}: unknown scene {name:?}; scenes: {:?}", workload::SCENE_NAMES);
-    }
-    names
-}
 
 /// The leaf-test path: `KDRT_BENCH_ISA` when set, else `Isa::best()`.
 fn bench_isa() -> Isa {
@@ -627,7 +604,8 @@ fn measuring() -> bool {
 
 fn main() {
     let start = Instant::now();
-    let benches: Vec<SceneBench> = selected_scenes().iter().map(|name| SceneBench::prepare(name)).collect();
+    let benches: Vec<SceneBench> =
+        setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneBench::prepare(name)).collect();
     let mut criterion = Criterion::default().configure_from_args();
     for bench in &benches {
         bench.bench(&mut criterion);
@@ -636,7 +614,7 @@ fn main() {
     if measuring() {
         let table = summary(&benches);
         println!("\n{table}");
-        let path = summary_path();
+        let path = setup::summary_path(SUMMARY_FILE);
         let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|_| std::fs::write(&path, &table));
         match written {
             Ok(()) => println!("Summary written to {}", path.display()),

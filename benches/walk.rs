@@ -10,6 +10,8 @@
 //!
 //! Run with `cargo bench --bench walk`.
 
+mod setup;
+
 use criterion::{Criterion, SamplingMode, Throughput};
 use kdrt::workload::{self, View};
 use kdrt::{CommittedScene, Ray, Scene};
@@ -84,9 +86,7 @@ fn measure<const P: usize>(
 
 fn main() {
     let mut criterion = Criterion::default().configure_from_args();
-    let names: Vec<String> = std::env::var("KDRT_BENCH_SCENES")
-        .map(|list| list.split(',').map(str::to_string).collect())
-        .unwrap_or_else(|_| DEFAULT_SCENES.map(str::to_string).to_vec());
+    let names = setup::scenes(&DEFAULT_SCENES);
     let mut rows = Vec::new();
     for name in &names {
         let mesh = workload::load_scene(name).unwrap_or_else(|e| panic!("{name}: {e}"));

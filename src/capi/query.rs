@@ -83,9 +83,11 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
             report_null(s, "kdrtIntersect1: rayhit is NULL");
             return;
         };
-        if let Some(hit) = s.with_committed(FUNCTION, None, |c| c.intersect(&core_ray(&rayhit.ray))) {
-            write_hit(rayhit, &hit);
-        }
+        s.with_committed(FUNCTION, (), |c| {
+            if let Some(hit) = c.intersect(&core_ray(&rayhit.ray)) {
+                write_hit(rayhit, &hit);
+            }
+        });
     })
 }
 

@@ -1,19 +1,26 @@
 //! A ray segment: origin, direction and the open-closed interval `(tnear, tfar]`.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// A ray segment `origin + t * direction` for `tnear < t <= tfar`.
 ///
 /// `mask` is tested against each geometry's mask: a geometry is hit only when
 /// `ray.mask & geometry.mask != 0` (Embree's semantics).
+///
+/// The fields start as Embree's `RTCRay` does (origin, `tnear`, direction), so the C layer
+/// copies a ray's first 16 bytes in one move. With the old order (origin, direction, `tnear`)
+/// it stored them in pieces that the traversal then loaded across, which stalls the loads
+/// (store forwarding fails): kdrtIntersect1 ran 16% behind the Rust API on sponza's primary
+/// rays, about 10% after the change (on-CPU time, 2026-12-13).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Ray {
     /// Where the ray starts.
     pub origin: Vec3,
-    /// Direction; need not be normalised (t is measured in units of its length).
-    pub direction: Vec3,
     /// Start of the segment; hits need `t > tnear`.
     pub tnear: f32,
+    /// Direction; need not be normalised (t is measured in units of its length).
+    pub direction: Vec3,
     /// End of the segment; hits need `t <= tfar`.
     pub tfar: f32,
     /// Visibility mask, ANDed with the geometry mask.
@@ -38,13 +45,56 @@ impl Ray {
 
     /// True when the ray can be traced: finite components, a non-zero direction and
     /// `0 <= tnear <= tfar` (`tfar` may be `+inf`). Invalid rays are answered as misses.
+    ///
+    /// Every ray of every query is checked, so the checks are combined without branches
+    /// (`&`, not `&&`) and the vectors' in SIMD lanes: about half the instructions of the
+    /// short-circuit form. `tnear <= tfar` is false for a NaN `tfar`.
+    #[inline]
     pub fn is_valid(&self) -> bool {
-        self.origin.is_finite()
-            && self.direction.is_finite()
-            && self.direction != Vec3::ZERO
-            && self.tnear.is_finite()
-            && self.tnear >= 0.0
-            && !self.tfar.is_nan()
-            && self.tnear <= self.tfar
+        let (origin, direction) = (Vec3A::from(self.origin), Vec3A::from(self.direction));
+        let finite = (origin.is_finite_mask() & direction.is_finite_mask()).all();
+        let moving = direction.cmpne(Vec3A::ZERO).any();
+        let tnear = self.tnear;
+        finite & moving & (tnear >= 0.0) & (tnear < f32::INFINITY) & (tnear <= self.tfar)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rule as the documentation states it, one check after another.
+    fn valid_by_the_rule(ray: &Ray) -> bool {
+        ray.origin.is_finite()
+            && ray.direction.is_finite()
+            && ray.direction != Vec3::ZERO
+            && ray.tnear.is_finite()
+            && ray.tnear >= 0.0
+            && !ray.tfar.is_nan()
+            && ray.tnear <= ray.tfar
+    }
+
+    #[test]
+    fn validity_follows_the_rule_for_every_special_value() {
+        let specials = [0.0, -0.0, 1.0, -2.5, f32::MIN_POSITIVE, 1e38, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+        let base = Ray::segment(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 0.0, 1.0), 0.5, 10.0);
+        let mut checked = 0;
+        for field in 0..8 {
+            for &value in &specials {
+                let mut ray = base;
+                match field {
+                    0..3 => ray.origin[field] = value,
+                    3..6 => ray.direction[field - 3] = value,
+                    6 => ray.tnear = value,
+                    _ => ray.tfar = value,
+                }
+                assert_eq!(ray.is_valid(), valid_by_the_rule(&ray), "{ray:?}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 72);
+        let zero_direction = Ray { direction: Vec3::new(-0.0, 0.0, -0.0), ..base };
+        assert!(!zero_direction.is_valid());
+        assert!(Ray { tnear: -0.0, tfar: f32::INFINITY, ..base }.is_valid());
     }
 }

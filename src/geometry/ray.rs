@@ -55,7 +55,7 @@ impl Ray {
         let finite = (origin.is_finite_mask() & direction.is_finite_mask()).all();
         let moving = direction.cmpne(Vec3A::ZERO).any();
         let tnear = self.tnear;
-        finite & moving & (tnear >= 0.0) & (tnear < f32::INFINITY) & (tnear <= self.tfar)
+        finite & moving & (0.0..f32::INFINITY).contains(&tnear) & (tnear <= self.tfar)
     }
 }
 

@@ -122,3 +122,17 @@ fn profile_prints_a_row_per_ray_kind_with_counts_when_the_feature_is_on() {
         assert!(stdout.contains("--features counters"), "{stdout}");
     }
 }
+
+/// `profile --builder` traces the named tree (and says which), and refuses a name it does not
+/// know, listing the ones it does.
+#[test]
+fn profile_traces_the_named_builder_and_refuses_unknown_names() {
+    let base = ["profile", "--scene", "cornell_box", "--width", "16", "--height", "12", "--random", "100"];
+    let sweep = run(&[&base[..], &["--passes", "1", "--builder", "sweep"]].concat());
+    assert!(sweep.status.success(), "stderr: {}", text(&sweep.stderr));
+    assert!(text(&sweep.stdout).contains("builder `sweep`"), "{}", text(&sweep.stdout));
+    let unknown = run(&[&base[..], &["--builder", "bogus"]].concat());
+    assert!(!unknown.status.success());
+    let stderr = text(&unknown.stderr);
+    assert!(stderr.contains("unknown --builder `bogus`") && stderr.contains("binned 32"), "{stderr}");
+}

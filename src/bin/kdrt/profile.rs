@@ -12,13 +12,14 @@
 //! in, the timed passes still pay a thread-local add per traversal step and per leaf, and the
 //! output says so; for counter-free times run a build without the feature.
 
+use crate::configs;
 use crate::trade::machine;
 use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, fastest_of, parse_isa};
 use crate::workset::{TimingArgs, time_closest, time_occluded};
 use clap::Args;
 use kdrt::kdtree::counters::{self, Counts};
 use kdrt::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
-use kdrt::{BuildConfig, BuildQuality, CommittedScene, Ray};
+use kdrt::{CommittedScene, Ray};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -26,6 +27,9 @@ use std::path::PathBuf;
 const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
 /// Random rays per scene, as in `benches/trace.rs`.
 const RANDOM_RAY_COUNT: usize = 262_144;
+/// The tree traced when no `--builder` is given: the default preset of `Scene::new` and the
+/// C API, which `cargo bench --bench trace` traces.
+const DEFAULT_BUILDER: &str = "MEDIUM";
 /// Nanoseconds per second.
 const NS: f64 = 1e9;
 /// Rays per million.
@@ -49,6 +53,11 @@ pub struct ProfileArgs {
     /// Random rays per scene.
     #[arg(long, default_value_t = RANDOM_RAY_COUNT)]
     random: usize,
+    /// The tree to trace, by its name in `kdrt trade`'s table: a preset (`LOW`, `MEDIUM`,
+    /// `HIGH`) or a split method with default parameters (`median`, `binned 32`, `sweep`,
+    /// `sorted events`).
+    #[arg(long, default_value = DEFAULT_BUILDER)]
+    builder: String,
     #[command(flatten)]
     timing: TimingArgs,
 }
@@ -77,6 +86,11 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     } else {
         args.scenes.clone()
     };
+    let builders = configs::trade_configs(Vec::new());
+    let Some(builder) = builders.iter().find(|b| b.name == args.builder) else {
+        let names: Vec<&str> = builders.iter().map(|b| b.name.as_str()).collect();
+        return Err(format!("unknown --builder `{}`; one of: {}", args.builder, names.join(", ")));
+    };
     if let Some(warning) = busy_machine_warning() {
         eprintln!("{warning}");
     }
@@ -85,8 +99,7 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     for name in &names {
         let mut scene = LoadedScene::load(&scene_file(name))?;
         scene.isa = isa;
-        // The tree `Scene::new` and the C API build by default, as `cargo bench --bench trace` traces.
-        let committed = scene.build(&BuildConfig::preset(BuildQuality::Medium))?;
+        let committed = scene.build(&builder.config)?;
         leaf_test = Some(committed.isa());
         for (kind, rays) in ray_kinds(&scene, &committed, args) {
             rows.push(measure(&scene.name, &committed, kind, &rays, clock, args.timing.passes));
@@ -94,8 +107,9 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     }
     println!("Machine: {}. Date: {}.", machine::describe(), machine::today());
     println!(
-        "kdrt profile: default preset (MEDIUM), Rust API, one ray at a time on one thread, leaf test `{}`; fastest of {} \
+        "kdrt profile: builder `{}`, Rust API, one ray at a time on one thread, leaf test `{}`; fastest of {} \
          passes on the {} clock; cycles at {ghz:.3} GHz.",
+        builder.name,
         leaf_test.map_or("none", |isa| isa.name()),
         args.timing.passes.max(1),
         clock.name()

@@ -284,6 +284,10 @@ struct KDRTBuildConfig {
   uint32_t candidates;
   // Triangle count at or below which `KDRT_CANDIDATES_HYBRID` uses perfect splits.
   uint32_t hybrid_threshold;
+  // Big cells are binned with one bin per 16 references, up to `2^max_bin_exponent` per
+  // axis, and count exactly; at or below `bin_exponent`, every cell gets `2^bin_exponent`
+  // bins. In `[1, 12]`.
+  uint32_t max_bin_exponent;
 };
 
 // Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.

@@ -61,6 +61,10 @@ pub struct KDRTBuildConfig {
     pub candidates: u32,
     /// Triangle count at or below which `KDRT_CANDIDATES_HYBRID` uses perfect splits.
     pub hybrid_threshold: u32,
+    /// Big cells are binned with one bin per 16 references, up to `2^max_bin_exponent` per
+    /// axis, and count exactly; at or below `bin_exponent`, every cell gets `2^bin_exponent`
+    /// bins. In `[1, 12]`.
+    pub max_bin_exponent: u32,
 }
 
 /// Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.
@@ -91,7 +95,7 @@ pub struct KDRTSceneStats {
 
 const _: () = {
     use std::mem::{align_of, size_of};
-    assert!(size_of::<KDRTBuildConfig>() == 48 && align_of::<KDRTBuildConfig>() == 4);
+    assert!(size_of::<KDRTBuildConfig>() == 52 && align_of::<KDRTBuildConfig>() == 4);
     assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8);
     assert!(align_of::<KDRTSceneStats>() == 8);
 };
@@ -120,6 +124,7 @@ impl From<&BuildConfig> for KDRTBuildConfig {
                 Candidates::Hybrid => KDRT_CANDIDATES_HYBRID,
             },
             hybrid_threshold: c.hybrid_threshold,
+            max_bin_exponent: c.max_bin_exponent,
         }
     }
 }
@@ -161,6 +166,7 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
             retract,
             method,
             bin_exponent: c.bin_exponent,
+            max_bin_exponent: c.max_bin_exponent,
             candidates,
             hybrid_threshold: c.hybrid_threshold,
         };
@@ -285,6 +291,7 @@ mod tests {
             ("candidates", KDRTBuildConfig { candidates: 3, ..good }),
             ("retract", KDRTBuildConfig { retract: 2, ..good }),
             ("bin_exponent", KDRTBuildConfig { bin_exponent: 0, ..good }),
+            ("max_bin_exponent", KDRTBuildConfig { max_bin_exponent: 13, ..good }),
             ("empty_bonus", KDRTBuildConfig { empty_bonus: -0.5, ..good }),
         ];
         for (field, c) in cases {

@@ -8,7 +8,7 @@
 
 #include "check.h"
 
-_Static_assert(sizeof(struct KDRTBuildConfig) == 48, "KDRTBuildConfig is twelve 4-byte fields");
+_Static_assert(sizeof(struct KDRTBuildConfig) == 52, "KDRTBuildConfig is thirteen 4-byte fields");
 _Static_assert(_Alignof(struct KDRTBuildConfig) == 4, "KDRTBuildConfig aligns to 4");
 _Static_assert(sizeof(struct KDRTSceneStats) == 5 * sizeof(size_t) + 8 + 3 * sizeof(double),
                "KDRTSceneStats: five sizes, depth and padding, three doubles");
@@ -157,8 +157,8 @@ static void refused_configs_change_nothing(void)
     struct {
         const char *field;
         struct KDRTBuildConfig config;
-    } bad[8];
-    for (int i = 0; i < 8; ++i)
+    } bad[9];
+    for (int i = 0; i < 9; ++i)
         kdrtGetDefaultBuildConfig(KDRT_BUILD_QUALITY_LOW, &bad[i].config);
     bad[0].field = "bin_exponent", bad[0].config.bin_exponent = 13;
     bad[1].field = "builder", bad[1].config.builder = 7;
@@ -168,7 +168,8 @@ static void refused_configs_change_nothing(void)
     bad[5].field = "max_depth", bad[5].config.max_depth = 65;
     bad[6].field = "area_exponent", bad[6].config.area_exponent = -1.0f;
     bad[7].field = "retract", bad[7].config.retract = 2;
-    for (int i = 0; i < 8; ++i) {
+    bad[8].field = "max_bin_exponent", bad[8].config.max_bin_exponent = 0;
+    for (int i = 0; i < 9; ++i) {
         char what[96];
         snprintf(what, sizeof what, "a bad %s is refused", bad[i].field);
         kdrtSetSceneBuildConfig(scene, &bad[i].config);

@@ -45,17 +45,25 @@ fn method_name(method: SplitMethod) -> &'static str {
     }
 }
 
-/// Each split method once, with every other field at its default (binned: 2^5 = 32 bins).
+/// Each split method once, with every other field at its default (binned: 2^5 = 32 bins,
+/// finer in big cells), and the binned one again with 32 bins in every cell (the paper's form,
+/// `fixed`).
 pub fn builder_kinds() -> Vec<NamedConfig> {
     METHODS
         .into_iter()
-        .map(|method| {
+        .flat_map(|method| {
             let config = BuildConfig { method, ..Default::default() };
-            let name = match method {
-                SplitMethod::Binned => format!("binned {}", 1u32 << config.bin_exponent),
-                _ => method_name(method).to_string(),
-            };
-            NamedConfig::new(name, config)
+            match method {
+                SplitMethod::Binned => {
+                    let (k, bins) = (config.bin_exponent, 1u32 << config.bin_exponent);
+                    let fixed = BuildConfig { max_bin_exponent: k, ..config };
+                    vec![
+                        NamedConfig::new(format!("binned {bins}"), config),
+                        NamedConfig::new(format!("binned {bins} fixed"), fixed),
+                    ]
+                }
+                _ => vec![NamedConfig::new(method_name(method), config)],
+            }
         })
         .collect()
 }
@@ -73,11 +81,13 @@ pub fn trade_configs(extra: Vec<NamedConfig>) -> Vec<NamedConfig> {
 const FIGURE5_BIN_EXPONENTS: std::ops::RangeInclusive<u32> = 1..=10;
 
 /// Figure 5's family: the binned builder (over triangle bounds, other fields at their defaults)
-/// with 2^1 to 2^10 bins, each with its number of bins.
+/// with 2^1 to 2^10 bins in every cell (no finer bins for big cells, as in the paper), each
+/// with its number of bins.
 pub fn bin_sweep() -> Result<Vec<(u32, NamedConfig)>, String> {
     Ok(FIGURE5_BIN_EXPONENTS
         .map(|k| {
-            let config = BuildConfig { method: SplitMethod::Binned, bin_exponent: k, ..Default::default() };
+            let config =
+                BuildConfig { method: SplitMethod::Binned, bin_exponent: k, max_bin_exponent: k, ..Default::default() };
             (1 << k, NamedConfig::new(format!("binned {}", 1 << k), config))
         })
         .collect())
@@ -187,7 +197,10 @@ mod tests {
     #[test]
     fn trade_lists_presets_then_every_method_and_figure5_sweeps_ten_bin_counts() {
         let names: Vec<String> = trade_configs(Vec::new()).into_iter().map(|c| c.name).collect();
-        assert_eq!(names, ["LOW", "MEDIUM", "HIGH", "median", "binned 32", "sweep", "sorted events"]);
+        assert_eq!(
+            names,
+            ["LOW", "MEDIUM", "HIGH", "median", "binned 32", "binned 32 fixed", "sweep", "sorted events"]
+        );
         let bins: Vec<u32> = bin_sweep().unwrap().into_iter().map(|(b, _)| b).collect();
         assert_eq!(bins, [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]);
     }

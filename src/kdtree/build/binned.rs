@@ -99,24 +99,49 @@ fn fast_max(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
 }
 
-/// Offers to `best` the candidates nearest to the `2^bin_exponent` bin boundaries of each
-/// axis of `cell`; cells with no more events than bins use the exact sweep.
+/// References per bin in the cells that get more than `2^bin_exponent` bins (see
+/// [`bin_count`]). Measured on sibenik (2026-12-13, `kdrt profile --builder`, counts of
+/// triangle tests per ray, which do not depend on timing): with 32 bins everywhere its primary
+/// rays test 105 triangles, 93 with exact counts everywhere, and 52 (the exact sweep's tree)
+/// once the cells of more than 16,384 references get 1,024 bins with exact counts; 256 bins
+/// there gave 82. Sponza and the bunny moved by less than 5%.
+pub const REFS_PER_BIN: usize = 16;
+
+/// The bins per axis for a cell of `n` references: `2^bin_exponent`, or in a big cell one per
+/// [`REFS_PER_BIN`] references (rounded up to a power of two) up to `2^max_bin_exponent`.
+///
+/// One split near the root shapes the whole tree, and there the best plane is often one that
+/// many triangles touch exactly (a wall, a floor, a row of columns): a bin boundary lands near
+/// it only when bins are fine, and its counts are right only when counted exactly. Binning
+/// costs the same per reference whatever the bin count; more bins cost more candidates to
+/// evaluate, a few per reference.
+pub fn bin_count(n: usize, bin_exponent: u32, max_bin_exponent: u32) -> usize {
+    let fine = n.div_ceil(REFS_PER_BIN).next_power_of_two();
+    let (base, most) = (1usize << bin_exponent, 1usize << max_bin_exponent.max(bin_exponent));
+    fine.clamp(base, most)
+}
+
+/// Offers to `best` the candidates nearest to the bin boundaries of each axis of `cell`
+/// ([`bin_count`] bins); cells with no more events than `2^bin_exponent` use the exact sweep.
 pub fn find_split(
     cell: &Aabb,
     boxes: &[Aabb],
-    bin_exponent: u32,
+    (bin_exponent, max_bin_exponent): (u32, u32),
     model: &CostModel,
     scratch: &mut BinScratch,
     best: &mut Best,
 ) {
-    let bin_count = 1usize << bin_exponent;
-    if 2 * boxes.len() <= bin_count {
+    if 2 * boxes.len() <= 1usize << bin_exponent {
         return sweep::find_split(cell, boxes, model, &mut scratch.events, best);
     }
     if !splittable(cell) {
         return;
     }
-    if boxes.len() > EXACT_COUNT_LIMIT {
+    let bin_count = bin_count(boxes.len(), bin_exponent, max_bin_exponent);
+    // Cells binned finer than `2^bin_exponent` are the big ones where a plane many triangles
+    // touch decides most: they always count exactly.
+    let refined = bin_count > 1usize << bin_exponent;
+    if boxes.len() > EXACT_COUNT_LIMIT && !refined {
         bin_all::<false>(cell, boxes, bin_count, &mut scratch.bins);
     } else {
         bin_all::<true>(cell, boxes, bin_count, &mut scratch.bins);
@@ -351,6 +376,16 @@ mod tests {
     }
 
     #[test]
+    fn big_cells_get_one_bin_per_sixteen_references_within_the_limits() {
+        assert_eq!(bin_count(100, 5, 12), 32, "a small cell keeps 2^k");
+        assert_eq!(bin_count(16_384, 5, 12), 1024);
+        assert_eq!(bin_count(16_385, 5, 12), 2048, "rounded up to a power of two");
+        assert_eq!(bin_count(75_000, 5, 12), 4096, "at most 2^max");
+        assert_eq!(bin_count(75_000, 5, 5), 32, "max = k: fixed bins");
+        assert_eq!(bin_count(75_000, 6, 2), 64, "max below k acts as k");
+    }
+
+    #[test]
     fn many_bins_come_close_to_the_exact_sweep() {
         let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
         let boxes = boxes();
@@ -361,7 +396,7 @@ mod tests {
         let mut previous = f32::INFINITY;
         for k in [2, 6, 10] {
             let mut binned = Best::new(boxes.len());
-            find_split(&cell, &boxes, k, &model, &mut BinScratch::default(), &mut binned);
+            find_split(&cell, &boxes, (k, k), &model, &mut BinScratch::default(), &mut binned);
             let cost = binned.cheapest.unwrap().cost;
             assert!(cost >= exact, "binning cannot beat the exact sweep");
             assert!(cost <= previous * 1.05, "k = {k}: {cost} after {previous}");

@@ -32,6 +32,10 @@ pub const DEFAULT_AREA_EXPONENT: f32 = 1.0;
 /// no effect on run time (section 3.3, Figure 5).
 pub const DEFAULT_BIN_EXPONENT: u32 = 5;
 
+/// Default [`BuildConfig::max_bin_exponent`]: big cells get up to 2^12 = 4096 bins (see
+/// `binned::bin_count` for the rule and what it was measured to buy).
+pub const DEFAULT_MAX_BIN_EXPONENT: u32 = 12;
+
 /// Smallest and largest bin exponent `k` (2 to 4096 bins).
 pub const BIN_EXPONENT_RANGE: std::ops::RangeInclusive<u32> = 1..=12;
 
@@ -116,9 +120,16 @@ pub struct BuildConfig {
     pub retract: bool,
     /// How split candidates are searched. Default [`SplitMethod::Sweep`].
     pub method: SplitMethod,
-    /// Bin exponent `k` of [`SplitMethod::Binned`]: `2^k` bins. Default
+    /// Bin exponent `k` of [`SplitMethod::Binned`]: `2^k` bins per axis. Default
     /// [`DEFAULT_BIN_EXPONENT`]; in [`BIN_EXPONENT_RANGE`].
     pub bin_exponent: u32,
+    /// Big cells get finer bins: a cell of `n` references is binned with one bin per 16
+    /// references, at least `2^bin_exponent` and at most `2^max_bin_exponent` per axis, and
+    /// cells binned finer than `2^bin_exponent` count exactly the triangles that touch each
+    /// candidate. A value at or below `bin_exponent` gives every cell `2^bin_exponent` bins
+    /// (the paper's form, and LOW's). Default [`DEFAULT_MAX_BIN_EXPONENT`]; in
+    /// [`BIN_EXPONENT_RANGE`].
+    pub max_bin_exponent: u32,
     /// Where candidates come from. Default [`Candidates::Bounds`].
     pub candidates: Candidates,
     /// Cells of at most this many triangles use perfect splits under [`Candidates::Hybrid`].
@@ -140,6 +151,7 @@ impl Default for BuildConfig {
             retract: false,
             method: SplitMethod::Sweep,
             bin_exponent: DEFAULT_BIN_EXPONENT,
+            max_bin_exponent: DEFAULT_MAX_BIN_EXPONENT,
             candidates: Candidates::Bounds,
             hybrid_threshold: DEFAULT_HYBRID_THRESHOLD,
         }
@@ -149,18 +161,26 @@ impl Default for BuildConfig {
 impl BuildConfig {
     /// The preset for `quality`; every other field keeps its [`Default`].
     ///
-    /// - `Low`: [`SplitMethod::Binned`] with 2^4 = 16 bins over triangle bounds
-    ///   ([`Candidates::Bounds`]): the fastest build.
-    /// - `Medium`: [`SplitMethod::Binned`] with 2^6 = 64 bins, over triangle bounds with
-    ///   perfect splits in cells of at most [`DEFAULT_HYBRID_THRESHOLD`] triangles
-    ///   ([`Candidates::Hybrid`]): nearly the best tree's SAH cost, for less build time.
+    /// - `Low`: [`SplitMethod::Binned`] with 2^4 = 16 bins in every cell (no finer bins for
+    ///   big cells) over triangle bounds ([`Candidates::Bounds`]): the fastest build.
+    /// - `Medium`: [`SplitMethod::Binned`] with 2^6 = 64 bins, finer in big cells (up to
+    ///   [`DEFAULT_MAX_BIN_EXPONENT`]), over triangle bounds with perfect splits in cells of at
+    ///   most [`DEFAULT_HYBRID_THRESHOLD`] triangles ([`Candidates::Hybrid`]): nearly the best
+    ///   tree, for less build time.
     /// - `High`: [`SplitMethod::SortedEvents`] (the exact sweep's tree, built in
     ///   `O(N log N)`) with perfect splits everywhere ([`Candidates::Perfect`]): the best tree.
     pub fn preset(quality: BuildQuality) -> Self {
         let base = BuildConfig::default();
         match quality {
             BuildQuality::Low => {
-                BuildConfig { method: SplitMethod::Binned, bin_exponent: 4, candidates: Candidates::Bounds, ..base }
+                let (bin_exponent, max_bin_exponent) = (4, 4);
+                BuildConfig {
+                    method: SplitMethod::Binned,
+                    bin_exponent,
+                    max_bin_exponent,
+                    candidates: Candidates::Bounds,
+                    ..base
+                }
             }
             BuildQuality::Medium => {
                 BuildConfig { method: SplitMethod::Binned, bin_exponent: 6, candidates: Candidates::Hybrid, ..base }
@@ -199,9 +219,12 @@ impl BuildConfig {
         if self.max_leaf_size == Some(0) {
             return refuse("max_leaf_size must be at least 1 (or unset)".to_string());
         }
+        let (lo, hi) = (BIN_EXPONENT_RANGE.start(), BIN_EXPONENT_RANGE.end());
         if !BIN_EXPONENT_RANGE.contains(&self.bin_exponent) {
-            let (lo, hi) = (BIN_EXPONENT_RANGE.start(), BIN_EXPONENT_RANGE.end());
             return refuse(format!("bin_exponent must be in [{lo}, {hi}], got {}", self.bin_exponent));
+        }
+        if !BIN_EXPONENT_RANGE.contains(&self.max_bin_exponent) {
+            return refuse(format!("max_bin_exponent must be in [{lo}, {hi}], got {}", self.max_bin_exponent));
         }
         Ok(())
     }
@@ -268,7 +291,7 @@ mod tests {
 
     #[test]
     fn invalid_fields_are_named() {
-        let cases: [(&str, BuildConfig); 7] = [
+        let cases: [(&str, BuildConfig); 8] = [
             (
                 "traversal_over_intersection",
                 BuildConfig { traversal_over_intersection: f32::NAN, ..Default::default() },
@@ -279,6 +302,7 @@ mod tests {
             ("min_cell_extent", BuildConfig { min_cell_extent: -1.0, ..Default::default() }),
             ("max_leaf_size", BuildConfig { max_leaf_size: Some(0), ..Default::default() }),
             ("bin_exponent", BuildConfig { bin_exponent: 13, ..Default::default() }),
+            ("max_bin_exponent", BuildConfig { max_bin_exponent: 0, ..Default::default() }),
         ];
         for (field, config) in cases {
             let error = config.validate().expect_err(field);

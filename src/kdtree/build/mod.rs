@@ -194,7 +194,7 @@ impl TopDown<'_, '_> {
             match context.config.method {
                 SplitMethod::Median => median::find_split(&cell, boxes, model, &mut best),
                 SplitMethod::Binned => {
-                    let k = context.config.bin_exponent;
+                    let k = (context.config.bin_exponent, context.config.max_bin_exponent);
                     binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
                 }
                 SplitMethod::Sweep | SplitMethod::SortedEvents => {

@@ -39,12 +39,46 @@ fn lanes_where<const W: usize>(f: impl Fn(usize) -> bool) -> u32 {
     bits
 }
 
+/// The per-lane arithmetic and comparisons of a packet's node step, over all `W` lanes at
+/// once: [`ScalarSteps`] lane by lane, or a SIMD implementation (`crate::simd`). Every
+/// implementation computes exactly what the single-ray kernel computes for each lane (IEEE
+/// subtraction and multiplication, ordered comparisons that are false for NaN), so the lanes
+/// make the same decisions bit for bit.
+pub trait PacketSteps<const W: usize>: Copy {
+    /// `(split - origin[i]) * inv[i]` for every lane.
+    fn planes(self, split: f32, origin: &[f32; W], inv: &[f32; W]) -> [f32; W];
+    /// Bit `i` set where `a[i] < b[i]`.
+    fn lt(self, a: &[f32; W], b: &[f32; W]) -> u32;
+    /// Bit `i` set where `a[i] <= b[i]`.
+    fn le(self, a: &[f32; W], b: &[f32; W]) -> u32;
+}
+
+/// [`PacketSteps`] one lane after another: for any target and any packet width.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScalarSteps;
+
+impl<const W: usize> PacketSteps<W> for ScalarSteps {
+    #[inline(always)]
+    fn planes(self, split: f32, origin: &[f32; W], inv: &[f32; W]) -> [f32; W] {
+        std::array::from_fn(|i| (split - origin[i]) * inv[i])
+    }
+    #[inline(always)]
+    fn lt(self, a: &[f32; W], b: &[f32; W]) -> u32 {
+        lanes_where::<W>(|i| a[i] < b[i])
+    }
+    #[inline(always)]
+    fn le(self, a: &[f32; W], b: &[f32; W]) -> u32 {
+        lanes_where::<W>(|i| a[i] <= b[i])
+    }
+}
+
 /// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
 /// through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front to back, as
 /// [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
-/// most 32.
+/// most 32. `steps` computes the lanes' plane distances and comparisons at each node.
 #[inline(always)]
-pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
+pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_HIT: bool>(
+    steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
     valid: u32,
@@ -77,8 +111,10 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
         if active != 0 && !node.is_leaf() {
             let (axis, split, child) = (node.axis(), node.split(), node.first_child());
             let (o, d) = (&origin[axis], &dir[axis]);
-            let t_plane: [f32; W] = std::array::from_fn(|i| (split - o[i]) * inv[axis][i]);
-            let below = active & lanes_where::<W>(|i| o[i] < split || (o[i] == split && d[i] <= 0.0));
+            let t_plane = steps.planes(split, o, &inv[axis]);
+            let splits = [split; W];
+            // `o < split || (o == split && d <= 0)`, as the single-ray kernel decides.
+            let below = active & (steps.lt(o, &splits) | (steps.le(o, &splits) & steps.le(d, &[0.0; W])));
             if below != 0 && below != active {
                 // Lanes disagree on the near child: finish the lanes below first, the others later.
                 stack.push(Entry { node: node_index as u32, lanes: active & !below, tmin, tmax });
@@ -86,8 +122,8 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
                 continue;
             }
             let (near, far) = if below != 0 { (child, child + 1) } else { (child + 1, child) };
-            let near_only = lanes_where::<W>(|i| t_plane[i] > tmax[i] || t_plane[i] <= 0.0);
-            let far_only = !near_only & lanes_where::<W>(|i| t_plane[i] < tmin[i]);
+            let near_only = steps.lt(&tmax, &t_plane) | steps.le(&t_plane, &[0.0; W]);
+            let far_only = !near_only & steps.lt(&t_plane, &tmin);
             let (to_near, to_far) = (active & !far_only, active & !near_only);
             if to_far == 0 {
                 (node_index, active) = (near, to_near);
@@ -120,7 +156,7 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
             let Some(entry) = stack.pop() else {
                 return found;
             };
-            let lanes = entry.lanes & !done & lanes_where::<W>(|i| entry.tmin[i] <= tfar[i]);
+            let lanes = entry.lanes & !done & steps.le(&entry.tmin, &tfar);
             if lanes != 0 {
                 (node_index, active, tmin, tmax) = (entry.node as usize, lanes, entry.tmin, entry.tmax);
                 break;

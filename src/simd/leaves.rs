@@ -5,6 +5,7 @@
 use super::kernel::LaneHit;
 use super::lanes::Lanes;
 use super::pack::{Group, LaneGroup, Packed, PackedGroups};
+use super::packet_steps::LaneSteps;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::{self, Leaves, traverse_packet};
 
@@ -93,6 +94,6 @@ pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_
 ) -> [Option<Hit>; P] {
     let mut leaves: [GroupLeaves<'_, L, Group<W>, W>; P] =
         std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
-    traverse_packet::<_, P, ANY_HIT>(&groups.tree, rays, valid, &mut leaves);
+    traverse_packet::<_, _, P, ANY_HIT>(LaneSteps::<L, W>(l), &groups.tree, rays, valid, &mut leaves);
     leaves.map(|lane| lane.hit)
 }

@@ -24,6 +24,7 @@ mod kernel;
 mod lanes;
 mod leaves;
 mod pack;
+mod packet_steps;
 #[cfg(test)]
 mod testing;
 mod watertight;

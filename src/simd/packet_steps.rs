@@ -1,0 +1,120 @@
+//! The packet kernel's per-lane arithmetic ([`PacketSteps`]) on the lanes of a packed path: a
+//! packet of `P` rays is `P / W` vectors of the path's `W` lanes.
+//!
+//! Lane by lane, a 16-ray packet spent about 500 instructions a node on these distances and
+//! masks (callgrind, sponza's primary rays in 4x4 tiles, AVX2), nearly as much as 16 single
+//! rays; in vectors a node step is a few dozen. The operations are the tokens' exact IEEE
+//! ones, so every lane still decides as the single-ray kernel does.
+
+use super::lanes::Lanes;
+use crate::kdtree::{PacketSteps, ScalarSteps};
+
+/// [`PacketSteps`] with the lanes `L` of width `W`; packets whose width is not a multiple of
+/// `W` (4 rays on the 8- and 16-lane paths, 8 on the 16-lane one) go lane by lane.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneSteps<L, const W: usize>(pub L);
+
+/// Lanes `c * W .. (c + 1) * W` of `a`.
+#[inline(always)]
+fn chunk<const W: usize, const P: usize>(a: &[f32; P], c: usize) -> &[f32; W] {
+    a[c * W..(c + 1) * W].try_into().expect("the packet is whole vectors")
+}
+
+impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
+    /// The lane bits of `compare` over the vectors of `a` and `b`.
+    #[inline(always)]
+    fn compare<const P: usize>(self, a: &[f32; P], b: &[f32; P], compare: impl Fn(L, L::F, L::F) -> L::M) -> u32 {
+        let l = self.0;
+        (0..P / W).fold(0, |bits, c| {
+            let m = compare(l, l.load(chunk(a, c)), l.load(chunk(b, c)));
+            bits | (l.bits(m) << (c * W))
+        })
+    }
+}
+
+impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L, W> {
+    #[inline(always)]
+    fn planes(self, split: f32, origin: &[f32; P], inv: &[f32; P]) -> [f32; P] {
+        if !P.is_multiple_of(W) {
+            return ScalarSteps.planes(split, origin, inv);
+        }
+        let l = self.0;
+        let mut t = [0.0; P];
+        for c in 0..P / W {
+            let lanes = l.mul(l.sub(l.splat(split), l.load(chunk(origin, c))), l.load(chunk(inv, c)));
+            t[c * W..(c + 1) * W].copy_from_slice(&l.store(lanes));
+        }
+        t
+    }
+
+    #[inline(always)]
+    fn lt(self, a: &[f32; P], b: &[f32; P]) -> u32 {
+        if !P.is_multiple_of(W) {
+            return ScalarSteps.lt(a, b);
+        }
+        self.compare(a, b, |l, x, y| l.lt(x, y))
+    }
+
+    #[inline(always)]
+    fn le(self, a: &[f32; P], b: &[f32; P]) -> u32 {
+        if !P.is_multiple_of(W) {
+            return ScalarSteps.le(a, b);
+        }
+        self.compare(a, b, |l, x, y| l.le(x, y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simd::Portable;
+
+    /// Values where rounding, signed zeros, infinities and NaN could make a vector compare or
+    /// a vector product differ from the scalar one.
+    const SPECIALS: [f32; 8] = [0.0, -0.0, 1.0, -3.5, 1e-30, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+
+    /// Packets of `P` lanes drawn from [`SPECIALS`] and a few ordinary numbers.
+    fn packets<const P: usize>() -> Vec<[f32; P]> {
+        (0..64usize).map(|k| std::array::from_fn(|i| SPECIALS[(k * 7 + i * 3) % 8] * (1.0 + (k % 5) as f32))).collect()
+    }
+
+    /// `steps` gives the same plane distances (bit for bit) and masks as [`ScalarSteps`].
+    fn agrees_with_scalar<S: PacketSteps<P>, const P: usize>(steps: S) {
+        let all = packets::<P>();
+        for (k, a) in all.iter().enumerate() {
+            let b = &all[(k + 11) % all.len()];
+            for split in SPECIALS {
+                let (want, got) = (ScalarSteps.planes(split, a, b), steps.planes(split, a, b));
+                assert_eq!(want.map(f32::to_bits), got.map(f32::to_bits), "planes at {split}: {a:?} {b:?}");
+            }
+            assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
+            assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
+        }
+    }
+
+    /// Every packet width on the lanes `l` of width `W`.
+    fn every_width<L: Lanes<W>, const W: usize>(l: L) {
+        agrees_with_scalar::<_, 4>(LaneSteps::<L, W>(l));
+        agrees_with_scalar::<_, 8>(LaneSteps::<L, W>(l));
+        agrees_with_scalar::<_, 16>(LaneSteps::<L, W>(l));
+    }
+
+    #[test]
+    fn every_path_steps_packets_as_the_scalar_lanes_do() {
+        every_width::<_, 4>(Portable);
+        every_width::<_, 8>(Portable);
+        #[cfg(target_arch = "x86_64")]
+        {
+            use crate::simd::{Avx2, Avx512, Sse42};
+            if let Some(l) = Sse42::detect() {
+                every_width::<_, 4>(l);
+            }
+            if let Some(l) = Avx2::detect() {
+                every_width::<_, 8>(l);
+            }
+            if let Some(l) = Avx512::detect() {
+                every_width::<_, 16>(l);
+            }
+        }
+    }
+}

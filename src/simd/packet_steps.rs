@@ -7,59 +7,62 @@
 //! ones, so every lane still decides as the single-ray kernel does.
 
 use super::lanes::Lanes;
-use crate::kdtree::{PacketSteps, ScalarSteps};
+use crate::kdtree::PacketSteps;
 
-/// [`PacketSteps`] with the lanes `L` of width `W`; packets whose width is not a multiple of
-/// `W` (4 rays on the 8- and 16-lane paths, 8 on the 16-lane one) go lane by lane.
+/// [`PacketSteps`] with the lanes `L` of width `W`: a packet wider than `W` as whole vectors,
+/// a narrower one (4 rays on the 8- and 16-lane paths, 8 on the 16-lane one) in the first
+/// lanes of one vector, the others zero and their bits dropped.
 #[derive(Clone, Copy, Debug)]
 pub struct LaneSteps<L, const W: usize>(pub L);
 
-/// Lanes `c * W .. (c + 1) * W` of `a`.
+/// Vector `c` of `a`: lanes `c * W .. (c + 1) * W`, or for a packet narrower than `W` its
+/// lanes followed by zeros.
 #[inline(always)]
-fn chunk<const W: usize, const P: usize>(a: &[f32; P], c: usize) -> &[f32; W] {
-    a[c * W..(c + 1) * W].try_into().expect("the packet is whole vectors")
+fn vector<const W: usize, const P: usize>(a: &[f32; P], c: usize) -> [f32; W] {
+    let mut lanes = [0.0; W];
+    let (start, count) = (c * W, W.min(P));
+    lanes[..count].copy_from_slice(&a[start..start + count]);
+    lanes
 }
 
 impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
+    /// Vectors a packet of `P` lanes takes.
+    const fn vectors<const P: usize>() -> usize {
+        P.div_ceil(W)
+    }
+
     /// The lane bits of `compare` over the vectors of `a` and `b`.
     #[inline(always)]
     fn compare<const P: usize>(self, a: &[f32; P], b: &[f32; P], compare: impl Fn(L, L::F, L::F) -> L::M) -> u32 {
         let l = self.0;
-        (0..P / W).fold(0, |bits, c| {
-            let m = compare(l, l.load(chunk(a, c)), l.load(chunk(b, c)));
+        let bits = (0..Self::vectors::<P>()).fold(0, |bits, c| {
+            let m = compare(l, l.load(&vector(a, c)), l.load(&vector(b, c)));
             bits | (l.bits(m) << (c * W))
-        })
+        });
+        if P < 32 { bits & ((1 << P) - 1) } else { bits }
     }
 }
 
 impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L, W> {
     #[inline(always)]
     fn planes(self, split: f32, origin: &[f32; P], inv: &[f32; P]) -> [f32; P] {
-        if !P.is_multiple_of(W) {
-            return ScalarSteps.planes(split, origin, inv);
-        }
         let l = self.0;
         let mut t = [0.0; P];
-        for c in 0..P / W {
-            let lanes = l.mul(l.sub(l.splat(split), l.load(chunk(origin, c))), l.load(chunk(inv, c)));
-            t[c * W..(c + 1) * W].copy_from_slice(&l.store(lanes));
+        for c in 0..Self::vectors::<P>() {
+            let lanes = l.mul(l.sub(l.splat(split), l.load(&vector(origin, c))), l.load(&vector(inv, c)));
+            let (start, count) = (c * W, W.min(P));
+            t[start..start + count].copy_from_slice(&l.store(lanes)[..count]);
         }
         t
     }
 
     #[inline(always)]
     fn lt(self, a: &[f32; P], b: &[f32; P]) -> u32 {
-        if !P.is_multiple_of(W) {
-            return ScalarSteps.lt(a, b);
-        }
         self.compare(a, b, |l, x, y| l.lt(x, y))
     }
 
     #[inline(always)]
     fn le(self, a: &[f32; P], b: &[f32; P]) -> u32 {
-        if !P.is_multiple_of(W) {
-            return ScalarSteps.le(a, b);
-        }
         self.compare(a, b, |l, x, y| l.le(x, y))
     }
 }
@@ -67,6 +70,7 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kdtree::ScalarSteps;
     use crate::simd::Portable;
 
     /// Values where rounding, signed zeros, infinities and NaN could make a vector compare or

@@ -25,7 +25,7 @@ pub trait Leaves {
 
 /// [`crate::geometry::Aabb::clip`] with each slab's entry widened by [`WIDEN_DOWN`] and exit by
 /// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by rounding.
-fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
+pub(super) fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
     let t0 = (bounds.min - origin) * inv_dir;
     let t1 = (bounds.max - origin) * inv_dir;
     let (mut lo, mut hi) = (tmin * WIDEN_DOWN, tmax * WIDEN_UP);
@@ -54,9 +54,9 @@ const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.
 /// [`WIDEN_UP`]: `1 -/+ 2 gamma(3)` (Ize, "Robust BVH Ray Traversal", JCGT 2013) bounds the
 /// error of both the plane distance and the interval end it is compared with; twice that also
 /// covers the rounding of the multiplication itself.
-const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
+pub(super) const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
 /// See [`WIDEN_DOWN`].
-const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
+pub(super) const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
 
 /// Traces `ray` through `tree`, calling `leaves` for each leaf it meets front to back.
 /// Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must pass

@@ -160,19 +160,23 @@ impl CommittedScene {
         (0..P).fold(0, |bits, i| bits | (u32::from(found[i].is_some()) << i))
     }
 
-    /// The packet form of [`Self::trace`]: together on the packed paths, else lane by lane (the
-    /// scalar and robust paths have no packet kernel).
+    /// The packet form of [`Self::trace`]: together on the packed paths (in both modes), else
+    /// lane by lane (the scalar path has no packet kernel).
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
-        match &self.packed {
-            Some(packed) if !self.robust => {
-                let found = packed.trace_packet::<P, ANY_HIT>(rays, valid);
-                std::array::from_fn(|i| {
-                    if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
-                })
-            }
-            _ => std::array::from_fn(|i| if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }),
-        }
+        let found =
+            match (&self.packed, &self.packed_robust) {
+                (Some(packed), _) if !self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+                (_, Some(packed)) if self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+                _ => {
+                    return std::array::from_fn(|i| {
+                        if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }
+                    });
+                }
+            };
+        std::array::from_fn(|i| {
+            if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
+        })
     }
 
     /// Runs the traversal kernel with this scene's leaf test, then tests the outliers (in

@@ -9,7 +9,7 @@
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable};
 use super::leaves::{Traced, trace_packet_with, trace_with};
-use super::pack::{Group, LaneGroup, Packed};
+use super::pack::{LaneGroup, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
@@ -39,17 +39,17 @@ impl<G: Traced<W>, const W: usize, const ANY_HIT: bool> Query<W> for Trace<'_, G
 }
 
 /// The query of the lanes `valid` of a packet of `P` rays ([`trace_packet_with`]).
-struct TracePacket<'a, const W: usize, const P: usize, const ANY_HIT: bool> {
-    groups: &'a Packed<Group<W>>,
+struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
+    groups: &'a Packed<G>,
     rays: &'a [Ray; P],
     valid: u32,
 }
 
-impl<const W: usize, const P: usize, const ANY_HIT: bool> Query<W> for TracePacket<'_, W, P, ANY_HIT> {
+impl<G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool> Query<W> for TracePacket<'_, G, P, ANY_HIT> {
     type Output = [Option<Hit>; P];
     #[inline(always)]
     fn run<L: Lanes<W>>(self, lanes: L) -> [Option<Hit>; P] {
-        trace_packet_with::<_, W, P, ANY_HIT>(lanes, self.groups, self.rays, self.valid)
+        trace_packet_with::<_, G, W, P, ANY_HIT>(lanes, self.groups, self.rays, self.valid)
     }
 }
 
@@ -158,9 +158,7 @@ impl<G4: Traced<4>, G8: Traced<8>, G16: Traced<16>> PackedPaths<G4, G8, G16> {
     pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         dispatch!(&self.kernel, |p| Trace::<_, ANY_HIT> { packed: p, ray })
     }
-}
 
-impl PackedPaths<Group<4>, Group<8>, Group<16>> {
     /// Traces the lanes `valid` of a packet of `P` valid rays (at most 32) through the packed
     /// tree together; the hit of each lane, exactly as [`PackedPaths::trace`] finds it.
     #[inline]

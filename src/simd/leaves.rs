@@ -4,7 +4,7 @@
 
 use super::kernel::LaneHit;
 use super::lanes::Lanes;
-use super::pack::{Group, LaneGroup, Packed, PackedGroups};
+use super::pack::{LaneGroup, Packed};
 use super::packet_steps::LaneSteps;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::{self, Leaves, traverse_packet};
@@ -84,16 +84,21 @@ pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool
 }
 
 /// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
+/// together ([`traverse_packet`], conservative for the robust layout), each lane's leaves
+/// tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
-pub fn trace_packet_with<L: Lanes<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
+pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
     l: L,
-    groups: &PackedGroups<W>,
+    groups: &Packed<G>,
     rays: &[Ray; P],
     valid: u32,
 ) -> [Option<Hit>; P] {
-    let mut leaves: [GroupLeaves<'_, L, Group<W>, W>; P] =
-        std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
-    traverse_packet::<_, _, P, ANY_HIT>(LaneSteps::<L, W>(l), &groups.tree, rays, valid, &mut leaves);
+    let mut leaves: [GroupLeaves<'_, L, G, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
+    let steps = LaneSteps::<L, W>(l);
+    if G::ROBUST {
+        traverse_packet::<_, _, P, ANY_HIT, true>(steps, &groups.tree, rays, valid, &mut leaves);
+    } else {
+        traverse_packet::<_, _, P, ANY_HIT, false>(steps, &groups.tree, rays, valid, &mut leaves);
+    }
     leaves.map(|lane| lane.hit)
 }

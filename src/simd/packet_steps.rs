@@ -65,6 +65,18 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     fn le(self, a: &[f32; P], b: &[f32; P]) -> u32 {
         self.compare(a, b, |l, x, y| l.le(x, y))
     }
+
+    #[inline(always)]
+    fn scale(self, a: &[f32; P], factor: f32) -> [f32; P] {
+        let l = self.0;
+        let mut scaled = [0.0; P];
+        for c in 0..Self::vectors::<P>() {
+            let lanes = l.mul(l.load(&vector(a, c)), l.splat(factor));
+            let (start, count) = (c * W, W.min(P));
+            scaled[start..start + count].copy_from_slice(&l.store(lanes)[..count]);
+        }
+        scaled
+    }
 }
 
 #[cfg(test)]
@@ -93,6 +105,10 @@ mod tests {
             }
             assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
             assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
+            for factor in [1.0 - 1e-6, 1.0 + 1e-6, -2.0] {
+                let (want, got) = (ScalarSteps.scale(a, factor), steps.scale(a, factor));
+                assert_eq!(want.map(f32::to_bits), got.map(f32::to_bits), "scale by {factor}: {a:?}");
+            }
         }
     }
 

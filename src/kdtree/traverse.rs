@@ -23,20 +23,13 @@ pub trait Leaves {
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool;
 }
 
-/// [`crate::geometry::Aabb::clip`] with each slab's entry widened by [`WIDEN_DOWN`] and exit by
-/// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by rounding.
-fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
-    let t0 = (bounds.min - origin) * inv_dir;
-    let t1 = (bounds.max - origin) * inv_dir;
-    let (mut lo, mut hi) = (tmin * WIDEN_DOWN, tmax * WIDEN_UP);
-    for axis in 0..3 {
-        let (a, b) = (t0[axis], t1[axis]);
-        if a.is_nan() || b.is_nan() {
-            continue;
-        }
-        lo = lo.max(a.min(b) * WIDEN_DOWN);
-        hi = hi.min(a.max(b) * WIDEN_UP);
-    }
+/// [`crate::geometry::Aabb::clip`] with the entry widened by [`WIDEN_DOWN`] and the exit by
+/// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by
+/// rounding. (Widening the interval's ends is widening every slab's: the products are monotone.)
+#[inline(always)]
+pub(super) fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
+    let (near, far) = bounds.slabs(origin, inv_dir);
+    let (lo, hi) = (tmin.max(near) * WIDEN_DOWN, tmax.min(far) * WIDEN_UP);
     (lo <= hi).then_some((lo, hi))
 }
 
@@ -54,16 +47,23 @@ const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.
 /// [`WIDEN_UP`]: `1 -/+ 2 gamma(3)` (Ize, "Robust BVH Ray Traversal", JCGT 2013) bounds the
 /// error of both the plane distance and the interval end it is compared with; twice that also
 /// covers the rounding of the multiplication itself.
-const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
+pub(super) const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
 /// See [`WIDEN_DOWN`].
-const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
+pub(super) const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
+/// A new interval end made from a plane distance is widened twice, once for its own error and
+/// once for the raw plane distances it will be compared with (see [`traverse_with`]).
+pub(super) const WIDEN_DOWN_TWICE: f32 = WIDEN_DOWN * WIDEN_DOWN;
+/// See [`WIDEN_DOWN_TWICE`].
+pub(super) const WIDEN_UP_TWICE: f32 = WIDEN_UP * WIDEN_UP;
 
 /// Traces `ray` through `tree`, calling `leaves` for each leaf it meets front to back.
 /// Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must pass
-/// a valid ray (see [`Ray::is_valid`]). The default, fast form of [`traverse_with`].
+/// a valid ray (see [`Ray::is_valid`]). [`traverse_with`] with its conservative intervals,
+/// which the default mode needs too: without them rays aimed at vertices lying in split planes
+/// escape closed meshes (865 of 250,000 on the subdivided cube with the watertight leaf test).
 #[inline(always)]
 pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves: &mut L) -> bool {
-    traverse_with::<L, ANY_HIT, false>(tree, ray, leaves)
+    traverse_with::<L, ANY_HIT, true>(tree, ray, leaves)
 }
 
 /// The kernel. With `ROBUST` (the scene flag `KDRT_SCENE_FLAG_ROBUST`), every distance is
@@ -86,9 +86,10 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
     } else {
         tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
     };
-    let Some((mut tmin, mut tmax)) = clipped else {
+    let Some((lo, hi)) = clipped else {
         return false;
     };
+    let (mut tmin, mut tmax) = if ROBUST { (lo * WIDEN_DOWN, hi * WIDEN_UP) } else { (lo, hi) };
     let origin = ray.origin.to_array();
     let dir = ray.direction.to_array();
     let inv = inv_dir.to_array();
@@ -107,13 +108,13 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
             let below_first = origin[axis] < split || (origin[axis] == split && dir[axis] <= 0.0);
             let child = node.first_child();
             let (near, far) = if below_first { (child, child + 1) } else { (child + 1, child) };
-            let (t_enter, t_exit) =
-                if ROBUST { (t_plane * WIDEN_DOWN, t_plane * WIDEN_UP) } else { (t_plane, t_plane) };
-            if t_enter > tmax || t_plane <= 0.0 {
+            if t_plane > tmax || t_plane <= 0.0 {
                 node = nodes[near];
-            } else if t_exit < tmin {
+            } else if t_plane < tmin {
                 node = nodes[far];
             } else {
+                let (t_enter, t_exit) =
+                    if ROBUST { (t_plane * WIDEN_DOWN_TWICE, t_plane * WIDEN_UP_TWICE) } else { (t_plane, t_plane) };
                 // A ray lying in the plane (origin on it, direction parallel) gives a NaN
                 // t_plane; min/max then keep the whole interval for both children.
                 stack.push(StackEntry { node: far as u32, tmin: t_enter.max(tmin), tmax });

@@ -12,7 +12,7 @@
 //! processed later, so diverging lanes continue correctly.
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY};
+use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE, clip_widened};
 use crate::geometry::Ray;
 use arrayvec::ArrayVec;
 use glam::Vec3;
@@ -60,8 +60,8 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
     let mut active = 0u32;
     for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
         let inv_dir = Vec3::ONE / ray.direction;
-        let Some((t0, t1)) = tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar) else { continue };
-        (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
+        let Some((t0, t1)) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar) else { continue };
+        (tmin[i], tmax[i], tfar[i]) = (t0 * WIDEN_DOWN, t1 * WIDEN_UP, ray.tfar);
         for axis in 0..3 {
             (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);
         }
@@ -98,8 +98,8 @@ pub fn traverse_packet<L: Leaves, const W: usize, const ANY_HIT: bool>(
                 // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
                 let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
                 for i in (0..W).filter(|&i| to_near & to_far & (1 << i) != 0) {
-                    entry.tmin[i] = t_plane[i].max(tmin[i]);
-                    tmax[i] = t_plane[i].min(tmax[i]);
+                    entry.tmin[i] = (t_plane[i] * WIDEN_DOWN_TWICE).max(tmin[i]);
+                    tmax[i] = (t_plane[i] * WIDEN_UP_TWICE).min(tmax[i]);
                 }
                 stack.push(entry);
                 (node_index, active) = (near, to_near);

@@ -185,7 +185,7 @@ impl CommittedScene {
         } else if let Some(packed) = &self.packed {
             packed.trace::<ANY_HIT>(ray)
         } else {
-            let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
+            let mut leaves = TriangleLeaves::new(&self.triangles, ray);
             kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
             leaves.hit
         };

@@ -14,7 +14,8 @@
 //! matches nothing (`cargo bench --bench build -- summary-only`) leaves only the summary.
 //!
 //! Run with `cargo bench --bench build`. For profiling, `KDRT_BUILD_ONCE=dragon:LOW` (any scene
-//! and quality) builds that kd-tree once, prints its figures and exits, e.g.
+//! and quality) builds that kd-tree once, prints its figures and exits (`dragon:LOW:commit`
+//! makes a whole `Scene::commit` instead, toggle `kdrt::scene::Scene::commit`), e.g.
 //! `KDRT_BUILD_ONCE=sibenik:LOW valgrind --tool=callgrind --toggle-collect='kdrt::kdtree::build::build'
 //! target/release/deps/build-HASH` counts the instructions of the build alone.
 
@@ -151,8 +152,10 @@ fn summary_rows(input: &SceneInput, table: &mut String) {
     }
 }
 
-/// Builds the tree `spec` (`SCENE:QUALITY`) names once and prints its figures.
+/// Builds the tree `spec` (`SCENE:QUALITY`, or `SCENE:QUALITY:commit` for a whole commit)
+/// names once and prints its figures.
 fn build_once(spec: &str) {
+    let (spec, commit) = spec.strip_suffix(":commit").map_or((spec, false), |s| (s, true));
     let (name, label) = spec.split_once(':').unwrap_or((spec, "LOW"));
     let (_, quality, _) = QUALITIES
         .into_iter()
@@ -160,6 +163,15 @@ fn build_once(spec: &str) {
         .unwrap_or_else(|| panic!("{ONCE_VARIABLE}: no quality {label}"));
     let input = SceneInput::load(name);
     let config = BuildConfig::preset(quality);
+    if commit {
+        let start = Instant::now();
+        let stats = input.commit(&config).stats();
+        let time = start.elapsed();
+        let (ms, rate) = (time.as_secs_f64() * 1e3, mtris(input.triangles.len(), time));
+        let (nodes, refs, sah) = (stats.nodes, stats.references, stats.sah_cost);
+        println!("{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), {nodes} nodes, {refs} references, SAH cost {sah:.2}");
+        return;
+    }
     let start = Instant::now();
     let tree = input.tree(&config);
     let time = start.elapsed();

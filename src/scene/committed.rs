@@ -1,12 +1,12 @@
 //! A committed scene: the kd-tree and its leaf triangles, immutable and shareable across
 //! threads. Queries are `&self` and take no lock.
 
-use super::leaf::{LeafTriangle, TriangleLeaves};
+use super::leaf::{LeafSource, LeafTriangle, TriangleLeaves};
 use super::outliers::Outliers;
 use super::watertight_leaves::WatertightLeaves;
 use super::{SceneGeometry, range};
 use crate::Error;
-use crate::geometry::{Aabb, Hit, PreparedTriangle, Ray};
+use crate::geometry::{Aabb, Hit, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
 use crate::simd::{Isa, PackedLeaves, PackedWatertightLeaves};
 use glam::Vec3;
@@ -65,14 +65,18 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<[Vec3; 3]
 }
 
 impl CommittedScene {
-    /// Builds the tree over the given `(geomID, geometry)` pairs; `robust` selects robust mode,
-    /// which a scene beyond the default test's range gets anyway (see [`range`]).
+    /// Builds the tree over the given `(geomID, geometry)` pairs and packs its leaves for
+    /// `isa` (nothing for [`Isa::Scalar`]; in robust mode, with the exact vertices for the
+    /// watertight test); `robust` selects robust mode, which a scene beyond the default test's
+    /// range gets anyway (see [`range`]). An invalid-argument error when this CPU lacks `isa`.
     pub(super) fn build<'a>(
         geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>,
         config: &BuildConfig,
         robust: bool,
+        isa: Isa,
     ) -> Result<Self, Error> {
         let start = Instant::now();
+        let isa = isa.checked()?;
         let mut vertices = Vec::new();
         let mut ids = Vec::new();
         for (geom_id, geometry) in geometries {
@@ -93,17 +97,22 @@ impl CommittedScene {
         };
         let tree = kdtree::build(&vertices, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
-        let triangles: Vec<LeafTriangle> = tree
-            .refs
-            .iter()
-            .map(|&r| {
-                let [p0, p1, p2] = vertices[r as usize];
-                let (geom_id, prim_id, mask) = ids[r as usize];
-                LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id, prim_id, mask }
-            })
-            .collect();
+        let source = LeafSource { refs: &tree.refs, vertices: &vertices, ids: &ids };
+        // The default packed paths build their groups straight from the vertices and IDs; the
+        // scalar path and robust mode read (or pack from) one leaf triangle per reference.
+        let packed = if robust { None } else { PackedLeaves::new(isa, &tree, source)? };
+        let triangles: Vec<LeafTriangle> =
+            if packed.is_some() { Vec::new() } else { (0..tree.refs.len()).map(|i| source.triangle(i)).collect() };
         let robust_vertices: Vec<[Vec3; 3]> =
             if robust { tree.refs.iter().map(|&r| vertices[r as usize]).collect() } else { Vec::new() };
+        let packed_robust =
+            if robust { PackedWatertightLeaves::new(isa, &tree, (&triangles, &robust_vertices))? } else { None };
+        let (triangles, robust_vertices) = if packed_robust.is_some() {
+            // The groups hold all a query reads: the unpacked copies would only take memory.
+            (Vec::new(), Vec::new())
+        } else {
+            (triangles, robust_vertices)
+        };
         let stats = SceneStats {
             triangles: vertices.len() + outliers.len(),
             nodes: tree.nodes.len(),
@@ -113,20 +122,16 @@ impl CommittedScene {
             bytes: tree.bytes()
                 + std::mem::size_of_val(triangles.as_slice())
                 + std::mem::size_of_val(robust_vertices.as_slice())
+                + packed.as_ref().map_or(0, PackedLeaves::bytes)
+                + packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes)
                 + outliers.bytes(),
-            build_seconds: start.elapsed().as_secs_f64(),
+            build_seconds: 0.0,
             sah_cost: tree.sah_cost(config),
         };
-        Ok(CommittedScene {
-            tree,
-            triangles,
-            stats,
-            robust,
-            robust_vertices,
-            packed: None,
-            packed_robust: None,
-            outliers,
-        })
+        let mut scene =
+            CommittedScene { tree, triangles, stats, robust, robust_vertices, packed, packed_robust, outliers };
+        scene.stats.build_seconds = start.elapsed().as_secs_f64();
+        Ok(scene)
     }
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
@@ -206,30 +211,6 @@ impl CommittedScene {
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
         kdtree::traverse_with::<_, ANY_HIT, true>(&self.tree, ray, &mut leaves);
         leaves.hit
-    }
-
-    /// Packs the leaves for `isa` (nothing for [`Isa::Scalar`]; in robust mode, with the exact
-    /// vertices for the watertight test), adding the time and bytes to the stats. An
-    /// invalid-argument error when this CPU lacks `isa`.
-    pub(super) fn with_isa(mut self, isa: Isa) -> Result<Self, Error> {
-        let start = Instant::now();
-        let isa = isa.checked()?;
-        if self.robust {
-            self.packed_robust =
-                PackedWatertightLeaves::new(isa, &self.tree, (&self.triangles, &self.robust_vertices))?;
-        } else {
-            self.packed = PackedLeaves::new(isa, &self.tree, &self.triangles)?;
-        }
-        if self.packed.is_some() || self.packed_robust.is_some() {
-            // The groups hold all a query reads: the unpacked copies would only take memory.
-            self.stats.bytes -= std::mem::size_of_val(self.triangles.as_slice())
-                + std::mem::size_of_val(self.robust_vertices.as_slice());
-            (self.triangles, self.robust_vertices) = (Vec::new(), Vec::new());
-        }
-        self.stats.bytes += self.packed.as_ref().map_or(0, PackedLeaves::bytes)
-            + self.packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes);
-        self.stats.build_seconds += start.elapsed().as_secs_f64();
-        Ok(self)
     }
 
     /// The leaf-test path queries take: the one committed with (see [`super::Scene::set_isa`]),

@@ -9,7 +9,7 @@ mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use leaf::{LeafTriangle, TriangleLeaves};
+pub use leaf::{LeafSource, LeafTriangle, TriangleLeaves};
 pub use watertight_leaves::WatertightLeaves;
 
 use crate::kdtree::{BuildConfig, BuildQuality};
@@ -149,6 +149,6 @@ impl Scene {
     /// index out of range or a vertex that is NaN or infinite are left out.
     pub fn commit(&self) -> Result<CommittedScene, Error> {
         let geometries = self.geometries().filter(|(_, g)| g.enabled);
-        CommittedScene::build(geometries, &self.config, self.robust)?.with_isa(self.isa())
+        CommittedScene::build(geometries, &self.config, self.robust, self.isa())
     }
 }

@@ -15,7 +15,7 @@
 use super::kernel::LaneHit;
 use crate::geometry::Hit;
 use crate::kdtree::{KdTree, Node};
-use crate::scene::LeafTriangle;
+use crate::scene::{LeafSource, LeafTriangle};
 use glam::Vec3;
 use std::ops::Range;
 
@@ -56,9 +56,15 @@ impl<const W: usize> Group<W> {
 
     /// Packs up to `W` triangles; the lanes after them are padding.
     pub fn pack(triangles: &[LeafTriangle]) -> Group<W> {
+        Group::from_lanes(triangles.iter().copied())
+    }
+
+    /// Packs the up to `W` triangles of `triangles`; the lanes after them are padding.
+    #[inline(always)]
+    pub fn from_lanes(triangles: impl ExactSizeIterator<Item = LeafTriangle>) -> Group<W> {
         assert!(triangles.len() <= W, "a group holds at most {W} triangles");
         let mut group = Group::EMPTY;
-        for (lane, tri) in triangles.iter().enumerate() {
+        for (lane, tri) in triangles.enumerate() {
             let t = &tri.triangle;
             let ng = t.normal();
             for axis in 0..3 {
@@ -101,11 +107,11 @@ pub fn lane_hit<const W: usize>(h: LaneHit, ng: &[[f32; W]; 3], geom_id: &[u32; 
 
 impl<const W: usize> LaneGroup for Group<W> {
     const WIDTH: usize = W;
-    type Source<'a> = &'a [LeafTriangle];
+    type Source<'a> = LeafSource<'a>;
 
     #[inline]
-    fn pack(triangles: &[LeafTriangle], refs: Range<usize>) -> Group<W> {
-        Group::pack(&triangles[refs])
+    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
+        Group::from_lanes(refs.map(|i| source.triangle(i)))
     }
 
     #[inline(always)]
@@ -150,7 +156,10 @@ impl<G: LaneGroup> Packed<G> {
 /// runs of at most `width` (`pack` makes a group of one run), and each leaf pointed at its
 /// first group (its count is still the number of triangles). The copy has no references.
 fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>) -> G) -> (KdTree, Vec<G>) {
-    let mut groups = Vec::new();
+    // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted in
+    // about twice.
+    let count = tree.nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
+    let mut groups = Vec::with_capacity(count);
     let nodes = tree
         .nodes
         .iter()

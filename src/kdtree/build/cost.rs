@@ -101,7 +101,9 @@ impl KdTree {
         let root_area = self.bounds.surface_area_f64();
         let fraction = |cell: &Aabb| -> f64 {
             if root_area > 0.0 && root_area.is_finite() {
-                (cell.surface_area_f64() / root_area).powf(config.area_exponent as f64)
+                let ratio = cell.surface_area_f64() / root_area;
+                // `x^1` is `x` exactly, without `powf`'s hundred-odd instructions a node.
+                if config.area_exponent == 1.0 { ratio } else { ratio.powf(config.area_exponent as f64) }
             } else {
                 1.0
             }

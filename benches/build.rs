@@ -163,20 +163,25 @@ fn build_once(spec: &str) {
         .unwrap_or_else(|| panic!("{ONCE_VARIABLE}: no quality {label}"));
     let input = SceneInput::load(name);
     let config = BuildConfig::preset(quality);
+    let on_cpu = on_cpu_ms();
     if commit {
         let start = Instant::now();
         let stats = input.commit(&config).stats();
         let time = start.elapsed();
+        let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
         let (ms, rate) = (time.as_secs_f64() * 1e3, mtris(input.triangles.len(), time));
         let (nodes, refs, sah) = (stats.nodes, stats.references, stats.sah_cost);
-        println!("{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), {nodes} nodes, {refs} references, SAH cost {sah:.2}");
+        println!(
+            "{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), on CPU {cpu:.1} ms, {nodes} nodes, {refs} references, SAH cost {sah:.2}"
+        );
         return;
     }
     let start = Instant::now();
     let tree = input.tree(&config);
     let time = start.elapsed();
+    let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
     println!(
-        "{name} {label}: {:.1} ms ({:.2} Mtris/s), {} nodes, {} references, depth {}, SAH cost {:.2}",
+        "{name} {label}: {:.1} ms ({:.2} Mtris/s), on CPU {cpu:.1} ms, {} nodes, {} references, depth {}, SAH cost {:.2}",
         time.as_secs_f64() * 1e3,
         mtris(input.triangles.len(), time),
         tree.nodes.len(),
@@ -184,6 +189,14 @@ fn build_once(spec: &str) {
         tree.depth,
         tree.sah_cost(&config)
     );
+}
+
+/// Milliseconds this thread has run on a CPU (Linux's `/proc/thread-self/schedstat`; `None`
+/// elsewhere): on a machine shared with other work, a steadier clock than the wall's.
+fn on_cpu_ms() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns / 1e6)
 }
 
 fn main() {

@@ -36,6 +36,11 @@ typedef struct KDRTGeometryTy* KDRTGeometry;
 // `O(N log N)`); the same tree as `KDRT_BUILDER_SWEEP`.
 #define KDRT_BUILDER_SORTED_EVENTS 3
 
+// `KDRTBuildConfig::builder`: `KDRT_BUILDER_BINNED`'s bins on each cell's longest axis only
+// (the others when no split across it beats a leaf), without exact counts, over a sample of
+// the boxes in big cells: the `KDRT_BUILD_QUALITY_LOW` preset's fast search.
+#define KDRT_BUILDER_FAST_BINNED 4
+
 // `KDRTBuildConfig::candidates`: candidates from the triangles' bounds clipped to the cell.
 #define KDRT_CANDIDATES_BOUNDS 0
 

@@ -51,8 +51,8 @@ fn trace(tree: &KdTree, tris: &[PreparedTriangle], ray: &Ray) -> Option<f32> {
     leaves.t
 }
 
-const METHODS: [SplitMethod; 4] =
-    [SplitMethod::Median, SplitMethod::Binned, SplitMethod::Sweep, SplitMethod::SortedEvents];
+const METHODS: [SplitMethod; 5] =
+    [SplitMethod::Median, SplitMethod::Binned, SplitMethod::FastBinned, SplitMethod::Sweep, SplitMethod::SortedEvents];
 const CANDIDATES: [Candidates; 3] = [Candidates::Bounds, Candidates::Perfect, Candidates::Hybrid];
 
 /// Every search, each with one kind of candidates: the kind rotates with `scene_index`, so over
@@ -68,6 +68,11 @@ fn configs(scene_index: usize, extras: bool) -> Vec<(String, BuildConfig)> {
         let extremes = [
             ("binned k=1", BuildConfig { method: SplitMethod::Binned, bin_exponent: 1, ..Default::default() }),
             ("binned k=12", BuildConfig { method: SplitMethod::Binned, bin_exponent: 12, ..Default::default() }),
+            ("fast binned k=1", BuildConfig { method: SplitMethod::FastBinned, bin_exponent: 1, ..Default::default() }),
+            (
+                "fast binned, leaf size 2",
+                BuildConfig { method: SplitMethod::FastBinned, max_leaf_size: Some(2), ..Default::default() },
+            ),
             ("leaf size 2 + retract", BuildConfig { max_leaf_size: Some(2), retract: true, ..Default::default() }),
             (
                 "p=1.5, min cells",

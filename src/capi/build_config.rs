@@ -21,6 +21,10 @@ pub const KDRT_BUILDER_SWEEP: u32 = 2;
 /// `KDRTBuildConfig::builder`: the exact sweep over events sorted once (Wald and Havran 2006,
 /// `O(N log N)`); the same tree as `KDRT_BUILDER_SWEEP`.
 pub const KDRT_BUILDER_SORTED_EVENTS: u32 = 3;
+/// `KDRTBuildConfig::builder`: `KDRT_BUILDER_BINNED`'s bins on each cell's longest axis only
+/// (the others when no split across it beats a leaf), without exact counts, over a sample of
+/// the boxes in big cells: the `KDRT_BUILD_QUALITY_LOW` preset's fast search.
+pub const KDRT_BUILDER_FAST_BINNED: u32 = 4;
 
 /// `KDRTBuildConfig::candidates`: candidates from the triangles' bounds clipped to the cell.
 pub const KDRT_CANDIDATES_BOUNDS: u32 = 0;
@@ -116,6 +120,7 @@ impl From<&BuildConfig> for KDRTBuildConfig {
                 SplitMethod::Binned => KDRT_BUILDER_BINNED,
                 SplitMethod::Sweep => KDRT_BUILDER_SWEEP,
                 SplitMethod::SortedEvents => KDRT_BUILDER_SORTED_EVENTS,
+                SplitMethod::FastBinned => KDRT_BUILDER_FAST_BINNED,
             },
             bin_exponent: c.bin_exponent,
             candidates: match c.candidates {
@@ -142,6 +147,7 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
             KDRT_BUILDER_BINNED => SplitMethod::Binned,
             KDRT_BUILDER_SWEEP => SplitMethod::Sweep,
             KDRT_BUILDER_SORTED_EVENTS => SplitMethod::SortedEvents,
+            KDRT_BUILDER_FAST_BINNED => SplitMethod::FastBinned,
             other => return bad("builder", other, "a KDRT_BUILDER_* value"),
         };
         let candidates = match c.candidates {

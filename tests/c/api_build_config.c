@@ -75,7 +75,8 @@ static void presets(void)
     kdrtGetDefaultBuildConfig(KDRT_BUILD_QUALITY_MEDIUM, &medium);
     kdrtGetDefaultBuildConfig(KDRT_BUILD_QUALITY_HIGH, &high);
     expect_no_error(NULL, "kdrtGetDefaultBuildConfig of LOW, MEDIUM, HIGH");
-    CHECK_EQ_U(low.builder, KDRT_BUILDER_BINNED, "LOW is the binned builder");
+    CHECK_EQ_U(low.builder, KDRT_BUILDER_FAST_BINNED, "LOW is the fast binned builder");
+    CHECK_EQ_U(medium.builder, KDRT_BUILDER_BINNED, "MEDIUM is the binned builder");
     CHECK_EQ_U(high.builder, KDRT_BUILDER_SORTED_EVENTS, "HIGH is the exact sweep over sorted events");
     CHECK_EQ_U(high.candidates, KDRT_CANDIDATES_PERFECT, "with perfect splits");
     CHECK_NEAR(low.traversal_over_intersection, 8.0, 0.0, "presets use the SIMD leaf test's tt/tx (8)");
@@ -94,8 +95,8 @@ static void presets(void)
 
 static void every_builder(void)
 {
-    const unsigned builders[] = {KDRT_BUILDER_MEDIAN, KDRT_BUILDER_BINNED, KDRT_BUILDER_SWEEP,
-                                 KDRT_BUILDER_SORTED_EVENTS};
+    const unsigned builders[] = {KDRT_BUILDER_MEDIAN, KDRT_BUILDER_BINNED, KDRT_BUILDER_FAST_BINNED,
+                                 KDRT_BUILDER_SWEEP, KDRT_BUILDER_SORTED_EVENTS};
     const unsigned candidates[] = {KDRT_CANDIDATES_BOUNDS, KDRT_CANDIDATES_PERFECT, KDRT_CANDIDATES_HYBRID};
     char what[128];
     for (size_t b = 0; b < sizeof builders / sizeof builders[0]; ++b)

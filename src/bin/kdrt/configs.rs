@@ -31,8 +31,8 @@ pub fn presets() -> Vec<NamedConfig> {
 }
 
 /// Every split method of the library, cheapest first.
-const METHODS: [SplitMethod; 4] =
-    [SplitMethod::Median, SplitMethod::Binned, SplitMethod::Sweep, SplitMethod::SortedEvents];
+const METHODS: [SplitMethod; 5] =
+    [SplitMethod::Median, SplitMethod::FastBinned, SplitMethod::Binned, SplitMethod::Sweep, SplitMethod::SortedEvents];
 
 /// The short name of a split method (a new method makes this match fail to compile, so it
 /// cannot be left out of the lists below).
@@ -40,6 +40,7 @@ fn method_name(method: SplitMethod) -> &'static str {
     match method {
         SplitMethod::Median => "median",
         SplitMethod::Binned => "binned",
+        SplitMethod::FastBinned => "fast binned",
         SplitMethod::Sweep => "sweep",
         SplitMethod::SortedEvents => "sorted events",
     }
@@ -61,6 +62,10 @@ pub fn builder_kinds() -> Vec<NamedConfig> {
                         NamedConfig::new(format!("binned {bins}"), config),
                         NamedConfig::new(format!("binned {bins} fixed"), fixed),
                     ]
+                }
+                SplitMethod::FastBinned => {
+                    let name = format!("{} {}", method_name(method), 1u32 << config.bin_exponent);
+                    vec![NamedConfig::new(name, config)]
                 }
                 _ => vec![NamedConfig::new(method_name(method), config)],
             }

@@ -34,13 +34,13 @@ use glam::{Vec3, Vec3A};
 /// error of the few triangles sharing a vertex, nothing next to thousands (dragon LOW: SAH cost
 /// 695.8 with exact counts everywhere, 696.7 with this limit, for 11% fewer instructions;
 /// sponza and sibenik come out slightly cheaper).
-const EXACT_COUNT_LIMIT: usize = 4096;
+pub(super) const EXACT_COUNT_LIMIT: usize = 4096;
 
 /// What one bin of one axis holds: its box starts and ends (a flat box counts as both), its
 /// lowest and highest event, and from the second pass the solid boxes starting exactly at the
 /// highest and ending exactly at the lowest, and the flat boxes lying at either.
 #[derive(Clone, Copy, Debug)]
-struct Bin {
+pub(super) struct Bin {
     starts: u32,
     ends: u32,
     lowest: f32,
@@ -52,7 +52,7 @@ struct Bin {
 }
 
 impl Bin {
-    const EMPTY: Bin = Bin {
+    pub(super) const EMPTY: Bin = Bin {
         starts: 0,
         ends: 0,
         lowest: f32::INFINITY,
@@ -65,7 +65,7 @@ impl Bin {
 
     /// First pass: a box starts (`start`) or ends at `x`.
     #[inline(always)]
-    fn record(&mut self, x: f32, start: bool) {
+    pub(super) fn record(&mut self, x: f32, start: bool) {
         if start {
             self.starts += 1;
         } else {
@@ -83,8 +83,8 @@ impl Bin {
 /// Scratch space of the search, reused across cells: the bins of all three axes.
 #[derive(Default)]
 pub struct BinScratch {
-    bins: Vec<Bin>,
-    events: Vec<u64>,
+    pub(super) bins: Vec<Bin>,
+    pub(super) events: Vec<u64>,
 }
 
 /// `min` without NaN handling (one instruction); the bins' inputs are never NaN.
@@ -95,7 +95,7 @@ fn fast_min(a: f32, b: f32) -> f32 {
 
 /// `max` without NaN handling (one instruction); the bins' inputs are never NaN.
 #[inline(always)]
-fn fast_max(a: f32, b: f32) -> f32 {
+pub(super) fn fast_max(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
 }
 
@@ -146,28 +146,44 @@ pub fn find_split(
     } else {
         bin_all::<true>(cell, boxes, bin_count, &mut scratch.bins);
     }
-    let area = cell.surface_area_f64();
     for axis in 0..3 {
         let bins = &scratch.bins[axis * bin_count..(axis + 1) * bin_count];
-        let costs = AxisCosts::new(cell, axis, area, model);
-        let mut bars = best.bars();
-        candidates(boxes.len(), bins, |position, counts, planar| {
-            // The prefilter knows no planar rule; the rare candidates with flat boxes in the
-            // plane go straight to `evaluate`.
-            let bar = if counts.left.max(counts.right) < boxes.len() { bars.1 } else { bars.0 };
-            if counts.planar == 0 && costs.cost(position, counts) >= bar {
-                return;
-            }
-            if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
-                if counts.planar == 0 {
-                    // Flat boxes in the plane (if any) were counted on the given side.
-                    split.planar = planar;
-                }
-                best.offer(Some(split));
-                bars = best.bars();
-            }
-        });
+        offer_axis(cell, axis, bins, (boxes.len(), boxes.len()), model, best);
     }
+}
+
+/// Offers to `best` the candidates of one `axis` of `cell` from its `bins`, filled from
+/// `binned` of the cell's `n` boxes (`(binned, n)`; fewer binned than `n` when the search bins
+/// a sample, whose counts are then scaled up to `n`).
+pub(super) fn offer_axis(
+    cell: &Aabb,
+    axis: usize,
+    bins: &[Bin],
+    (binned, n): (usize, usize),
+    model: &CostModel,
+    best: &mut Best,
+) {
+    let area = cell.surface_area_f64();
+    let costs = AxisCosts::new(cell, axis, area, model);
+    let mut bars = best.bars();
+    let scale = |count: usize| if binned == n { count } else { (count * n + binned / 2) / binned };
+    candidates(binned, bins, |position, counts, planar| {
+        let counts = Counts { left: scale(counts.left), planar: scale(counts.planar), right: scale(counts.right) };
+        // The prefilter knows no planar rule; the rare candidates with flat boxes in the
+        // plane go straight to `evaluate`.
+        let bar = if counts.left.max(counts.right) < n { bars.1 } else { bars.0 };
+        if counts.planar == 0 && costs.cost(position, counts) >= bar {
+            return;
+        }
+        if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
+            if counts.planar == 0 {
+                // Flat boxes in the plane (if any) were counted on the given side.
+                split.planar = planar;
+            }
+            best.offer(Some(split));
+            bars = best.bars();
+        }
+    });
 }
 
 /// The cost of candidates on one axis of a cell, as [`evaluate`] computes it (the same
@@ -203,7 +219,7 @@ impl<'a> AxisCosts<'a> {
 /// Adding this to an f32 in `[0, 2^22]` leaves its value rounded to the nearest integer in the
 /// low mantissa bits (the float's unit in the last place is then 1): a bin index without a
 /// float-to-integer conversion, which with Rust's saturating `as` costs several instructions.
-const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
+pub(super) const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
 
 /// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes` in one pass.
 ///
@@ -257,7 +273,7 @@ fn record(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
 
 /// Second pass over one axis's `bins`, as [`record`].
 #[inline(always)]
-fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
+pub(super) fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
     // Compared as bits, which is cheaper than as floats (no NaN case), and exact but for a
     // `-0` meeting a `+0`, where a count may come out one low.
     let (lo, hi) = (lo.to_bits(), hi.to_bits());

@@ -68,6 +68,11 @@ pub enum SplitMethod {
     /// `2^k` equal bins per axis; per bin boundary the candidate nearest to it is evaluated
     /// with exact counts ("pigeonhole" selection).
     Binned,
+    /// [`SplitMethod::Binned`]'s bins on the cell's longest axis only (the two others only
+    /// when no split across it beats a leaf), without the exact counts at the candidates, and
+    /// over a strided sample of the boxes in cells of many: the fastest search after the
+    /// median, for a slightly costlier tree.
+    FastBinned,
     /// Every candidate, by sorting the cell's events on all three axes at each node
     /// (`O(N log^2 N)`).
     Sweep,
@@ -120,14 +125,16 @@ pub struct BuildConfig {
     pub retract: bool,
     /// How split candidates are searched. Default [`SplitMethod::Sweep`].
     pub method: SplitMethod,
-    /// Bin exponent `k` of [`SplitMethod::Binned`]: `2^k` bins per axis. Default
+    /// Bin exponent `k` of [`SplitMethod::Binned`] and [`SplitMethod::FastBinned`]: `2^k` bins
+    /// per axis. Default
     /// [`DEFAULT_BIN_EXPONENT`]; in [`BIN_EXPONENT_RANGE`].
     pub bin_exponent: u32,
     /// Big cells get finer bins: a cell of `n` references is binned with one bin per 16
     /// references, at least `2^bin_exponent` and at most `2^max_bin_exponent` per axis, and
     /// cells binned finer than `2^bin_exponent` count exactly the triangles that touch each
     /// candidate. A value at or below `bin_exponent` gives every cell `2^bin_exponent` bins
-    /// (the paper's form, and LOW's). Default [`DEFAULT_MAX_BIN_EXPONENT`]; in
+    /// (the paper's form, and LOW's). [`SplitMethod::FastBinned`] always bins with
+    /// `2^bin_exponent`. Default [`DEFAULT_MAX_BIN_EXPONENT`]; in
     /// [`BIN_EXPONENT_RANGE`].
     pub max_bin_exponent: u32,
     /// Where candidates come from. Default [`Candidates::Bounds`].
@@ -161,8 +168,12 @@ impl Default for BuildConfig {
 impl BuildConfig {
     /// The preset for `quality`; every other field keeps its [`Default`].
     ///
-    /// - `Low`: [`SplitMethod::Binned`] with 2^4 = 16 bins in every cell (no finer bins for
-    ///   big cells) over triangle bounds ([`Candidates::Bounds`]): the fastest build.
+    /// - `Low`: [`SplitMethod::FastBinned`] with 2^4 = 16 bins in every cell, on each cell's
+    ///   longest axis only, over triangle bounds ([`Candidates::Bounds`]): the fastest build,
+    ///   for a costlier tree (measured 2026-12-13, `cargo bench --bench build` and
+    ///   `kdrt trade`: dragon LOW commit 2.4x fewer instructions than with
+    ///   [`SplitMethod::Binned`] at 16 bins, SAH cost +3% on the dragon, +4% on sibenik, +10%
+    ///   on sponza, primary rays up to 15% slower).
     /// - `Medium`: [`SplitMethod::Binned`] with 2^6 = 64 bins, finer in big cells (up to
     ///   [`DEFAULT_MAX_BIN_EXPONENT`]), over triangle bounds with perfect splits in cells of at
     ///   most [`DEFAULT_HYBRID_THRESHOLD`] triangles ([`Candidates::Hybrid`]): nearly the best
@@ -173,9 +184,10 @@ impl BuildConfig {
         let base = BuildConfig::default();
         match quality {
             BuildQuality::Low => {
+                // Fixed bins: the fast search bins every cell with 2^bin_exponent.
                 let (bin_exponent, max_bin_exponent) = (4, 4);
                 BuildConfig {
-                    method: SplitMethod::Binned,
+                    method: SplitMethod::FastBinned,
                     bin_exponent,
                     max_bin_exponent,
                     candidates: Candidates::Bounds,

@@ -17,6 +17,7 @@ mod clip;
 mod config;
 mod cost;
 mod events;
+mod fast_binned;
 mod median;
 mod refs;
 mod split;
@@ -102,7 +103,9 @@ impl Context<'_> {
 
     /// The weight `area^p` of the rays through `cell`, in f64 (costs of whole subtrees).
     fn weight(&self, cell: &Aabb) -> f64 {
-        cell.surface_area_f64().powf(self.config.area_exponent as f64)
+        let area = cell.surface_area_f64();
+        // `x^1` is `x` exactly, without `powf`'s hundred-odd instructions a node.
+        if self.config.area_exponent == 1.0 { area } else { area.powf(self.config.area_exponent as f64) }
     }
 }
 
@@ -196,6 +199,11 @@ impl TopDown<'_, '_> {
                 SplitMethod::Binned => {
                     let k = (context.config.bin_exponent, context.config.max_bin_exponent);
                     binned::find_split(&cell, boxes, k, model, &mut self.scratch.bins, &mut best)
+                }
+                SplitMethod::FastBinned => {
+                    let k = context.config.bin_exponent;
+                    let forced = context.config.max_leaf_size.is_some_and(|limit| n > limit as usize);
+                    fast_binned::find_split(&cell, boxes, k, model, forced, &mut self.scratch.bins, &mut best)
                 }
                 SplitMethod::Sweep | SplitMethod::SortedEvents => {
                     sweep::find_split(&cell, boxes, model, &mut self.scratch.events, &mut best)

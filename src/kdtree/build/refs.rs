@@ -98,9 +98,18 @@ impl RefStack {
     /// Partitions `start..len()` in place into right-only, crossing and left-only references
     /// (in that order, by [`Split::side`]); returns the ends of the first two groups.
     fn partition(&mut self, start: usize, split: &Split) -> (usize, usize) {
+        match split.axis {
+            0 => self.partition_on::<0>(start, split),
+            1 => self.partition_on::<1>(start, split),
+            _ => self.partition_on::<2>(start, split),
+        }
+    }
+
+    /// [`RefStack::partition`] for a split on `AXIS`.
+    fn partition_on<const AXIS: usize>(&mut self, start: usize, split: &Split) -> (usize, usize) {
         let end = self.len();
-        let not_left = self.partition_by(start, end, |b| split.side(b) != Side::Left);
-        let right = self.partition_by(start, not_left, |b| split.side(b) == Side::Right);
+        let not_left = self.partition_by(start, end, |b| split.side_on::<AXIS>(b) != Side::Left);
+        let right = self.partition_by(start, not_left, |b| split.side_on::<AXIS>(b) == Side::Right);
         (right, not_left)
     }
 

@@ -45,8 +45,21 @@ impl Split {
     /// The side of `bounds`, consistently with the counts of the sweep: a box ending at the
     /// plane goes left, one starting at it goes right, one lying in it follows `planar`.
     pub fn side(&self, bounds: &Aabb) -> Side {
-        let lo = bounds.min[self.axis];
-        let hi = bounds.max[self.axis];
+        match self.axis {
+            0 => self.side_on::<0>(bounds),
+            1 => self.side_on::<1>(bounds),
+            _ => self.side_on::<2>(bounds),
+        }
+    }
+
+    /// [`Split::side`] for a split on `AXIS` (`self.axis`), without a `match` on the axis to
+    /// read the bounds (glam indexes a `Vec3` by a variable through one): for loops over many
+    /// boxes.
+    #[inline(always)]
+    pub fn side_on<const AXIS: usize>(&self, bounds: &Aabb) -> Side {
+        debug_assert_eq!(self.axis, AXIS);
+        let lo = bounds.min[AXIS];
+        let hi = bounds.max[AXIS];
         if lo == self.position && hi == self.position {
             match self.planar {
                 PlanarSide::Left => Side::Left,

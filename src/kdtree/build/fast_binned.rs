@@ -1,0 +1,177 @@
+//! The LOW preset's split search ([`super::SplitMethod::FastBinned`]): [`super::binned`]'s
+//! bins on the cell's longest axis only, from a strided sample of the boxes in big cells.
+//!
+//! Binning all three axes costs three times the work of one, and in most cells the best split
+//! lies across the longest side anyway. On the dragon (callgrind, 2026-12-13) the longest axis
+//! alone took the LOW tree from 6.9 G to 3.2 G instructions for an SAH cost of 720.7 instead
+//! of 696.7 (+3.4%); also binning the two others in cells where no split across the longest
+//! beats a leaf cost 24% more instructions and gave a worse tree (725.7, 15% more nodes), so
+//! they are binned only when a forced split (above [`super::BuildConfig::max_leaf_size`]) has
+//! found no useful candidate. Cells of at most [`EXACT_COUNT_LIMIT`] boxes get the second
+//! pass for exact counts at the candidates, as in [`super::binned`]: without it the dragon's
+//! tree came out at 737.7 with 15% more references.
+//!
+//! A cell of more than [`SAMPLE_ABOVE`] boxes bins every `s`-th box only, `s` chosen so that
+//! about [`SAMPLE_SIZE`] are binned, and the counts are scaled up to the whole cell: near the
+//! root a split moves tens of thousands of triangles and its cost is a smooth function of the
+//! position, which a sample estimates well; the candidate positions are the sampled boxes'
+//! bounds. Below, every box is binned.
+
+use super::CostModel;
+use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, count_at_extremes, fast_max, offer_axis};
+use super::split::Best;
+use super::sweep::{self, splittable};
+use crate::geometry::Aabb;
+
+/// Cells of more boxes than this bin a strided sample of them. Measured on the dragon with
+/// [`SAMPLE_SIZE`] a quarter of it (callgrind, 2026-12-13): 16384 saves 2% of the tree's
+/// instructions at an SAH cost 0.2% lower than binning every box (719.6 against 720.7);
+/// 8192 (2048 binned) saves 4% for 0.4% more, 4096 (1024) 6% for 1.4% more. Cells that big
+/// are only the top few levels: most of the work is in the many small cells.
+pub const SAMPLE_ABOVE: usize = 1 << 14;
+/// Boxes binned (about) in a sampled cell.
+pub const SAMPLE_SIZE: usize = 1 << 12;
+
+// The exact counts need every box binned.
+const _: () = assert!(EXACT_COUNT_LIMIT <= SAMPLE_ABOVE);
+
+/// Offers to `best` the candidates nearest to the `2^bin_exponent` bin boundaries of the
+/// longest axis of `cell` (of the others too when the split is `forced` and that axis has no
+/// useful one); cells with no more events than bins use the exact sweep.
+pub fn find_split(
+    cell: &Aabb,
+    boxes: &[Aabb],
+    bin_exponent: u32,
+    model: &CostModel,
+    forced: bool,
+    scratch: &mut BinScratch,
+    best: &mut Best,
+) {
+    let bin_count = 1usize << bin_exponent;
+    let n = boxes.len();
+    if 2 * n <= bin_count {
+        return sweep::find_split(cell, boxes, model, &mut scratch.events, best);
+    }
+    if !splittable(cell) {
+        return;
+    }
+    let stride = if n > SAMPLE_ABOVE { n.div_ceil(SAMPLE_SIZE) } else { 1 };
+    let binned = n.div_ceil(stride);
+    let longest = cell.longest_axis();
+    let mut search = |axis: usize, best: &mut Best| {
+        if cell.max[axis] > cell.min[axis] {
+            bin_axis(cell, boxes, axis, stride, bin_count, &mut scratch.bins);
+            offer_axis(cell, axis, &scratch.bins, (binned, n), model, best);
+        }
+    };
+    search(longest, best);
+    if forced && best.useful.is_none() {
+        for axis in (0..3).filter(|&a| a != longest) {
+            search(axis, best);
+        }
+    }
+}
+
+/// Fills `bins` (`bin_count` of them) with every `stride`-th of `boxes` on `axis` of `cell`,
+/// as [`super::binned`]'s first pass does for one axis.
+fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
+    match axis {
+        0 => bin_axis_of::<0>(cell, boxes, stride, bin_count, bins),
+        1 => bin_axis_of::<1>(cell, boxes, stride, bin_count, bins),
+        _ => bin_axis_of::<2>(cell, boxes, stride, bin_count, bins),
+    }
+}
+
+/// [`bin_axis`] for a constant axis, so that reading a box's coordinate costs no `match`.
+#[inline(never)]
+fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
+    bins.clear();
+    bins.resize(bin_count, Bin::EMPTY);
+    let scale = bin_count as f32 / (cell.max[AXIS] - cell.min[AXIS]);
+    let offset = cell.min[AXIS] * scale + 0.5;
+    let magic = ROUNDING_MAGIC.to_bits();
+    let last = bin_count - 1;
+    // The bin of `x`: `floor((x - lower) * scale)` clamped to the bins, with the rounding
+    // constant of `super::binned` instead of a float-to-integer conversion.
+    let bin_of = |x: f32| {
+        let shifted = fast_max(x * scale - offset, 0.0) + ROUNDING_MAGIC;
+        (shifted.to_bits().wrapping_sub(magic) as usize).min(last)
+    };
+    let mut i = 0;
+    while i < boxes.len() {
+        let b = &boxes[i];
+        let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
+        bins[bin_of(lo)].record(lo, true);
+        bins[bin_of(hi)].record(hi, false);
+        i += stride;
+    }
+    if boxes.len() > EXACT_COUNT_LIMIT {
+        return;
+    }
+    for b in boxes {
+        let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
+        count_at_extremes(bins, lo, hi, bin_of(lo), bin_of(hi));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kdtree::build::BuildConfig;
+    use glam::Vec3;
+
+    /// `n` small boxes scattered over the unit cube, denser towards `x = 0`, deterministic.
+    fn boxes(n: usize) -> Vec<Aabb> {
+        let mut state = 99u32;
+        let mut next = move || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1 << 24) as f32
+        };
+        (0..n)
+            .map(|_| {
+                let x = next();
+                let lo = Vec3::new(x * x, next(), next());
+                Aabb::new(lo, lo + Vec3::splat(0.01 * next()))
+            })
+            .collect()
+    }
+
+    /// The cheapest split of `boxes` in the unit cube on `axis`, binning every `stride`-th box.
+    fn cheapest(boxes: &[Aabb], axis: usize, stride: usize) -> f32 {
+        let cell = Aabb::new(Vec3::ZERO, Vec3::ONE);
+        let model = CostModel::new(&BuildConfig::default());
+        let mut bins = Vec::new();
+        bin_axis(&cell, boxes, axis, stride, 16, &mut bins);
+        let mut best = Best::new(boxes.len());
+        offer_axis(&cell, axis, &bins, (boxes.len().div_ceil(stride), boxes.len()), &model, &mut best);
+        best.cheapest.expect("a split").cost
+    }
+
+    #[test]
+    fn a_sample_estimates_the_cost_of_the_whole_cell() {
+        let boxes = boxes(3 * SAMPLE_ABOVE);
+        for axis in 0..3 {
+            let (all, sampled) = (cheapest(&boxes, axis, 1), cheapest(&boxes, axis, boxes.len().div_ceil(SAMPLE_SIZE)));
+            assert!((sampled - all).abs() <= 0.02 * all, "axis {axis}: {sampled} against {all}");
+        }
+    }
+
+    #[test]
+    fn only_the_longest_axis_is_searched_unless_a_forced_split_needs_more() {
+        // A cell long in x; the boxes could only be separated along y.
+        let cell = Aabb::new(Vec3::ZERO, Vec3::new(4.0, 1.0, 1.0));
+        let boxes: Vec<Aabb> = (0..64)
+            .map(|i| {
+                let y = if i % 2 == 0 { 0.0 } else { 0.6 };
+                Aabb::new(Vec3::new(0.0, y, 0.0), Vec3::new(4.0, y + 0.4, 1.0))
+            })
+            .collect();
+        let model = CostModel::new(&BuildConfig::default());
+        let mut scratch = BinScratch::default();
+        let mut best = Best::new(boxes.len());
+        find_split(&cell, &boxes, 4, &model, false, &mut scratch, &mut best);
+        assert!(best.useful.is_none(), "no split across x separates the boxes");
+        find_split(&cell, &boxes, 4, &model, true, &mut scratch, &mut best);
+        assert_eq!(best.useful.map(|s| s.axis), Some(1));
+    }
+}

@@ -87,10 +87,12 @@ fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: 
 fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
     bins.clear();
     bins.resize(bin_count, Bin::EMPTY);
+    // Indices clamped to the slice's own length let the compiler drop the bounds checks.
+    let bins = bins.as_mut_slice();
+    let last = bins.len() - 1;
     let scale = bin_count as f32 / (cell.max[AXIS] - cell.min[AXIS]);
     let offset = cell.min[AXIS] * scale + 0.5;
     let magic = ROUNDING_MAGIC.to_bits();
-    let last = bin_count - 1;
     // The bin of `x`: `floor((x - lower) * scale)` clamped to the bins, with the rounding
     // constant of `super::binned` instead of a float-to-integer conversion.
     let bin_of = |x: f32| {

@@ -39,13 +39,21 @@ use crate::geometry::Aabb;
 use glam::Vec3;
 use refs::RefStack;
 
+/// The reference stack starts with room for `n + n / REFERENCE_HEADROOM_DIVISOR` references.
+const REFERENCE_HEADROOM_DIVISOR: usize = 4;
+
 /// Builds a kd-tree over `triangles` (each three finite vertices) as `config` says.
 /// References in the leaves are indices into `triangles`. The same input and configuration
 /// always give the same tree. Fails on an invalid configuration (naming the field) or when the
 /// tree outgrows the node format.
 pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Error> {
     config.validate()?;
-    let boxes: Vec<Aabb> = triangles.iter().map(|t| Aabb::from_points(t)).collect();
+    // Room for the references that crossing triangles add on the reference stack (it stayed
+    // within 1.25 n for the dragon, sponza and sibenik, LOW and MEDIUM), so the stack is not
+    // copied into one twice as large early on.
+    let capacity = triangles.len() + triangles.len() / REFERENCE_HEADROOM_DIVISOR;
+    let mut boxes = Vec::with_capacity(capacity);
+    boxes.extend(triangles.iter().map(|t| Aabb::from_points(t)));
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
     let context = Context {
         triangles,
@@ -54,7 +62,8 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
         depth_limit: config.depth_limit(triangles.len()),
     };
     let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
-    let prims: Vec<u32> = (0..triangles.len() as u32).collect();
+    let mut prims = Vec::with_capacity(capacity);
+    prims.extend(0..triangles.len() as u32);
     if config.method == SplitMethod::SortedEvents {
         events::build(&context, &mut out, bounds, prims, boxes)?;
     } else {

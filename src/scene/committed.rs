@@ -82,16 +82,18 @@ impl CommittedScene {
         let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
         let capacity = geometries.iter().map(|(_, g)| g.mesh.indices.len()).sum();
         let (mut vertices, mut ids) = (Vec::with_capacity(capacity), Vec::with_capacity(capacity));
+        let mut outlier_count = 0;
         for (geom_id, geometry) in geometries {
             let mesh = &geometry.mesh;
             for (prim_id, &indices) in mesh.indices.iter().enumerate() {
                 if let Some(tri) = valid_triangle(&mesh.positions, indices) {
+                    // Counted here, while the triangle is in a register, not in a second pass.
+                    outlier_count += usize::from(range::is_outlier(&tri));
                     vertices.push(tri);
                     ids.push((geom_id, prim_id as u32, geometry.mask));
                 }
             }
         }
-        let outlier_count = vertices.iter().filter(|t| range::is_outlier(t)).count();
         let robust = robust || outlier_count > range::MAX_OUTLIERS;
         let outliers = if robust || outlier_count == 0 {
             Outliers::default()

@@ -2,9 +2,10 @@
 //! bins on the cell's longest axis only, from a strided sample of the boxes in big cells.
 //!
 //! Binning all three axes costs three times the work of one, and in most cells the best split
-//! lies across the longest side anyway. On the dragon (callgrind, 2026-12-13) the longest axis
-//! alone took the LOW tree from 6.9 G to 3.2 G instructions for an SAH cost of 720.7 instead
-//! of 696.7 (+3.4%); also binning the two others in cells where no split across the longest
+//! lies across the longest side. On the dragon (callgrind, 2026-12-13) the longest axis alone
+//! took the LOW tree from 6.9 G to 3.2 G instructions (2.65 G with sampling and cheaper
+//! partitions) for an SAH cost of 720.7 instead of 696.7 (+3.4%). Scenes of walls and floors
+//! lose more: sponza's SAH cost rose 10%, sibenik's 4%. Also binning the two others in cells where no split across the longest
 //! beats a leaf cost 24% more instructions and gave a worse tree (725.7, 15% more nodes), so
 //! they are binned only when a forced split (above [`super::BuildConfig::max_leaf_size`]) has
 //! found no useful candidate. Cells of at most [`EXACT_COUNT_LIMIT`] boxes get the second
@@ -24,10 +25,10 @@ use super::sweep::{self, splittable};
 use crate::geometry::Aabb;
 
 /// Cells of more boxes than this bin a strided sample of them. Measured on the dragon with
-/// [`SAMPLE_SIZE`] a quarter of it (callgrind, 2026-12-13): 16384 saves 2% of the tree's
-/// instructions at an SAH cost 0.2% lower than binning every box (719.6 against 720.7);
-/// 8192 (2048 binned) saves 4% for 0.4% more, 4096 (1024) 6% for 1.4% more. Cells that big
-/// are only the top few levels: most of the work is in the many small cells.
+/// [`SAMPLE_SIZE`] a quarter of it (callgrind, 2026-12-13), against sampling above 32768
+/// (8192 binned): 16384 saves 2% of the tree's instructions at an SAH cost 0.2% lower (719.6
+/// against 720.7); 8192 (2048 binned) saves 4% for 0.4% more, 4096 (1024) 6% for 1.4% more.
+/// Cells that big are only the top few levels: most of the work is in the many small cells.
 pub const SAMPLE_ABOVE: usize = 1 << 14;
 /// Boxes binned (about) in a sampled cell.
 pub const SAMPLE_SIZE: usize = 1 << 12;

@@ -218,11 +218,28 @@ fn norm(a: [f64; 3]) -> f64 {
 }
 
 /// Möller-Trumbore in f64: (t, u, v) of the ray's plane crossing, or None when parallel.
+/// Rays this close to a triangle's plane (`|det|` over `|e1| |e2| |d|`, about the sine of the
+/// angle between ray and plane for a well-shaped triangle) are not judged: there an `f32` test's
+/// rounding of `det` (a few 1e-7 relative to the product) moves `t`, `u` and `v` by more than
+/// the checks' 1e-4, and whether the ray hits at all is a matter of rounding. A proptest run of
+/// 40,000 sequences found a ray at 2.4e-5 whose kdrt hit point lay 3e-3 off its `u`, `v` (the
+/// same answer on every leaf-test path and in the code before 2026-12-13).
+const GRAZING: f64 = 1e-3;
+
+/// True when `d` grazes triangle `p` (see [`GRAZING`]).
+fn grazes(d: [f64; 3], p: &[[f64; 3]; 3]) -> bool {
+    let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
+    let det = dot(e1, cross(d, e2));
+    let bound = GRAZING * norm(e1) * norm(e2) * norm(d);
+    det.is_nan() || det.abs() <= bound
+}
+
+/// The f64 Moller-Trumbore crossing of the ray with triangle `p`, `None` when the ray grazes it.
 fn crossing(o: [f64; 3], d: [f64; 3], p: [[f64; 3]; 3]) -> Option<(f64, f64, f64)> {
     let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
     let pv = cross(d, e2);
     let det = dot(e1, pv);
-    if det.abs() <= 1e-12 * norm(e1) * norm(e2) * norm(d) || !det.is_finite() {
+    if grazes(d, &p) || !det.is_finite() {
         return None;
     }
     let s = sub(o, p[0]);
@@ -230,6 +247,15 @@ fn crossing(o: [f64; 3], d: [f64; 3], p: [[f64; 3]; 3]) -> Option<(f64, f64, f64
     let q = cross(s, e1);
     let v = dot(d, q) / det;
     Some((dot(e2, q) / det, u, v))
+}
+
+/// True when the f64 reference can judge a ray from `o` along `d`: no component above 1e3 or
+/// (other than zero) below 1e-3. Beyond, `o - p0` and the products of the f64 crossing cancel,
+/// and an f32 answer is rounding at that scale anyway: a proptest run found a ray from x = 1e30
+/// along x = -1e30 passing, in exact arithmetic, 5e-4 outside a triangle at x = -1, which
+/// kdrt's default f32 test reported as a block and the f64 reference could not place at all.
+fn judged(o: [f64; 3], d: [f64; 3]) -> bool {
+    !o.iter().chain(&d).any(|x| x.abs() > 1e3 || (*x != 0.0 && x.abs() < 1e-3))
 }
 
 fn small(p: &[[f64; 3]; 3]) -> bool {
@@ -943,7 +969,7 @@ impl Driver {
                 for (&id, (mesh, mask)) in snapshot {
                     for k in (0..mesh.1.len()).filter(|_| mask & r.mask != 0) {
                         let Some(p) = tri(mesh, k).filter(small) else { continue };
-                        if o.iter().chain(&d).any(|x| x.abs() > 1e3 || (*x != 0.0 && x.abs() < 1e-3)) {
+                        if !judged(o, d) {
                             continue;
                         }
                         if let Some((t, u, v)) = crossing(o, d, p) {
@@ -988,7 +1014,8 @@ impl Driver {
         let on = [0, 1, 2].map(|a| (1.0 - u - v) * p[0][a] + u * p[1][a] + v * p[2][a]);
         let scale = 1.0 + norm(o) + t * norm(d) + p.iter().map(|q| norm(*q)).fold(0.0, f64::max);
         let off = norm(sub(at, on));
-        if !(u >= -1e-4 && v >= -1e-4 && u + v <= 1.0 + 1e-4) || off > 1e-4 * scale {
+        let inside = u >= -1e-4 && v >= -1e-4 && u + v <= 1.0 + 1e-4;
+        if !grazes(d, &p) && (!inside || off > 1e-4 * scale) {
             self.fail(&format!("hit point {at:?} is {off} away from u = {u}, v = {v} on triangle {p:?}"));
         }
     }
@@ -999,8 +1026,8 @@ impl Driver {
         let (o, d) = ([r.org_x, r.org_y, r.org_z].map(f64::from), [r.dir_x, r.dir_y, r.dir_z].map(f64::from));
         snapshot.values().filter(|(_, mask)| mask & r.mask != 0).any(|(mesh, _)| {
             (0..mesh.1.len()).filter_map(|k| tri(mesh, k)).any(|p| {
-                if !small(&p) {
-                    return true; // extreme triangles: not judged
+                if !small(&p) || !judged(o, d) {
+                    return true; // extreme triangles and rays: not judged
                 }
                 crossing(o, d, p).is_none_or(|(t, u, v)| {
                     let eps = 1e-3;

@@ -46,9 +46,9 @@ fn method_name(method: SplitMethod) -> &'static str {
     }
 }
 
-/// Each split method once, with every other field at its default (binned: 2^5 = 32 bins,
-/// finer in big cells), and the binned one again with 32 bins in every cell (the paper's form,
-/// `fixed`).
+/// Each split method once, with every other field at its default (the binned ones: 2^5 = 32
+/// bins, the full binned search finer in big cells), and the binned one again with 32 bins in
+/// every cell (the paper's form, `fixed`).
 pub fn builder_kinds() -> Vec<NamedConfig> {
     METHODS
         .into_iter()
@@ -204,7 +204,17 @@ mod tests {
         let names: Vec<String> = trade_configs(Vec::new()).into_iter().map(|c| c.name).collect();
         assert_eq!(
             names,
-            ["LOW", "MEDIUM", "HIGH", "median", "binned 32", "binned 32 fixed", "sweep", "sorted events"]
+            [
+                "LOW",
+                "MEDIUM",
+                "HIGH",
+                "median",
+                "fast binned 32",
+                "binned 32",
+                "binned 32 fixed",
+                "sweep",
+                "sorted events"
+            ]
         );
         let bins: Vec<u32> = bin_sweep().unwrap().into_iter().map(|(b, _)| b).collect();
         assert_eq!(bins, [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]);

@@ -52,11 +52,21 @@ impl Outliers {
 
     /// The answer to a query of the valid `ray` whose tree walk answered `found`: a nearer hit
     /// among these triangles replaces it (with `ANY_HIT`, any hit will do).
-    #[inline]
+    ///
+    /// Every query passes here, and nearly every scene has no outliers: the empty check is
+    /// inlined and the test itself is not (out of line, the check and the copies of the hit
+    /// in and out took about 20 instructions a ray, callgrind, 2026-12-13).
+    #[inline(always)]
     pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
         if self.triangles.is_empty() || (ANY_HIT && found.is_some()) {
             return found;
         }
+        self.test::<ANY_HIT>(ray, found)
+    }
+
+    /// [`Self::trace`] with outliers to test.
+    #[inline(never)]
+    fn test<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
         let mut tfar = found.map_or(ray.tfar, |h| h.t);
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.vertices, ray);
         if leaves.intersect::<ANY_HIT>(0, self.triangles.len(), ray, &mut tfar) { leaves.hit } else { found }

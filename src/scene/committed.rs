@@ -184,6 +184,10 @@ impl CommittedScene {
                     });
                 }
             };
+        if self.outliers.is_empty() {
+            // Lanes outside `valid` were never traced, so they are `None` already.
+            return found;
+        }
         std::array::from_fn(|i| {
             if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
         })

@@ -45,6 +45,12 @@ impl Outliers {
         self.triangles.len()
     }
 
+    /// True when the scene has no outliers (nearly every scene).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         std::mem::size_of_val(self.triangles.as_slice()) + std::mem::size_of_val(self.vertices.as_slice())
@@ -58,7 +64,7 @@ impl Outliers {
     /// in and out took about 20 instructions a ray, callgrind, 2026-12-13).
     #[inline(always)]
     pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
-        if self.triangles.is_empty() || (ANY_HIT && found.is_some()) {
+        if self.is_empty() || (ANY_HIT && found.is_some()) {
             return found;
         }
         self.test::<ANY_HIT>(ray, found)

@@ -25,7 +25,7 @@ pub trait Leaves {
 
 /// [`crate::geometry::Aabb::clip`] with each slab's entry widened by [`WIDEN_DOWN`] and exit by
 /// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by rounding.
-pub(super) fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
+fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
     let t0 = (bounds.min - origin) * inv_dir;
     let t1 = (bounds.max - origin) * inv_dir;
     let (mut lo, mut hi) = (tmin * WIDEN_DOWN, tmax * WIDEN_UP);
@@ -38,6 +38,18 @@ pub(super) fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32
         hi = hi.min(a.max(b) * WIDEN_UP);
     }
     (lo <= hi).then_some((lo, hi))
+}
+
+/// The interval of `ray` (with `inv_dir = 1 / direction`) inside the root cell of `tree`,
+/// widened with `ROBUST` ([`clip_widened`]); `None` when it misses the cell. Both kernels, the
+/// single ray's and the packet's, start from it.
+#[inline(always)]
+pub(super) fn clip_root<const ROBUST: bool>(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
+    if ROBUST {
+        clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)
+    } else {
+        tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -81,12 +93,7 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
     leaves: &mut L,
 ) -> bool {
     let inv_dir = Vec3::ONE / ray.direction;
-    let clipped = if ROBUST {
-        clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)
-    } else {
-        tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
-    };
-    let Some((mut tmin, mut tmax)) = clipped else {
+    let Some((mut tmin, mut tmax)) = clip_root::<ROBUST>(tree, ray, inv_dir) else {
         return false;
     };
     let origin = ray.origin.to_array();

@@ -12,7 +12,7 @@
 //! processed later, so diverging lanes continue correctly.
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_UP, clip_widened};
+use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_UP, clip_root};
 use crate::geometry::Ray;
 use arrayvec::ArrayVec;
 use glam::Vec3;
@@ -102,12 +102,7 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
     let mut active = 0u32;
     for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
         let inv_dir = Vec3::ONE / ray.direction;
-        let clipped = if ROBUST {
-            clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)
-        } else {
-            tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
-        };
-        let Some((t0, t1)) = clipped else { continue };
+        let Some((t0, t1)) = clip_root::<ROBUST>(tree, ray, inv_dir) else { continue };
         (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
         for axis in 0..3 {
             (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);

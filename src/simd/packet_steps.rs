@@ -41,19 +41,24 @@ impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
         });
         if P < 32 { bits & ((1 << P) - 1) } else { bits }
     }
+
+    /// The packet whose vector `c` is `lanes(c)` (for a narrower packet, its first lanes).
+    #[inline(always)]
+    fn gather<const P: usize>(self, lanes: impl Fn(usize) -> L::F) -> [f32; P] {
+        let mut packet = [0.0; P];
+        for c in 0..Self::vectors::<P>() {
+            let (start, count) = (c * W, W.min(P));
+            packet[start..start + count].copy_from_slice(&self.0.store(lanes(c))[..count]);
+        }
+        packet
+    }
 }
 
 impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L, W> {
     #[inline(always)]
     fn planes(self, split: f32, origin: &[f32; P], inv: &[f32; P]) -> [f32; P] {
         let l = self.0;
-        let mut t = [0.0; P];
-        for c in 0..Self::vectors::<P>() {
-            let lanes = l.mul(l.sub(l.splat(split), l.load(&vector(origin, c))), l.load(&vector(inv, c)));
-            let (start, count) = (c * W, W.min(P));
-            t[start..start + count].copy_from_slice(&l.store(lanes)[..count]);
-        }
-        t
+        self.gather(|c| l.mul(l.sub(l.splat(split), l.load(&vector(origin, c))), l.load(&vector(inv, c))))
     }
 
     #[inline(always)]
@@ -69,13 +74,7 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     #[inline(always)]
     fn scale(self, a: &[f32; P], factor: f32) -> [f32; P] {
         let l = self.0;
-        let mut scaled = [0.0; P];
-        for c in 0..Self::vectors::<P>() {
-            let lanes = l.mul(l.load(&vector(a, c)), l.splat(factor));
-            let (start, count) = (c * W, W.min(P));
-            scaled[start..start + count].copy_from_slice(&l.store(lanes)[..count]);
-        }
-        scaled
+        self.gather(|c| l.mul(l.load(&vector(a, c)), l.splat(factor)))
     }
 }
 

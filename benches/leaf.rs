@@ -1,7 +1,7 @@
 //! Tx measured directly: the cost of one ray against one packed group of triangles
 //! (`kdrt::simd::intersect_group`, the reference paper's 1:4 test of section 4 and its 8- and
 //! 16-wide variants) on every leaf-test path this CPU has, and of the scalar reference
-//! (`kdrt::geometry::PreparedTriangle::intersect`), in ns and CPU cycles per triangle and per
+//! (`kdrt::geometry::PreparedTriangle::intersect_prepared`), in ns and CPU cycles per triangle and per
 //! group. The paper: "Vectorized test takes 21 clock ticks/triangle if no intersection happens
 //! and 46 in worst case (intersection), while scalar code takes typically 160-120" (Pentium 4).
 //!
@@ -33,7 +33,7 @@ mod setup;
 use criterion::{Criterion, Throughput};
 use glam::Vec3;
 use kdrt::Ray;
-use kdrt::geometry::PreparedTriangle;
+use kdrt::geometry::{PreparedTriangle, WatertightRay};
 use kdrt::scene::LeafTriangle;
 #[cfg(target_arch = "x86_64")]
 use kdrt::simd::{Avx2, Avx512, Sse42};
@@ -144,10 +144,12 @@ fn expected_hits(case: Case, width: usize) -> usize {
 }
 
 /// The scalar reference over every triangle, one test at a time as the scalar leaf loop runs
-/// them; the number hit. Each triangle passes through `black_box`: without it LLVM vectorises
-/// the sweep across triangles (four at a time, one `divps`), which no leaf of a traversal does.
+/// them, the ray prepared once as a leaf does; the number hit. Each triangle passes through
+/// `black_box`: without it LLVM vectorises the sweep across triangles (four at a time, one
+/// `divps`), which no leaf of a traversal does.
 fn sweep_scalar(triangles: &[PreparedTriangle], ray: &Ray) -> usize {
-    let test = |t: &PreparedTriangle| t.intersect(ray.origin, ray.direction, ray.tnear, ray.tfar).is_some();
+    let prepared = WatertightRay::new_fast(ray.origin, ray.direction);
+    let test = |t: &PreparedTriangle| t.intersect_prepared(&prepared, ray.tnear, ray.tfar).is_some();
     triangles.iter().filter(|t| test(black_box(t))).count()
 }
 

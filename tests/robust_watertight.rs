@@ -5,9 +5,9 @@
 //! has an even number of triangles; the others have boundary edges), that of 1,000,000 rays
 //! from inside each mesh (random directions, and rays aimed exactly at vertices and at edge
 //! midpoints) robust mode (`Scene::set_robust`, the C flag `KDRT_SCENE_FLAG_ROBUST`) lets none
-//! escape, and default mode at most 2e-5 of the random ones (the threshold of Embree's own
+//! escape, and default mode at most 2e-5 of each kind (the threshold of Embree's own
 //! watertightness test; of the rays aimed exactly at vertices and edges, a test that is not
-//! watertight lets through far more, kdrt's default test and Embree's default build alike).
+//! watertight lets through far more, as Embree's default build does).
 //! The same rays go through system Embree (default build); the escape rates per kind of ray
 //! are printed side by side (`--nocapture`).
 
@@ -99,9 +99,9 @@ const SUBSETS: [(&str, std::ops::Range<usize>); 3] =
     [("at vertices", 0..RAYS / 4), ("at edge midpoints", RAYS / 4..RAYS / 2), ("random", RAYS / 2..RAYS)];
 
 /// Traces the rays in both modes and through Embree, prints the rates per subset and checks
-/// the targets: no escape in robust mode; at most [`DEFAULT_MAX_ESCAPE`] of the random rays in
+/// the targets: no escape in robust mode; at most [`DEFAULT_MAX_ESCAPE`] of each subset in
 /// default mode (rays aimed exactly at edges and vertices are where a test that is not
-/// watertight leaks, and Embree's default build leaks there too, more than kdrt's).
+/// watertight leaks; Embree's default build lets up to 1.9e-1 of them through).
 fn check(name: &str, mesh: &TriangleMesh, rays: &[Ray]) {
     assert_eq!(rays.len(), RAYS);
     let robust = kdrt_escapes(&commit(mesh, true), rays);
@@ -123,12 +123,10 @@ fn check(name: &str, mesh: &TriangleMesh, rays: &[Ray]) {
         );
     }
     assert_eq!(count(&robust, &(0..RAYS)), 0, "{name}: rays escaped in robust mode");
-    let random = &SUBSETS[2].1;
-    let default_random = count(&default, random) as f64 / random.len() as f64;
-    assert!(
-        default_random <= DEFAULT_MAX_ESCAPE,
-        "{name}: default mode let {default_random:.1e} of random rays escape"
-    );
+    for (label, range) in &SUBSETS {
+        let rate = count(&default, range) as f64 / range.len() as f64;
+        assert!(rate <= DEFAULT_MAX_ESCAPE, "{name}: default mode let {rate:.1e} of the rays {label} escape");
+    }
 }
 
 #[test]

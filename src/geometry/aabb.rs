@@ -113,15 +113,24 @@ impl Aabb {
     /// interval is empty.
     #[inline]
     pub fn clip(&self, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
+        let (near, far) = self.slabs(origin, inv_dir);
+        let lo = tmin.max(near);
+        let hi = tmax.min(far);
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// The ray parameters where the ray enters the last slab and leaves the first, as
+    /// [`Self::clip`] takes them (a slab the ray runs in a face of does not clip), before they
+    /// are intersected with the ray's interval.
+    #[inline(always)]
+    pub fn slabs(&self, origin: Vec3, inv_dir: Vec3) -> (f32, f32) {
         let t0 = (self.min - origin) * inv_dir;
         let t1 = (self.max - origin) * inv_dir;
         // Selects rather than branches: this runs once per ray.
         let in_face = t0.is_nan_mask() | t1.is_nan_mask();
         let near = Vec3::select(in_face, Vec3::NEG_INFINITY, t0.min(t1));
         let far = Vec3::select(in_face, Vec3::INFINITY, t0.max(t1));
-        let lo = tmin.max(near.max_element());
-        let hi = tmax.min(far.min_element());
-        (lo <= hi).then_some((lo, hi))
+        (near.max_element(), far.min_element())
     }
 }
 

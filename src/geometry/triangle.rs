@@ -1,16 +1,31 @@
-//! The scalar ray/triangle test, the reference every faster path must agree with.
+//! The default ray/triangle test, the scalar reference every packed path of the default mode
+//! must agree with bit for bit: the watertight test of Woop, Benthin and Wald ("Watertight
+//! Ray/Triangle Intersection", JCGT 2(1), 2013) in `f32` only.
+//!
+//! Robust mode's form of the same test (`watertight.rs`) adds error bounds and a
+//! double-precision fallback, which make its answers exact for the stored vertices (needles,
+//! rays starting on a triangle, vertices of 1e38). Watertightness does not need them: each
+//! vertex is sheared on its own, so a vertex shared by two triangles gets the same `f32`
+//! coordinates in both, and the edge function of an edge `(p, q)`, `q.x p.y - q.y p.x`, is the
+//! exact negation of that of `(q, p)` (the products commute and no FMA contraction happens in
+//! Rust). Its sign is the exact sign of the 2D determinant of the rounded sheared vertices or
+//! zero (rounding is monotone, so the two products cannot swap order), and the inside test
+//! accepts zero on either side: of the triangles around a shared edge or vertex, the one
+//! whose rounded projection holds the ray is always accepted, and no ray passes between them.
 
+use super::watertight::{WatertightRay, max2, min2};
 use glam::Vec3;
 
-/// A triangle prepared for intersection: `p0` and the two edges from it.
+/// A triangle prepared for intersection: its three vertices, exactly as given (the same values
+/// in every triangle that shares them, which the watertight test needs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PreparedTriangle {
     /// First vertex.
     pub p0: Vec3,
-    /// `p1 - p0`.
-    pub e1: Vec3,
-    /// `p2 - p0`.
-    pub e2: Vec3,
+    /// Second vertex (weighted by `u`).
+    pub p1: Vec3,
+    /// Third vertex (weighted by `v`).
+    pub p2: Vec3,
 }
 
 /// Where a ray meets a triangle: ray parameter and barycentrics.
@@ -27,50 +42,140 @@ pub struct TriangleHit {
 impl PreparedTriangle {
     /// Prepares the triangle `(p0, p1, p2)`.
     pub fn new(p0: Vec3, p1: Vec3, p2: Vec3) -> Self {
-        PreparedTriangle { p0, e1: p1 - p0, e2: p2 - p0 }
+        PreparedTriangle { p0, p1, p2 }
     }
 
     /// The unnormalised geometric normal `cross(p1 - p0, p2 - p0)` (Embree's `Ng`).
     pub fn normal(&self) -> Vec3 {
-        self.e1.cross(self.e2)
+        (self.p1 - self.p0).cross(self.p2 - self.p0)
     }
 
-    /// Möller-Trumbore in the form Embree uses: the determinant is the dot product of the
-    /// geometric normal with the direction, the barycentrics are scaled by it (so the inside
-    /// test does not depend on the rounding of a reciprocal), and the distance is the plane
-    /// distance `dot(Ng, p0 - origin)`, which stays accurate for slivers where the edge-based
-    /// form of the textbook loses digits. Only a surviving candidate pays for the division.
-    ///
-    /// With `c = p0 - origin`, `r = c x d` and `den = Ng . d`, Cramer's rule on
-    /// `origin + t d = p0 + u e1 + v e2` gives `u = (e2 . r) / den`, `v = -(e1 . r) / den` and
-    /// `t = (Ng . c) / den`.
-    ///
-    /// Both faces are hit. Returns `None` for a ray parallel to the plane (`den` = 0) and
-    /// whenever any quantity is NaN (every comparison with NaN is false), and only reports
-    /// `t` with `tnear < t <= tfar`.
+    /// [`Self::intersect_prepared`] for a ray prepared on the spot (for one-off tests; a
+    /// traversal prepares its ray once).
     #[inline(always)]
     pub fn intersect(&self, origin: Vec3, dir: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
-        let ng = self.normal();
-        let c = self.p0 - origin;
-        let r = c.cross(dir);
-        let den = ng.dot(dir);
-        let sign = if den < 0.0 { -1.0 } else { 1.0 };
-        let abs_den = den * sign;
-        let u_scaled = self.e2.dot(r) * sign;
-        let v_scaled = -self.e1.dot(r) * sign;
-        let inside = abs_den > 0.0 && u_scaled >= 0.0 && v_scaled >= 0.0 && u_scaled + v_scaled <= abs_den;
-        if !inside {
+        self.intersect_prepared(&WatertightRay::new_fast(origin, dir), tnear, tfar)
+    }
+
+    /// The default test, for a ray prepared by [`WatertightRay::new_fast`]. With the vertices
+    /// sheared into the ray's frame,
+    /// the edge functions `U` (edge `p1 p2`, weighting `p0`), `V` and `W` are 2D cross
+    /// products; the ray hits when none is negative while another is positive (zero counts as
+    /// inside, on both sides of an edge) and `det = U + V + W` is not zero. Then `u = V / det`,
+    /// `v = W / det`, and the distance comes from the plane, `t = Ng . (p0 - o) / Ng . d` (the
+    /// dot products summed in the frame's axis order), as in Embree's Moller-Trumbore: Woop's
+    /// `T / det` is a rounding residue for a ray starting on or near the triangle (a shadow or
+    /// diffuse ray leaving a surface), which then hits its own surface again.
+    ///
+    /// Both faces are hit. Returns `None` for a ray in the triangle's plane or a degenerate
+    /// triangle (`det` or `Ng . d` = 0) and whenever any quantity is NaN (a NaN makes `det` NaN, and every
+    /// comparison with NaN is false), and only reports `t` with `tnear < t <= tfar`.
+    #[inline(always)]
+    pub fn intersect_prepared(&self, ray: &WatertightRay, tnear: f32, tfar: f32) -> Option<TriangleHit> {
+        let (a, b, c) = (ray.shear(self.p0), ray.shear(self.p1), ray.shear(self.p2));
+        let u = c.x * b.y - c.y * b.x;
+        let v = a.x * c.y - a.y * c.x;
+        let w = b.x * a.y - b.y * a.x;
+        let det = u + v + w;
+        let (lo, hi) = (min2(min2(u, v), w), max2(max2(u, v), w));
+        let outside = lo < 0.0 && hi > 0.0;
+        // False for NaN too.
+        let nonzero = det.abs() > 0.0;
+        if outside || !nonzero {
             return None;
         }
-        let inv_den = 1.0 / abs_den;
-        let t = ng.dot(c) * sign * inv_den;
-        (t > tnear && t <= tfar).then_some(TriangleHit { t, u: u_scaled * inv_den, v: v_scaled * inv_den })
+        let (k, d) = ([ray.kx, ray.ky, ray.kz], ray.direction);
+        let (ng, to_p0) = (self.normal(), self.p0 - ray.origin);
+        let den = ng[k[0]] * d[k[0]] + ng[k[1]] * d[k[1]] + ng[k[2]] * d[k[2]];
+        let t = (ng[k[0]] * to_p0[k[0]] + ng[k[1]] * to_p0[k[1]] + ng[k[2]] * to_p0[k[2]]) / den;
+        // False for NaN too.
+        let crosses = den.abs() > 0.0;
+        if !(crosses && t > tnear && t <= tfar) {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some(TriangleHit { t, u: v * inv, v: w * inv })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::workload::SplitMix64;
+
+    /// The default test kdrt had before (Embree's form of Moller-Trumbore: edges from `p0`,
+    /// barycentrics scaled by `det`), kept here as the control that shows the watertightness
+    /// test below can fail: its edge functions of a shared edge come from different vertices
+    /// in the two triangles, so rays through the edge can miss both.
+    fn moller_trumbore(p: [Vec3; 3], origin: Vec3, dir: Vec3) -> bool {
+        let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+        let ng = e1.cross(e2);
+        let r = (p[0] - origin).cross(dir);
+        let den = ng.dot(dir);
+        let sign = if den < 0.0 { -1.0 } else { 1.0 };
+        let (abs_den, u, v) = (den * sign, e2.dot(r) * sign, -e1.dot(r) * sign);
+        abs_den > 0.0 && u >= 0.0 && v >= 0.0 && u + v <= abs_den && ng.dot(p[0] - origin) * sign > 0.0
+    }
+
+    /// Slopes of the plane of [`escapes`]'s grid.
+    const SLOPE_X: f32 = 0.37;
+    /// See [`SLOPE_X`].
+    const SLOPE_Y: f32 = -0.21;
+
+    /// Rays from random origins on either side, aimed exactly at the shared vertices and at
+    /// points of the shared edges of a grid of `n x n` quads (two triangles each, vertices
+    /// jittered within the plane, so no ray merely touches a ridge) in a tilted plane far from
+    /// the coordinate origin, crossing it at 40 degrees or less from its normal: how many rays
+    /// the test `hits` misses on every triangle.
+    fn escapes(n: usize, hits: impl Fn([Vec3; 3], Vec3, Vec3) -> bool) -> usize {
+        let mut rng = SplitMix64::new(7);
+        let offset = Vec3::new(1234.5, -987.25, 321.0);
+        let grid: Vec<Vec3> = (0..(n + 1) * (n + 1))
+            .map(|k| {
+                let (i, j) = ((k % (n + 1)) as f32, (k / (n + 1)) as f32);
+                let (x, y) = (i + rng.next_signed_f32() * 0.3, j + rng.next_signed_f32() * 0.3);
+                offset + Vec3::new(x, y, SLOPE_X * x + SLOPE_Y * y)
+            })
+            .collect();
+        let at = |i: usize, j: usize| grid[j * (n + 1) + i];
+        let normal = Vec3::new(-SLOPE_X, -SLOPE_Y, 1.0).normalize();
+        let mut tris = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                tris.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                tris.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+        }
+        let mut missed = 0;
+        for j in 1..n {
+            for i in 1..n {
+                let p = at(i, j);
+                let targets = [p, p.lerp(at(i + 1, j), 0.5), p.lerp(at(i + 1, j + 1), 0.3), p.lerp(at(i, j + 1), 0.7)];
+                for target in targets {
+                    for _ in 0..8 {
+                        let tilt = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32());
+                        let dir = normal + tilt * 0.5;
+                        let side = if rng.next_u64().is_multiple_of(2) { 1.0 } else { -1.0 };
+                        let origin = target + dir * side * (5.0 + 50.0 * rng.next_f32());
+                        let d = target - origin;
+                        missed += usize::from(!tris.iter().any(|&t| hits(t, origin, d)));
+                    }
+                }
+            }
+        }
+        missed
+    }
+
+    #[test]
+    fn rays_at_shared_vertices_and_edges_never_pass_between_triangles() {
+        const N: usize = 24;
+        let control = escapes(N, moller_trumbore);
+        assert!(control > 0, "the control (Moller-Trumbore) must let some rays through");
+        println!("Moller-Trumbore let {control} of {} rays through", (N - 1) * (N - 1) * 32);
+        let missed =
+            escapes(N, |p, o, d| PreparedTriangle::new(p[0], p[1], p[2]).intersect(o, d, 0.0, f32::INFINITY).is_some());
+        assert_eq!(missed, 0, "rays passed between triangles ({control} with Moller-Trumbore)");
+    }
 
     fn unit() -> PreparedTriangle {
         PreparedTriangle::new(Vec3::ZERO, Vec3::X, Vec3::Y)

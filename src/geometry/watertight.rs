@@ -97,25 +97,25 @@ pub struct WatertightRay {
 
 /// A vertex in the ray's sheared frame (relative to the origin).
 #[derive(Clone, Copy)]
-struct Sheared {
-    x: f32,
-    y: f32,
-    z: f32,
+pub(crate) struct Sheared {
+    pub(crate) x: f32,
+    pub(crate) y: f32,
+    pub(crate) z: f32,
     /// `(p - o)[kz]`, before the scaling by `Sz`: the error of `x` and `y` grows with it.
-    along: f32,
+    pub(crate) along: f32,
 }
 
 /// The larger of `a` and `b`, one `maxss` (unlike `f32::max`, whose NaN rule costs several
 /// instructions in this hot test). With a NaN operand the result is unspecified; every caller
 /// has already sent NaN input to the `f64` path (a NaN makes `det` NaN).
 #[inline(always)]
-fn max2(a: f32, b: f32) -> f32 {
+pub(crate) fn max2(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
 }
 
 /// The smaller of `a` and `b`; see [`max2`].
 #[inline(always)]
-fn min2(a: f32, b: f32) -> f32 {
+pub(crate) fn min2(a: f32, b: f32) -> f32 {
     if a < b { a } else { b }
 }
 
@@ -125,29 +125,63 @@ fn max_abs(a: f32, b: f32, c: f32) -> f32 {
     max2(max2(a.abs(), b.abs()), c.abs())
 }
 
+/// The axis after each: the sheared frame of `kz` has `kx = NEXT_AXIS[kz]`,
+/// `ky = NEXT_AXIS[kx]` (before the swap that keeps the winding).
+pub(crate) const NEXT_AXIS: [usize; 3] = [1, 2, 0];
+
+/// The axis of the largest `|direction|` component, the first among equals: the sheared
+/// frame's `kz`.
+#[inline(always)]
+pub(crate) fn largest_axis(direction: Vec3) -> usize {
+    let abs = direction.abs();
+    if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    }
+}
+
+/// `kx` and `ky` of the frame of `kz` for `direction`: swapped when `direction[kz] < 0`, which
+/// keeps the winding (`det` has the sign of the triangle's orientation seen along the ray).
+#[inline(always)]
+fn frame_axes(direction: Vec3, kz: usize) -> (usize, usize) {
+    let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
+    if direction[kz] < 0.0 { (ky, kx) } else { (kx, ky) }
+}
+
 impl WatertightRay {
     /// Prepares a ray. For a zero or non-finite direction the shear constants are NaN or
     /// infinite and every test misses (no panic).
     pub fn new(origin: Vec3, direction: Vec3) -> Self {
-        let abs = direction.abs();
-        let kz = if abs.x >= abs.y && abs.x >= abs.z {
-            0
-        } else if abs.y >= abs.z {
-            1
-        } else {
-            2
-        };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        if direction[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
+        let kz = largest_axis(direction);
+        let (kx, ky) = frame_axes(direction, kz);
         let dz = direction[kz];
         WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] / dz, sy: direction[ky] / dz, sz: 1.0 / dz }
     }
 
+    /// The frame of [`Self::new`] without its swap of `kx` and `ky` (the default test hits
+    /// both faces and needs no winding; the 1:W form then computes the same bits with the axes
+    /// fixed by `kz`: the swap negates the edge functions exactly except that `x - x` is `+0`
+    /// both ways, which would flip the sign of a zero barycentric), and the shear made from one
+    /// reciprocal: `Sz = 1 / d[kz]`,
+    /// `Sx = d[kx] Sz`, `Sy = d[ky] Sz` (one division where `new` makes three; `Sx` and `Sy`
+    /// rounded twice, which the default test, having no error bounds, may take). The default
+    /// test's ray ([`crate::geometry::PreparedTriangle::intersect_prepared`] and its 1:W form).
     #[inline(always)]
-    fn shear(&self, p: Vec3) -> Sheared {
+    pub fn new_fast(origin: Vec3, direction: Vec3) -> Self {
+        let kz = largest_axis(direction);
+        let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
+        let sz = 1.0 / direction[kz];
+        WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] * sz, sy: direction[ky] * sz, sz }
+    }
+
+    /// `p` in the ray's sheared frame: `x = (p - o)[kx] - Sx (p - o)[kz]`, `y` likewise,
+    /// `z = Sz (p - o)[kz]`. A function of the vertex alone, so every triangle sharing it gets
+    /// the same values.
+    #[inline(always)]
+    pub(crate) fn shear(&self, p: Vec3) -> Sheared {
         let a = p - self.origin;
         let along = a[self.kz];
         Sheared { x: a[self.kx] - self.sx * along, y: a[self.ky] - self.sy * along, z: self.sz * along, along }

@@ -23,33 +23,23 @@ pub trait Leaves {
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool;
 }
 
-/// [`crate::geometry::Aabb::clip`] with each slab's entry widened by [`WIDEN_DOWN`] and exit by
-/// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by rounding.
+/// [`crate::geometry::Aabb::clip`] with the entry widened by [`WIDEN_DOWN`] and the exit by
+/// [`WIDEN_UP`], so a ray grazing the box (or running in a face of it) is never rejected by
+/// rounding. (Widening the interval's ends widens every slab's: the products are monotone.)
+#[inline(always)]
 fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32) -> Option<(f32, f32)> {
-    let t0 = (bounds.min - origin) * inv_dir;
-    let t1 = (bounds.max - origin) * inv_dir;
-    let (mut lo, mut hi) = (tmin * WIDEN_DOWN, tmax * WIDEN_UP);
-    for axis in 0..3 {
-        let (a, b) = (t0[axis], t1[axis]);
-        if a.is_nan() || b.is_nan() {
-            continue;
-        }
-        lo = lo.max(a.min(b) * WIDEN_DOWN);
-        hi = hi.min(a.max(b) * WIDEN_UP);
-    }
+    let (near, far) = bounds.slabs(origin, inv_dir);
+    let (lo, hi) = (tmin.max(near) * WIDEN_DOWN, tmax.min(far) * WIDEN_UP);
     (lo <= hi).then_some((lo, hi))
 }
 
 /// The interval of `ray` (with `inv_dir = 1 / direction`) inside the root cell of `tree`,
-/// widened with `ROBUST` ([`clip_widened`]); `None` when it misses the cell. Both kernels, the
-/// single ray's and the packet's, start from it.
+/// kept widened as the kernels keep every interval (see [`traverse`]); `None` when it misses
+/// the cell. Both kernels, the single ray's and the packet's, start from it.
 #[inline(always)]
-pub(super) fn clip_root<const ROBUST: bool>(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
-    if ROBUST {
-        clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)
-    } else {
-        tree.bounds.clip(ray.origin, inv_dir, ray.tnear, ray.tfar)
-    }
+pub(super) fn clip_root(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
+    let (lo, hi) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)?;
+    Some((lo * WIDEN_DOWN, hi * WIDEN_UP))
 }
 
 #[derive(Clone, Copy)]
@@ -62,38 +52,38 @@ struct StackEntry {
 /// `gamma(3) = 3u / (1 - 3u)` with `u = 2^-24`: the relative error bound of a slab distance
 /// `(plane - origin) * (1 / direction)` (three roundings; pbrt, section 3.9).
 const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
-/// Robust traversal multiplies a computed entry distance by this, an exit distance by
+/// The traversal multiplies a computed entry distance by this, an exit distance by
 /// [`WIDEN_UP`]: `1 -/+ 2 gamma(3)` (Ize, "Robust BVH Ray Traversal", JCGT 2013) bounds the
 /// error of both the plane distance and the interval end it is compared with; twice that also
 /// covers the rounding of the multiplication itself.
 pub(super) const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
 /// See [`WIDEN_DOWN`].
 pub(super) const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
+/// An interval end made from a plane distance is widened twice: once for its own error, once
+/// for the raw plane distances it will be compared with (see [`traverse`]).
+pub(super) const WIDEN_DOWN_TWICE: f32 = WIDEN_DOWN * WIDEN_DOWN;
+/// See [`WIDEN_DOWN_TWICE`].
+pub(super) const WIDEN_UP_TWICE: f32 = WIDEN_UP * WIDEN_UP;
 
-/// Traces `ray` through `tree`, calling `leaves` for each leaf it meets front to back.
-/// Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must pass
-/// a valid ray (see [`Ray::is_valid`]). The default, fast form of [`traverse_with`].
+/// The kernel: traces `ray` through `tree`, calling `leaves` for each leaf it meets front to
+/// back. Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must
+/// pass a valid ray (see [`Ray::is_valid`]).
+///
+/// The traversal is conservative in every mode: rounding never drops a cell the ray touches
+/// (without it, rays aimed at the vertices of a closed mesh that lie in split planes or in the
+/// root box's faces escape it, whatever the leaf test: 171 of 250,000 on a subdivided cube).
+/// The interval `[tmin, tmax]` is kept widened by its rounding error bound, `tmin` scaled by
+/// [`WIDEN_DOWN`] and `tmax` by [`WIDEN_UP`] (distances are never negative here, as
+/// `tmin >= tnear >= 0`), so each step compares the raw plane distance with it (no multiply on
+/// the way to the next node), and only the ends made from a plane distance are scaled, twice
+/// ([`WIDEN_DOWN_TWICE`]). Cases that need no widening are exact: an origin on a split plane
+/// (`t_plane` is +-0 and the ray goes to the side its direction points to), a direction
+/// component of +-0 (`t_plane` is +-inf, or NaN for an origin in the plane, which visits both
+/// children, so triangles lying in the plane are found from either side).
 #[inline(always)]
 pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves: &mut L) -> bool {
-    traverse_with::<L, ANY_HIT, false>(tree, ray, leaves)
-}
-
-/// The kernel. With `ROBUST` (the scene flag `KDRT_SCENE_FLAG_ROBUST`), every distance is
-/// widened by its rounding error bound before the kernel decides which children a ray
-/// visits, so rounding never drops a cell the ray touches: entry distances are scaled by
-/// [`WIDEN_DOWN`], exit distances by [`WIDEN_UP`] (distances are never negative here, as
-/// `tmin >= tnear >= 0`). Cases that need no widening are exact in both modes: an origin on a
-/// split plane (`t_plane` is +-0 and the ray goes to the side its direction points to), a
-/// direction component of +-0 (`t_plane` is +-inf, or NaN for an origin in the plane, which
-/// visits both children, so triangles lying in the plane are found from either side).
-#[inline(always)]
-pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
-    tree: &KdTree,
-    ray: &Ray,
-    leaves: &mut L,
-) -> bool {
     let inv_dir = Vec3::ONE / ray.direction;
-    let Some((mut tmin, mut tmax)) = clip_root::<ROBUST>(tree, ray, inv_dir) else {
+    let Some((mut tmin, mut tmax)) = clip_root(tree, ray, inv_dir) else {
         return false;
     };
     let origin = ray.origin.to_array();
@@ -114,15 +104,14 @@ pub fn traverse_with<L: Leaves, const ANY_HIT: bool, const ROBUST: bool>(
             let below_first = origin[axis] < split || (origin[axis] == split && dir[axis] <= 0.0);
             let child = node.first_child();
             let (near, far) = if below_first { (child, child + 1) } else { (child + 1, child) };
-            let (t_enter, t_exit) =
-                if ROBUST { (t_plane * WIDEN_DOWN, t_plane * WIDEN_UP) } else { (t_plane, t_plane) };
-            if t_enter > tmax || t_plane <= 0.0 {
+            if t_plane > tmax || t_plane <= 0.0 {
                 node = nodes[near];
-            } else if t_exit < tmin {
+            } else if t_plane < tmin {
                 node = nodes[far];
             } else {
                 // A ray lying in the plane (origin on it, direction parallel) gives a NaN
                 // t_plane; min/max then keep the whole interval for both children.
+                let (t_enter, t_exit) = (t_plane * WIDEN_DOWN_TWICE, t_plane * WIDEN_UP_TWICE);
                 stack.push(StackEntry { node: far as u32, tmin: t_enter.max(tmin), tmax });
                 tmax = t_exit.min(tmax);
                 node = nodes[near];

@@ -12,7 +12,7 @@
 //! processed later, so diverging lanes continue correctly.
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_UP, clip_root};
+use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, clip_root};
 use crate::geometry::Ray;
 use arrayvec::ArrayVec;
 use glam::Vec3;
@@ -51,8 +51,6 @@ pub trait PacketSteps<const W: usize>: Copy {
     fn lt(self, a: &[f32; W], b: &[f32; W]) -> u32;
     /// Bit `i` set where `a[i] <= b[i]`.
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32;
-    /// `a[i] * factor` for every lane.
-    fn scale(self, a: &[f32; W], factor: f32) -> [f32; W];
 }
 
 /// [`PacketSteps`] one lane after another: for any target and any packet width.
@@ -72,20 +70,15 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32 {
         lanes_where::<W>(|i| a[i] <= b[i])
     }
-    #[inline(always)]
-    fn scale(self, a: &[f32; W], factor: f32) -> [f32; W] {
-        a.map(|x| x * factor)
-    }
 }
 
 /// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
 /// through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front to back, as
 /// [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
-/// most 32. `steps` computes the lanes' plane distances and comparisons at each node. With
-/// `ROBUST`, every lane takes the conservative kernel's widened distances
-/// ([`super::traverse_with`]).
+/// most 32. `steps` computes the lanes' plane distances and comparisons at each node. Every
+/// lane keeps its interval widened as the single-ray kernel does.
 #[inline(always)]
-pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_HIT: bool, const ROBUST: bool>(
+pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_HIT: bool>(
     steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
@@ -102,7 +95,7 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
     let mut active = 0u32;
     for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
         let inv_dir = Vec3::ONE / ray.direction;
-        let Some((t0, t1)) = clip_root::<ROBUST>(tree, ray, inv_dir) else { continue };
+        let Some((t0, t1)) = clip_root(tree, ray, inv_dir) else { continue };
         (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
         for axis in 0..3 {
             (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);
@@ -130,13 +123,8 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
                 continue;
             }
             let (near, far) = if below != 0 { (child, child + 1) } else { (child + 1, child) };
-            let (t_enter, t_exit) = if ROBUST {
-                (steps.scale(&t_plane, WIDEN_DOWN), steps.scale(&t_plane, WIDEN_UP))
-            } else {
-                (t_plane, t_plane)
-            };
-            let near_only = steps.lt(&tmax, &t_enter) | steps.le(&t_plane, &[0.0; W]);
-            let far_only = !near_only & steps.lt(&t_exit, &tmin);
+            let near_only = steps.lt(&tmax, &t_plane) | steps.le(&t_plane, &[0.0; W]);
+            let far_only = !near_only & steps.lt(&t_plane, &tmin);
             let (to_near, to_far) = (active & !far_only, active & !near_only);
             if to_far == 0 {
                 (node_index, active) = (near, to_near);
@@ -147,8 +135,8 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
                 // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
                 let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
                 for i in (0..W).filter(|&i| to_near & to_far & (1 << i) != 0) {
-                    entry.tmin[i] = t_enter[i].max(tmin[i]);
-                    tmax[i] = t_exit[i].min(tmax[i]);
+                    entry.tmin[i] = (t_plane[i] * WIDEN_DOWN_TWICE).max(tmin[i]);
+                    tmax[i] = (t_plane[i] * WIDEN_UP_TWICE).min(tmax[i]);
                 }
                 stack.push(entry);
                 (node_index, active) = (near, to_near);

@@ -203,7 +203,7 @@ impl CommittedScene {
         } else if let Some(packed) = &self.packed {
             packed.trace::<ANY_HIT>(ray)
         } else {
-            let mut leaves = TriangleLeaves { triangles: &self.triangles, hit: None };
+            let mut leaves = TriangleLeaves::new(&self.triangles, ray);
             kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
             leaves.hit
         };
@@ -218,7 +218,7 @@ impl CommittedScene {
             return packed.trace::<ANY_HIT>(ray);
         }
         let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
-        kdtree::traverse_with::<_, ANY_HIT, true>(&self.tree, ray, &mut leaves);
+        kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
     }
 

@@ -1,17 +1,17 @@
 //! Triangle data of the leaves, laid out for the intersection test.
 //!
-//! Every leaf reference gets its own copy of what the test needs (`p0` and both edges), plus
+//! Every leaf reference gets its own copy of what the test needs (the three vertices), plus
 //! the IDs to report and the geometry mask, so that a leaf's triangles are contiguous in memory
 //! and the test reads nothing else. 48 bytes a reference.
 
-use crate::geometry::{Hit, PreparedTriangle, Ray, TriangleHit};
+use crate::geometry::{Hit, PreparedTriangle, Ray, TriangleHit, WatertightRay};
 use crate::kdtree::Leaves;
 use glam::Vec3;
 
 /// One triangle reference of a leaf.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LeafTriangle {
-    /// First vertex and edges.
+    /// The vertices.
     pub triangle: PreparedTriangle,
     /// Geometry ID to report.
     pub geom_id: u32,
@@ -54,12 +54,23 @@ impl LeafSource<'_> {
     }
 }
 
-/// The leaves of one committed scene, with the hit recorded during one query.
+/// The leaves of one committed scene, with the per-ray precomputation and the hit recorded
+/// during one query.
 pub struct TriangleLeaves<'a> {
     /// All references, in leaf order.
     pub triangles: &'a [LeafTriangle],
+    /// The ray, prepared for the test.
+    pub ray: WatertightRay,
     /// The hit recorded so far, if any.
     pub hit: Option<Hit>,
+}
+
+impl<'a> TriangleLeaves<'a> {
+    /// The leaves `triangles` for one query of `ray`, with no hit yet.
+    #[inline(always)]
+    pub fn new(triangles: &'a [LeafTriangle], ray: &Ray) -> Self {
+        TriangleLeaves { triangles, ray: WatertightRay::new_fast(ray.origin, ray.direction), hit: None }
+    }
 }
 
 /// The closest-hit loop every scalar leaf test shares: runs `test` on references
@@ -97,10 +108,9 @@ pub fn closest_in_leaf<const ANY_HIT: bool>(
 impl Leaves for TriangleLeaves<'_> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
-        let triangles = self.triangles;
-        let (origin, direction): (Vec3, Vec3) = (ray.origin, ray.direction);
+        let (triangles, prepared) = (self.triangles, &self.ray);
         closest_in_leaf::<ANY_HIT>(triangles, first, count, ray, tfar, &mut self.hit, |i, tfar| {
-            triangles[i].triangle.intersect(origin, direction, ray.tnear, tfar)
+            triangles[i].triangle.intersect_prepared(prepared, ray.tnear, tfar)
         })
     }
 }

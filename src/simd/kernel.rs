@@ -1,35 +1,58 @@
 //! The 1:W ray/triangle test, written once over [`Lanes`], and the default layout's [`Traced`]
 //! (its packed leaves are `leaves.rs`'s).
 //!
-//! The arithmetic is [`PreparedTriangle::intersect`]'s, operation for operation and in the same
-//! order (so every lane computes the scalar test's bits): `c = p0 - o`, `r = c x d`,
-//! `den = Ng . d`, the sign of `den` folded into `u`, `v` and `t` by flipping sign bits (exact,
-//! like the scalar multiply by -1), the inside test on the scaled barycentrics, and only when
-//! a lane survives, a correctly rounded division. Within a leaf, the closest hit wins and among
-//! equal distances the later reference, as in the scalar loop (which accepts `t <= tfar`).
+//! The arithmetic is [`PreparedTriangle::intersect_prepared`]'s, operation for operation and in
+//! the same order (so every lane computes the scalar test's bits): each vertex sheared into
+//! the ray's frame (the axes `kx`, `ky`, `kz` and the shear `Sx`, `Sy` of
+//! [`crate::geometry::WatertightRay::new_fast`], once per query), the edge functions `U`, `V`,
+//! `W`, the inside test on their smallest and largest (`minps`/`maxps` are the scalar
+//! `min2`/`max2`), and only when a lane survives, `det` and the plane distance `t` (a correctly
+//! rounded division), then `1 / det` for the lane reported. Within a leaf, the closest hit wins
+//! and among equal distances the later reference, as in the scalar loop (which accepts
+//! `t <= tfar`).
 //!
-//! [`PreparedTriangle::intersect`]: crate::geometry::PreparedTriangle::intersect
+//! [`PreparedTriangle::intersect_prepared`]: crate::geometry::PreparedTriangle::intersect_prepared
 
-use super::lanes::{Lanes, SIGN_BIT};
+use super::lanes::Lanes;
 use super::leaves::Traced;
 use super::pack::Group;
 use crate::geometry::Ray;
+use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
 
-/// The ray's components in every lane, made once per query.
+/// The ray in every lane, made once per query.
+///
+/// The sheared frame's axes are [`crate::geometry::WatertightRay::new_fast`]'s: `kz` (the
+/// largest `|direction|` component), `kx = (kz + 1) % 3`, `ky = (kz + 2) % 3`. The kernel is
+/// instantiated once per `kz` with constant indices, so the origin and direction stay in the
+/// world's axis order (no indexing by a run-time axis here, which cost some 40 instructions a
+/// query) and only the shear is in the frame's.
 #[derive(Clone, Copy)]
 pub struct RayLanes<F> {
+    /// The axis of the largest `|direction|` component.
+    kz: usize,
+    /// The origin, by world axis.
     origin: [F; 3],
+    /// `Sx`, `Sy` (the kernel leaves depths unscaled, so it needs no `Sz`).
+    shear: [F; 2],
+    /// The direction, by world axis.
     dir: [F; 3],
     tnear: F,
     mask: u32,
 }
 
 impl<F: Copy> RayLanes<F> {
-    /// `ray` splatted with `lanes`.
+    /// `ray` prepared for the test (the shear of [`crate::geometry::WatertightRay::new_fast`])
+    /// and splatted with `lanes`.
     #[inline(always)]
     pub fn new<L: Lanes<W, F = F>, const W: usize>(lanes: L, ray: &Ray) -> Self {
-        let splat = |v: glam::Vec3| [lanes.splat(v.x), lanes.splat(v.y), lanes.splat(v.z)];
-        RayLanes { origin: splat(ray.origin), dir: splat(ray.direction), tnear: lanes.splat(ray.tnear), mask: ray.mask }
+        let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
+        let kz = largest_axis(ray.direction);
+        let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
+        // WatertightRay::new_fast's shear.
+        let sz = 1.0 / d[kz];
+        let shear = [lanes.splat(d[kx] * sz), lanes.splat(d[ky] * sz)];
+        let splat = |v: [f32; 3]| v.map(|x| lanes.splat(x));
+        RayLanes { kz, origin: splat(o), shear, dir: splat(d), tnear: lanes.splat(ray.tnear), mask: ray.mask }
     }
 }
 
@@ -46,16 +69,35 @@ pub struct LaneHit {
     pub v: f32,
 }
 
-/// `a . b` as glam computes it: `(a.x b.x + a.y b.y) + a.z b.z`.
-#[inline(always)]
-fn dot<L: Lanes<W>, const W: usize>(l: L, a: [L::F; 3], b: [L::F; 3]) -> L::F {
-    l.add(l.add(l.mul(a[0], b[0]), l.mul(a[1], b[1])), l.mul(a[2], b[2]))
+/// One vertex of every lane in the ray's sheared frame.
+#[derive(Clone, Copy)]
+struct Sheared<F> {
+    x: F,
+    y: F,
+    /// `(p - o)[kx]`, `(p - o)[ky]`, before the shear.
+    dx: F,
+    dy: F,
+    /// `(p - o)[kz]`, the unscaled depth.
+    along: F,
 }
 
-/// The three axes of `a`, loaded.
+/// The scalar `WatertightRay::shear` of vertex `p` of every lane in the frame of axes `KX`,
+/// `KY`, `KZ` (the depth left unscaled).
 #[inline(always)]
-fn load3<L: Lanes<W>, const W: usize>(l: L, a: &[[f32; W]; 3]) -> [L::F; 3] {
-    [l.load(&a[0]), l.load(&a[1]), l.load(&a[2])]
+fn shear<L: Lanes<W>, const W: usize, const KX: usize, const KY: usize, const KZ: usize>(
+    l: L,
+    ray: &RayLanes<L::F>,
+    p: &[[f32; W]; 3],
+) -> Sheared<L::F> {
+    let along = l.sub(l.load(&p[KZ]), ray.origin[KZ]);
+    let (ax, ay) = (l.sub(l.load(&p[KX]), ray.origin[KX]), l.sub(l.load(&p[KY]), ray.origin[KY]));
+    Sheared {
+        x: l.sub(ax, l.mul(ray.shear[0], along)),
+        y: l.sub(ay, l.mul(ray.shear[1], along)),
+        dx: ax,
+        dy: ay,
+        along,
+    }
 }
 
 /// Tests one ray against the `W` triangles of `group` over `(tnear, tfar]`. Returns the
@@ -67,36 +109,48 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     ray: &RayLanes<L::F>,
     tfar: f32,
 ) -> Option<LaneHit> {
-    let [dx, dy, dz] = ray.dir;
-    let p0 = load3(l, &group.p0);
-    let c = [l.sub(p0[0], ray.origin[0]), l.sub(p0[1], ray.origin[1]), l.sub(p0[2], ray.origin[2])];
-    // r = c x d, with glam's operand order.
-    let r = [
-        l.sub(l.mul(c[1], dz), l.mul(dy, c[2])),
-        l.sub(l.mul(c[2], dx), l.mul(dz, c[0])),
-        l.sub(l.mul(c[0], dy), l.mul(dx, c[1])),
-    ];
-    let ng = load3(l, &group.ng);
-    let (e1, e2) = (load3(l, &group.e1), load3(l, &group.e2));
-    let den = dot(l, ng, ray.dir);
-    let sign = l.sign_bits(den);
-    let abs_den = l.xor(den, sign);
-    let u_scaled = l.xor(dot(l, e2, r), sign);
-    // v = -(e1 . r) * sign: flip the sign bit once more.
-    let v_scaled = l.xor(dot(l, e1, r), l.xor(sign, l.splat(f32::from_bits(SIGN_BIT))));
+    match ray.kz {
+        0 => intersect_in_frame::<L, W, ANY_HIT, 1, 2, 0>(l, group, ray, tfar),
+        1 => intersect_in_frame::<L, W, ANY_HIT, 2, 0, 1>(l, group, ray, tfar),
+        _ => intersect_in_frame::<L, W, ANY_HIT, 0, 1, 2>(l, group, ray, tfar),
+    }
+}
+
+/// [`intersect_group`] in the ray's frame of axes `KX`, `KY`, `KZ`.
+#[inline(always)]
+fn intersect_in_frame<
+    L: Lanes<W>,
+    const W: usize,
+    const ANY_HIT: bool,
+    const KX: usize,
+    const KY: usize,
+    const KZ: usize,
+>(
+    l: L,
+    group: &Group<W>,
+    ray: &RayLanes<L::F>,
+    tfar: f32,
+) -> Option<LaneHit> {
+    let sheared = |p| shear::<L, W, KX, KY, KZ>(l, ray, p);
+    let (a, b, c) = (sheared(&group.p[0]), sheared(&group.p[1]), sheared(&group.p[2]));
+    let u = l.sub(l.mul(c.x, b.y), l.mul(c.y, b.x));
+    let v = l.sub(l.mul(a.x, c.y), l.mul(a.y, c.x));
+    let w = l.sub(l.mul(b.x, a.y), l.mul(b.y, a.x));
+    let (lo, hi) = (l.min(l.min(u, v), w), l.max(l.max(u, v), w));
     let zero = l.splat(0.0);
-    let inside = l.and(
-        l.and(l.gt(abs_den, zero), l.ge(u_scaled, zero)),
-        l.and(l.ge(v_scaled, zero), l.le(l.add(u_scaled, v_scaled), abs_den)),
-    );
-    let candidates = l.bits(inside) & l.mask_bits(&group.mask, ray.mask);
-    if candidates == 0 {
+    let outside = l.bits(l.and(l.lt(lo, zero), l.gt(hi, zero)));
+    let inside = !outside & l.mask_bits(&group.mask, ray.mask);
+    if inside == 0 {
         return None;
     }
-    let inv_den = l.div(l.splat(1.0), abs_den);
-    let t = l.mul(l.xor(dot(l, ng, c), sign), inv_den);
+    let det = l.add(l.add(u, v), w);
+    let candidates = inside & l.bits(l.gt(l.abs(det), zero));
+    let ng = [l.load(&group.ng[KX]), l.load(&group.ng[KY]), l.load(&group.ng[KZ])];
+    let frame_dot = |x: L::F, y: L::F, z: L::F| l.add(l.add(l.mul(ng[0], x), l.mul(ng[1], y)), l.mul(ng[2], z));
+    let den = frame_dot(ray.dir[KX], ray.dir[KY], ray.dir[KZ]);
+    let t = l.div(frame_dot(a.dx, a.dy, a.along), den);
     let in_segment = l.and(l.gt(t, ray.tnear), l.le(t, l.splat(tfar)));
-    let mut hits = candidates & l.bits(in_segment);
+    let mut hits = candidates & l.bits(in_segment) & l.bits(l.gt(l.abs(den), zero));
     if hits == 0 {
         return None;
     }
@@ -112,13 +166,14 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
             hits &= hits - 1;
         }
     }
-    let inv_den = l.store(inv_den)[lane];
-    Some(LaneHit { lane, t: t[lane], u: l.store(u_scaled)[lane] * inv_den, v: l.store(v_scaled)[lane] * inv_den })
+    // The scalar test's `1 / det`, for the one lane reported only (a vector division would
+    // cost every group with a lane in the segment).
+    let inv = 1.0 / l.store(det)[lane];
+    Some(LaneHit { lane, t: t[lane], u: l.store(v)[lane] * inv, v: l.store(w)[lane] * inv })
 }
 
 impl<const W: usize> Traced<W> for Group<W> {
     type Prepared<F> = RayLanes<F>;
-    const ROBUST: bool = false;
 
     #[inline(always)]
     fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> RayLanes<L::F> {

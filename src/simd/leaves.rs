@@ -1,6 +1,5 @@
 //! The [`Leaves`] of packed groups that the traversal kernel calls, written once over the
-//! group layout ([`Traced`]): the default 1:W test (`kernel.rs`) with the default traversal,
-//! robust mode's watertight test (`watertight.rs`) with the conservative one.
+//! group layout ([`Traced`]): the default 1:W test (`kernel.rs`) or robust mode's (`watertight.rs`).
 
 use super::kernel::LaneHit;
 use super::lanes::Lanes;
@@ -9,14 +8,10 @@ use super::packet_steps::LaneSteps;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::{self, Leaves, traverse_packet};
 
-/// A group layout of width `W` with its 1:W test and the traversal its scenes take.
+/// A group layout of width `W` with its 1:W test.
 pub trait Traced<const W: usize>: LaneGroup {
     /// The ray in every lane as the test reads it, made once per query.
     type Prepared<F>;
-    /// True when the layout's scenes take the conservative traversal of robust mode
-    /// ([`kdtree::traverse_with`] with `ROBUST`).
-    const ROBUST: bool;
-
     /// `ray` prepared for the test with `lanes`.
     fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> Self::Prepared<L::F>;
 
@@ -66,8 +61,8 @@ impl<L: Lanes<W>, G: Traced<W>, const W: usize> Leaves for GroupLeaves<'_, L, G,
     }
 }
 
-/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l` and the
-/// layout's traversal; the hit recorded, if any.
+/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l`; the hit
+/// recorded, if any.
 #[inline(always)]
 pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
@@ -75,16 +70,12 @@ pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool
     ray: &Ray,
 ) -> Option<Hit> {
     let mut leaves = GroupLeaves::new(l, groups, ray);
-    if G::ROBUST {
-        kdtree::traverse_with::<_, ANY_HIT, true>(&groups.tree, ray, &mut leaves);
-    } else {
-        kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
-    }
+    kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
     leaves.hit
 }
 
 /// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`], conservative for the robust layout), each lane's leaves
+/// together ([`traverse_packet`]), each lane's leaves
 /// tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
 pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
@@ -95,10 +86,6 @@ pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usi
 ) -> [Option<Hit>; P] {
     let mut leaves: [GroupLeaves<'_, L, G, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
     let steps = LaneSteps::<L, W>(l);
-    if G::ROBUST {
-        traverse_packet::<_, _, P, ANY_HIT, true>(steps, &groups.tree, rays, valid, &mut leaves);
-    } else {
-        traverse_packet::<_, _, P, ANY_HIT, false>(steps, &groups.tree, rays, valid, &mut leaves);
-    }
+    traverse_packet::<_, _, P, ANY_HIT>(steps, &groups.tree, rays, valid, &mut leaves);
     leaves.map(|lane| lane.hit)
 }

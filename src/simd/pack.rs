@@ -2,13 +2,13 @@
 //!
 //! The reference paper (section 4) formats the triangles of a leaf for the 1:4 test during
 //! preprocessing; here each leaf's references, in leaf order, fill `ceil(count / W)` groups
-//! and the last group's spare lanes are padding that can never be hit (zero edges, so zero
-//! normal and determinant, and mask 0).
+//! and the last group's spare lanes are padding that can never be hit (three equal vertices, so
+//! zero edge functions and determinant, and mask 0).
 //!
-//! A group holds what the test reads for every lane (the vertex, both edges, the normal and
-//! the mask) and, last, the IDs a hit reports, so a query's answer comes from the group it was
+//! A group holds what the test reads for every lane (the three vertices and the mask) and,
+//! last, the normal and IDs a hit reports, so a query's answer comes from the group it was
 //! found in, already in cache. (Recomputing the normal instead of loading it measured 2-8%
-//! slower on coherent rays.) The packed copy of the tree points each leaf straight at its first
+//! slower on coherent rays, with the former Moller-Trumbore test, which read it.) The packed copy of the tree points each leaf straight at its first
 //! group, so a leaf costs no lookup on the way to its triangles, and the tree keeps its 8-byte
 //! nodes.
 
@@ -19,20 +19,16 @@ use crate::scene::{LeafSource, LeafTriangle};
 use glam::Vec3;
 use std::ops::Range;
 
-/// `W` triangles in structure-of-arrays layout: for each lane the first vertex, both edges and
-/// the unnormalised normal `cross(e1, e2)` (computed here with the operations of
+/// `W` triangles in structure-of-arrays layout: for each lane the three vertices, exactly as
+/// given, the unnormalised normal `cross(p1 - p0, p2 - p0)` a hit reports (computed by
 /// [`crate::geometry::PreparedTriangle::normal`], so the same bits), the geometry mask, and the
 /// IDs. Aligned to a cache line; 60 W bytes.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Group<const W: usize> {
-    /// `p0` by axis, then lane.
-    pub p0: [[f32; W]; 3],
-    /// `p1 - p0`.
-    pub e1: [[f32; W]; 3],
-    /// `p2 - p0`.
-    pub e2: [[f32; W]; 3],
-    /// `cross(e1, e2)`.
+    /// The vertices: `p[vertex][axis][lane]`.
+    pub p: [[[f32; W]; 3]; 3],
+    /// `cross(p1 - p0, p2 - p0)`.
     pub ng: [[f32; W]; 3],
     /// Geometry masks; 0 in padding lanes.
     pub mask: [u32; W],
@@ -45,9 +41,7 @@ pub struct Group<const W: usize> {
 impl<const W: usize> Group<W> {
     /// A group of padding lanes only.
     pub const EMPTY: Group<W> = Group {
-        p0: [[0.0; W]; 3],
-        e1: [[0.0; W]; 3],
-        e2: [[0.0; W]; 3],
+        p: [[[0.0; W]; 3]; 3],
         ng: [[0.0; W]; 3],
         mask: [0; W],
         geom_id: [u32::MAX; W],
@@ -69,9 +63,9 @@ impl<const W: usize> Group<W> {
             let ng = t.normal();
             for axis in 0..3 {
                 group.ng[axis][lane] = ng[axis];
-                group.p0[axis][lane] = t.p0[axis];
-                group.e1[axis][lane] = t.e1[axis];
-                group.e2[axis][lane] = t.e2[axis];
+                for (vertex, p) in [t.p0, t.p1, t.p2].iter().enumerate() {
+                    group.p[vertex][axis][lane] = p[axis];
+                }
             }
             group.mask[lane] = tri.mask;
             group.geom_id[lane] = tri.geom_id;
@@ -195,8 +189,8 @@ mod tests {
         let tris: Vec<LeafTriangle> = (0..3).map(triangle).collect();
         let group = Group::<4>::pack(&tris);
         for (lane, tri) in tris.iter().enumerate() {
-            assert_eq!(group.p0[1][lane], tri.triangle.p0.y);
-            assert_eq!(group.e2[0][lane], tri.triangle.e2.x);
+            assert_eq!(group.p[0][1][lane], tri.triangle.p0.y);
+            assert_eq!(group.p[2][0][lane], tri.triangle.p2.x);
             assert_eq!(group.ng[2][lane], tri.triangle.normal().z);
             assert_eq!(
                 (group.geom_id[lane], group.prim_id[lane], group.mask[lane]),
@@ -204,7 +198,7 @@ mod tests {
             );
         }
         assert_eq!(group.mask[3], 0);
-        assert_eq!([group.e1[0][3], group.e2[1][3], group.ng[0][3], group.ng[2][3]], [0.0; 4]);
+        assert_eq!([group.p[1][0][3], group.p[2][1][3], group.ng[0][3], group.ng[2][3]], [0.0; 4]);
         assert_eq!(std::mem::align_of::<Group<16>>(), 64);
         assert_eq!(std::mem::size_of::<Group<16>>(), 60 * 16);
     }

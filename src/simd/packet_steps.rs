@@ -70,12 +70,6 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     fn le(self, a: &[f32; P], b: &[f32; P]) -> u32 {
         self.compare(a, b, |l, x, y| l.le(x, y))
     }
-
-    #[inline(always)]
-    fn scale(self, a: &[f32; P], factor: f32) -> [f32; P] {
-        let l = self.0;
-        self.gather(|c| l.mul(l.load(&vector(a, c)), l.splat(factor)))
-    }
 }
 
 #[cfg(test)]
@@ -104,10 +98,6 @@ mod tests {
             }
             assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
             assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
-            for factor in [1.0 - 1e-6, 1.0 + 1e-6, -2.0] {
-                let (want, got) = (ScalarSteps.scale(a, factor), steps.scale(a, factor));
-                assert_eq!(want.map(f32::to_bits), got.map(f32::to_bits), "scale by {factor}: {a:?}");
-            }
         }
     }
 

@@ -252,7 +252,6 @@ pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bo
 
 impl<const W: usize> Traced<W> for WatertightGroup<W> {
     type Prepared<F> = WatertightLanes<F>;
-    const ROBUST: bool = true;
 
     #[inline(always)]
     fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> WatertightLanes<L::F> {

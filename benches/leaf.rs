@@ -156,7 +156,7 @@ fn sweep_scalar(triangles: &[PreparedTriangle], ray: &Ray) -> usize {
 /// The 1:W test over every group, the ray splatted once as a leaf does; the number of groups hit.
 #[inline(always)]
 fn sweep_groups<L: Lanes<W>, const W: usize>(l: L, groups: &[Group<W>], ray: &Ray) -> usize {
-    let lanes = RayLanes::new(l, ray);
+    let lanes = RayLanes::new(ray);
     groups.iter().filter(|g| intersect_group::<L, W, false>(l, g, &lanes, ray.tfar).is_some()).count()
 }
 

@@ -41,11 +41,9 @@ pub struct CommittedScene {
     /// empty once the leaves are packed.
     triangles: Vec<LeafTriangle>,
     stats: SceneStats,
-    /// Robust mode (`KDRT_SCENE_FLAG_ROBUST`): watertight leaf test, conservative traversal.
+    /// Robust mode (`KDRT_SCENE_FLAG_ROBUST`): the watertight leaf test with error bounds and
+    /// its `f64` fallback.
     robust: bool,
-    /// In robust mode on the scalar path, the exact vertices of every reference in leaf order;
-    /// else empty.
-    robust_vertices: Vec<[Vec3; 3]>,
     /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path and
     /// in robust mode.
     packed: Option<PackedLeaves>,
@@ -103,20 +101,14 @@ impl CommittedScene {
         let tree = kdtree::build(&vertices, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
         let source = LeafSource { refs: &tree.refs, vertices: &vertices, ids: &ids };
-        // The default packed paths build their groups straight from the vertices and IDs; the
-        // scalar path and robust mode read (or pack from) one leaf triangle per reference.
+        // The packed paths build their groups straight from the vertices and IDs (both modes
+        // share the layout); the scalar path reads one leaf triangle per reference.
         let packed = if robust { None } else { PackedLeaves::new(isa, &tree, source)? };
-        let triangles: Vec<LeafTriangle> =
-            if packed.is_some() { Vec::new() } else { (0..tree.refs.len()).map(|i| source.triangle(i)).collect() };
-        let robust_vertices: Vec<[Vec3; 3]> =
-            if robust { tree.refs.iter().map(|&r| vertices[r as usize]).collect() } else { Vec::new() };
-        let packed_robust =
-            if robust { PackedWatertightLeaves::new(isa, &tree, (&triangles, &robust_vertices))? } else { None };
-        let (triangles, robust_vertices) = if packed_robust.is_some() {
-            // The groups hold all a query reads: the unpacked copies would only take memory.
-            (Vec::new(), Vec::new())
+        let packed_robust = if robust { PackedWatertightLeaves::new(isa, &tree, source)? } else { None };
+        let triangles: Vec<LeafTriangle> = if packed.is_some() || packed_robust.is_some() {
+            Vec::new()
         } else {
-            (triangles, robust_vertices)
+            (0..tree.refs.len()).map(|i| source.triangle(i)).collect()
         };
         let stats = SceneStats {
             triangles: vertices.len() + outliers.len(),
@@ -126,15 +118,13 @@ impl CommittedScene {
             depth: tree.depth,
             bytes: tree.bytes()
                 + std::mem::size_of_val(triangles.as_slice())
-                + std::mem::size_of_val(robust_vertices.as_slice())
                 + packed.as_ref().map_or(0, PackedLeaves::bytes)
                 + packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes)
                 + outliers.bytes(),
             build_seconds: 0.0,
             sah_cost: tree.sah_cost(config),
         };
-        let mut scene =
-            CommittedScene { tree, triangles, stats, robust, robust_vertices, packed, packed_robust, outliers };
+        let mut scene = CommittedScene { tree, triangles, stats, robust, packed, packed_robust, outliers };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
@@ -217,7 +207,7 @@ impl CommittedScene {
         if let Some(packed) = &self.packed_robust {
             return packed.trace::<ANY_HIT>(ray);
         }
-        let mut leaves = WatertightLeaves::new(&self.triangles, &self.robust_vertices, ray);
+        let mut leaves = WatertightLeaves::new(&self.triangles, ray);
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
     }

@@ -114,9 +114,10 @@ impl Scene {
     }
 
     /// Selects robust mode for the next commit (Embree's `RTC_SCENE_FLAG_ROBUST`; off by
-    /// default): the watertight ray/triangle test of Woop, Benthin and Wald and a
-    /// conservative traversal, so no ray slips through a closed mesh and rounding never drops
-    /// a cell. Slower, and 36 more bytes a triangle reference; see `docs/robustness.md`. Where
+    /// default): the watertight ray/triangle test of Woop, Benthin and Wald with error bounds
+    /// and a double-precision fallback, so answers are exact for the stored vertices where the
+    /// default's `f32` test rounds (both modes are watertight and traverse conservatively).
+    /// Slower, the same memory; see `docs/robustness.md`. Where
     /// the default test's `f32` products would overflow or underflow, a default-mode commit
     /// uses the watertight test anyway: for up to 16 triangles with coordinates beyond 2^42,
     /// tested beside the tree, and for the whole scene when there are more or when its extent

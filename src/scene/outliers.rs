@@ -10,11 +10,10 @@ use crate::geometry::{Hit, Ray};
 use crate::kdtree::Leaves;
 use glam::Vec3;
 
-/// Triangles kept out of the tree, with their exact vertices.
+/// Triangles kept out of the tree (their leaf triangles hold the exact vertices).
 #[derive(Clone, Debug, Default)]
 pub struct Outliers {
     triangles: Vec<LeafTriangle>,
-    vertices: Vec<[Vec3; 3]>,
 }
 
 impl Outliers {
@@ -29,7 +28,6 @@ impl Outliers {
                 let [p0, p1, p2] = tri;
                 let triangle = PreparedTriangle::new(p0, p1, p2);
                 outliers.triangles.push(LeafTriangle { triangle, geom_id, prim_id, mask });
-                outliers.vertices.push(tri);
             } else {
                 (vertices[kept], ids[kept]) = (tri, ids[i]);
                 kept += 1;
@@ -53,7 +51,7 @@ impl Outliers {
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.triangles.as_slice()) + std::mem::size_of_val(self.vertices.as_slice())
+        std::mem::size_of_val(self.triangles.as_slice())
     }
 
     /// The answer to a query of the valid `ray` whose tree walk answered `found`: a nearer hit
@@ -74,7 +72,7 @@ impl Outliers {
     #[inline(never)]
     fn test<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
         let mut tfar = found.map_or(ray.tfar, |h| h.t);
-        let mut leaves = WatertightLeaves::new(&self.triangles, &self.vertices, ray);
+        let mut leaves = WatertightLeaves::new(&self.triangles, ray);
         if leaves.intersect::<ANY_HIT>(0, self.triangles.len(), ray, &mut tfar) { leaves.hit } else { found }
     }
 }

@@ -98,9 +98,7 @@ fn unsupported(isa: Isa) -> Error {
 }
 
 impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPaths<G4, G8, G16> {
-    /// Packs the leaves of `tree`, whose references index `source` (for the default layout
-    /// the leaf triangles; for the watertight one the leaf triangles and their exact
-    /// vertices, in the tree's order), for `isa`. `None` for [`Isa::Scalar`], which reads the
+    /// Packs the leaves of `tree`, whose references index `source`, for `isa`. `None` for [`Isa::Scalar`], which reads the
     /// triangles directly; an invalid-argument error when this CPU does not support `isa`.
     pub fn new<'a>(isa: Isa, tree: &KdTree, source: G4::Source<'a>) -> Result<Option<Self>, Error>
     where

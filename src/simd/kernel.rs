@@ -19,7 +19,9 @@ use super::pack::Group;
 use crate::geometry::Ray;
 use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
 
-/// The ray in every lane, made once per query.
+/// The ray as the 1:W test reads it, made once per query; the kernel broadcasts each value to
+/// its lanes where it uses it (one load either way, where a struct of splatted vectors made a
+/// packet's per-lane state ten vectors large and cost copies of it).
 ///
 /// The sheared frame's axes are [`crate::geometry::WatertightRay::new_fast`]'s: `kz` (the
 /// largest `|direction|` component), `kx = (kz + 1) % 3`, `ky = (kz + 2) % 3`. The kernel is
@@ -27,32 +29,29 @@ use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
 /// world's axis order (no indexing by a run-time axis here, which cost some 40 instructions a
 /// query) and only the shear is in the frame's.
 #[derive(Clone, Copy)]
-pub struct RayLanes<F> {
+pub struct RayLanes {
     /// The axis of the largest `|direction|` component.
     kz: usize,
     /// The origin, by world axis.
-    origin: [F; 3],
+    origin: [f32; 3],
     /// `Sx`, `Sy` (the kernel leaves depths unscaled, so it needs no `Sz`).
-    shear: [F; 2],
+    shear: [f32; 2],
     /// The direction, by world axis.
-    dir: [F; 3],
-    tnear: F,
+    dir: [f32; 3],
+    tnear: f32,
     mask: u32,
 }
 
-impl<F: Copy> RayLanes<F> {
-    /// `ray` prepared for the test (the shear of [`crate::geometry::WatertightRay::new_fast`])
-    /// and splatted with `lanes`.
+impl RayLanes {
+    /// `ray` prepared for the test (the shear of [`crate::geometry::WatertightRay::new_fast`]).
     #[inline(always)]
-    pub fn new<L: Lanes<W, F = F>, const W: usize>(lanes: L, ray: &Ray) -> Self {
+    pub fn new(ray: &Ray) -> Self {
         let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
         let kz = largest_axis(ray.direction);
         let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
         // WatertightRay::new_fast's shear.
         let sz = 1.0 / d[kz];
-        let shear = [lanes.splat(d[kx] * sz), lanes.splat(d[ky] * sz)];
-        let splat = |v: [f32; 3]| v.map(|x| lanes.splat(x));
-        RayLanes { kz, origin: splat(o), shear, dir: splat(d), tnear: lanes.splat(ray.tnear), mask: ray.mask }
+        RayLanes { kz, origin: o, shear: [d[kx] * sz, d[ky] * sz], dir: d, tnear: ray.tnear, mask: ray.mask }
     }
 }
 
@@ -86,14 +85,15 @@ struct Sheared<F> {
 #[inline(always)]
 fn shear<L: Lanes<W>, const W: usize, const KX: usize, const KY: usize, const KZ: usize>(
     l: L,
-    ray: &RayLanes<L::F>,
+    ray: &RayLanes,
     p: &[[f32; W]; 3],
 ) -> Sheared<L::F> {
-    let along = l.sub(l.load(&p[KZ]), ray.origin[KZ]);
-    let (ax, ay) = (l.sub(l.load(&p[KX]), ray.origin[KX]), l.sub(l.load(&p[KY]), ray.origin[KY]));
+    let o = ray.origin.map(|x| l.splat(x));
+    let along = l.sub(l.load(&p[KZ]), o[KZ]);
+    let (ax, ay) = (l.sub(l.load(&p[KX]), o[KX]), l.sub(l.load(&p[KY]), o[KY]));
     Sheared {
-        x: l.sub(ax, l.mul(ray.shear[0], along)),
-        y: l.sub(ay, l.mul(ray.shear[1], along)),
+        x: l.sub(ax, l.mul(l.splat(ray.shear[0]), along)),
+        y: l.sub(ay, l.mul(l.splat(ray.shear[1]), along)),
         dx: ax,
         dy: ay,
         along,
@@ -106,7 +106,7 @@ fn shear<L: Lanes<W>, const W: usize, const KX: usize, const KY: usize, const KZ
 pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
     group: &Group<W>,
-    ray: &RayLanes<L::F>,
+    ray: &RayLanes,
     tfar: f32,
 ) -> Option<LaneHit> {
     match ray.kz {
@@ -128,7 +128,7 @@ fn intersect_in_frame<
 >(
     l: L,
     group: &Group<W>,
-    ray: &RayLanes<L::F>,
+    ray: &RayLanes,
     tfar: f32,
 ) -> Option<LaneHit> {
     let sheared = |p| shear::<L, W, KX, KY, KZ>(l, ray, p);
@@ -147,9 +147,9 @@ fn intersect_in_frame<
     let candidates = inside & l.bits(l.gt(l.abs(det), zero));
     let ng = [l.load(&group.ng[KX]), l.load(&group.ng[KY]), l.load(&group.ng[KZ])];
     let frame_dot = |x: L::F, y: L::F, z: L::F| l.add(l.add(l.mul(ng[0], x), l.mul(ng[1], y)), l.mul(ng[2], z));
-    let den = frame_dot(ray.dir[KX], ray.dir[KY], ray.dir[KZ]);
+    let den = frame_dot(l.splat(ray.dir[KX]), l.splat(ray.dir[KY]), l.splat(ray.dir[KZ]));
     let t = l.div(frame_dot(a.dx, a.dy, a.along), den);
-    let in_segment = l.and(l.gt(t, ray.tnear), l.le(t, l.splat(tfar)));
+    let in_segment = l.and(l.gt(t, l.splat(ray.tnear)), l.le(t, l.splat(tfar)));
     let mut hits = candidates & l.bits(in_segment) & l.bits(l.gt(l.abs(den), zero));
     if hits == 0 {
         return None;
@@ -173,20 +173,15 @@ fn intersect_in_frame<
 }
 
 impl<const W: usize> Traced<W> for Group<W> {
-    type Prepared<F> = RayLanes<F>;
+    type Prepared = RayLanes;
 
     #[inline(always)]
-    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> RayLanes<L::F> {
-        RayLanes::new(lanes, ray)
+    fn prepare(ray: &Ray) -> RayLanes {
+        RayLanes::new(ray)
     }
 
     #[inline(always)]
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
-        &self,
-        lanes: L,
-        ray: &RayLanes<L::F>,
-        tfar: f32,
-    ) -> Option<LaneHit> {
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &RayLanes, tfar: f32) -> Option<LaneHit> {
         intersect_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
     }
 }
@@ -232,7 +227,7 @@ mod tests {
                 let mut ray =
                     Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
                 ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
-                let ray_lanes = RayLanes::new(lanes, &ray);
+                let ray_lanes = RayLanes::new(&ray);
                 for any in [false, true] {
                     let got = if any {
                         intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)

@@ -11,25 +11,21 @@ use crate::kdtree::{self, Leaves, traverse_packet};
 /// A group layout of width `W` with its 1:W test.
 pub trait Traced<const W: usize>: LaneGroup {
     /// The ray in every lane as the test reads it, made once per query.
-    type Prepared<F>;
-    /// `ray` prepared for the test with `lanes`.
-    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> Self::Prepared<L::F>;
+    type Prepared;
+    /// `ray` prepared for the test.
+    fn prepare(ray: &Ray) -> Self::Prepared;
 
     /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
     /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
-        &self,
-        lanes: L,
-        ray: &Self::Prepared<L::F>,
-        tfar: f32,
-    ) -> Option<LaneHit>;
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Prepared, tfar: f32)
+    -> Option<LaneHit>;
 }
 
 /// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
 pub struct GroupLeaves<'a, L: Lanes<W>, G: Traced<W>, const W: usize> {
     lanes: L,
     groups: &'a Packed<G>,
-    ray: G::Prepared<L::F>,
+    ray: G::Prepared,
     /// The hit recorded so far.
     pub hit: Option<Hit>,
 }
@@ -38,7 +34,7 @@ impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
     /// The leaves `groups` for one query of `ray`, with no hit yet.
     #[inline(always)]
     pub fn new(lanes: L, groups: &'a Packed<G>, ray: &Ray) -> Self {
-        GroupLeaves { lanes, groups, ray: G::prepare(lanes, ray), hit: None }
+        GroupLeaves { lanes, groups, ray: G::prepare(ray), hit: None }
     }
 }
 

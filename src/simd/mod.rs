@@ -11,11 +11,10 @@
 //! | `kernel.rs` | the 1:W test written once over [`Lanes`] |
 //! | `leaves.rs` | [`Traced`], a layout's test and traversal, and [`GroupLeaves`], the [`crate::kdtree::Leaves`] of packed groups, written once for both layouts |
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16), each with one `#[target_feature]` entry point |
-//! | `watertight_pack.rs` | [`WatertightGroup`], [`PackedWatertight`]: robust scenes' groups (exact vertices) |
-//! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test |
+//! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test, and [`WatertightGroup`], the default layout traced with it |
 //! | `dispatch.rs` | [`PackedPaths`] ([`PackedLeaves`], [`PackedWatertightLeaves`]): a scene's packed leaves for one path, and the one dispatch of a [`Query`] to it |
 //!
-//! Every path computes the scalar reference's bits ([`crate::geometry::PreparedTriangle::intersect`]):
+//! Every path computes the scalar reference's bits ([`crate::geometry::PreparedTriangle::intersect_prepared`]):
 //! the same operations in the same order, no fused multiply-add, a correctly rounded division.
 
 mod dispatch;
@@ -28,7 +27,6 @@ mod packet_steps;
 #[cfg(test)]
 mod testing;
 mod watertight;
-mod watertight_pack;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -43,8 +41,7 @@ pub use kernel::{LaneHit, RayLanes, intersect_group};
 pub use lanes::{Lanes, Portable};
 pub use leaves::{GroupLeaves, Traced, trace_packet_with, trace_with};
 pub use pack::{Group, LaneGroup, Packed, PackedGroups};
-pub use watertight::{LaneDecisions, WatertightLanes, decide, intersect_watertight_group};
-pub use watertight_pack::{PackedWatertight, WatertightGroup};
+pub use watertight::{LaneDecisions, WatertightGroup, WatertightLanes, decide, intersect_watertight_group};
 
 #[cfg(target_arch = "x86_64")]
 pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};
@@ -54,6 +51,5 @@ pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};
 pub type PackedLeaves = PackedPaths<Group<4>, Group<8>, Group<16>>;
 
 /// A robust scene's leaves packed for a packed path for the 1:W watertight test; queries give
-/// the scalar watertight path's answers bit for bit. Packed from the leaf triangles and their
-/// exact vertices: `PackedWatertightLeaves::new(isa, tree, (triangles, vertices))`.
+/// the scalar watertight path's answers bit for bit. Packed as the default leaves are.
 pub type PackedWatertightLeaves = PackedPaths<WatertightGroup<4>, WatertightGroup<8>, WatertightGroup<16>>;

@@ -53,6 +53,18 @@ impl<const W: usize> Group<W> {
         Group::from_lanes(triangles.iter().copied())
     }
 
+    /// Packs the references `refs` (at most `W`) of `source`; the lanes after them are padding.
+    #[inline(always)]
+    pub fn pack_refs(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
+        Group::from_lanes(refs.map(|i| source.triangle(i)))
+    }
+
+    /// The vertices of `lane`, exactly as given.
+    #[inline(always)]
+    pub fn vertices(&self, lane: usize) -> [Vec3; 3] {
+        self.p.map(|v| Vec3::new(v[0][lane], v[1][lane], v[2][lane]))
+    }
+
     /// Packs the up to `W` triangles of `triangles`; the lanes after them are padding.
     #[inline(always)]
     pub fn from_lanes(triangles: impl ExactSizeIterator<Item = LeafTriangle>) -> Group<W> {
@@ -76,7 +88,7 @@ impl<const W: usize> Group<W> {
 }
 
 /// A group of lanes as [`Packed`] stores it: [`Group`] for the default test,
-/// [`super::WatertightGroup`] for robust mode's.
+/// [`super::WatertightGroup`] (the same layout) for robust mode's.
 pub trait LaneGroup: Sized {
     /// Lanes in a group.
     const WIDTH: usize;
@@ -105,7 +117,7 @@ impl<const W: usize> LaneGroup for Group<W> {
 
     #[inline]
     fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
-        Group::from_lanes(refs.map(|i| source.triangle(i)))
+        Group::pack_refs(source, refs)
     }
 
     #[inline(always)]

@@ -1,5 +1,6 @@
-//! The 1:W watertight test of robust mode, written once over [`Lanes`], and the watertight
-//! layout's [`Traced`] (the conservative traversal; its packed leaves are `leaves.rs`'s).
+//! The 1:W watertight test of robust mode, written once over [`Lanes`], and robust scenes'
+//! groups, [`WatertightGroup`]: the default [`Group`] layout (which holds the exact vertices)
+//! traced with this test (its packed leaves are `leaves.rs`'s).
 //!
 //! Every lane computes what [`WatertightRay::intersect`] computes in `f32`, operation for
 //! operation and in the same order (no fused multiply-add; `max`/`min` are `maxps`/`minps`,
@@ -19,35 +20,58 @@
 use super::kernel::LaneHit;
 use super::lanes::{Lanes, SIGN_BIT};
 use super::leaves::Traced;
-use super::watertight_pack::WatertightGroup;
+use super::pack::{Group, LaneGroup};
 use crate::geometry::watertight::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };
-use crate::geometry::{Ray, TriangleHit, WatertightRay};
+use crate::geometry::{Hit, Ray, TriangleHit, WatertightRay};
+use crate::scene::LeafSource;
+use std::ops::Range;
 
-/// The watertight ray in every lane: origin and shear in the ray's permuted axes
-/// (`[kx, ky, kz]`), made once per query from [`WatertightRay::new`].
+/// A robust scene's group of `W` lanes: the default layout, tested with the watertight test.
+#[repr(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WatertightGroup<const W: usize>(pub Group<W>);
+
+impl<const W: usize> LaneGroup for WatertightGroup<W> {
+    const WIDTH: usize = W;
+    type Source<'a> = LeafSource<'a>;
+
+    #[inline]
+    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> WatertightGroup<W> {
+        WatertightGroup(Group::pack_refs(source, refs))
+    }
+
+    #[inline(always)]
+    fn hit(&self, h: LaneHit) -> Hit {
+        self.0.hit(h)
+    }
+}
+
+/// The watertight ray as the 1:W test reads it (broadcast to the lanes where it is used):
+/// origin and shear in the ray's permuted axes (`[kx, ky, kz]`), made once per query from
+/// [`WatertightRay::new`].
 #[derive(Clone, Copy)]
-pub struct WatertightLanes<F> {
+pub struct WatertightLanes {
     /// The scalar form, for the lanes in doubt.
     ray: WatertightRay,
     /// `origin[kx]`, `origin[ky]`, `origin[kz]`.
-    origin: [F; 3],
+    origin: [f32; 3],
     /// `Sx`, `Sy`, `Sz`.
-    shear: [F; 3],
+    shear: [f32; 3],
     tnear: f32,
     mask: u32,
 }
 
-impl<F: Copy> WatertightLanes<F> {
-    /// `ray` prepared for the watertight test and splatted with `lanes`.
+impl WatertightLanes {
+    /// `ray` prepared for the watertight test.
     #[inline(always)]
-    pub fn new<L: Lanes<W, F = F>, const W: usize>(lanes: L, ray: &Ray) -> Self {
+    pub fn new(ray: &Ray) -> Self {
         let prepared = WatertightRay::new(ray.origin, ray.direction);
         let o = prepared.origin;
-        let origin = [o[prepared.kx], o[prepared.ky], o[prepared.kz]].map(|x| lanes.splat(x));
-        let shear = [prepared.sx, prepared.sy, prepared.sz].map(|x| lanes.splat(x));
+        let origin = [o[prepared.kx], o[prepared.ky], o[prepared.kz]];
+        let shear = [prepared.sx, prepared.sy, prepared.sz];
         WatertightLanes { ray: prepared, origin, shear, tnear: ray.tnear, mask: ray.mask }
     }
 }
@@ -64,16 +88,12 @@ struct Sheared<F> {
 
 /// The scalar `shear`: `x = (p - o)[kx] - Sx (p - o)[kz]`, `y` likewise, `z = Sz (p - o)[kz]`.
 #[inline(always)]
-fn shear<L: Lanes<W>, const W: usize>(l: L, ray: &WatertightLanes<L::F>, p: &[[f32; W]; 3]) -> Sheared<L::F> {
+fn shear<L: Lanes<W>, const W: usize>(l: L, ray: &WatertightLanes, p: &[[f32; W]; 3]) -> Sheared<L::F> {
     let r = &ray.ray;
-    let a = |axis: usize, o: L::F| l.sub(l.load(&p[axis]), o);
+    let a = |axis: usize, o: f32| l.sub(l.load(&p[axis]), l.splat(o));
     let (ax, ay, along) = (a(r.kx, ray.origin[0]), a(r.ky, ray.origin[1]), a(r.kz, ray.origin[2]));
-    Sheared {
-        x: l.sub(ax, l.mul(ray.shear[0], along)),
-        y: l.sub(ay, l.mul(ray.shear[1], along)),
-        z: l.mul(ray.shear[2], along),
-        along,
-    }
+    let [sx, sy, sz] = ray.shear.map(|x| l.splat(x));
+    Sheared { x: l.sub(ax, l.mul(sx, along)), y: l.sub(ay, l.mul(sy, along)), z: l.mul(sz, along), along }
 }
 
 /// `-a`, exactly (the sign bit flipped).
@@ -119,8 +139,8 @@ pub struct LaneDecisions<const W: usize> {
 #[inline(always)]
 pub fn decide<L: Lanes<W>, const W: usize>(
     l: L,
-    group: &WatertightGroup<W>,
-    ray: &WatertightLanes<L::F>,
+    group: &Group<W>,
+    ray: &WatertightLanes,
     tfar: f32,
 ) -> LaneDecisions<W> {
     let mut out = LaneDecisions {
@@ -206,7 +226,7 @@ pub fn decide<L: Lanes<W>, const W: usize>(
 #[inline(never)]
 fn scalar_lane<const W: usize>(
     ray: &WatertightRay,
-    group: &WatertightGroup<W>,
+    group: &Group<W>,
     lane: usize,
     tnear: f32,
     tfar: f32,
@@ -221,8 +241,8 @@ fn scalar_lane<const W: usize>(
 #[inline(always)]
 pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
-    group: &WatertightGroup<W>,
-    ray: &WatertightLanes<L::F>,
+    group: &Group<W>,
+    ray: &WatertightLanes,
     tfar: f32,
 ) -> Option<LaneHit> {
     let d = decide(l, group, ray, tfar);
@@ -251,21 +271,21 @@ pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bo
 }
 
 impl<const W: usize> Traced<W> for WatertightGroup<W> {
-    type Prepared<F> = WatertightLanes<F>;
+    type Prepared = WatertightLanes;
 
     #[inline(always)]
-    fn prepare<L: Lanes<W>>(lanes: L, ray: &Ray) -> WatertightLanes<L::F> {
-        WatertightLanes::new(lanes, ray)
+    fn prepare(ray: &Ray) -> WatertightLanes {
+        WatertightLanes::new(ray)
     }
 
     #[inline(always)]
     fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
         &self,
         lanes: L,
-        ray: &WatertightLanes<L::F>,
+        ray: &WatertightLanes,
         tfar: f32,
     ) -> Option<LaneHit> {
-        intersect_watertight_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
+        intersect_watertight_group::<L, W, ANY_HIT>(lanes, &self.0, ray, tfar)
     }
 }
 
@@ -343,7 +363,7 @@ mod tests {
                         mask,
                     })
                     .collect();
-                let group = WatertightGroup::<W>::pack(&leaf, &tris);
+                let group = Group::<W>::pack(&leaf);
                 let p = tris[(k / 3) % tris.len()];
                 let size = (p[1] - p[0]).length().max((p[2] - p[0]).length());
                 let o = p[0] + Vec3::new(r(), r(), r()) * size * 10f32.powf(2.0 * r());
@@ -367,7 +387,7 @@ mod tests {
                 {
                     ray.tnear = h.t;
                 }
-                let ray_lanes = WatertightLanes::new(lanes, &ray);
+                let ray_lanes = WatertightLanes::new(&ray);
                 doubts += decide(lanes, &group, &ray_lanes, ray.tfar).doubt.count_ones();
                 for any in [false, true] {
                     let got = if any {

@@ -293,6 +293,10 @@ struct KDRTBuildConfig {
   // axis, and count exactly; at or below `bin_exponent`, every cell gets `2^bin_exponent`
   // bins. In `[1, 12]`.
   uint32_t max_bin_exponent;
+  // Triangles per SIMD group the leaf cost counts: a leaf of `n` triangles costs
+  // `ceil(n / leaf_group_size) * leaf_group_size` tests; 1 for the paper's linear cost. At
+  // least 1.
+  uint32_t leaf_group_size;
 };
 
 // Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.

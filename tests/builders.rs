@@ -74,6 +74,7 @@ fn configs(scene_index: usize, extras: bool) -> Vec<(String, BuildConfig)> {
                 BuildConfig { method: SplitMethod::FastBinned, max_leaf_size: Some(2), ..Default::default() },
             ),
             ("leaf size 2 + retract", BuildConfig { max_leaf_size: Some(2), retract: true, ..Default::default() }),
+            ("groups of 8 + retract", BuildConfig { leaf_group_size: 8, retract: true, ..Default::default() }),
             (
                 "p=1.5, min cells",
                 BuildConfig { area_exponent: 1.5, min_cell_extent: 1e-4, min_cell_area: 1e-6, ..Default::default() },
@@ -139,18 +140,22 @@ fn sorted_events_give_the_sweeps_tree() {
     }
 }
 
-/// The presets are ordered as they promise on a real scene: HIGH's tree is the cheapest.
+/// The presets are ordered as they promise on a real scene: MEDIUM's tree is cheaper than LOW's
+/// under the default cost model, and HIGH's the cheapest of the three under the model it is
+/// built for (leaves costed by whole SIMD groups, its own `tt/tx`), which is not the default's.
 #[test]
 fn presets_order_the_sah_cost() {
     let tris = triangles(&load_scene("sponza").unwrap());
-    let cost = |q| {
-        let config = BuildConfig::preset(q);
-        let tree = build(&tris, &config).unwrap();
+    let trees = [BuildQuality::Low, BuildQuality::Medium, BuildQuality::High].map(|q| {
+        let tree = build(&tris, &BuildConfig::preset(q)).unwrap();
         validate(&tree, &tris).unwrap();
-        tree.sah_cost(&BuildConfig::default())
-    };
-    let (low, medium, high) = (cost(BuildQuality::Low), cost(BuildQuality::Medium), cost(BuildQuality::High));
-    assert!(high <= medium && medium <= low, "SAH: low {low}, medium {medium}, high {high}");
+        tree
+    });
+    let [low, medium, high] = trees.each_ref().map(|t| t.sah_cost(&BuildConfig::default()));
+    assert!(medium <= low, "default SAH: low {low}, medium {medium}, high {high}");
+    let model = BuildConfig::preset(BuildQuality::High);
+    let [low, medium, high] = trees.each_ref().map(|t| t.sah_cost(&model));
+    assert!(high <= medium && high <= low, "HIGH's SAH: low {low}, medium {medium}, high {high}");
 }
 
 /// The dragon (the large scene) with the fast presets: valid and deterministic.

@@ -69,6 +69,10 @@ pub struct KDRTBuildConfig {
     /// axis, and count exactly; at or below `bin_exponent`, every cell gets `2^bin_exponent`
     /// bins. In `[1, 12]`.
     pub max_bin_exponent: u32,
+    /// Triangles per SIMD group the leaf cost counts: a leaf of `n` triangles costs
+    /// `ceil(n / leaf_group_size) * leaf_group_size` tests; 1 for the paper's linear cost. At
+    /// least 1.
+    pub leaf_group_size: u32,
 }
 
 /// Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.
@@ -99,7 +103,7 @@ pub struct KDRTSceneStats {
 
 const _: () = {
     use std::mem::{align_of, size_of};
-    assert!(size_of::<KDRTBuildConfig>() == 52 && align_of::<KDRTBuildConfig>() == 4);
+    assert!(size_of::<KDRTBuildConfig>() == 56 && align_of::<KDRTBuildConfig>() == 4);
     assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8);
     assert!(align_of::<KDRTSceneStats>() == 8);
 };
@@ -130,6 +134,7 @@ impl From<&BuildConfig> for KDRTBuildConfig {
             },
             hybrid_threshold: c.hybrid_threshold,
             max_bin_exponent: c.max_bin_exponent,
+            leaf_group_size: c.leaf_group_size,
         }
     }
 }
@@ -175,6 +180,7 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
             max_bin_exponent: c.max_bin_exponent,
             candidates,
             hybrid_threshold: c.hybrid_threshold,
+            leaf_group_size: c.leaf_group_size,
         };
         config.validate()?;
         Ok(config)

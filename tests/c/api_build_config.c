@@ -8,7 +8,7 @@
 
 #include "check.h"
 
-_Static_assert(sizeof(struct KDRTBuildConfig) == 52, "KDRTBuildConfig is thirteen 4-byte fields");
+_Static_assert(sizeof(struct KDRTBuildConfig) == 56, "KDRTBuildConfig is fourteen 4-byte fields");
 _Static_assert(_Alignof(struct KDRTBuildConfig) == 4, "KDRTBuildConfig aligns to 4");
 _Static_assert(sizeof(struct KDRTSceneStats) == 5 * sizeof(size_t) + 8 + 3 * sizeof(double),
                "KDRTSceneStats: five sizes, depth and padding, three doubles");
@@ -158,8 +158,8 @@ static void refused_configs_change_nothing(void)
     struct {
         const char *field;
         struct KDRTBuildConfig config;
-    } bad[9];
-    for (int i = 0; i < 9; ++i)
+    } bad[10];
+    for (int i = 0; i < 10; ++i)
         kdrtGetDefaultBuildConfig(KDRT_BUILD_QUALITY_LOW, &bad[i].config);
     bad[0].field = "bin_exponent", bad[0].config.bin_exponent = 13;
     bad[1].field = "builder", bad[1].config.builder = 7;
@@ -170,7 +170,8 @@ static void refused_configs_change_nothing(void)
     bad[6].field = "area_exponent", bad[6].config.area_exponent = -1.0f;
     bad[7].field = "retract", bad[7].config.retract = 2;
     bad[8].field = "max_bin_exponent", bad[8].config.max_bin_exponent = 0;
-    for (int i = 0; i < 9; ++i) {
+    bad[9].field = "leaf_group_size", bad[9].config.leaf_group_size = 0;
+    for (int i = 0; i < 10; ++i) {
         char what[96];
         snprintf(what, sizeof what, "a bad %s is refused", bad[i].field);
         kdrtSetSceneBuildConfig(scene, &bad[i].config);

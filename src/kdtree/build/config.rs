@@ -45,6 +45,26 @@ pub const BIN_EXPONENT_RANGE: std::ops::RangeInclusive<u32> = 1..=12;
 /// further).
 pub const DEFAULT_HYBRID_THRESHOLD: u32 = 1024;
 
+/// [`BuildConfig::leaf_group_size`] of the HIGH preset: the 8 lanes of the default (AVX2) leaf
+/// test. Fitting trace times of 14 trees of sponza and sibenik to the counts (2026-12-13) gave
+/// about 2.7 ns per traversal step and 5.0 ns per group of 8 tested for primary rays, 11 and 7
+/// ns for diffuse ones; once groups are counted, the triangles in them add nothing (0.02-0.06
+/// ns), so a leaf costs what its groups cost, padding included.
+pub const HIGH_LEAF_GROUP_SIZE: u32 = 8;
+
+/// [`BuildConfig::traversal_over_intersection`] of the HIGH preset, in tests of one lane of a
+/// group of [`HIGH_LEAF_GROUP_SIZE`]: one step weighs a little under one group. Against 8 (with
+/// the same groups, bonus and retraction) it traced sponza's primary rays 4% faster and
+/// sibenik's 3% faster for the same diffuse speed (2026-12-13, best of 11 interleaved passes);
+/// 6, 9 and 10 did less well by the counts.
+pub const HIGH_TRAVERSAL_OVER_INTERSECTION: f32 = 7.0;
+
+/// [`BuildConfig::empty_bonus`] of the HIGH preset: half the paper's 20%. With leaves costed by
+/// whole groups and retraction, 0.2 gave sibenik's diffuse rays 17% more groups to test (9.95
+/// against 8.50 a ray) for as many steps, and 0 gave sponza's 4% more (measured 2026-12-13,
+/// `tt/tx` 8; with 7 alike, see [`BuildConfig::preset`]).
+pub const HIGH_EMPTY_BONUS: f32 = 0.1;
+
 /// Largest area exponent accepted: beyond it `area^p` underflows for small cells.
 pub const MAX_AREA_EXPONENT: f32 = 4.0;
 
@@ -142,6 +162,10 @@ pub struct BuildConfig {
     /// Cells of at most this many triangles use perfect splits under [`Candidates::Hybrid`].
     /// Default [`DEFAULT_HYBRID_THRESHOLD`].
     pub hybrid_threshold: u32,
+    /// Triangles per SIMD group of the leaf test the tree is built for: a leaf of `n`
+    /// triangles is costed as `ceil(n / g) * g` triangle tests, since the test loads and tests
+    /// whole groups. Default 1 (the paper's cost, linear in `n`); 0 is refused.
+    pub leaf_group_size: u32,
 }
 
 impl Default for BuildConfig {
@@ -161,6 +185,7 @@ impl Default for BuildConfig {
             max_bin_exponent: DEFAULT_MAX_BIN_EXPONENT,
             candidates: Candidates::Bounds,
             hybrid_threshold: DEFAULT_HYBRID_THRESHOLD,
+            leaf_group_size: 1,
         }
     }
 }
@@ -179,7 +204,16 @@ impl BuildConfig {
     ///   most [`DEFAULT_HYBRID_THRESHOLD`] triangles ([`Candidates::Hybrid`]): nearly the best
     ///   tree, for less build time.
     /// - `High`: [`SplitMethod::SortedEvents`] (the exact sweep's tree, built in
-    ///   `O(N log N)`) with perfect splits everywhere ([`Candidates::Perfect`]): the best tree.
+    ///   `O(N log N)`) with perfect splits everywhere ([`Candidates::Perfect`]), leaves costed
+    ///   by whole SIMD groups ([`HIGH_LEAF_GROUP_SIZE`]) with `tt/tx`
+    ///   [`HIGH_TRAVERSAL_OVER_INTERSECTION`], the empty bonus halved ([`HIGH_EMPTY_BONUS`])
+    ///   and subtrees that do not pay retracted: the best tree for
+    ///   tracing. Chosen 2026-12-13 by the deterministic counts (traversal steps and groups of 8
+    ///   tested per ray, weighted by the fitted times of [`HIGH_LEAF_GROUP_SIZE`]) over about
+    ///   80 variations (`tt/tx` 3 to 32, bonus 0 to 0.5, retraction, groups of 1, 4 and 8),
+    ///   then timed: against the plain perfect-split tree, sponza's diffuse rays take 30.8
+    ///   steps and 7.3 groups instead of 31.6 and 7.3, sibenik's 33.3 and 7.7 instead of 36.4
+    ///   and 7.5 (README, "Build choices").
     pub fn preset(quality: BuildQuality) -> Self {
         let base = BuildConfig::default();
         match quality {
@@ -197,9 +231,15 @@ impl BuildConfig {
             BuildQuality::Medium => {
                 BuildConfig { method: SplitMethod::Binned, bin_exponent: 6, candidates: Candidates::Hybrid, ..base }
             }
-            BuildQuality::High => {
-                BuildConfig { method: SplitMethod::SortedEvents, candidates: Candidates::Perfect, ..base }
-            }
+            BuildQuality::High => BuildConfig {
+                method: SplitMethod::SortedEvents,
+                candidates: Candidates::Perfect,
+                traversal_over_intersection: HIGH_TRAVERSAL_OVER_INTERSECTION,
+                leaf_group_size: HIGH_LEAF_GROUP_SIZE,
+                empty_bonus: HIGH_EMPTY_BONUS,
+                retract: true,
+                ..base
+            },
         }
     }
 
@@ -230,6 +270,9 @@ impl BuildConfig {
         }
         if self.max_leaf_size == Some(0) {
             return refuse("max_leaf_size must be at least 1 (or unset)".to_string());
+        }
+        if self.leaf_group_size == 0 {
+            return refuse("leaf_group_size must be at least 1".to_string());
         }
         let (lo, hi) = (BIN_EXPONENT_RANGE.start(), BIN_EXPONENT_RANGE.end());
         if !BIN_EXPONENT_RANGE.contains(&self.bin_exponent) {
@@ -303,7 +346,7 @@ mod tests {
 
     #[test]
     fn invalid_fields_are_named() {
-        let cases: [(&str, BuildConfig); 8] = [
+        let cases: [(&str, BuildConfig); 9] = [
             (
                 "traversal_over_intersection",
                 BuildConfig { traversal_over_intersection: f32::NAN, ..Default::default() },
@@ -315,6 +358,7 @@ mod tests {
             ("max_leaf_size", BuildConfig { max_leaf_size: Some(0), ..Default::default() }),
             ("bin_exponent", BuildConfig { bin_exponent: 13, ..Default::default() }),
             ("max_bin_exponent", BuildConfig { max_bin_exponent: 0, ..Default::default() }),
+            ("leaf_group_size", BuildConfig { leaf_group_size: 0, ..Default::default() }),
         ];
         for (field, config) in cases {
             let error = config.validate().expect_err(field);

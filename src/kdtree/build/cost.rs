@@ -20,6 +20,8 @@ pub struct CostModel {
     min_extent: f64,
     /// Smallest child surface area allowed (world units).
     min_area: f64,
+    /// Triangles per SIMD group of the leaf test ([`BuildConfig::leaf_group_size`]).
+    group: usize,
 }
 
 impl CostModel {
@@ -31,6 +33,7 @@ impl CostModel {
             area_exponent: config.area_exponent,
             min_extent: 0.0,
             min_area: 0.0,
+            group: config.leaf_group_size.max(1) as usize,
         }
     }
 
@@ -60,7 +63,15 @@ impl CostModel {
     /// Cost of making a leaf of `n` triangles.
     #[inline]
     pub fn leaf(&self, n: usize) -> f32 {
-        self.traversal + n as f32
+        self.traversal + self.tests(n)
+    }
+
+    /// Triangle tests a ray pays in a leaf of `n` triangles: `n`, or with SIMD groups of `g`
+    /// lanes every lane of the `ceil(n / g)` groups, padding included (a group is loaded and
+    /// tested whole).
+    #[inline]
+    pub fn tests(&self, n: usize) -> f32 {
+        if self.group == 1 { n as f32 } else { n.div_ceil(self.group) as f32 * self.group as f32 }
     }
 
     /// Cost of traversing an interior node.
@@ -76,7 +87,7 @@ impl CostModel {
     pub fn split(&self, left_fraction: f32, right_fraction: f32, n_left: usize, n_right: usize) -> f32 {
         let t = self.traversal;
         let (l, r) = (self.power(left_fraction), self.power(right_fraction));
-        let cost = t + l * (t + n_left as f32) + r * (t + n_right as f32);
+        let cost = t + l * (t + self.tests(n_left)) + r * (t + self.tests(n_right));
         if n_left == 0 || n_right == 0 { cost * self.empty_factor } else { cost }
     }
 
@@ -139,6 +150,19 @@ mod tests {
         assert!(model.split(0.6, 0.6, 0, 100) < model.leaf(100));
         // A split that separates nothing does not pay.
         assert!(model.split(0.6, 0.6, 100, 100) > model.leaf(100));
+    }
+
+    #[test]
+    fn leaves_cost_whole_groups() {
+        let config = BuildConfig { leaf_group_size: 8, empty_bonus: 0.0, ..Default::default() };
+        let model = CostModel::new(&config);
+        let t = config.traversal_over_intersection;
+        assert_eq!(model.leaf(1), model.leaf(8));
+        assert_eq!(model.leaf(9), t + 16.0);
+        // Eight triangles split 4 + 4 fill two half-empty groups: no gain over one full group.
+        assert!(model.split(0.6, 0.6, 4, 4) > model.leaf(8));
+        // The linear default: a triangle costs one test.
+        assert_eq!(CostModel::new(&BuildConfig::default()).leaf(9), t + 9.0);
     }
 
     #[test]

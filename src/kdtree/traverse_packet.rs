@@ -133,10 +133,15 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
             } else {
                 // The lanes that need both children cut their interval at the plane; a ray lying
                 // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
+                // Every lane is computed and the others keep their values by a select, so the
+                // loop has no branch per lane and vectorises.
+                let both = to_near & to_far;
                 let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
-                for i in (0..W).filter(|&i| to_near & to_far & (1 << i) != 0) {
-                    entry.tmin[i] = (t_plane[i] * WIDEN_DOWN_TWICE).max(tmin[i]);
-                    tmax[i] = (t_plane[i] * WIDEN_UP_TWICE).min(tmax[i]);
+                for i in 0..W {
+                    let cut = both & (1 << i) != 0;
+                    let (t_enter, t_exit) = (t_plane[i] * WIDEN_DOWN_TWICE, t_plane[i] * WIDEN_UP_TWICE);
+                    entry.tmin[i] = if cut { t_enter.max(tmin[i]) } else { tmin[i] };
+                    tmax[i] = if cut { t_exit.min(tmax[i]) } else { tmax[i] };
                 }
                 stack.push(entry);
                 (node_index, active) = (near, to_near);

@@ -75,6 +75,24 @@ impl Bin {
         self.lowest = fast_min(self.lowest, x);
     }
 
+    /// Second pass: a box starts at `lo` (as bits; `solid` when it does not also end there).
+    #[inline(always)]
+    pub(super) fn count_start(&mut self, lo: u32, solid: bool) {
+        let at_highest = u32::from(lo == self.highest.to_bits());
+        let solid = u32::from(solid);
+        self.starts_at_highest += solid & at_highest;
+        self.flat_at_highest += !solid & at_highest;
+    }
+
+    /// Second pass: a box ends at `hi` (as bits; `solid` when it does not also start there).
+    #[inline(always)]
+    pub(super) fn count_end(&mut self, hi: u32, solid: bool) {
+        let at_lowest = u32::from(hi == self.lowest.to_bits());
+        let solid = u32::from(solid);
+        self.ends_at_lowest += solid & at_lowest;
+        self.flat_at_lowest += !solid & at_lowest;
+    }
+
     fn is_empty(&self) -> bool {
         self.starts + self.ends == 0
     }
@@ -273,20 +291,13 @@ fn record(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
 
 /// Second pass over one axis's `bins`, as [`record`].
 #[inline(always)]
-pub(super) fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
+fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
     // Compared as bits, which is cheaper than as floats (no NaN case), and exact but for a
     // `-0` meeting a `+0`, where a count may come out one low.
     let (lo, hi) = (lo.to_bits(), hi.to_bits());
-    let solid = u32::from(lo != hi);
-    let (last, start_bin) = (bins.len() - 1, lo_bin.min(bins.len() - 1));
-    let start = &mut bins[start_bin];
-    let at_highest = u32::from(lo == start.highest.to_bits());
-    start.starts_at_highest += solid & at_highest;
-    start.flat_at_highest += !solid & at_highest;
-    let end = &mut bins[hi_bin.min(last)];
-    let at_lowest = u32::from(hi == end.lowest.to_bits());
-    end.ends_at_lowest += solid & at_lowest;
-    end.flat_at_lowest += !solid & at_lowest;
+    let last = bins.len() - 1;
+    bins[lo_bin.min(last)].count_start(lo, lo != hi);
+    bins[hi_bin.min(last)].count_end(hi, lo != hi);
 }
 
 /// Calls `visit` with each candidate of one axis's `bins` over `n` boxes: its position, its

@@ -19,7 +19,7 @@
 //! bounds. Below, every box is binned.
 
 use super::CostModel;
-use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, count_at_extremes, fast_max, offer_axis};
+use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, fast_max, offer_axis};
 use super::split::Best;
 use super::sweep::{self, splittable};
 use crate::geometry::Aabb;
@@ -88,9 +88,14 @@ fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: 
 fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
     bins.clear();
     bins.resize(bin_count, Bin::EMPTY);
-    // Indices clamped to the slice's own length let the compiler drop the bounds checks.
+    // Bin indices as `u32` (clamped to the last bin, so the bounds checks never fail) and each
+    // event's bin found just before its update: the compiler then keeps both passes scalar.
+    // With `usize` indices, or both of a box's bins found at once, it paired the two bin
+    // computations in vector registers, where SSE2's lack of a 64-bit minimum made the second
+    // pass 53 instructions a box instead of 46 (dragon LOW, callgrind: 2.70 G instructions for
+    // the tree before, 2.62 G after).
     let bins = bins.as_mut_slice();
-    let last = bins.len() - 1;
+    let last = (bins.len() - 1) as u32;
     let scale = bin_count as f32 / (cell.max[AXIS] - cell.min[AXIS]);
     let offset = cell.min[AXIS] * scale + 0.5;
     let magic = ROUNDING_MAGIC.to_bits();
@@ -98,7 +103,7 @@ fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bi
     // constant of `super::binned` instead of a float-to-integer conversion.
     let bin_of = |x: f32| {
         let shifted = fast_max(x * scale - offset, 0.0) + ROUNDING_MAGIC;
-        (shifted.to_bits().wrapping_sub(magic) as usize).min(last)
+        shifted.to_bits().wrapping_sub(magic).min(last) as usize
     };
     let mut i = 0;
     while i < boxes.len() {
@@ -112,8 +117,10 @@ fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bi
         return;
     }
     for b in boxes {
-        let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
-        count_at_extremes(bins, lo, hi, bin_of(lo), bin_of(hi));
+        let (lo, hi) = (b.min[AXIS].to_bits(), b.max[AXIS].to_bits());
+        let solid = lo != hi;
+        bins[bin_of(f32::from_bits(lo))].count_start(lo, solid);
+        bins[bin_of(f32::from_bits(hi))].count_end(hi, solid);
     }
 }
 

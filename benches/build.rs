@@ -165,14 +165,20 @@ fn build_once(spec: &str) {
     let config = BuildConfig::preset(quality);
     let on_cpu = on_cpu_ms();
     if commit {
+        let faults = minor_faults();
         let start = Instant::now();
-        let stats = input.commit(&config).stats();
+        let scene = input.commit(&config);
         let time = start.elapsed();
         let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
+        let commit_faults = minor_faults().zip(faults).map_or(0, |(end, start)| end - start);
+        let stats = scene.stats();
+        let dropped = Instant::now();
+        drop(scene);
+        let drop_ms = dropped.elapsed().as_secs_f64() * 1e3;
         let (ms, rate) = (time.as_secs_f64() * 1e3, mtris(input.triangles.len(), time));
         let (nodes, refs, sah) = (stats.nodes, stats.references, stats.sah_cost);
         println!(
-            "{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), on CPU {cpu:.1} ms, {nodes} nodes, {refs} references, SAH cost {sah:.2}"
+            "{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), on CPU {cpu:.1} ms, {commit_faults} page faults, dropped in {drop_ms:.1} ms, {nodes} nodes, {refs} references, SAH cost {sah:.2}"
         );
         return;
     }
@@ -197,6 +203,15 @@ fn on_cpu_ms() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
     Some(ns / 1e6)
+}
+
+/// Minor page faults of this process so far (Linux's `/proc/self/stat`, field 10; `None`
+/// elsewhere): fresh memory costs one fault a 4 KiB page.
+fn minor_faults() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command name, which is in parentheses and may hold spaces.
+    let fields = text.rsplit_once(')')?.1;
+    fields.split_whitespace().nth(7)?.parse().ok()
 }
 
 fn main() {

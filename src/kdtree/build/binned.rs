@@ -185,23 +185,28 @@ pub(super) fn offer_axis(
     let costs = AxisCosts::new(cell, axis, area, model);
     let mut bars = best.bars();
     let scale = |count: usize| if binned == n { count } else { (count * n + binned / 2) / binned };
-    candidates(binned, bins, |position, counts, planar| {
-        let counts = Counts { left: scale(counts.left), planar: scale(counts.planar), right: scale(counts.right) };
-        // The prefilter knows no planar rule; the rare candidates with flat boxes in the
-        // plane go straight to `evaluate`.
-        let bar = if counts.left.max(counts.right) < n { bars.1 } else { bars.0 };
-        if counts.planar == 0 && costs.cost(position, counts) >= bar {
-            return;
-        }
-        if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
-            if counts.planar == 0 {
-                // Flat boxes in the plane (if any) were counted on the given side.
-                split.planar = planar;
+    candidates(
+        binned,
+        bins,
+        #[inline(always)]
+        |position, counts, planar| {
+            let counts = Counts { left: scale(counts.left), planar: scale(counts.planar), right: scale(counts.right) };
+            // The prefilter knows no planar rule; the rare candidates with flat boxes in the
+            // plane go straight to `evaluate`.
+            let bar = if counts.left.max(counts.right) < n { bars.1 } else { bars.0 };
+            if counts.planar == 0 && costs.cost(position, counts) >= bar {
+                return;
             }
-            best.offer(Some(split));
-            bars = best.bars();
-        }
-    });
+            if let Some(mut split) = evaluate(cell, axis, position, area, counts, model) {
+                if counts.planar == 0 {
+                    // Flat boxes in the plane (if any) were counted on the given side.
+                    split.planar = planar;
+                }
+                best.offer(Some(split));
+                bars = best.bars();
+            }
+        },
+    );
 }
 
 /// The cost of candidates on one axis of a cell, as [`evaluate`] computes it (the same

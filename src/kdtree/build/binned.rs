@@ -103,6 +103,8 @@ impl Bin {
 pub struct BinScratch {
     pub(super) bins: Vec<Bin>,
     pub(super) events: Vec<u64>,
+    /// [`super::fast_binned`]'s bins of each box's start and end, from its first pass.
+    pub(super) box_bins: Vec<u32>,
 }
 
 /// `min` without NaN handling (one instruction); the bins' inputs are never NaN.

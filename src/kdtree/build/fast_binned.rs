@@ -18,10 +18,10 @@
 //! position, which a sample estimates well; the candidate positions are the sampled boxes'
 //! bounds. Below, every box is binned.
 
-use super::CostModel;
 use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, fast_max, offer_axis};
 use super::split::Best;
 use super::sweep::{self, splittable};
+use super::{BIN_EXPONENT_RANGE, CostModel};
 use crate::geometry::Aabb;
 
 /// Cells of more boxes than this bin a strided sample of them. Measured on the dragon with
@@ -61,7 +61,7 @@ pub fn find_split(
     let longest = cell.longest_axis();
     let mut search = |axis: usize, best: &mut Best| {
         if cell.max[axis] > cell.min[axis] {
-            bin_axis(cell, boxes, axis, stride, bin_count, &mut scratch.bins);
+            bin_axis(cell, boxes, axis, stride, bin_count, scratch);
             offer_axis(cell, axis, &scratch.bins, (binned, n), model, best);
         }
     };
@@ -73,19 +73,34 @@ pub fn find_split(
     }
 }
 
-/// Fills `bins` (`bin_count` of them) with every `stride`-th of `boxes` on `axis` of `cell`,
-/// as [`super::binned`]'s first pass does for one axis.
-fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
+/// Fills the scratch's bins (`bin_count` of them) with every `stride`-th of `boxes` on `axis`
+/// of `cell`, as [`super::binned`]'s first pass does for one axis (and its second pass, for
+/// exact counts, in cells of at most [`EXACT_COUNT_LIMIT`] boxes).
+fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: usize, scratch: &mut BinScratch) {
     match axis {
-        0 => bin_axis_of::<0>(cell, boxes, stride, bin_count, bins),
-        1 => bin_axis_of::<1>(cell, boxes, stride, bin_count, bins),
-        _ => bin_axis_of::<2>(cell, boxes, stride, bin_count, bins),
+        0 => bin_axis_of::<0>(cell, boxes, stride, bin_count, scratch),
+        1 => bin_axis_of::<1>(cell, boxes, stride, bin_count, scratch),
+        _ => bin_axis_of::<2>(cell, boxes, stride, bin_count, scratch),
     }
 }
 
+/// A box's start bin is kept in the low bits of its entry in [`BinScratch::box_bins`], its end
+/// bin above this shift.
+const END_BIN_SHIFT: u32 = 16;
+const START_BIN_MASK: u32 = (1 << END_BIN_SHIFT) - 1;
+// Every bin index fits below the shift.
+const _: () = assert!(*BIN_EXPONENT_RANGE.end() <= END_BIN_SHIFT);
+
 /// [`bin_axis`] for a constant axis, so that reading a box's coordinate costs no `match`.
 #[inline(never)]
-fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bin_count: usize, bins: &mut Vec<Bin>) {
+fn bin_axis_of<const AXIS: usize>(
+    cell: &Aabb,
+    boxes: &[Aabb],
+    stride: usize,
+    bin_count: usize,
+    scratch: &mut BinScratch,
+) {
+    let BinScratch { bins, box_bins, .. } = scratch;
     bins.clear();
     bins.resize(bin_count, Bin::EMPTY);
     // Bin indices as `u32` (clamped to the last bin, so the bounds checks never fail) and each
@@ -103,24 +118,37 @@ fn bin_axis_of<const AXIS: usize>(cell: &Aabb, boxes: &[Aabb], stride: usize, bi
     // constant of `super::binned` instead of a float-to-integer conversion.
     let bin_of = |x: f32| {
         let shifted = fast_max(x * scale - offset, 0.0) + ROUNDING_MAGIC;
-        shifted.to_bits().wrapping_sub(magic).min(last) as usize
+        shifted.to_bits().wrapping_sub(magic).min(last)
     };
-    let mut i = 0;
-    while i < boxes.len() {
-        let b = &boxes[i];
-        let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
-        bins[bin_of(lo)].record(lo, true);
-        bins[bin_of(hi)].record(hi, false);
-        i += stride;
-    }
     if boxes.len() > EXACT_COUNT_LIMIT {
+        let mut i = 0;
+        while i < boxes.len() {
+            let b = &boxes[i];
+            let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
+            bins[bin_of(lo) as usize].record(lo, true);
+            bins[bin_of(hi) as usize].record(hi, false);
+            i += stride;
+        }
         return;
     }
-    for b in boxes {
+    // Every box (no cell this small is sampled). The first pass keeps each box's two bins for
+    // the second, which then only reads them: 81 instructions a box for both passes instead of
+    // 89 (dragon LOW, callgrind: the tree 2.50 G instructions before, 2.40 G after).
+    box_bins.clear();
+    box_bins.resize(boxes.len(), 0);
+    for (b, both) in boxes.iter().zip(box_bins.iter_mut()) {
+        let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
+        let start = bin_of(lo);
+        bins[start as usize].record(lo, true);
+        let end = bin_of(hi);
+        bins[end as usize].record(hi, false);
+        *both = start | end << END_BIN_SHIFT;
+    }
+    for (b, &both) in boxes.iter().zip(box_bins.iter()) {
         let (lo, hi) = (b.min[AXIS].to_bits(), b.max[AXIS].to_bits());
         let solid = lo != hi;
-        bins[bin_of(f32::from_bits(lo))].count_start(lo, solid);
-        bins[bin_of(f32::from_bits(hi))].count_end(hi, solid);
+        bins[(both & START_BIN_MASK) as usize].count_start(lo, solid);
+        bins[(both >> END_BIN_SHIFT) as usize].count_end(hi, solid);
     }
 }
 
@@ -150,8 +178,9 @@ mod tests {
     fn cheapest(boxes: &[Aabb], axis: usize, stride: usize) -> f32 {
         let cell = Aabb::new(Vec3::ZERO, Vec3::ONE);
         let model = CostModel::new(&BuildConfig::default());
-        let mut bins = Vec::new();
-        bin_axis(&cell, boxes, axis, stride, 16, &mut bins);
+        let mut scratch = BinScratch::default();
+        bin_axis(&cell, boxes, axis, stride, 16, &mut scratch);
+        let bins = scratch.bins;
         let mut best = Best::new(boxes.len());
         offer_axis(&cell, axis, &bins, (boxes.len().div_ceil(stride), boxes.len()), &model, &mut best);
         best.cheapest.expect("a split").cost

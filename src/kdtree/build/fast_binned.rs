@@ -62,7 +62,7 @@ pub fn find_split(
     let mut search = |axis: usize, best: &mut Best| {
         if cell.max[axis] > cell.min[axis] {
             bin_axis(cell, boxes, axis, stride, bin_count, scratch);
-            offer_axis(cell, axis, &scratch.bins, (binned, n), model, best);
+            offer_axis(cell, axis, &scratch.bins[..bin_count], (binned, n), model, best);
         }
     };
     search(longest, best);
@@ -88,8 +88,10 @@ fn bin_axis(cell: &Aabb, boxes: &[Aabb], axis: usize, stride: usize, bin_count: 
 /// bin above this shift.
 const END_BIN_SHIFT: u32 = 16;
 const START_BIN_MASK: u32 = (1 << END_BIN_SHIFT) - 1;
+/// Bins on an axis at most (`bin_exponent` is at most the top of [`BIN_EXPONENT_RANGE`]).
+const MAX_BINS: usize = 1 << *BIN_EXPONENT_RANGE.end();
 // Every bin index fits below the shift.
-const _: () = assert!(*BIN_EXPONENT_RANGE.end() <= END_BIN_SHIFT);
+const _: () = assert!(MAX_BINS <= 1 << END_BIN_SHIFT);
 
 /// [`bin_axis`] for a constant axis, so that reading a box's coordinate costs no `match`.
 #[inline(never)]
@@ -101,16 +103,22 @@ fn bin_axis_of<const AXIS: usize>(
     scratch: &mut BinScratch,
 ) {
     let BinScratch { bins, box_bins, .. } = scratch;
-    bins.clear();
-    bins.resize(bin_count, Bin::EMPTY);
-    // Bin indices as `u32` (clamped to the last bin, so the bounds checks never fail) and each
+    // The bins as an array of the most there can be, of which the first `bin_count` are used:
+    // indices masked to the array's size need no bounds check (2 instructions an event; dragon
+    // LOW, callgrind: the tree 2.40 G instructions before, 2.31 G after).
+    if bins.len() != MAX_BINS {
+        bins.resize(MAX_BINS, Bin::EMPTY);
+    }
+    bins[..bin_count].fill(Bin::EMPTY);
+    let bins: &mut [Bin; MAX_BINS] = (&mut bins[..]).try_into().expect("MAX_BINS bins");
+    let slot = |bin: u32| bin as usize & (MAX_BINS - 1);
+    // Bin indices as `u32` (clamped to the last used bin) and each
     // event's bin found just before its update: the compiler then keeps both passes scalar.
     // With `usize` indices, or both of a box's bins found at once, it paired the two bin
     // computations in vector registers, where SSE2's lack of a 64-bit minimum made the second
     // pass 53 instructions a box instead of 46 (dragon LOW, callgrind: 2.70 G instructions for
     // the tree before, 2.62 G after).
-    let bins = bins.as_mut_slice();
-    let last = (bins.len() - 1) as u32;
+    let last = (bin_count - 1) as u32;
     let scale = bin_count as f32 / (cell.max[AXIS] - cell.min[AXIS]);
     let offset = cell.min[AXIS] * scale + 0.5;
     let magic = ROUNDING_MAGIC.to_bits();
@@ -125,8 +133,8 @@ fn bin_axis_of<const AXIS: usize>(
         while i < boxes.len() {
             let b = &boxes[i];
             let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
-            bins[bin_of(lo) as usize].record(lo, true);
-            bins[bin_of(hi) as usize].record(hi, false);
+            bins[slot(bin_of(lo))].record(lo, true);
+            bins[slot(bin_of(hi))].record(hi, false);
             i += stride;
         }
         return;
@@ -139,16 +147,16 @@ fn bin_axis_of<const AXIS: usize>(
     for (b, both) in boxes.iter().zip(box_bins.iter_mut()) {
         let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
         let start = bin_of(lo);
-        bins[start as usize].record(lo, true);
+        bins[slot(start)].record(lo, true);
         let end = bin_of(hi);
-        bins[end as usize].record(hi, false);
+        bins[slot(end)].record(hi, false);
         *both = start | end << END_BIN_SHIFT;
     }
     for (b, &both) in boxes.iter().zip(box_bins.iter()) {
         let (lo, hi) = (b.min[AXIS].to_bits(), b.max[AXIS].to_bits());
         let solid = lo != hi;
-        bins[(both & START_BIN_MASK) as usize].count_start(lo, solid);
-        bins[(both >> END_BIN_SHIFT) as usize].count_end(hi, solid);
+        bins[slot(both & START_BIN_MASK)].count_start(lo, solid);
+        bins[slot(both >> END_BIN_SHIFT)].count_end(hi, solid);
     }
 }
 
@@ -180,9 +188,9 @@ mod tests {
         let model = CostModel::new(&BuildConfig::default());
         let mut scratch = BinScratch::default();
         bin_axis(&cell, boxes, axis, stride, 16, &mut scratch);
-        let bins = scratch.bins;
+        let bins = &scratch.bins[..16];
         let mut best = Best::new(boxes.len());
-        offer_axis(&cell, axis, &bins, (boxes.len().div_ceil(stride), boxes.len()), &model, &mut best);
+        offer_axis(&cell, axis, bins, (boxes.len().div_ceil(stride), boxes.len()), &model, &mut best);
         best.cheapest.expect("a split").cost
     }
 

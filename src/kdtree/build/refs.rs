@@ -117,26 +117,24 @@ impl RefStack {
     /// after; returns where the others start. Swaps only pairs that are both out of place.
     #[inline(always)]
     fn partition_by(&mut self, start: usize, end: usize, first: impl Fn(&Aabb) -> bool) -> usize {
-        let (mut lo, mut hi) = (start, end);
+        // On slices of the range, of one length, so the compiler can drop most bounds checks.
+        let boxes = &mut self.boxes[start..end];
+        let prims = &mut self.prims[start..end][..boxes.len()];
+        let (mut lo, mut hi) = (0, boxes.len());
         loop {
-            while lo < hi && first(&self.boxes[lo]) {
+            while lo < hi && first(&boxes[lo]) {
                 lo += 1;
             }
-            while lo < hi && !first(&self.boxes[hi - 1]) {
+            while lo < hi && !first(&boxes[hi - 1]) {
                 hi -= 1;
             }
             if lo >= hi {
-                return lo;
+                return start + lo;
             }
-            self.swap(lo, hi - 1);
-            lo += 1;
             hi -= 1;
+            boxes.swap(lo, hi);
+            prims.swap(lo, hi);
+            lo += 1;
         }
-    }
-
-    #[inline(always)]
-    fn swap(&mut self, a: usize, b: usize) {
-        self.prims.swap(a, b);
-        self.boxes.swap(a, b);
     }
 }

@@ -43,8 +43,9 @@ macro_rules! packet {
             fn ray(&self, i: usize) -> Ray {
                 Ray {
                     origin: Vec3::new(self.org_x[i], self.org_y[i], self.org_z[i]),
-                    direction: Vec3::new(self.dir_x[i], self.dir_y[i], self.dir_z[i]),
                     tnear: self.tnear[i],
+                    direction: Vec3::new(self.dir_x[i], self.dir_y[i], self.dir_z[i]),
+                    reserved: 0.0,
                     tfar: self.tfar[i],
                     mask: self.mask[i],
                 }

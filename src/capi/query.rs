@@ -6,7 +6,6 @@ use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
-use glam::Vec3;
 
 /// Resets `context` as Embree's inline function does: incoherent flags, no filter, no
 /// instance. NULL is ignored.
@@ -33,17 +32,24 @@ fn report_null(scene: &KDRTSceneTy, message: &str) {
     super::error::report(Some(scene.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, message);
 }
 
-/// The core ray of a C ray.
+/// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
+/// (checked below), copied whole.
 #[inline]
 fn core_ray(ray: &KDRTRay) -> Ray {
-    Ray {
-        origin: Vec3::new(ray.org_x, ray.org_y, ray.org_z),
-        direction: Vec3::new(ray.dir_x, ray.dir_y, ray.dir_z),
-        tnear: ray.tnear,
-        tfar: ray.tfar,
-        mask: ray.mask,
-    }
+    bytemuck::pod_read_unaligned(&bytemuck::bytes_of(ray)[..std::mem::size_of::<Ray>()])
 }
+
+// The layout `core_ray` relies on.
+const _: () = {
+    use std::mem::{offset_of, size_of};
+    assert!(size_of::<Ray>() == 40);
+    assert!(offset_of!(Ray, origin) == offset_of!(KDRTRay, org_x));
+    assert!(offset_of!(Ray, tnear) == offset_of!(KDRTRay, tnear));
+    assert!(offset_of!(Ray, direction) == offset_of!(KDRTRay, dir_x));
+    assert!(offset_of!(Ray, reserved) == offset_of!(KDRTRay, time));
+    assert!(offset_of!(Ray, tfar) == offset_of!(KDRTRay, tfar));
+    assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
+};
 
 /// Writes a hit in Embree's conventions.
 #[inline]

@@ -167,7 +167,7 @@ pub struct KDRTIntersectContext {
 
 /// A single ray (Embree's `RTCRay`): 48 bytes, aligned to 16.
 #[repr(C, align(16))]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct KDRTRay {
     pub org_x: f32,
     pub org_y: f32,

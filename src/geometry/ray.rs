@@ -7,12 +7,13 @@ use glam::{Vec3, Vec3A};
 /// `mask` is tested against each geometry's mask: a geometry is hit only when
 /// `ray.mask & geometry.mask != 0` (Embree's semantics).
 ///
-/// The fields start as Embree's `RTCRay` does (origin, `tnear`, direction), so the C layer
-/// copies a ray's first 16 bytes in one move. With the old order (origin, direction, `tnear`)
-/// it stored them in pieces that the traversal then loaded across, which stalls the loads
-/// (store forwarding fails): kdrtIntersect1 ran 16% behind the Rust API on sponza's primary
-/// rays, about 10% after the change (on-CPU time, 2026-12-13).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The fields are the first 40 bytes of Embree's `RTCRay`, in its order, so the C layer copies
+/// a ray in whole 16-byte moves (`bytemuck`, no field by field). Each time the compiler chose to
+/// store a ray in pieces, the traversal's 16-byte loads of it spanned two stores and stalled
+/// (store forwarding fails): with origin, direction, `tnear` kdrtIntersect1 ran 16% behind the
+/// Rust API on sponza's primary rays; with `tfar` right after the direction, kdrtOccluded1 ran
+/// 24% behind on its shadow rays (2026-12-13).
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct Ray {
     /// Where the ray starts.
@@ -21,6 +22,8 @@ pub struct Ray {
     pub tnear: f32,
     /// Direction; need not be normalised (t is measured in units of its length).
     pub direction: Vec3,
+    /// Unused (where `RTCRay` has its motion-blur time, which kdrt does not model).
+    pub reserved: f32,
     /// End of the segment; hits need `t <= tfar`.
     pub tfar: f32,
     /// Visibility mask, ANDed with the geometry mask.
@@ -35,7 +38,7 @@ impl Ray {
 
     /// A ray over `(tnear, tfar]` with every mask bit set.
     pub fn segment(origin: Vec3, direction: Vec3, tnear: f32, tfar: f32) -> Self {
-        Ray { origin, direction, tnear, tfar, mask: u32::MAX }
+        Ray { origin, tnear, direction, reserved: 0.0, tfar, mask: u32::MAX }
     }
 
     /// The point at parameter `t`.

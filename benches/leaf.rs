@@ -157,7 +157,11 @@ fn sweep_scalar(triangles: &[PreparedTriangle], ray: &Ray) -> usize {
 #[inline(always)]
 fn sweep_groups<L: Lanes<W>, const W: usize>(l: L, groups: &[Group<W>], ray: &Ray) -> usize {
     let lanes = RayLanes::new(ray);
-    groups.iter().filter(|g| intersect_group::<L, W, false>(l, g, &lanes, ray.tfar).is_some()).count()
+    let mut hit = 0;
+    for g in groups {
+        hit += usize::from(intersect_group::<L, W, false>(l, g, &lanes, ray.tfar).is_some());
+    }
+    hit
 }
 
 /// [`sweep_groups`] compiled for SSE4.2.

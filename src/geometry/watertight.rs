@@ -161,14 +161,14 @@ impl WatertightRay {
         WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] / dz, sy: direction[ky] / dz, sz: 1.0 / dz }
     }
 
-    /// The frame of [`Self::new`] without its swap of `kx` and `ky` (the default test hits
-    /// both faces and needs no winding; the 1:W form then computes the same bits with the axes
-    /// fixed by `kz`: the swap negates the edge functions exactly except that `x - x` is `+0`
-    /// both ways, which would flip the sign of a zero barycentric), and the shear made from one
-    /// reciprocal: `Sz = 1 / d[kz]`,
-    /// `Sx = d[kx] Sz`, `Sy = d[ky] Sz` (one division where `new` makes three; `Sx` and `Sy`
-    /// rounded twice, which the default test, having no error bounds, may take). The default
-    /// test's ray ([`crate::geometry::PreparedTriangle::intersect_prepared`] and its 1:W form).
+    /// The default test's ray ([`crate::geometry::PreparedTriangle::intersect_prepared`] and its
+    /// 1:W form): the frame of [`Self::new`] without its swap of `kx` and `ky` (the default test
+    /// hits both faces and needs no winding; the 1:W form then computes the same bits with the
+    /// axes fixed by `kz`: the swap negates the edge functions exactly except that `x - x` is
+    /// `+0` both ways, which would flip the sign of a zero barycentric), and the shear made from
+    /// one reciprocal, `Sz = 1 / d[kz]`, `Sx = d[kx] Sz`, `Sy = d[ky] Sz` (one division where
+    /// `new` makes three; `Sx` and `Sy` rounded twice, which the default test, having no error
+    /// bounds, may take).
     #[inline(always)]
     pub fn new_fast(origin: Vec3, direction: Vec3) -> Self {
         let kz = largest_axis(direction);

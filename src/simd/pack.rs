@@ -5,12 +5,12 @@
 //! and the last group's spare lanes are padding that can never be hit (three equal vertices, so
 //! zero edge functions and determinant, and mask 0).
 //!
-//! A group holds what the test reads for every lane (the three vertices and the mask) and,
-//! last, the normal and IDs a hit reports, so a query's answer comes from the group it was
-//! found in, already in cache. (Recomputing the normal instead of loading it measured 2-8%
-//! slower on coherent rays, with the former Moller-Trumbore test, which read it.) The packed copy of the tree points each leaf straight at its first
-//! group, so a leaf costs no lookup on the way to its triangles, and the tree keeps its 8-byte
-//! nodes.
+//! A group holds what the test reads for every lane (the three vertices, the normal for the
+//! plane distance, the mask) and, last, the IDs a hit reports, so a query's answer comes from
+//! the group it was found in, already in cache. (Recomputing the normal instead of loading it
+//! measured 2-8% slower on coherent rays, with the former Moller-Trumbore test.) The packed copy
+//! of the tree points each leaf straight at its first group, so a leaf costs no lookup on the way
+//! to its triangles, and the tree keeps its 8-byte nodes.
 
 use super::kernel::LaneHit;
 use crate::geometry::Hit;

@@ -1,8 +1,8 @@
 //! Scenes whose size leaves the range where the default test's `f32` arithmetic holds.
 //!
 //! The default ray/triangle test ([`crate::geometry::PreparedTriangle::intersect`] and its SIMD
-//! twins) multiplies three lengths of the scene's size: the distance `Ng . (p0 - o)` with
-//! `Ng = e1 x e2`. Past about 7e12 (the cube root of `f32::MAX`) that product overflows and
+//! twins) multiplies three lengths of the scene's size: the plane distance `Ng . (p0 - o)` with
+//! `Ng = (p1 - p0) x (p2 - p0)` (its edge functions multiply two). Past about 7e12 (the cube root of `f32::MAX`) that product overflows and
 //! triangles are missed; for a scene much smaller than 2^-36 it falls under the normal range
 //! (2^-126), where precision drains away, and answers turn to noise. The watertight test of robust
 //! mode decides such cases in `f64`. So in a scene committed in the default mode, a few

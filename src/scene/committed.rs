@@ -78,8 +78,7 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<([Vec3; 3
 
 impl CommittedScene {
     /// Builds the tree over the given `(geomID, geometry)` pairs and packs its leaves for
-    /// `isa` (nothing for [`Isa::Scalar`]; in robust mode, with the exact vertices for the
-    /// watertight test); `robust` selects robust mode, which a scene beyond the default test's
+    /// `isa` (nothing for [`Isa::Scalar`]); `robust` selects robust mode, which a scene beyond the default test's
     /// range gets anyway (see [`range`]). An invalid-argument error when this CPU lacks `isa`.
     pub(super) fn build<'a>(
         geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>,
@@ -178,11 +177,12 @@ impl CommittedScene {
     /// lane by lane (the scalar path has no packet kernel).
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
+        // A commit packs at most one of the two, for its mode.
         let found =
             match (&self.packed, &self.packed_robust) {
-                (Some(packed), _) if !self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
-                (_, Some(packed)) if self.robust => packed.trace_packet::<P, ANY_HIT>(rays, valid),
-                _ => {
+                (Some(packed), _) => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+                (None, Some(packed)) => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+                (None, None) => {
                     return std::array::from_fn(|i| {
                         if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }
                     });
@@ -214,8 +214,8 @@ impl CommittedScene {
         self.outliers.trace::<ANY_HIT>(ray, found)
     }
 
-    /// [`Self::trace`] in robust mode: the watertight leaf test (1:W on the packed paths, the
-    /// same answers bit for bit) and the conservative kernel.
+    /// [`Self::trace`] in robust mode: the watertight leaf test with its error bounds and `f64`
+    /// fallback (1:W on the packed paths, the same answers bit for bit).
     #[inline(never)]
     fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         if let Some(packed) = &self.packed_robust {

@@ -15,6 +15,7 @@ use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::KdTree;
+use crate::scene::LeafSource;
 
 /// Work run with the lanes of width `W`: the traversal and the 1:W test of one query.
 pub trait Query<const W: usize> {
@@ -98,13 +99,10 @@ fn unsupported(isa: Isa) -> Error {
 }
 
 impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPaths<G4, G8, G16> {
-    /// Packs the leaves of `tree`, whose references index `source`, for `isa`. `None` for [`Isa::Scalar`], which reads the
-    /// triangles directly; an invalid-argument error when this CPU does not support `isa`.
-    pub fn new<'a>(isa: Isa, tree: &KdTree, source: G4::Source<'a>) -> Result<Option<Self>, Error>
-    where
-        G8: LaneGroup<Source<'a> = G4::Source<'a>>,
-        G16: LaneGroup<Source<'a> = G4::Source<'a>>,
-    {
+    /// Packs the leaves of `tree`, whose references index `source`, for `isa`. `None` for
+    /// [`Isa::Scalar`], which reads the triangles directly; an invalid-argument error when this
+    /// CPU does not support `isa`.
+    pub fn new(isa: Isa, tree: &KdTree, source: LeafSource<'_>) -> Result<Option<Self>, Error> {
         let kernel = match isa {
             Isa::Scalar => return Ok(None),
             Isa::Portable => Kernel::Portable(Packed::new(tree, source)),

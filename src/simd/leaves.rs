@@ -71,8 +71,7 @@ pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool
 }
 
 /// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`]), each lane's leaves
-/// tested 1:W with `l`; the hit of each lane.
+/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
 pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
     l: L,

@@ -92,12 +92,10 @@ impl<const W: usize> Group<W> {
 pub trait LaneGroup: Sized {
     /// Lanes in a group.
     const WIDTH: usize;
-    /// What packing reads besides the tree, indexed by reference.
-    type Source<'a>: Copy;
 
     /// The group of references `refs` (at most [`LaneGroup::WIDTH`]) of `source`; the lanes
     /// after them are padding.
-    fn pack(source: Self::Source<'_>, refs: Range<usize>) -> Self;
+    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Self;
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
     fn hit(&self, h: LaneHit) -> Hit;
@@ -113,7 +111,6 @@ pub fn lane_hit<const W: usize>(h: LaneHit, ng: &[[f32; W]; 3], geom_id: &[u32; 
 
 impl<const W: usize> LaneGroup for Group<W> {
     const WIDTH: usize = W;
-    type Source<'a> = LeafSource<'a>;
 
     #[inline]
     fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
@@ -141,7 +138,7 @@ pub type PackedGroups<const W: usize> = Packed<Group<W>>;
 
 impl<G: LaneGroup> Packed<G> {
     /// Packs the leaves of `tree`, whose references index `source` (in the tree's order).
-    pub fn new(tree: &KdTree, source: G::Source<'_>) -> Packed<G> {
+    pub fn new(tree: &KdTree, source: LeafSource<'_>) -> Packed<G> {
         let (tree, groups) = pack_leaves(tree, G::WIDTH, |refs| G::pack(source, refs));
         Packed { tree, groups }
     }

@@ -36,7 +36,6 @@ pub struct WatertightGroup<const W: usize>(pub Group<W>);
 
 impl<const W: usize> LaneGroup for WatertightGroup<W> {
     const WIDTH: usize = W;
-    type Source<'a> = LeafSource<'a>;
 
     #[inline]
     fn pack(source: LeafSource<'_>, refs: Range<usize>) -> WatertightGroup<W> {

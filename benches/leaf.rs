@@ -1,8 +1,8 @@
 //! Tx measured directly: the cost of one ray against one packed group of triangles
 //! (`kdrt::simd::intersect_group`, the reference paper's 1:4 test of section 4 and its 8- and
 //! 16-wide variants) on every leaf-test path this CPU has, and of the scalar reference
-//! (`kdrt::geometry::PreparedTriangle::intersect_prepared`), in ns and CPU cycles per triangle and per
-//! group. The paper: "Vectorized test takes 21 clock ticks/triangle if no intersection happens
+//! (`kdrt::geometry::PreparedTriangle::intersect_prepared`), in ns and CPU cycles per triangle
+//! and per group. The paper: "Vectorized test takes 21 clock ticks/triangle if no intersection happens
 //! and 46 in worst case (intersection), while scalar code takes typically 160-120" (Pentium 4).
 //!
 //! One sweep tests one ray (closest hit, `tfar` infinite) against [`TRIANGLES`] triangles, as

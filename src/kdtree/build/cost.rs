@@ -99,6 +99,13 @@ impl CostModel {
     }
 }
 
+/// `x^exponent` for the area weights of whole subtrees, in f64; `x^1` is `x` exactly, without
+/// `powf`'s hundred-odd instructions a node.
+#[inline]
+pub(super) fn area_power(x: f64, exponent: f32) -> f64 {
+    if exponent == 1.0 { x } else { x.powf(exponent as f64) }
+}
+
 impl KdTree {
     /// The normalised SAH cost of the tree: the expected cost, in units of one ray/triangle
     /// test, of a ray through the root cell, under `config`'s cost model without the empty
@@ -112,9 +119,7 @@ impl KdTree {
         let root_area = self.bounds.surface_area_f64();
         let fraction = |cell: &Aabb| -> f64 {
             if root_area > 0.0 && root_area.is_finite() {
-                let ratio = cell.surface_area_f64() / root_area;
-                // `x^1` is `x` exactly, without `powf`'s hundred-odd instructions a node.
-                if config.area_exponent == 1.0 { ratio } else { ratio.powf(config.area_exponent as f64) }
+                area_power(cell.surface_area_f64() / root_area, config.area_exponent)
             } else {
                 1.0
             }

@@ -5,9 +5,9 @@
 //! lies across the longest side. On the dragon (callgrind, 2026-12-13) the longest axis alone
 //! took the LOW tree from 6.9 G to 3.2 G instructions (2.65 G with sampling and cheaper
 //! partitions) for an SAH cost of 720.7 instead of 696.7 (+3.4%). Scenes of walls and floors
-//! lose more: sponza's SAH cost rose 10%, sibenik's 4%. Also binning the two others in cells where no split across the longest
-//! beats a leaf cost 24% more instructions and gave a worse tree (725.7, 15% more nodes), so
-//! they are binned only when a forced split (above [`super::BuildConfig::max_leaf_size`]) has
+//! lose more: sponza's SAH cost rose 10%, sibenik's 4%. Also binning the two others in cells
+//! where no split across the longest beats a leaf cost 24% more instructions and gave a worse
+//! tree (725.7, 15% more nodes), so they are binned only when a forced split (above [`super::BuildConfig::max_leaf_size`]) has
 //! found no useful candidate. Cells of at most [`EXACT_COUNT_LIMIT`] boxes get the second
 //! pass for exact counts at the candidates, as in [`super::binned`]: without it the dragon's
 //! tree came out at 737.7 with 15% more references.

@@ -113,9 +113,7 @@ impl Context<'_> {
 
     /// The weight `area^p` of the rays through `cell`, in f64 (costs of whole subtrees).
     fn weight(&self, cell: &Aabb) -> f64 {
-        let area = cell.surface_area_f64();
-        // `x^1` is `x` exactly, without `powf`'s hundred-odd instructions a node.
-        if self.config.area_exponent == 1.0 { area } else { area.powf(self.config.area_exponent as f64) }
+        cost::area_power(cell.surface_area_f64(), self.config.area_exponent)
     }
 }
 

@@ -35,6 +35,8 @@ pub mod geometry;
 /// cbindgen:ignore
 pub mod kdtree;
 /// cbindgen:ignore
+mod memory;
+/// cbindgen:ignore
 pub mod mesh;
 /// cbindgen:ignore
 pub mod scene;

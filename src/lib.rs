@@ -35,8 +35,6 @@ pub mod geometry;
 /// cbindgen:ignore
 pub mod kdtree;
 /// cbindgen:ignore
-mod memory;
-/// cbindgen:ignore
 pub mod mesh;
 /// cbindgen:ignore
 pub mod scene;

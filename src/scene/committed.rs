@@ -8,7 +8,6 @@ use super::{SceneGeometry, range};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
-use crate::memory;
 use crate::simd::{Isa, PackedLeaves, PackedWatertightLeaves};
 use glam::Vec3;
 use std::time::Instant;
@@ -93,7 +92,7 @@ impl CommittedScene {
         // about twice over.
         let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
         let capacity = geometries.iter().map(|(_, g)| g.mesh.indices.len()).sum();
-        let (mut vertices, mut ids) = (memory::vec_with_capacity(capacity), memory::vec_with_capacity(capacity));
+        let (mut vertices, mut ids) = (Vec::with_capacity(capacity), Vec::with_capacity(capacity));
         let mut outlier_count = 0;
         for (geom_id, geometry) in geometries {
             let mesh = &geometry.mesh;

@@ -15,7 +15,6 @@
 use super::kernel::LaneHit;
 use crate::geometry::Hit;
 use crate::kdtree::{KdTree, Node};
-use crate::memory;
 use crate::scene::{LeafSource, LeafTriangle};
 use glam::Vec3;
 use std::ops::Range;
@@ -163,19 +162,22 @@ fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>
     // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted in
     // about twice.
     let count = tree.nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
-    let mut groups = memory::vec_with_capacity(count);
-    let mut nodes = memory::vec_with_capacity(tree.nodes.len());
-    nodes.extend(tree.nodes.iter().map(|&node| {
-        if !node.is_leaf() || node.count() == 0 {
-            return node;
-        }
-        let (first, count) = (node.first_ref(), node.count());
-        let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-        for start in (first..first + count).step_by(width) {
-            groups.push(pack(start..(start + width).min(first + count)));
-        }
-        Node::leaf(first_group, count as u32)
-    }));
+    let mut groups = Vec::with_capacity(count);
+    let nodes = tree
+        .nodes
+        .iter()
+        .map(|&node| {
+            if !node.is_leaf() || node.count() == 0 {
+                return node;
+            }
+            let (first, count) = (node.first_ref(), node.count());
+            let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
+            for start in (first..first + count).step_by(width) {
+                groups.push(pack(start..(start + width).min(first + count)));
+            }
+            Node::leaf(first_group, count as u32)
+        })
+        .collect();
     (KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth }, groups)
 }
 

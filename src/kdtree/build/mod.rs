@@ -37,7 +37,6 @@ use super::KdTree;
 use super::node::{MAX_PAYLOAD, Node};
 use crate::Error;
 use crate::geometry::Aabb;
-use crate::memory;
 use glam::Vec3;
 use refs::RefStack;
 
@@ -54,7 +53,7 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
     // within 1.25 n for the dragon, sponza and sibenik, LOW and MEDIUM), so the stack is not
     // copied into one twice as large early on.
     let capacity = triangles.len() + triangles.len() / REFERENCE_HEADROOM_DIVISOR;
-    let mut boxes = memory::vec_with_capacity(capacity);
+    let mut boxes = Vec::with_capacity(capacity);
     boxes.extend(triangles.iter().map(|t| Aabb::from_points(t)));
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
     let context = Context {
@@ -64,7 +63,7 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
         depth_limit: config.depth_limit(triangles.len()),
     };
     let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
-    let mut prims = memory::vec_with_capacity(capacity);
+    let mut prims = Vec::with_capacity(capacity);
     prims.extend(0..triangles.len() as u32);
     if config.method == SplitMethod::SortedEvents {
         events::build(&context, &mut out, bounds, prims, boxes)?;
@@ -131,7 +130,6 @@ impl Output {
         if prims.len() > MAX_PAYLOAD as usize || first + prims.len() > u32::MAX as usize {
             return Err(Error::out_of_memory("kd-tree reference count exceeds the node format's limit"));
         }
-        memory::reserve(&mut self.refs, prims.len());
         self.refs.extend_from_slice(prims);
         self.nodes[index] = Node::leaf(first as u32, prims.len() as u32);
         Ok(context.weight(cell) * context.model.leaf(prims.len()) as f64)
@@ -144,7 +142,6 @@ impl Output {
         if first_child + 1 > MAX_PAYLOAD as usize {
             return Err(Error::out_of_memory("kd-tree node count exceeds the node format's limit"));
         }
-        memory::reserve(&mut self.nodes, 2);
         self.nodes.push(Node::leaf(0, 0));
         self.nodes.push(Node::leaf(0, 0));
         self.nodes[index] = Node::interior(split.axis, split.position, first_child as u32);

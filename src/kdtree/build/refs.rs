@@ -22,7 +22,6 @@
 use super::Context;
 use super::split::{Side, Split};
 use crate::geometry::Aabb;
-use crate::memory;
 
 /// The reference stack and the scratch of one build.
 #[derive(Default)]
@@ -89,8 +88,6 @@ impl RefStack {
             self.boxes.copy_within(crossing_end..end, write);
             self.truncate(end - (crossing_end - write));
         }
-        memory::reserve(&mut self.prims, self.straddlers.len());
-        memory::reserve(&mut self.boxes, self.straddlers.len());
         for &(prim, b) in &self.straddlers {
             self.prims.push(prim);
             self.boxes.push(b);

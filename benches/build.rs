@@ -5,7 +5,9 @@
 //! Embree's `RTC_BUILD_QUALITY_LOW`, `_MEDIUM` and `_HIGH` on a `threads=1` device. kdrt is
 //! timed twice: `tree`, the kd-tree alone (`kdrt::kdtree::build` over the triangles' vertices),
 //! and `commit`, a whole `Scene::commit` (the tree, the leaf triangle data and the SIMD leaf
-//! packing), which is what Embree's `rtcCommitScene` is compared with.
+//! packing), which is what Embree's `rtcCommitScene` is compared with. Only the builds are
+//! timed: kdrt's `Scene::commit` and Embree's `rtcNewScene` to the end of `rtcCommitScene`,
+//! not copying the mesh in beforehand, making Embree's device, or dropping the result.
 //!
 //! First come criterion's groups (`build-<scene>`, benchmarks `kdrt-commit-LOW`, `embree-LOW`,
 //! ..., throughput in triangles), then a summary: the best of [`SUMMARY_PASSES`] builds of each,
@@ -78,25 +80,47 @@ impl SceneInput {
         kdtree::build(&self.triangles, config).expect("kdrt builds the tree")
     }
 
-    /// Commits a whole kdrt scene with `config`.
-    fn commit(&self, config: &BuildConfig) -> kdrt::CommittedScene {
+    /// An uncommitted kdrt scene holding a copy of the mesh, to build with `config`.
+    fn scene(&self, config: &BuildConfig) -> Scene {
         let mut scene = Scene::new();
         scene.attach(self.mesh.clone());
         scene.set_build_config(*config).expect("a valid preset");
-        scene.commit().expect("kdrt builds the scene")
+        scene
     }
+
+    /// Commits a whole kdrt scene with `config`.
+    fn commit(&self, config: &BuildConfig) -> kdrt::CommittedScene {
+        self.commit_timed(config).0
+    }
+
+    /// [`SceneInput::commit`] with the time of `Scene::commit` alone: attaching a copy of the
+    /// mesh comes before it, as setting Embree's shared buffers comes before `rtcCommitScene`.
+    fn commit_timed(&self, config: &BuildConfig) -> (kdrt::CommittedScene, Duration) {
+        let scene = self.scene(config);
+        let start = Instant::now();
+        let committed = scene.commit().expect("kdrt builds the scene");
+        (committed, start.elapsed())
+    }
+}
+
+/// Criterion's measurement of `iters` builds timed by `build` itself (the time it returns),
+/// so setting up the input and dropping the result stay outside.
+fn timed_iters<T>(iters: u64, mut build: impl FnMut() -> (T, Duration)) -> Duration {
+    (0..iters).map(|_| build().1).sum()
 }
 
 /// Time of the fastest of [`SUMMARY_PASSES`] runs of `f`.
 fn best_of(mut f: impl FnMut()) -> Duration {
-    (0..SUMMARY_PASSES)
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed()
-        })
-        .min()
-        .expect("at least one pass")
+    best_of_timed(|| {
+        let start = Instant::now();
+        f();
+        ((), start.elapsed())
+    })
+}
+
+/// The fastest of [`SUMMARY_PASSES`] times that `build` returns (see [`timed_iters`]).
+fn best_of_timed<T>(mut build: impl FnMut() -> (T, Duration)) -> Duration {
+    (0..SUMMARY_PASSES).map(|_| build().1).min().expect("at least one pass")
 }
 
 /// Criterion's groups for one scene.
@@ -111,9 +135,11 @@ fn criterion_groups(c: &mut Criterion, input: &SceneInput) {
     for (label, quality, rtc_quality) in QUALITIES {
         let config = BuildConfig::preset(quality);
         group.bench_function(format!("kdrt-tree-{label}"), |b| b.iter(|| input.tree(&config)));
-        group.bench_function(format!("kdrt-commit-{label}"), |b| b.iter(|| input.commit(&config)));
+        group.bench_function(format!("kdrt-commit-{label}"), |b| {
+            b.iter_custom(|iters| timed_iters(iters, || input.commit_timed(&config)))
+        });
         group.bench_function(format!("embree-{label}"), |b| {
-            b.iter(|| EmbreeScene::build_with_quality(&input.mesh, rtc_quality))
+            b.iter_custom(|iters| timed_iters(iters, || EmbreeScene::build_with_quality(&input.mesh, rtc_quality)))
         });
     }
     group.finish();
@@ -131,8 +157,8 @@ fn summary_rows(input: &SceneInput, table: &mut String) {
     for (label, quality, rtc_quality) in QUALITIES {
         let config = BuildConfig::preset(quality);
         let tree_time = best_of(|| drop(input.tree(&config)));
-        let commit_time = best_of(|| drop(input.commit(&config)));
-        let embree_time = best_of(|| drop(EmbreeScene::build_with_quality(&input.mesh, rtc_quality)));
+        let commit_time = best_of_timed(|| input.commit_timed(&config));
+        let embree_time = best_of_timed(|| EmbreeScene::build_with_quality(&input.mesh, rtc_quality));
         let stats = input.commit(&config).stats();
         let row = format!(
             "| {} | {n} | {label} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {} | {} | {:.2} |",
@@ -163,11 +189,11 @@ fn build_once(spec: &str) {
         .unwrap_or_else(|| panic!("{ONCE_VARIABLE}: no quality {label}"));
     let input = SceneInput::load(name);
     let config = BuildConfig::preset(quality);
-    let on_cpu = on_cpu_ms();
     if commit {
-        let faults = minor_faults();
+        let uncommitted = input.scene(&config);
+        let (on_cpu, faults) = (on_cpu_ms(), minor_faults());
         let start = Instant::now();
-        let scene = input.commit(&config);
+        let scene = uncommitted.commit().expect("kdrt builds the scene");
         let time = start.elapsed();
         let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
         let commit_faults = minor_faults().zip(faults).map_or(0, |(end, start)| end - start);
@@ -182,6 +208,7 @@ fn build_once(spec: &str) {
         );
         return;
     }
+    let on_cpu = on_cpu_ms();
     let start = Instant::now();
     let tree = input.tree(&config);
     let time = start.elapsed();

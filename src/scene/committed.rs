@@ -1,6 +1,7 @@
 //! A committed scene: the kd-tree and its leaf triangles, immutable and shareable across
 //! threads. Queries are `&self` and take no lock.
 
+use super::gather::CommitTriangles;
 use super::leaf::{LeafSource, LeafTriangle, TriangleLeaves};
 use super::outliers::Outliers;
 use super::watertight_leaves::WatertightLeaves;
@@ -9,7 +10,6 @@ use crate::Error;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
 use crate::simd::{Isa, PackedLeaves, PackedWatertightLeaves};
-use glam::Vec3;
 use std::time::Instant;
 
 /// Figures of one build.
@@ -55,27 +55,6 @@ pub struct CommittedScene {
     outliers: Outliers,
 }
 
-/// The bits of an `f32` but its sign: for finite values, ordered as their magnitudes.
-const MAGNITUDE_BITS: u32 = 0x7fff_ffff;
-
-/// Triangle `prim` of `mesh` as three vertices, with whether it is an outlier
-/// ([`range::is_outlier`]), or `None` when an index is out of range or a vertex is not finite.
-///
-/// Both tests read the largest magnitude of the nine coordinates, taken once on the bits (an
-/// infinity or NaN has the largest): for the dragon's commit 31 M fewer instructions (36 a
-/// triangle, callgrind) than a finiteness test per vertex followed by [`range::is_outlier`].
-#[inline(always)]
-fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<([Vec3; 3], bool)> {
-    let [a, b, c] =
-        [positions.get(indices[0] as usize)?, positions.get(indices[1] as usize)?, positions.get(indices[2] as usize)?];
-    let largest = [a, b, c].iter().flat_map(|p| p.iter()).fold(0, |m, x| m.max(x.to_bits() & MAGNITUDE_BITS));
-    if largest >= f32::INFINITY.to_bits() {
-        return None;
-    }
-    let outlier = f32::from_bits(largest) > range::MAX_COORDINATE;
-    Some(([Vec3::from(*a), Vec3::from(*b), Vec3::from(*c)], outlier))
-}
-
 impl CommittedScene {
     /// Builds the tree over the given `(geomID, geometry)` pairs and packs its leaves for
     /// `isa` (nothing for [`Isa::Scalar`]); `robust` selects robust mode, which a scene beyond the default test's
@@ -88,56 +67,37 @@ impl CommittedScene {
     ) -> Result<Self, Error> {
         let start = Instant::now();
         let isa = isa.checked()?;
-        // Sized once: grown by doubling, the dragon's 41 MB of vertices and IDs were copied
-        // about twice over.
-        let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
-        let capacity = geometries.iter().map(|(_, g)| g.mesh.indices.len()).sum();
-        let (mut vertices, mut ids) = (Vec::with_capacity(capacity), Vec::with_capacity(capacity));
-        let mut outlier_count = 0;
-        for (geom_id, geometry) in geometries {
-            let mesh = &geometry.mesh;
-            for (prim_id, &indices) in mesh.indices.iter().enumerate() {
-                if let Some((tri, outlier)) = valid_triangle(&mesh.positions, indices) {
-                    // Counted here, while the triangle is in a register, not in a second pass.
-                    outlier_count += usize::from(outlier);
-                    vertices.push(tri);
-                    ids.push((geom_id, prim_id as u32, geometry.mask));
-                }
-            }
-        }
-        let robust = robust || outlier_count > range::MAX_OUTLIERS;
-        let outliers = if robust || outlier_count == 0 {
-            Outliers::default()
-        } else {
-            Outliers::take_from(&mut vertices, &mut ids)
-        };
-        let tree = kdtree::build(&vertices, config)?;
+        let mut triangles = CommitTriangles::gather(geometries);
+        let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
+        let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
+        let tree = kdtree::build_from(&triangles, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
-        let source = LeafSource { refs: &tree.refs, vertices: &vertices, ids: &ids };
+        let source = LeafSource { refs: &tree.refs, triangles: &triangles };
         // The packed paths build their groups straight from the vertices and IDs (both modes
         // share the layout); the scalar path reads one leaf triangle per reference.
         let packed = if robust { None } else { PackedLeaves::new(isa, &tree, source)? };
         let packed_robust = if robust { PackedWatertightLeaves::new(isa, &tree, source)? } else { None };
-        let triangles: Vec<LeafTriangle> = if packed.is_some() || packed_robust.is_some() {
+        let leaf_triangles: Vec<LeafTriangle> = if packed.is_some() || packed_robust.is_some() {
             Vec::new()
         } else {
             (0..tree.refs.len()).map(|i| source.triangle(i)).collect()
         };
         let stats = SceneStats {
-            triangles: vertices.len() + outliers.len(),
+            triangles: triangles.len() + outliers.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
             references: tree.refs.len(),
             depth: tree.depth,
             bytes: tree.bytes()
-                + std::mem::size_of_val(triangles.as_slice())
+                + std::mem::size_of_val(leaf_triangles.as_slice())
                 + packed.as_ref().map_or(0, PackedLeaves::bytes)
                 + packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes)
                 + outliers.bytes(),
             build_seconds: 0.0,
             sah_cost: tree.sah_cost(config),
         };
-        let mut scene = CommittedScene { tree, triangles, stats, robust, packed, packed_robust, outliers };
+        let mut scene =
+            CommittedScene { tree, triangles: leaf_triangles, stats, robust, packed, packed_robust, outliers };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }

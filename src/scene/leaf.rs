@@ -4,9 +4,9 @@
 //! the IDs to report and the geometry mask, so that a leaf's triangles are contiguous in memory
 //! and the test reads nothing else. 48 bytes a reference.
 
+use super::gather::CommitTriangles;
 use crate::geometry::{Hit, PreparedTriangle, Ray, TriangleHit, WatertightRay};
 use crate::kdtree::Leaves;
-use glam::Vec3;
 
 /// One triangle reference of a leaf.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,27 +30,22 @@ impl LeafTriangle {
 }
 
 /// The triangles of a commit as the leaves see them, without an array of [`LeafTriangle`]:
-/// reference `i` of the tree is triangle `refs[i]` of `vertices`, with the geometry ID, primitive
-/// ID and mask `ids[refs[i]]`. Packing builds its groups straight from this (an intermediate
-/// array would be 48 bytes a reference written and read once: 55 MB on the dragon).
+/// reference `i` of the tree is triangle `refs[i]` of `triangles`. Packing builds its groups
+/// straight from this (an intermediate array would be 48 bytes a reference written and read
+/// once: 55 MB on the dragon).
 #[derive(Clone, Copy, Debug)]
 pub struct LeafSource<'a> {
     /// The tree's references, in leaf order.
     pub refs: &'a [u32],
-    /// Each triangle's vertices.
-    pub vertices: &'a [[Vec3; 3]],
-    /// Each triangle's `(geomID, primID, mask)`.
-    pub ids: &'a [(u32, u32, u32)],
+    /// The commit's triangles.
+    pub triangles: &'a CommitTriangles<'a>,
 }
 
 impl LeafSource<'_> {
     /// The leaf triangle of reference `i`.
     #[inline(always)]
     pub fn triangle(&self, i: usize) -> LeafTriangle {
-        let r = self.refs[i] as usize;
-        let [p0, p1, p2] = self.vertices[r];
-        let (geom_id, prim_id, mask) = self.ids[r];
-        LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id, prim_id, mask }
+        self.triangles.triangle(self.refs[i] as usize)
     }
 }
 

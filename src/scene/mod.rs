@@ -1,6 +1,7 @@
 //! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`].
 
 mod committed;
+mod gather;
 mod ids;
 mod leaf;
 mod outliers;
@@ -8,6 +9,7 @@ mod range;
 mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
+pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use leaf::{LeafSource, LeafTriangle, TriangleLeaves};
 pub use watertight_leaves::WatertightLeaves;

@@ -3,12 +3,9 @@
 //! a query one test instead of turning the whole scene robust.
 
 use super::leaf::LeafTriangle;
-use super::range;
 use super::watertight_leaves::WatertightLeaves;
-use crate::geometry::PreparedTriangle;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::Leaves;
-use glam::Vec3;
 
 /// Triangles kept out of the tree (their leaf triangles hold the exact vertices).
 #[derive(Clone, Debug, Default)]
@@ -17,25 +14,9 @@ pub struct Outliers {
 }
 
 impl Outliers {
-    /// Moves the triangles beyond the default test's range ([`range::is_outlier`]) out of
-    /// `vertices` and their `(geomID, primID, mask)` out of `ids` (which stay in order).
-    pub fn take_from(vertices: &mut Vec<[Vec3; 3]>, ids: &mut Vec<(u32, u32, u32)>) -> Outliers {
-        let mut outliers = Outliers::default();
-        let mut kept = 0;
-        for i in 0..vertices.len() {
-            let (tri, (geom_id, prim_id, mask)) = (vertices[i], ids[i]);
-            if range::is_outlier(&tri) {
-                let [p0, p1, p2] = tri;
-                let triangle = PreparedTriangle::new(p0, p1, p2);
-                outliers.triangles.push(LeafTriangle { triangle, geom_id, prim_id, mask });
-            } else {
-                (vertices[kept], ids[kept]) = (tri, ids[i]);
-                kept += 1;
-            }
-        }
-        vertices.truncate(kept);
-        ids.truncate(kept);
-        outliers
+    /// The outliers `triangles` (see [`super::gather::CommitTriangles::take_outliers`]).
+    pub fn new(triangles: Vec<LeafTriangle>) -> Outliers {
+        Outliers { triangles }
     }
 
     /// Number of triangles.
@@ -80,20 +61,16 @@ impl Outliers {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::PreparedTriangle;
+    use glam::Vec3;
 
     #[test]
-    fn huge_triangles_move_out_and_the_rest_keep_their_order() {
-        let small = |x: f32| [Vec3::new(x, 0.0, 0.0), Vec3::new(x + 1.0, 0.0, 0.0), Vec3::new(x, 1.0, 0.0)];
-        let huge = [Vec3::ZERO, Vec3::new(1e38, 0.0, 0.0), Vec3::new(0.0, 1e38, 0.0)];
-        let mut vertices = vec![small(0.0), huge, small(2.0), huge, small(4.0)];
-        let mut ids: Vec<(u32, u32, u32)> = (0..5).map(|i| (0, i, u32::MAX)).collect();
-        let outliers = Outliers::take_from(&mut vertices, &mut ids);
-        assert_eq!(outliers.len(), 2);
-        assert_eq!(vertices, vec![small(0.0), small(2.0), small(4.0)]);
-        assert_eq!(ids.iter().map(|&(_, p, _)| p).collect::<Vec<_>>(), vec![0, 2, 4]);
+    fn a_huge_triangle_is_found_beside_the_tree() {
+        let triangle = PreparedTriangle::new(Vec3::ZERO, Vec3::new(1e38, 0.0, 0.0), Vec3::new(0.0, 1e38, 0.0));
+        let outliers = Outliers::new(vec![LeafTriangle { triangle, geom_id: 0, prim_id: 1, mask: u32::MAX }]);
         let ray = Ray::segment(Vec3::new(1e30, 1e30, 1.0), Vec3::NEG_Z, 0.0, f32::INFINITY);
         let hit = outliers.trace::<false>(&ray, None).expect("the huge triangle is hit");
-        assert!(hit.prim_id == 1 || hit.prim_id == 3);
+        assert_eq!(hit.prim_id, 1);
         assert!((hit.t - 1.0).abs() < 1e-6);
     }
 }

@@ -13,7 +13,6 @@
 //! `tests/robust_hostile_values.rs` at 1e38).
 
 use crate::geometry::Aabb;
-use glam::Vec3;
 
 /// The largest coordinate magnitude the default test is trusted with: 2^42, a factor 2^0.6
 /// below the cube root of `f32::MAX`, so a product of three such lengths stays finite.
@@ -29,8 +28,10 @@ pub const MIN_EXTENT: f32 = 1.0 / 68_719_476_736.0;
 /// its tree; a scene with more is committed in robust mode.
 pub const MAX_OUTLIERS: usize = 16;
 
-/// True when a coordinate of `triangle` is beyond [`MAX_COORDINATE`].
-pub fn is_outlier(triangle: &[Vec3; 3]) -> bool {
+/// True when a coordinate of `triangle` is beyond [`MAX_COORDINATE`]: the rule a commit applies
+/// on the coordinates' bits as it gathers the triangles.
+#[cfg(test)]
+pub fn is_outlier(triangle: &[glam::Vec3; 3]) -> bool {
     triangle.iter().any(|v| v.abs().max_element() > MAX_COORDINATE)
 }
 

@@ -43,28 +43,54 @@ use refs::RefStack;
 /// The reference stack starts with room for `n + n / REFERENCE_HEADROOM_DIVISOR` references.
 const REFERENCE_HEADROOM_DIVISOR: usize = 4;
 
+/// Triangles by number, as the builder reads them.
+pub trait Triangles {
+    /// Number of triangles.
+    fn count(&self) -> usize;
+    /// The three vertices of triangle `i` (`i < count()`), all finite.
+    fn vertices(&self, i: usize) -> [Vec3; 3];
+}
+
+impl Triangles for &[[Vec3; 3]] {
+    fn count(&self) -> usize {
+        self.len()
+    }
+
+    #[inline(always)]
+    fn vertices(&self, i: usize) -> [Vec3; 3] {
+        self[i]
+    }
+}
+
 /// Builds a kd-tree over `triangles` (each three finite vertices) as `config` says.
 /// References in the leaves are indices into `triangles`. The same input and configuration
 /// always give the same tree. Fails on an invalid configuration (naming the field) or when the
 /// tree outgrows the node format.
 pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Error> {
+    build_from(&triangles, config)
+}
+
+/// [`build`] over any [`Triangles`], such as a scene's meshes read through their indices
+/// instead of a copy of their vertices.
+pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<KdTree, Error> {
     config.validate()?;
+    let n = triangles.count();
     // Room for the references that crossing triangles add on the reference stack (it stayed
     // within 1.25 n for the dragon, sponza and sibenik, LOW and MEDIUM), so the stack is not
     // copied into one twice as large early on.
-    let capacity = triangles.len() + triangles.len() / REFERENCE_HEADROOM_DIVISOR;
+    let capacity = n + n / REFERENCE_HEADROOM_DIVISOR;
     let mut boxes = Vec::with_capacity(capacity);
-    boxes.extend(triangles.iter().map(|t| Aabb::from_points(t)));
+    boxes.extend((0..n).map(|i| Aabb::from_points(&triangles.vertices(i))));
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
     let context = Context {
         triangles,
         config: *config,
         model: CostModel::for_root(config, &bounds),
-        depth_limit: config.depth_limit(triangles.len()),
+        depth_limit: config.depth_limit(n),
     };
     let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
     let mut prims = Vec::with_capacity(capacity);
-    prims.extend(0..triangles.len() as u32);
+    prims.extend(0..n as u32);
     if config.method == SplitMethod::SortedEvents {
         events::build(&context, &mut out, bounds, prims, boxes)?;
     } else {
@@ -79,7 +105,7 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
 
 /// What every driver needs to know about the build.
 pub(super) struct Context<'a> {
-    triangles: &'a [[Vec3; 3]],
+    triangles: &'a dyn Triangles,
     config: BuildConfig,
     model: CostModel,
     depth_limit: u32,
@@ -108,7 +134,11 @@ impl Context<'_> {
     /// The bounds of triangle `prim` (whose bounds in the parent cell are `b`) in the child
     /// cell `child`; `None` when a perfect clip shows it does not meet the child.
     fn child_box(&self, prim: u32, b: &Aabb, child: &Aabb, perfect: bool) -> Option<Aabb> {
-        if perfect { clip::clipped_bounds(&self.triangles[prim as usize], child) } else { Some(b.intersection(*child)) }
+        if perfect {
+            clip::clipped_bounds(&self.triangles.vertices(prim as usize), child)
+        } else {
+            Some(b.intersection(*child))
+        }
     }
 
     /// The weight `area^p` of the rays through `cell`, in f64 (costs of whole subtrees).

@@ -1,0 +1,210 @@
+//! The triangles of a commit, read in place through the meshes' index buffers.
+//!
+//! A commit builds over the valid triangles of its enabled geometries (indices in range, every
+//! coordinate finite), in geometry order. Copying them out, 36 bytes of vertices and 12 of IDs
+//! a triangle, wrote 41 MB for the dragon (about 10,000 page faults at ~2.4 us on this VM);
+//! what is kept instead is each valid triangle's primitive ID (4 bytes) and where each
+//! geometry's triangles start, and the builder and the packing read the vertices through the
+//! mesh's indices.
+
+use super::SceneGeometry;
+use super::leaf::LeafTriangle;
+use super::range;
+use crate::geometry::PreparedTriangle;
+use crate::kdtree::Triangles;
+use glam::Vec3;
+
+/// The bits of an `f32` but its sign: for finite values, ordered as their magnitudes.
+const MAGNITUDE_BITS: u32 = 0x7fff_ffff;
+
+/// One geometry's share of the commit's triangles.
+#[derive(Clone, Copy, Debug)]
+struct Part<'a> {
+    /// Index (in the commit's order) of the geometry's first valid triangle.
+    first: usize,
+    geom_id: u32,
+    mask: u32,
+    positions: &'a [[f32; 3]],
+    indices: &'a [[u32; 3]],
+}
+
+/// The valid triangles of one commit, numbered `0..len()` geometry after geometry.
+#[derive(Clone, Debug, Default)]
+pub struct CommitTriangles<'a> {
+    parts: Vec<Part<'a>>,
+    /// The primitive ID (index in its mesh) of each triangle.
+    prims: Vec<u32>,
+    /// The triangles beyond the default test's range (a coordinate beyond [`range::MAX_COORDINATE`]), by number.
+    outliers: Vec<usize>,
+}
+
+/// Triangle `prim` of `mesh` as three vertices, with whether it is an outlier
+/// (a coordinate beyond [`range::MAX_COORDINATE`]), or `None` when an index is out of range or a vertex is not finite.
+///
+/// Both tests read the largest magnitude of the nine coordinates, taken once on the bits (an
+/// infinity or NaN has the largest): for the dragon's commit 31 M fewer instructions (36 a
+/// triangle, callgrind) than a finiteness test per vertex followed by a range test.
+#[inline(always)]
+fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<bool> {
+    let [a, b, c] =
+        [positions.get(indices[0] as usize)?, positions.get(indices[1] as usize)?, positions.get(indices[2] as usize)?];
+    let largest = [a, b, c].iter().flat_map(|p| p.iter()).fold(0, |m, x| m.max(x.to_bits() & MAGNITUDE_BITS));
+    if largest >= f32::INFINITY.to_bits() {
+        return None;
+    }
+    Some(f32::from_bits(largest) > range::MAX_COORDINATE)
+}
+
+impl<'a> CommitTriangles<'a> {
+    /// The valid triangles of the `(geomID, geometry)` pairs.
+    pub fn gather(geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>) -> Self {
+        let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
+        // Sized once: grown by doubling, the IDs would be copied about twice over.
+        let mut prims = Vec::with_capacity(geometries.iter().map(|(_, g)| g.mesh.indices.len()).sum());
+        let (mut parts, mut outliers) = (Vec::with_capacity(geometries.len()), Vec::new());
+        for (geom_id, geometry) in geometries {
+            let (positions, indices) = (geometry.mesh.positions.as_slice(), geometry.mesh.indices.as_slice());
+            parts.push(Part { first: prims.len(), geom_id, mask: geometry.mask, positions, indices });
+            for (prim, &triangle) in indices.iter().enumerate() {
+                if let Some(outlier) = valid_triangle(positions, triangle) {
+                    if outlier {
+                        outliers.push(prims.len());
+                    }
+                    prims.push(prim as u32);
+                }
+            }
+        }
+        CommitTriangles { parts, prims, outliers }
+    }
+
+    /// Number of triangles.
+    pub fn len(&self) -> usize {
+        self.prims.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.prims.is_empty()
+    }
+
+    /// Number of triangles beyond the default test's range.
+    pub fn outlier_count(&self) -> usize {
+        self.outliers.len()
+    }
+
+    /// Takes the triangles beyond the default test's range out (the others keep their order
+    /// and are numbered anew) and returns them as leaf triangles.
+    pub fn take_outliers(&mut self) -> Vec<LeafTriangle> {
+        let outliers = std::mem::take(&mut self.outliers);
+        let taken: Vec<LeafTriangle> = outliers.iter().map(|&i| self.triangle(i)).collect();
+        if taken.is_empty() {
+            return taken;
+        }
+        let (mut next, mut kept) = (0, 0);
+        let mut part = 0;
+        for i in 0..self.prims.len() {
+            // Each geometry's first triangle moves down by the outliers before it.
+            while part < self.parts.len() && self.parts[part].first == i {
+                self.parts[part].first = kept;
+                part += 1;
+            }
+            if outliers.get(next) == Some(&i) {
+                next += 1;
+            } else {
+                self.prims[kept] = self.prims[i];
+                kept += 1;
+            }
+        }
+        for p in &mut self.parts[part..] {
+            p.first = kept;
+        }
+        self.prims.truncate(kept);
+        taken
+    }
+
+    /// The geometry of triangle `i`.
+    #[inline(always)]
+    fn part(&self, i: usize) -> &Part<'a> {
+        match self.parts.as_slice() {
+            [only] => only,
+            parts => &parts[parts.partition_point(|p| p.first <= i) - 1],
+        }
+    }
+
+    /// The vertices of triangle `i`.
+    #[inline(always)]
+    pub fn vertices(&self, i: usize) -> [Vec3; 3] {
+        let part = self.part(i);
+        // In range: `gather` kept only triangles whose indices are.
+        part.indices[self.prims[i] as usize].map(|v| Vec3::from(part.positions[v as usize]))
+    }
+
+    /// The `(geomID, primID, mask)` of triangle `i`.
+    #[inline(always)]
+    pub fn ids(&self, i: usize) -> (u32, u32, u32) {
+        let part = self.part(i);
+        (part.geom_id, self.prims[i], part.mask)
+    }
+
+    /// Triangle `i` as a leaf triangle.
+    #[inline(always)]
+    pub fn triangle(&self, i: usize) -> LeafTriangle {
+        let [p0, p1, p2] = self.vertices(i);
+        let (geom_id, prim_id, mask) = self.ids(i);
+        LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id, prim_id, mask }
+    }
+}
+
+impl Triangles for CommitTriangles<'_> {
+    fn count(&self) -> usize {
+        self.len()
+    }
+
+    #[inline(always)]
+    fn vertices(&self, i: usize) -> [Vec3; 3] {
+        CommitTriangles::vertices(self, i)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TriangleMesh;
+
+    fn geometry(positions: Vec<[f32; 3]>, indices: Vec<[u32; 3]>) -> SceneGeometry {
+        SceneGeometry::new(TriangleMesh::new(positions, indices))
+    }
+
+    #[test]
+    fn keeps_valid_triangles_in_order_across_geometries() {
+        let a = geometry(
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [f32::NAN; 3]],
+            vec![[0, 1, 2], [0, 1, 3], [0, 9, 2], [2, 1, 0]],
+        );
+        let b = geometry(vec![[5.0; 3], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]], vec![[0, 1, 2]]);
+        let t = CommitTriangles::gather([(3, &a), (7, &b)].into_iter());
+        assert_eq!(t.len(), 3);
+        assert_eq!((t.ids(0), t.ids(1), t.ids(2)), ((3, 0, u32::MAX), (3, 3, u32::MAX), (7, 0, u32::MAX)));
+        assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
+        assert_eq!(t.vertices(2)[1], Vec3::new(6.0, 5.0, 5.0));
+    }
+
+    #[test]
+    fn huge_triangles_move_out_and_the_rest_keep_their_order() {
+        let small = |x: f32| [[x, 0.0, 0.0], [x + 1.0, 0.0, 0.0], [x, 1.0, 0.0]];
+        let huge = [[0.0; 3], [1e38, 0.0, 0.0], [0.0, 1e38, 0.0]];
+        let mesh = |tris: &[[[f32; 3]; 3]]| {
+            let positions = tris.iter().flatten().copied().collect();
+            let indices = (0..tris.len() as u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+            geometry(positions, indices)
+        };
+        let (a, b) = (mesh(&[small(0.0), huge, small(2.0), huge]), mesh(&[huge, small(4.0)]));
+        let mut t = CommitTriangles::gather([(0, &a), (1, &b)].into_iter());
+        assert_eq!(t.outlier_count(), 3);
+        let taken = t.take_outliers();
+        assert_eq!(taken.iter().map(|o| (o.geom_id, o.prim_id)).collect::<Vec<_>>(), [(0, 1), (0, 3), (1, 0)]);
+        assert_eq!((t.len(), t.outlier_count()), (3, 0));
+        assert_eq!([t.ids(0), t.ids(1), t.ids(2)].map(|(g, p, _)| (g, p)), [(0, 0), (0, 2), (1, 1)]);
+        assert_eq!(t.vertices(2)[0], Vec3::new(4.0, 0.0, 0.0));
+    }
+}

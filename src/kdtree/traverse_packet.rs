@@ -51,6 +51,10 @@ pub trait PacketSteps<const W: usize>: Copy {
     fn lt(self, a: &[f32; W], b: &[f32; W]) -> u32;
     /// Bit `i` set where `a[i] <= b[i]`.
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32;
+    /// The interval cut at the plane distances `t`, every lane: the far child's entry
+    /// `t * down > tmin ? t * down : tmin` and the near child's exit
+    /// `t <= 0 ? tmax : (t * up < tmax ? t * up : tmax)` (a NaN `t` keeps both ends).
+    fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]);
 }
 
 /// [`PacketSteps`] one lane after another: for any target and any packet width.
@@ -69,6 +73,16 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
     #[inline(always)]
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32 {
         lanes_where::<W>(|i| a[i] <= b[i])
+    }
+    #[inline(always)]
+    fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]) {
+        let enter = std::array::from_fn(|i| if t[i] * down > tmin[i] { t[i] * down } else { tmin[i] });
+        let exit = std::array::from_fn(|i| {
+            let t_exit = t[i] * up;
+            let kept = if t_exit < tmax[i] { t_exit } else { tmax[i] };
+            if t[i] <= 0.0 { tmax[i] } else { kept }
+        });
+        (enter, exit)
     }
 }
 
@@ -131,21 +145,17 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
             } else if to_near == 0 {
                 (node_index, active) = (far, to_far);
             } else {
-                // The lanes that need both children cut their interval at the plane; a ray lying
-                // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
-                // Every lane is computed and the others keep their values by a select: no branch
-                // per lane (against a loop over the set bits: kdrtIntersect16 on the bunny 13%
-                // fewer instructions in all, kdrtIntersect8 as many).
-                let both = to_near & to_far;
-                let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
-                for i in 0..W {
-                    let cut = both & (1 << i) != 0;
-                    let (t_enter, t_exit) = (t_plane[i] * WIDEN_DOWN_TWICE, t_plane[i] * WIDEN_UP_TWICE);
-                    entry.tmin[i] = if cut { t_enter.max(tmin[i]) } else { tmin[i] };
-                    tmax[i] = if cut { t_exit.min(tmax[i]) } else { tmax[i] };
-                }
-                stack.push(entry);
-                (node_index, active) = (near, to_near);
+                // The lanes that need both children cut their interval at the plane, as the
+                // single-ray kernel does (a ray lying in the plane gives a NaN t_plane and keeps
+                // its whole interval). The cut runs on every lane, in vectors, without a mask:
+                // the far child's other lanes are far-only (0 < t_plane < tmin, so the widened
+                // entry stays below tmin) and the near child's other lanes near-only (t_plane
+                // <= 0, which the cut leaves alone, or tmax < t_plane below the widened exit),
+                // so every lane that goes on keeps its interval; the others are never read.
+                // Against the lane loop with a select per lane: see the commit message.
+                let (entry_tmin, cut_tmax) = steps.cut(&t_plane, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, &tmin, &tmax);
+                stack.push(Entry { node: far as u32, lanes: to_far, tmin: entry_tmin, tmax });
+                (node_index, active, tmax) = (near, to_near, cut_tmax);
             }
             continue;
         }

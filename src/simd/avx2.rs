@@ -114,6 +114,12 @@ impl Lanes<8> for Avx2 {
         unsafe { _mm256_and_ps(a, b) }
     }
     #[inline(always)]
+    fn select(self, m: __m256, a: __m256, b: __m256) -> __m256 {
+        // SAFETY: see the impl. `vblendvps` takes `a` where the mask lane's sign bit is set
+        // (a comparison sets all its bits or none).
+        unsafe { _mm256_blendv_ps(b, a, m) }
+    }
+    #[inline(always)]
     fn bits(self, m: __m256) -> u32 {
         // SAFETY: see the impl.
         unsafe { _mm256_movemask_ps(m) as u32 }

@@ -111,6 +111,11 @@ impl Lanes<16> for Avx512 {
         a & b
     }
     #[inline(always)]
+    fn select(self, m: __mmask16, a: __m512, b: __m512) -> __m512 {
+        // SAFETY: see the impl. `vblendmps`: `a` where the mask bit is set, else `b`.
+        unsafe { _mm512_mask_blend_ps(m, b, a) }
+    }
+    #[inline(always)]
     fn bits(self, m: __mmask16) -> u32 {
         u32::from(m)
     }

@@ -49,6 +49,8 @@ pub trait Lanes<const W: usize>: Copy {
     fn le(self, a: Self::F, b: Self::F) -> Self::M;
     /// Lanes true in both.
     fn and(self, a: Self::M, b: Self::M) -> Self::M;
+    /// `if m { a } else { b }` in each lane (a blend: no arithmetic, so the bits of `a` or `b`).
+    fn select(self, m: Self::M, a: Self::F, b: Self::F) -> Self::F;
     /// Bit `i` set when lane `i` is true.
     fn bits(self, m: Self::M) -> u32;
     /// Bit `i` set when `masks[i] & ray_mask != 0`.
@@ -143,6 +145,10 @@ impl<const W: usize> Lanes<W> for Portable {
     #[inline(always)]
     fn and(self, a: u32, b: u32) -> u32 {
         a & b
+    }
+    #[inline(always)]
+    fn select(self, m: u32, a: [f32; W], b: [f32; W]) -> [f32; W] {
+        std::array::from_fn(|i| if m & (1 << i) != 0 { a[i] } else { b[i] })
     }
     #[inline(always)]
     fn bits(self, m: u32) -> u32 {

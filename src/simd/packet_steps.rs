@@ -70,6 +70,19 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     fn le(self, a: &[f32; P], b: &[f32; P]) -> u32 {
         self.compare(a, b, |l, x, y| l.le(x, y))
     }
+
+    #[inline(always)]
+    fn cut(self, t: &[f32; P], down: f32, up: f32, tmin: &[f32; P], tmax: &[f32; P]) -> ([f32; P], [f32; P]) {
+        let l = self.0;
+        let lanes = |a: &[f32; P], c| l.load(&vector(a, c));
+        // `maxps(a, b)` and `minps(a, b)` are `a > b ? a : b` and `a < b ? a : b`, the trait's rule.
+        let enter = self.gather(|c| l.max(l.mul(lanes(t, c), l.splat(down)), lanes(tmin, c)));
+        let exit = self.gather(|c| {
+            let (t, tmax) = (lanes(t, c), lanes(tmax, c));
+            l.select(l.le(t, l.splat(0.0)), tmax, l.min(l.mul(t, l.splat(up)), tmax))
+        });
+        (enter, exit)
+    }
 }
 
 #[cfg(test)]
@@ -96,6 +109,10 @@ mod tests {
                 let (want, got) = (ScalarSteps.planes(split, a, b), steps.planes(split, a, b));
                 assert_eq!(want.map(f32::to_bits), got.map(f32::to_bits), "planes at {split}: {a:?} {b:?}");
             }
+            let c = &all[(k + 23) % all.len()];
+            let bits = |(x, y): ([f32; P], [f32; P])| (x.map(f32::to_bits), y.map(f32::to_bits));
+            let (want, got) = (ScalarSteps.cut(a, 0.75, 1.25, b, c), steps.cut(a, 0.75, 1.25, b, c));
+            assert_eq!(bits(want), bits(got), "cut {a:?} {b:?} {c:?}");
             assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
             assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
         }

@@ -111,6 +111,12 @@ impl Lanes<4> for Sse42 {
         unsafe { _mm_and_ps(a, b) }
     }
     #[inline(always)]
+    fn select(self, m: __m128, a: __m128, b: __m128) -> __m128 {
+        // SAFETY: see the impl (SSE4.2 implies SSE4.1, which has `blendvps`). It takes `a`
+        // where the mask lane's sign bit is set (a comparison sets all its bits or none).
+        unsafe { _mm_blendv_ps(b, a, m) }
+    }
+    #[inline(always)]
     fn bits(self, m: __m128) -> u32 {
         // SAFETY: see the impl.
         unsafe { _mm_movemask_ps(m) as u32 }

@@ -10,7 +10,7 @@ pub mod validate;
 pub use build::{BuildConfig, BuildQuality, build};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
-pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketSteps, ScalarSteps, traverse_packet};
+pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
 
 use crate::geometry::Aabb;
 

@@ -35,7 +35,8 @@ fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32
 
 /// The interval of `ray` (with `inv_dir = 1 / direction`) inside the root cell of `tree`,
 /// kept widened as the kernels keep every interval (see [`traverse`]); `None` when it misses
-/// the cell. Both kernels, the single ray's and the packet's, start from it.
+/// the cell. The single-ray kernel starts from it; the packet kernel computes the same for all
+/// its lanes at once (`PacketSteps::clip`).
 #[inline(always)]
 pub(super) fn clip_root(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
     let (lo, hi) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)?;

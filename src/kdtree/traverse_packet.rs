@@ -12,8 +12,8 @@
 //! processed later, so diverging lanes continue correctly.
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, clip_root};
-use crate::geometry::Ray;
+use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE};
+use crate::geometry::{Aabb, Ray};
 use arrayvec::ArrayVec;
 use glam::Vec3;
 
@@ -26,6 +26,31 @@ struct Entry<const W: usize> {
     lanes: u32,
     tmin: [f32; W],
     tmax: [f32; W],
+}
+
+/// The rays of a packet lane by lane, each component an array over the lanes.
+pub struct PacketRays<const W: usize> {
+    /// Origins, axis by axis.
+    pub origin: [[f32; W]; 3],
+    /// Directions, axis by axis.
+    pub dir: [[f32; W]; 3],
+    /// `1 / dir`, axis by axis.
+    pub inv: [[f32; W]; 3],
+    /// Start of each ray's interval.
+    pub tnear: [f32; W],
+    /// End of each ray's interval.
+    pub tfar: [f32; W],
+}
+
+impl<const W: usize> PacketRays<W> {
+    /// The lanes of `rays`, their reciprocal directions computed by `steps`.
+    #[inline(always)]
+    fn new<S: PacketSteps<W>>(steps: S, rays: &[Ray; W]) -> Self {
+        let origin = std::array::from_fn(|axis| rays.each_ref().map(|r| r.origin[axis]));
+        let dir: [[f32; W]; 3] = std::array::from_fn(|axis| rays.each_ref().map(|r| r.direction[axis]));
+        let inv = dir.each_ref().map(|d| steps.recip(d));
+        PacketRays { origin, dir, inv, tnear: rays.each_ref().map(|r| r.tnear), tfar: rays.each_ref().map(|r| r.tfar) }
+    }
 }
 
 /// Bit `i` set where `f(i)`, for `i < W`.
@@ -55,6 +80,15 @@ pub trait PacketSteps<const W: usize>: Copy {
     /// `t * down > tmin ? t * down : tmin` and the near child's exit
     /// `t <= 0 ? tmax : (t * up < tmax ? t * up : tmax)` (a NaN `t` keeps both ends).
     fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]);
+    /// `1 / d` for every lane, correctly rounded.
+    fn recip(self, d: &[f32; W]) -> [f32; W];
+    /// The interval of every lane inside `bounds` (ray `i` from `origin[_][i]` with
+    /// `inv[_][i] = 1 / direction`, over `(tnear[i], tfar[i]]`), widened as `clip_root`
+    /// widens it: with `(near, far)` the lane's [`crate::geometry::Aabb::slabs`] (whose axes
+    /// combine as `max(max(x, y), z)` and `min(min(x, y), z)` with `a > b ? a : b` and
+    /// `a < b ? a : b`), `lo = max(near, tnear) * down` and `hi = min(far, tfar) * up`; then
+    /// `(lo * down, hi * up)`, with bit `i` set where `lo <= hi`.
+    fn clip(self, bounds: &Aabb, rays: &PacketRays<W>, down: f32, up: f32) -> ([f32; W], [f32; W], u32);
 }
 
 /// [`PacketSteps`] one lane after another: for any target and any packet width.
@@ -84,6 +118,22 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
         });
         (enter, exit)
     }
+    #[inline(always)]
+    fn recip(self, d: &[f32; W]) -> [f32; W] {
+        d.map(|d| 1.0 / d)
+    }
+    #[inline(always)]
+    fn clip(self, bounds: &Aabb, rays: &PacketRays<W>, down: f32, up: f32) -> ([f32; W], [f32; W], u32) {
+        let lane = |i: usize| {
+            let at = |a: &[[f32; W]; 3]| Vec3::new(a[0][i], a[1][i], a[2][i]);
+            let (near, far) = bounds.slabs(at(&rays.origin), at(&rays.inv));
+            let lo = if near > rays.tnear[i] { near } else { rays.tnear[i] } * down;
+            let hi = if far < rays.tfar[i] { far } else { rays.tfar[i] } * up;
+            (lo * down, hi * up, lo <= hi)
+        };
+        let each: [(f32, f32, bool); W] = std::array::from_fn(lane);
+        (each.map(|e| e.0), each.map(|e| e.1), lanes_where::<W>(|i| each[i].2))
+    }
 }
 
 /// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
@@ -100,22 +150,12 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
     leaves: &mut [L; W],
 ) -> u32 {
     const { assert!(W <= 32, "lane masks are 32 bits") };
-    let mut tmin = [0.0f32; W];
-    let mut tmax = [0.0f32; W];
-    let mut tfar = [0.0f32; W];
-    let mut origin = [[0.0f32; W]; 3];
-    let mut dir = [[0.0f32; W]; 3];
-    let mut inv = [[0.0f32; W]; 3];
-    let mut active = 0u32;
-    for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
-        let inv_dir = Vec3::ONE / ray.direction;
-        let Some((t0, t1)) = clip_root(tree, ray, inv_dir) else { continue };
-        (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
-        for axis in 0..3 {
-            (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);
-        }
-        active |= 1 << i;
-    }
+    // All lanes at once, in vectors (`clip_root` of each valid lane; the other lanes'
+    // values are never read): lane by lane, this setup cost about a tenth of kdrtIntersect8.
+    let lanes = PacketRays::new(steps, rays);
+    let (mut tmin, mut tmax, inside) = steps.clip(&tree.bounds, &lanes, WIDEN_DOWN, WIDEN_UP);
+    let mut active = valid & inside;
+    let PacketRays { origin, dir, inv, mut tfar, .. } = lanes;
     let nodes = tree.nodes.as_slice();
     // Not zeroed first: for 16 lanes the stack is 17 KiB.
     let mut stack = ArrayVec::<Entry<W>, PACKET_STACK_CAPACITY>::new();

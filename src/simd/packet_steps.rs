@@ -7,7 +7,8 @@
 //! ones, so every lane still decides as the single-ray kernel does.
 
 use super::lanes::Lanes;
-use crate::kdtree::PacketSteps;
+use crate::geometry::Aabb;
+use crate::kdtree::{PacketRays, PacketSteps};
 
 /// [`PacketSteps`] with the lanes `L` of width `W`: a packet wider than `W` as whole vectors,
 /// a narrower one (4 rays on the 8- and 16-lane paths, 8 on the 16-lane one) in the first
@@ -40,6 +41,27 @@ impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
             bits | (l.bits(m) << (c * W))
         });
         if P < 32 { bits & ((1 << P) - 1) } else { bits }
+    }
+
+    /// Vector `c` of the rays' intervals in `bounds`, not yet widened: `Aabb::slabs` axis by
+    /// axis, then cut to the rays' own intervals (see [`PacketSteps::clip`]).
+    #[inline(always)]
+    fn interval<const P: usize>(self, bounds: &Aabb, rays: &PacketRays<P>, c: usize) -> (L::F, L::F) {
+        let l = self.0;
+        let (mut near, mut far) = (l.splat(f32::NEG_INFINITY), l.splat(f32::INFINITY));
+        for axis in 0..3 {
+            let (o, inv) = (l.load(&vector(&rays.origin[axis], c)), l.load(&vector(&rays.inv[axis], c)));
+            let t0 = l.mul(l.sub(l.splat(bounds.min[axis]), o), inv);
+            let t1 = l.mul(l.sub(l.splat(bounds.max[axis]), o), inv);
+            // `x <= x` is false exactly for NaN: a slab the ray runs in a face of does not clip.
+            let clips = l.and(l.le(t0, t0), l.le(t1, t1));
+            let (slab_near, slab_far) = (l.select(clips, l.min(t0, t1), near), l.select(clips, l.max(t0, t1), far));
+            // `max(max(x, y), z)` as `slabs` combines the axes.
+            (near, far) =
+                if axis == 0 { (slab_near, slab_far) } else { (l.max(near, slab_near), l.min(far, slab_far)) };
+        }
+        let tnear = l.load(&vector(&rays.tnear, c));
+        (l.max(near, tnear), l.min(far, l.load(&vector(&rays.tfar, c))))
     }
 
     /// The packet whose vector `c` is `lanes(c)` (for a narrower packet, its first lanes).
@@ -83,6 +105,28 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
         });
         (enter, exit)
     }
+
+    #[inline(always)]
+    fn recip(self, d: &[f32; P]) -> [f32; P] {
+        let l = self.0;
+        self.gather(|c| l.div(l.splat(1.0), l.load(&vector(d, c))))
+    }
+
+    #[inline(always)]
+    fn clip(self, bounds: &Aabb, rays: &PacketRays<P>, down: f32, up: f32) -> ([f32; P], [f32; P], u32) {
+        let l = self.0;
+        let (mut lo, mut hi) = ([0.0; P], [0.0; P]);
+        for c in 0..Self::vectors::<P>() {
+            let (start, count) = (c * W, W.min(P));
+            let (near, far) = self.interval(bounds, rays, c);
+            lo[start..start + count].copy_from_slice(&l.store(l.mul(near, l.splat(down)))[..count]);
+            hi[start..start + count].copy_from_slice(&l.store(l.mul(far, l.splat(up)))[..count]);
+        }
+        let inside = self.le(&lo, &hi);
+        let tmin = self.gather(|c| l.mul(l.load(&vector(&lo, c)), l.splat(down)));
+        let tmax = self.gather(|c| l.mul(l.load(&vector(&hi, c)), l.splat(up)));
+        (tmin, tmax, inside)
+    }
 }
 
 #[cfg(test)]
@@ -90,6 +134,7 @@ mod tests {
     use super::*;
     use crate::kdtree::ScalarSteps;
     use crate::simd::Portable;
+    use glam::Vec3;
 
     /// Values where rounding, signed zeros, infinities and NaN could make a vector compare or
     /// a vector product differ from the scalar one.
@@ -113,6 +158,15 @@ mod tests {
             let bits = |(x, y): ([f32; P], [f32; P])| (x.map(f32::to_bits), y.map(f32::to_bits));
             let (want, got) = (ScalarSteps.cut(a, 0.75, 1.25, b, c), steps.cut(a, 0.75, 1.25, b, c));
             assert_eq!(bits(want), bits(got), "cut {a:?} {b:?} {c:?}");
+            let d = &all[(k + 37) % all.len()];
+            assert_eq!(ScalarSteps.recip(a).map(f32::to_bits), steps.recip(a).map(f32::to_bits), "recip {a:?}");
+            let rays =
+                PacketRays { origin: [*a, *b, *c], dir: [*d; 3], inv: [*b, *d, *a], tnear: c.map(f32::abs), tfar: *d };
+            let bounds = Aabb { min: Vec3::new(-1.0, 0.0, -0.0), max: Vec3::new(2.0, 0.0, 1e-30) };
+            let clip_bits =
+                |(lo, hi, inside): ([f32; P], [f32; P], u32)| (lo.map(f32::to_bits), hi.map(f32::to_bits), inside);
+            let (want, got) = (ScalarSteps.clip(&bounds, &rays, 0.75, 1.25), steps.clip(&bounds, &rays, 0.75, 1.25));
+            assert_eq!(clip_bits(want), clip_bits(got), "clip {a:?} {b:?} {c:?} {d:?}");
             assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
             assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
         }

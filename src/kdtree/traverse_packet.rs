@@ -82,6 +82,10 @@ pub trait PacketSteps<const W: usize>: Copy {
     fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]);
     /// `1 / d` for every lane, correctly rounded.
     fn recip(self, d: &[f32; W]) -> [f32; W];
+    /// Bit `i` set where ray `i` is valid, as [`Ray::is_valid`] decides: every origin and
+    /// direction component finite (`|x| < inf`), some direction component non-zero
+    /// (`|d| > 0`), `0 <= tnear < inf` and `tnear <= tfar`.
+    fn valid(self, rays: &PacketRays<W>) -> u32;
     /// The interval of every lane inside `bounds` (ray `i` from `origin[_][i]` with
     /// `inv[_][i] = 1 / direction`, over `(tnear[i], tfar[i]]`), widened as `clip_root`
     /// widens it: with `(near, far)` the lane's [`crate::geometry::Aabb::slabs`] (whose axes
@@ -123,6 +127,14 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
         d.map(|d| 1.0 / d)
     }
     #[inline(always)]
+    fn valid(self, rays: &PacketRays<W>) -> u32 {
+        lanes_where::<W>(|i| {
+            let at = |a: &[[f32; W]; 3]| Vec3::new(a[0][i], a[1][i], a[2][i]);
+            let ray = Ray::segment(at(&rays.origin), at(&rays.dir), rays.tnear[i], rays.tfar[i]);
+            ray.is_valid()
+        })
+    }
+    #[inline(always)]
     fn clip(self, bounds: &Aabb, rays: &PacketRays<W>, down: f32, up: f32) -> ([f32; W], [f32; W], u32) {
         let lane = |i: usize| {
             let at = |a: &[[f32; W]; 3]| Vec3::new(a[0][i], a[1][i], a[2][i]);
@@ -136,9 +148,9 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
     }
 }
 
-/// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
-/// through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front to back, as
-/// [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
+/// Traces the lanes of `rays` set in `lanes` whose rays are valid (see [`Ray::is_valid`]; the
+/// others are skipped) through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front
+/// to back, as [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
 /// most 32. `steps` computes the lanes' plane distances and comparisons at each node. Every
 /// lane keeps its interval widened as the single-ray kernel does.
 #[inline(always)]
@@ -146,16 +158,17 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
     steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
-    valid: u32,
+    lanes: u32,
     leaves: &mut [L; W],
 ) -> u32 {
     const { assert!(W <= 32, "lane masks are 32 bits") };
-    // All lanes at once, in vectors (`clip_root` of each valid lane; the other lanes'
-    // values are never read): lane by lane, this setup cost about a tenth of kdrtIntersect8.
-    let lanes = PacketRays::new(steps, rays);
-    let (mut tmin, mut tmax, inside) = steps.clip(&tree.bounds, &lanes, WIDEN_DOWN, WIDEN_UP);
-    let mut active = valid & inside;
-    let PacketRays { origin, dir, inv, mut tfar, .. } = lanes;
+    // All lanes at once, in vectors (validity, and `clip_root` of each valid lane; the other
+    // lanes' values are never read): lane by lane, the clip cost about a tenth of
+    // kdrtIntersect8 and the validity check as much again.
+    let packet = PacketRays::new(steps, rays);
+    let (mut tmin, mut tmax, inside) = steps.clip(&tree.bounds, &packet, WIDEN_DOWN, WIDEN_UP);
+    let mut active = lanes & steps.valid(&packet) & inside;
+    let PacketRays { origin, dir, inv, mut tfar, .. } = packet;
     let nodes = tree.nodes.as_slice();
     // Not zeroed first: for 16 lanes the stack is 17 KiB.
     let mut stack = ArrayVec::<Entry<W>, PACKET_STACK_CAPACITY>::new();

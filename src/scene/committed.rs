@@ -176,22 +176,25 @@ impl CommittedScene {
     /// The packet form of [`Self::trace`]: together on the packed paths (in both modes), else
     /// lane by lane (the scalar path has no packet kernel).
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
-        let valid = lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
-        // A commit packs at most one of the two, for its mode.
+        let valid = || lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
+        // A commit packs at most one of the two, for its mode. The packet kernel checks the
+        // rays' validity itself, in vectors.
         let found =
             match (&self.packed, &self.packed_robust) {
-                (Some(packed), _) => packed.trace_packet::<P, ANY_HIT>(rays, valid),
-                (None, Some(packed)) => packed.trace_packet::<P, ANY_HIT>(rays, valid),
+                (Some(packed), _) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
+                (None, Some(packed)) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
                 (None, None) => {
+                    let valid = valid();
                     return std::array::from_fn(|i| {
                         if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }
                     });
                 }
             };
         if self.outliers.is_empty() {
-            // Lanes outside `valid` were never traced, so they are `None` already.
+            // Lanes outside `lanes` and invalid rays were never traced, so they are `None` already.
             return found;
         }
+        let valid = valid();
         std::array::from_fn(|i| {
             if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
         })

@@ -39,18 +39,18 @@ impl<G: Traced<W>, const W: usize, const ANY_HIT: bool> Query<W> for Trace<'_, G
     }
 }
 
-/// The query of the lanes `valid` of a packet of `P` rays ([`trace_packet_with`]).
+/// The query of the lanes `lanes` of a packet of `P` rays ([`trace_packet_with`]).
 struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
     groups: &'a Packed<G>,
     rays: &'a [Ray; P],
-    valid: u32,
+    lanes: u32,
 }
 
 impl<G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool> Query<W> for TracePacket<'_, G, P, ANY_HIT> {
     type Output = [Option<Hit>; P];
     #[inline(always)]
     fn run<L: Lanes<W>>(self, lanes: L) -> [Option<Hit>; P] {
-        trace_packet_with::<_, G, W, P, ANY_HIT>(lanes, self.groups, self.rays, self.valid)
+        trace_packet_with::<_, G, W, P, ANY_HIT>(lanes, self.groups, self.rays, self.lanes)
     }
 }
 
@@ -155,10 +155,11 @@ impl<G4: Traced<4>, G8: Traced<8>, G16: Traced<16>> PackedPaths<G4, G8, G16> {
         dispatch!(&self.kernel, |p| Trace::<_, ANY_HIT> { packed: p, ray })
     }
 
-    /// Traces the lanes `valid` of a packet of `P` valid rays (at most 32) through the packed
-    /// tree together; the hit of each lane, exactly as [`PackedPaths::trace`] finds it.
+    /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through the packed tree
+    /// together; the hit of each lane, exactly as [`PackedPaths::trace`] finds it (`None` for
+    /// an invalid ray, see [`Ray::is_valid`]).
     #[inline]
-    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], valid: u32) -> [Option<Hit>; P] {
-        dispatch!(&self.kernel, |p| TracePacket::<_, P, ANY_HIT> { groups: p, rays, valid })
+    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
+        dispatch!(&self.kernel, |p| TracePacket::<_, P, ANY_HIT> { groups: p, rays, lanes })
     }
 }

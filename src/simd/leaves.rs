@@ -70,17 +70,18 @@ pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool
     leaves.hit
 }
 
-/// Traces the lanes `valid` of a packet of `P` valid rays through the packed tree of `groups`
-/// together ([`traverse_packet`]), each lane's leaves tested 1:W with `l`; the hit of each lane.
+/// Traces the lanes `lanes` of a packet of `P` rays through the packed tree of `groups`
+/// together ([`traverse_packet`], which skips invalid rays), each lane's leaves tested 1:W
+/// with `l`; the hit of each lane.
 #[inline(always)]
 pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
     l: L,
     groups: &Packed<G>,
     rays: &[Ray; P],
-    valid: u32,
+    lanes: u32,
 ) -> [Option<Hit>; P] {
     let mut leaves: [GroupLeaves<'_, L, G, W>; P] = std::array::from_fn(|i| GroupLeaves::new(l, groups, &rays[i]));
     let steps = LaneSteps::<L, W>(l);
-    traverse_packet::<_, _, P, ANY_HIT>(steps, &groups.tree, rays, valid, &mut leaves);
+    traverse_packet::<_, _, P, ANY_HIT>(steps, &groups.tree, rays, lanes, &mut leaves);
     leaves.map(|lane| lane.hit)
 }

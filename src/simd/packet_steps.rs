@@ -64,6 +64,24 @@ impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
         (l.max(near, tnear), l.min(far, l.load(&vector(&rays.tfar, c))))
     }
 
+    /// The lane bits of [`PacketSteps::valid`] for vector `c` of `rays`. (A helper and a loop,
+    /// not closures and `fold`: those may stay calls, compiled without the path's target
+    /// features, and the intrinsics in them calls too.)
+    #[inline(always)]
+    fn valid_vector<const P: usize>(self, rays: &PacketRays<P>, c: usize) -> u32 {
+        let l = self.0;
+        let (zero, infinity) = (l.splat(0.0), l.splat(f32::INFINITY));
+        let (mut finite, mut moving) = (l.le(zero, zero), 0);
+        for axis in 0..3 {
+            let (o, d) = (l.abs(l.load(&vector(&rays.origin[axis], c))), l.abs(l.load(&vector(&rays.dir[axis], c))));
+            finite = l.and(finite, l.and(l.lt(o, infinity), l.lt(d, infinity)));
+            moving |= l.bits(l.gt(d, zero));
+        }
+        let (tnear, tfar) = (l.load(&vector(&rays.tnear, c)), l.load(&vector(&rays.tfar, c)));
+        let interval = l.and(l.and(l.le(zero, tnear), l.lt(tnear, infinity)), l.le(tnear, tfar));
+        l.bits(l.and(finite, interval)) & moving
+    }
+
     /// The packet whose vector `c` is `lanes(c)` (for a narrower packet, its first lanes).
     #[inline(always)]
     fn gather<const P: usize>(self, lanes: impl Fn(usize) -> L::F) -> [f32; P] {
@@ -110,6 +128,15 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     fn recip(self, d: &[f32; P]) -> [f32; P] {
         let l = self.0;
         self.gather(|c| l.div(l.splat(1.0), l.load(&vector(d, c))))
+    }
+
+    #[inline(always)]
+    fn valid(self, rays: &PacketRays<P>) -> u32 {
+        let mut bits = 0;
+        for c in 0..Self::vectors::<P>() {
+            bits |= self.valid_vector(rays, c) << (c * W);
+        }
+        if P < 32 { bits & ((1 << P) - 1) } else { bits }
     }
 
     #[inline(always)]
@@ -167,6 +194,9 @@ mod tests {
                 |(lo, hi, inside): ([f32; P], [f32; P], u32)| (lo.map(f32::to_bits), hi.map(f32::to_bits), inside);
             let (want, got) = (ScalarSteps.clip(&bounds, &rays, 0.75, 1.25), steps.clip(&bounds, &rays, 0.75, 1.25));
             assert_eq!(clip_bits(want), clip_bits(got), "clip {a:?} {b:?} {c:?} {d:?}");
+            for rays in [rays, PacketRays { origin: [*c; 3], dir: [*a, *b, *d], inv: [*a; 3], tnear: *b, tfar: *c }] {
+                assert_eq!(ScalarSteps.valid(&rays), steps.valid(&rays), "valid {a:?} {b:?} {c:?} {d:?}");
+            }
             assert_eq!(steps.lt(a, b), ScalarSteps.lt(a, b), "lt {a:?} {b:?}");
             assert_eq!(steps.le(a, b), ScalarSteps.le(a, b), "le {a:?} {b:?}");
         }

@@ -43,13 +43,28 @@ pub struct PacketRays<const W: usize> {
 }
 
 impl<const W: usize> PacketRays<W> {
-    /// The lanes of `rays`, their reciprocal directions computed by `steps`.
+    /// The lanes of `rays`, their reciprocal directions computed by `steps`. (Plain loops: the
+    /// closures of `array::from_fn` and `map` stayed calls for 16 lanes, compiled without the
+    /// path's target features: kdrtIntersect16 on the bunny 464.2 M instructions, now 432.0 M.)
     #[inline(always)]
     fn new<S: PacketSteps<W>>(steps: S, rays: &[Ray; W]) -> Self {
-        let origin = std::array::from_fn(|axis| rays.each_ref().map(|r| r.origin[axis]));
-        let dir: [[f32; W]; 3] = std::array::from_fn(|axis| rays.each_ref().map(|r| r.direction[axis]));
-        let inv = dir.each_ref().map(|d| steps.recip(d));
-        PacketRays { origin, dir, inv, tnear: rays.each_ref().map(|r| r.tnear), tfar: rays.each_ref().map(|r| r.tfar) }
+        let mut p = PacketRays {
+            origin: [[0.0; W]; 3],
+            dir: [[0.0; W]; 3],
+            inv: [[0.0; W]; 3],
+            tnear: [0.0; W],
+            tfar: [0.0; W],
+        };
+        for (i, ray) in rays.iter().enumerate() {
+            for axis in 0..3 {
+                (p.origin[axis][i], p.dir[axis][i]) = (ray.origin[axis], ray.direction[axis]);
+            }
+            (p.tnear[i], p.tfar[i]) = (ray.tnear, ray.tfar);
+        }
+        for axis in 0..3 {
+            p.inv[axis] = steps.recip(&p.dir[axis]);
+        }
+        p
     }
 }
 

@@ -12,8 +12,8 @@
 //! processed later, so diverging lanes continue correctly.
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, clip_root};
-use crate::geometry::Ray;
+use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE};
+use crate::geometry::{Aabb, Ray};
 use arrayvec::ArrayVec;
 use glam::Vec3;
 
@@ -26,6 +26,46 @@ struct Entry<const W: usize> {
     lanes: u32,
     tmin: [f32; W],
     tmax: [f32; W],
+}
+
+/// The rays of a packet lane by lane, each component an array over the lanes.
+pub struct PacketRays<const W: usize> {
+    /// Origins, axis by axis.
+    pub origin: [[f32; W]; 3],
+    /// Directions, axis by axis.
+    pub dir: [[f32; W]; 3],
+    /// `1 / dir`, axis by axis.
+    pub inv: [[f32; W]; 3],
+    /// Start of each ray's interval.
+    pub tnear: [f32; W],
+    /// End of each ray's interval.
+    pub tfar: [f32; W],
+}
+
+impl<const W: usize> PacketRays<W> {
+    /// The lanes of `rays`, their reciprocal directions computed by `steps`. (Plain loops: the
+    /// closures of `array::from_fn` and `map` stayed calls for 16 lanes, compiled without the
+    /// path's target features: kdrtIntersect16 on the bunny 464.2 M instructions, now 432.0 M.)
+    #[inline(always)]
+    fn new<S: PacketSteps<W>>(steps: S, rays: &[Ray; W]) -> Self {
+        let mut p = PacketRays {
+            origin: [[0.0; W]; 3],
+            dir: [[0.0; W]; 3],
+            inv: [[0.0; W]; 3],
+            tnear: [0.0; W],
+            tfar: [0.0; W],
+        };
+        for (i, ray) in rays.iter().enumerate() {
+            for axis in 0..3 {
+                (p.origin[axis][i], p.dir[axis][i]) = (ray.origin[axis], ray.direction[axis]);
+            }
+            (p.tnear[i], p.tfar[i]) = (ray.tnear, ray.tfar);
+        }
+        for axis in 0..3 {
+            p.inv[axis] = steps.recip(&p.dir[axis]);
+        }
+        p
+    }
 }
 
 /// Bit `i` set where `f(i)`, for `i < W`.
@@ -51,6 +91,23 @@ pub trait PacketSteps<const W: usize>: Copy {
     fn lt(self, a: &[f32; W], b: &[f32; W]) -> u32;
     /// Bit `i` set where `a[i] <= b[i]`.
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32;
+    /// The interval cut at the plane distances `t`, every lane: the far child's entry
+    /// `t * down > tmin ? t * down : tmin` and the near child's exit
+    /// `t <= 0 ? tmax : (t * up < tmax ? t * up : tmax)` (a NaN `t` keeps both ends).
+    fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]);
+    /// `1 / d` for every lane, correctly rounded.
+    fn recip(self, d: &[f32; W]) -> [f32; W];
+    /// Bit `i` set where ray `i` is valid, as [`Ray::is_valid`] decides: every origin and
+    /// direction component finite (`|x| < inf`), some direction component non-zero
+    /// (`|d| > 0`), `0 <= tnear < inf` and `tnear <= tfar`.
+    fn valid(self, rays: &PacketRays<W>) -> u32;
+    /// The interval of every lane inside `bounds` (ray `i` from `origin[_][i]` with
+    /// `inv[_][i] = 1 / direction`, over `(tnear[i], tfar[i]]`), widened as `clip_root`
+    /// widens it: with `(near, far)` the lane's [`crate::geometry::Aabb::slabs`] (whose axes
+    /// combine as `max(max(x, y), z)` and `min(min(x, y), z)` with `a > b ? a : b` and
+    /// `a < b ? a : b`), `lo = max(near, tnear) * down` and `hi = min(far, tfar) * up`; then
+    /// `(lo * down, hi * up)`, with bit `i` set where `lo <= hi`.
+    fn clip(self, bounds: &Aabb, rays: &PacketRays<W>, down: f32, up: f32) -> ([f32; W], [f32; W], u32);
 }
 
 /// [`PacketSteps`] one lane after another: for any target and any packet width.
@@ -70,11 +127,45 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
     fn le(self, a: &[f32; W], b: &[f32; W]) -> u32 {
         lanes_where::<W>(|i| a[i] <= b[i])
     }
+    #[inline(always)]
+    fn cut(self, t: &[f32; W], down: f32, up: f32, tmin: &[f32; W], tmax: &[f32; W]) -> ([f32; W], [f32; W]) {
+        let enter = std::array::from_fn(|i| if t[i] * down > tmin[i] { t[i] * down } else { tmin[i] });
+        let exit = std::array::from_fn(|i| {
+            let t_exit = t[i] * up;
+            let kept = if t_exit < tmax[i] { t_exit } else { tmax[i] };
+            if t[i] <= 0.0 { tmax[i] } else { kept }
+        });
+        (enter, exit)
+    }
+    #[inline(always)]
+    fn recip(self, d: &[f32; W]) -> [f32; W] {
+        d.map(|d| 1.0 / d)
+    }
+    #[inline(always)]
+    fn valid(self, rays: &PacketRays<W>) -> u32 {
+        lanes_where::<W>(|i| {
+            let at = |a: &[[f32; W]; 3]| Vec3::new(a[0][i], a[1][i], a[2][i]);
+            let ray = Ray::segment(at(&rays.origin), at(&rays.dir), rays.tnear[i], rays.tfar[i]);
+            ray.is_valid()
+        })
+    }
+    #[inline(always)]
+    fn clip(self, bounds: &Aabb, rays: &PacketRays<W>, down: f32, up: f32) -> ([f32; W], [f32; W], u32) {
+        let lane = |i: usize| {
+            let at = |a: &[[f32; W]; 3]| Vec3::new(a[0][i], a[1][i], a[2][i]);
+            let (near, far) = bounds.slabs(at(&rays.origin), at(&rays.inv));
+            let lo = if near > rays.tnear[i] { near } else { rays.tnear[i] } * down;
+            let hi = if far < rays.tfar[i] { far } else { rays.tfar[i] } * up;
+            (lo * down, hi * up, lo <= hi)
+        };
+        let each: [(f32, f32, bool); W] = std::array::from_fn(lane);
+        (each.map(|e| e.0), each.map(|e| e.1), lanes_where::<W>(|i| each[i].2))
+    }
 }
 
-/// Traces the lanes of `rays` set in `valid` (which must be valid rays, see [`Ray::is_valid`])
-/// through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front to back, as
-/// [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
+/// Traces the lanes of `rays` set in `lanes` whose rays are valid (see [`Ray::is_valid`]; the
+/// others are skipped) through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front
+/// to back, as [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
 /// most 32. `steps` computes the lanes' plane distances and comparisons at each node. Every
 /// lane keeps its interval widened as the single-ray kernel does.
 #[inline(always)]
@@ -82,26 +173,17 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
     steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
-    valid: u32,
+    lanes: u32,
     leaves: &mut [L; W],
 ) -> u32 {
     const { assert!(W <= 32, "lane masks are 32 bits") };
-    let mut tmin = [0.0f32; W];
-    let mut tmax = [0.0f32; W];
-    let mut tfar = [0.0f32; W];
-    let mut origin = [[0.0f32; W]; 3];
-    let mut dir = [[0.0f32; W]; 3];
-    let mut inv = [[0.0f32; W]; 3];
-    let mut active = 0u32;
-    for (i, ray) in rays.iter().enumerate().filter(|&(i, _)| valid & (1 << i) != 0) {
-        let inv_dir = Vec3::ONE / ray.direction;
-        let Some((t0, t1)) = clip_root(tree, ray, inv_dir) else { continue };
-        (tmin[i], tmax[i], tfar[i]) = (t0, t1, ray.tfar);
-        for axis in 0..3 {
-            (origin[axis][i], dir[axis][i], inv[axis][i]) = (ray.origin[axis], ray.direction[axis], inv_dir[axis]);
-        }
-        active |= 1 << i;
-    }
+    // All lanes at once, in vectors (validity, and `clip_root` of each valid lane; the other
+    // lanes' values are never read): lane by lane, the clip cost about a tenth of
+    // kdrtIntersect8 and the validity check as much again.
+    let packet = PacketRays::new(steps, rays);
+    let (mut tmin, mut tmax, inside) = steps.clip(&tree.bounds, &packet, WIDEN_DOWN, WIDEN_UP);
+    let mut active = lanes & steps.valid(&packet) & inside;
+    let PacketRays { origin, dir, inv, mut tfar, .. } = packet;
     let nodes = tree.nodes.as_slice();
     // Not zeroed first: for 16 lanes the stack is 17 KiB.
     let mut stack = ArrayVec::<Entry<W>, PACKET_STACK_CAPACITY>::new();
@@ -131,21 +213,17 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
             } else if to_near == 0 {
                 (node_index, active) = (far, to_far);
             } else {
-                // The lanes that need both children cut their interval at the plane; a ray lying
-                // in the plane gives a NaN t_plane, and min/max then keep its whole interval.
-                // Every lane is computed and the others keep their values by a select: no branch
-                // per lane (against a loop over the set bits: kdrtIntersect16 on the bunny 13%
-                // fewer instructions in all, kdrtIntersect8 as many).
-                let both = to_near & to_far;
-                let mut entry = Entry { node: far as u32, lanes: to_far, tmin, tmax };
-                for i in 0..W {
-                    let cut = both & (1 << i) != 0;
-                    let (t_enter, t_exit) = (t_plane[i] * WIDEN_DOWN_TWICE, t_plane[i] * WIDEN_UP_TWICE);
-                    entry.tmin[i] = if cut { t_enter.max(tmin[i]) } else { tmin[i] };
-                    tmax[i] = if cut { t_exit.min(tmax[i]) } else { tmax[i] };
-                }
-                stack.push(entry);
-                (node_index, active) = (near, to_near);
+                // The lanes that need both children cut their interval at the plane, as the
+                // single-ray kernel does (a ray lying in the plane gives a NaN t_plane and keeps
+                // its whole interval). The cut runs on every lane, in vectors, without a mask:
+                // the far child's other lanes are far-only (0 < t_plane < tmin, so the widened
+                // entry stays below tmin) and the near child's other lanes near-only (t_plane
+                // <= 0, which the cut leaves alone, or tmax < t_plane below the widened exit),
+                // so every lane that goes on keeps its interval; the others are never read.
+                // Against the lane loop with a select per lane: see the commit message.
+                let (entry_tmin, cut_tmax) = steps.cut(&t_plane, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, &tmin, &tmax);
+                stack.push(Entry { node: far as u32, lanes: to_far, tmin: entry_tmin, tmax });
+                (node_index, active, tmax) = (near, to_near, cut_tmax);
             }
             continue;
         }

@@ -29,7 +29,9 @@ pub struct SceneStats {
     pub bytes: usize,
     /// Wall-clock seconds the build took.
     pub build_seconds: f64,
-    /// Normalised SAH cost of the tree under the build's cost model (see `KdTree::sah_cost`).
+    /// Normalised SAH cost of the tree under the build's cost model (see `KdTree::sah_cost`),
+    /// computed when the figures are asked for (a walk of the tree, about 3 ms for the dragon's
+    /// LOW tree, which the commit itself does not need).
     pub sah_cost: f64,
 }
 
@@ -37,6 +39,8 @@ pub struct SceneStats {
 #[derive(Clone, Debug, Default)]
 pub struct CommittedScene {
     tree: KdTree,
+    /// The configuration the tree was built with (for its SAH cost in [`Self::stats`]).
+    config: BuildConfig,
     /// The leaf triangle data in the order of the tree's references, for the scalar paths;
     /// empty once the leaves are packed.
     triangles: Vec<LeafTriangle>,
@@ -94,10 +98,18 @@ impl CommittedScene {
                 + packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes)
                 + outliers.bytes(),
             build_seconds: 0.0,
-            sah_cost: tree.sah_cost(config),
+            sah_cost: 0.0,
         };
-        let mut scene =
-            CommittedScene { tree, triangles: leaf_triangles, stats, robust, packed, packed_robust, outliers };
+        let mut scene = CommittedScene {
+            tree,
+            config: *config,
+            triangles: leaf_triangles,
+            stats,
+            robust,
+            packed,
+            packed_robust,
+            outliers,
+        };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
@@ -213,7 +225,7 @@ impl CommittedScene {
 
     /// Figures of the build.
     pub fn stats(&self) -> SceneStats {
-        self.stats
+        SceneStats { sah_cost: self.tree.sah_cost(&self.config), ..self.stats }
     }
 
     /// The kd-tree, for inspection and validation.

@@ -34,12 +34,14 @@ pub struct CommitTriangles<'a> {
     parts: Vec<Part<'a>>,
     /// The primitive ID (index in its mesh) of each triangle.
     prims: Vec<u32>,
-    /// The triangles beyond the default test's range (a coordinate beyond [`range::MAX_COORDINATE`]), by number.
+    /// The triangles beyond the default test's range (a coordinate beyond
+    /// [`range::MAX_COORDINATE`]), by number.
     outliers: Vec<usize>,
 }
 
-/// Triangle `prim` of `mesh` as three vertices, with whether it is an outlier
-/// (a coordinate beyond [`range::MAX_COORDINATE`]), or `None` when an index is out of range or a vertex is not finite.
+/// For the triangle of `indices` into `positions`, whether it is an outlier (a coordinate
+/// beyond [`range::MAX_COORDINATE`]), or `None` when an index is out of range or a vertex is
+/// not finite.
 ///
 /// Both tests read the largest magnitude of the nine coordinates, taken once on the bits (an
 /// infinity or NaN has the largest): for the dragon's commit 31 M fewer instructions (36 a

@@ -60,11 +60,12 @@ impl PreparedTriangle {
     /// The default test, for a ray prepared by [`WatertightRay::new_fast`]. With the vertices
     /// sheared into the ray's frame, the edge functions `U` (edge `p1 p2`, weighting `p0`), `V`
     /// and `W` are 2D cross products; the ray misses when one is negative and another positive
-    /// (zero counts as inside, on both sides of an edge) or when `det = U + V + W` is zero. Then `u = V / det`,
-    /// `v = W / det`, and the distance comes from the plane, `t = Ng . (p0 - o) / Ng . d` (the
-    /// dot products summed in the frame's axis order), as in Embree's Moller-Trumbore: Woop's
-    /// `T / det` is a rounding residue for a ray starting on or near the triangle (a shadow or
-    /// diffuse ray leaving a surface), which then hits its own surface again.
+    /// (zero counts as inside, on both sides of an edge) or when `det = U + V + W` is zero.
+    /// Then `u = V / det`, `v = W / det`, and the distance comes from the plane,
+    /// `t = Ng . (p0 - o) / Ng . d` (the dot products summed in the frame's axis order), as in
+    /// Embree's Moller-Trumbore: Woop's `T / det` is a rounding residue for a ray starting on or
+    /// near the triangle (a shadow or diffuse ray leaving a surface), which then hits its own
+    /// surface again.
     ///
     /// Both faces are hit. Returns `None` for a ray in the triangle's plane or a degenerate
     /// triangle (`det` or `Ng . d` = 0) and whenever any quantity is NaN (a NaN makes `det`

@@ -38,7 +38,7 @@ fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32
 /// the cell. The single-ray kernel starts from it; the packet kernel computes the same for all
 /// its lanes at once (`PacketSteps::clip`).
 #[inline(always)]
-pub(super) fn clip_root(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
+fn clip_root(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
     let (lo, hi) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)?;
     Some((lo * WIDEN_DOWN, hi * WIDEN_UP))
 }

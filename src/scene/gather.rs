@@ -192,6 +192,18 @@ mod tests {
     }
 
     #[test]
+    fn outliers_are_the_triangles_beyond_the_default_tests_range() {
+        let outlier = |t: [[f32; 3]; 3]| valid_triangle(&t, [0, 1, 2]);
+        let far = [[1e4; 3], [1e4 + 1.0, 1e4, 1e4], [1e4, 1e4 + 1.0, 1e4]];
+        assert_eq!(outlier(far), Some(false), "far from the origin is a matter of precision, not of range");
+        assert_eq!(outlier([[0.0; 3], [1.0, 0.0, 0.0], [0.0, -1e38, 0.0]]), Some(true));
+        assert_eq!(outlier([[0.0; 3], [1.0, 0.0, 0.0], [2f32.powi(43); 3]]), Some(true));
+        assert_eq!(outlier([[0.0; 3], [1.0, 0.0, 0.0], [-range::MAX_COORDINATE, 0.0, 0.0]]), Some(false));
+        assert_eq!(outlier([[0.0; 3], [1.0, 0.0, 0.0], [0.0, f32::INFINITY, 0.0]]), None);
+        assert_eq!(valid_triangle(&[[0.0; 3]; 2], [0, 1, 2]), None, "an index out of range");
+    }
+
+    #[test]
     fn huge_triangles_move_out_and_the_rest_keep_their_order() {
         let small = |x: f32| [[x, 0.0, 0.0], [x + 1.0, 0.0, 0.0], [x, 1.0, 0.0]];
         let huge = [[0.0; 3], [1e38, 0.0, 0.0], [0.0, 1e38, 0.0]];

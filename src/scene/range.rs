@@ -2,14 +2,14 @@
 //!
 //! The default ray/triangle test ([`crate::geometry::PreparedTriangle::intersect`] and its SIMD
 //! twins) multiplies three lengths of the scene's size: the plane distance `Ng . (p0 - o)` with
-//! `Ng = (p1 - p0) x (p2 - p0)` (its edge functions multiply two). Past about 7e12 (the cube root of `f32::MAX`) that product overflows and
-//! triangles are missed; for a scene much smaller than 2^-36 it falls under the normal range
-//! (2^-126), where precision drains away, and answers turn to noise. The watertight test of robust
-//! mode decides such cases in `f64`. So in a scene committed in the default mode, a few
-//! triangles with coordinates beyond [`MAX_COORDINATE`] (at most [`MAX_OUTLIERS`]) are left
-//! out of the tree and tested one by one with the watertight test ([`super::Outliers`]), and a
-//! scene with more of them, or smaller than [`MIN_EXTENT`], gets robust mode altogether:
-//! slower, and right (`tests/robust_scale.rs` at 2^-66 and 2^66,
+//! `Ng = (p1 - p0) x (p2 - p0)` (its edge functions multiply two). Past about 7e12 (the cube
+//! root of `f32::MAX`) that product overflows and triangles are missed; for a scene much smaller
+//! than 2^-36 it falls under the normal range (2^-126), where precision drains away, and answers
+//! turn to noise. The watertight test of robust mode decides such cases in `f64`. So in a scene
+//! committed in the default mode, a few triangles with coordinates beyond [`MAX_COORDINATE`] (at
+//! most [`MAX_OUTLIERS`]) are left out of the tree and tested one by one with the watertight test
+//! ([`super::Outliers`]), and a scene with more of them, or smaller than [`MIN_EXTENT`], gets
+//! robust mode altogether: slower, and right (`tests/robust_scale.rs` at 2^-66 and 2^66,
 //! `tests/robust_hostile_values.rs` at 1e38).
 
 use crate::geometry::Aabb;
@@ -27,13 +27,6 @@ pub const MIN_EXTENT: f32 = 1.0 / 68_719_476_736.0;
 /// The most triangles beyond [`MAX_COORDINATE`] a default-mode scene tests one by one beside
 /// its tree; a scene with more is committed in robust mode.
 pub const MAX_OUTLIERS: usize = 16;
-
-/// True when a coordinate of `triangle` is beyond [`MAX_COORDINATE`]: the rule a commit applies
-/// on the coordinates' bits as it gathers the triangles.
-#[cfg(test)]
-pub fn is_outlier(triangle: &[glam::Vec3; 3]) -> bool {
-    triangle.iter().any(|v| v.abs().max_element() > MAX_COORDINATE)
-}
 
 /// True when a scene of `bounds` is too small for the default test (see the module
 /// documentation). An empty scene is not.
@@ -62,14 +55,10 @@ mod tests {
         assert!(!is_too_small(&cube(-30.0, 30.0)));
         assert!(!is_too_small(&cube(0.0, 2f32.powi(-30))));
         assert!(!is_too_small(&Aabb::EMPTY));
-        let far = [Vec3::splat(1e4), Vec3::new(1e4 + 1.0, 1e4, 1e4), Vec3::new(1e4, 1e4 + 1.0, 1e4)];
-        assert!(!is_outlier(&far), "far from the origin is a matter of precision, not of range");
     }
 
     #[test]
-    fn huge_triangles_and_tiny_scenes_are_beyond_the_range() {
-        assert!(is_outlier(&[Vec3::ZERO, Vec3::X, Vec3::new(0.0, -1e38, 0.0)]));
-        assert!(is_outlier(&[Vec3::ZERO, Vec3::X, Vec3::splat(2f32.powi(43))]));
+    fn tiny_scenes_are_beyond_the_range() {
         assert!(is_too_small(&cube(0.0, 2f32.powi(-60))));
         assert!(is_too_small(&cube(1.0, 1.0)), "a point");
     }

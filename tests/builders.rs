@@ -158,6 +158,27 @@ fn presets_order_the_sah_cost() {
     assert!(high <= medium && high <= low, "HIGH's SAH: low {low}, medium {medium}, high {high}");
 }
 
+/// `-0` and `+0` are one position to every search: sponza, whose vertices have both, gives the
+/// same trees with its zeros all made `+0`. (The binned searches compare positions as bits;
+/// with a `-0` in a bin's extreme they once missed the boxes at `+0`, and chose a worse plane
+/// than z = 0 in a big cell.)
+#[test]
+fn the_sign_of_a_zero_does_not_change_the_tree() {
+    let tris = triangles(&load_scene("sponza").unwrap());
+    let positive: Vec<[Vec3; 3]> = tris.iter().map(|t| t.map(|v| v + Vec3::ZERO)).collect();
+    assert!(tris.iter().flatten().any(|v| v.to_array().iter().any(|c| c.to_bits() == (-0.0f32).to_bits())));
+    let binned = BuildConfig { method: SplitMethod::Binned, ..Default::default() };
+    let configs = [
+        ("binned", binned),
+        ("LOW", BuildConfig::preset(BuildQuality::Low)),
+        ("MEDIUM", BuildConfig::preset(BuildQuality::Medium)),
+    ];
+    for (label, config) in configs {
+        let (a, b) = (build(&tris, &config).unwrap(), build(&positive, &config).unwrap());
+        assert!(a.nodes == b.nodes && a.refs == b.refs, "{label}");
+    }
+}
+
 /// The dragon (the large scene) with the fast presets: valid and deterministic.
 #[test]
 fn dragon_with_the_low_preset() {

@@ -75,8 +75,7 @@ impl Bin {
         self.lowest = fast_min(self.lowest, x);
     }
 
-    /// Second pass: a box starts at `lo` (as [`zero_folded_bits`]; `solid` when it does not also
-    /// end there).
+    /// Second pass: a box starts at `lo` (as bits; `solid` when it does not also end there).
     #[inline(always)]
     pub(super) fn count_start(&mut self, lo: u32, solid: bool) {
         let at_highest = u32::from(lo == self.highest.to_bits());
@@ -85,8 +84,7 @@ impl Bin {
         self.flat_at_highest += !solid & at_highest;
     }
 
-    /// Second pass: a box ends at `hi` (as [`zero_folded_bits`]; `solid` when it does not also
-    /// start there).
+    /// Second pass: a box ends at `hi` (as bits; `solid` when it does not also start there).
     #[inline(always)]
     pub(super) fn count_end(&mut self, hi: u32, solid: bool) {
         let at_lowest = u32::from(hi == self.lowest.to_bits());
@@ -95,33 +93,9 @@ impl Bin {
         self.flat_at_lowest += !solid & at_lowest;
     }
 
-    /// Between the passes: the extremes with `-0` folded into `+0`, as the second pass's
-    /// positions are (see [`zero_folded_bits`]).
-    #[inline(always)]
-    pub(super) fn fold_zeros(&mut self) {
-        self.lowest += 0.0;
-        self.highest += 0.0;
-    }
-
     fn is_empty(&self) -> bool {
         self.starts + self.ends == 0
     }
-}
-
-/// The bits of `x` with `-0` folded into `+0` (adding `+0` does that and leaves every other
-/// value as it is): equal positions, equal bits, which the second pass's cheap comparisons
-/// need. Without it a bin whose extreme came out `-0` missed every box at `+0` (sponza's
-/// models have both): at a depth-3 cell of 8,246 boxes, the plane z = 0 the exact sweep
-/// chooses counted 4,347 boxes left instead of 4,143 and lost to one at z = -0.64, which cost
-/// the primary rays 20% more triangle tests.
-#[inline(always)]
-pub(super) fn zero_folded_bits(x: f32) -> u32 {
-    (x + 0.0).to_bits()
-}
-
-/// Ends the first pass over `bins`: folds the zeros of their extremes ([`Bin::fold_zeros`]).
-pub(super) fn fold_zeros(bins: &mut [Bin]) {
-    bins.iter_mut().for_each(Bin::fold_zeros);
 }
 
 /// Scratch space of the search, reused across cells: the bins of all three axes.
@@ -302,9 +276,6 @@ fn bin_all<const EXACT: bool>(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bin
     if !EXACT {
         return;
     }
-    fold_zeros(&mut x[..]);
-    fold_zeros(&mut y[..]);
-    fold_zeros(&mut z[..]);
     // Second pass, the extremes known: the solid boxes starting at a bin's highest event and
     // ending at its lowest (two passes of a few instructions cost less than one pass that
     // tracks the counts as the extremes move).
@@ -328,9 +299,10 @@ fn record(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
 /// Second pass over one axis's `bins`, as [`record`].
 #[inline(always)]
 fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
-    // Compared as bits, which is cheaper than as floats (no NaN case), with the zeros folded
-    // as in the bins' extremes.
-    let (lo, hi) = (zero_folded_bits(lo), zero_folded_bits(hi));
+    // Compared as bits, which is cheaper than as floats (no NaN case) and as exact: the
+    // builder folds `-0` into `+0` in every box (`super::zero_folded`).
+    debug_assert!(lo.to_bits() != (-0.0f32).to_bits() && hi.to_bits() != (-0.0f32).to_bits());
+    let (lo, hi) = (lo.to_bits(), hi.to_bits());
     let last = bins.len() - 1;
     bins[lo_bin.min(last)].count_start(lo, lo != hi);
     bins[hi_bin.min(last)].count_end(hi, lo != hi);
@@ -384,59 +356,30 @@ mod tests {
             .collect()
     }
 
-    /// Checks the counts of every candidate `bin_all` gives for `boxes` in `cell` with 2^k bins
-    /// against brute force (with float comparisons, which treat `-0` and `+0` as equal).
-    fn assert_counts_exact(cell: &Aabb, boxes: &[Aabb], k: u32) {
-        let count = 1 << k;
-        let mut bins = Vec::new();
-        bin_all::<true>(cell, boxes, count, &mut bins);
-        for axis in 0..3 {
-            let mut visited = 0;
-            candidates(boxes.len(), &bins[axis * count..(axis + 1) * count], |position, counts, _| {
-                visited += 1;
-                let (lo, hi) = (|b: &Aabb| b.min[axis], |b: &Aabb| b.max[axis]);
-                let planar = boxes.iter().filter(|b| lo(b) == position && hi(b) == position).count();
-                let left = boxes.iter().filter(|b| lo(b) < position && hi(b) != lo(b)).count();
-                let right = boxes.iter().filter(|b| hi(b) > position && hi(b) != lo(b)).count();
-                // Flat boxes off the plane: on one side.
-                let flat_left = boxes.iter().filter(|b| lo(b) == hi(b) && lo(b) < position).count();
-                let flat_right = boxes.iter().filter(|b| lo(b) == hi(b) && lo(b) > position).count();
-                let expected = Counts { left: left + flat_left, planar, right: right + flat_right };
-                assert_eq!(counts, expected, "k {k} axis {axis} at {position}");
-            });
-            assert!(visited > 0);
-        }
-    }
-
     #[test]
     fn counts_of_every_candidate_are_exact() {
         let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
+        let boxes = boxes();
         for k in [1, 3, 5, 8] {
-            assert_counts_exact(&cell, &boxes(), k);
-        }
-    }
-
-    #[test]
-    fn negative_and_positive_zeros_are_one_position() {
-        // Boxes starting, ending and lying flat at zero, with either sign (a model's vertices
-        // have both), every sign order of them: the bins' extremes come out either zero.
-        let cell = Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0));
-        let (neg, pos) = (Vec3::splat(-0.0), Vec3::ZERO);
-        let mut boxes = Vec::new();
-        for i in 0..24 {
-            let zero = if i % 3 == 0 { neg } else { pos };
-            let size = Vec3::splat(0.1 + 0.01 * i as f32);
-            boxes.push(match i % 4 {
-                0 => Aabb::new(zero, zero + size),
-                1 => Aabb::new(zero - size, zero),
-                2 => Aabb::new(zero, zero),
-                _ => Aabb::new(-size, size),
-            });
-        }
-        for k in [1, 4] {
-            assert_counts_exact(&cell, &boxes, k);
-            boxes.reverse();
-            assert_counts_exact(&cell, &boxes, k);
+            let count = 1 << k;
+            let mut bins = Vec::new();
+            bin_all::<true>(&cell, &boxes, count, &mut bins);
+            for axis in 0..3 {
+                let mut visited = 0;
+                candidates(boxes.len(), &bins[axis * count..(axis + 1) * count], |position, counts, _| {
+                    visited += 1;
+                    let (lo, hi) = (|b: &Aabb| b.min[axis], |b: &Aabb| b.max[axis]);
+                    let planar = boxes.iter().filter(|b| lo(b) == position && hi(b) == position).count();
+                    let left = boxes.iter().filter(|b| lo(b) < position && hi(b) != lo(b)).count();
+                    let right = boxes.iter().filter(|b| hi(b) > position && hi(b) != lo(b)).count();
+                    // Flat boxes off the plane: on one side.
+                    let flat_left = boxes.iter().filter(|b| lo(b) == hi(b) && lo(b) < position).count();
+                    let flat_right = boxes.iter().filter(|b| lo(b) == hi(b) && lo(b) > position).count();
+                    let expected = Counts { left: left + flat_left, planar, right: right + flat_right };
+                    assert_eq!(counts, expected, "k {k} axis {axis} at {position}");
+                });
+                assert!(visited > 0);
+            }
         }
     }
 

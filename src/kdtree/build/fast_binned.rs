@@ -18,9 +18,7 @@
 //! position, which a sample estimates well; the candidate positions are the sampled boxes'
 //! bounds. Below, every box is binned.
 
-use super::binned::{
-    Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, fast_max, fold_zeros, offer_axis, zero_folded_bits,
-};
+use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, fast_max, offer_axis};
 use super::split::Best;
 use super::sweep::{self, splittable};
 use super::{BIN_EXPONENT_RANGE, CostModel};
@@ -154,9 +152,9 @@ fn bin_axis_of<const AXIS: usize>(
         bins[slot(end)].record(hi, false);
         *both = start | end << END_BIN_SHIFT;
     }
-    fold_zeros(&mut bins[..bin_count]);
     for (b, &both) in boxes.iter().zip(box_bins.iter()) {
-        let (lo, hi) = (zero_folded_bits(b.min[AXIS]), zero_folded_bits(b.max[AXIS]));
+        // As bits, exact as in `super::binned` (no box has a `-0`: `super::zero_folded`).
+        let (lo, hi) = (b.min[AXIS].to_bits(), b.max[AXIS].to_bits());
         let solid = lo != hi;
         bins[slot(both & START_BIN_MASK)].count_start(lo, solid);
         bins[slot(both >> END_BIN_SHIFT)].count_end(hi, solid);

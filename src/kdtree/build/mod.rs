@@ -80,7 +80,7 @@ pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<K
     // copied into one twice as large early on.
     let capacity = n + n / REFERENCE_HEADROOM_DIVISOR;
     let mut boxes = Vec::with_capacity(capacity);
-    boxes.extend((0..n).map(|i| Aabb::from_points(&triangles.vertices(i))));
+    boxes.extend((0..n).map(|i| zero_folded(Aabb::from_points(&triangles.vertices(i)))));
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
     let context = Context {
         triangles,
@@ -101,6 +101,22 @@ pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<K
     let mut tree = KdTree { nodes: out.nodes, refs: out.refs, bounds, depth: 0 };
     tree.depth = depth_of(&tree);
     Ok(tree)
+}
+
+/// `b` with every `-0` coordinate made `+0` (adding `+0` does that and leaves every other
+/// value as it is). Every box the searches see is made so, and so is every cell (their bounds
+/// come from boxes), as the binned searches compare positions as bits, where the two zeros
+/// differ. Folded once here rather than in their loops, where it cost 2-3% more build
+/// instructions (callgrind, `Scene::commit`: sponza LOW 261.5 M -> 268.6 M, dragon LOW 2,583 M
+/// -> 2,654 M; folded here, 260.2 M and 2,580 M).
+///
+/// Without it a bin whose extreme came out `-0` missed every box at `+0` (sponza's vertices
+/// have both): at a depth-3 cell of 8,246 boxes the plane z = 0, the exact sweep's choice,
+/// counted 4,347 boxes left instead of 4,143 and lost to one at z = -0.64, and sponza's
+/// primary rays tested 49.0 triangles each instead of 37.8 (`binned 32`).
+#[inline(always)]
+fn zero_folded(b: Aabb) -> Aabb {
+    Aabb { min: b.min + Vec3::ZERO, max: b.max + Vec3::ZERO }
 }
 
 /// What every driver needs to know about the build.
@@ -132,11 +148,15 @@ impl Context<'_> {
     }
 
     /// The bounds of triangle `prim` (whose bounds in the parent cell are `b`) in the child
-    /// cell `child`; `None` when a perfect clip shows it does not meet the child.
+    /// cell `child`; `None` when a perfect clip shows it does not meet the child. Always
+    /// inlined: the dividing loops otherwise call it per reference (sponza LOW, callgrind: 2%
+    /// more instructions for the tree once the zero fold made it too big to inline).
+    #[inline(always)]
     fn child_box(&self, prim: u32, b: &Aabb, child: &Aabb, perfect: bool) -> Option<Aabb> {
         if perfect {
-            clip::clipped_bounds(&self.triangles.vertices(prim as usize), child)
+            clip::clipped_bounds(&self.triangles.vertices(prim as usize), child).map(zero_folded)
         } else {
+            // The intersection of boxes and cells without `-0` has none.
             Some(b.intersection(*child))
         }
     }

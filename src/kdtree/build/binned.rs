@@ -30,10 +30,18 @@ use glam::{Vec3, Vec3A};
 
 /// Cells of more boxes than this skip the second pass that counts the boxes starting (ending)
 /// exactly at a bin's highest (lowest) event: those then count on both sides of the candidate,
-/// and flat boxes in its plane on the side it was found from (the split sends them there). An
-/// error of the few triangles sharing a vertex, nothing next to thousands (dragon LOW: SAH cost
-/// 695.8 with exact counts everywhere, 696.7 with this limit, for 11% fewer instructions;
-/// sponza and sibenik come out slightly cheaper).
+/// and flat boxes in its plane on the side it was found from (the split sends them there).
+///
+/// Only cells binned with `2^bin_exponent` bins skip it ([`bin_count`]'s finer bins always
+/// count exactly), so this shapes the fixed-bin trees (`max_bin_exponent = bin_exponent`, the
+/// paper's Figure 5) and [`super::fast_binned`]'s. On a smooth mesh the error is the few
+/// triangles sharing a vertex; in an architectural scene's big cells a plane that hundreds of
+/// triangles meet (a wall, a row of columns) is overcounted by them and loses (measured
+/// 2026-12-13, 32 fixed bins, callgrind over `kdtree::build`: dragon SAH 693.70 with the
+/// limit, 692.39 with exact counts everywhere, for 15% fewer instructions, 6.62 G against
+/// 7.82 G; sponza 440.98 against 433.83 for 8% fewer, 630 M against 685 M). With the limit the
+/// fixed-bin trees gain little from more bins than 32: sponza's SAH is 440.0 at 1,024 bins,
+/// 431.5 with exact counts, sibenik's 422.4 and 416.4 (the sweep: 432.6 and 416.2).
 pub(super) const EXACT_COUNT_LIMIT: usize = 4096;
 
 /// What one bin of one axis holds: its box starts and ends (a flat box counts as both), its

@@ -9,9 +9,10 @@
 //! event lies between such a candidate and the boundary, the cumulative bin counts give its
 //! exact left, planar and right counts, and the paper's rule for the triangles in the plane
 //! applies. (Only the nearer of the two, the paper's literal reading, cost sibenik's tree 4% of
-//! SAH against the exact sweep at 32 bins.) Cells of more than [`EXACT_COUNT_LIMIT`] boxes skip
-//! the second pass: there the few triangles sharing a vertex at a candidate count on both
-//! sides, and flat ones on the side the candidate faces away from.
+//! SAH against the exact sweep at 32 bins.) Cells of more than [`EXACT_COUNT_LIMIT`] boxes
+//! without finer bins skip the second pass: there the triangles touching a candidate count on
+//! both sides, and flat ones on the side the candidate faces away from. The counts compare
+//! positions as bits, which the builder makes exact by folding `-0` into `+0` in every box.
 //!
 //! What keeps it fast (measured with callgrind on the LOW builds): no sorting and no
 //! allocation (the bins live in a scratch reused from cell to cell); bin indices of a box

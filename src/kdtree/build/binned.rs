@@ -1,5 +1,5 @@
 //! Binned ("pigeonhole") split selection, the reference paper's section 3.3, in one pass over
-//! a cell's boxes for all three axes (a second, as cheap, where counts must be exact).
+//! a cell's boxes for all three axes and a second, as cheap, for exact counts.
 //!
 //! Each axis of the cell is cut into `2^k` equal bins. The first pass drops every box's start
 //! and end into its bins, keeping per bin the starts, the ends, and the lowest and highest
@@ -9,10 +9,8 @@
 //! event lies between such a candidate and the boundary, the cumulative bin counts give its
 //! exact left, planar and right counts, and the paper's rule for the triangles in the plane
 //! applies. (Only the nearer of the two, the paper's literal reading, cost sibenik's tree 4% of
-//! SAH against the exact sweep at 32 bins.) Cells of more than [`EXACT_COUNT_LIMIT`] boxes
-//! without finer bins skip the second pass: there the triangles touching a candidate count on
-//! both sides, and flat ones on the side the candidate faces away from. The counts compare
-//! positions as bits, which the builder makes exact by folding `-0` into `+0` in every box.
+//! SAH against the exact sweep at 32 bins.) The counts compare positions as bits, which the
+//! builder makes exact by folding `-0` into `+0` in every box.
 //!
 //! What keeps it fast (measured with callgrind on the LOW builds): no sorting and no
 //! allocation (the bins live in a scratch reused from cell to cell); bin indices of a box
@@ -28,22 +26,6 @@ use super::split::{Best, Counts, PlanarSide, evaluate};
 use super::sweep::{self, splittable};
 use crate::geometry::Aabb;
 use glam::{Vec3, Vec3A};
-
-/// Cells of more boxes than this skip the second pass that counts the boxes starting (ending)
-/// exactly at a bin's highest (lowest) event: those then count on both sides of the candidate,
-/// and flat boxes in its plane on the side it was found from (the split sends them there).
-///
-/// Only cells binned with `2^bin_exponent` bins skip it ([`bin_count`]'s finer bins always
-/// count exactly), so this shapes the fixed-bin trees (`max_bin_exponent = bin_exponent`, the
-/// paper's Figure 5) and [`super::fast_binned`]'s. On a smooth mesh the error is the few
-/// triangles sharing a vertex; in an architectural scene's big cells a plane that hundreds of
-/// triangles meet (a wall, a row of columns) is overcounted by them and loses (measured
-/// 2026-12-13, 32 fixed bins, callgrind over `kdtree::build`: dragon SAH 693.70 with the
-/// limit, 692.39 with exact counts everywhere, for 15% fewer instructions, 6.62 G against
-/// 7.82 G; sponza 440.98 against 433.83 for 8% fewer, 630 M against 685 M). With the limit the
-/// fixed-bin trees gain little from more bins than 32: sponza's SAH is 440.0 at 1,024 bins,
-/// 431.5 with exact counts, sibenik's 422.4 and 416.4 (the sweep: 432.6 and 416.2).
-pub(super) const EXACT_COUNT_LIMIT: usize = 4096;
 
 /// What one bin of one axis holds: its box starts and ends (a flat box counts as both), its
 /// lowest and highest event, and from the second pass the solid boxes starting exactly at the
@@ -167,14 +149,7 @@ pub fn find_split(
         return;
     }
     let bin_count = bin_count(boxes.len(), bin_exponent, max_bin_exponent);
-    // Cells binned finer than `2^bin_exponent` are the big ones where a plane many triangles
-    // touch decides most: they always count exactly.
-    let refined = bin_count > 1usize << bin_exponent;
-    if boxes.len() > EXACT_COUNT_LIMIT && !refined {
-        bin_all::<false>(cell, boxes, bin_count, &mut scratch.bins);
-    } else {
-        bin_all::<true>(cell, boxes, bin_count, &mut scratch.bins);
-    }
+    bin_all(cell, boxes, bin_count, &mut scratch.bins);
     for axis in 0..3 {
         let bins = &scratch.bins[axis * bin_count..(axis + 1) * bin_count];
         offer_axis(cell, axis, bins, (boxes.len(), boxes.len()), model, best);
@@ -255,13 +230,14 @@ impl<'a> AxisCosts<'a> {
 /// float-to-integer conversion, which with Rust's saturating `as` costs several instructions.
 pub(super) const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
 
-/// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes` in one pass.
+/// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes`: one pass for the counts
+/// and extremes, one for the boxes at the extremes.
 ///
 /// A position `x` goes to bin `floor((x - lower) * bin_count / extent)` of its axis (rounding
 /// `x * scale - lower * scale - 1/2` to the nearest integer, clamped to the bins): monotone in
 /// `x`, so a lower bin only holds lower positions, which is all the counts rely on.
 #[inline(never)]
-fn bin_all<const EXACT: bool>(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
+fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
     bins.clear();
     bins.resize(3 * bin_count, Bin::EMPTY);
     let scale = Vec3A::splat(bin_count as f32) / Vec3A::from(cell.max - cell.min);
@@ -281,9 +257,6 @@ fn bin_all<const EXACT: bool>(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bin
         record(x, b.min.x, b.max.x, lo[0], hi[0]);
         record(y, b.min.y, b.max.y, lo[1], hi[1]);
         record(z, b.min.z, b.max.z, lo[2], hi[2]);
-    }
-    if !EXACT {
-        return;
     }
     // Second pass, the extremes known: the solid boxes starting at a bin's highest event and
     // ending at its lowest (two passes of a few instructions cost less than one pass that
@@ -372,7 +345,7 @@ mod tests {
         for k in [1, 3, 5, 8] {
             let count = 1 << k;
             let mut bins = Vec::new();
-            bin_all::<true>(&cell, &boxes, count, &mut bins);
+            bin_all(&cell, &boxes, count, &mut bins);
             for axis in 0..3 {
                 let mut visited = 0;
                 candidates(boxes.len(), &bins[axis * count..(axis + 1) * count], |position, counts, _| {
@@ -389,33 +362,6 @@ mod tests {
                 });
                 assert!(visited > 0);
             }
-        }
-    }
-
-    #[test]
-    fn without_exact_counts_no_count_is_too_low() {
-        let cell = Aabb::new(Vec3::ZERO, Vec3::splat(10.0));
-        let boxes = boxes();
-        let count = 1 << 4;
-        let (mut exact, mut rough) = (Vec::new(), Vec::new());
-        bin_all::<true>(&cell, &boxes, count, &mut exact);
-        bin_all::<false>(&cell, &boxes, count, &mut rough);
-        for axis in 0..3 {
-            let mut found = Vec::new();
-            candidates(boxes.len(), &exact[axis * count..(axis + 1) * count], |p, c, side| found.push((p, c, side)));
-            let mut i = 0;
-            candidates(boxes.len(), &rough[axis * count..(axis + 1) * count], |position, counts, side| {
-                let (p, c, s) = found[i];
-                i += 1;
-                assert_eq!((position, side), (p, s));
-                // The flat boxes in the plane counted on the given side.
-                let (left, right) = match side {
-                    PlanarSide::Left => (c.left + c.planar, c.right),
-                    PlanarSide::Right => (c.left, c.right + c.planar),
-                };
-                assert_eq!(counts.planar, 0);
-                assert!(counts.left >= left && counts.right >= right, "axis {axis} at {position}");
-            });
         }
     }
 

@@ -18,7 +18,7 @@
 //! position, which a sample estimates well; the candidate positions are the sampled boxes'
 //! bounds. Below, every box is binned.
 
-use super::binned::{Bin, BinScratch, EXACT_COUNT_LIMIT, ROUNDING_MAGIC, fast_max, offer_axis};
+use super::binned::{Bin, BinScratch, ROUNDING_MAGIC, fast_max, offer_axis};
 use super::split::Best;
 use super::sweep::{self, splittable};
 use super::{BIN_EXPONENT_RANGE, CostModel};
@@ -32,6 +32,17 @@ use crate::geometry::Aabb;
 pub const SAMPLE_ABOVE: usize = 1 << 14;
 /// Boxes binned (about) in a sampled cell.
 pub const SAMPLE_SIZE: usize = 1 << 12;
+
+/// Cells of more boxes than this skip the second pass that counts the boxes starting (ending)
+/// exactly at a bin's highest (lowest) event: those then count on both sides of the candidate,
+/// and flat boxes in its plane on the side it was found from (the split sends them there). On a
+/// smooth mesh the error is the few triangles sharing a vertex, for fewer instructions (dragon
+/// LOW: SAH cost 695.8 with exact counts everywhere, 696.7 with this limit, for 11% fewer
+/// instructions, measured when LOW was the binned search); in an architectural scene's big
+/// cells a plane that hundreds of triangles meet is overcounted by them and loses, which is why
+/// [`super::binned`] always counts exactly (32 fixed bins, 2026-12-13: sponza SAH 440.98 with
+/// this limit, 433.83 without, for 8% fewer instructions).
+pub(super) const EXACT_COUNT_LIMIT: usize = 4096;
 
 // The exact counts need every box binned.
 const _: () = assert!(EXACT_COUNT_LIMIT <= SAMPLE_ABOVE);

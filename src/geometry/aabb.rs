@@ -5,7 +5,8 @@ use glam::Vec3;
 /// An axis-aligned box `[min, max]`. The empty box has `min = +inf`, `max = -inf`, so that
 /// growing it by any point gives that point's box (and matches what Embree reports for an
 /// empty scene).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Aabb {
     /// Lower corner.
     pub min: Vec3,

@@ -74,13 +74,19 @@ impl CommittedScene {
         let mut triangles = CommitTriangles::gather(geometries);
         let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
         let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
-        let tree = kdtree::build_from(&triangles, config)?;
+        let (tree, spare) = kdtree::build_keeping_scratch(&triangles, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
         let source = LeafSource { refs: &tree.refs, triangles: &triangles };
         // The packed paths build their groups straight from the vertices and IDs (both modes
-        // share the layout); the scalar path reads one leaf triangle per reference.
-        let packed = if robust { None } else { PackedLeaves::new(isa, &tree, source)? };
-        let packed_robust = if robust { PackedWatertightLeaves::new(isa, &tree, source)? } else { None };
+        // share the layout), in the memory the build wrote its reference boxes in (the same
+        // alignment as `f32`'s, so the cast keeps the block); the scalar path reads one leaf
+        // triangle per reference.
+        let spare: Vec<f32> = bytemuck::allocation::cast_vec(spare);
+        let (packed, packed_robust) = if robust {
+            (None, PackedWatertightLeaves::new(isa, &tree, source, spare)?)
+        } else {
+            (PackedLeaves::new(isa, &tree, source, spare)?, None)
+        };
         let leaf_triangles: Vec<LeafTriangle> = if packed.is_some() || packed_robust.is_some() {
             Vec::new()
         } else {

@@ -99,19 +99,26 @@ fn unsupported(isa: Isa) -> Error {
 }
 
 impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPaths<G4, G8, G16> {
-    /// Packs the leaves of `tree`, whose references index `source`, for `isa`. `None` for
+    /// Packs the leaves of `tree`, whose references index `source`, for `isa`, into the memory
+    /// of `spare` (see [`super::GroupBuffer::new`]; empty for fresh memory). `None` for
     /// [`Isa::Scalar`], which reads the triangles directly; an invalid-argument error when this
     /// CPU does not support `isa`.
-    pub fn new(isa: Isa, tree: &KdTree, source: LeafSource<'_>) -> Result<Option<Self>, Error> {
+    pub fn new(isa: Isa, tree: &KdTree, source: LeafSource<'_>, spare: Vec<f32>) -> Result<Option<Self>, Error> {
         let kernel = match isa {
             Isa::Scalar => return Ok(None),
-            Isa::Portable => Kernel::Portable(Packed::new(tree, source)),
+            Isa::Portable => Kernel::Portable(Packed::new(tree, source, spare)),
             #[cfg(target_arch = "x86_64")]
-            Isa::Sse42 => Kernel::Sse42(Sse42::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source)),
+            Isa::Sse42 => {
+                Kernel::Sse42(Sse42::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source, spare))
+            }
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => Kernel::Avx2(Avx2::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source)),
+            Isa::Avx2 => {
+                Kernel::Avx2(Avx2::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source, spare))
+            }
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => Kernel::Avx512(Avx512::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source)),
+            Isa::Avx512 => {
+                Kernel::Avx512(Avx512::detect().ok_or_else(|| unsupported(isa))?, Packed::new(tree, source, spare))
+            }
             #[cfg(not(target_arch = "x86_64"))]
             Isa::Sse42 | Isa::Avx2 | Isa::Avx512 => return Err(unsupported(isa)),
         };

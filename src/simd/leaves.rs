@@ -24,7 +24,8 @@ pub trait Traced<const W: usize>: LaneGroup {
 /// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
 pub struct GroupLeaves<'a, L: Lanes<W>, G: Traced<W>, const W: usize> {
     lanes: L,
-    groups: &'a Packed<G>,
+    /// The scene's groups.
+    groups: &'a [G],
     ray: G::Prepared,
     /// The hit recorded so far.
     pub hit: Option<Hit>,
@@ -34,7 +35,7 @@ impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
     /// The leaves `groups` for one query of `ray`, with no hit yet.
     #[inline(always)]
     pub fn new(lanes: L, groups: &'a Packed<G>, ray: &Ray) -> Self {
-        GroupLeaves { lanes, groups, ray: G::prepare(ray), hit: None }
+        GroupLeaves { lanes, groups: groups.groups.as_slice(), ray: G::prepare(ray), hit: None }
     }
 }
 
@@ -42,7 +43,7 @@ impl<L: Lanes<W>, G: Traced<W>, const W: usize> Leaves for GroupLeaves<'_, L, G,
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
         let mut found = false;
-        for group in self.groups.leaf(first, count) {
+        for group in Packed::leaf(self.groups, first, count) {
             let Some(h) = group.intersect::<L, ANY_HIT>(self.lanes, &self.ray, *tfar) else {
                 continue;
             };

@@ -6,6 +6,7 @@
 //! | file | what it holds |
 //! |---|---|
 //! | `isa.rs` | [`Isa`]: the paths, their names, run-time detection |
+//! | `group_buffer.rs` | [`GroupBuffer`]: the groups' memory, reusing the tree build's |
 //! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing |
 //! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, and [`Portable`] |
 //! | `kernel.rs` | the 1:W test written once over [`Lanes`] |
@@ -18,6 +19,7 @@
 //! the same operations in the same order, no fused multiply-add, a correctly rounded division.
 
 mod dispatch;
+mod group_buffer;
 mod isa;
 mod kernel;
 mod lanes;
@@ -36,6 +38,7 @@ mod avx512;
 mod sse;
 
 pub use dispatch::{PackedPaths, Query};
+pub use group_buffer::{CACHE_LINE, GroupBuffer};
 pub use isa::Isa;
 pub use kernel::{LaneHit, RayLanes, intersect_group};
 pub use lanes::{Lanes, Portable};

@@ -12,6 +12,7 @@
 //! of the tree points each leaf straight at its first group, so a leaf costs no lookup on the way
 //! to its triangles, and the tree keeps its 8-byte nodes.
 
+use super::group_buffer::GroupBuffer;
 use super::kernel::LaneHit;
 use crate::geometry::Hit;
 use crate::kdtree::{KdTree, Node};
@@ -22,8 +23,11 @@ use std::ops::Range;
 /// `W` triangles in structure-of-arrays layout: for each lane the three vertices, exactly as
 /// given, the unnormalised normal `cross(p1 - p0, p2 - p0)` a hit reports (computed by
 /// [`crate::geometry::PreparedTriangle::normal`], so the same bits), the geometry mask, and the
-/// IDs. Aligned to a cache line; 60 W bytes.
-#[repr(C, align(64))]
+/// IDs. 60 W bytes, with no padding (packed one after another from a cache line by
+/// [`GroupBuffer`], so each row starts at a multiple of its size, `4 W` bytes: no row load
+/// crosses a line). Aligned to a line as they were, `Group<8>` took 512 bytes, 32 of them
+/// padding: for the dragon's LOW commit 5.4 MB more to write, about 1,300 pages.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Group<const W: usize> {
     /// The vertices: `p[vertex][axis][lane]`.
@@ -37,6 +41,12 @@ pub struct Group<const W: usize> {
     /// Primitive IDs.
     pub prim_id: [u32; W],
 }
+
+// SAFETY: `repr(C)` rows of `f32` and `u32` only, all of alignment 4: no padding, and every
+// bit pattern is a valid group.
+unsafe impl<const W: usize> bytemuck::Zeroable for Group<W> {}
+// SAFETY: as above; `Copy` and `'static`.
+unsafe impl<const W: usize> bytemuck::Pod for Group<W> {}
 
 impl<const W: usize> Group<W> {
     /// A group of padding lanes only.
@@ -89,7 +99,7 @@ impl<const W: usize> Group<W> {
 
 /// A group of lanes as [`Packed`] stores it: [`Group`] for the default test,
 /// [`super::WatertightGroup`] (the same layout) for robust mode's.
-pub trait LaneGroup: Sized {
+pub trait LaneGroup: bytemuck::Pod {
     /// Lanes in a group.
     const WIDTH: usize;
 
@@ -130,23 +140,25 @@ pub struct Packed<G> {
     /// count is still the number of triangles); no references.
     pub tree: KdTree,
     /// Groups, leaf after leaf.
-    pub groups: Vec<G>,
+    pub groups: GroupBuffer<G>,
 }
 
 /// The default test's groups of `W` lanes.
 pub type PackedGroups<const W: usize> = Packed<Group<W>>;
 
 impl<G: LaneGroup> Packed<G> {
-    /// Packs the leaves of `tree`, whose references index `source` (in the tree's order).
-    pub fn new(tree: &KdTree, source: LeafSource<'_>) -> Packed<G> {
-        let (tree, groups) = pack_leaves(tree, G::WIDTH, |refs| G::pack(source, refs));
+    /// Packs the leaves of `tree`, whose references index `source` (in the tree's order), into
+    /// the memory of `spare` (see [`GroupBuffer::new`]; the tree build's spare memory).
+    pub fn new(tree: &KdTree, source: LeafSource<'_>, spare: Vec<f32>) -> Packed<G> {
+        let (tree, groups) = pack_leaves(tree, G::WIDTH, spare, |refs| G::pack(source, refs));
         Packed { tree, groups }
     }
 
-    /// The groups of the leaf whose first group is `first` and that holds `count` triangles.
+    /// The groups of the leaf whose first group is `first` and that holds `count` triangles,
+    /// among `groups` (this scene's, [`GroupBuffer::as_slice`] taken once per query).
     #[inline(always)]
-    pub fn leaf(&self, first: usize, count: usize) -> &[G] {
-        &self.groups[first..first + count.div_ceil(G::WIDTH)]
+    pub fn leaf(groups: &[G], first: usize, count: usize) -> &[G] {
+        &groups[first..first + count.div_ceil(G::WIDTH)]
     }
 
     /// Bytes of the packed tree and the groups.
@@ -155,14 +167,20 @@ impl<G: LaneGroup> Packed<G> {
     }
 }
 
-/// The packed copy of `tree` and its groups: each leaf's references, in leaf order, cut into
-/// runs of at most `width` (`pack` makes a group of one run), and each leaf pointed at its
-/// first group (its count is still the number of triangles). The copy has no references.
-fn pack_leaves<G>(tree: &KdTree, width: usize, mut pack: impl FnMut(Range<usize>) -> G) -> (KdTree, Vec<G>) {
+/// The packed copy of `tree` and its groups, in the memory of `spare`: each leaf's
+/// references, in leaf order, cut into runs of at most `width` (`pack` makes a group of one
+/// run), and each leaf pointed at its first group (its count is still the number of
+/// triangles). The copy has no references.
+fn pack_leaves<G: bytemuck::Pod>(
+    tree: &KdTree,
+    width: usize,
+    spare: Vec<f32>,
+    mut pack: impl FnMut(Range<usize>) -> G,
+) -> (KdTree, GroupBuffer<G>) {
     // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted in
     // about twice.
     let count = tree.nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
-    let mut groups = Vec::with_capacity(count);
+    let mut groups = GroupBuffer::new(spare, count);
     let nodes = tree
         .nodes
         .iter()
@@ -208,7 +226,8 @@ mod tests {
         }
         assert_eq!(group.mask[3], 0);
         assert_eq!([group.p[1][0][3], group.p[2][1][3], group.ng[0][3], group.ng[2][3]], [0.0; 4]);
-        assert_eq!(std::mem::align_of::<Group<16>>(), 64);
         assert_eq!(std::mem::size_of::<Group<16>>(), 60 * 16);
+        assert_eq!(std::mem::size_of::<Group<8>>(), 60 * 8);
+        assert_eq!(std::mem::size_of::<Group<4>>(), 60 * 4);
     }
 }

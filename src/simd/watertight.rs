@@ -34,6 +34,11 @@ use std::ops::Range;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WatertightGroup<const W: usize>(pub Group<W>);
 
+// SAFETY: a transparent wrapper of `Group<W>`, which is `Zeroable`.
+unsafe impl<const W: usize> bytemuck::Zeroable for WatertightGroup<W> {}
+// SAFETY: a transparent wrapper of `Group<W>`, which is `Pod`.
+unsafe impl<const W: usize> bytemuck::Pod for WatertightGroup<W> {}
+
 impl<const W: usize> LaneGroup for WatertightGroup<W> {
     const WIDTH: usize = W;
 

@@ -73,6 +73,15 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
 /// [`build`] over any [`Triangles`], such as a scene's meshes read through their indices
 /// instead of a copy of their vertices.
 pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<KdTree, Error> {
+    build_keeping_scratch(triangles, config).map(|(tree, _)| tree)
+}
+
+/// [`build_from`], also returning the build's largest scratch array, emptied: the reference
+/// boxes' stack (`1.25 n` boxes of room, 26 MB for the dragon; empty for
+/// [`SplitMethod::SortedEvents`], which keeps no such stack). Its pages are written already,
+/// so memory the caller writes next is faster there than freshly allocated (a page fault a 4
+/// KiB page saved; a commit packs its leaves into it).
+pub fn build_keeping_scratch<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<(KdTree, Vec<Aabb>), Error> {
     config.validate()?;
     let n = triangles.count();
     // Room for the references that crossing triangles add on the reference stack (it stayed
@@ -91,16 +100,20 @@ pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<K
     let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
     let mut prims = Vec::with_capacity(capacity);
     prims.extend(0..n as u32);
-    if config.method == SplitMethod::SortedEvents {
+    let spare = if config.method == SplitMethod::SortedEvents {
         events::build(&context, &mut out, bounds, prims, boxes)?;
+        Vec::new()
     } else {
         let refs = RefStack::new(prims, boxes);
         let mut driver = TopDown { context: &context, out: &mut out, refs, scratch: Scratch::default() };
         driver.node(0, bounds, 0, 0)?;
-    }
+        let mut spare = driver.refs.boxes;
+        spare.clear();
+        spare
+    };
     let mut tree = KdTree { nodes: out.nodes, refs: out.refs, bounds, depth: 0 };
     tree.depth = depth_of(&tree);
-    Ok(tree)
+    Ok((tree, spare))
 }
 
 /// What every driver needs to know about the build.

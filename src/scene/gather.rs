@@ -3,9 +3,10 @@
 //! A commit builds over the valid triangles of its enabled geometries (indices in range, every
 //! coordinate finite), in geometry order. Copying them out, 36 bytes of vertices and 12 of IDs
 //! a triangle, wrote 41 MB for the dragon (about 10,000 page faults at ~2.4 us on this VM);
-//! what is kept instead is each valid triangle's primitive ID (4 bytes) and where each
-//! geometry's triangles start, and the builder and the packing read the vertices through the
-//! mesh's indices.
+//! what is kept instead is where each geometry's triangles start and, when some triangle was
+//! left out, each valid triangle's primitive ID (4 bytes; without one left out, triangle `i` of
+//! a geometry is its primitive `i`, and the 3.5 MB of IDs of the dragon, 850 page faults, are
+//! not written), and the builder and the packing read the vertices through the mesh's indices.
 
 use super::SceneGeometry;
 use super::leaf::LeafTriangle;
@@ -32,7 +33,12 @@ struct Part<'a> {
 #[derive(Clone, Debug, Default)]
 pub struct CommitTriangles<'a> {
     parts: Vec<Part<'a>>,
-    /// The primitive ID (index in its mesh) of each triangle.
+    /// Number of triangles.
+    len: usize,
+    /// True once `prims` lists the primitive IDs: from the first triangle left out on (or the
+    /// first outlier taken out). Until then triangle `i` is primitive `i - first` of its part.
+    listed: bool,
+    /// The primitive ID (index in its mesh) of each triangle, when `listed`.
     prims: Vec<u32>,
     /// The triangles beyond the default test's range (a coordinate beyond
     /// [`range::MAX_COORDINATE`]), by number.
@@ -61,32 +67,56 @@ impl<'a> CommitTriangles<'a> {
     /// The valid triangles of the `(geomID, geometry)` pairs.
     pub fn gather(geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>) -> Self {
         let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
-        // Sized once: grown by doubling, the IDs would be copied about twice over.
-        let mut prims = Vec::with_capacity(geometries.iter().map(|(_, g)| g.mesh.indices.len()).sum());
-        let (mut parts, mut outliers) = (Vec::with_capacity(geometries.len()), Vec::new());
+        let mut gathered = CommitTriangles { parts: Vec::with_capacity(geometries.len()), ..Self::default() };
         for (geom_id, geometry) in geometries {
             let (positions, indices) = (geometry.mesh.positions.as_slice(), geometry.mesh.indices.as_slice());
-            parts.push(Part { first: prims.len(), geom_id, mask: geometry.mask, positions, indices });
+            gathered.parts.push(Part { first: gathered.len, geom_id, mask: geometry.mask, positions, indices });
             for (prim, &triangle) in indices.iter().enumerate() {
-                if let Some(outlier) = valid_triangle(positions, triangle) {
-                    if outlier {
-                        outliers.push(prims.len());
+                match valid_triangle(positions, triangle) {
+                    Some(outlier) => {
+                        if outlier {
+                            gathered.outliers.push(gathered.len);
+                        }
+                        if gathered.listed {
+                            gathered.prims.push(prim as u32);
+                        }
+                        gathered.len += 1;
                     }
-                    prims.push(prim as u32);
+                    None if !gathered.listed => gathered.list(),
+                    None => {}
                 }
             }
         }
-        CommitTriangles { parts, prims, outliers }
+        gathered
+    }
+
+    /// Lists the primitive IDs of the triangles so far (each part's run from 0) and from now
+    /// on. Sized once, for every triangle of the scene: grown by doubling, the IDs would be
+    /// copied about twice over.
+    fn list(&mut self) {
+        let all: usize = self.parts.iter().map(|p| p.indices.len()).sum();
+        self.prims.reserve_exact(all);
+        let ends = self.parts.iter().skip(1).map(|p| p.first).chain([self.len]);
+        for (part, end) in self.parts.iter().zip(ends) {
+            self.prims.extend(0..(end - part.first) as u32);
+        }
+        self.listed = true;
+    }
+
+    /// The primitive ID of triangle `i`, in `part` (its geometry).
+    #[inline(always)]
+    fn prim(&self, part: &Part<'a>, i: usize) -> u32 {
+        if self.listed { self.prims[i] } else { (i - part.first) as u32 }
     }
 
     /// Number of triangles.
     pub fn len(&self) -> usize {
-        self.prims.len()
+        self.len
     }
 
     /// True when there are none.
     pub fn is_empty(&self) -> bool {
-        self.prims.is_empty()
+        self.len == 0
     }
 
     /// Number of triangles beyond the default test's range.
@@ -102,9 +132,12 @@ impl<'a> CommitTriangles<'a> {
         if taken.is_empty() {
             return taken;
         }
+        if !self.listed {
+            self.list();
+        }
         let (mut next, mut kept) = (0, 0);
         let mut part = 0;
-        for i in 0..self.prims.len() {
+        for i in 0..self.len {
             // Each geometry's first triangle moves down by the outliers before it.
             while part < self.parts.len() && self.parts[part].first == i {
                 self.parts[part].first = kept;
@@ -121,6 +154,7 @@ impl<'a> CommitTriangles<'a> {
             p.first = kept;
         }
         self.prims.truncate(kept);
+        self.len = kept;
         taken
     }
 
@@ -138,22 +172,24 @@ impl<'a> CommitTriangles<'a> {
     pub fn vertices(&self, i: usize) -> [Vec3; 3] {
         let part = self.part(i);
         // In range: `gather` kept only triangles whose indices are.
-        part.indices[self.prims[i] as usize].map(|v| Vec3::from(part.positions[v as usize]))
+        part.indices[self.prim(part, i) as usize].map(|v| Vec3::from(part.positions[v as usize]))
     }
 
     /// The `(geomID, primID, mask)` of triangle `i`.
     #[inline(always)]
     pub fn ids(&self, i: usize) -> (u32, u32, u32) {
         let part = self.part(i);
-        (part.geom_id, self.prims[i], part.mask)
+        (part.geom_id, self.prim(part, i), part.mask)
     }
 
     /// Triangle `i` as a leaf triangle.
     #[inline(always)]
     pub fn triangle(&self, i: usize) -> LeafTriangle {
-        let [p0, p1, p2] = self.vertices(i);
-        let (geom_id, prim_id, mask) = self.ids(i);
-        LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id, prim_id, mask }
+        // The part and the primitive found once for both the vertices and the IDs.
+        let part = self.part(i);
+        let prim_id = self.prim(part, i);
+        let [p0, p1, p2] = part.indices[prim_id as usize].map(|v| Vec3::from(part.positions[v as usize]));
+        LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id: part.geom_id, prim_id, mask: part.mask }
     }
 }
 
@@ -189,6 +225,26 @@ mod tests {
         assert_eq!((t.ids(0), t.ids(1), t.ids(2)), ((3, 0, u32::MAX), (3, 3, u32::MAX), (7, 0, u32::MAX)));
         assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
         assert_eq!(t.vertices(2)[1], Vec3::new(6.0, 5.0, 5.0));
+    }
+
+    #[test]
+    fn without_a_triangle_left_out_the_ids_are_not_listed_and_come_out_the_same() {
+        let a = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [2, 1, 0]]);
+        let b = geometry(vec![[5.0; 3], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]], vec![[0, 1, 2], [1, 2, 0], [2, 0, 1]]);
+        let empty = geometry(vec![], vec![]);
+        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &b)].into_iter());
+        assert!(!t.listed && t.prims.is_empty());
+        assert_eq!(t.len(), 5);
+        let ids: Vec<(u32, u32, u32)> = (0..5).map(|i| t.ids(i)).collect();
+        assert_eq!(ids.iter().map(|&(g, p, _)| (g, p)).collect::<Vec<_>>(), [(3, 0), (3, 1), (7, 0), (7, 1), (7, 2)]);
+        assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
+        assert_eq!(t.vertices(3)[0], Vec3::new(6.0, 5.0, 5.0));
+        // A triangle left out in the last geometry lists the IDs of all before it.
+        let c = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 1, 9], [1, 2, 0]]);
+        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &c)].into_iter());
+        assert!(t.listed);
+        assert_eq!((0..4).map(|i| t.ids(i).1).collect::<Vec<_>>(), [0, 1, 0, 2]);
+        assert_eq!(t.ids(3).0, 7);
     }
 
     #[test]

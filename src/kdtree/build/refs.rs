@@ -20,7 +20,7 @@
 //! own, seeded with a copy of its subtree's range.
 
 use super::Context;
-use super::split::{Side, Split};
+use super::split::{PlanarSide, Split};
 use crate::geometry::Aabb;
 
 /// The reference stack and the scratch of one build.
@@ -107,10 +107,25 @@ impl RefStack {
 
     /// [`RefStack::partition`] for a split on `AXIS`.
     fn partition_on<const AXIS: usize>(&mut self, start: usize, split: &Split) -> (usize, usize) {
+        match split.planar {
+            PlanarSide::Left => self.partition_planar::<AXIS, true>(start, split),
+            PlanarSide::Right => self.partition_planar::<AXIS, false>(start, split),
+        }
+    }
+
+    /// [`RefStack::partition`] for a split on `AXIS` that sends the boxes lying in its plane
+    /// left (`PLANAR_LEFT`) or right: [`Split::side_on`]'s tests with the planar side known,
+    /// so that most boxes cost one or two comparisons ([`sides_for`]).
+    fn partition_planar<const AXIS: usize, const PLANAR_LEFT: bool>(
+        &mut self,
+        start: usize,
+        split: &Split,
+    ) -> (usize, usize) {
         let end = self.len();
-        let not_left = self.partition_by(start, end, |b| split.side_on::<AXIS>(b) != Side::Left);
-        let right = self.partition_by(start, not_left, |b| split.side_on::<AXIS>(b) == Side::Right);
-        (right, not_left)
+        let (not_left, right) = sides_for::<AXIS, PLANAR_LEFT>(split.position);
+        let not_left_end = self.partition_by(start, end, not_left);
+        let right_end = self.partition_by(start, not_left_end, right);
+        (right_end, not_left_end)
     }
 
     /// Hoare's partition of `start..end`: those for which `first` holds come first, the others
@@ -135,6 +150,57 @@ impl RefStack {
             boxes.swap(lo, hi);
             prims.swap(lo, hi);
             lo += 1;
+        }
+    }
+}
+
+/// `side_on::<AXIS>(b) != Side::Left` and `side_on::<AXIS>(b) == Side::Right` of
+/// [`Split::side_on`] for a split at `p` whose planar boxes go left (`PLANAR_LEFT`) or right,
+/// simplified by that knowledge, exactly for the boxes a build holds (no NaN: the triangles are
+/// finite). Planar left: a box lying in the plane has `hi <= p` anyway, so it is left exactly
+/// when `hi <= p`, and right exactly when `hi > p` (then it does not lie in the plane) and
+/// `lo >= p`. Planar right: as `side_on`, with the lying box's test last. Against the full
+/// `side_on`, 32 M fewer instructions for the dragon's LOW tree (callgrind, `RefStack::divide`
+/// 500.9 M -> 468.4 M).
+#[inline(always)]
+fn sides_for<const AXIS: usize, const PLANAR_LEFT: bool>(p: f32) -> (impl Fn(&Aabb) -> bool, impl Fn(&Aabb) -> bool) {
+    let lying = move |b: &Aabb| b.min[AXIS] == p && b.max[AXIS] == p;
+    let not_left = move |b: &Aabb| b.max[AXIS] > p || (!PLANAR_LEFT && lying(b));
+    let right = move |b: &Aabb| (b.max[AXIS] > p && b.min[AXIS] >= p) || (!PLANAR_LEFT && lying(b));
+    (not_left, right)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kdtree::build::Side;
+    use glam::Vec3;
+
+    #[test]
+    fn the_simplified_sides_are_side_on_for_every_kind_of_box() {
+        let p = 0.5;
+        // Below, at and above the plane, for either end (a build's boxes hold no NaN).
+        let values = [f32::NEG_INFINITY, -1.0, 0.0, p, 0.75, 2.0, f32::INFINITY];
+        for planar in [PlanarSide::Left, PlanarSide::Right] {
+            let split = Split { axis: 1, position: p, planar, cost: 0.0, n_left: 0, n_right: 0 };
+            for lo in values {
+                for hi in values {
+                    let b = Aabb::new(Vec3::new(9.0, lo, -9.0), Vec3::new(9.5, hi, 9.0));
+                    let side = split.side_on::<1>(&b);
+                    let (not_left, right) = match planar {
+                        PlanarSide::Left => {
+                            let (a, b2) = sides_for::<1, true>(p);
+                            (a(&b), b2(&b))
+                        }
+                        PlanarSide::Right => {
+                            let (a, b2) = sides_for::<1, false>(p);
+                            (a(&b), b2(&b))
+                        }
+                    };
+                    assert_eq!(not_left, side != Side::Left, "{planar:?} [{lo}, {hi}]");
+                    assert_eq!(right, side == Side::Right, "{planar:?} [{lo}, {hi}]");
+                }
+            }
         }
     }
 }

@@ -142,8 +142,13 @@ fn bin_axis_of<const AXIS: usize>(
     // Every box (no cell this small is sampled). The first pass keeps each box's two bins for
     // the second, which then only reads them: 81 instructions a box for both passes instead of
     // 89 (dragon LOW, callgrind: the tree 2.50 G instructions before, 2.40 G after).
-    box_bins.clear();
-    box_bins.resize(boxes.len(), 0);
+    // Grown, never cleared: the first pass writes every entry the second reads (cleared and
+    // zeroed each time, they cost a `memset` a cell, 19.6 M instructions of the dragon's LOW
+    // commit).
+    if box_bins.len() < boxes.len() {
+        box_bins.resize(boxes.len(), 0);
+    }
+    let box_bins = &mut box_bins[..boxes.len()];
     for (b, both) in boxes.iter().zip(box_bins.iter_mut()) {
         let (lo, hi) = (b.min[AXIS], b.max[AXIS]);
         let start = bin_of(lo);

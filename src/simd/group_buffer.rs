@@ -77,9 +77,18 @@ impl<G: Pod> GroupBuffer<G> {
     /// Appends `group`; panics when the buffer is full.
     #[inline(always)]
     pub fn push(&mut self, group: G) {
+        self.push_copy(&group);
+    }
+
+    /// Appends a copy of `init` and returns it, to be filled where it is stored; panics when
+    /// the buffer is full.
+    #[inline(always)]
+    pub fn push_copy(&mut self, init: &G) -> &mut G {
         assert!(self.len < self.room, "a group buffer holds the groups it was made for");
-        self.floats.extend_from_slice(bytemuck::cast_slice(std::slice::from_ref(&group)));
+        self.floats.extend_from_slice(bytemuck::cast_slice(std::slice::from_ref(init)));
         self.len += 1;
+        let at = self.floats.len() - Self::FLOATS;
+        &mut bytemuck::cast_slice_mut(&mut self.floats[at..])[0]
     }
 
     /// The groups (a cast checked once per call: take it once per query, not per leaf).

@@ -63,10 +63,11 @@ impl<const W: usize> Group<W> {
         Group::from_lanes(triangles.iter().copied())
     }
 
-    /// Packs the references `refs` (at most `W`) of `source`; the lanes after them are padding.
+    /// Writes the references `refs` (at most `W`) of `source` into the first lanes; the lanes
+    /// after them are left as they are (padding, in a group that was [`Group::EMPTY`]).
     #[inline(always)]
-    pub fn pack_refs(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
-        Group::from_lanes(refs.map(|i| source.triangle(i)))
+    pub fn write_refs(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+        self.write_lanes(refs.map(|i| source.triangle(i)));
     }
 
     /// The vertices of `lane`, exactly as given.
@@ -78,8 +79,17 @@ impl<const W: usize> Group<W> {
     /// Packs the up to `W` triangles of `triangles`; the lanes after them are padding.
     #[inline(always)]
     pub fn from_lanes(triangles: impl ExactSizeIterator<Item = LeafTriangle>) -> Group<W> {
-        assert!(triangles.len() <= W, "a group holds at most {W} triangles");
         let mut group = Group::EMPTY;
+        group.write_lanes(triangles);
+        group
+    }
+
+    /// Writes the up to `W` triangles of `triangles` into the first lanes; the lanes after them
+    /// are left as they are.
+    #[inline(always)]
+    pub fn write_lanes(&mut self, triangles: impl ExactSizeIterator<Item = LeafTriangle>) {
+        assert!(triangles.len() <= W, "a group holds at most {W} triangles");
+        let group = self;
         for (lane, tri) in triangles.enumerate() {
             let t = &tri.triangle;
             let ng = t.normal();
@@ -93,7 +103,6 @@ impl<const W: usize> Group<W> {
             group.geom_id[lane] = tri.geom_id;
             group.prim_id[lane] = tri.prim_id;
         }
-        group
     }
 }
 
@@ -103,9 +112,13 @@ pub trait LaneGroup: bytemuck::Pod {
     /// Lanes in a group.
     const WIDTH: usize;
 
-    /// The group of references `refs` (at most [`LaneGroup::WIDTH`]) of `source`; the lanes
-    /// after them are padding.
-    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Self;
+    /// A group of padding lanes only.
+    const EMPTY: Self;
+
+    /// Makes this group, [`LaneGroup::EMPTY`] so far, the group of references `refs` (at most
+    /// [`LaneGroup::WIDTH`]) of `source`; the lanes after them stay padding. Filled where it
+    /// is stored (a group made on the stack and then copied in cost a 480-byte copy a group).
+    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>);
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
     fn hit(&self, h: LaneHit) -> Hit;
@@ -121,10 +134,11 @@ pub fn lane_hit<const W: usize>(h: LaneHit, ng: &[[f32; W]; 3], geom_id: &[u32; 
 
 impl<const W: usize> LaneGroup for Group<W> {
     const WIDTH: usize = W;
+    const EMPTY: Group<W> = Group::EMPTY;
 
     #[inline]
-    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> Group<W> {
-        Group::pack_refs(source, refs)
+    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+        self.write_refs(source, refs);
     }
 
     #[inline(always)]
@@ -150,7 +164,7 @@ impl<G: LaneGroup> Packed<G> {
     /// Packs the leaves of `tree`, whose references index `source` (in the tree's order), into
     /// the memory of `spare` (see [`GroupBuffer::new`]; the tree build's spare memory).
     pub fn new(tree: &KdTree, source: LeafSource<'_>, spare: Vec<f32>) -> Packed<G> {
-        let (tree, groups) = pack_leaves(tree, G::WIDTH, spare, |refs| G::pack(source, refs));
+        let (tree, groups) = pack_leaves(tree, spare, |group: &mut G, refs| group.fill(source, refs));
         Packed { tree, groups }
     }
 
@@ -168,15 +182,15 @@ impl<G: LaneGroup> Packed<G> {
 }
 
 /// The packed copy of `tree` and its groups, in the memory of `spare`: each leaf's
-/// references, in leaf order, cut into runs of at most `width` (`pack` makes a group of one
-/// run), and each leaf pointed at its first group (its count is still the number of
-/// triangles). The copy has no references.
-fn pack_leaves<G: bytemuck::Pod>(
+/// references, in leaf order, cut into runs of at most [`LaneGroup::WIDTH`] (`fill` makes an
+/// empty group the group of one run), and each leaf pointed at its first group (its count is
+/// still the number of triangles). The copy has no references.
+fn pack_leaves<G: LaneGroup>(
     tree: &KdTree,
-    width: usize,
     spare: Vec<f32>,
-    mut pack: impl FnMut(Range<usize>) -> G,
+    mut fill: impl FnMut(&mut G, Range<usize>),
 ) -> (KdTree, GroupBuffer<G>) {
+    let width = G::WIDTH;
     // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted in
     // about twice.
     let count = tree.nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
@@ -191,7 +205,7 @@ fn pack_leaves<G: bytemuck::Pod>(
             let (first, count) = (node.first_ref(), node.count());
             let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
             for start in (first..first + count).step_by(width) {
-                groups.push(pack(start..(start + width).min(first + count)));
+                fill(groups.push_copy(&G::EMPTY), start..(start + width).min(first + count));
             }
             Node::leaf(first_group, count as u32)
         })

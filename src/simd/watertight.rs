@@ -42,9 +42,11 @@ unsafe impl<const W: usize> bytemuck::Pod for WatertightGroup<W> {}
 impl<const W: usize> LaneGroup for WatertightGroup<W> {
     const WIDTH: usize = W;
 
+    const EMPTY: WatertightGroup<W> = WatertightGroup(Group::EMPTY);
+
     #[inline]
-    fn pack(source: LeafSource<'_>, refs: Range<usize>) -> WatertightGroup<W> {
-        WatertightGroup(Group::pack_refs(source, refs))
+    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+        self.0.write_refs(source, refs);
     }
 
     #[inline(always)]

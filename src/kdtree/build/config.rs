@@ -90,8 +90,8 @@ pub enum SplitMethod {
     Binned,
     /// [`SplitMethod::Binned`]'s bins on the cell's longest axis only (the two others only
     /// when no split across it beats a leaf), without the exact counts at the candidates in
-    /// cells of more than 4,096 boxes, and over a strided sample of the boxes in cells of many: the fastest search after the
-    /// median, for a slightly costlier tree.
+    /// cells of more than 4,096 boxes, and over a strided sample of the boxes in cells of
+    /// many: the fastest search after the median, for a slightly costlier tree.
     FastBinned,
     /// Every candidate, by sorting the cell's events on all three axes at each node
     /// (`O(N log^2 N)`).

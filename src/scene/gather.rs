@@ -29,6 +29,15 @@ struct Part<'a> {
     indices: &'a [[u32; 3]],
 }
 
+impl Part<'_> {
+    /// The vertices of primitive `prim` (in range: `gather` kept only triangles whose indices
+    /// are).
+    #[inline(always)]
+    fn vertices(&self, prim: u32) -> [Vec3; 3] {
+        self.indices[prim as usize].map(|v| Vec3::from(self.positions[v as usize]))
+    }
+}
+
 /// The valid triangles of one commit, numbered `0..len()` geometry after geometry.
 #[derive(Clone, Debug, Default)]
 pub struct CommitTriangles<'a> {
@@ -171,15 +180,7 @@ impl<'a> CommitTriangles<'a> {
     #[inline(always)]
     pub fn vertices(&self, i: usize) -> [Vec3; 3] {
         let part = self.part(i);
-        // In range: `gather` kept only triangles whose indices are.
-        part.indices[self.prim(part, i) as usize].map(|v| Vec3::from(part.positions[v as usize]))
-    }
-
-    /// The `(geomID, primID, mask)` of triangle `i`.
-    #[inline(always)]
-    pub fn ids(&self, i: usize) -> (u32, u32, u32) {
-        let part = self.part(i);
-        (part.geom_id, self.prim(part, i), part.mask)
+        part.vertices(self.prim(part, i))
     }
 
     /// Triangle `i` as a leaf triangle.
@@ -188,7 +189,7 @@ impl<'a> CommitTriangles<'a> {
         // The part and the primitive found once for both the vertices and the IDs.
         let part = self.part(i);
         let prim_id = self.prim(part, i);
-        let [p0, p1, p2] = part.indices[prim_id as usize].map(|v| Vec3::from(part.positions[v as usize]));
+        let [p0, p1, p2] = part.vertices(prim_id);
         LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id: part.geom_id, prim_id, mask: part.mask }
     }
 }
@@ -213,6 +214,12 @@ mod tests {
         SceneGeometry::new(TriangleMesh::new(positions, indices))
     }
 
+    /// The `(geomID, primID, mask)` of triangle `i` of `t`, as its leaf triangle reports them.
+    fn ids(t: &CommitTriangles<'_>, i: usize) -> (u32, u32, u32) {
+        let leaf = t.triangle(i);
+        (leaf.geom_id, leaf.prim_id, leaf.mask)
+    }
+
     #[test]
     fn keeps_valid_triangles_in_order_across_geometries() {
         let a = geometry(
@@ -222,7 +229,7 @@ mod tests {
         let b = geometry(vec![[5.0; 3], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]], vec![[0, 1, 2]]);
         let t = CommitTriangles::gather([(3, &a), (7, &b)].into_iter());
         assert_eq!(t.len(), 3);
-        assert_eq!((t.ids(0), t.ids(1), t.ids(2)), ((3, 0, u32::MAX), (3, 3, u32::MAX), (7, 0, u32::MAX)));
+        assert_eq!((ids(&t, 0), ids(&t, 1), ids(&t, 2)), ((3, 0, u32::MAX), (3, 3, u32::MAX), (7, 0, u32::MAX)));
         assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
         assert_eq!(t.vertices(2)[1], Vec3::new(6.0, 5.0, 5.0));
     }
@@ -235,16 +242,16 @@ mod tests {
         let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &b)].into_iter());
         assert!(!t.listed && t.prims.is_empty());
         assert_eq!(t.len(), 5);
-        let ids: Vec<(u32, u32, u32)> = (0..5).map(|i| t.ids(i)).collect();
-        assert_eq!(ids.iter().map(|&(g, p, _)| (g, p)).collect::<Vec<_>>(), [(3, 0), (3, 1), (7, 0), (7, 1), (7, 2)]);
+        let all: Vec<(u32, u32, u32)> = (0..5).map(|i| ids(&t, i)).collect();
+        assert_eq!(all.iter().map(|&(g, p, _)| (g, p)).collect::<Vec<_>>(), [(3, 0), (3, 1), (7, 0), (7, 1), (7, 2)]);
         assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
         assert_eq!(t.vertices(3)[0], Vec3::new(6.0, 5.0, 5.0));
         // A triangle left out in the last geometry lists the IDs of all before it.
         let c = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 1, 9], [1, 2, 0]]);
         let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &c)].into_iter());
         assert!(t.listed);
-        assert_eq!((0..4).map(|i| t.ids(i).1).collect::<Vec<_>>(), [0, 1, 0, 2]);
-        assert_eq!(t.ids(3).0, 7);
+        assert_eq!((0..4).map(|i| ids(&t, i).1).collect::<Vec<_>>(), [0, 1, 0, 2]);
+        assert_eq!(ids(&t, 3).0, 7);
     }
 
     #[test]
@@ -274,7 +281,7 @@ mod tests {
         let taken = t.take_outliers();
         assert_eq!(taken.iter().map(|o| (o.geom_id, o.prim_id)).collect::<Vec<_>>(), [(0, 1), (0, 3), (1, 0)]);
         assert_eq!((t.len(), t.outlier_count()), (3, 0));
-        assert_eq!([t.ids(0), t.ids(1), t.ids(2)].map(|(g, p, _)| (g, p)), [(0, 0), (0, 2), (1, 1)]);
+        assert_eq!([ids(&t, 0), ids(&t, 1), ids(&t, 2)].map(|(g, p, _)| (g, p)), [(0, 0), (0, 2), (1, 1)]);
         assert_eq!(t.vertices(2)[0], Vec3::new(4.0, 0.0, 0.0));
     }
 }

@@ -74,12 +74,6 @@ impl<G> GroupBuffer<G> {
 }
 
 impl<G: Pod> GroupBuffer<G> {
-    /// Appends `group`; panics when the buffer is full.
-    #[inline(always)]
-    pub fn push(&mut self, group: G) {
-        self.push_copy(&group);
-    }
-
     /// Appends a copy of `init` and returns it, to be filled where it is stored; panics when
     /// the buffer is full.
     #[inline(always)]
@@ -129,7 +123,7 @@ mod tests {
             let spare = vec![7.5f32; 1 + 100 * size];
             let mut buffer = GroupBuffer::<Line>::new(spare, 40);
             for i in 0..40 {
-                buffer.push([[i; 4]; 15]);
+                buffer.push_copy(&[[i; 4]; 15]);
             }
             let copy = buffer.clone();
             for b in [&buffer, &copy] {
@@ -145,7 +139,7 @@ mod tests {
     #[should_panic(expected = "holds the groups it was made for")]
     fn a_full_buffer_refuses_more() {
         let mut buffer = GroupBuffer::<Line>::new(Vec::new(), 1);
-        buffer.push([[0; 4]; 15]);
-        buffer.push([[1; 4]; 15]);
+        buffer.push_copy(&[[0; 4]; 15]);
+        buffer.push_copy(&[[1; 4]; 15]);
     }
 }

@@ -60,7 +60,9 @@ impl<const W: usize> Group<W> {
 
     /// Packs up to `W` triangles; the lanes after them are padding.
     pub fn pack(triangles: &[LeafTriangle]) -> Group<W> {
-        Group::from_lanes(triangles.iter().copied())
+        let mut group = Group::EMPTY;
+        group.write_lanes(triangles.iter().copied());
+        group
     }
 
     /// Writes the references `refs` (at most `W`) of `source` into the first lanes; the lanes
@@ -74,14 +76,6 @@ impl<const W: usize> Group<W> {
     #[inline(always)]
     pub fn vertices(&self, lane: usize) -> [Vec3; 3] {
         self.p.map(|v| Vec3::new(v[0][lane], v[1][lane], v[2][lane]))
-    }
-
-    /// Packs the up to `W` triangles of `triangles`; the lanes after them are padding.
-    #[inline(always)]
-    pub fn from_lanes(triangles: impl ExactSizeIterator<Item = LeafTriangle>) -> Group<W> {
-        let mut group = Group::EMPTY;
-        group.write_lanes(triangles);
-        group
     }
 
     /// Writes the up to `W` triangles of `triangles` into the first lanes; the lanes after them

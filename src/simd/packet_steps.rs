@@ -26,6 +26,12 @@ fn vector<const W: usize, const P: usize>(a: &[f32; P], c: usize) -> [f32; W] {
     lanes
 }
 
+/// `bits` without those past a packet's `P` lanes (the zero lanes of its last vector).
+#[inline(always)]
+fn packet_bits<const P: usize>(bits: u32) -> u32 {
+    if P < 32 { bits & ((1 << P) - 1) } else { bits }
+}
+
 impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
     /// Vectors a packet of `P` lanes takes.
     const fn vectors<const P: usize>() -> usize {
@@ -40,7 +46,7 @@ impl<L: Lanes<W>, const W: usize> LaneSteps<L, W> {
             let m = compare(l, l.load(&vector(a, c)), l.load(&vector(b, c)));
             bits | (l.bits(m) << (c * W))
         });
-        if P < 32 { bits & ((1 << P) - 1) } else { bits }
+        packet_bits::<P>(bits)
     }
 
     /// Vector `c` of the rays' intervals in `bounds`, not yet widened: `Aabb::slabs` axis by
@@ -136,7 +142,7 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
         for c in 0..Self::vectors::<P>() {
             bits |= self.valid_vector(rays, c) << (c * W);
         }
-        if P < 32 { bits & ((1 << P) - 1) } else { bits }
+        packet_bits::<P>(bits)
     }
 
     #[inline(always)]

@@ -191,11 +191,11 @@ fn build_once(spec: &str) {
     let config = BuildConfig::preset(quality);
     if commit {
         let uncommitted = input.scene(&config);
-        let (on_cpu, faults) = (on_cpu_ms(), minor_faults());
+        let (on_cpu, faults) = (setup::on_cpu_ms(), minor_faults());
         let start = Instant::now();
         let scene = uncommitted.commit().expect("kdrt builds the scene");
         let time = start.elapsed();
-        let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
+        let cpu = setup::on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
         let commit_faults = minor_faults().zip(faults).map_or(0, |(end, start)| end - start);
         let stats = scene.stats();
         let dropped = Instant::now();
@@ -208,11 +208,11 @@ fn build_once(spec: &str) {
         );
         return;
     }
-    let on_cpu = on_cpu_ms();
+    let on_cpu = setup::on_cpu_ms();
     let start = Instant::now();
     let tree = input.tree(&config);
     let time = start.elapsed();
-    let cpu = on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
+    let cpu = setup::on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
     println!(
         "{name} {label}: {:.1} ms ({:.2} Mtris/s), on CPU {cpu:.1} ms, {} nodes, {} references, depth {}, SAH cost {:.2}",
         time.as_secs_f64() * 1e3,
@@ -222,14 +222,6 @@ fn build_once(spec: &str) {
         tree.depth,
         tree.sah_cost(&config)
     );
-}
-
-/// Milliseconds this thread has run on a CPU (Linux's `/proc/thread-self/schedstat`; `None`
-/// elsewhere): on a machine shared with other work, a steadier clock than the wall's.
-fn on_cpu_ms() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns / 1e6)
 }
 
 /// Minor page faults of this process so far (Linux's `/proc/self/stat`, field 10; `None`

@@ -514,29 +514,13 @@ struct Row {
     agreement: f64,
 }
 
-/// The machine: CPU model from `/proc/cpuinfo` and the number of logical CPUs.
-fn machine() -> String {
-    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpuinfo
-        .lines()
-        .find_map(|line| line.strip_prefix("model name").and_then(|rest| rest.split_once(':')))
-        .map_or("unknown CPU", |(_, model)| model.trim());
-    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{model}, {cpus} logical CPUs")
-}
-
-/// The current date and time in UTC, from `date`.
-fn now() -> String {
-    let output = std::process::Command::new("date").args(["-u", "+%Y-%m-%d %H:%M UTC"]).output();
-    output.map_or("unknown date".into(), |o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-}
-
 /// The summary as Markdown: the machine, one row per scene and ray kind, and the builds.
 fn summary(benches: &[SceneBench]) -> String {
     let mut md = String::new();
     let embree_version = benches.first().map_or("3".into(), |b| b.embree.version());
     let _ = writeln!(md, "## kdrt vs Embree {embree_version}: single-thread tracing\n");
-    let _ = writeln!(md, "Machine: {}. Date: {}. Command: `cargo bench --bench trace`.", machine(), now());
+    let _ =
+        writeln!(md, "Machine: {}. Date: {}. Command: `cargo bench --bench trace`.", setup::machine(), setup::now());
     let isa = bench_isa();
     let _ = writeln!(
         md,
@@ -594,14 +578,6 @@ fn bench_isa() -> Isa {
     std::env::var(ISA_VARIABLE).map_or_else(|_| Isa::best(), |name| name.parse().unwrap_or_else(|e| panic!("{e}")))
 }
 
-/// True when criterion measures (`cargo bench`), false in its test or list modes
-/// (`cargo test --benches`, `-- --list`), where the summary is skipped.
-fn measuring() -> bool {
-    let args: Vec<String> = std::env::args().collect();
-    let has = |flag: &str| args.iter().any(|a| a == flag);
-    has("--bench") && !has("--test") && !has("--list")
-}
-
 fn main() {
     let start = Instant::now();
     let benches: Vec<SceneBench> =
@@ -611,15 +587,10 @@ fn main() {
         bench.bench(&mut criterion);
     }
     criterion.final_summary();
-    if measuring() {
+    if setup::measuring() {
         let table = summary(&benches);
         println!("\n{table}");
-        let path = setup::summary_path(SUMMARY_FILE);
-        let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|_| std::fs::write(&path, &table));
-        match written {
-            Ok(()) => println!("Summary written to {}", path.display()),
-            Err(e) => eprintln!("cannot write {}: {e}", path.display()),
-        }
+        setup::write_summary(SUMMARY_FILE, &table);
     }
     println!("Total time: {:.0} s", start.elapsed().as_secs_f64());
 }

@@ -1,4 +1,5 @@
-//! What the benchmarks share: which scenes to run and where a summary goes.
+//! What the benchmarks share: which scenes to run, where a summary goes, the machine and the
+//! date it names, and the on-CPU clock.
 
 // Each benchmark that declares `mod setup;` uses part of this.
 #![allow(dead_code)]
@@ -28,4 +29,48 @@ pub fn summary_path(file: &str) -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"), PathBuf::from);
     target.join(file)
+}
+
+/// The machine: CPU model from `/proc/cpuinfo` and the number of logical CPUs.
+pub fn machine() -> String {
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = cpuinfo
+        .lines()
+        .find_map(|line| line.strip_prefix("model name").and_then(|rest| rest.split_once(':')))
+        .map_or("unknown CPU", |(_, model)| model.trim());
+    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{model}, {cpus} logical CPUs")
+}
+
+/// The current date and time in UTC, from `date`.
+pub fn now() -> String {
+    let output = std::process::Command::new("date").args(["-u", "+%Y-%m-%d %H:%M UTC"]).output();
+    output.map_or("unknown date".into(), |o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+/// True when criterion measures (`cargo bench`), false in its test or list modes
+/// (`cargo test --benches`, `-- --list`), where the summary is skipped.
+pub fn measuring() -> bool {
+    let args: Vec<String> = std::env::args().collect();
+    let has = |flag: &str| args.iter().any(|a| a == flag);
+    has("--bench") && !has("--test") && !has("--list")
+}
+
+/// Milliseconds this thread has run on a CPU (Linux's `/proc/thread-self/schedstat`; `None`
+/// elsewhere): on a machine shared with other work, a steadier clock than the wall's.
+pub fn on_cpu_ms() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns / 1e6)
+}
+
+/// Writes the Markdown `table` to summary `file` (see [`summary_path`]) and says where, or
+/// why it could not.
+pub fn write_summary(file: &str, table: &str) {
+    let path = summary_path(file);
+    let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|_| std::fs::write(&path, table));
+    match written {
+        Ok(()) => println!("Summary written to {}", path.display()),
+        Err(e) => eprintln!("cannot write {}: {e}", path.display()),
+    }
 }

@@ -1,0 +1,230 @@
+//! Trace speed of the HIGH preset's tree against the LOW preset's, on the same rays in the same
+//! run: the benchmark of the target "HIGH traces primary and diffuse rays at least 10% faster
+//! than LOW on sponza and sibenik".
+//!
+//! For each scene (`sponza`, `sibenik`; `KDRT_BENCH_SCENES=bunny,dragon` picks others) the
+//! benchmark commits the mesh with the LOW and the HIGH preset through the Rust API and makes
+//! the rays `cargo bench --bench trace` traces: the primary rays of the standard view and one
+//! diffuse ray from each primary hit (the hits of the default preset's tree, so both trees get
+//! the very same rays). An untimed check pass panics unless both trees give the same outcome
+//! on at least [`MIN_AGREEMENT`] of the rays, and every timed pass must find as many hits as
+//! the check pass did.
+//!
+//! First come criterion's groups (`<scene>/<kind>`, benchmarks `LOW` and `HIGH`), then the
+//! summary, made for a machine shared with other work: [`ROUNDS`] rounds, each timing one full
+//! pass of each tree on the on-CPU clock (the time the thread ran, not the time it waited for
+//! a CPU), LOW first in even rounds and HIGH first in odd ones. A round gives the ratio of the
+//! two speeds measured side by side; the summary reports the median ratio over the rounds,
+//! the lowest and highest, and each tree's best pass in Mrays/s, as a Markdown table printed
+//! and written to `target/criterion/kdrt-presets-summary.md`. A criterion filter that matches
+//! nothing (`cargo bench --bench presets -- summary-only`) leaves only the summary.
+//!
+//! Run with `cargo bench --bench presets`.
+
+mod setup;
+
+use criterion::{Criterion, SamplingMode, Throughput};
+use kdrt::workload::{self, DIFFUSE_SEED, RayKind, View};
+use kdrt::{BuildConfig, BuildQuality, CommittedScene, Hit, Ray, Scene, TriangleMesh};
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+/// Scenes benchmarked when `KDRT_BENCH_SCENES` is not set: those the target names.
+const DEFAULT_SCENES: [&str; 2] = ["sponza", "sibenik"];
+/// The two trees compared, the baseline first.
+const PRESETS: [(&str, BuildQuality); 2] = [("LOW", BuildQuality::Low), ("HIGH", BuildQuality::High)];
+/// Rounds of the summary; each times one pass of each tree.
+const ROUNDS: usize = 15;
+/// Fewest rays on which both trees must give the same outcome (the trees differ, so a hit
+/// distance may differ in its last bits and a ray grazing an edge may go either way).
+const MIN_AGREEMENT: f64 = 0.999;
+/// Hit distances within this relative difference agree.
+const T_AGREEMENT_RELATIVE: f32 = 1e-4;
+/// Criterion samples per benchmark (its minimum).
+const SAMPLE_SIZE: usize = 10;
+/// Criterion warm-up per benchmark.
+const WARM_UP: Duration = Duration::from_millis(200);
+/// Criterion measurement time per benchmark.
+const MEASUREMENT: Duration = Duration::from_secs(3);
+/// The summary file, under the target directory.
+const SUMMARY_FILE: &str = "criterion/kdrt-presets-summary.md";
+
+/// One scene committed with each preset, with its rays and what the check pass found.
+struct SceneBench {
+    name: String,
+    triangles: usize,
+    /// The trees of [`PRESETS`], in its order.
+    trees: Vec<CommittedScene>,
+    /// Primary and diffuse rays, with the hits every pass must find.
+    runs: Vec<(RayKind, Vec<Ray>, usize)>,
+}
+
+impl SceneBench {
+    /// Loads scene `name`, commits it with each preset, makes its rays and checks that the
+    /// trees agree on them (panics when they do not).
+    fn prepare(name: &str) -> SceneBench {
+        let mesh = workload::load_scene(name).unwrap_or_else(|e| panic!("cannot load scene {name}: {e}"));
+        let trees: Vec<CommittedScene> =
+            PRESETS.iter().map(|&(_, quality)| commit(&mesh, BuildConfig::preset(quality))).collect();
+        let (primary, diffuse) = rays(name, &mesh);
+        let runs = [(RayKind::Primary, primary), (RayKind::Diffuse, diffuse)]
+            .into_iter()
+            .map(|(kind, rays)| {
+                let hits = check(name, kind, &trees, &rays);
+                (kind, rays, hits)
+            })
+            .collect();
+        SceneBench { name: name.to_string(), triangles: mesh.triangle_count(), trees, runs }
+    }
+
+    /// Criterion's groups for this scene: one per ray kind, a benchmark per preset.
+    fn bench(&self, criterion: &mut Criterion) {
+        for (kind, rays, _) in &self.runs {
+            let mut group = criterion.benchmark_group(format!("{}/{}", self.name, kind.name()));
+            group.sample_size(SAMPLE_SIZE).warm_up_time(WARM_UP).measurement_time(MEASUREMENT);
+            group.sampling_mode(SamplingMode::Flat).throughput(Throughput::Elements(rays.len() as u64));
+            for ((preset, _), tree) in PRESETS.iter().zip(&self.trees) {
+                group.bench_function(*preset, |b| b.iter(|| count_hits(tree, rays)));
+            }
+            group.finish();
+        }
+    }
+
+    /// The summary's rows for this scene: [`ROUNDS`] interleaved rounds per ray kind.
+    fn summary_rows(&self, table: &mut String) {
+        for (kind, rays, hits) in &self.runs {
+            let mut best = [f64::INFINITY; 2];
+            let mut ratios = Vec::with_capacity(ROUNDS);
+            for round in 0..ROUNDS {
+                let mut seconds = [0.0; 2];
+                let order = if round % 2 == 0 { [0, 1] } else { [1, 0] };
+                for i in order {
+                    seconds[i] = timed_pass(&self.trees[i], rays, *hits);
+                    best[i] = best[i].min(seconds[i]);
+                }
+                // Speed of HIGH over speed of LOW.
+                ratios.push(seconds[0] / seconds[1]);
+            }
+            ratios.sort_by(f64::total_cmp);
+            let mrays = |s: f64| rays.len() as f64 / s / 1e6;
+            let percent = |r: f64| format!("{:+.1}%", 100.0 * (r - 1.0));
+            writeln!(
+                table,
+                "| {} | {} | {} | {} | {:.2} | {:.2} | {} | {} | {} |",
+                self.name,
+                self.triangles,
+                kind.name(),
+                rays.len(),
+                mrays(best[0]),
+                mrays(best[1]),
+                percent(median(&ratios)),
+                percent(ratios[0]),
+                percent(ratios[ratios.len() - 1])
+            )
+            .expect("writing to a String");
+        }
+    }
+}
+
+/// `mesh` committed with `config` through the Rust API.
+fn commit(mesh: &TriangleMesh, config: BuildConfig) -> CommittedScene {
+    let mut scene = Scene::new();
+    scene.attach(mesh.clone());
+    scene.set_build_config(config).expect("a preset is a valid configuration");
+    scene.commit().expect("kdrt builds the scene")
+}
+
+/// The primary rays of scene `name`'s standard view and a diffuse ray from each of their hits
+/// in the default preset's tree.
+fn rays(name: &str, mesh: &TriangleMesh) -> (Vec<Ray>, Vec<Ray>) {
+    let view = View::for_scene(name, mesh);
+    let primary = workload::primary_rays(&view);
+    let default = commit(mesh, BuildConfig::preset(BuildQuality::Medium));
+    let hits: Vec<Option<Hit>> = primary.iter().map(|ray| default.intersect(ray)).collect();
+    let diffuse = workload::diffuse_rays(&primary, &hits, DIFFUSE_SEED);
+    (primary, diffuse)
+}
+
+/// Traces `rays` once in every tree and panics unless each agrees with the first on at least
+/// [`MIN_AGREEMENT`] of them; returns the first tree's hits.
+fn check(name: &str, kind: RayKind, trees: &[CommittedScene], rays: &[Ray]) -> usize {
+    let outcomes = |tree: &CommittedScene| -> Vec<Option<f32>> { rays.iter().map(|r| distance(tree, r)).collect() };
+    let reference = outcomes(&trees[0]);
+    for (tree, (preset, _)) in trees.iter().zip(PRESETS).skip(1) {
+        let agreeing = reference.iter().zip(outcomes(tree)).filter(|&(&a, b)| agree(a, b)).count();
+        let fraction = agreeing as f64 / rays.len().max(1) as f64;
+        eprintln!("{name} {}, {} rays: {preset} agrees with LOW on {:.4}%", kind.name(), rays.len(), 100.0 * fraction);
+        assert!(fraction >= MIN_AGREEMENT, "{name} {}: {preset} agrees with LOW on too few rays", kind.name());
+    }
+    reference.iter().filter(|o| o.is_some()).count()
+}
+
+/// The hit distance of `ray` in `tree`, `None` for a miss.
+fn distance(tree: &CommittedScene, ray: &Ray) -> Option<f32> {
+    tree.intersect(std::hint::black_box(ray)).map(|hit| hit.t)
+}
+
+/// True when both miss, or both hit at distances within [`T_AGREEMENT_RELATIVE`].
+fn agree(a: Option<f32>, b: Option<f32>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => a == b || (a - b).abs() <= T_AGREEMENT_RELATIVE * a.abs().max(b.abs()),
+        _ => false,
+    }
+}
+
+/// One full pass over `rays`: the number that hit.
+fn count_hits(tree: &CommittedScene, rays: &[Ray]) -> usize {
+    rays.iter().filter(|r| distance(tree, r).is_some()).count()
+}
+
+/// Seconds of one pass over `rays` on the on-CPU clock (the wall clock where Linux does not
+/// report it); panics unless the pass finds the `expected` hits.
+fn timed_pass(tree: &CommittedScene, rays: &[Ray], expected: usize) -> f64 {
+    let (cpu, wall) = (setup::on_cpu_ms(), Instant::now());
+    let hits = count_hits(tree, rays);
+    let elapsed = setup::on_cpu_ms().zip(cpu).map(|(end, start)| (end - start) / 1e3);
+    assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
+    elapsed.unwrap_or_else(|| wall.elapsed().as_secs_f64())
+}
+
+/// The median of sorted, non-empty `values`.
+fn median(values: &[f64]) -> f64 {
+    let mid = values.len() / 2;
+    if values.len() % 2 == 1 { values[mid] } else { (values[mid - 1] + values[mid]) / 2.0 }
+}
+
+fn main() {
+    let start = Instant::now();
+    let benches: Vec<SceneBench> =
+        setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneBench::prepare(name)).collect();
+    let mut criterion = Criterion::default().configure_from_args();
+    for bench in &benches {
+        bench.bench(&mut criterion);
+    }
+    criterion.final_summary();
+    if !setup::measuring() {
+        return;
+    }
+    let mut table = String::new();
+    let _ = writeln!(table, "## HIGH against LOW: single-thread trace speed, same rays\n");
+    let _ = writeln!(
+        table,
+        "Machine: {}. Date: {}. Command: `cargo bench --bench presets`. Rust API, one ray at a time; \
+         {ROUNDS} rounds, each one pass of each tree on the on-CPU clock, in alternating order; \
+         HIGH's gain is its speed over LOW's in the same round.\n",
+        setup::machine(),
+        setup::now()
+    );
+    let _ = writeln!(
+        table,
+        "| scene | triangles | kind | rays | LOW Mrays/s (best) | HIGH Mrays/s (best) | HIGH's gain, median | lowest | highest |"
+    );
+    let _ = writeln!(table, "|---|---:|---|---:|---:|---:|---:|---:|---:|");
+    for bench in &benches {
+        bench.summary_rows(&mut table);
+    }
+    println!("\n{table}");
+    setup::write_summary(SUMMARY_FILE, &table);
+    println!("Total time: {:.0} s", start.elapsed().as_secs_f64());
+}

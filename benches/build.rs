@@ -191,11 +191,9 @@ fn build_once(spec: &str) {
     let config = BuildConfig::preset(quality);
     if commit {
         let uncommitted = input.scene(&config);
-        let (on_cpu, faults) = (setup::on_cpu_ms(), minor_faults());
-        let start = Instant::now();
-        let scene = uncommitted.commit().expect("kdrt builds the scene");
-        let time = start.elapsed();
-        let cpu = setup::on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
+        let faults = minor_faults();
+        let (scene, time, on_cpu) = setup::timed_on_cpu(|| uncommitted.commit().expect("kdrt builds the scene"));
+        let cpu = on_cpu.map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
         let commit_faults = minor_faults().zip(faults).map_or(0, |(end, start)| end - start);
         let stats = scene.stats();
         let dropped = Instant::now();
@@ -208,11 +206,8 @@ fn build_once(spec: &str) {
         );
         return;
     }
-    let on_cpu = setup::on_cpu_ms();
-    let start = Instant::now();
-    let tree = input.tree(&config);
-    let time = start.elapsed();
-    let cpu = setup::on_cpu_ms().zip(on_cpu).map_or(f64::NAN, |(end, start)| end - start);
+    let (tree, time, on_cpu) = setup::timed_on_cpu(|| input.tree(&config));
+    let cpu = on_cpu.map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
     println!(
         "{name} {label}: {:.1} ms ({:.2} Mtris/s), on CPU {cpu:.1} ms, {} nodes, {} references, depth {}, SAH cost {:.2}",
         time.as_secs_f64() * 1e3,

@@ -12,8 +12,8 @@
 //!
 //! First come criterion's groups (`<scene>/<kind>`, benchmarks `LOW` and `HIGH`), then the
 //! summary, made for a machine shared with other work: [`ROUNDS`] rounds, each timing one full
-//! pass of each tree on the on-CPU clock (the time the thread ran, not the time it waited for
-//! a CPU), LOW first in even rounds and HIGH first in odd ones. A round gives the ratio of the
+//! pass of each tree on the on-CPU clock (the wall time less the time the thread waited for a
+//! CPU), LOW first in even rounds and HIGH first in odd ones. A round gives the ratio of the
 //! two speeds measured side by side; the summary reports the median ratio over the rounds,
 //! the lowest and highest, and each tree's best pass in Mrays/s, as a Markdown table printed
 //! and written to `target/criterion/kdrt-presets-summary.md`. A criterion filter that matches
@@ -178,14 +178,12 @@ fn count_hits(tree: &CommittedScene, rays: &[Ray]) -> usize {
     rays.iter().filter(|r| distance(tree, r).is_some()).count()
 }
 
-/// Seconds of one pass over `rays` on the on-CPU clock (the wall clock where Linux does not
-/// report it); panics unless the pass finds the `expected` hits.
+/// Seconds of one pass over `rays` on the on-CPU clock (see [`setup::timed_on_cpu`]; the wall
+/// clock where Linux does not report it); panics unless the pass finds the `expected` hits.
 fn timed_pass(tree: &CommittedScene, rays: &[Ray], expected: usize) -> f64 {
-    let (cpu, wall) = (setup::on_cpu_ms(), Instant::now());
-    let hits = count_hits(tree, rays);
-    let elapsed = setup::on_cpu_ms().zip(cpu).map(|(end, start)| (end - start) / 1e3);
+    let (hits, wall, on_cpu) = setup::timed_on_cpu(|| count_hits(tree, rays));
     assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
-    elapsed.unwrap_or_else(|| wall.elapsed().as_secs_f64())
+    on_cpu.unwrap_or(wall).as_secs_f64()
 }
 
 /// The median of sorted, non-empty `values`.

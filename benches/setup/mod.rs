@@ -6,6 +6,7 @@
 
 use kdrt::workload;
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 /// The environment variable holding a comma-separated list of scenes to benchmark.
 pub const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
@@ -56,12 +57,26 @@ pub fn measuring() -> bool {
     has("--bench") && !has("--test") && !has("--list")
 }
 
-/// Milliseconds this thread has run on a CPU (Linux's `/proc/thread-self/schedstat`; `None`
-/// elsewhere): on a machine shared with other work, a steadier clock than the wall's.
-pub fn on_cpu_ms() -> Option<f64> {
+/// Runs `work`; returns its result, its wall time and its on-CPU time: the wall time less
+/// the time this thread waited for a CPU while runnable (the run delay of Linux's
+/// `/proc/thread-self/schedstat`; `None` elsewhere), the steadier clock on a machine shared
+/// with other work. The run delay is brought up to date at every switch, where the same file's
+/// running time only moves at scheduler ticks (4 ms here, too coarse for a 100 ms pass).
+pub fn timed_on_cpu<T>(work: impl FnOnce() -> T) -> (T, Duration, Option<Duration>) {
+    let waited_before = run_delay_nanos();
+    let start = Instant::now();
+    let result = work();
+    let wall = start.elapsed();
+    let waited =
+        run_delay_nanos().zip(waited_before).map(|(end, start)| Duration::from_nanos(end.saturating_sub(start)));
+    (result, wall, waited.map(|w| wall.saturating_sub(w)))
+}
+
+/// Nanoseconds this thread has spent runnable but waiting for a CPU (the second field of
+/// `/proc/thread-self/schedstat`), or `None` where the system does not say.
+fn run_delay_nanos() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns / 1e6)
+    text.split_whitespace().nth(1)?.parse().ok()
 }
 
 /// Writes the Markdown `table` to summary `file` (see [`summary_path`]) and says where, or

@@ -136,3 +136,26 @@ fn profile_traces_the_named_builder_and_refuses_unknown_names() {
     let stderr = text(&unknown.stderr);
     assert!(stderr.contains("unknown --builder `bogus`") && stderr.contains("binned 32"), "{stderr}");
 }
+
+/// `profile --set` changes fields of the builder's configuration (and says so), and refuses an
+/// unknown field and a value `BuildConfig::validate` refuses, naming them.
+#[test]
+fn profile_set_changes_the_configuration_and_refuses_bad_settings() {
+    let base = ["profile", "--scene", "cornell_box", "--width", "16", "--height", "12", "--random", "100"];
+    let set =
+        ["--passes", "1", "--builder", "HIGH", "--set", "traversal_over_intersection=9", "--set", "retract=false"];
+    let changed = run(&[&base[..], &set].concat());
+    assert!(changed.status.success(), "stderr: {}", text(&changed.stderr));
+    let stdout = text(&changed.stdout);
+    assert!(stdout.contains("builder `HIGH with traversal_over_intersection=9, retract=false`"), "{stdout}");
+    for (setting, message) in [
+        ("depth=9", "unknown setting `depth`"),
+        ("empty_bonus=1.5", "empty_bonus must be in [0, 1)"),
+        ("leaf_group_size=big", "leaf_group_size: `big` is not a whole number"),
+    ] {
+        let refused = run(&[&base[..], &["--set", setting]].concat());
+        assert!(!refused.status.success(), "{setting} was accepted");
+        let stderr = text(&refused.stderr);
+        assert!(stderr.contains(message), "{setting}: {stderr}");
+    }
+}

@@ -152,6 +152,50 @@ pub fn calibration_configs(triangles: usize, count: usize) -> Vec<NamedConfig> {
     round_robin(groups, count.max(1))
 }
 
+/// The fields [`apply_setting`] knows, as they are named in `BuildConfig` (and `KDRTBuildConfig`).
+pub const SETTING_KEYS: [&str; 12] = [
+    "traversal_over_intersection",
+    "empty_bonus",
+    "area_exponent",
+    "max_depth",
+    "min_cell_extent",
+    "min_cell_area",
+    "max_leaf_size",
+    "retract",
+    "bin_exponent",
+    "max_bin_exponent",
+    "hybrid_threshold",
+    "leaf_group_size",
+];
+
+/// Sets one numeric field of `config` from `setting`, written `KEY=VALUE` with a key of
+/// [`SETTING_KEYS`] (`max_depth` and `max_leaf_size` also take `none`, `retract` takes `true`
+/// or `false`). Whether the value is in range is left to `BuildConfig::validate`.
+pub fn apply_setting(config: &mut BuildConfig, setting: &str) -> Result<(), String> {
+    let (key, value) = setting.split_once('=').ok_or_else(|| format!("`{setting}` is not KEY=VALUE"))?;
+    let (key, value) = (key.trim(), value.trim());
+    let bad = |what: &str| format!("{key}: `{value}` is not {what}");
+    let float = || value.parse::<f32>().map_err(|_| bad("a number"));
+    let count = || value.parse::<u32>().map_err(|_| bad("a whole number"));
+    let optional = || if value == "none" { Ok(None) } else { count().map(Some) };
+    match key {
+        "traversal_over_intersection" => config.traversal_over_intersection = float()?,
+        "empty_bonus" => config.empty_bonus = float()?,
+        "area_exponent" => config.area_exponent = float()?,
+        "max_depth" => config.max_depth = optional()?,
+        "min_cell_extent" => config.min_cell_extent = float()?,
+        "min_cell_area" => config.min_cell_area = float()?,
+        "max_leaf_size" => config.max_leaf_size = optional()?,
+        "retract" => config.retract = value.parse().map_err(|_| bad("true or false"))?,
+        "bin_exponent" => config.bin_exponent = count()?,
+        "max_bin_exponent" => config.max_bin_exponent = count()?,
+        "hybrid_threshold" => config.hybrid_threshold = count()?,
+        "leaf_group_size" => config.leaf_group_size = count()?,
+        _ => return Err(format!("unknown setting `{key}`; one of: {}", SETTING_KEYS.join(", "))),
+    }
+    Ok(())
+}
+
 /// Up to `count` items taken one from each group in turn, in order.
 fn round_robin<T>(groups: Vec<Vec<T>>, count: usize) -> Vec<T> {
     let mut iters: Vec<std::vec::IntoIter<T>> = groups.into_iter().map(Vec::into_iter).collect();
@@ -191,6 +235,41 @@ mod tests {
             assert!(configs[..i].iter().all(|b| b.config != a.config && b.name != a.name), "{}", a.name);
         }
         assert_eq!(calibration_configs(76_154, 10).len(), 10);
+    }
+
+    #[test]
+    fn settings_change_the_field_they_name() {
+        let mut config = BuildConfig::preset(BuildQuality::High);
+        for setting in ["traversal_over_intersection=8.5", "empty_bonus = 0.05", "max_depth=none", "retract=false"] {
+            apply_setting(&mut config, setting).unwrap();
+        }
+        assert_eq!(config.traversal_over_intersection, 8.5);
+        assert_eq!(config.empty_bonus, 0.05);
+        assert_eq!((config.max_depth, config.retract), (None, false));
+        apply_setting(&mut config, "max_leaf_size=12").unwrap();
+        assert_eq!(config.max_leaf_size, Some(12));
+        let expected = BuildConfig {
+            traversal_over_intersection: 8.5,
+            empty_bonus: 0.05,
+            retract: false,
+            max_leaf_size: Some(12),
+            ..BuildConfig::preset(BuildQuality::High)
+        };
+        assert_eq!(config, expected);
+    }
+
+    #[test]
+    fn every_key_is_known_and_bad_settings_say_why() {
+        let mut config = BuildConfig::default();
+        for key in SETTING_KEYS {
+            let value = if key == "retract" { "true" } else { "3" };
+            apply_setting(&mut config, &format!("{key}={value}")).unwrap_or_else(|e| panic!("{key}: {e}"));
+        }
+        let error = |setting: &str| apply_setting(&mut BuildConfig::default(), setting).unwrap_err();
+        assert!(error("tt=8").contains("unknown setting `tt`"));
+        assert!(error("empty_bonus").contains("is not KEY=VALUE"));
+        assert!(error("max_depth=deep").contains("max_depth: `deep` is not a whole number"));
+        assert!(error("retract=1").contains("true or false"));
     }
 
     #[test]

@@ -58,6 +58,11 @@ pub struct ProfileArgs {
     /// `sorted events`).
     #[arg(long, default_value = DEFAULT_BUILDER)]
     builder: String,
+    /// Changes a field of the builder's configuration, `KEY=VALUE` (repeat for several), e.g.
+    /// `--set traversal_over_intersection=8 --set empty_bonus=0.05`: the numeric fields of
+    /// `BuildConfig`, named as there.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    settings: Vec<String>,
     #[command(flatten)]
     timing: TimingArgs,
 }
@@ -87,10 +92,17 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
         args.scenes.clone()
     };
     let builders = configs::trade_configs(Vec::new());
-    let Some(builder) = builders.iter().find(|b| b.name == args.builder) else {
-        let names: Vec<&str> = builders.iter().map(|b| b.name.as_str()).collect();
+    let Some(mut builder) = builders.into_iter().find(|b| b.name == args.builder) else {
+        let names: Vec<String> = configs::trade_configs(Vec::new()).into_iter().map(|b| b.name).collect();
         return Err(format!("unknown --builder `{}`; one of: {}", args.builder, names.join(", ")));
     };
+    for setting in &args.settings {
+        configs::apply_setting(&mut builder.config, setting).map_err(|e| format!("--set {e}"))?;
+    }
+    builder.config.validate().map_err(|e| format!("--set: {}", e.message))?;
+    if !args.settings.is_empty() {
+        builder.name = format!("{} with {}", builder.name, args.settings.join(", "));
+    }
     if let Some(warning) = busy_machine_warning() {
         eprintln!("{warning}");
     }

@@ -57,7 +57,7 @@ pub const HIGH_LEAF_GROUP_SIZE: u32 = 8;
 /// the same groups, bonus and retraction) it traced sponza's primary rays 4% faster and
 /// sibenik's 3% faster for the same diffuse speed (2026-12-13, best of 11 interleaved passes);
 /// 6, 9 and 10 did less well by the counts.
-pub const HIGH_TRAVERSAL_OVER_INTERSECTION: f32 = 8.0;
+pub const HIGH_TRAVERSAL_OVER_INTERSECTION: f32 = 7.0;
 
 /// [`BuildConfig::empty_bonus`] of the HIGH preset: half the paper's 20%. With leaves costed by
 /// whole groups and retraction, 0.2 gave sibenik's diffuse rays 17% more groups to test (9.95
@@ -238,7 +238,6 @@ impl BuildConfig {
                 leaf_group_size: HIGH_LEAF_GROUP_SIZE,
                 empty_bonus: HIGH_EMPTY_BONUS,
                 retract: true,
-                area_exponent: 1.0,
                 ..base
             },
         }

@@ -232,12 +232,8 @@ fn main() {
     if let Ok(spec) = std::env::var(ONCE_VARIABLE) {
         return build_once(&spec);
     }
-    let mut criterion = Criterion::default().configure_from_args();
     let inputs: Vec<SceneInput> = setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneInput::load(name)).collect();
-    for input in &inputs {
-        criterion_groups(&mut criterion, input);
-    }
-    criterion.final_summary();
+    setup::criterion_groups(&inputs, criterion_groups);
 
     let mut table = String::new();
     writeln!(

@@ -582,11 +582,7 @@ fn main() {
     let start = Instant::now();
     let benches: Vec<SceneBench> =
         setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneBench::prepare(name)).collect();
-    let mut criterion = Criterion::default().configure_from_args();
-    for bench in &benches {
-        bench.bench(&mut criterion);
-    }
-    criterion.final_summary();
+    setup::criterion_groups(&benches, |criterion, bench| bench.bench(criterion));
     if setup::measuring() {
         let table = summary(&benches);
         println!("\n{table}");

@@ -89,3 +89,13 @@ pub fn write_summary(file: &str, table: &str) {
         Err(e) => eprintln!("cannot write {}: {e}", path.display()),
     }
 }
+
+/// Runs criterion's groups: `groups` once for each of `items`, with criterion configured from
+/// the command line, then criterion's final summary.
+pub fn criterion_groups<T>(items: &[T], mut groups: impl FnMut(&mut criterion::Criterion, &T)) {
+    let mut criterion = criterion::Criterion::default().configure_from_args();
+    for item in items {
+        groups(&mut criterion, item);
+    }
+    criterion.final_summary();
+}

@@ -55,8 +55,16 @@ struct SceneBench {
     triangles: usize,
     /// The trees of [`PRESETS`], in its order.
     trees: Vec<CommittedScene>,
-    /// Primary and diffuse rays, with the hits every pass must find.
-    runs: Vec<(RayKind, Vec<Ray>, usize)>,
+    /// Primary and diffuse rays.
+    runs: Vec<Run>,
+}
+
+/// The rays of one kind, with the hits each tree's check pass found (in [`PRESETS`]' order),
+/// which every timed pass of that tree must find again.
+struct Run {
+    kind: RayKind,
+    rays: Vec<Ray>,
+    hits: Vec<usize>,
 }
 
 impl SceneBench {
@@ -71,7 +79,7 @@ impl SceneBench {
             .into_iter()
             .map(|(kind, rays)| {
                 let hits = check(name, kind, &trees, &rays);
-                (kind, rays, hits)
+                Run { kind, rays, hits }
             })
             .collect();
         SceneBench { name: name.to_string(), triangles: mesh.triangle_count(), trees, runs }
@@ -79,7 +87,7 @@ impl SceneBench {
 
     /// Criterion's groups for this scene: one per ray kind, a benchmark per preset.
     fn bench(&self, criterion: &mut Criterion) {
-        for (kind, rays, _) in &self.runs {
+        for Run { kind, rays, .. } in &self.runs {
             let mut group = criterion.benchmark_group(format!("{}/{}", self.name, kind.name()));
             group.sample_size(SAMPLE_SIZE).warm_up_time(WARM_UP).measurement_time(MEASUREMENT);
             group.sampling_mode(SamplingMode::Flat).throughput(Throughput::Elements(rays.len() as u64));
@@ -92,14 +100,14 @@ impl SceneBench {
 
     /// The summary's rows for this scene: [`ROUNDS`] interleaved rounds per ray kind.
     fn summary_rows(&self, table: &mut String) {
-        for (kind, rays, hits) in &self.runs {
+        for Run { kind, rays, hits } in &self.runs {
             let mut best = [f64::INFINITY; 2];
             let mut ratios = Vec::with_capacity(ROUNDS);
             for round in 0..ROUNDS {
                 let mut seconds = [0.0; 2];
                 let order = if round % 2 == 0 { [0, 1] } else { [1, 0] };
                 for i in order {
-                    seconds[i] = timed_pass(&self.trees[i], rays, *hits);
+                    seconds[i] = timed_pass(&self.trees[i], rays, hits[i]);
                     best[i] = best[i].min(seconds[i]);
                 }
                 // Speed of HIGH over speed of LOW.
@@ -146,17 +154,17 @@ fn rays(name: &str, mesh: &TriangleMesh) -> (Vec<Ray>, Vec<Ray>) {
 }
 
 /// Traces `rays` once in every tree and panics unless each agrees with the first on at least
-/// [`MIN_AGREEMENT`] of them; returns the first tree's hits.
-fn check(name: &str, kind: RayKind, trees: &[CommittedScene], rays: &[Ray]) -> usize {
-    let outcomes = |tree: &CommittedScene| -> Vec<Option<f32>> { rays.iter().map(|r| distance(tree, r)).collect() };
-    let reference = outcomes(&trees[0]);
-    for (tree, (preset, _)) in trees.iter().zip(PRESETS).skip(1) {
-        let agreeing = reference.iter().zip(outcomes(tree)).filter(|&(&a, b)| agree(a, b)).count();
+/// [`MIN_AGREEMENT`] of them; returns each tree's hits.
+fn check(name: &str, kind: RayKind, trees: &[CommittedScene], rays: &[Ray]) -> Vec<usize> {
+    let outcomes: Vec<Vec<Option<f32>>> =
+        trees.iter().map(|tree| rays.iter().map(|r| distance(tree, r)).collect()).collect();
+    for (outcome, (preset, _)) in outcomes.iter().zip(PRESETS).skip(1) {
+        let agreeing = outcomes[0].iter().zip(outcome).filter(|&(&a, &b)| agree(a, b)).count();
         let fraction = agreeing as f64 / rays.len().max(1) as f64;
         eprintln!("{name} {}, {} rays: {preset} agrees with LOW on {:.4}%", kind.name(), rays.len(), 100.0 * fraction);
         assert!(fraction >= MIN_AGREEMENT, "{name} {}: {preset} agrees with LOW on too few rays", kind.name());
     }
-    reference.iter().filter(|o| o.is_some()).count()
+    outcomes.iter().map(|o| o.iter().filter(|t| t.is_some()).count()).collect()
 }
 
 /// The hit distance of `ray` in `tree`, `None` for a miss.

@@ -243,14 +243,11 @@ mod tests {
         for setting in ["traversal_over_intersection=8.5", "empty_bonus = 0.05", "max_depth=none", "retract=false"] {
             apply_setting(&mut config, setting).unwrap();
         }
-        assert_eq!(config.traversal_over_intersection, 8.5);
-        assert_eq!(config.empty_bonus, 0.05);
-        assert_eq!((config.max_depth, config.retract), (None, false));
         apply_setting(&mut config, "max_leaf_size=12").unwrap();
-        assert_eq!(config.max_leaf_size, Some(12));
         let expected = BuildConfig {
             traversal_over_intersection: 8.5,
             empty_bonus: 0.05,
+            max_depth: None,
             retract: false,
             max_leaf_size: Some(12),
             ..BuildConfig::preset(BuildQuality::High)

@@ -297,6 +297,9 @@ struct KDRTBuildConfig {
   // `ceil(n / leaf_group_size) * leaf_group_size` tests; 1 for the paper's linear cost. At
   // least 1.
   uint32_t leaf_group_size;
+  // 1 to choose each split axis looking one level ahead (only with
+  // `KDRT_BUILDER_SORTED_EVENTS`), 0 not to.
+  uint32_t lookahead;
 };
 
 // Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.

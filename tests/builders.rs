@@ -76,6 +76,15 @@ fn configs(scene_index: usize, extras: bool) -> Vec<(String, BuildConfig)> {
             ("leaf size 2 + retract", BuildConfig { max_leaf_size: Some(2), retract: true, ..Default::default() }),
             ("groups of 8 + retract", BuildConfig { leaf_group_size: 8, retract: true, ..Default::default() }),
             (
+                "sorted events + lookahead",
+                BuildConfig {
+                    method: SplitMethod::SortedEvents,
+                    lookahead: true,
+                    max_leaf_size: Some(4),
+                    ..Default::default()
+                },
+            ),
+            (
                 "p=1.5, min cells",
                 BuildConfig { area_exponent: 1.5, min_cell_extent: 1e-4, min_cell_area: 1e-6, ..Default::default() },
             ),

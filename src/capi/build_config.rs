@@ -73,6 +73,9 @@ pub struct KDRTBuildConfig {
     /// `ceil(n / leaf_group_size) * leaf_group_size` tests; 1 for the paper's linear cost. At
     /// least 1.
     pub leaf_group_size: u32,
+    /// 1 to choose each split axis looking one level ahead (only with
+    /// `KDRT_BUILDER_SORTED_EVENTS`), 0 not to.
+    pub lookahead: u32,
 }
 
 /// Figures of a committed scene's build (kdrt extension), from `kdrtGetSceneStats`.
@@ -103,7 +106,7 @@ pub struct KDRTSceneStats {
 
 const _: () = {
     use std::mem::{align_of, size_of};
-    assert!(size_of::<KDRTBuildConfig>() == 56 && align_of::<KDRTBuildConfig>() == 4);
+    assert!(size_of::<KDRTBuildConfig>() == 60 && align_of::<KDRTBuildConfig>() == 4);
     assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8);
     assert!(align_of::<KDRTSceneStats>() == 8);
 };
@@ -135,6 +138,7 @@ impl From<&BuildConfig> for KDRTBuildConfig {
             hybrid_threshold: c.hybrid_threshold,
             max_bin_exponent: c.max_bin_exponent,
             leaf_group_size: c.leaf_group_size,
+            lookahead: u32::from(c.lookahead),
         }
     }
 }
@@ -144,28 +148,28 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
 
     /// The core configuration, validated; the error names the first bad field.
     fn try_from(c: &KDRTBuildConfig) -> Result<Self, Error> {
-        let bad = |field: &str, value: u32, what: &str| {
-            Err(Error::invalid_argument(format!("{field} {value} is not {what}")))
-        };
+        let bad =
+            |field: &str, value: u32, what: &str| Error::invalid_argument(format!("{field} {value} is not {what}"));
         let method = match c.builder {
             KDRT_BUILDER_MEDIAN => SplitMethod::Median,
             KDRT_BUILDER_BINNED => SplitMethod::Binned,
             KDRT_BUILDER_SWEEP => SplitMethod::Sweep,
             KDRT_BUILDER_SORTED_EVENTS => SplitMethod::SortedEvents,
             KDRT_BUILDER_FAST_BINNED => SplitMethod::FastBinned,
-            other => return bad("builder", other, "a KDRT_BUILDER_* value"),
+            other => return Err(bad("builder", other, "a KDRT_BUILDER_* value")),
         };
         let candidates = match c.candidates {
             KDRT_CANDIDATES_BOUNDS => Candidates::Bounds,
             KDRT_CANDIDATES_PERFECT => Candidates::Perfect,
             KDRT_CANDIDATES_HYBRID => Candidates::Hybrid,
-            other => return bad("candidates", other, "a KDRT_CANDIDATES_* value"),
+            other => return Err(bad("candidates", other, "a KDRT_CANDIDATES_* value")),
         };
-        let retract = match c.retract {
-            0 => false,
-            1 => true,
-            other => return bad("retract", other, "0 or 1"),
+        let flag = |field: &str, value: u32| match value {
+            0 => Ok(false),
+            1 => Ok(true),
+            other => Err(bad(field, other, "0 or 1")),
         };
+        let (retract, lookahead) = (flag("retract", c.retract)?, flag("lookahead", c.lookahead)?);
         let config = BuildConfig {
             traversal_over_intersection: c.traversal_over_intersection,
             empty_bonus: c.empty_bonus,
@@ -181,6 +185,7 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
             candidates,
             hybrid_threshold: c.hybrid_threshold,
             leaf_group_size: c.leaf_group_size,
+            lookahead,
         };
         config.validate()?;
         Ok(config)
@@ -302,6 +307,7 @@ mod tests {
             ("builder", KDRTBuildConfig { builder: 9, ..good }),
             ("candidates", KDRTBuildConfig { candidates: 3, ..good }),
             ("retract", KDRTBuildConfig { retract: 2, ..good }),
+            ("lookahead", KDRTBuildConfig { lookahead: 2, ..good }),
             ("bin_exponent", KDRTBuildConfig { bin_exponent: 0, ..good }),
             ("max_bin_exponent", KDRTBuildConfig { max_bin_exponent: 13, ..good }),
             ("empty_bonus", KDRTBuildConfig { empty_bonus: -0.5, ..good }),

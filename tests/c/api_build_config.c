@@ -8,7 +8,7 @@
 
 #include "check.h"
 
-_Static_assert(sizeof(struct KDRTBuildConfig) == 56, "KDRTBuildConfig is fourteen 4-byte fields");
+_Static_assert(sizeof(struct KDRTBuildConfig) == 60, "KDRTBuildConfig is fifteen 4-byte fields");
 _Static_assert(_Alignof(struct KDRTBuildConfig) == 4, "KDRTBuildConfig aligns to 4");
 _Static_assert(sizeof(struct KDRTSceneStats) == 5 * sizeof(size_t) + 8 + 3 * sizeof(double),
                "KDRTSceneStats: five sizes, depth and padding, three doubles");
@@ -158,8 +158,8 @@ static void refused_configs_change_nothing(void)
     struct {
         const char *field;
         struct KDRTBuildConfig config;
-    } bad[10];
-    for (int i = 0; i < 10; ++i)
+    } bad[11];
+    for (int i = 0; i < 11; ++i)
         kdrtGetDefaultBuildConfig(KDRT_BUILD_QUALITY_LOW, &bad[i].config);
     bad[0].field = "bin_exponent", bad[0].config.bin_exponent = 13;
     bad[1].field = "builder", bad[1].config.builder = 7;
@@ -171,7 +171,8 @@ static void refused_configs_change_nothing(void)
     bad[7].field = "retract", bad[7].config.retract = 2;
     bad[8].field = "max_bin_exponent", bad[8].config.max_bin_exponent = 0;
     bad[9].field = "leaf_group_size", bad[9].config.leaf_group_size = 0;
-    for (int i = 0; i < 10; ++i) {
+    bad[10].field = "lookahead", bad[10].config.lookahead = 2;
+    for (int i = 0; i < 11; ++i) {
         char what[96];
         snprintf(what, sizeof what, "a bad %s is refused", bad[i].field);
         kdrtSetSceneBuildConfig(scene, &bad[i].config);

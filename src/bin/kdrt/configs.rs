@@ -153,7 +153,7 @@ pub fn calibration_configs(triangles: usize, count: usize) -> Vec<NamedConfig> {
 }
 
 /// The fields [`apply_setting`] knows, as they are named in `BuildConfig` (and `KDRTBuildConfig`).
-pub const SETTING_KEYS: [&str; 12] = [
+pub const SETTING_KEYS: [&str; 13] = [
     "traversal_over_intersection",
     "empty_bonus",
     "area_exponent",
@@ -166,11 +166,12 @@ pub const SETTING_KEYS: [&str; 12] = [
     "max_bin_exponent",
     "hybrid_threshold",
     "leaf_group_size",
+    "lookahead",
 ];
 
 /// Sets one numeric field of `config` from `setting`, written `KEY=VALUE` with a key of
-/// [`SETTING_KEYS`] (`max_depth` and `max_leaf_size` also take `none`, `retract` takes `true`
-/// or `false`). Whether the value is in range is left to `BuildConfig::validate`.
+/// [`SETTING_KEYS`] (`max_depth` and `max_leaf_size` also take `none`, `retract` and
+/// `lookahead` take `true` or `false`). Whether the value is in range is left to `BuildConfig::validate`.
 pub fn apply_setting(config: &mut BuildConfig, setting: &str) -> Result<(), String> {
     let (key, value) = setting.split_once('=').ok_or_else(|| format!("`{setting}` is not KEY=VALUE"))?;
     let (key, value) = (key.trim(), value.trim());
@@ -178,6 +179,7 @@ pub fn apply_setting(config: &mut BuildConfig, setting: &str) -> Result<(), Stri
     let float = || value.parse::<f32>().map_err(|_| bad("a number"));
     let count = || value.parse::<u32>().map_err(|_| bad("a whole number"));
     let optional = || if value == "none" { Ok(None) } else { count().map(Some) };
+    let flag = || value.parse::<bool>().map_err(|_| bad("true or false"));
     match key {
         "traversal_over_intersection" => config.traversal_over_intersection = float()?,
         "empty_bonus" => config.empty_bonus = float()?,
@@ -186,7 +188,8 @@ pub fn apply_setting(config: &mut BuildConfig, setting: &str) -> Result<(), Stri
         "min_cell_extent" => config.min_cell_extent = float()?,
         "min_cell_area" => config.min_cell_area = float()?,
         "max_leaf_size" => config.max_leaf_size = optional()?,
-        "retract" => config.retract = value.parse().map_err(|_| bad("true or false"))?,
+        "retract" => config.retract = flag()?,
+        "lookahead" => config.lookahead = flag()?,
         "bin_exponent" => config.bin_exponent = count()?,
         "max_bin_exponent" => config.max_bin_exponent = count()?,
         "hybrid_threshold" => config.hybrid_threshold = count()?,
@@ -259,7 +262,7 @@ mod tests {
     fn every_key_is_known_and_bad_settings_say_why() {
         let mut config = BuildConfig::default();
         for key in SETTING_KEYS {
-            let value = if key == "retract" { "true" } else { "3" };
+            let value = if key == "retract" || key == "lookahead" { "true" } else { "3" };
             apply_setting(&mut config, &format!("{key}={value}")).unwrap_or_else(|e| panic!("{key}: {e}"));
         }
         let error = |setting: &str| apply_setting(&mut BuildConfig::default(), setting).unwrap_err();

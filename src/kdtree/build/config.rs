@@ -166,6 +166,12 @@ pub struct BuildConfig {
     /// triangles is costed as `ceil(n / g) * g` triangle tests, since the test loads and tests
     /// whole groups. Default 1 (the paper's cost, linear in `n`); 0 is refused.
     pub leaf_group_size: u32,
+    /// Look one level ahead when choosing the split axis: each axis's cheapest plane is scored
+    /// by what its children cost at their own best split, not as leaves (whether to split at
+    /// all stays the greedy decision). About four times the build time, for a slightly better
+    /// tree. Only [`SplitMethod::SortedEvents`] does it; with another method it is refused.
+    /// Default false.
+    pub lookahead: bool,
 }
 
 impl Default for BuildConfig {
@@ -186,6 +192,7 @@ impl Default for BuildConfig {
             candidates: Candidates::Bounds,
             hybrid_threshold: DEFAULT_HYBRID_THRESHOLD,
             leaf_group_size: 1,
+            lookahead: false,
         }
     }
 }
@@ -213,7 +220,10 @@ impl BuildConfig {
     ///   80 variations (`tt/tx` 3 to 32, bonus 0 to 0.5, retraction, groups of 1, 4 and 8),
     ///   then timed: against the plain perfect-split tree, sponza's diffuse rays take 30.8
     ///   steps and 7.3 groups instead of 31.6 and 7.3, sibenik's 33.3 and 7.7 instead of 36.4
-    ///   and 7.5 (README, "Build choices").
+    ///   and 7.5 (README, "Build choices"). Since 2026-12-13 (later) it also looks one level
+    ///   ahead ([`BuildConfig::lookahead`]): `cargo bench --bench presets` then gave HIGH's
+    ///   gain over LOW 2 to 4 points more on sponza's and sibenik's primary and diffuse rays,
+    ///   for about four times the build time (README, "Build choices").
     pub fn preset(quality: BuildQuality) -> Self {
         let base = BuildConfig::default();
         match quality {
@@ -238,6 +248,7 @@ impl BuildConfig {
                 leaf_group_size: HIGH_LEAF_GROUP_SIZE,
                 empty_bonus: HIGH_EMPTY_BONUS,
                 retract: true,
+                lookahead: true,
                 ..base
             },
         }
@@ -273,6 +284,9 @@ impl BuildConfig {
         }
         if self.leaf_group_size == 0 {
             return refuse("leaf_group_size must be at least 1".to_string());
+        }
+        if self.lookahead && self.method != SplitMethod::SortedEvents {
+            return refuse(format!("lookahead needs the sorted-events method, got {:?}", self.method));
         }
         let (lo, hi) = (BIN_EXPONENT_RANGE.start(), BIN_EXPONENT_RANGE.end());
         if !BIN_EXPONENT_RANGE.contains(&self.bin_exponent) {
@@ -346,7 +360,7 @@ mod tests {
 
     #[test]
     fn invalid_fields_are_named() {
-        let cases: [(&str, BuildConfig); 9] = [
+        let cases: [(&str, BuildConfig); 10] = [
             (
                 "traversal_over_intersection",
                 BuildConfig { traversal_over_intersection: f32::NAN, ..Default::default() },
@@ -359,6 +373,7 @@ mod tests {
             ("bin_exponent", BuildConfig { bin_exponent: 13, ..Default::default() }),
             ("max_bin_exponent", BuildConfig { max_bin_exponent: 0, ..Default::default() }),
             ("leaf_group_size", BuildConfig { leaf_group_size: 0, ..Default::default() }),
+            ("lookahead", BuildConfig { lookahead: true, method: SplitMethod::Binned, ..Default::default() }),
         ];
         for (field, config) in cases {
             let error = config.validate().expect_err(field);

@@ -88,7 +88,13 @@ impl CostModel {
         let t = self.traversal;
         let (l, r) = (self.power(left_fraction), self.power(right_fraction));
         let cost = t + l * (t + self.tests(n_left)) + r * (t + self.tests(n_right));
-        if n_left == 0 || n_right == 0 { cost * self.empty_factor } else { cost }
+        if n_left == 0 || n_right == 0 { self.with_empty_bonus(cost) } else { cost }
+    }
+
+    /// `cost` of a split with an empty child, less the empty-cell bonus.
+    #[inline]
+    pub fn with_empty_bonus(&self, cost: f32) -> f32 {
+        cost * self.empty_factor
     }
 
     /// True when a child cell of the given extent along the split axis and surface area is too

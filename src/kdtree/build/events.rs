@@ -60,36 +60,91 @@ pub(super) fn build(
 /// Builds node `index` over `cell`'s triangles; returns its weighted cost.
 fn node(context: &Context, out: &mut Output, index: usize, bounds: Aabb, cell: Cell, depth: u32) -> Result<f64, Error> {
     let n = cell.prims.len();
-    let split = if context.may_split(&bounds, n, depth) {
+    let chosen = if !context.may_split(&bounds, n, depth) {
+        None
+    } else if context.config.lookahead {
+        look_ahead(context, &bounds, &cell, depth)
+    } else {
         let mut best = Best::new(n);
         for axis in 0..3 {
             sweep_sorted(&bounds, axis, n, &cell.events[axis], |e| e.0, &context.model, &mut best);
         }
-        context.choose(&best, n)
-    } else {
-        None
+        context.choose(&best, n).map(|split| {
+            let children = divide(context, &split, &cell, &split.cells(&bounds), context.config.perfect_for(n));
+            (split, children)
+        })
     };
-    let Some(split) = split else {
+    let Some((split, (left, right))) = chosen else {
         return out.leaf(context, index, &bounds, &cell.prims);
     };
+    // The children hold what they need: free the cell's lists before building below it.
+    drop(cell);
     let (left_cell, right_cell) = split.cells(&bounds);
-    let (left, right) = divide(context, &split, cell, &left_cell, &right_cell, context.config.perfect_for(n));
     let mark = out.split(index, &split)?;
     let l = node(context, out, mark.0, left_cell, left, depth + 1)?;
     let r = node(context, out, mark.0 + 1, right_cell, right, depth + 1)?;
     out.finish(context, index, &bounds, n, mark, l + r)
 }
 
+/// The split of `cell` (at `depth`, within `bounds`) by a look ahead of one level, with the
+/// children it makes: the cheapest candidate of each axis is scored by the cost of its children
+/// at their own best (`tt + l min(leaf_l, split_l) + r min(leaf_r, split_r)`, the empty bonus
+/// as for one level), where the greedy search scores them as leaves. The greedy choice decides
+/// whether to split at all; the look ahead only picks among the axes.
+fn look_ahead(context: &Context, bounds: &Aabb, cell: &Cell, depth: u32) -> Option<(Split, (Cell, Cell))> {
+    let (model, n) = (&context.model, cell.prims.len());
+    let best_of = |bounds: &Aabb, cell: &Cell, axes: std::ops::Range<usize>| {
+        let mut best = Best::new(cell.prims.len());
+        for axis in axes {
+            sweep_sorted(bounds, axis, cell.prims.len(), &cell.events[axis], |e| e.0, model, &mut best);
+        }
+        best
+    };
+    let per_axis: Vec<Split> = (0..3).filter_map(|axis| best_of(bounds, cell, axis..axis + 1).cheapest).collect();
+    let mut all = Best::new(n);
+    per_axis.iter().for_each(|&s| all.offer(Some(s)));
+    // Forced splits above the maximum leaf size need the useful candidate of all axes.
+    if context.config.max_leaf_size.is_some() {
+        all = best_of(bounds, cell, 0..3);
+    }
+    let greedy = context.choose(&all, n)?;
+    // At the child's own best: a leaf, or its cheapest split when that beats the leaf.
+    let own_best = |bounds: &Aabb, child: &Cell| -> f32 {
+        let leaf = model.leaf(child.prims.len());
+        if !context.may_split(bounds, child.prims.len(), depth + 1) {
+            return leaf;
+        }
+        best_of(bounds, child, 0..3).cheapest.map_or(leaf, |s| s.cost.min(leaf))
+    };
+    let parent_area = bounds.surface_area_f64();
+    let perfect = context.config.perfect_for(n);
+    let candidates = if per_axis.contains(&greedy) { per_axis } else { vec![greedy] };
+    let mut chosen: Option<(f32, Split, (Cell, Cell))> = None;
+    for split in candidates {
+        let cells = split.cells(bounds);
+        let children = divide(context, &split, cell, &cells, perfect);
+        let fraction = |child: &Aabb| model.power((child.surface_area_f64() / parent_area) as f32);
+        let cost = model.traversal()
+            + fraction(&cells.0) * own_best(&cells.0, &children.0)
+            + fraction(&cells.1) * own_best(&cells.1, &children.1);
+        let cost = if split.n_left == 0 || split.n_right == 0 { model.with_empty_bonus(cost) } else { cost };
+        if chosen.as_ref().is_none_or(|(best, _, _)| cost < *best) {
+            chosen = Some((cost, split, children));
+        }
+    }
+    chosen.map(|(_, split, children)| (split, children))
+}
+
 /// Index meaning "not in this child".
 const ABSENT: u32 = u32::MAX;
 
-/// Divides `cell` by `split` into the two children's lists, keeping each sorted.
+/// Divides `cell` by `split` into the lists of the two children `(left_cell, right_cell)`,
+/// keeping each sorted.
 fn divide(
     context: &Context,
     split: &Split,
-    cell: Cell,
-    left_cell: &Aabb,
-    right_cell: &Aabb,
+    cell: &Cell,
+    (left_cell, right_cell): &(Aabb, Aabb),
     perfect: bool,
 ) -> (Cell, Cell) {
     let (mut left, mut right) = (Cell::new(), Cell::new());
@@ -122,10 +177,9 @@ fn divide(
             }
         }
     }
-    let Cell { events, .. } = cell;
-    for (axis, list) in events.into_iter().enumerate() {
+    for (axis, list) in cell.events.iter().enumerate() {
         let (mut only_left, mut only_right) = (Vec::with_capacity(list.len()), Vec::with_capacity(list.len()));
-        for (key, i) in list {
+        for &(key, i) in list {
             match sides[i as usize] {
                 Side::Left => only_left.push((key, to_left[i as usize])),
                 Side::Right => only_right.push((key, to_right[i as usize])),

@@ -168,9 +168,12 @@ pub struct BuildConfig {
     pub leaf_group_size: u32,
     /// Look one level ahead when choosing the split axis: each axis's cheapest plane is scored
     /// by what its children cost at their own best split, not as leaves (whether to split at
-    /// all stays the greedy decision). About four times the build time, for a slightly better
-    /// tree. Only [`SplitMethod::SortedEvents`] does it; with another method it is refused.
-    /// Default false.
+    /// all stays the greedy decision). Only [`SplitMethod::SortedEvents`] does it; with another
+    /// method it is refused. Default false. Measured on the HIGH preset (2026-12-13): about
+    /// 3.7 times the build time; sponza and sibenik trace 1.3 to 4 points more above LOW
+    /// (`cargo bench --bench presets`) with SAH costs 0.4% and 1.1% lower, but the dragon's
+    /// primary rays trace 7% slower and its diffuse ones 3% (SAH 7% higher), so no preset
+    /// uses it.
     pub lookahead: bool,
 }
 
@@ -220,10 +223,8 @@ impl BuildConfig {
     ///   80 variations (`tt/tx` 3 to 32, bonus 0 to 0.5, retraction, groups of 1, 4 and 8),
     ///   then timed: against the plain perfect-split tree, sponza's diffuse rays take 30.8
     ///   steps and 7.3 groups instead of 31.6 and 7.3, sibenik's 33.3 and 7.7 instead of 36.4
-    ///   and 7.5 (README, "Build choices"). Since 2026-12-13 (later) it also looks one level
-    ///   ahead ([`BuildConfig::lookahead`]): `cargo bench --bench presets` then gave HIGH's
-    ///   gain over LOW 2 to 4 points more on sponza's and sibenik's primary and diffuse rays,
-    ///   for about four times the build time (README, "Build choices").
+    ///   and 7.5 (README, "Build choices"). It does not look ahead
+    ///   ([`BuildConfig::lookahead`]: better on sponza and sibenik, worse on the dragon).
     pub fn preset(quality: BuildQuality) -> Self {
         let base = BuildConfig::default();
         match quality {
@@ -248,7 +249,6 @@ impl BuildConfig {
                 leaf_group_size: HIGH_LEAF_GROUP_SIZE,
                 empty_bonus: HIGH_EMPTY_BONUS,
                 retract: true,
-                lookahead: true,
                 ..base
             },
         }

@@ -100,14 +100,16 @@ fn look_ahead(context: &Context, bounds: &Aabb, cell: &Cell, depth: u32) -> Opti
         }
         best
     };
-    let per_axis: Vec<Split> = (0..3).filter_map(|axis| best_of(bounds, cell, axis..axis + 1).cheapest).collect();
+    let axes: Vec<Best> = (0..3).map(|axis| best_of(bounds, cell, axis..axis + 1)).collect();
+    // What one search over all three axes would hold: each axis's cheapest and cheapest useful
+    // candidate, offered in the search's order.
     let mut all = Best::new(n);
-    per_axis.iter().for_each(|&s| all.offer(Some(s)));
-    // Forced splits above the maximum leaf size need the useful candidate of all axes.
-    if context.config.max_leaf_size.is_some() {
-        all = best_of(bounds, cell, 0..3);
+    for best in &axes {
+        all.offer(best.cheapest);
+        all.offer(best.useful);
     }
     let greedy = context.choose(&all, n)?;
+    let per_axis: Vec<Split> = axes.iter().filter_map(|best| best.cheapest).collect();
     // At the child's own best: a leaf, or its cheapest split when that beats the leaf.
     let own_best = |bounds: &Aabb, child: &Cell| -> f32 {
         let leaf = model.leaf(child.prims.len());

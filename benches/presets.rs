@@ -7,7 +7,7 @@
 //! the rays `cargo bench --bench trace` traces: the primary rays of the standard view and one
 //! diffuse ray from each primary hit (the hits of the default preset's tree, so both trees get
 //! the very same rays). An untimed check pass panics unless both trees give the same outcome
-//! on at least [`MIN_AGREEMENT`] of the rays, and every timed pass must find as many hits as
+//! on at least [`setup::MIN_AGREEMENT`] of the rays, and every timed pass must find as many hits as
 //! the check pass did.
 //!
 //! First come criterion's groups (`<scene>/<kind>`, benchmarks `LOW` and `HIGH`), then the
@@ -35,11 +35,6 @@ const DEFAULT_SCENES: [&str; 2] = ["sponza", "sibenik"];
 const PRESETS: [(&str, BuildQuality); 2] = [("LOW", BuildQuality::Low), ("HIGH", BuildQuality::High)];
 /// Rounds of the summary; each times one pass of each tree.
 const ROUNDS: usize = 15;
-/// Fewest rays on which both trees must give the same outcome (the trees differ, so a hit
-/// distance may differ in its last bits and a ray grazing an edge may go either way).
-const MIN_AGREEMENT: f64 = 0.999;
-/// Hit distances within this relative difference agree.
-const T_AGREEMENT_RELATIVE: f32 = 1e-4;
 /// Criterion samples per benchmark (its minimum).
 const SAMPLE_SIZE: usize = 10;
 /// Criterion warm-up per benchmark.
@@ -154,15 +149,14 @@ fn rays(name: &str, mesh: &TriangleMesh) -> (Vec<Ray>, Vec<Ray>) {
 }
 
 /// Traces `rays` once in every tree and panics unless each agrees with the first on at least
-/// [`MIN_AGREEMENT`] of them; returns each tree's hits.
+/// [`setup::MIN_AGREEMENT`] of them; returns each tree's hits.
 fn check(name: &str, kind: RayKind, trees: &[CommittedScene], rays: &[Ray]) -> Vec<usize> {
     let outcomes: Vec<Vec<Option<f32>>> =
         trees.iter().map(|tree| rays.iter().map(|r| distance(tree, r)).collect()).collect();
     for (outcome, (preset, _)) in outcomes.iter().zip(PRESETS).skip(1) {
-        let agreeing = outcomes[0].iter().zip(outcome).filter(|&(&a, &b)| agree(a, b)).count();
-        let fraction = agreeing as f64 / rays.len().max(1) as f64;
+        let fraction = setup::agreement(&outcomes[0], outcome);
         eprintln!("{name} {}, {} rays: {preset} agrees with LOW on {:.4}%", kind.name(), rays.len(), 100.0 * fraction);
-        assert!(fraction >= MIN_AGREEMENT, "{name} {}: {preset} agrees with LOW on too few rays", kind.name());
+        assert!(fraction >= setup::MIN_AGREEMENT, "{name} {}: {preset} agrees with LOW on too few rays", kind.name());
     }
     outcomes.iter().map(|o| o.iter().filter(|t| t.is_some()).count()).collect()
 }
@@ -170,15 +164,6 @@ fn check(name: &str, kind: RayKind, trees: &[CommittedScene], rays: &[Ray]) -> V
 /// The hit distance of `ray` in `tree`, `None` for a miss.
 fn distance(tree: &CommittedScene, ray: &Ray) -> Option<f32> {
     tree.intersect(std::hint::black_box(ray)).map(|hit| hit.t)
-}
-
-/// True when both miss, or both hit at distances within [`T_AGREEMENT_RELATIVE`].
-fn agree(a: Option<f32>, b: Option<f32>) -> bool {
-    match (a, b) {
-        (None, None) => true,
-        (Some(a), Some(b)) => a == b || (a - b).abs() <= T_AGREEMENT_RELATIVE * a.abs().max(b.abs()),
-        _ => false,
-    }
 }
 
 /// One full pass over `rays`: the number that hit.

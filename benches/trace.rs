@@ -10,9 +10,9 @@
 //! copied into a fresh ray(hit) struct.
 //!
 //! Before any ray is timed, an untimed check pass traces every run with every tracer and
-//! panics unless kdrt (C and Rust API) agrees with Embree on at least [`MIN_AGREEMENT`] of the
-//! rays, so a broken tracer cannot produce a fast figure; the summary's timed passes must then
-//! find exactly as many hits as the check pass did.
+//! panics unless kdrt (C and Rust API) agrees with Embree on at least
+//! [`setup::MIN_AGREEMENT`] of the rays, so a broken tracer cannot produce a fast figure; the
+//! summary's timed passes must then find exactly as many hits as the check pass did.
 //!
 //! Then come criterion's groups (`<scene>/<kind>`, benchmarks `kdrt` and `embree`, throughput in
 //! rays), and last a summary: the best of [`SUMMARY_PASSES`] full passes of each library on
@@ -48,11 +48,6 @@ const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
 const ISA_VARIABLE: &str = "KDRT_BENCH_ISA";
 /// Random rays per scene.
 const RANDOM_RAY_COUNT: usize = 262_144;
-/// The least fraction of a run's rays on which kdrt and Embree must agree.
-const MIN_AGREEMENT: f64 = 0.999;
-/// Two hits agree when their distances differ by at most this times the larger one (as in
-/// `tests/c/parity.c`).
-const T_AGREEMENT_RELATIVE: f32 = 1e-4;
 /// Criterion samples per benchmark (its minimum).
 const SAMPLE_SIZE: usize = 10;
 /// Criterion warm-up per benchmark.
@@ -306,22 +301,6 @@ fn count_hits(tracer: &impl Tracer, rays: &Rays) -> usize {
     outcomes(tracer, rays).filter(Option::is_some).count()
 }
 
-/// True when two outcomes agree: both miss, or both hit at distances within
-/// [`T_AGREEMENT_RELATIVE`] (occlusion hits are both `-inf`).
-fn agree(a: Option<f32>, b: Option<f32>) -> bool {
-    match (a, b) {
-        (None, None) => true,
-        (Some(a), Some(b)) => a == b || (a - b).abs() <= T_AGREEMENT_RELATIVE * a.abs().max(b.abs()),
-        _ => false,
-    }
-}
-
-/// Fraction of rays on which `a` and `b` agree (1 for no rays).
-fn agreement(a: &[Option<f32>], b: &[Option<f32>]) -> f64 {
-    let agreeing = a.iter().zip(b).filter(|&(&a, &b)| agree(a, b)).count();
-    if a.is_empty() { 1.0 } else { agreeing as f64 / a.len() as f64 }
-}
-
 /// Runs `f`, returning its result and how long it took.
 fn timed<R>(f: impl FnOnce() -> R) -> (R, Duration) {
     let start = Instant::now();
@@ -398,21 +377,21 @@ impl SceneBench {
     }
 
     /// Traces `rays` once with every tracer and panics unless both kdrt APIs agree with Embree
-    /// on at least [`MIN_AGREEMENT`] of them.
+    /// on at least [`setup::MIN_AGREEMENT`] of them.
     fn check(&self, kind: RayKind, rays: Vec<Ray>) -> Run {
         let rays = Rays::new(kind, rays);
         let (kdrt, kdrt_time) = timed(|| outcomes(&self.kdrt, &rays).collect::<Vec<_>>());
         let (embree, embree_time) = timed(|| outcomes(&self.embree, &rays).collect::<Vec<_>>());
         let (rust, rust_time) = timed(|| outcomes(&self.rust, &rays).collect::<Vec<_>>());
-        let (c_agreement, rust_agreement) = (agreement(&kdrt, &embree), agreement(&rust, &embree));
+        let (c_agreement, rust_agreement) = (setup::agreement(&kdrt, &embree), setup::agreement(&rust, &embree));
         let label = format!("{} {}, {} rays", self.name, kind.name(), rays.len());
         eprintln!("{label}: kdrt agrees with Embree on {:.4}%", 100.0 * c_agreement);
         for (api, fraction) in [("C", c_agreement), ("Rust", rust_agreement)] {
             assert!(
-                fraction >= MIN_AGREEMENT,
+                fraction >= setup::MIN_AGREEMENT,
                 "{label}: kdrt's {api} API agrees with Embree on only {:.4}% of the rays (need {}%)",
                 100.0 * fraction,
-                100.0 * MIN_AGREEMENT
+                100.0 * setup::MIN_AGREEMENT
             );
         }
         let hits = |outcomes: &[Option<f32>]| outcomes.iter().filter(|o| o.is_some()).count();

@@ -1,5 +1,5 @@
-//! What the benchmarks share: which scenes to run, where a summary goes, the machine and the
-//! date it names, and the on-CPU clock.
+//! What the benchmarks share: which scenes to run, when two tracers agree, where a summary
+//! goes, the machine and the date it names, and the on-CPU clock.
 
 // Each benchmark that declares `mod setup;` uses part of this.
 #![allow(dead_code)]
@@ -7,6 +7,13 @@
 use kdrt::workload;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
+
+/// The least fraction of a run's rays on which two tracers must agree (two kd-trees, or kdrt
+/// and Embree, differ in the last bits of a distance and on rays grazing an edge).
+pub const MIN_AGREEMENT: f64 = 0.999;
+/// Two hits agree when their distances differ by at most this times the larger one (as in
+/// `tests/c/parity.c`).
+pub const T_AGREEMENT_RELATIVE: f32 = 1e-4;
 
 /// The environment variable holding a comma-separated list of scenes to benchmark.
 pub const SCENES_VARIABLE: &str = "KDRT_BENCH_SCENES";
@@ -98,4 +105,20 @@ pub fn criterion_groups<T>(items: &[T], mut groups: impl FnMut(&mut criterion::C
         groups(&mut criterion, item);
     }
     criterion.final_summary();
+}
+
+/// True when two outcomes agree: both miss, or both hit at distances within
+/// [`T_AGREEMENT_RELATIVE`] (occlusion hits are both `-inf`).
+pub fn agree(a: Option<f32>, b: Option<f32>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => a == b || (a - b).abs() <= T_AGREEMENT_RELATIVE * a.abs().max(b.abs()),
+        _ => false,
+    }
+}
+
+/// Fraction of rays on which `a` and `b` agree (1 for no rays).
+pub fn agreement(a: &[Option<f32>], b: &[Option<f32>]) -> f64 {
+    let agreeing = a.iter().zip(b).filter(|&(&a, &b)| agree(a, b)).count();
+    if a.is_empty() { 1.0 } else { agreeing as f64 / a.len() as f64 }
 }

@@ -192,7 +192,7 @@ fn build_once(spec: &str) {
     if commit {
         let uncommitted = input.scene(&config);
         let faults = minor_faults();
-        let (scene, time, on_cpu) = setup::timed_on_cpu(|| uncommitted.commit().expect("kdrt builds the scene"));
+        let (scene, time, on_cpu) = workload::timed_on_cpu(|| uncommitted.commit().expect("kdrt builds the scene"));
         let cpu = on_cpu.map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
         let commit_faults = minor_faults().zip(faults).map_or(0, |(end, start)| end - start);
         let stats = scene.stats();
@@ -206,7 +206,7 @@ fn build_once(spec: &str) {
         );
         return;
     }
-    let (tree, time, on_cpu) = setup::timed_on_cpu(|| input.tree(&config));
+    let (tree, time, on_cpu) = workload::timed_on_cpu(|| input.tree(&config));
     let cpu = on_cpu.map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
     println!(
         "{name} {label}: {:.1} ms ({:.2} Mtris/s), on CPU {cpu:.1} ms, {} nodes, {} references, depth {}, SAH cost {:.2}",

@@ -171,10 +171,10 @@ fn count_hits(tree: &CommittedScene, rays: &[Ray]) -> usize {
     rays.iter().filter(|r| distance(tree, r).is_some()).count()
 }
 
-/// Seconds of one pass over `rays` on the on-CPU clock (see [`setup::timed_on_cpu`]; the wall
+/// Seconds of one pass over `rays` on the on-CPU clock (see [`workload::timed_on_cpu`]; the wall
 /// clock where Linux does not report it); panics unless the pass finds the `expected` hits.
 fn timed_pass(tree: &CommittedScene, rays: &[Ray], expected: usize) -> f64 {
-    let (hits, wall, on_cpu) = setup::timed_on_cpu(|| count_hits(tree, rays));
+    let (hits, wall, on_cpu) = workload::timed_on_cpu(|| count_hits(tree, rays));
     assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
     on_cpu.unwrap_or(wall).as_secs_f64()
 }

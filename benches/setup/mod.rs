@@ -1,12 +1,11 @@
 //! What the benchmarks share: which scenes to run, when two tracers agree, where a summary
-//! goes, the machine and the date it names, and the on-CPU clock.
+//! goes, and the machine and the date it names. (The on-CPU clock is `kdrt::workload`'s.)
 
 // Each benchmark that declares `mod setup;` uses part of this.
 #![allow(dead_code)]
 
 use kdrt::workload;
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
 
 /// The least fraction of a run's rays on which two tracers must agree (two kd-trees, or kdrt
 /// and Embree, differ in the last bits of a distance and on rays grazing an edge).
@@ -62,28 +61,6 @@ pub fn measuring() -> bool {
     let args: Vec<String> = std::env::args().collect();
     let has = |flag: &str| args.iter().any(|a| a == flag);
     has("--bench") && !has("--test") && !has("--list")
-}
-
-/// Runs `work`; returns its result, its wall time and its on-CPU time: the wall time less
-/// the time this thread waited for a CPU while runnable (the run delay of Linux's
-/// `/proc/thread-self/schedstat`; `None` elsewhere), the steadier clock on a machine shared
-/// with other work. The run delay is brought up to date at every switch, where the same file's
-/// running time only moves at scheduler ticks (4 ms here, too coarse for a 100 ms pass).
-pub fn timed_on_cpu<T>(work: impl FnOnce() -> T) -> (T, Duration, Option<Duration>) {
-    let waited_before = run_delay_nanos();
-    let start = Instant::now();
-    let result = work();
-    let wall = start.elapsed();
-    let waited =
-        run_delay_nanos().zip(waited_before).map(|(end, start)| Duration::from_nanos(end.saturating_sub(start)));
-    (result, wall, waited.map(|w| wall.saturating_sub(w)))
-}
-
-/// Nanoseconds this thread has spent runnable but waiting for a CPU (the second field of
-/// `/proc/thread-self/schedstat`), or `None` where the system does not say.
-fn run_delay_nanos() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().nth(1)?.parse().ok()
 }
 
 /// Writes the Markdown `table` to summary `file` (see [`summary_path`]) and says where, or

@@ -6,6 +6,7 @@
 //! - [`load_obj`], [`parse_obj`]: a Wavefront OBJ (plain or `.gz`) as a [`TriangleMesh`].
 //! - [`scene_dir`], [`scene_path`], [`load_scene`], [`SCENE_NAMES`]: the repository's scenes.
 //! - [`View`]: the standard camera and light of each scene, or one framed from any mesh's bounds.
+//! - [`timed_on_cpu`]: the on-CPU clock the benchmarks and `kdrt profile` time passes with.
 //! - [`RayKind`] and the generators: [`primary_rays`], [`shadow_rays`], [`diffuse_rays`],
 //!   [`random_rays`]. Secondary rays take hits as data, so no tracer is needed here.
 //!
@@ -24,6 +25,7 @@
 
 mod bounds;
 mod camera;
+mod clock;
 mod error;
 mod kind;
 mod obj;
@@ -35,6 +37,7 @@ mod view;
 
 pub use bounds::mesh_bounds;
 pub use camera::primary_rays;
+pub use clock::{run_delay_nanos, timed_on_cpu};
 pub use error::{LoadError, LoadErrorKind};
 pub use kind::RayKind;
 pub use obj::{load_obj, parse_obj};

@@ -5,12 +5,11 @@
 //! tree is timed on exactly the same rays: the primary rays of the view, one shadow ray toward the
 //! light and one diffuse ray per primary hit (`kdrt::workload`).
 
-use kdrt::workload::{DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
+use kdrt::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
 use kdrt::{BuildConfig, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use std::hint::black_box;
 use std::path::Path;
 use std::sync::Arc;
-use std::time::Instant;
 
 /// A scene with its name (which selects its standard view) and mesh.
 pub struct LoadedScene {
@@ -152,7 +151,7 @@ pub enum Clock {
 impl Clock {
     /// [`Clock::OnCpu`] when this system reports run delays, else [`Clock::Wall`].
     pub fn best() -> Clock {
-        if run_delay_nanos().is_some() { Clock::OnCpu } else { Clock::Wall }
+        if workload::run_delay_nanos().is_some() { Clock::OnCpu } else { Clock::Wall }
     }
 
     /// The name used on the command line and in reports.
@@ -165,23 +164,10 @@ impl Clock {
 
     /// Seconds `work` took on this clock, with its result.
     pub fn time<T>(self, work: impl FnOnce() -> T) -> (T, f64) {
-        let delay = if self == Clock::OnCpu { run_delay_nanos() } else { None };
-        let start = Instant::now();
-        let result = work();
-        let wall = start.elapsed().as_secs_f64();
-        let waited = match (delay, run_delay_nanos()) {
-            (Some(before), Some(after)) => after.saturating_sub(before) as f64 * 1e-9,
-            _ => 0.0,
-        };
-        (result, (wall - waited).max(0.0))
+        let (result, wall, on_cpu) = workload::timed_on_cpu(work);
+        let time = if self == Clock::OnCpu { on_cpu.unwrap_or(wall) } else { wall };
+        (result, time.as_secs_f64())
     }
-}
-
-/// Nanoseconds this thread has spent runnable but waiting for a CPU (the second field of
-/// `/proc/thread-self/schedstat`), or `None` where the system does not say.
-fn run_delay_nanos() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().nth(1)?.parse().ok()
 }
 
 /// Seconds to find the closest hit of every ray, on this thread.

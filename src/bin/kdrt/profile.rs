@@ -92,8 +92,8 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
         args.scenes.clone()
     };
     let builders = configs::trade_configs(Vec::new());
-    let Some(mut builder) = builders.into_iter().find(|b| b.name == args.builder) else {
-        let names: Vec<String> = configs::trade_configs(Vec::new()).into_iter().map(|b| b.name).collect();
+    let Some(mut builder) = builders.iter().find(|b| b.name == args.builder).cloned() else {
+        let names: Vec<&str> = builders.iter().map(|b| b.name.as_str()).collect();
         return Err(format!("unknown --builder `{}`; one of: {}", args.builder, names.join(", ")));
     };
     for setting in &args.settings {

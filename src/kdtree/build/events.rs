@@ -65,11 +65,7 @@ fn node(context: &Context, out: &mut Output, index: usize, bounds: Aabb, cell: C
     } else if context.config.lookahead {
         look_ahead(context, &bounds, &cell, depth)
     } else {
-        let mut best = Best::new(n);
-        for axis in 0..3 {
-            sweep_sorted(&bounds, axis, n, &cell.events[axis], |e| e.0, &context.model, &mut best);
-        }
-        context.choose(&best, n).map(|split| {
+        context.choose(&search(context, &bounds, &cell, 0..3), n).map(|split| {
             let children = divide(context, &split, &cell, &split.cells(&bounds), context.config.perfect_for(n));
             (split, children)
         })
@@ -86,6 +82,15 @@ fn node(context: &Context, out: &mut Output, index: usize, bounds: Aabb, cell: C
     out.finish(context, index, &bounds, n, mark, l + r)
 }
 
+/// The best candidates of the sweep over `cell`'s sorted events on `axes`, within `bounds`.
+fn search(context: &Context, bounds: &Aabb, cell: &Cell, axes: std::ops::Range<usize>) -> Best {
+    let mut best = Best::new(cell.prims.len());
+    for axis in axes {
+        sweep_sorted(bounds, axis, cell.prims.len(), &cell.events[axis], |e| e.0, &context.model, &mut best);
+    }
+    best
+}
+
 /// The split of `cell` (at `depth`, within `bounds`) by a look ahead of one level, with the
 /// children it makes: the cheapest candidate of each axis is scored by the cost of its children
 /// at their own best (`tt + l min(leaf_l, split_l) + r min(leaf_r, split_r)`, the empty bonus
@@ -93,14 +98,7 @@ fn node(context: &Context, out: &mut Output, index: usize, bounds: Aabb, cell: C
 /// whether to split at all; the look ahead only picks among the axes.
 fn look_ahead(context: &Context, bounds: &Aabb, cell: &Cell, depth: u32) -> Option<(Split, (Cell, Cell))> {
     let (model, n) = (&context.model, cell.prims.len());
-    let best_of = |bounds: &Aabb, cell: &Cell, axes: std::ops::Range<usize>| {
-        let mut best = Best::new(cell.prims.len());
-        for axis in axes {
-            sweep_sorted(bounds, axis, cell.prims.len(), &cell.events[axis], |e| e.0, model, &mut best);
-        }
-        best
-    };
-    let axes: Vec<Best> = (0..3).map(|axis| best_of(bounds, cell, axis..axis + 1)).collect();
+    let axes: Vec<Best> = (0..3).map(|axis| search(context, bounds, cell, axis..axis + 1)).collect();
     // What one search over all three axes would hold: each axis's cheapest and cheapest useful
     // candidate, offered in the search's order.
     let mut all = Best::new(n);
@@ -116,7 +114,7 @@ fn look_ahead(context: &Context, bounds: &Aabb, cell: &Cell, depth: u32) -> Opti
         if !context.may_split(bounds, child.prims.len(), depth + 1) {
             return leaf;
         }
-        best_of(bounds, child, 0..3).cheapest.map_or(leaf, |s| s.cost.min(leaf))
+        search(context, bounds, child, 0..3).cheapest.map_or(leaf, |s| s.cost.min(leaf))
     };
     let parent_area = bounds.surface_area_f64();
     let perfect = context.config.perfect_for(n);

@@ -7,6 +7,11 @@
 //! Embree's behaviour; these runs fail, never skip, without Embree. The tests
 //! of bad input run against kdrt only: Debian's Embree aborts on them.
 //!
+//! Every program runs once per instruction-set path of its library that the
+//! CPU has (kdrt's leaf tests; Embree's `isa=` from SSE2 to AVX-512), so an
+//! expectation that holds on one path only fails on every machine. A path the
+//! CPU lacks is skipped with a line saying so.
+//!
 //! `cargo test --test c_api embree` runs the Embree half alone.
 
 mod common;

@@ -10,7 +10,9 @@
 //! disagreeing ray fails the C program's double-precision check.
 //!
 //! Each scene is checked at every build quality of [`QUALITIES`] (both engines build at it;
-//! kdrt maps each to a builder preset), so every preset's tree is held to Embree's answers.
+//! kdrt maps each to a builder preset), so every preset's tree is held to Embree's answers; and
+//! on [`FORCED_ISA_SCENES`] once per instruction-set path of each library this CPU has (kdrt's
+//! leaf tests, Embree's `isa=`), so parity holds whichever path Embree picks on a machine.
 //!
 //! Needs the system Embree 3 (`-lembree3`) and a C compiler. The folder of a failing scene is
 //! kept for inspection (its path is printed); the others are removed.
@@ -22,9 +24,10 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 mod common;
 
+use common::isa::{embree_isas, kdrt_isas};
 use common::{Backend, CProgram, Executable};
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
-use kdrt::{Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt::{Hit, Ray, Scene, TriangleMesh};
 
 /// Every scene is checked on at least this many rays, all kinds together.
 const MIN_RAYS_PER_SCENE: usize = 1_000_000;
@@ -201,19 +204,34 @@ const QUALITIES: [(&str, &[&str]); 3] = [
     ("high", &["cornell_box", "bunny", "sponza", "sibenik"]),
 ];
 
-/// The leaf-test paths forced through kdrt's device configuration (`isa=NAME`; the runs above
-/// use the CPU's default); each is checked at medium quality on [`FORCED_ISA_SCENES`]. A path
-/// the CPU lacks is skipped with a note, since the device refuses it.
-const FORCED_ISAS: [&str; 5] = ["scalar", "portable", "sse4.2", "avx2", "avx512"];
-/// The scenes each forced path is checked on.
+/// The scenes on which each instruction-set path, forced through a device configuration
+/// (`isa=NAME`; the runs above use each library's default), is checked at medium quality. A
+/// path the CPU lacks is skipped with a note.
 const FORCED_ISA_SCENES: [&str; 2] = ["cornell_box", "sponza"];
 
-/// Writes the workload of `name` to a fresh folder and runs the harness on it at `quality`,
-/// labelling its output `name/quality`. The folder is removed when the scene passes.
-fn run_scene(harness: &Executable, name: &str, quality: &str, config: &str) -> Report {
+/// The two devices' configuration strings of one run (empty: the library's default).
+#[derive(Clone, Copy, Default)]
+struct Configs<'a> {
+    kdrt: &'a str,
+    embree: &'a str,
+}
+
+impl Configs<'_> {
+    /// How the run is labelled: `kdrt:isa=avx2`, `embree:isa=avx`, or nothing for the defaults.
+    fn label(&self) -> String {
+        let part = |engine: &str, config: &str| (!config.is_empty()).then(|| format!("{engine}:{config}"));
+        [part("kdrt", self.kdrt), part("embree", self.embree)].into_iter().flatten().collect::<Vec<_>>().join(",")
+    }
+}
+
+/// Writes the workload of `name` to a fresh folder and runs the harness on it at `quality`
+/// with the devices of `configs`, labelling its output `name/quality[/configs]`. The folder is
+/// removed when the scene passes.
+fn run_scene(harness: &Executable, name: &str, quality: &str, configs: Configs) -> Report {
     let workload = workload(name);
-    let label = if config.is_empty() { format!("{name}/{quality}") } else { format!("{name}/{quality}/{config}") };
-    let dir = fresh_dir(&label.replace('/', "-"));
+    let forced = configs.label();
+    let label = if forced.is_empty() { format!("{name}/{quality}") } else { format!("{name}/{quality}/{forced}") };
+    let dir = fresh_dir(&label.replace(['/', ':', ','], "-"));
     let (mesh_path, rays_path) = (dir.join("mesh.bin"), dir.join("rays.bin"));
     write_mesh(&mesh_path, &workload.mesh).unwrap_or_else(|e| panic!("{}: {e}", mesh_path.display()));
     write_rays(&rays_path, &workload.rays).unwrap_or_else(|e| panic!("{}: {e}", rays_path.display()));
@@ -222,7 +240,8 @@ fn run_scene(harness: &Executable, name: &str, quality: &str, config: &str) -> R
         mesh_path.as_os_str(),
         rays_path.as_os_str(),
         quality.as_ref(),
-        config.as_ref(),
+        configs.kdrt.as_ref(),
+        configs.embree.as_ref(),
     ]);
     let (stdout, stderr) = (output.stdout, output.stderr);
     let rows: Vec<Row> = stdout.lines().filter_map(Row::parse).collect();
@@ -275,26 +294,19 @@ fn print_table(rows: &[&Row]) {
 fn kdrt_agrees_with_embree_ray_by_ray_on_every_scene() {
     let harness =
         CProgram::new(HARNESS_SOURCE, Backend::KdrtAndEmbree).c_standard(HARNESS_C_STANDARD).optimised().build();
-    let by_quality =
-        QUALITIES.iter().flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality, "")));
-    let forced_isas: Vec<String> = FORCED_ISAS
+    let by_quality = QUALITIES
         .iter()
-        .filter(|name| {
-            let supported = Isa::from_name(name).is_some_and(Isa::is_supported);
-            if !supported {
-                println!("note: this CPU lacks the {name} path; parity with it forced is not checked");
-            }
-            supported
-        })
-        .map(|name| format!("isa={name}"))
-        .collect();
-    let by_isa = forced_isas
+        .flat_map(|&(quality, scenes)| scenes.iter().map(move |&name| (name, quality, Configs::default())));
+    let (kdrt_runs, embree_runs) = (kdrt_isas(), embree_isas());
+    let forced = kdrt_runs
         .iter()
-        .flat_map(|config| FORCED_ISA_SCENES.iter().map(move |&name| (name, "medium", config.as_str())));
+        .map(|run| Configs { kdrt: &run.config, embree: "" })
+        .chain(embree_runs.iter().map(|run| Configs { kdrt: "", embree: &run.config }));
+    let by_isa = forced.flat_map(|configs| FORCED_ISA_SCENES.iter().map(move |&name| (name, "medium", configs)));
     let reports: Vec<(String, Report)> = by_quality
         .chain(by_isa)
-        .map(|(name, quality, config)| {
-            (format!("{name}/{quality} {config}"), run_scene(&harness, name, quality, config))
+        .map(|(name, quality, configs)| {
+            (format!("{name}/{quality} {}", configs.label()), run_scene(&harness, name, quality, configs))
         })
         .collect();
     harness.remove();

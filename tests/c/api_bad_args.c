@@ -245,7 +245,7 @@ static void bad_ids(void)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     error_log_reset(&log_);
     kdrtSetDeviceErrorFunction(device, error_log_callback, &log_);
     null_handles();

@@ -151,7 +151,7 @@ static void bad_rays(void)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     bad_triangles();
     bad_rays();
     kdrtReleaseDevice(device);

@@ -170,7 +170,7 @@ static void shared_update_takes_effect_after_commits(void)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     new_buffers();
     shared_buffers_with_offset_and_stride();
     unset_buffer_reads_null();

@@ -215,7 +215,7 @@ static void quality_presets_reach_the_commit(void)
 int main(void)
 {
     make_grid();
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     kdrtSetDeviceErrorFunction(device, error_log_callback, &log_);
     presets();
     every_builder();

@@ -45,7 +45,7 @@ static void config_strings(void)
 
 static void reference_counts(void)
 {
-    KDRTDevice device = kdrtNewDevice(NULL);
+    KDRTDevice device = new_test_device();
     kdrtRetainDevice(device);
     kdrtReleaseDevice(device);
     KDRTScene scene = kdrtNewScene(device);
@@ -67,8 +67,8 @@ static void error_codes_and_callback(void)
 {
     struct error_log log;
     error_log_reset(&log);
-    KDRTDevice device = kdrtNewDevice(NULL);
-    KDRTDevice other = kdrtNewDevice(NULL);
+    KDRTDevice device = new_test_device();
+    KDRTDevice other = new_test_device();
     kdrtSetDeviceErrorFunction(device, error_log_callback, &log);
     KDRTScene scene = kdrtNewScene(device);
     KDRTGeometry geometry = new_triangles(device, quad_vertices, 4, quad_indices, 2);
@@ -111,7 +111,7 @@ static void error_codes_and_callback(void)
 
 static void version_properties(void)
 {
-    KDRTDevice device = kdrtNewDevice(NULL);
+    KDRTDevice device = new_test_device();
     long long version = (long long)kdrtGetDeviceProperty(device, KDRT_DEVICE_PROPERTY_VERSION);
     long long major = (long long)kdrtGetDeviceProperty(device, KDRT_DEVICE_PROPERTY_VERSION_MAJOR);
     long long minor = (long long)kdrtGetDeviceProperty(device, KDRT_DEVICE_PROPERTY_VERSION_MINOR);

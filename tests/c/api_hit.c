@@ -124,7 +124,7 @@ static void hits(KDRTScene scene)
     kdrtReleaseGeometry(g);
     kdrtCommitScene(plane);
     trace(plane, &rh);
-    CHECK_EQ_F(rh.ray.tfar, 2.0f, "t is measured in units of the unnormalised direction");
+    CHECK_T(rh.ray.tfar, 2.0f, "t is measured in units of the unnormalised direction");
     kdrtReleaseScene(plane);
 }
 
@@ -156,15 +156,18 @@ static void closest_hit(void)
     kdrtCommitScene(scene);
     struct KDRTRayHit rh = ray_toward(0.25f, 0.25f, 0, 0, 0, 1);
     trace(scene, &rh);
-    CHECK(rh.hit.primID == 1 && rh.ray.tfar == 1.0f, "the closest of three triangles is reported");
+    CHECK_EQ_U(rh.hit.primID, 1, "the closest of three triangles is reported");
+    CHECK_T(rh.ray.tfar, 1.0f, "at its distance");
     rh = ray_toward(0.25f, 0.25f, 4, 0, 0, -1);
     trace(scene, &rh);
-    CHECK(rh.hit.primID == 0 && rh.ray.tfar == 1.0f, "and from the other side, the other one");
+    CHECK_EQ_U(rh.hit.primID, 0, "and from the other side, the other one");
+    CHECK_T(rh.ray.tfar, 1.0f, "at its distance");
     kdrtAttachGeometry(scene, b);
     kdrtCommitScene(scene);
     rh = ray_toward(0.25f, 0.25f, 0, 0, 0, 1);
     trace(scene, &rh);
-    CHECK(rh.hit.geomID == 1 && rh.ray.tfar == 0.5f, "the closest hit across geometries is reported");
+    CHECK_EQ_U(rh.hit.geomID, 1, "the closest hit across geometries is reported");
+    CHECK_T(rh.ray.tfar, 0.5f, "at its distance");
     kdrtReleaseGeometry(a);
     kdrtReleaseGeometry(b);
     kdrtReleaseScene(scene);
@@ -184,7 +187,7 @@ static void segment_limits(void)
     struct KDRTRayHit rh = ray_toward(0.25f, 0.25f, -2, 0, 0, 1);
     rh.ray.tfar = 2.0f;
     CHECK_EQ_U(trace(scene, &rh), 0, "t == tfar is a hit");
-    CHECK_EQ_F(rh.ray.tfar, 2.0f, "at exactly t = 2");
+    CHECK_T(rh.ray.tfar, 2.0f, "at t = 2");
     rh = ray_toward(0.25f, 0.25f, -2, 0, 0, 1);
     rh.ray.tfar = below;
     CHECK_EQ_U(trace(scene, &rh), KDRT_INVALID_GEOMETRY_ID, "t just above tfar is a miss");
@@ -246,7 +249,7 @@ static void occluded(KDRTScene scene)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     KDRTScene scene = build_scene();
     hits(scene);
     misses(scene);

@@ -13,8 +13,9 @@
  * f * W + i; a KDRTRayHit is the same 20 fields, one lane.
  *
  * These checks are Embree 3's own behaviour (run with
- * -DKDRT_TEST_AGAINST_EMBREE); the misaligned and NULL pointer checks and the
- * device properties are kdrt's own (Debian's Embree asserts on them).
+ * -DKDRT_TEST_AGAINST_EMBREE), on the input Embree defines (see
+ * make_inactive); the misaligned and NULL pointer checks and the device
+ * properties are kdrt's own (Debian's Embree asserts on them).
  */
 #ifdef KDRT_TEST_AGAINST_EMBREE
 #include "embree_as_kdrt.h"
@@ -28,6 +29,7 @@
 
 #define FIELDS 20
 #define RAY_FIELDS 12
+#define TNEAR 3
 #define TFAR 8
 #define MASK 9
 #define GEOM_ID 18
@@ -133,6 +135,37 @@ static float as_float(uint32_t bits)
     return f;
 }
 
+/*
+ * The inactive lanes. kdrt never reads one: any valid word but -1 leaves a
+ * lane inactive, and its bytes stay the pattern, which is no valid ray
+ * (tnear < 0). Embree's valid mask is -1 or 0 only, and where it emulates a
+ * packet (rtcIntersect16 on a machine without AVX-512 runs as a ray stream)
+ * it also takes a lane for active unless tnear > tfar, the stream API's
+ * inactive ray, and asserts that an active lane has tnear >= 0. So Embree's
+ * inactive lanes are 0 with a disabled ray: input it defines.
+ */
+#ifdef KDRT_TEST_AGAINST_EMBREE
+#define OTHER_INACTIVE_WORD 0
+static uint32_t as_bits(float f)
+{
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof bits);
+    return bits;
+}
+
+static void make_inactive(uint32_t *words, int w, int i)
+{
+    words[TNEAR * w + i] = as_bits(2.0f);
+    words[TFAR * w + i] = as_bits(1.0f);
+}
+#else
+#define OTHER_INACTIVE_WORD 1
+static void make_inactive(uint32_t *words, int w, int i)
+{
+    (void)words, (void)w, (void)i;
+}
+#endif
+
 /* Field f of two lanes agree: floats to 1e-5 relative (tfar, Ng, u, v), the rest exactly. */
 static int field_agrees(int f, uint32_t a, uint32_t b)
 {
@@ -157,11 +190,13 @@ static void one_packet(KDRTScene scene, int w, int occlusion, int *failures, int
     memset(words, 0xAB, sizeof words);
     for (int i = 0; i < w; i++) {
         uint32_t r = next_random() % 4;
-        valid[i] = r < 2 ? -1 : (r == 2 ? 0 : 1);
+        valid[i] = r < 2 ? -1 : (r == 2 ? 0 : OTHER_INACTIVE_WORD);
         random_ray(lanes[i]);
         if (valid[i] == -1)
             for (int f = 0; f < fields; f++)
                 words[f * w + i] = lanes[i][f];
+        else
+            make_inactive(words, w, i);
     }
     memcpy(before, words, sizeof words);
     memcpy(&storage, words, sizeof(uint32_t) * fields * w);
@@ -252,7 +287,7 @@ static void bad_pointers(KDRTScene scene)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     KDRTScene scene = build_scene();
     expect_no_error(device, "building the scene");
     lanes_match_single_rays(scene);

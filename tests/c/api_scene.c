@@ -305,7 +305,7 @@ static void non_triangle_types_refused(void)
 
 int main(void)
 {
-    device = kdrtNewDevice(NULL);
+    device = new_test_device();
     error_log_reset(&log_);
     kdrtSetDeviceErrorFunction(device, error_log_callback, &log_);
     reference_counts();

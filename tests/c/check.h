@@ -8,13 +8,19 @@
  *   - an error log to install with kdrtSetDeviceErrorFunction, and
  *     expect_error(), which checks the device's error code, the callback's
  *     code and message, and that the message names the bad argument;
+ *   - new_test_device(), the device made with the configuration the harness
+ *     asks for (the ISA under test);
+ *   - CHECK_T, which holds a hit distance to the precision of the library
+ *     under test;
  *   - two helpers to build a triangle geometry and a ray.
  */
 #ifndef KDRT_TESTS_CHECK_H
 #define KDRT_TESTS_CHECK_H
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- checks and summary ------------------------------------------------ */
@@ -61,6 +67,51 @@ static inline int check_near(double actual, double expected, double tolerance, c
     int ok = check_record(actual == expected || fabs(actual - expected) <= tolerance, what, expr, file, line);
     if (!ok)
         printf("       %s = %.9g, expected %.9g (tolerance %g)\n", expr, actual, expected, tolerance);
+    return ok;
+}
+
+/*
+ * Hit distances. kdrt computes t = T * (1 / det) with IEEE operations only
+ * (a true division, no estimate, no fused multiply-add), bit for bit alike
+ * on every leaf-test path, and the tests' triangles make T and det exact, so
+ * kdrt is held to the exact distance. Embree computes t = T * rcp(det), where rcp is the hardware's
+ * estimate (12 bits on SSE/AVX/AVX2, 14 on AVX-512) refined by one Newton
+ * step: a relative error up to about 2.2 * 2^-23 from the estimate and the
+ * step's roundings, half an ulp more from the product, which is up to about
+ * 5.4 ulps just above a power of two. Which estimate Embree uses depends on
+ * the ISA it picks (seen: 1.99999988 for 2 with AVX2, 2 exactly with
+ * AVX-512), so on Embree a distance may be T_TOLERANCE_ULPS away.
+ */
+#ifdef KDRT_TEST_AGAINST_EMBREE
+#define T_TOLERANCE_ULPS 8
+#else
+#define T_TOLERANCE_ULPS 0
+#endif
+
+/* CHECK_T(t, expected, "what"): t within T_TOLERANCE_ULPS of expected. */
+#define CHECK_T(actual, expected, what) \
+    check_ulps((float)(actual), (float)(expected), T_TOLERANCE_ULPS, (what), #actual, __FILE__, __LINE__)
+
+/* A float's position on the line of all floats, so that neighbours differ by 1. */
+static inline int64_t float_ordinal(float x)
+{
+    int32_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    return bits >= 0 ? (int64_t)bits : (int64_t)INT32_MIN - (int64_t)bits;
+}
+
+static inline int check_ulps(float actual, float expected, int64_t ulps, const char *what, const char *expr,
+                             const char *file, int line)
+{
+    int64_t distance = float_ordinal(actual) - float_ordinal(expected);
+    if (distance < 0)
+        distance = -distance;
+    /* NaN fails; equal infinities pass. */
+    int ok = check_record(actual == expected || (!isnan(actual) && !isnan(expected) && distance <= ulps), what,
+                          expr, file, line);
+    if (!ok)
+        printf("       %s = %.9g, expected %.9g (%lld ulps apart, tolerance %lld)\n", expr, actual, expected,
+               (long long)distance, (long long)ulps);
     return ok;
 }
 
@@ -158,6 +209,30 @@ static inline void expect_no_error_at(KDRTDevice device, const char *what, const
     enum KDRTError got = kdrtGetDeviceError(device);
     snprintf(label, sizeof label, "%s: no error (got %d)", what, (int)got);
     check_record(got == KDRT_ERROR_NONE, label, "kdrtGetDeviceError(device) == KDRT_ERROR_NONE", file, line);
+}
+
+/* ---- the device under test ---------------------------------------------- */
+
+/* The environment variable through which the harness (tests/c_api.rs) names
+ * the device configuration of the run, e.g. "isa=avx2". */
+#define TEST_DEVICE_CONFIG_VARIABLE "KDRT_TEST_DEVICE_CONFIG"
+
+/*
+ * A device made with the configuration the harness asks for (NULL, the
+ * library's default, when it asks for none). A device that cannot be made is
+ * a failed check, and the program stops with its summary: the harness only
+ * asks for paths the CPU has, so a refusal is a fault, never a skip.
+ */
+static inline KDRTDevice new_test_device(void)
+{
+    const char *config = getenv(TEST_DEVICE_CONFIG_VARIABLE);
+    KDRTDevice device = kdrtNewDevice(config);
+    char what[256];
+    snprintf(what, sizeof what, "a device with config \"%s\"", config != NULL ? config : "(default)");
+    if (!check_record(device != NULL, what, "kdrtNewDevice(config) != NULL", __FILE__, __LINE__)) {
+        exit(check_summary());
+    }
+    return device;
 }
 
 /* ---- scene and ray helpers ------------------------------------------------ */

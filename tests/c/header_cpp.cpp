@@ -12,6 +12,9 @@
 #include <cmath>
 #include <cstdio>
 
+// The device under test and the hit-distance tolerance are the C tests' own.
+#include "check.h"
+
 static_assert(sizeof(KDRTRay) == 48 && alignof(KDRTRay) == 16, "KDRTRay: 48 bytes, aligned to 16");
 static_assert(sizeof(KDRTHit) == 32 && alignof(KDRTHit) == 16, "KDRTHit: 32 bytes, aligned to 16");
 static_assert(sizeof(KDRTRayHit) == 80, "KDRTRayHit: 80 bytes");
@@ -19,21 +22,14 @@ static_assert(sizeof(KDRTIntersectContext) == 24, "KDRTIntersectContext: 24 byte
 static_assert(sizeof(KDRTBounds) == 32 && alignof(KDRTBounds) == 16, "KDRTBounds: 32 bytes, aligned to 16");
 static_assert(sizeof(KDRTRayHit16) == 1280 && alignof(KDRTRayHit16) == 64, "KDRTRayHit16: 1280 bytes, aligned to 64");
 
-static int passed = 0;
-static int failed = 0;
-
 static void check(bool ok, const char *what)
 {
-    std::printf("%s %s\n", ok ? "ok  " : "FAIL", what);
-    (ok ? passed : failed)++;
+    CHECK(ok, what);
 }
 
 int main()
 {
-    KDRTDevice device = kdrtNewDevice(nullptr);
-    check(device != nullptr, "kdrtNewDevice links with C linkage and returns a device");
-    if (device == nullptr)
-        return 1;
+    KDRTDevice device = new_test_device();
 
     KDRTScene scene = kdrtNewScene(device);
     KDRTGeometry geometry = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_TRIANGLE);
@@ -66,11 +62,11 @@ int main()
     KDRTIntersectContext context;
     kdrtInitIntersectContext(&context);
     kdrtIntersect1(scene, &context, &rayhit);
-    check(rayhit.hit.geomID == 0 && rayhit.ray.tfar == 1.0f, "a ray traced from C++ hits at t = 1");
+    check(rayhit.hit.geomID == 0, "a ray traced from C++ hits");
+    CHECK_T(rayhit.ray.tfar, 1.0f, "at t = 1");
     check(kdrtGetDeviceError(device) == KDRT_ERROR_NONE, "no error");
 
     kdrtReleaseScene(scene);
     kdrtReleaseDevice(device);
-    std::printf("%d passed, %d failed\n", passed, failed);
-    return failed == 0 ? 0 : 1;
+    return check_summary();
 }

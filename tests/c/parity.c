@@ -1,12 +1,14 @@
 /*
  * parity.c: ray-by-ray parity of kdrt against Embree 3 on one scene.
  *
- * Usage: parity SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high]
+ * Usage: parity SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high [KDRT_CONFIG [EMBREE_CONFIG]]]
  *
  * Reads a triangle mesh and a set of rays written by tests/parity.rs (formats below), builds the
  * scene in Embree (rtc* calls) and in kdrt (the same calls with the kdrt prefix) at the given
- * build quality (default medium; kdrt maps each to a builder preset), traces every
- * ray through both, and compares them ray by ray:
+ * build quality (scene and geometry quality both set, as Embree's documentation asks; default
+ * medium; kdrt maps each to a builder preset), each device made with its configuration string
+ * (empty for the default; `isa=NAME` forces an instruction-set path), traces every ray through
+ * both, and compares them ray by ray:
  *
  *   - closest-hit kinds (primary, diffuse, random): rtcIntersect1 / kdrtIntersect1. A ray agrees
  *     when both miss, or both hit with t equal within T_AGREEMENT_RELATIVE.
@@ -59,6 +61,7 @@
 #include "embree_as_kdrt.h"
 #ifndef kdrtSetSceneBuildQuality
 #define kdrtSetSceneBuildQuality rtcSetSceneBuildQuality
+#define kdrtSetGeometryBuildQuality rtcSetGeometryBuildQuality
 #define KDRTBuildQuality RTCBuildQuality
 #endif
 #define KDRT_ENGINE_NAME "kdrt(=embree)"
@@ -103,9 +106,11 @@
  * enums), from the optional fourth argument. */
 static int build_quality = 1;
 
-/* The configuration string of kdrt's device (e.g. "isa=scalar" to force a leaf-test path);
- * the optional fifth argument. Embree's device always gets the default. */
+/* The configuration strings of kdrt's and Embree's devices (e.g. "isa=scalar" to force a
+ * leaf-test path, "isa=avx" an Embree ISA), the optional fifth and sixth arguments; NULL or
+ * empty, the default. */
 static const char* kdrt_config = NULL;
+static const char* embree_config = NULL;
 static const char* const QUALITY_NAMES[] = {"low", "medium", "high"};
 
 /* ---- data ------------------------------------------------------------------------------- */
@@ -255,6 +260,7 @@ static int read_rays(const char* path, RaySet* set) {
                                 mesh->positions, 0, 3 * sizeof(float), mesh->vertex_count);     \
     fn##SetSharedGeometryBuffer(geometry, TY##_BUFFER_TYPE_INDEX, 0, TY##_FORMAT_UINT3,         \
                                 mesh->indices, 0, 3 * sizeof(uint32_t), mesh->triangle_count);  \
+    fn##SetGeometryBuildQuality(geometry, (enum TY##BuildQuality)build_quality);               \
     fn##CommitGeometry(geometry);                                                               \
     unsigned int id = fn##AttachGeometry(scene, geometry);                                      \
     fn##ReleaseGeometry(geometry);                                                              \
@@ -318,7 +324,7 @@ static int read_rays(const char* path, RaySet* set) {
     return status;                                                                              \
   }
 
-DEFINE_ENGINE(run_embree, rtc, RTC, NULL)
+DEFINE_ENGINE(run_embree, rtc, RTC, embree_config)
 DEFINE_ENGINE(run_kdrt, kdrt, KDRT, kdrt_config)
 
 /* ---- the double-precision checker ------------------------------------------------------- */
@@ -587,14 +593,16 @@ static int compare_and_report(const char* scene, const Mesh* mesh, const RaySet*
 }
 
 int main(int argc, char** argv) {
-  if (argc == 6) kdrt_config = argv[5];
+  if (argc >= 6) kdrt_config = argv[5];
+  if (argc >= 7) embree_config = argv[6];
   if (argc >= 5) {
     build_quality = -1;
     for (int q = 0; q < 3; ++q)
       if (strcmp(argv[4], QUALITY_NAMES[q]) == 0) build_quality = q;
   }
-  if (argc < 4 || argc > 6 || build_quality < 0) {
-    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high [KDRT_CONFIG]]\n", argv[0]);
+  if (argc < 4 || argc > 7 || build_quality < 0) {
+    fprintf(stderr, "usage: %s SCENE_NAME MESH_FILE RAYS_FILE [low|medium|high [KDRT_CONFIG [EMBREE_CONFIG]]]\n",
+            argv[0]);
     return EXIT_ERROR;
   }
   const char* scene = argv[1];

@@ -17,6 +17,7 @@
 #![allow(dead_code)]
 
 pub mod capi;
+pub mod isa;
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -185,9 +186,17 @@ impl Executable {
 
     /// Runs the program with `args`, killing it after [`RUN_TIMEOUT`].
     pub fn run_with_args(&self, args: &[&std::ffi::OsStr]) -> RunOutput {
-        let command = self.path.display().to_string();
+        self.run_with(args, &[])
+    }
+
+    /// Runs the program with `args` and the environment variables `env` added, killing it
+    /// after [`RUN_TIMEOUT`].
+    pub fn run_with(&self, args: &[&std::ffi::OsStr], env: &[(&str, &str)]) -> RunOutput {
+        let shown_env: String = env.iter().map(|(key, value)| format!("{key}={value} ")).collect();
+        let command = format!("{shown_env}{}", self.path.display());
         let mut child = Command::new(&self.path)
             .args(args)
+            .envs(env.iter().copied())
             .current_dir(&self.dir)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
@@ -245,14 +254,28 @@ impl RunOutput {
     }
 }
 
-/// Builds `source` against `backend`, runs it, asserts that every check it
-/// made passed, and removes its directory. Returns what it printed.
-pub fn run_c_test(source: &str, backend: Backend) -> RunOutput {
+/// The environment variable naming the device configuration of a C test's run (read by
+/// `new_test_device` in `tests/c/check.h`).
+pub const TEST_DEVICE_CONFIG_VARIABLE: &str = "KDRT_TEST_DEVICE_CONFIG";
+
+/// Builds `source` against `backend` (kdrt or Embree), runs it once per instruction-set path
+/// of that library this CPU has ([`isa::kdrt_isas`], [`isa::embree_isas`]), each run's device
+/// forced onto its path, asserts that every check of every run passed, and removes its
+/// directory.
+pub fn run_c_test(source: &str, backend: Backend) {
+    let runs = match backend {
+        Backend::Kdrt => isa::kdrt_isas(),
+        Backend::Embree => isa::embree_isas(),
+        Backend::KdrtAndEmbree => panic!("a C test runs against one library"),
+    };
+    assert!(!runs.is_empty(), "no instruction-set path of {backend:?} to run {source} on");
     let executable = CProgram::new(source, backend).build();
-    let output = executable.run();
-    output.assert_all_checks_passed();
+    for run in &runs {
+        let output = executable.run_with(&[], &[(TEST_DEVICE_CONFIG_VARIABLE, &run.config)]);
+        output.assert_all_checks_passed();
+        println!("{source} on {backend:?} isa={}: {}", run.isa, output.stdout.lines().last().unwrap_or(""));
+    }
     executable.remove();
-    output
 }
 
 /// The program and its arguments, without the environment `cc` sets.

@@ -5,9 +5,8 @@
 //! fields of every other lane are neither read nor written. Each active lane gets exactly the
 //! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). The
 //! lanes walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
-//! leaf test per lane). On tiles of primary rays (2 x 2, 4 x 2, 4 x 4; sponza, sibenik, bunny;
-//! AVX2; `cargo bench --bench walk`, 2026-12-12) that is 3 to 30% faster than tracing lane
-//! after lane.
+//! leaf test per lane), which on tiles of primary rays is faster than tracing lane after lane
+//! at every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
 use super::boundary::{DeviceOwned, with_handle};
 use super::error::report;

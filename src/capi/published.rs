@@ -1,13 +1,13 @@
 //! A scene's committed state as the queries see it, found without a lock or a reference count
 //! on the query path.
 //!
-//! A ray query through the C API is short (50 to 500 ns), and taking and dropping a read lock
-//! is two atomic read-modify-writes, about 6 ns of the C layer's 16 ns per call when it was
-//! profiled (2026-12-12). So every commit gets a number no other commit in the process gets,
-//! and each thread keeps the committed state it used last with its number. A query loads the
-//! scene's current number (a plain load on x86) and, when its thread's copy has that number,
-//! uses the copy; only the first query of a thread after a commit takes the lock and clones
-//! the `Arc`.
+//! A ray query through the C API is short (tens to hundreds of nanoseconds), and taking and
+//! dropping a read lock is two atomic read-modify-writes, a large part of what the C layer adds
+//! to a query (`docs/performance.md`, "Where a ray's time goes"). So every commit gets a number
+//! no other commit in the process gets, and each thread keeps the committed state it used last
+//! with its number. A query loads the scene's current number (a plain load on x86) and, when
+//! its thread's copy has that number, uses the copy; only the first query of a thread after a
+//! commit takes the lock and clones the `Arc`.
 //!
 //! A query racing a commit sees either the old or the new state, both complete. The cost is
 //! memory: a thread keeps the last state it queried alive until it queries another commit,

@@ -10,9 +10,9 @@ use glam::{Vec3, Vec3A};
 /// The fields are the first 40 bytes of Embree's `RTCRay`, in its order, so the C layer copies
 /// a ray in whole 16-byte moves (`bytemuck`, no field by field). Each time the compiler chose to
 /// store a ray in pieces, the traversal's 16-byte loads of it spanned two stores and stalled
-/// (store forwarding fails): with origin, direction, `tnear` kdrtIntersect1 ran 16% behind the
-/// Rust API on sponza's primary rays; with `tfar` right after the direction, kdrtOccluded1 ran
-/// 24% behind on its shadow rays (2026-12-13).
+/// (store forwarding fails): the C API then ran well behind the Rust API on the same rays
+/// (`cargo bench --bench trace` times both), first with origin, direction and `tnear` in another
+/// order, then with `tfar` right after the direction.
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct Ray {
@@ -50,7 +50,7 @@ impl Ray {
     /// `0 <= tnear <= tfar` (`tfar` may be `+inf`). Invalid rays are answered as misses.
     ///
     /// Every ray of every query is checked, so the checks are combined without branches
-    /// (`&`, not `&&`) and the vectors' in SIMD lanes: about half the instructions of the
+    /// (`&`, not `&&`) and the vectors' in SIMD lanes, which takes about half the work of the
     /// short-circuit form. `tnear <= tfar` is false for a NaN `tfar`.
     #[inline]
     pub fn is_valid(&self) -> bool {

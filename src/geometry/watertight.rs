@@ -105,8 +105,8 @@ pub(crate) struct Sheared {
     pub(crate) along: f32,
 }
 
-/// The larger of `a` and `b`, one `maxss` (unlike `f32::max`, whose NaN rule costs several
-/// instructions in this hot test). With a NaN operand the result is unspecified; every caller
+/// The larger of `a` and `b`, one `maxss` (unlike `f32::max`, whose NaN rule adds compares
+/// and selects in this hot test). With a NaN operand the result is unspecified; every caller
 /// has already sent NaN input to the `f64` path (a NaN makes `det` NaN).
 #[inline(always)]
 pub(crate) fn max2(a: f32, b: f32) -> f32 {

@@ -45,7 +45,7 @@ pub struct PacketRays<const W: usize> {
 impl<const W: usize> PacketRays<W> {
     /// The lanes of `rays`, their reciprocal directions computed by `steps`. (Plain loops: the
     /// closures of `array::from_fn` and `map` stayed calls for 16 lanes, compiled without the
-    /// path's target features: kdrtIntersect16 on the bunny 464.2 M instructions, now 432.0 M.)
+    /// path's target features, so every lane operation became a call.)
     #[inline(always)]
     fn new<S: PacketSteps<W>>(steps: S, rays: &[Ray; W]) -> Self {
         let mut p = PacketRays {

@@ -2,11 +2,12 @@
 //!
 //! A commit builds over the valid triangles of its enabled geometries (indices in range, every
 //! coordinate finite), in geometry order. Copying them out, 36 bytes of vertices and 12 of IDs
-//! a triangle, wrote 41 MB for the dragon (about 10,000 page faults at ~2.4 us on this VM);
-//! what is kept instead is where each geometry's triangles start and, when some triangle was
-//! left out, each valid triangle's primitive ID (4 bytes; without one left out, triangle `i` of
-//! a geometry is its primitive `i`, and the 3.5 MB of IDs of the dragon, 850 page faults, are
-//! not written), and the builder and the packing read the vertices through the mesh's indices.
+//! a triangle, would write fresh memory, which costs a page fault per 4 KiB page (41 MB for the
+//! dragon); what is kept instead is where each geometry's triangles start and, when some
+//! triangle was left out, each valid triangle's primitive ID (4 bytes; without one left out,
+//! triangle `i` of a geometry is its primitive `i` and no IDs are written), and the builder and
+//! the packing read the vertices through the mesh's indices. The commit's memory is measured in
+//! `docs/builders.md` ("The LOW commit").
 
 use super::SceneGeometry;
 use super::leaf::LeafTriangle;
@@ -59,8 +60,8 @@ pub struct CommitTriangles<'a> {
 /// not finite.
 ///
 /// Both tests read the largest magnitude of the nine coordinates, taken once on the bits (an
-/// infinity or NaN has the largest): for the dragon's commit 31 M fewer instructions (36 a
-/// triangle, callgrind) than a finiteness test per vertex followed by a range test.
+/// infinity or NaN has the largest): one pass over the coordinates instead of a finiteness test
+/// per vertex followed by a range test, on a loop every triangle of every commit runs.
 #[inline(always)]
 fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<bool> {
     let [a, b, c] =

@@ -39,8 +39,8 @@ impl Outliers {
     /// among these triangles replaces it (with `ANY_HIT`, any hit will do).
     ///
     /// Every query passes here, and nearly every scene has no outliers: the empty check is
-    /// inlined and the test itself is not (out of line, the check and the copies of the hit
-    /// in and out took about 20 instructions a ray, callgrind, 2026-12-13).
+    /// inlined and the test itself is not (with the check out of line too, every query paid a
+    /// call and the copies of the hit in and out).
     #[inline(always)]
     pub fn trace<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
         if self.is_empty() || (ANY_HIT && found.is_some()) {

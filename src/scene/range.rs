@@ -19,9 +19,9 @@ use crate::geometry::Aabb;
 pub const MAX_COORDINATE: f32 = 4_398_046_511_104.0;
 /// The smallest scene extent (the longest side of its bounds) the default test is trusted
 /// with: 2^-36, so a product of three such lengths (2^-108) leaves a factor 2^18 above the
-/// least normal `f32` (2^-126) for triangles smaller than the scene. (The default test agreed
-/// on every ray with scenes scaled by 2^-33, bunny's extent there being 2^-35.8, and on 8% to
-/// 54% at 2^-66.)
+/// least normal `f32` (2^-126) for triangles smaller than the scene. (`tests/robust_scale.rs`
+/// shows the default test agreeing on every ray at 2^-33, where the bunny's extent is 2^-35.8,
+/// and on far fewer at 2^-66; figures in `docs/robustness.md`.)
 pub const MIN_EXTENT: f32 = 1.0 / 68_719_476_736.0;
 
 /// The most triangles beyond [`MAX_COORDINATE`] a default-mode scene tests one by one beside

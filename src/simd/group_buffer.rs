@@ -1,15 +1,13 @@
 //! The memory of a scene's packed groups: cache-line-aligned groups inside a `Vec<f32>`, so
 //! that a commit can pack them into memory its tree build has already written.
 //!
-//! Fresh memory costs a page fault per 4 KiB page the first time it is written (~2.4 us each
-//! on the VM the figures below come from), and the groups are most of what a commit writes: 81
-//! MB for the dragon's LOW tree. The build's reference-box stack (26 MB for the dragon, its
-//! pages faulted in by the build) is free by the time the groups are packed; the allocator
-//! would hand it back to the system and map the groups afresh. Grown instead (Linux's
-//! allocator moves a large block's pages with `mremap`, neither copying nor faulting them),
-//! it holds the groups' first 26 MB. The dragon's LOW commit took 23,703 page faults instead of
-//! 30,148 with this and the groups' padding dropped (which accounts for about 1,300 of them, see
-//! [`super::Group`]).
+//! Fresh memory costs a page fault per 4 KiB page the first time it is written, and the groups
+//! are most of what a commit writes (81 MB for the dragon's LOW tree). The build's reference-box
+//! stack (26 MB for the dragon, its pages faulted in by the build) is free by the time the
+//! groups are packed; the allocator would hand it back to the system and map the groups
+//! afresh. Grown instead (Linux's allocator moves a large block's pages with `mremap`, neither
+//! copying nor faulting them), it holds the groups' first 26 MB, and the commit takes that many
+//! fewer page faults (`docs/builders.md`, "The LOW commit").
 //!
 //! The groups live at the first cache-line boundary of a `Vec<f32>` (the box stack's block,
 //! cast by `bytemuck`: same alignment, so the block is freed with the layout it was allocated

@@ -79,10 +79,9 @@ impl Isa {
     /// The default path: the fastest this CPU supports, in the order AVX2, SSE4.2, AVX-512, else
     /// the portable one. AVX-512 comes after SSE4.2 because it does not pay: with the default
     /// trees (non-empty leaves of 18 to 24 references on the shared scenes, so groups of 16
-    /// carry much padding too) it traced from 12% slower (dragon primary) to 7% faster (bunny
-    /// shadow) than AVX2 (`kdrt profile --isa avx512` against `--isa avx2`, thread CPU time,
-    /// Xeon with AVX-512, 2026-12-12 23:58 UTC), while down-clocking some CPUs; AVX2 and
-    /// SSE4.2 measured 8 to 58% faster than [`Isa::Scalar`].
+    /// carry much padding too) it traced from somewhat slower to a little faster than AVX2
+    /// (`kdrt profile --isa avx512` against `--isa avx2`; `docs/performance.md`), while
+    /// down-clocking some CPUs. AVX2 and SSE4.2 trace clearly faster than [`Isa::Scalar`].
     pub fn best() -> Isa {
         [Isa::Avx2, Isa::Sse42, Isa::Avx512].into_iter().find(|isa| isa.is_supported()).unwrap_or(Isa::Portable)
     }

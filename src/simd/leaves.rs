@@ -39,8 +39,7 @@ impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
     }
 
     /// [`Self::new`] with the scene's groups already taken as a slice (once for all the lanes
-    /// of a packet: taken per lane, the checked cast cost 8-ray packets on the bunny 8% more
-    /// instructions).
+    /// of a packet: taken per lane, every lane paid the checked cast again).
     #[inline(always)]
     fn of_slice(lanes: L, groups: &'a [G], ray: &Ray) -> Self {
         GroupLeaves { lanes, groups, ray: G::prepare(ray), hit: None }

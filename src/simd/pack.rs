@@ -8,7 +8,7 @@
 //! A group holds what the test reads for every lane (the three vertices, the normal for the
 //! plane distance, the mask) and, last, the IDs a hit reports, so a query's answer comes from
 //! the group it was found in, already in cache. (Recomputing the normal instead of loading it
-//! measured 2-8% slower on coherent rays, with the former Moller-Trumbore test.) The packed copy
+//! traced slower; `docs/performance.md`, "Tried and dropped".) The packed copy
 //! of the tree points each leaf straight at its first group, so a leaf costs no lookup on the way
 //! to its triangles, and the tree keeps its 8-byte nodes.
 

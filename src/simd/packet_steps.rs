@@ -1,10 +1,10 @@
 //! The packet kernel's per-lane arithmetic ([`PacketSteps`]) on the lanes of a packed path: a
 //! packet of `P` rays is `P / W` vectors of the path's `W` lanes.
 //!
-//! Lane by lane, a 16-ray packet spent about 500 instructions a node on these distances and
-//! masks (callgrind, sponza's primary rays in 4x4 tiles, AVX2), nearly as much as 16 single
-//! rays; in vectors a node step is a few dozen. The operations are the tokens' exact IEEE
-//! ones, so every lane still decides as the single-ray kernel does.
+//! Lane by lane, a 16-ray packet spent nearly as much on these distances and masks at a node as
+//! 16 single rays; in vectors a node step is a few dozen operations (`docs/performance.md`,
+//! "Where a ray's time goes"). The operations are the tokens' exact IEEE ones, so every lane
+//! still decides as the single-ray kernel does.
 
 use super::lanes::Lanes;
 use crate::geometry::Aabb;

@@ -8,11 +8,11 @@
 //! on either side (the highest event below it and the lowest above it) are evaluated: since no
 //! event lies between such a candidate and the boundary, the cumulative bin counts give its
 //! exact left, planar and right counts, and the paper's rule for the triangles in the plane
-//! applies. (Only the nearer of the two, the paper's literal reading, cost sibenik's tree 4% of
-//! SAH against the exact sweep at 32 bins.) The counts compare positions as bits, which the
-//! builder makes exact by folding `-0` into `+0` in every box.
+//! applies. (Only the nearer of the two, the paper's literal reading, gave sibenik a clearly
+//! costlier tree than the exact sweep at 32 bins.) The counts compare positions as bits, which
+//! the builder makes exact by folding `-0` into `+0` in every box.
 //!
-//! What keeps it fast (measured with callgrind on the LOW builds): no sorting and no
+//! What keeps it fast (`cargo bench --bench build`, see `docs/builders.md`): no sorting and no
 //! allocation (the bins live in a scratch reused from cell to cell); bin indices of a box
 //! corner in a few `Vec3A` operations with a rounding constant instead of float-to-integer
 //! casts; branch-free bin updates; a prefilter that computes a candidate's cost with per-axis
@@ -111,11 +111,11 @@ pub(super) fn fast_max(a: f32, b: f32) -> f32 {
 }
 
 /// References per bin in the cells that get more than `2^bin_exponent` bins (see
-/// [`bin_count`]). Measured on sibenik (2026-12-13, `kdrt profile --builder`, counts of
-/// triangle tests per ray, which do not depend on timing): with 32 bins everywhere its primary
-/// rays test 105 triangles, 93 with exact counts everywhere, and 52 (the exact sweep's tree)
-/// once the cells of more than 16,384 references get 1,024 bins with exact counts; 256 bins
-/// there gave 82. Sponza and the bunny moved by less than 5%.
+/// [`bin_count`]). Fixed bins serve the big cells near the root badly: on sibenik, a scene of
+/// many parallel planes, 32 bins everywhere give a tree whose primary rays test twice the
+/// triangles of the exact sweep's, and one bin per 16 references in the big cells (with exact
+/// counts) gives the sweep's tree back; sponza and the bunny change little. The counts come
+/// from `kdrt profile --builder` with the `counters` feature (deterministic, unlike timings).
 pub const REFS_PER_BIN: usize = 16;
 
 /// The bins per axis for a cell of `n` references: `2^bin_exponent`, or in a big cell one per
@@ -227,7 +227,7 @@ impl<'a> AxisCosts<'a> {
 
 /// Adding this to an f32 in `[0, 2^22]` leaves its value rounded to the nearest integer in the
 /// low mantissa bits (the float's unit in the last place is then 1): a bin index without a
-/// float-to-integer conversion, which with Rust's saturating `as` costs several instructions.
+/// float-to-integer conversion, which Rust's saturating `as` makes a sequence of compares.
 pub(super) const ROUNDING_MAGIC: f32 = (1u32 << 23) as f32;
 
 /// Fills `bins` (`bin_count` per axis, axis after axis) from `boxes`: one pass for the counts
@@ -250,7 +250,7 @@ fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
     };
     let (x, rest) = bins.split_at_mut(bin_count);
     let (y, z) = rest.split_at_mut(bin_count);
-    // First pass: counts and extremes (a few instructions an event). The axes are spelled out:
+    // First pass: counts and extremes (a few operations an event). The axes are spelled out:
     // indexing a `Vec3` by a variable axis costs a match.
     for b in boxes {
         let (lo, hi) = (bins_of(b.min), bins_of(b.max));
@@ -259,7 +259,7 @@ fn bin_all(cell: &Aabb, boxes: &[Aabb], bin_count: usize, bins: &mut Vec<Bin>) {
         record(z, b.min.z, b.max.z, lo[2], hi[2]);
     }
     // Second pass, the extremes known: the solid boxes starting at a bin's highest event and
-    // ending at its lowest (two passes of a few instructions cost less than one pass that
+    // ending at its lowest (two passes of a few operations cost less than one pass that
     // tracks the counts as the extremes move).
     for b in boxes {
         let (lo, hi) = (bins_of(b.min), bins_of(b.max));

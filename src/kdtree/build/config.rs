@@ -14,10 +14,10 @@ pub const PAPER_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
 /// Default `tt / tx`, for kdrt's SIMD leaf test (the default leaf path). One ray against a
 /// group of 4 to 16 triangles costs little more than against one, so a triangle test is cheap
 /// next to a traversal step and bigger leaves pay, as the paper predicts for its 1:4 test
-/// (section 3.3). Measured on sponza, sibenik and bunny with the AVX2 path (2026-12-12, every
-/// preset, ratios 1.4375, 4, 8 and 16): 8 builds about twice as fast as 1.4375 with a quarter
-/// of the nodes, traces diffuse rays 15-25% faster and primary rays as fast or up to 25% faster;
-/// 16 loses primary speed on sponza. `kdrt calibrate` measures the ratio of a machine.
+/// (section 3.3). Of the ratios 1.4375, 4, 8 and 16, timed with every preset on the AVX2 path,
+/// 8 built fastest among those that traced fastest: 1.4375 builds trees of four times the nodes
+/// that trace slower, and 16 loses primary rays' speed on sponza (`kdrt trade`, see
+/// `docs/builders.md`, "`tt/tx`"). `kdrt calibrate` measures the ratio of a machine.
 pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 8.0;
 
 /// Default reduction of the split cost for splits that cut off an empty cell: the paper found
@@ -46,23 +46,21 @@ pub const BIN_EXPONENT_RANGE: std::ops::RangeInclusive<u32> = 1..=12;
 pub const DEFAULT_HYBRID_THRESHOLD: u32 = 1024;
 
 /// [`BuildConfig::leaf_group_size`] of the HIGH preset: the 8 lanes of the default (AVX2) leaf
-/// test. Fitting trace times of 14 trees of sponza and sibenik to the counts (2026-12-13) gave
-/// about 2.7 ns per traversal step and 5.0 ns per group of 8 tested for primary rays, 11 and 7
-/// ns for diffuse ones; once groups are counted, the triangles in them add nothing (0.02-0.06
-/// ns), so a leaf costs what its groups cost, padding included.
+/// test. A fit of the trace times of many trees of sponza and sibenik to their counts gives a
+/// cost per traversal step and per group of 8 tested, and once groups are counted the
+/// triangles in them add next to nothing: a leaf costs what its groups cost, padding included
+/// (`docs/builders.md`, "HIGH against LOW").
 pub const HIGH_LEAF_GROUP_SIZE: u32 = 8;
 
 /// [`BuildConfig::traversal_over_intersection`] of the HIGH preset, in tests of one lane of a
-/// group of [`HIGH_LEAF_GROUP_SIZE`]: one step weighs a little under one group. Against 8 (with
-/// the same groups, bonus and retraction) it traced sponza's primary rays 4% faster and
-/// sibenik's 3% faster for the same diffuse speed (2026-12-13, best of 11 interleaved passes);
-/// 6, 9 and 10 did less well by the counts.
+/// group of [`HIGH_LEAF_GROUP_SIZE`]: one step weighs a little under one group. 8 measures
+/// about as well (`cargo bench --bench presets`), and 6, 9 and 10 did less well by the counts
+/// (`docs/builders.md`, "HIGH against LOW").
 pub const HIGH_TRAVERSAL_OVER_INTERSECTION: f32 = 7.0;
 
 /// [`BuildConfig::empty_bonus`] of the HIGH preset: half the paper's 20%. With leaves costed by
-/// whole groups and retraction, 0.2 gave sibenik's diffuse rays 17% more groups to test (9.95
-/// against 8.50 a ray) for as many steps, and 0 gave sponza's 4% more (measured 2026-12-13,
-/// `tt/tx` 8; with 7 alike, see [`BuildConfig::preset`]).
+/// whole groups and retraction, 0.2 gives sibenik's diffuse rays more groups to test for as
+/// many steps, and 0 gives sponza's more (deterministic counts of `kdrt profile --builder`).
 pub const HIGH_EMPTY_BONUS: f32 = 0.1;
 
 /// Largest area exponent accepted: beyond it `area^p` underflows for small cells.
@@ -169,11 +167,10 @@ pub struct BuildConfig {
     /// Look one level ahead when choosing the split axis: each axis's cheapest plane is scored
     /// by what its children cost at their own best split, not as leaves (whether to split at
     /// all stays the greedy decision). Only [`SplitMethod::SortedEvents`] does it; with another
-    /// method it is refused. Default false. Measured on the HIGH preset (2026-12-13): about
-    /// 3.7 times the build time; sponza and sibenik trace 1.3 to 4 points more above LOW
-    /// (`cargo bench --bench presets`) with SAH costs 0.4% and 1.1% lower, but the dragon's
-    /// primary rays trace 7% slower and its diffuse ones 3% (SAH 7% higher), so no preset
-    /// uses it.
+    /// method it is refused. Default false. On the HIGH preset it takes several times the
+    /// build time; sponza's and sibenik's trees trace a little faster (`cargo bench --bench
+    /// presets`), but the dragon's tree is costlier and slower, so no preset uses it
+    /// (`docs/builders.md`, "HIGH against LOW").
     pub lookahead: bool,
 }
 
@@ -205,10 +202,9 @@ impl BuildConfig {
     ///
     /// - `Low`: [`SplitMethod::FastBinned`] with 2^4 = 16 bins in every cell, on each cell's
     ///   longest axis only, over triangle bounds ([`Candidates::Bounds`]): the fastest build,
-    ///   for a costlier tree (measured 2026-12-13, `cargo bench --bench build` and
-    ///   `kdrt trade`: dragon LOW commit 2.4x fewer instructions than with
-    ///   [`SplitMethod::Binned`] at 16 bins, SAH cost +3% on the dragon, +4% on sibenik, +10%
-    ///   on sponza, primary rays up to 15% slower).
+    ///   for a costlier tree than [`SplitMethod::Binned`] at 16 bins, most of all in scenes of
+    ///   walls and floors (`cargo bench --bench build` and `kdrt trade`; `docs/builders.md`,
+    ///   "What LOW gives up").
     /// - `Medium`: [`SplitMethod::Binned`] with 2^6 = 64 bins, finer in big cells (up to
     ///   [`DEFAULT_MAX_BIN_EXPONENT`]), over triangle bounds with perfect splits in cells of at
     ///   most [`DEFAULT_HYBRID_THRESHOLD`] triangles ([`Candidates::Hybrid`]): nearly the best
@@ -218,13 +214,12 @@ impl BuildConfig {
     ///   by whole SIMD groups ([`HIGH_LEAF_GROUP_SIZE`]) with `tt/tx`
     ///   [`HIGH_TRAVERSAL_OVER_INTERSECTION`], the empty bonus halved ([`HIGH_EMPTY_BONUS`])
     ///   and subtrees that do not pay retracted: the best tree for
-    ///   tracing. Chosen 2026-12-13 by the deterministic counts (traversal steps and groups of 8
-    ///   tested per ray, weighted by the fitted times of [`HIGH_LEAF_GROUP_SIZE`]) over about
-    ///   80 variations (`tt/tx` 3 to 32, bonus 0 to 0.5, retraction, groups of 1, 4 and 8),
-    ///   then timed: against the plain perfect-split tree, sponza's diffuse rays take 30.8
-    ///   steps and 7.3 groups instead of 31.6 and 7.3, sibenik's 33.3 and 7.7 instead of 36.4
-    ///   and 7.5 (README, "Build choices"). It does not look ahead
-    ///   ([`BuildConfig::lookahead`]: better on sponza and sibenik, worse on the dragon).
+    ///   tracing. Chosen by the deterministic counts (traversal steps and groups of 8 tested
+    ///   per ray, weighted by the fitted times of [`HIGH_LEAF_GROUP_SIZE`]) over many variations
+    ///   (`tt/tx`, bonus, retraction, group sizes), then timed against LOW with
+    ///   `cargo bench --bench presets` (`docs/builders.md`, "HIGH against LOW"). It does not
+    ///   look ahead ([`BuildConfig::lookahead`]: better on sponza and sibenik, worse on the
+    ///   dragon).
     pub fn preset(quality: BuildQuality) -> Self {
         let base = BuildConfig::default();
         match quality {

@@ -106,7 +106,7 @@ impl CostModel {
 }
 
 /// `x^exponent` for the area weights of whole subtrees, in f64; `x^1` is `x` exactly, without
-/// `powf`'s hundred-odd instructions a node.
+/// the cost of a `powf` call a node.
 #[inline]
 pub(super) fn area_power(x: f64, exponent: f32) -> f64 {
     if exponent == 1.0 { x } else { x.powf(exponent as f64) }

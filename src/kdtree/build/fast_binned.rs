@@ -2,15 +2,14 @@
 //! bins on the cell's longest axis only, from a strided sample of the boxes in big cells.
 //!
 //! Binning all three axes costs three times the work of one, and in most cells the best split
-//! lies across the longest side. On the dragon (callgrind, 2026-12-13) the longest axis alone
-//! took the LOW tree from 6.9 G to 3.2 G instructions (2.65 G with sampling and cheaper
-//! partitions) for an SAH cost of 720.7 instead of 696.7 (+3.4%). Scenes of walls and floors
-//! lose more: sponza's SAH cost rose 10%, sibenik's 4%. Also binning the two others in cells
-//! where no split across the longest beats a leaf cost 24% more instructions and gave a worse
-//! tree (725.7, 15% more nodes), so they are binned only when a forced split (above [`super::BuildConfig::max_leaf_size`]) has
-//! found no useful candidate. Cells of at most [`EXACT_COUNT_LIMIT`] boxes get the second
-//! pass for exact counts at the candidates, as in [`super::binned`]: without it the dragon's
-//! tree came out at 737.7 with 15% more references.
+//! lies across the longest side, so the longest axis alone builds the tree in about half the
+//! work for a slightly costlier tree; scenes of walls and floors lose more than smooth meshes.
+//! Also binning the two others in cells where no split across the longest beats a leaf cost
+//! more work and gave a worse tree, so they are binned only when a forced split (above
+//! [`super::BuildConfig::max_leaf_size`]) has found no useful candidate. Cells of at most
+//! [`EXACT_COUNT_LIMIT`] boxes get the second pass for exact counts at the candidates, as in
+//! [`super::binned`]: without it the trees hold many more references. The figures are in
+//! `docs/builders.md` ("What LOW gives up"), from `cargo bench --bench build` and callgrind.
 //!
 //! A cell of more than [`SAMPLE_ABOVE`] boxes bins every `s`-th box only, `s` chosen so that
 //! about [`SAMPLE_SIZE`] are binned, and the counts are scaled up to the whole cell: near the
@@ -24,11 +23,10 @@ use super::sweep::{self, splittable};
 use super::{BIN_EXPONENT_RANGE, CostModel};
 use crate::geometry::Aabb;
 
-/// Cells of more boxes than this bin a strided sample of them. Measured on the dragon with
-/// [`SAMPLE_SIZE`] a quarter of it (callgrind, 2026-12-13), against sampling above 32768
-/// (8192 binned): 16384 saves 2% of the tree's instructions at an SAH cost 0.2% lower (719.6
-/// against 720.7); 8192 (2048 binned) saves 4% for 0.4% more, 4096 (1024) 6% for 1.4% more.
-/// Cells that big are only the top few levels: most of the work is in the many small cells.
+/// Cells of more boxes than this bin a strided sample of them, [`SAMPLE_SIZE`] a quarter of it.
+/// On the dragon this limit saves a little work at no cost in the tree against a higher one,
+/// and lower ones save a little more for a costlier tree. Cells that big are only the top few
+/// levels: most of the work is in the many small cells.
 pub const SAMPLE_ABOVE: usize = 1 << 14;
 /// Boxes binned (about) in a sampled cell.
 pub const SAMPLE_SIZE: usize = 1 << 12;
@@ -36,12 +34,10 @@ pub const SAMPLE_SIZE: usize = 1 << 12;
 /// Cells of more boxes than this skip the second pass that counts the boxes starting (ending)
 /// exactly at a bin's highest (lowest) event: those then count on both sides of the candidate,
 /// and flat boxes in its plane on the side it was found from (the split sends them there). On a
-/// smooth mesh the error is the few triangles sharing a vertex, for fewer instructions (dragon
-/// LOW: SAH cost 695.8 with exact counts everywhere, 696.7 with this limit, for 11% fewer
-/// instructions, measured when LOW was the binned search); in an architectural scene's big
-/// cells a plane that hundreds of triangles meet is overcounted by them and loses, which is why
-/// [`super::binned`] always counts exactly (32 fixed bins, 2026-12-13: sponza SAH 440.98 with
-/// this limit, 433.83 without, for 8% fewer instructions).
+/// smooth mesh the error is the few triangles sharing a vertex, and the dragon's tree is nearly
+/// the same for less work; in an architectural scene's big cells a plane that hundreds of
+/// triangles meet is overcounted by them and loses, which is why [`super::binned`] always
+/// counts exactly (sponza's tree is clearly costlier with this limit).
 pub(super) const EXACT_COUNT_LIMIT: usize = 4096;
 
 // The exact counts need every box binned.
@@ -115,8 +111,8 @@ fn bin_axis_of<const AXIS: usize>(
 ) {
     let BinScratch { bins, box_bins, .. } = scratch;
     // The bins as an array of the most there can be, of which the first `bin_count` are used:
-    // indices masked to the array's size need no bounds check (2 instructions an event; dragon
-    // LOW, callgrind: the tree 2.40 G instructions before, 2.31 G after).
+    // indices masked to the array's size need no bounds check, which would cost a compare and
+    // a branch on every event.
     if bins.len() != MAX_BINS {
         bins.resize(MAX_BINS, Bin::EMPTY);
     }
@@ -126,9 +122,8 @@ fn bin_axis_of<const AXIS: usize>(
     // Bin indices as `u32` (clamped to the last used bin) and each
     // event's bin found just before its update: the compiler then keeps both passes scalar.
     // With `usize` indices, or both of a box's bins found at once, it paired the two bin
-    // computations in vector registers, where SSE2's lack of a 64-bit minimum made the second
-    // pass 53 instructions a box instead of 46 (dragon LOW, callgrind: 2.70 G instructions for
-    // the tree before, 2.62 G after).
+    // computations in vector registers, where SSE2's lack of a 64-bit minimum made it emulate
+    // one and the second pass dearer.
     let last = (bin_count - 1) as u32;
     let scale = bin_count as f32 / (cell.max[AXIS] - cell.min[AXIS]);
     let offset = cell.min[AXIS] * scale + 0.5;
@@ -151,11 +146,9 @@ fn bin_axis_of<const AXIS: usize>(
         return;
     }
     // Every box (no cell this small is sampled). The first pass keeps each box's two bins for
-    // the second, which then only reads them: 81 instructions a box for both passes instead of
-    // 89 (dragon LOW, callgrind: the tree 2.50 G instructions before, 2.40 G after).
+    // the second, which then only reads them instead of computing them again.
     // Grown, never cleared: the first pass writes every entry the second reads (cleared and
-    // zeroed each time, they cost a `memset` a cell, 19.6 M instructions of the dragon's LOW
-    // commit).
+    // zeroed each time, they would cost a `memset` a cell).
     if box_bins.len() < boxes.len() {
         box_bins.resize(boxes.len(), 0);
     }

@@ -119,14 +119,13 @@ pub fn build_keeping_scratch<T: Triangles>(triangles: &T, config: &BuildConfig) 
 /// `b` with every `-0` coordinate made `+0` (adding `+0` does that and leaves every other
 /// value as it is). Every box the searches see is made so, and so is every cell (their bounds
 /// come from boxes), as the binned searches compare positions as bits, where the two zeros
-/// differ. Folded once here rather than in their loops, where it cost 2-3% more build
-/// instructions (callgrind, `Scene::commit`: sponza LOW 261.5 M -> 268.6 M, dragon LOW 2,583 M
-/// -> 2,654 M; folded here, 260.2 M and 2,580 M).
+/// differ. Folded once here, where each box is made, rather than in the searches' loops, which
+/// run over every box of every cell.
 ///
 /// Without it a bin whose extreme came out `-0` missed every box at `+0` (sponza's vertices
-/// have both): at a depth-3 cell of 8,246 boxes the plane z = 0, the exact sweep's choice,
-/// counted 4,347 boxes left instead of 4,143 and lost to one at z = -0.64, and sponza's
-/// primary rays tested 49.0 triangles each instead of 37.8 (`binned 32`).
+/// have both): a plane at z = 0, the exact sweep's choice, was miscounted and lost to a worse
+/// one, and sponza's primary rays tested far more triangles (`docs/builders.md`, "How the
+/// searches are made fast"; `tests/builders.rs` builds sponza with and without its `-0`s).
 #[inline(always)]
 fn zero_folded(b: Aabb) -> Aabb {
     Aabb { min: b.min + Vec3::ZERO, max: b.max + Vec3::ZERO }
@@ -162,8 +161,8 @@ impl Context<'_> {
 
     /// The bounds of triangle `prim` (whose bounds in the parent cell are `b`) in the child
     /// cell `child`; `None` when a perfect clip shows it does not meet the child. Always
-    /// inlined: the dividing loops otherwise call it per reference (sponza LOW, callgrind: 2%
-    /// more instructions for the tree once the zero fold made it too big to inline).
+    /// inlined: the zero fold made it too big for the compiler to inline on its own, and the
+    /// dividing loops then call it per reference.
     #[inline(always)]
     fn child_box(&self, prim: u32, b: &Aabb, child: &Aabb, perfect: bool) -> Option<Aabb> {
         if perfect {

@@ -159,9 +159,9 @@ impl RefStack {
 /// simplified by that knowledge, exactly for the boxes a build holds (no NaN: the triangles are
 /// finite). Planar left: a box lying in the plane has `hi <= p` anyway, so it is left exactly
 /// when `hi <= p`, and right exactly when `hi > p` (then it does not lie in the plane) and
-/// `lo >= p`. Planar right: as `side_on`, with the lying box's test last. Against the full
-/// `side_on`, 32 M fewer instructions for the dragon's LOW tree (callgrind, `RefStack::divide`
-/// 500.9 M -> 468.4 M).
+/// `lo >= p`. Planar right: as `side_on`, with the lying box's test last. Most boxes then take
+/// one or two comparisons instead of `side_on`'s four, in the loop that divides every node's
+/// references (`docs/builders.md`, "The LOW commit").
 #[inline(always)]
 fn sides_for<const AXIS: usize, const PLANAR_LEFT: bool>(p: f32) -> (impl Fn(&Aabb) -> bool, impl Fn(&Aabb) -> bool) {
     let lying = move |b: &Aabb| b.min[AXIS] == p && b.max[AXIS] == p;

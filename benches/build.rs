@@ -1,19 +1,25 @@
-//! Single-threaded build throughput of kdrt and Embree 3, every build quality, in the same run.
+//! Single-threaded build throughput of kdrt and Embree 3, every build quality, in the same run,
+//! with Embree configured as its documentation tells its users.
 //!
 //! For each scene (`dragon`, `sponza`, `sibenik`; `KDRT_BENCH_SCENES=bunny,sponza` picks
-//! others) the benchmark builds the mesh with kdrt's presets LOW, MEDIUM and HIGH and with
-//! Embree's `RTC_BUILD_QUALITY_LOW`, `_MEDIUM` and `_HIGH` on a `threads=1` device. kdrt is
-//! timed twice: `tree`, the kd-tree alone (`kdrt::kdtree::build` over the triangles' vertices),
-//! and `commit`, a whole `Scene::commit` (the tree, the leaf triangle data and the SIMD leaf
-//! packing), which is what Embree's `rtcCommitScene` is compared with. Only the builds are
-//! timed: kdrt's `Scene::commit` and Embree's `rtcNewScene` to the end of `rtcCommitScene`,
-//! not copying the mesh in beforehand, making Embree's device, or dropping the result.
+//! others) the benchmark builds the mesh at build quality LOW, MEDIUM and HIGH in both
+//! libraries through the same C calls ([`kdrt_c::KdrtScene::build`],
+//! [`embree::EmbreeScene::build_with_quality`]): the quality set on the scene and on the
+//! geometry (Embree's fast Morton builder for dynamic scenes runs only when both are LOW), one
+//! build thread on both sides (Embree's device `threads=1`; kdrt builds on the calling thread),
+//! each timed over the same span, `NewScene` to the end of `CommitScene` (kdrt's commit copies
+//! the shared buffers, Embree's reads them in place: a cost its users see), not making the
+//! device or releasing the scene. kdrt's kd-tree alone (`kdrt::kdtree::build` over the
+//! triangles' vertices) is timed beside it, to show what the rest of the commit (the leaf
+//! triangle data and the SIMD leaf packing) costs.
 //!
 //! First come criterion's groups (`build-<scene>`, benchmarks `kdrt-commit-LOW`, `embree-LOW`,
-//! ..., throughput in triangles), then a summary: the best of [`SUMMARY_PASSES`] builds of each,
-//! in ms and Mtriangles/s, with kdrt's tree statistics and SAH cost, printed as a Markdown
-//! table and written to `target/criterion/kdrt-build-summary.md`. A criterion filter that
-//! matches nothing (`cargo bench --bench build -- summary-only`) leaves only the summary.
+//! ..., throughput in triangles), then a summary made for a shared machine: [`ROUNDS`] rounds,
+//! each building once with each contender in rotating order on the on-CPU clock, reported as
+//! median ms and Mtriangles/s with the median of the per-round ratios of kdrt's commit to
+//! Embree's, and kdrt's tree statistics and SAH cost, printed as a Markdown table and written
+//! to `target/criterion/kdrt-build-summary.md`. A criterion filter that matches nothing
+//! (`cargo bench --bench build -- summary-only`) leaves only the summary.
 //!
 //! Run with `cargo bench --bench build`. For profiling, `KDRT_BUILD_ONCE=dragon:LOW` (any scene
 //! and quality) builds that kd-tree once, prints its figures and exits (`dragon:LOW:commit`
@@ -27,12 +33,14 @@
 // The trace benchmark's query wrappers are not used here.
 #[allow(dead_code)]
 mod embree;
+mod kdrt_c;
 mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
 use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
 use glam::Vec3;
-use kdrt::{BuildConfig, BuildQuality, Scene, TriangleMesh, kdtree, workload};
+use kdrt::{BuildConfig, BuildQuality, Isa, Scene, TriangleMesh, kdtree, workload};
+use kdrt_c::KdrtScene;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
@@ -45,9 +53,9 @@ const WARM_UP: Duration = Duration::from_millis(100);
 /// Criterion measurement time per benchmark; builds longer than a tenth of it still get their
 /// [`SAMPLE_SIZE`] samples (criterion then runs over, and says so).
 const MEASUREMENT: Duration = Duration::from_secs(2);
-/// The summary times each build as the best of this many: the first build in the process pays
-/// for faulting in fresh memory.
-const SUMMARY_PASSES: usize = 3;
+/// Rounds of the summary; each builds once with each contender. The first build in the process
+/// pays for faulting in fresh memory, which the median rides out.
+const ROUNDS: usize = 5;
 /// Environment variable `SCENE:QUALITY`: build that tree once and exit (for profilers).
 const ONCE_VARIABLE: &str = "KDRT_BUILD_ONCE";
 /// The summary file, under the target directory.
@@ -88,18 +96,20 @@ impl SceneInput {
         scene
     }
 
-    /// Commits a whole kdrt scene with `config`.
+    /// Commits a whole kdrt scene with `config` through the Rust API, for its statistics.
     fn commit(&self, config: &BuildConfig) -> kdrt::CommittedScene {
-        self.commit_timed(config).0
+        self.scene(config).commit().expect("kdrt builds the scene")
     }
 
-    /// [`SceneInput::commit`] with the time of `Scene::commit` alone: attaching a copy of the
-    /// mesh comes before it, as setting Embree's shared buffers comes before `rtcCommitScene`.
-    fn commit_timed(&self, config: &BuildConfig) -> (kdrt::CommittedScene, Duration) {
-        let scene = self.scene(config);
-        let start = Instant::now();
-        let committed = scene.commit().expect("kdrt builds the scene");
-        (committed, start.elapsed())
+    /// kdrt's build at `rtc_quality` through the C API, as a C program makes it (see
+    /// [`KdrtScene::build`]), with its time.
+    fn c_build(&self, rtc_quality: u32) -> (KdrtScene, Duration) {
+        KdrtScene::build(&self.mesh, rtc_quality, Isa::best())
+    }
+
+    /// Embree's build at `rtc_quality`, with its time.
+    fn embree_build(&self, rtc_quality: u32) -> (EmbreeScene, Duration) {
+        EmbreeScene::build_with_quality(&self.mesh, rtc_quality)
     }
 }
 
@@ -109,18 +119,9 @@ fn timed_iters<T>(iters: u64, mut build: impl FnMut() -> (T, Duration)) -> Durat
     (0..iters).map(|_| build().1).sum()
 }
 
-/// Time of the fastest of [`SUMMARY_PASSES`] runs of `f`.
-fn best_of(mut f: impl FnMut()) -> Duration {
-    best_of_timed(|| {
-        let start = Instant::now();
-        f();
-        ((), start.elapsed())
-    })
-}
-
-/// The fastest of [`SUMMARY_PASSES`] times that `build` returns (see [`timed_iters`]).
-fn best_of_timed<T>(mut build: impl FnMut() -> (T, Duration)) -> Duration {
-    (0..SUMMARY_PASSES).map(|_| build().1).min().expect("at least one pass")
+/// The seconds `build` reports for its own span; what it built is dropped outside that span.
+fn seconds<T>(build: impl FnOnce() -> (T, Duration)) -> f64 {
+    build().1.as_secs_f64()
 }
 
 /// Criterion's groups for one scene.
@@ -136,39 +137,46 @@ fn criterion_groups(c: &mut Criterion, input: &SceneInput) {
         let config = BuildConfig::preset(quality);
         group.bench_function(format!("kdrt-tree-{label}"), |b| b.iter(|| input.tree(&config)));
         group.bench_function(format!("kdrt-commit-{label}"), |b| {
-            b.iter_custom(|iters| timed_iters(iters, || input.commit_timed(&config)))
+            b.iter_custom(|iters| timed_iters(iters, || input.c_build(rtc_quality)))
         });
         group.bench_function(format!("embree-{label}"), |b| {
-            b.iter_custom(|iters| timed_iters(iters, || EmbreeScene::build_with_quality(&input.mesh, rtc_quality)))
+            b.iter_custom(|iters| timed_iters(iters, || input.embree_build(rtc_quality)))
         });
     }
     group.finish();
 }
 
-/// Mtriangles per second for `triangles` built in `time`.
-fn mtris(triangles: usize, time: Duration) -> f64 {
-    triangles as f64 / time.as_secs_f64() / 1e6
+/// Mtriangles per second for `triangles` built in `seconds`.
+fn mtris(triangles: usize, seconds: f64) -> f64 {
+    triangles as f64 / seconds / 1e6
 }
 
-/// The summary rows of one scene.
+/// The summary rows of one scene: [`ROUNDS`] rounds of the tree alone, kdrt's commit and
+/// Embree's commit at each quality.
 fn summary_rows(input: &SceneInput, table: &mut String) {
     let n = input.triangles.len();
-    let ms = |d: Duration| d.as_secs_f64() * 1e3;
     for (label, quality, rtc_quality) in QUALITIES {
         let config = BuildConfig::preset(quality);
-        let tree_time = best_of(|| drop(input.tree(&config)));
-        let commit_time = best_of_timed(|| input.commit_timed(&config));
-        let embree_time = best_of_timed(|| EmbreeScene::build_with_quality(&input.mesh, rtc_quality));
+        let rounds = setup::alternating(
+            ROUNDS,
+            &mut [
+                &mut || setup::on_cpu_seconds(|| input.tree(&config)).1,
+                &mut || seconds(|| input.c_build(rtc_quality)),
+                &mut || seconds(|| input.embree_build(rtc_quality)),
+            ],
+        );
         let stats = input.commit(&config).stats();
+        let figures = |i| {
+            let time = rounds.median_seconds(i);
+            format!("{:.1} | {:.2}", time * 1e3, mtris(n, time))
+        };
         let row = format!(
-            "| {} | {n} | {label} | {:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {} | {} | {:.2} |",
+            "| {} | {n} | {label} | {} | {} | {} | {:.2} | {} | {} | {:.2} |",
             input.name,
-            ms(tree_time),
-            mtris(n, tree_time),
-            ms(commit_time),
-            mtris(n, commit_time),
-            ms(embree_time),
-            mtris(n, embree_time),
+            figures(0),
+            figures(1),
+            figures(2),
+            rounds.median_ratio(1, 2),
             stats.nodes,
             stats.references,
             stats.sah_cost,
@@ -199,7 +207,7 @@ fn build_once(spec: &str) {
         let dropped = Instant::now();
         drop(scene);
         let drop_ms = dropped.elapsed().as_secs_f64() * 1e3;
-        let (ms, rate) = (time.as_secs_f64() * 1e3, mtris(input.triangles.len(), time));
+        let (ms, rate) = (time.as_secs_f64() * 1e3, mtris(input.triangles.len(), time.as_secs_f64()));
         let (nodes, refs, sah) = (stats.nodes, stats.references, stats.sah_cost);
         println!(
             "{name} {label} commit: {ms:.1} ms ({rate:.2} Mtris/s), on CPU {cpu:.1} ms, {commit_faults} page faults, dropped in {drop_ms:.1} ms, {nodes} nodes, {refs} references, SAH cost {sah:.2}"
@@ -211,7 +219,7 @@ fn build_once(spec: &str) {
     println!(
         "{name} {label}: {:.1} ms ({:.2} Mtris/s), on CPU {cpu:.1} ms, {} nodes, {} references, depth {}, SAH cost {:.2}",
         time.as_secs_f64() * 1e3,
-        mtris(input.triangles.len(), time),
+        mtris(input.triangles.len(), time.as_secs_f64()),
         tree.nodes.len(),
         tree.refs.len(),
         tree.depth,
@@ -235,13 +243,26 @@ fn main() {
     let inputs: Vec<SceneInput> = setup::scenes(&DEFAULT_SCENES).iter().map(|name| SceneInput::load(name)).collect();
     setup::criterion_groups(&inputs, criterion_groups);
 
+    if !setup::measuring() {
+        return;
+    }
     let mut table = String::new();
+    writeln!(table, "## kdrt vs Embree: single-thread builds\n").expect("writing to a String");
     writeln!(
         table,
-        "| scene | triangles | quality | kdrt tree ms | Mtris/s | kdrt commit ms | Mtris/s | Embree ms | Mtris/s | nodes | references | SAH cost |"
+        "Machine: {}. Date: {}. Command: `cargo bench --bench build`. Medians of {ROUNDS} rounds (on-CPU clock); \
+         both libraries build through the same C calls with the quality set on the scene and the geometry, one \
+         build thread each; kdrt/Embree is the median of the per-round ratios of the commits' speeds.\n",
+        setup::machine(),
+        setup::now()
     )
     .expect("writing to a String");
-    writeln!(table, "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|").expect("writing to a String");
+    writeln!(
+        table,
+        "| scene | triangles | quality | kdrt tree ms | Mtris/s | kdrt commit ms | Mtris/s | Embree commit ms | Mtris/s | kdrt/Embree | nodes | references | SAH cost |"
+    )
+    .expect("writing to a String");
+    writeln!(table, "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|").expect("writing to a String");
     eprintln!("{table}");
     for input in &inputs {
         summary_rows(input, &mut table);

@@ -96,19 +96,15 @@ impl SceneBench {
     /// The summary's rows for this scene: [`ROUNDS`] interleaved rounds per ray kind.
     fn summary_rows(&self, table: &mut String) {
         for Run { kind, rays, hits } in &self.runs {
-            let mut best = [f64::INFINITY; 2];
-            let mut ratios = Vec::with_capacity(ROUNDS);
-            for round in 0..ROUNDS {
-                let mut seconds = [0.0; 2];
-                let order = if round % 2 == 0 { [0, 1] } else { [1, 0] };
-                for i in order {
-                    seconds[i] = timed_pass(&self.trees[i], rays, hits[i]);
-                    best[i] = best[i].min(seconds[i]);
-                }
-                // Speed of HIGH over speed of LOW.
-                ratios.push(seconds[0] / seconds[1]);
-            }
-            ratios.sort_by(f64::total_cmp);
+            let rounds = setup::alternating(
+                ROUNDS,
+                &mut [&mut || timed_pass(&self.trees[0], rays, hits[0]), &mut || {
+                    timed_pass(&self.trees[1], rays, hits[1])
+                }],
+            );
+            let best = [rounds.best_seconds(0), rounds.best_seconds(1)];
+            // Speed of HIGH over speed of LOW.
+            let ratios = rounds.ratios(1, 0);
             let mrays = |s: f64| rays.len() as f64 / s / 1e6;
             let percent = |r: f64| format!("{:+.1}%", 100.0 * (r - 1.0));
             writeln!(
@@ -120,7 +116,7 @@ impl SceneBench {
                 rays.len(),
                 mrays(best[0]),
                 mrays(best[1]),
-                percent(median(&ratios)),
+                percent(setup::median(ratios.clone())),
                 percent(ratios[0]),
                 percent(ratios[ratios.len() - 1])
             )
@@ -174,15 +170,9 @@ fn count_hits(tree: &CommittedScene, rays: &[Ray]) -> usize {
 /// Seconds of one pass over `rays` on the on-CPU clock (see [`workload::timed_on_cpu`]; the wall
 /// clock where Linux does not report it); panics unless the pass finds the `expected` hits.
 fn timed_pass(tree: &CommittedScene, rays: &[Ray], expected: usize) -> f64 {
-    let (hits, wall, on_cpu) = workload::timed_on_cpu(|| count_hits(tree, rays));
+    let (hits, seconds) = setup::on_cpu_seconds(|| count_hits(tree, rays));
     assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
-    on_cpu.unwrap_or(wall).as_secs_f64()
-}
-
-/// The median of sorted, non-empty `values`.
-fn median(values: &[f64]) -> f64 {
-    let mid = values.len() / 2;
-    if values.len() % 2 == 1 { values[mid] } else { (values[mid - 1] + values[mid]) / 2.0 }
+    seconds
 }
 
 fn main() {

@@ -1,13 +1,15 @@
-//! Single-threaded tracing throughput of kdrt and Embree 3 on the same rays, in the same run.
+//! Single-threaded tracing throughput of kdrt and Embree 3 on the same rays, in the same run,
+//! with Embree configured as its documentation tells its users.
 //!
 //! For each scene (`sponza`, `sibenik`, `bunny`, `dragon`; `KDRT_BENCH_SCENES=sponza,bunny`
-//! picks others) the benchmark builds the mesh in each library, outside any timed loop: kdrt
-//! through its C API, exactly as a C program would, and Embree through `rtc*` (build quality
-//! MEDIUM, no scene flags), each timed as the best of [`BUILD_PASSES`] builds; and kdrt once
-//! more through its Rust API, for the primary hits the secondary rays start from and for the
-//! summary's Rust API column. It then traces the four ray kinds of `kdrt::workload` (primary,
-//! shadow as occlusion queries, diffuse, random) one ray at a time on the calling thread, each
-//! copied into a fresh ray(hit) struct.
+//! picks others) the benchmark builds the mesh in each library at build quality MEDIUM (the
+//! default), outside any timed loop: kdrt through its C API, exactly as a C program would, and
+//! Embree through the same `rtc*` calls; and kdrt once more through its Rust API, for the
+//! primary hits the secondary rays start from and for the summary's Rust API column. It then
+//! traces the four ray kinds of `kdrt::workload` (primary, shadow as occlusion queries,
+//! diffuse, random) one ray at a time on the calling thread, each copied into a fresh ray(hit)
+//! struct, with the context flag Embree asks for ([`context_flags`]: COHERENT for camera rays
+//! and their shadow rays, INCOHERENT for diffuse and random rays); kdrt gets the same context.
 //!
 //! Before any ray is timed, an untimed check pass traces every run with every tracer and
 //! panics unless kdrt (C and Rust API) agrees with Embree on at least
@@ -15,8 +17,12 @@
 //! summary's timed passes must then find exactly as many hits as the check pass did.
 //!
 //! Then come criterion's groups (`<scene>/<kind>`, benchmarks `kdrt` and `embree`, throughput in
-//! rays), and last a summary: the best of [`SUMMARY_PASSES`] full passes of each library on
-//! each run, as a Markdown table printed and written to `target/criterion/kdrt-summary.md`.
+//! rays), and last a summary made for a shared machine: [`ROUNDS`] rounds, each timing one full
+//! pass of every tracer on the on-CPU clock in rotating order; each row gives every tracer's
+//! median speed and the median of the per-round ratios of kdrt to Embree, as a Markdown table
+//! printed and written to `target/criterion/kdrt-summary.md`, followed by coherent packets in
+//! square tiles and rows ([`packets`]). `-- summary-only` (a criterion filter that matches
+//! nothing) leaves only the summary.
 //!
 //! Run with `cargo bench --bench trace`.
 
@@ -24,20 +30,23 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 mod embree;
+mod kdrt_c;
 mod packets;
 mod setup;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
-use embree::{EmbreeScene, RTC_INVALID_GEOMETRY_ID};
+use embree::{
+    EmbreeScene, RTC_BUILD_QUALITY_MEDIUM, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT,
+    RTC_INVALID_GEOMETRY_ID,
+};
 use kdrt::capi::{
-    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTBufferType, KDRTDevice, KDRTError, KDRTFormat, KDRTGeometryType, KDRTHit,
-    KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTScene, RawEnum, kdrtAttachGeometry, kdrtCommitGeometry,
-    kdrtCommitScene, kdrtGetDeviceError, kdrtIntersect1, kdrtNewDevice, kdrtNewGeometry, kdrtNewScene, kdrtOccluded1,
-    kdrtReleaseDevice, kdrtReleaseGeometry, kdrtReleaseScene, kdrtSetSharedGeometryBuffer,
+    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum, kdrtIntersect1,
+    kdrtOccluded1,
 };
 use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt_c::KdrtScene;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
@@ -57,24 +66,36 @@ const WARM_UP: Duration = Duration::from_millis(200);
 const PASSES_PER_SAMPLE: f64 = 2.0;
 /// Shortest criterion measurement time.
 const MIN_MEASUREMENT: Duration = Duration::from_millis(500);
-/// The summary times each library on each run as the best of this many full passes.
-const SUMMARY_PASSES: usize = 3;
-/// Build times are the best of this many builds: the first build in the process pays for
-/// faulting in fresh memory (2 to 4 times as long, measured on sponza).
-const BUILD_PASSES: usize = 3;
+/// Rounds of the summary; each times one full pass of every tracer (packets: of both libraries).
+const ROUNDS: usize = 5;
 /// The summary file, under the target directory.
 const SUMMARY_FILE: &str = "criterion/kdrt-summary.md";
-/// Bytes of one vertex or index triple in the shared buffers.
-const ITEM_BYTES: usize = 12;
 
 // ---- tracers -----------------------------------------------------------------------------
 
 /// One ray query in one library. The ray comes in both layouts; each tracer reads its own.
+/// `flags` is the context flag of the query (`RTC_INTERSECT_CONTEXT_FLAG_*`).
 trait Tracer {
     /// The hit distance of the closest hit, or `None` on a miss.
-    fn intersect(&self, ray: &Ray, c_ray: &KDRTRay) -> Option<f32>;
+    fn intersect(&self, ray: &Ray, c_ray: &KDRTRay, flags: u32) -> Option<f32>;
     /// True when anything blocks the ray.
-    fn occluded(&self, ray: &Ray, c_ray: &KDRTRay) -> bool;
+    fn occluded(&self, ray: &Ray, c_ray: &KDRTRay, flags: u32) -> bool;
+}
+
+/// The context flag Embree's documentation asks for on rays of `kind`: COHERENT for camera
+/// rays and for their shadow rays (neighbouring pixels' rays start close together and aim at the
+/// same light), INCOHERENT for diffuse and random rays. Embree reads the flag in its packet and
+/// stream queries only; a single-ray query gets it all the same, as a renderer would pass it.
+fn context_flags(kind: RayKind) -> u32 {
+    match kind {
+        RayKind::Primary | RayKind::Shadow => RTC_INTERSECT_CONTEXT_FLAG_COHERENT,
+        RayKind::Diffuse | RayKind::Random => RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT,
+    }
+}
+
+/// The flag's name, for the summary.
+fn flag_name(flags: u32) -> &'static str {
+    if flags == RTC_INTERSECT_CONTEXT_FLAG_COHERENT { "COHERENT" } else { "INCOHERENT" }
 }
 
 /// A fresh ray-hit for `ray`: no hit yet (`geomID` and `instID` invalid), as Embree requires.
@@ -87,11 +108,11 @@ fn fresh_rayhit(ray: &KDRTRay) -> KDRTRayHit {
     KDRTRayHit { ray: *ray, hit }
 }
 
-/// What Embree's inline `rtcInitIntersectContext` writes: flags 0 (incoherent), no filter,
+/// What Embree's inline `rtcInitIntersectContext` writes, with context flags `flags`: no filter,
 /// no instance.
-fn fresh_context() -> KDRTIntersectContext {
+fn context(flags: u32) -> KDRTIntersectContext {
     KDRTIntersectContext {
-        flags: RawEnum(0),
+        flags: RawEnum(flags),
         filter: None,
         instID: [RTC_INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
     }
@@ -126,87 +147,16 @@ fn c_ray(ray: &Ray) -> KDRTRay {
     }
 }
 
-/// A committed kdrt scene built through the C API, with its device; released on drop.
-struct KdrtScene {
-    device: KDRTDevice,
-    scene: KDRTScene,
-}
-
-impl KdrtScene {
-    /// Builds `mesh` as a C program would and returns the scene with the time from
-    /// `kdrtNewScene` to the end of `kdrtCommitScene`. Panics if kdrt reports an error.
-    fn build(mesh: &TriangleMesh) -> (KdrtScene, Duration) {
-        let config = std::ffi::CString::new(format!("isa={}", bench_isa())).expect("no NUL in the name");
-        // SAFETY: a NUL-terminated configuration string.
-        let device = unsafe { kdrtNewDevice(config.as_ptr()) };
-        assert!(!device.is_null(), "kdrtNewDevice failed");
-        let start = Instant::now();
-        // SAFETY: `device` is live; the shared buffers hold `positions.len()` and
-        // `indices.len()` items of 12 bytes and outlive `kdrtCommitGeometry`, which copies
-        // them. The geometry reference is given up after attaching (the scene keeps its own).
-        let scene = unsafe {
-            let scene = kdrtNewScene(device);
-            let geometry = kdrtNewGeometry(device, RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32));
-            let (vertex, index) = (KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX, KDRTBufferType::KDRT_BUFFER_TYPE_INDEX);
-            let (float3, uint3) = (KDRTFormat::KDRT_FORMAT_FLOAT3.into(), KDRTFormat::KDRT_FORMAT_UINT3.into());
-            let (positions, indices) = (&mesh.positions, &mesh.indices);
-            let vertex_ptr = positions.as_ptr().cast();
-            kdrtSetSharedGeometryBuffer(
-                geometry,
-                RawEnum(vertex as u32),
-                0,
-                float3,
-                vertex_ptr,
-                0,
-                ITEM_BYTES,
-                positions.len(),
-            );
-            let index_ptr = indices.as_ptr().cast();
-            kdrtSetSharedGeometryBuffer(
-                geometry,
-                RawEnum(index as u32),
-                0,
-                uint3,
-                index_ptr,
-                0,
-                ITEM_BYTES,
-                indices.len(),
-            );
-            kdrtCommitGeometry(geometry);
-            kdrtAttachGeometry(scene, geometry);
-            kdrtReleaseGeometry(geometry);
-            kdrtCommitScene(scene);
-            scene
-        };
-        let elapsed = start.elapsed();
-        let built = KdrtScene { device, scene };
-        // SAFETY: `device` is live.
-        let error = unsafe { kdrtGetDeviceError(built.device) };
-        assert_eq!(error, KDRTError::KDRT_ERROR_NONE, "kdrt reported an error building the scene");
-        (built, elapsed)
-    }
-}
-
-impl Drop for KdrtScene {
-    fn drop(&mut self) {
-        // SAFETY: both handles are live and owned by `self`.
-        unsafe {
-            kdrtReleaseScene(self.scene);
-            kdrtReleaseDevice(self.device);
-        }
-    }
-}
-
 impl Tracer for KdrtScene {
-    fn intersect(&self, _: &Ray, c_ray: &KDRTRay) -> Option<f32> {
-        let (mut rayhit, mut context) = (fresh_rayhit(c_ray), fresh_context());
+    fn intersect(&self, _: &Ray, c_ray: &KDRTRay, flags: u32) -> Option<f32> {
+        let (mut rayhit, mut context) = (fresh_rayhit(c_ray), context(flags));
         // SAFETY: `self.scene` is live and committed; both pointers come from references.
         unsafe { kdrtIntersect1(self.scene, &mut context, &mut rayhit) };
         closest_t(&rayhit)
     }
 
-    fn occluded(&self, _: &Ray, c_ray: &KDRTRay) -> bool {
-        let (mut ray, mut context) = (*c_ray, fresh_context());
+    fn occluded(&self, _: &Ray, c_ray: &KDRTRay, flags: u32) -> bool {
+        let (mut ray, mut context) = (*c_ray, context(flags));
         // SAFETY: as in `intersect`.
         unsafe { kdrtOccluded1(self.scene, &mut context, &mut ray) };
         is_blocked(&ray)
@@ -214,46 +164,48 @@ impl Tracer for KdrtScene {
 }
 
 impl Tracer for EmbreeScene {
-    fn intersect(&self, _: &Ray, c_ray: &KDRTRay) -> Option<f32> {
+    fn intersect(&self, _: &Ray, c_ray: &KDRTRay, flags: u32) -> Option<f32> {
         let mut rayhit = fresh_rayhit(c_ray);
-        EmbreeScene::intersect(self, &mut fresh_context(), &mut rayhit);
+        EmbreeScene::intersect(self, &mut context(flags), &mut rayhit);
         closest_t(&rayhit)
     }
 
-    fn occluded(&self, _: &Ray, c_ray: &KDRTRay) -> bool {
+    fn occluded(&self, _: &Ray, c_ray: &KDRTRay, flags: u32) -> bool {
         let mut ray = *c_ray;
-        EmbreeScene::occluded(self, &mut fresh_context(), &mut ray);
+        EmbreeScene::occluded(self, &mut context(flags), &mut ray);
         is_blocked(&ray)
     }
 }
 
-/// kdrt's Rust API.
+/// kdrt's Rust API (which has no context).
 impl Tracer for CommittedScene {
-    fn intersect(&self, ray: &Ray, _: &KDRTRay) -> Option<f32> {
+    fn intersect(&self, ray: &Ray, _: &KDRTRay, _: u32) -> Option<f32> {
         CommittedScene::intersect(self, ray).map(|hit| hit.t)
     }
 
-    fn occluded(&self, ray: &Ray, _: &KDRTRay) -> bool {
+    fn occluded(&self, ray: &Ray, _: &KDRTRay, _: u32) -> bool {
         CommittedScene::occluded(self, ray)
     }
 }
 
 // ---- runs --------------------------------------------------------------------------------
 
-/// The rays of one scene and ray kind, in both layouts.
+/// The rays of one scene and ray kind, in both layouts, with the context flag they get.
 struct Rays {
     kind: RayKind,
     /// As kdrt's Rust API takes them.
     core: Vec<Ray>,
     /// The same rays as the C APIs take them.
     c: Vec<KDRTRay>,
+    /// [`context_flags`] of `kind`.
+    flags: u32,
 }
 
 impl Rays {
     /// `core` and its C twin.
     fn new(kind: RayKind, core: Vec<Ray>) -> Rays {
         let c = core.iter().map(c_ray).collect();
-        Rays { kind, core, c }
+        Rays { kind, core, c, flags: context_flags(kind) }
     }
 
     /// The number of rays.
@@ -286,14 +238,18 @@ struct Run {
 
 /// What one query of `tracer` left: the ray's hit distance (`-inf` for a blocked occlusion
 /// query, as Embree's `tfar`), or `None` when it hit nothing.
-fn trace(tracer: &impl Tracer, occlusion: bool, ray: &Ray, c_ray: &KDRTRay) -> Option<f32> {
-    if occlusion { tracer.occluded(ray, c_ray).then_some(f32::NEG_INFINITY) } else { tracer.intersect(ray, c_ray) }
+fn trace(tracer: &impl Tracer, occlusion: bool, ray: &Ray, c_ray: &KDRTRay, flags: u32) -> Option<f32> {
+    if occlusion {
+        tracer.occluded(ray, c_ray, flags).then_some(f32::NEG_INFINITY)
+    } else {
+        tracer.intersect(ray, c_ray, flags)
+    }
 }
 
 /// The outcome of every ray of `rays`, traced one at a time by `tracer`.
 fn outcomes<'a>(tracer: &'a impl Tracer, rays: &'a Rays) -> impl Iterator<Item = Option<f32>> + 'a {
-    let occlusion = rays.kind.is_occlusion();
-    rays.core.iter().zip(&rays.c).map(move |(ray, c_ray)| trace(tracer, occlusion, ray, c_ray))
+    let (occlusion, flags) = (rays.kind.is_occlusion(), rays.flags);
+    rays.core.iter().zip(&rays.c).map(move |(ray, c_ray)| trace(tracer, occlusion, ray, c_ray, flags))
 }
 
 /// One full pass of `tracer` over `rays`: the number of rays that hit.
@@ -331,11 +287,8 @@ fn ray_kinds(name: &str, mesh: &TriangleMesh, rust: &CommittedScene) -> Vec<(Ray
 /// One scene built in every library, with its runs, checked.
 struct SceneBench {
     name: String,
-    triangles: usize,
     kdrt: KdrtScene,
-    kdrt_build: Duration,
     embree: EmbreeScene,
-    embree_build: Duration,
     rust: CommittedScene,
     runs: Vec<Run>,
     /// Pixels across the primary rays' image.
@@ -347,26 +300,17 @@ impl SceneBench {
     /// disagrees).
     fn prepare(name: &str) -> SceneBench {
         let mesh = workload::load_scene(name).unwrap_or_else(|e| panic!("cannot load scene {name}: {e}"));
-        let (kdrt, kdrt_build) = best_build(|| KdrtScene::build(&mesh));
-        let (embree, embree_build) = best_build(|| EmbreeScene::build(&mesh));
+        let (kdrt, _) = KdrtScene::build(&mesh, RTC_BUILD_QUALITY_MEDIUM, bench_isa());
+        let (embree, _) = EmbreeScene::build(&mesh);
         let mut scene = Scene::new();
         scene.attach(mesh.clone());
         scene.set_isa(bench_isa()).expect("the CPU supports the path");
         let rust = scene.commit().expect("kdrt builds the scene");
-        let ms = |d: Duration| d.as_secs_f64() * 1e3;
-        eprintln!(
-            "{name}: {} triangles; build kdrt {:.0} ms, Embree {:.0} ms",
-            mesh.triangle_count(),
-            ms(kdrt_build),
-            ms(embree_build)
-        );
+        eprintln!("{name}: {} triangles", mesh.triangle_count());
         let mut bench = SceneBench {
             name: name.to_string(),
-            triangles: mesh.triangle_count(),
             kdrt,
-            kdrt_build,
             embree,
-            embree_build,
             rust,
             runs: Vec::new(),
             width: View::for_scene(name, &mesh).width as usize,
@@ -415,43 +359,42 @@ impl SceneBench {
         }
     }
 
-    /// The summary's packet rows for this scene: coherent tiles of its primary rays; panics
-    /// unless kdrt's packets find the hits its single rays found.
+    /// The summary's packet rows for this scene: coherent tiles and rows of its primary rays.
     fn packet_rows(&self) -> Vec<packets::PacketRow> {
         let primary = self.runs.iter().find(|run| run.rays.kind == RayKind::Primary).expect("primary rays");
-        let rows = packets::rows(self.kdrt.scene, &self.embree, &primary.rays.c, self.width);
-        for row in &rows {
-            let (name, width) = (&self.name, row.width);
-            assert_eq!(row.hits.0, primary.hits.kdrt, "{name}: kdrt's packets of {width} found other hits");
-        }
-        rows
+        let hits = (primary.hits.kdrt, primary.hits.embree);
+        packets::rows(self.kdrt.scene, &self.embree, &primary.rays.c, self.width, hits)
     }
 
-    /// The summary's rows for this scene: each library's best of [`SUMMARY_PASSES`] passes.
+    /// The summary's rows for this scene: [`ROUNDS`] rounds of every tracer on every run.
     fn summary_rows(&self) -> Vec<Row> {
-        let row = |run: &Run| Row {
-            kind: run.rays.kind,
-            rays: run.rays.len(),
-            mrays: PerTracer {
-                kdrt: best_mrays(&self.kdrt, &run.rays, run.hits.kdrt),
-                embree: best_mrays(&self.embree, &run.rays, run.hits.embree),
-                rust: best_mrays(&self.rust, &run.rays, run.hits.rust),
-            },
-            agreement: run.agreement,
+        let row = |run: &Run| {
+            let rays = &run.rays;
+            let pass = |tracer: &dyn Fn() -> usize, expected: usize| {
+                let (hits, seconds) = setup::on_cpu_seconds(tracer);
+                assert_eq!(hits, expected, "{} {}: a timed pass found other hits", self.name, rays.kind.name());
+                seconds
+            };
+            let rounds = setup::alternating(
+                ROUNDS,
+                &mut [
+                    &mut || pass(&|| count_hits(&self.kdrt, rays), run.hits.kdrt),
+                    &mut || pass(&|| count_hits(&self.embree, rays), run.hits.embree),
+                    &mut || pass(&|| count_hits(&self.rust, rays), run.hits.rust),
+                ],
+            );
+            let mrays = |i| rays.len() as f64 / rounds.median_seconds(i) / 1e6;
+            Row {
+                kind: rays.kind,
+                flags: rays.flags,
+                rays: rays.len(),
+                mrays: PerTracer { kdrt: mrays(0), embree: mrays(1), rust: mrays(2) },
+                ratio: rounds.median_ratio(0, 1),
+                agreement: run.agreement,
+            }
         };
         self.runs.iter().map(row).collect()
     }
-}
-
-/// Builds a scene [`BUILD_PASSES`] times with `build`; returns the last scene and the shortest
-/// build time.
-fn best_build<S>(build: impl Fn() -> (S, Duration)) -> (S, Duration) {
-    let (mut scene, mut best) = build();
-    for _ in 1..BUILD_PASSES {
-        let (again, time) = build();
-        (scene, best) = (again, best.min(time));
-    }
-    (scene, best)
 }
 
 /// Benchmark `id` of `group`: full passes of `tracer` over `rays`, whose check pass took
@@ -468,32 +411,22 @@ fn bench_tracer(
     group.bench_function(id, |b| b.iter(|| count_hits(tracer, rays)));
 }
 
-/// Millions of rays a second of `tracer` on `rays`, from the best of [`SUMMARY_PASSES`] passes;
-/// panics unless every pass finds the `expected` number of hits of the check pass.
-fn best_mrays(tracer: &impl Tracer, rays: &Rays, expected: usize) -> f64 {
-    let best = (0..SUMMARY_PASSES)
-        .map(|_| {
-            let (hits, time) = timed(|| count_hits(tracer, rays));
-            assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
-            time
-        })
-        .min()
-        .expect("at least one pass");
-    rays.len() as f64 / best.as_secs_f64() / 1e6
-}
-
 // ---- summary -----------------------------------------------------------------------------
 
 /// One line of the summary table.
 struct Row {
     kind: RayKind,
+    /// The context flag both libraries got.
+    flags: u32,
     rays: usize,
-    /// Millions of rays a second.
+    /// Median millions of rays a second.
     mrays: PerTracer<f64>,
+    /// Median over the rounds of kdrt's (C API) speed over Embree's.
+    ratio: f64,
     agreement: f64,
 }
 
-/// The summary as Markdown: the machine, one row per scene and ray kind, and the builds.
+/// The summary as Markdown: the machine, one row per scene and ray kind, then the packets.
 fn summary(benches: &[SceneBench]) -> String {
     let mut md = String::new();
     let embree_version = benches.first().map_or("3".into(), |b| b.embree.version());
@@ -503,49 +436,38 @@ fn summary(benches: &[SceneBench]) -> String {
     let isa = bench_isa();
     let _ = writeln!(
         md,
-        "Best of {SUMMARY_PASSES} full passes, one ray at a time; kdrt through its C API, leaf test `{isa}`.\n"
+        "Medians of {ROUNDS} rounds (each one pass of every tracer, rotating order, on-CPU clock), one ray \
+         at a time, both libraries building at MEDIUM; kdrt through its C API, leaf test `{isa}`; kdrt/Embree is \
+         the median of the per-round ratios.\n"
     );
     md.push_str(
-        "| scene | kind | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree | kdrt Rust API Mrays/s | agree % |\n",
+        "| scene | kind | context | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree | kdrt Rust API Mrays/s | agree % |\n",
     );
-    md.push_str("|---|---|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
     for bench in benches {
         for row in bench.summary_rows() {
             let PerTracer { kdrt, embree, rust } = row.mrays;
-            let (scene, kind, rays) = (&bench.name, row.kind.name(), row.rays);
-            let agree = 100.0 * row.agreement;
-            let ratio = kdrt / embree;
+            let (scene, kind, rays, flag) = (&bench.name, row.kind.name(), row.rays, flag_name(row.flags));
+            let (agree, ratio) = (100.0 * row.agreement, row.ratio);
             let _ = writeln!(
                 md,
-                "| {scene} | {kind} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} | {rust:.2} | {agree:.3} |"
+                "| {scene} | {kind} | {flag} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} | {rust:.2} | {agree:.3} |"
             );
         }
     }
-    md.push_str("\nCoherent primary packets (the same rays in tiles, every lane active), best of 3 passes:\n\n");
-    md.push_str("| scene | packet | tile | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree |\n");
+    md.push_str(
+        "\nCoherent primary packets (the same rays in tiles and rows, every lane active, context COHERENT for \
+         both), medians of the same rounds:\n\n",
+    );
+    md.push_str("| scene | packet | shape | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree |\n");
     md.push_str("|---|---:|---|---:|---:|---:|---:|\n");
     for bench in benches {
         for row in bench.packet_rows() {
-            let ((kdrt, embree), (tx, ty)) = (row.mrays, row.tile);
-            let ratio = kdrt / embree;
-            let (name, width, rays) = (&bench.name, row.width, row.rays);
-            let _ = writeln!(md, "| {name} | {width} | {tx}x{ty} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} |");
+            let ((kdrt, embree), (across, down)) = (row.mrays, row.shape);
+            let (name, width, rays, ratio) = (&bench.name, row.width, row.rays, row.ratio);
+            let _ =
+                writeln!(md, "| {name} | {width} | {across}x{down} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} |");
         }
-    }
-    let _ = writeln!(
-        md,
-        "\nBuilds, best of {BUILD_PASSES} (Embree with `threads=1`, like kdrt's single-threaded builder):\n"
-    );
-    md.push_str("| scene | triangles | kdrt build ms | kdrt Mtris/s | Embree build ms | Embree Mtris/s |\n");
-    md.push_str("|---|---:|---:|---:|---:|---:|\n");
-    for b in benches {
-        let figures = |d: Duration| (d.as_secs_f64() * 1e3, b.triangles as f64 / d.as_secs_f64() / 1e6);
-        let ((kdrt_ms, kdrt_rate), (embree_ms, embree_rate)) = (figures(b.kdrt_build), figures(b.embree_build));
-        let _ = writeln!(
-            md,
-            "| {} | {} | {kdrt_ms:.0} | {kdrt_rate:.2} | {embree_ms:.0} | {embree_rate:.2} |",
-            b.name, b.triangles
-        );
     }
     md
 }

@@ -1,77 +1,22 @@
-//! Hostile values: no crash, no hang, the documented answer, and no run much slower.
+//! Hostile values: no crash, no hang, the documented answer.
 //!
 //! Proves that vertices of NaN and infinity and out-of-range indices leave their triangles out
 //! (the rest of the scene answers exactly as without them), that vertices of 1e38 are kept and
-//! traced (a huge triangle is hit where brute force says), that rays with NaN or infinite
+//! traced (a huge triangle is hit where brute force says), and that rays with NaN or infinite
 //! components, a zero direction, `tnear < 0`, `tnear > tfar` or `tfar` NaN miss (README:
-//! "invalid rays miss") and are not blocked, in both modes; and that neither the hostile scene
-//! nor the hostile rays run more than 2.5 times slower than the clean run (Embree's criterion;
-//! best of several repetitions, as ratios).
+//! "invalid rays miss") and are not blocked, in both modes. What these inputs cost in time
+//! (none should run much slower than the clean scene) is measured by `cargo bench --bench
+//! robust`, not asserted here: a test asserts behaviour, never time.
 
 mod robust_support;
 
 use glam::Vec3;
 use kdrt::workload::{self, SplitMix64};
-use kdrt::{CommittedScene, Ray, TriangleMesh};
-use robust_support::{commit, random_direction};
-use std::time::{Duration, Instant};
-
-const MAX_SLOWDOWN: f64 = 2.5;
-
-fn best_of(reps: usize, mut f: impl FnMut() -> usize) -> (usize, Duration) {
-    let mut best = Duration::MAX;
-    let mut out = 0;
-    for _ in 0..reps {
-        let start = Instant::now();
-        out = f();
-        best = best.min(start.elapsed());
-    }
-    (out, best)
-}
-
-fn hits(scene: &CommittedScene, rays: &[Ray]) -> usize {
-    rays.iter().filter(|r| scene.intersect(r).is_some()).count() + rays.iter().filter(|r| scene.occluded(r)).count()
-}
-
-/// The bunny with hostile triangles appended: NaN and infinite vertices, indices out of range.
-fn poisoned(mesh: &TriangleMesh) -> TriangleMesh {
-    let mut m = mesh.clone();
-    let n = m.positions.len() as u32;
-    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
-        m.positions.push([bad, 0.0, 0.0]);
-        m.positions.push([0.0, bad, bad]);
-    }
-    for k in 0..6 {
-        m.indices.push([n + k, 0, 1]);
-        m.indices.push([2, n + k, n + (k + 1) % 6]);
-    }
-    m.indices.push([0, 1, n + 100]);
-    m.indices.push([u32::MAX, 0, 1]);
-    m
-}
-
-fn hostile_rays(rng: &mut SplitMix64, n: usize) -> Vec<Ray> {
-    let (nan, inf) = (f32::NAN, f32::INFINITY);
-    (0..n)
-        .map(|k| {
-            let o = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32()) * 0.1;
-            let d = random_direction(rng);
-            match k % 8 {
-                0 => Ray::new(Vec3::new(nan, o.y, o.z), d),
-                1 => Ray::new(o, Vec3::new(d.x, nan, d.z)),
-                2 => Ray::new(Vec3::new(o.x, inf, o.z), d),
-                3 => Ray::new(o, Vec3::new(-inf, d.y, d.z)),
-                4 => Ray::new(o, Vec3::ZERO),
-                5 => Ray::segment(o, d, -1.0, inf),
-                6 => Ray::segment(o, d, 2.0, 1.0),
-                _ => Ray::segment(o, d, 0.0, nan),
-            }
-        })
-        .collect()
-}
+use kdrt::{Ray, TriangleMesh};
+use robust_support::{commit, hostile_rays, huge_triangle, poisoned};
 
 #[test]
-fn hostile_vertices_and_rays_get_the_documented_answer_at_clean_speed() {
+fn hostile_vertices_and_rays_get_the_documented_answer() {
     let mesh = workload::load_scene("bunny").unwrap();
     let (min, max) = workload::mesh_bounds(&mesh).unwrap();
     let rays = workload::random_rays(min, max, 20_000, 5);
@@ -87,23 +32,12 @@ fn hostile_vertices_and_rays_get_the_documented_answer_at_clean_speed() {
         for r in &bad_rays {
             assert!(dirty.intersect(r).is_none() && !dirty.occluded(r), "invalid ray {r:?} hit");
         }
-        let (clean_hits, clean_time) = best_of(5, || hits(&clean, &rays));
-        let (dirty_hits, dirty_time) = best_of(5, || hits(&dirty, &rays));
-        let (_, bad_time) = best_of(5, || hits(&dirty, &bad_rays));
-        assert_eq!(clean_hits, dirty_hits);
-        let ratio = |d: Duration| d.as_secs_f64() / clean_time.as_secs_f64();
-        println!(
-            "robust {robust}: hostile scene {:.2}x, hostile rays {:.2}x the clean run's time",
-            ratio(dirty_time),
-            ratio(bad_time)
-        );
-        assert!(ratio(dirty_time) <= MAX_SLOWDOWN && ratio(bad_time) <= MAX_SLOWDOWN);
     }
 }
 
-/// A triangle with vertices of 1e38 beside the bunny: the build stays as good as without it
-/// (the builder's areas are computed in f64, so they do not overflow) and no run is more than
-/// 2.5x slower. Robust mode hits the huge triangle wherever it should: the watertight test's
+/// A triangle with vertices of 1e38 beside the bunny is traced (its cost in time is measured by
+/// `cargo bench --bench robust`; the builder's areas are computed in f64, so they do not
+/// overflow). Robust mode hits the huge triangle wherever it should: the watertight test's
 /// f32 products overflow there, so it takes its f64 path, whose plane-equation distance does
 /// not cancel (see src/geometry/watertight_f64.rs). Default mode's f32 test could not (the
 /// normal `cross(e1, e2)` of edges near 1e38 overflows; Embree drops vertices beyond 1.8e18
@@ -115,11 +49,7 @@ fn vertices_of_1e38_are_traced() {
     let mesh = workload::load_scene("bunny").unwrap();
     let (min, max) = workload::mesh_bounds(&mesh).unwrap();
     let rays = workload::random_rays(min, max, 20_000, 6);
-    let mut big = mesh.clone();
-    let n = big.positions.len() as u32;
-    big.positions.extend([[-1e38, -1e38, -0.5], [1e38, -1e38, -0.5], [0.0, 1e38, -0.5]]);
-    big.indices.push([n, n + 1, n + 2]);
-    let huge = [[-1e38f32, -1e38, -0.5], [1e38, -1e38, -0.5], [0.0, 1e38, -0.5]].map(Vec3::from);
+    let (big, huge) = huge_triangle(&mesh);
     for robust in [false, true] {
         let clean = commit(&mesh, robust);
         let scene = commit(&big, robust);
@@ -139,13 +69,9 @@ fn vertices_of_1e38_are_traced() {
             let together = scene.intersect_packet(&packet, 0xff).map(|h| h.map(|h| h.prim_id));
             assert_eq!(together, packet.map(|r| scene.intersect(&r).map(|h| h.prim_id)), "robust {robust}");
         }
-        let (_, clean_time) = best_of(5, || hits(&clean, &rays));
-        let (_, big_time) = best_of(5, || hits(&scene, &rays));
-        let ratio = big_time.as_secs_f64() / clean_time.as_secs_f64();
-        println!("robust {robust}: 1e38 triangle: {wrong} of {} rays wrong, {ratio:.2}x the clean time", rays.len());
+        println!("robust {robust}: 1e38 triangle: {wrong} of {} rays wrong", rays.len());
         assert_eq!(scene.is_robust(), robust, "one huge triangle does not make the scene robust");
         assert!(wrong as f64 <= 1e-4 * rays.len() as f64, "robust {robust}: {wrong} wrong");
-        assert!(ratio <= MAX_SLOWDOWN, "{ratio}");
     }
 }
 

@@ -7,10 +7,16 @@
 //! `/usr/include/embree3/rtcore_common.h`, written out here rather than taken from kdrt, so
 //! that a wrong kdrt value cannot leak into the Embree side.
 
+#[cfg(kdrt_no_embree)]
+compile_error!(
+    "the benchmarks compare kdrt with Embree 3, which the C compiler could not find: on Debian, \
+     apt-get install libembree-dev embree-tools pkg-config (or run ./test --setup)"
+);
+
 use kdrt::TriangleMesh;
-use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTRayHit8, KDRTRayHit16};
+use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTRayHit4, KDRTRayHit8, KDRTRayHit16};
 use std::ffi::{CStr, c_char, c_void};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Opaque Embree device.
 pub enum RTCDeviceTy {}
@@ -39,7 +45,8 @@ const RTC_FORMAT_FLOAT3: u32 = 0x9003;
 const RTC_ERROR_NONE: u32 = 0;
 /// `RTC_DEVICE_PROPERTY_VERSION`: `major * 10000 + minor * 100 + patch`.
 const RTC_DEVICE_PROPERTY_VERSION: u32 = 0;
-/// `RTC_BUILD_QUALITY_LOW`: the fastest build (Morton codes).
+/// `RTC_BUILD_QUALITY_LOW`: the fastest build (Morton codes, when the geometries' quality is
+/// LOW too).
 #[allow(dead_code)] // the build benchmark's; the trace benchmark builds at MEDIUM only
 pub const RTC_BUILD_QUALITY_LOW: u32 = 0;
 /// `RTC_BUILD_QUALITY_MEDIUM`: the default (binned SAH).
@@ -47,6 +54,14 @@ pub const RTC_BUILD_QUALITY_MEDIUM: u32 = 1;
 /// `RTC_BUILD_QUALITY_HIGH`: binned SAH with spatial splits.
 #[allow(dead_code)] // the build benchmark's, as LOW
 pub const RTC_BUILD_QUALITY_HIGH: u32 = 2;
+/// `RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT`: the context flag Embree's documentation asks for
+/// on incoherent rays (kdrt's `KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT` has the same value).
+#[allow(dead_code)] // the trace benchmark's
+pub const RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT: u32 = 0;
+/// `RTC_INTERSECT_CONTEXT_FLAG_COHERENT`: the flag for coherent rays (camera rays, their
+/// shadow rays); Embree's packets then take their coherent traversal.
+#[allow(dead_code)] // the trace benchmark's
+pub const RTC_INTERSECT_CONTEXT_FLAG_COHERENT: u32 = 1;
 /// `RTC_INVALID_GEOMETRY_ID`: `geomID` of a ray that hit nothing.
 pub const RTC_INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
@@ -83,8 +98,10 @@ unsafe extern "C" {
     fn rtcReleaseGeometry(geometry: RTCGeometry);
     fn rtcCommitScene(scene: RTCScene);
     fn rtcSetSceneBuildQuality(scene: RTCScene, quality: u32);
+    fn rtcSetGeometryBuildQuality(geometry: RTCGeometry, quality: u32);
     fn rtcIntersect1(scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit);
     fn rtcOccluded1(scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay);
+    fn rtcIntersect4(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit4);
     fn rtcIntersect8(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit8);
     fn rtcIntersect16(
         valid: *const i32,
@@ -94,8 +111,9 @@ unsafe extern "C" {
     );
 }
 
-/// A committed Embree scene of one triangle mesh (build quality MEDIUM unless asked, no scene flags: the
-/// defaults), with the device and the shared buffers it reads. Released on drop.
+/// A committed Embree scene of one triangle mesh (build quality MEDIUM unless asked, set on the
+/// scene and on the geometry as Embree's documentation asks; no scene flags), with the device
+/// and the shared buffers it reads. Released on drop.
 pub struct EmbreeScene {
     device: RTCDevice,
     scene: RTCScene,
@@ -111,9 +129,12 @@ impl EmbreeScene {
         Self::build_with_quality(mesh, RTC_BUILD_QUALITY_MEDIUM)
     }
 
-    /// Builds `mesh` at scene build `quality` (an `RTC_BUILD_QUALITY_*` value) and returns the
-    /// scene with the time from `rtcNewScene` to the end of `rtcCommitScene`. Panics if Embree
-    /// reports an error.
+    /// Builds `mesh` at build `quality` (an `RTC_BUILD_QUALITY_*` value, given to the scene and
+    /// to the geometry: Embree's LOW builder for dynamic scenes, Morton codes, runs only when
+    /// both are LOW) and returns the scene with the on-CPU time from `rtcNewScene` to the end of
+    /// `rtcCommitScene` (`kdrt::workload::timed_on_cpu`), the span and the clock kdrt's C API
+    /// build is timed with too. Panics if Embree reports
+    /// an error.
     pub fn build_with_quality(mesh: &TriangleMesh, quality: u32) -> (EmbreeScene, Duration) {
         let mut vertices: Vec<f32> = mesh.positions.iter().flatten().copied().collect();
         vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
@@ -121,14 +142,14 @@ impl EmbreeScene {
         // SAFETY: a NUL-terminated configuration string.
         let device = unsafe { rtcNewDevice(DEVICE_CONFIG.as_ptr()) };
         assert!(!device.is_null(), "rtcNewDevice failed");
-        let start = Instant::now();
         // SAFETY: `device` is live. The shared buffers hold `positions.len()` (padded) vertices
         // and `indices.len()` triples of 12 bytes; they live in `self` as long as the scene.
         // The geometry reference is given up after attaching (the scene keeps its own).
-        let scene = unsafe {
+        let (scene, wall, on_cpu) = kdrt::workload::timed_on_cpu(|| unsafe {
             let scene = rtcNewScene(device);
             rtcSetSceneBuildQuality(scene, quality);
             let geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            rtcSetGeometryBuildQuality(geometry, quality);
             let (vertex_ptr, index_ptr) = (vertices.as_ptr().cast(), indices.as_ptr().cast());
             let (vertex, index) = (RTC_BUFFER_TYPE_VERTEX, RTC_BUFFER_TYPE_INDEX);
             rtcSetSharedGeometryBuffer(
@@ -147,8 +168,8 @@ impl EmbreeScene {
             rtcReleaseGeometry(geometry);
             rtcCommitScene(scene);
             scene
-        };
-        let elapsed = start.elapsed();
+        });
+        let elapsed = on_cpu.unwrap_or(wall);
         let built = EmbreeScene { device, scene, _vertices: vertices, _indices: indices };
         // SAFETY: `device` is live.
         let error = unsafe { rtcGetDeviceError(built.device) };
@@ -168,6 +189,14 @@ impl EmbreeScene {
         // SAFETY: `self.scene` is live and committed; both pointers come from references to
         // structs laid out as Embree's (`KDRTRayHit` is 16-byte aligned, as Embree requires).
         unsafe { rtcIntersect1(self.scene, context, rayhit) }
+    }
+
+    /// `rtcIntersect4` on this scene; `valid` is 16-byte aligned.
+    pub fn intersect4(&self, valid: &[i32; 4], context: &mut KDRTIntersectContext, rayhit: &mut KDRTRayHit4) {
+        assert!(valid.as_ptr().addr().is_multiple_of(16), "Embree needs a 16-byte aligned valid mask");
+        // SAFETY: `self.scene` is live and committed; the pointers come from references, to an
+        // aligned mask and to a packet laid out as Embree's (`KDRTRayHit4` is 16-byte aligned).
+        unsafe { rtcIntersect4(valid.as_ptr(), self.scene, context, rayhit) }
     }
 
     /// `rtcIntersect8` on this scene; `valid` is 32-byte aligned.

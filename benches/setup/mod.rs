@@ -99,3 +99,66 @@ pub fn agreement(a: &[Option<f32>], b: &[Option<f32>]) -> f64 {
     let agreeing = a.iter().zip(b).filter(|&(&a, &b)| agree(a, b)).count();
     if a.is_empty() { 1.0 } else { agreeing as f64 / a.len() as f64 }
 }
+
+/// Seconds of `work` on the on-CPU clock (`kdrt::workload::timed_on_cpu`: the wall time less the
+/// time the thread waited for a CPU; the wall time where the system does not say), with its
+/// result.
+pub fn on_cpu_seconds<T>(work: impl FnOnce() -> T) -> (T, f64) {
+    let (result, wall, on_cpu) = workload::timed_on_cpu(work);
+    (result, on_cpu.unwrap_or(wall).as_secs_f64())
+}
+
+/// The times of contenders measured side by side: `seconds[contender][round]`.
+pub struct Rounds {
+    seconds: Vec<Vec<f64>>,
+}
+
+/// Runs `contenders` in `rounds` rounds, each running every contender once, the order rotated
+/// by one from round to round, so that no contender always runs first or always after the same
+/// other one. A contender returns the seconds its timed span took (see [`on_cpu_seconds`]). A
+/// ratio is then read within each round, where both contenders met the same machine, and
+/// summarised by its median over the rounds.
+pub fn alternating(rounds: usize, contenders: &mut [&mut dyn FnMut() -> f64]) -> Rounds {
+    assert!(rounds > 0 && !contenders.is_empty(), "at least one round of one contender");
+    let n = contenders.len();
+    let mut seconds = vec![Vec::with_capacity(rounds); n];
+    for round in 0..rounds {
+        for k in 0..n {
+            let i = (round + k) % n;
+            seconds[i].push(contenders[i]());
+        }
+    }
+    Rounds { seconds }
+}
+
+impl Rounds {
+    /// Contender `i`'s median time, in seconds.
+    pub fn median_seconds(&self, i: usize) -> f64 {
+        median(self.seconds[i].clone())
+    }
+
+    /// Contender `i`'s shortest time, in seconds.
+    pub fn best_seconds(&self, i: usize) -> f64 {
+        self.seconds[i].iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Contender `i`'s speed over contender `j`'s in each round, sorted.
+    pub fn ratios(&self, i: usize, j: usize) -> Vec<f64> {
+        let mut ratios: Vec<f64> = self.seconds[j].iter().zip(&self.seconds[i]).map(|(tj, ti)| tj / ti).collect();
+        ratios.sort_by(f64::total_cmp);
+        ratios
+    }
+
+    /// The median over the rounds of contender `i`'s speed over contender `j`'s.
+    pub fn median_ratio(&self, i: usize, j: usize) -> f64 {
+        median(self.ratios(i, j))
+    }
+}
+
+/// The median of non-empty `values`.
+pub fn median(mut values: Vec<f64>) -> f64 {
+    assert!(!values.is_empty(), "the median of no values");
+    values.sort_by(f64::total_cmp);
+    let mid = values.len() / 2;
+    if values.len() % 2 == 1 { values[mid] } else { (values[mid - 1] + values[mid]) / 2.0 }
+}

@@ -106,6 +106,14 @@ impl CProgram {
     /// Compiles and links the program. Panics with the compiler's or the
     /// linker's output when either fails.
     pub fn build(&self) -> Executable {
+        if cfg!(kdrt_no_embree) && self.backend != Backend::Kdrt {
+            panic!(
+                "{} runs against Embree 3, which the C compiler could not find when kdrt was built: on Debian, \
+                 apt-get install libembree-dev embree-tools pkg-config (or run ./test, which installs what is \
+                 missing)",
+                self.source.display()
+            );
+        }
         let stem = self.source.file_stem().expect("a source file name").to_string_lossy();
         let dir = unique_dir(&format!("{stem}-{}", self.backend.name()));
         let object = dir.join(format!("{stem}.o"));

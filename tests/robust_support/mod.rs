@@ -142,3 +142,53 @@ pub fn random_direction(rng: &mut kdrt::workload::SplitMix64) -> Vec3 {
         }
     }
 }
+
+/// `mesh` with hostile triangles appended: NaN and infinite vertices, indices out of range.
+pub fn poisoned(mesh: &TriangleMesh) -> TriangleMesh {
+    let mut m = mesh.clone();
+    let n = m.positions.len() as u32;
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        m.positions.push([bad, 0.0, 0.0]);
+        m.positions.push([0.0, bad, bad]);
+    }
+    for k in 0..6 {
+        m.indices.push([n + k, 0, 1]);
+        m.indices.push([2, n + k, n + (k + 1) % 6]);
+    }
+    m.indices.push([0, 1, n + 100]);
+    m.indices.push([u32::MAX, 0, 1]);
+    m
+}
+
+/// `n` invalid rays near the origin, eight kinds in turn: a NaN or infinite origin or direction,
+/// a zero direction, `tnear < 0`, `tnear > tfar`, `tfar` NaN.
+pub fn hostile_rays(rng: &mut kdrt::workload::SplitMix64, n: usize) -> Vec<Ray> {
+    let (nan, inf) = (f32::NAN, f32::INFINITY);
+    (0..n)
+        .map(|k| {
+            let o = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32()) * 0.1;
+            let d = random_direction(rng);
+            match k % 8 {
+                0 => Ray::new(Vec3::new(nan, o.y, o.z), d),
+                1 => Ray::new(o, Vec3::new(d.x, nan, d.z)),
+                2 => Ray::new(Vec3::new(o.x, inf, o.z), d),
+                3 => Ray::new(o, Vec3::new(-inf, d.y, d.z)),
+                4 => Ray::new(o, Vec3::ZERO),
+                5 => Ray::segment(o, d, -1.0, inf),
+                6 => Ray::segment(o, d, 2.0, 1.0),
+                _ => Ray::segment(o, d, 0.0, nan),
+            }
+        })
+        .collect()
+}
+
+/// `mesh` with one triangle of vertices of 1e38 appended (in the plane z = -0.5), and that
+/// triangle.
+pub fn huge_triangle(mesh: &TriangleMesh) -> (TriangleMesh, [Vec3; 3]) {
+    let huge = [[-1e38f32, -1e38, -0.5], [1e38, -1e38, -0.5], [0.0, 1e38, -0.5]];
+    let mut big = mesh.clone();
+    let n = big.positions.len() as u32;
+    big.positions.extend(huge);
+    big.indices.push([n, n + 1, n + 2]);
+    (big, huge.map(Vec3::from))
+}

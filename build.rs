@@ -1,0 +1,53 @@
+//! Looks for the system's Embree 3, which only the tests and benchmarks use: they compare kdrt
+//! with it ray by ray and in speed. The library itself never links it.
+//!
+//! Debian's `libembree-dev` ships no pkg-config file, so the check is the one that matters: the
+//! C compiler the tests use compiles and links a call of Embree (`-lembree3`). Where it cannot,
+//! the build warns and sets `cfg(kdrt_no_embree)`, so the benchmarks stop at compile time and
+//! the C tests that link Embree stop with a message naming what to install, instead of a
+//! linker error.
+
+use std::path::PathBuf;
+
+/// What to install, and the command that does it all.
+const EMBREE_HINT: &str = "Embree 3 was not found (a C program including <embree3/rtcore.h> and linking -lembree3 \
+     does not build): the tests and benchmarks compare kdrt with it. On Debian: apt-get install libembree-dev \
+     embree-tools pkg-config, or run ./test, which installs what is missing";
+
+/// Where Debian puts Embree's header: watched, so that installing Embree reruns this check (a
+/// file that does not exist makes Cargo rerun the script on every build until it does).
+const DEBIAN_EMBREE_HEADER: &str = "/usr/include/embree3/rtcore.h";
+
+/// The probe: the smallest program that needs Embree's header and library.
+const PROBE: &str = "#include <embree3/rtcore.h>\nint main(void) { return (int)rtcGetDeviceError(NULL); }\n";
+
+fn main() {
+    println!("cargo::rustc-check-cfg=cfg(kdrt_no_embree)");
+    println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rerun-if-changed={DEBIAN_EMBREE_HEADER}");
+    if let Err(why) = probe_embree() {
+        println!("cargo::warning={EMBREE_HINT} ({why})");
+        println!("cargo::rustc-cfg=kdrt_no_embree");
+    }
+}
+
+/// Compiles and links [`PROBE`]; the compiler's first line of complaint when it cannot.
+fn probe_embree() -> Result<(), String> {
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?);
+    let (source, program) = (out.join("embree_probe.c"), out.join("embree_probe"));
+    std::fs::write(&source, PROBE).map_err(|e| format!("writing {}: {e}", source.display()))?;
+    let compiler = cc::Build::new().cargo_metadata(false).cargo_warnings(false).get_compiler();
+    let output = compiler
+        .to_command()
+        .arg(&source)
+        .arg("-o")
+        .arg(&program)
+        .arg("-lembree3")
+        .output()
+        .map_err(|e| format!("cannot run the C compiler: {e}"))?;
+    if output.status.success() {
+        return Ok(());
+    }
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    Err(stderr.lines().find(|l| l.contains("error")).unwrap_or("the probe failed").trim().to_string())
+}

@@ -26,8 +26,8 @@ use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
 /// The sheared frame's axes are [`crate::geometry::WatertightRay::new_fast`]'s: `kz` (the
 /// largest `|direction|` component), `kx = (kz + 1) % 3`, `ky = (kz + 2) % 3`. The kernel is
 /// instantiated once per `kz` with constant indices, so the origin and direction stay in the
-/// world's axis order (no indexing by a run-time axis here, which costs a select per component
-/// on every query) and only the shear is in the frame's.
+/// world's axis order (no indexing by a run-time axis here, which added work to every query)
+/// and only the shear is in the frame's.
 #[derive(Clone, Copy)]
 pub struct RayLanes {
     /// The axis of the largest `|direction|` component.

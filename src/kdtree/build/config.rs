@@ -15,8 +15,8 @@ pub const PAPER_TRAVERSAL_OVER_INTERSECTION: f32 = 1.4375;
 /// group of 4 to 16 triangles costs little more than against one, so a triangle test is cheap
 /// next to a traversal step and bigger leaves pay, as the paper predicts for its 1:4 test
 /// (section 3.3). Of the ratios 1.4375, 4, 8 and 16, timed with every preset on the AVX2 path,
-/// 8 built fastest among those that traced fastest: 1.4375 builds trees of four times the nodes
-/// that trace slower, and 16 loses primary rays' speed on sponza (`kdrt trade`, see
+/// 8 builds about twice as fast as 1.4375, with a quarter of the nodes, and traces as fast or
+/// faster on every ray kind; 16 loses primary rays' speed on sponza (`kdrt trade`, see
 /// `docs/builders.md`, "`tt/tx`"). `kdrt calibrate` measures the ratio of a machine.
 pub const DEFAULT_TRAVERSAL_OVER_INTERSECTION: f32 = 8.0;
 
@@ -53,9 +53,9 @@ pub const DEFAULT_HYBRID_THRESHOLD: u32 = 1024;
 pub const HIGH_LEAF_GROUP_SIZE: u32 = 8;
 
 /// [`BuildConfig::traversal_over_intersection`] of the HIGH preset, in tests of one lane of a
-/// group of [`HIGH_LEAF_GROUP_SIZE`]: one step weighs a little under one group. 8 measures
-/// about as well (`cargo bench --bench presets`), and 6, 9 and 10 did less well by the counts
-/// (`docs/builders.md`, "HIGH against LOW").
+/// group of [`HIGH_LEAF_GROUP_SIZE`]: one step weighs a little under one group. It traced a
+/// little faster than 8 in interleaved passes, and the two measure alike in `cargo bench --bench
+/// presets`; 6, 9 and 10 did less well by the counts (`docs/builders.md`, "HIGH against LOW").
 pub const HIGH_TRAVERSAL_OVER_INTERSECTION: f32 = 7.0;
 
 /// [`BuildConfig::empty_bonus`] of the HIGH preset: half the paper's 20%. With leaves costed by

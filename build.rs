@@ -14,9 +14,15 @@ const EMBREE_HINT: &str = "Embree 3 was not found (a C program including <embree
      does not build): the tests and benchmarks compare kdrt with it. On Debian: apt-get install libembree-dev \
      embree-tools pkg-config, or run ./test, which installs what is missing";
 
-/// Where Debian puts Embree's header: watched, so that installing Embree reruns this check (a
-/// file that does not exist makes Cargo rerun the script on every build until it does).
+/// Where Debian puts Embree's header: watched once Embree is found, so that removing it reruns
+/// this check.
 const DEBIAN_EMBREE_HEADER: &str = "/usr/include/embree3/rtcore.h";
+
+/// A file under `OUT_DIR` that is never written. While Embree is missing the script watches it:
+/// Cargo reruns a script whose watched file does not exist on every build, so installing Embree
+/// is seen at the next build. (Watching the header would not do: a package installs it with its
+/// build date, older than the last run, and Cargo would take the old verdict as fresh.)
+const NEVER_WRITTEN: &str = "rerun-until-embree-is-found";
 
 /// The probe: the smallest program that needs Embree's header and library.
 const PROBE: &str = "#include <embree3/rtcore.h>\nint main(void) { return (int)rtcGetDeviceError(NULL); }\n";
@@ -24,10 +30,14 @@ const PROBE: &str = "#include <embree3/rtcore.h>\nint main(void) { return (int)r
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(kdrt_no_embree)");
     println!("cargo::rerun-if-changed=build.rs");
-    println!("cargo::rerun-if-changed={DEBIAN_EMBREE_HEADER}");
-    if let Err(why) = probe_embree() {
-        println!("cargo::warning={EMBREE_HINT} ({why})");
-        println!("cargo::rustc-cfg=kdrt_no_embree");
+    match probe_embree() {
+        Ok(()) => println!("cargo::rerun-if-changed={DEBIAN_EMBREE_HEADER}"),
+        Err(why) => {
+            println!("cargo::warning={EMBREE_HINT} ({why})");
+            println!("cargo::rustc-cfg=kdrt_no_embree");
+            let never = std::env::var_os("OUT_DIR").map(|out| PathBuf::from(out).join(NEVER_WRITTEN));
+            println!("cargo::rerun-if-changed={}", never.unwrap_or_else(|| NEVER_WRITTEN.into()).display());
+        }
     }
 }
 

@@ -39,8 +39,9 @@ mod setup;
 use criterion::{Criterion, SamplingMode, Throughput};
 use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
 use glam::Vec3;
-use kdrt::{BuildConfig, BuildQuality, Isa, Scene, TriangleMesh, kdtree, workload};
+use kdrt::{BuildConfig, BuildQuality, Isa, Scene, TriangleMesh, kdtree};
 use kdrt_c::KdrtScene;
+use kdrt_cli::workload;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 

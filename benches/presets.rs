@@ -24,8 +24,8 @@
 mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
-use kdrt::workload::{self, DIFFUSE_SEED, RayKind, View};
 use kdrt::{BuildConfig, BuildQuality, CommittedScene, Hit, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{self, DIFFUSE_SEED, RayKind, View};
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 

@@ -19,8 +19,8 @@
 mod robust_support;
 mod setup;
 
-use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SplitMix64, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SplitMix64, View};
 use robust_support::{commit, hostile_rays, huge_triangle, poisoned};
 use std::fmt::Write as _;
 

@@ -6,7 +6,7 @@
 //! default), outside any timed loop: kdrt through its C API, exactly as a C program would, and
 //! Embree through the same `rtc*` calls; and kdrt once more through its Rust API, for the
 //! primary hits the secondary rays start from and for the summary's Rust API column. It then
-//! traces the four ray kinds of `kdrt::workload` (primary, shadow as occlusion queries,
+//! traces the four ray kinds of `kdrt_cli::workload` (primary, shadow as occlusion queries,
 //! diffuse, random) one ray at a time on the calling thread, each copied into a fresh ray(hit)
 //! struct, with the context flag Embree asks for ([`context_flags`]: COHERENT for camera rays
 //! and their shadow rays, INCOHERENT for diffuse and random rays); kdrt gets the same context.
@@ -44,9 +44,9 @@ use kdrt::capi::{
     KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum, kdrtIntersect1,
     kdrtOccluded1,
 };
-use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use kdrt_c::KdrtScene;
+use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 

@@ -13,8 +13,8 @@
 mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
-use kdrt::workload::{self, View};
 use kdrt::{CommittedScene, Ray, Scene};
+use kdrt_cli::workload::{self, View};
 use std::time::{Duration, Instant};
 
 /// Scenes measured when `KDRT_BENCH_SCENES` is not set.

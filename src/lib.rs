@@ -10,7 +10,7 @@
 //! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernel, validation |
 //! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`] |
 //! | [`simd`] | leaf triangles packed in groups of 4, 8, 16 and the 1:4/8/16 SIMD tests, chosen at run time |
-//! | [`workload`] | scene loading, the standard views and ray kinds of tests and benchmarks |
+//! | [`rng`] | the deterministic random-number generator of the tests, benchmarks and tools |
 //! | [`capi`] | every `extern "C"` function and `#[repr(C)]` type |
 //!
 //! ```
@@ -37,11 +37,11 @@ pub mod kdtree;
 /// cbindgen:ignore
 pub mod mesh;
 /// cbindgen:ignore
+pub mod rng;
+/// cbindgen:ignore
 pub mod scene;
 /// cbindgen:ignore
 pub mod simd;
-/// cbindgen:ignore
-pub mod workload;
 
 pub use error::{Error, ErrorKind};
 pub use geometry::{Aabb, Hit, Ray};

@@ -6,8 +6,8 @@ use glam::Vec3;
 use kdrt::geometry::{Aabb, PreparedTriangle};
 use kdrt::kdtree::build::{Candidates, SplitMethod};
 use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
-use kdrt::workload::{View, load_scene, primary_rays, random_rays};
 use kdrt::{Ray, TriangleMesh};
+use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
 
 fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
     mesh.indices.iter().map(|idx| idx.map(|i| Vec3::from(mesh.positions[i as usize]))).collect()

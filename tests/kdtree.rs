@@ -4,8 +4,8 @@
 use glam::Vec3;
 use kdrt::geometry::PreparedTriangle;
 use kdrt::kdtree::{BuildConfig, build, validate::validate};
-use kdrt::workload::{View, load_scene, primary_rays, random_rays};
 use kdrt::{Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
 
 fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
     mesh.indices.iter().map(|idx| idx.map(|i| Vec3::from(mesh.positions[i as usize]))).collect()

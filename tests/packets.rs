@@ -7,8 +7,8 @@ mod common;
 
 use common::capi::committed_scene;
 use kdrt::capi::*;
-use kdrt::workload::{self, RANDOM_SEED, SplitMix64, View};
 use kdrt::{Isa, Ray, TriangleMesh};
+use kdrt_cli::workload::{self, RANDOM_SEED, SplitMix64, View};
 use std::ffi::CString;
 
 /// `KDRT_INVALID_GEOMETRY_ID`.

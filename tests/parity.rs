@@ -26,8 +26,8 @@ mod common;
 
 use common::isa::{embree_isas, kdrt_isas};
 use common::{Backend, CProgram, Executable};
-use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
 use kdrt::{Hit, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
 
 /// Every scene is checked on at least this many rays, all kinds together.
 const MIN_RAYS_PER_SCENE: usize = 1_000_000;

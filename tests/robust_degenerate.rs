@@ -12,8 +12,8 @@ mod robust_support;
 
 use glam::Vec3;
 use kdrt::kdtree::build::MAX_DEPTH_LIMIT;
-use kdrt::workload::SplitMix64;
 use kdrt::{Ray, TriangleMesh};
+use kdrt_cli::workload::SplitMix64;
 use robust_support::{agrees, brute_force, commit, random_direction, triangles};
 
 fn mesh(tris: &[[[f32; 3]; 3]]) -> TriangleMesh {

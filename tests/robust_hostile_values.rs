@@ -11,8 +11,8 @@
 mod robust_support;
 
 use glam::Vec3;
-use kdrt::workload::{self, SplitMix64};
 use kdrt::{Ray, TriangleMesh};
+use kdrt_cli::workload::{self, SplitMix64};
 use robust_support::{commit, hostile_rays, huge_triangle, poisoned};
 
 #[test]

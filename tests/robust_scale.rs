@@ -13,8 +13,8 @@
 mod robust_support;
 
 use glam::Vec3;
-use kdrt::workload::{self, View};
 use kdrt::{CommittedScene, Ray, TriangleMesh};
+use kdrt_cli::workload::{self, View};
 use robust_support::{agrees, brute_force, commit, triangles};
 
 const SCENES: [&str; 4] = ["cornell_box", "bunny", "sponza", "sibenik"];

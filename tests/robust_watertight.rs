@@ -18,8 +18,8 @@ mod robust_support;
 
 use glam::Vec3;
 use kdrt::capi::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum};
-use kdrt::workload::{SplitMix64, load_scene};
 use kdrt::{CommittedScene, Ray, TriangleMesh};
+use kdrt_cli::workload::{SplitMix64, load_scene};
 use robust_support::{commit, random_direction, subdivided_cube, uv_sphere};
 
 /// Rays per mesh.
@@ -162,7 +162,7 @@ fn crossings(scene: &CommittedScene, o: Vec3, dir: Vec3) -> usize {
 #[test]
 fn no_ray_escapes_the_dragon() {
     let mesh = load_scene("dragon").expect("the dragon loads");
-    let (min, max) = kdrt::workload::mesh_bounds(&mesh).unwrap();
+    let (min, max) = kdrt_cli::workload::mesh_bounds(&mesh).unwrap();
     let robust = commit(&mesh, true);
     // Origins inside: random points with an odd number of crossings along three axes.
     let mut rng = SplitMix64::new(3);

@@ -2,8 +2,8 @@
 //! for bit, on every shared scene and the four ray kinds, for closest-hit and any-hit queries:
 //! in the default mode, and in robust mode (the 1:W watertight test against the scalar one).
 
-use kdrt::workload::{self, DIFFUSE_SEED, RANDOM_SEED, View};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, View};
 
 /// Image size of the primary rays (the shadow and diffuse rays start from their hits).
 const WIDTH: u32 = 320;

@@ -6,7 +6,7 @@ mod common;
 use common::capi::committed_scene;
 use kdrt::Ray;
 use kdrt::capi::*;
-use kdrt::workload::{RANDOM_SEED, View, load_scene, primary_rays, random_rays};
+use kdrt_cli::workload::{RANDOM_SEED, View, load_scene, primary_rays, random_rays};
 
 const THREADS: usize = 4;
 
@@ -57,7 +57,7 @@ fn four_threads_answer_as_one() {
     // SAFETY: NULL config is allowed.
     let device = unsafe { kdrtNewDevice(std::ptr::null()) };
     let scene = SharedScene(committed_scene(device, &mesh));
-    let bounds = kdrt::workload::mesh_bounds(&mesh).unwrap();
+    let bounds = kdrt_cli::workload::mesh_bounds(&mesh).unwrap();
     let mut rays = primary_rays(&view);
     rays.extend(random_rays(bounds.0, bounds.1, 100_000, RANDOM_SEED));
 

@@ -132,7 +132,7 @@ impl EmbreeScene {
     /// Builds `mesh` at build `quality` (an `RTC_BUILD_QUALITY_*` value, given to the scene and
     /// to the geometry: Embree's LOW builder for dynamic scenes, Morton codes, runs only when
     /// both are LOW) and returns the scene with the on-CPU time from `rtcNewScene` to the end of
-    /// `rtcCommitScene` (`kdrt::workload::timed_on_cpu`), the span and the clock kdrt's C API
+    /// `rtcCommitScene` (`kdrt_cli::workload::timed_on_cpu`), the span and the clock kdrt's C API
     /// build is timed with too. Panics if Embree reports
     /// an error.
     pub fn build_with_quality(mesh: &TriangleMesh, quality: u32) -> (EmbreeScene, Duration) {
@@ -145,7 +145,7 @@ impl EmbreeScene {
         // SAFETY: `device` is live. The shared buffers hold `positions.len()` (padded) vertices
         // and `indices.len()` triples of 12 bytes; they live in `self` as long as the scene.
         // The geometry reference is given up after attaching (the scene keeps its own).
-        let (scene, wall, on_cpu) = kdrt::workload::timed_on_cpu(|| unsafe {
+        let (scene, wall, on_cpu) = kdrt_cli::workload::timed_on_cpu(|| unsafe {
             let scene = rtcNewScene(device);
             rtcSetSceneBuildQuality(scene, quality);
             let geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);

@@ -24,7 +24,7 @@ impl KdrtScene {
     /// Builds `mesh` at build `quality` (a `KDRT_BUILD_QUALITY_*` value, whose numbers are
     /// Embree's; set on the scene and on the geometry, as for Embree) on a device whose leaf
     /// test is `isa`, and returns the scene with the on-CPU time from `kdrtNewScene` to the end of
-    /// `kdrtCommitScene` (`kdrt::workload::timed_on_cpu`): the span and the clock Embree's
+    /// `kdrtCommitScene` (`kdrt_cli::workload::timed_on_cpu`): the span and the clock Embree's
     /// build is timed with. Panics if kdrt reports an
     /// error.
     pub fn build(mesh: &TriangleMesh, quality: u32, isa: Isa) -> (KdrtScene, Duration) {
@@ -35,7 +35,7 @@ impl KdrtScene {
         // SAFETY: `device` is live; the shared buffers hold `positions.len()` and
         // `indices.len()` items of 12 bytes and outlive `kdrtCommitGeometry`, which copies
         // them. The geometry reference is given up after attaching (the scene keeps its own).
-        let (scene, wall, on_cpu) = kdrt::workload::timed_on_cpu(|| unsafe {
+        let (scene, wall, on_cpu) = kdrt_cli::workload::timed_on_cpu(|| unsafe {
             let scene = kdrtNewScene(device);
             kdrtSetSceneBuildQuality(scene, RawEnum(quality));
             let geometry = kdrtNewGeometry(device, RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32));

@@ -102,7 +102,7 @@ impl PreparedTriangle {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::workload::SplitMix64;
+    use crate::rng::SplitMix64;
 
     /// The default test kdrt had before (Embree's form of Moller-Trumbore: edges from `p0`,
     /// barycentrics scaled by `det`), kept here as the control that shows the watertightness

@@ -466,7 +466,7 @@ mod tests {
     /// its distance lies within its stated bound of the f64 one.
     #[test]
     fn the_f32_decisions_agree_with_the_f64_path() {
-        let mut rng = crate::workload::SplitMix64::new(17);
+        let mut rng = crate::rng::SplitMix64::new(17);
         let mut r = move || rng.next_signed_f32();
         let mut near_edge = 0;
         for k in 0..200_000 {

@@ -299,9 +299,9 @@ impl<const W: usize> Traced<W> for WatertightGroup<W> {
 mod tests {
     use super::*;
     use crate::geometry::PreparedTriangle;
+    use crate::rng::SplitMix64;
     use crate::scene::LeafTriangle;
     use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
-    use crate::workload::SplitMix64;
     use glam::Vec3;
 
     /// Random groups of `W` triangles sharing vertices and edges (fans, strips, duplicates),

@@ -133,7 +133,7 @@ pub fn agrees(kdrt: Option<(f32, u32)>, reference: Option<(f64, u32)>) -> bool {
 }
 
 /// A uniform direction (rejection sampling in the unit ball).
-pub fn random_direction(rng: &mut kdrt::workload::SplitMix64) -> Vec3 {
+pub fn random_direction(rng: &mut kdrt_cli::workload::SplitMix64) -> Vec3 {
     loop {
         let v = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32());
         let l = v.length_squared();
@@ -162,7 +162,7 @@ pub fn poisoned(mesh: &TriangleMesh) -> TriangleMesh {
 
 /// `n` invalid rays near the origin, eight kinds in turn: a NaN or infinite origin or direction,
 /// a zero direction, `tnear < 0`, `tnear > tfar`, `tfar` NaN.
-pub fn hostile_rays(rng: &mut kdrt::workload::SplitMix64, n: usize) -> Vec<Ray> {
+pub fn hostile_rays(rng: &mut kdrt_cli::workload::SplitMix64, n: usize) -> Vec<Ray> {
     let (nan, inf) = (f32::NAN, f32::INFINITY);
     (0..n)
         .map(|k| {

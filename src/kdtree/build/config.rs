@@ -311,34 +311,6 @@ impl BuildConfig {
     }
 }
 
-/// Reading the ratio `tt / tx` measured by `kdrt calibrate --store FILE`.
-impl BuildConfig {
-    /// The key of the measured ratio in a calibration file: a line `traversal_over_intersection = 1.52`.
-    pub const CALIBRATION_KEY: &'static str = "traversal_over_intersection";
-
-    /// The default configuration with `traversal_over_intersection` taken from the calibration
-    /// file at `path`, as written by `kdrt calibrate --store FILE`: lines `key = value`, the key
-    /// [`BuildConfig::CALIBRATION_KEY`] required, every other line ignored.
-    ///
-    /// Errors (invalid argument, the message naming the file): the file cannot be read, lacks the
-    /// key, or its value is not a finite positive number.
-    pub fn from_calibration(path: impl AsRef<std::path::Path>) -> Result<BuildConfig, Error> {
-        let path = path.as_ref();
-        let fail = |what: String| Error::invalid_argument(format!("calibration file {}: {what}", path.display()));
-        let text = std::fs::read_to_string(path).map_err(|e| fail(e.to_string()))?;
-        let value = text
-            .lines()
-            .filter_map(|line| line.split_once('='))
-            .find(|(key, _)| key.trim() == Self::CALIBRATION_KEY)
-            .map(|(_, value)| value.trim())
-            .ok_or_else(|| fail(format!("no `{}`", Self::CALIBRATION_KEY)))?;
-        let ratio: f32 = value.parse().map_err(|_| fail(format!("`{value}` is not a number")))?;
-        let config = BuildConfig { traversal_over_intersection: ratio, ..BuildConfig::default() };
-        config.validate().map_err(|e| fail(e.message))?;
-        Ok(config)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

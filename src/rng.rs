@@ -2,8 +2,10 @@
 //!
 //! SplitMix64 (Steele, Lea and Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014)
 //! passes BigCrush, needs one `u64` of state and only integer arithmetic, so a given seed yields the
-//! same sequence on every run, compiler and machine. That is all the workloads need: reproducible
-//! rays, not cryptographic quality.
+//! same sequence on every run, compiler and machine. That is all its users need: reproducible
+//! rays and meshes, not cryptographic quality. It is the one generator of kdrt's own tests, of
+//! its benchmarks and of the tool's workloads (`kdrt_cli::workload` re-exports it); the kernel
+//! itself never draws a random number.
 
 /// Added to the state at every step: the odd 64-bit "golden gamma" of SplitMix64.
 const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;

@@ -18,8 +18,8 @@ use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_gh
 use crate::workset::{TimingArgs, time_closest, time_occluded};
 use clap::Args;
 use kdrt::kdtree::counters::{self, Counts};
-use kdrt::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
 use kdrt::{CommittedScene, Ray};
+use kdrt_cli::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
 use std::hint::black_box;
 use std::path::PathBuf;
 

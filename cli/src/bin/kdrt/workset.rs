@@ -3,10 +3,10 @@
 //!
 //! The rays are made once per scene from a reference tree (the default configuration), so every
 //! tree is timed on exactly the same rays: the primary rays of the view, one shadow ray toward the
-//! light and one diffuse ray per primary hit (`kdrt::workload`).
+//! light and one diffuse ray per primary hit (`kdrt_cli::workload`).
 
-use kdrt::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
 use kdrt::{BuildConfig, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
 use std::hint::black_box;
 use std::path::Path;
 use std::sync::Arc;

@@ -6,7 +6,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::rng::SplitMix64;
+use kdrt::rng::SplitMix64;
 
 /// A point uniformly distributed in the open unit disk, by rejection from the square `[-1, 1)^2`.
 ///

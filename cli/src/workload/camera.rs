@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::view::View;
-use crate::Ray;
+use kdrt::Ray;
 
 /// Offset of a pixel centre from its top-left corner, in pixels.
 const PIXEL_CENTRE: f32 = 0.5;
@@ -61,7 +61,7 @@ pub fn primary_rays(view: &View) -> Vec<Ray> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::TriangleMesh;
+    use kdrt::TriangleMesh;
 
     /// Slack for comparing unit vectors after rounding.
     const TOLERANCE: f32 = 1e-5;

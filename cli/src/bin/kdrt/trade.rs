@@ -14,7 +14,7 @@ use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning};
 use clap::Args;
 use figures::Sweep;
 use kdrt::BuildConfig;
-use kdrt::workload::{DEFAULT_HEIGHT, DEFAULT_WIDTH, scene_dir};
+use kdrt_cli::workload::{DEFAULT_HEIGHT, DEFAULT_WIDTH, scene_dir};
 use report::Report;
 use std::path::{Path, PathBuf};
 
@@ -174,7 +174,7 @@ fn scene_files(dir: &Path, only: &[String]) -> Result<Vec<PathBuf>, String> {
 /// The calibrated configuration, when a calibration file is given.
 fn calibrated(path: Option<&Path>) -> Result<Vec<NamedConfig>, String> {
     let Some(path) = path else { return Ok(Vec::new()) };
-    let config = BuildConfig::from_calibration(path).map_err(|e| e.to_string())?;
+    let config = kdrt_cli::calibration::build_config(path)?;
     Ok(vec![NamedConfig::new(format!("calibrated tt/tx={:.2}", config.traversal_over_intersection), config)])
 }
 

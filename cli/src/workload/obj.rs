@@ -10,7 +10,7 @@ use std::path::Path;
 use flate2::read::MultiGzDecoder;
 
 use super::error::{LoadError, LoadErrorKind};
-use crate::TriangleMesh;
+use kdrt::TriangleMesh;
 
 /// The file extension that marks a gzip-compressed OBJ (`scene.obj.gz`).
 const GZIP_EXTENSION: &str = "gz";

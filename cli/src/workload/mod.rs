@@ -11,7 +11,7 @@
 //!   [`random_rays`]. Secondary rays take hits as data, so no tracer is needed here.
 //!
 //! ```no_run
-//! use kdrt::workload::{self, View, RANDOM_SEED};
+//! use kdrt_cli::workload::{self, View, RANDOM_SEED};
 //!
 //! let mesh = workload::load_scene("bunny")?;
 //! let view = View::standard("bunny", &mesh).expect("bunny has a standard view");
@@ -21,7 +21,7 @@
 //! # Ok::<(), workload::LoadError>(())
 //! ```
 //!
-//! [`TriangleMesh`]: crate::TriangleMesh
+//! [`TriangleMesh`]: kdrt::TriangleMesh
 
 mod bounds;
 mod camera;
@@ -30,7 +30,6 @@ mod error;
 mod kind;
 mod obj;
 mod rays;
-mod rng;
 mod sampling;
 mod scenes;
 mod view;
@@ -39,13 +38,13 @@ pub use bounds::mesh_bounds;
 pub use camera::primary_rays;
 pub use clock::{run_delay_nanos, timed_on_cpu};
 pub use error::{LoadError, LoadErrorKind};
+pub use kdrt::rng::SplitMix64;
 pub use kind::RayKind;
 pub use obj::{load_obj, parse_obj};
 pub use rays::{
     DIFFUSE_SEED, LIGHT_MARGIN_RELATIVE, RANDOM_BOX_SCALE, RANDOM_SEED, SURFACE_OFFSET_RELATIVE, diffuse_rays,
     random_rays, shadow_rays, surface_origin,
 };
-pub use rng::SplitMix64;
 pub use scenes::{SCENE_NAMES, load_scene, scene_dir, scene_path};
 pub use view::{
     DEFAULT_FOV_Y_DEGREES, DEFAULT_HEIGHT, DEFAULT_UP, DEFAULT_WIDTH, EYE_OFFSET_IN_DIAGONALS,

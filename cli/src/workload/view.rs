@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::bounds::mesh_bounds;
-use crate::TriangleMesh;
+use kdrt::TriangleMesh;
 
 /// Image width of the standard views, in pixels.
 pub const DEFAULT_WIDTH: u32 = 1024;

@@ -47,7 +47,7 @@ pub struct CalibrateArgs {
     height: u32,
     #[command(flatten)]
     timing: TimingArgs,
-    /// Write the measured tt/tx to this file, for `BuildConfig::from_calibration(FILE)` and
+    /// Write the measured tt/tx to this file, for `kdrt_cli::calibration::build_config(FILE)` and
     /// `kdrt trade --calibration FILE`.
     #[arg(long)]
     store: Option<PathBuf>,
@@ -171,7 +171,7 @@ fn print_fit(fit: &Fit, ghz: f64, experiments: usize) {
     println!("cycles at {ghz:.3} GHz; tt and tx include the counters' own cost");
 }
 
-/// Writes the calibration file `BuildConfig::from_calibration` reads.
+/// Writes the calibration file `kdrt_cli::calibration::build_config` reads.
 fn store(path: &Path, fit: &Fit, scene: &str, experiments: usize) -> Result<(), String> {
     let text = calibration_text(fit, scene, experiments);
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
@@ -181,12 +181,12 @@ fn store(path: &Path, fit: &Fit, scene: &str, experiments: usize) -> Result<(), 
 fn calibration_text(fit: &Fit, scene: &str, experiments: usize) -> String {
     format!(
         "# kdrt calibrate on {scene}: {experiments} trees, tt {:.3} ns, tx {:.3} ns, RMS relative error {:.2}%\n\
-         # read by BuildConfig::from_calibration(path) and `kdrt trade --calibration FILE`\n\
+         # read by kdrt_cli::calibration::build_config(path) and `kdrt trade --calibration FILE`\n\
          {} = {:.4}\n",
         fit.tt * NS,
         fit.tx * NS,
         fit.rms_relative_error * 100.0,
-        BuildConfig::CALIBRATION_KEY,
+        kdrt_cli::calibration::CALIBRATION_KEY,
         fit.ratio()
     )
 }
@@ -200,7 +200,7 @@ mod tests {
         let fit = Fit { tt: 3.0e-9, tx: 2.0e-9, rms_relative_error: 0.01, max_relative_error: 0.03 };
         let path = std::env::temp_dir().join(format!("kdrt-calibration-{}.txt", std::process::id()));
         store(&path, &fit, "sponza", 60).unwrap();
-        let config = BuildConfig::from_calibration(&path).unwrap();
+        let config = kdrt_cli::calibration::build_config(&path).unwrap();
         std::fs::remove_file(&path).unwrap();
         assert_eq!(config.traversal_over_intersection, 1.5);
         assert_eq!(config.empty_bonus, BuildConfig::default().empty_bonus);

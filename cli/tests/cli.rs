@@ -24,7 +24,7 @@ fn text(bytes: &[u8]) -> String {
 }
 
 fn cornell_box() -> String {
-    kdrt::workload::scene_path("cornell_box").display().to_string()
+    kdrt_cli::workload::scene_path("cornell_box").display().to_string()
 }
 
 #[test]
@@ -71,7 +71,7 @@ fn calibrate_fits_with_the_counters_feature_and_says_how_to_get_it_without() {
     } else if cfg!(feature = "counters") {
         let stdout = text(&result.stdout);
         assert!(stdout.contains("tt/tx") && stdout.contains("70.91"), "{stdout}");
-        let config = kdrt::BuildConfig::from_calibration(&store).unwrap();
+        let config = kdrt_cli::calibration::build_config(&store).unwrap();
         assert!(config.traversal_over_intersection > 0.0);
     } else {
         assert!(!result.status.success());

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use super::error::LoadError;
 use super::obj::load_obj;
-use crate::TriangleMesh;
+use kdrt::TriangleMesh;
 
 /// The names of the five standard scenes, smallest first.
 pub const SCENE_NAMES: [&str; 5] = ["cornell_box", "bunny", "sponza", "sibenik", "dragon"];
@@ -15,12 +15,14 @@ pub const SCENE_NAMES: [&str; 5] = ["cornell_box", "bunny", "sponza", "sibenik",
 /// The file name suffix of a stored scene: `NAME.obj.gz`.
 const SCENE_FILE_SUFFIX: &str = ".obj.gz";
 
-/// The folder of the repository's test scenes, `tests/scenes/` under the crate root.
+/// The folder of the repository's test scenes, `tests/scenes/` at the repository's root (this
+/// crate is its folder `cli/`).
 ///
 /// The path is fixed at compile time from `CARGO_MANIFEST_DIR`, so it is valid where the crate
 /// was built (tests, benches, the command-line tool run from a checkout), not in an installed copy.
 pub fn scene_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests").join("scenes")
+    let cli = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    cli.parent().expect("the tool's crate is a folder of the repository").join("tests").join("scenes")
 }
 
 /// The file of the scene called `name`: `scene_dir()/NAME.obj.gz` (e.g. `"sponza"` gives

@@ -4,14 +4,14 @@
 use clap::Args;
 use flate2::read::GzDecoder;
 use glam::Vec3;
-use kdrt::workload::{View, load_obj, parse_obj, primary_rays, shadow_rays};
 use kdrt::{Hit, Ray, Scene, TriangleMesh};
+use kdrt_cli::workload::{View, load_obj, parse_obj, primary_rays, shadow_rays};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The Cornell box of the repository's test scenes, built into the binary.
-const EMBEDDED_CORNELL_BOX: &[u8] = include_bytes!("../../../tests/scenes/cornell_box.obj.gz");
+const EMBEDDED_CORNELL_BOX: &[u8] = include_bytes!("../../../../tests/scenes/cornell_box.obj.gz");
 /// Name of the embedded scene, which selects its standard view.
 const EMBEDDED_NAME: &str = "cornell_box";
 /// Light that reaches surfaces in shadow, as a fraction of full brightness.
@@ -29,10 +29,10 @@ pub struct RenderArgs {
     #[arg(long, short, default_value = "kdrt.png")]
     output: PathBuf,
     /// Image width in pixels.
-    #[arg(long, default_value_t = kdrt::workload::DEFAULT_WIDTH)]
+    #[arg(long, default_value_t = kdrt_cli::workload::DEFAULT_WIDTH)]
     width: u32,
     /// Image height in pixels.
-    #[arg(long, default_value_t = kdrt::workload::DEFAULT_HEIGHT)]
+    #[arg(long, default_value_t = kdrt_cli::workload::DEFAULT_HEIGHT)]
     height: u32,
 }
 
@@ -116,7 +116,7 @@ fn shade<'a>(
     occluded: impl Fn(&Ray) -> bool,
 ) -> u8 {
     let Some(hit) = hit else { return 0 };
-    let Some((origin, normal)) = kdrt::workload::surface_origin(ray, hit) else { return 0 };
+    let Some((origin, normal)) = kdrt_cli::workload::surface_origin(ray, hit) else { return 0 };
     let shadow = shadows.next().filter(|s| s.origin == origin);
     let lit = shadow.is_some_and(|s| !occluded(s));
     let cosine = if lit { normal.dot((light - origin).normalize()).max(0.0) } else { 0.0 };

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use crate::TriangleMesh;
+use kdrt::TriangleMesh;
 
 /// The smallest axis-aligned box `(min, max)` holding every position of `mesh`, or `None` when
 /// the mesh has no positions.

@@ -5,9 +5,9 @@
 
 use glam::Vec3;
 
-use super::rng::SplitMix64;
 use super::sampling::{cosine_hemisphere, unit_sphere};
-use crate::{Hit, Ray};
+use kdrt::rng::SplitMix64;
+use kdrt::{Hit, Ray};
 
 /// Secondary rays start this far off the surface, relative to the scale of the hit
 /// (see [`surface_origin`]): far above the rounding error of a float hit point (about 1e-7

@@ -24,7 +24,7 @@
 //! Run with `cargo bench --bench build`. For profiling, `KDRT_BUILD_ONCE=dragon:LOW` (any scene
 //! and quality) builds that kd-tree once, prints its figures and exits (`dragon:LOW:commit`
 //! makes a whole `Scene::commit` instead, toggle `kdrt::scene::Scene::commit`), e.g.
-//! `KDRT_BUILD_ONCE=sibenik:LOW valgrind --tool=callgrind --toggle-collect='kdrt::kdtree::build::build'
+//! `KDRT_BUILD_ONCE=sibenik:LOW valgrind --tool=callgrind --toggle-collect='kdrt::kdtree::builder::build'
 //! target/release/deps/build-HASH` counts the instructions of the build alone.
 
 #![deny(unsafe_op_in_unsafe_fn)]

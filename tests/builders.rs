@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 use kdrt::geometry::{Aabb, PreparedTriangle};
-use kdrt::kdtree::build::{Candidates, SplitMethod};
+use kdrt::kdtree::builder::{Candidates, SplitMethod};
 use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
 use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};

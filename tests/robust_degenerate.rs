@@ -11,7 +11,7 @@
 mod robust_support;
 
 use glam::Vec3;
-use kdrt::kdtree::build::MAX_DEPTH_LIMIT;
+use kdrt::kdtree::builder::MAX_DEPTH_LIMIT;
 use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::SplitMix64;
 use robust_support::{agrees, brute_force, commit, random_direction, triangles};

@@ -8,7 +8,7 @@ use super::error::report;
 use super::handle::borrow;
 use super::scene::KDRTScene;
 use super::types::{KDRTBuildQuality, KDRTError, RawBuildQuality};
-use crate::kdtree::build::{Candidates, SplitMethod};
+use crate::kdtree::builder::{Candidates, SplitMethod};
 use crate::{BuildConfig, BuildQuality, Error};
 
 /// `KDRTBuildConfig::builder`: the spatial median of the longest side, the cost model deciding

@@ -1,13 +1,13 @@
 //! The kd-tree: packed nodes, the builder, the one traversal kernel and the invariant checks.
 
-pub mod build;
+pub mod builder;
 pub mod counters;
 mod node;
 mod traverse;
 mod traverse_packet;
 pub mod validate;
 
-pub use build::{BuildConfig, BuildQuality, Triangles, build, build_from, build_keeping_scratch};
+pub use builder::{BuildConfig, BuildQuality, Triangles, build, build_from, build_keeping_scratch};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
 pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketRays, PacketSteps, ScalarSteps, traverse_packet};

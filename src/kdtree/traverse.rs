@@ -6,7 +6,7 @@
 //! query stops as soon as a hit lies inside the current cell, since later cells are farther.
 
 use super::KdTree;
-use super::build::MAX_DEPTH_LIMIT;
+use super::builder::MAX_DEPTH_LIMIT;
 use super::counters;
 use crate::geometry::{Aabb, Ray};
 use arrayvec::ArrayVec;

@@ -8,7 +8,7 @@
 //!   double precision, by the separating-axis test of a triangle against a box.
 
 use super::KdTree;
-use super::build::MAX_DEPTH_LIMIT;
+use super::builder::MAX_DEPTH_LIMIT;
 use crate::geometry::Aabb;
 use glam::{DVec3, Vec3};
 

@@ -3,7 +3,7 @@
 //! New builders and parameters slot in here: [`trade_configs`] is the list `kdrt trade` measures
 //! and [`calibration_configs`] the family of trees `kdrt calibrate` fits its model to.
 
-use kdrt::kdtree::build::{Candidates, SplitMethod};
+use kdrt::kdtree::builder::{Candidates, SplitMethod};
 use kdrt::{BuildConfig, BuildQuality};
 
 /// A build configuration with the name it goes by in tables and plots.

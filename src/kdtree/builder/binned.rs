@@ -318,7 +318,7 @@ fn candidates(n: usize, bins: &[Bin], mut visit: impl FnMut(f32, Counts, PlanarS
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::builder::BuildConfig;
     use glam::Vec3;
 
     /// A few hundred boxes of varied size over a unit-ish cell, deterministic.

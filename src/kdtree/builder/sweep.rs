@@ -105,7 +105,7 @@ pub fn find_split(cell: &Aabb, boxes: &[Aabb], model: &CostModel, events: &mut V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::builder::BuildConfig;
     use glam::Vec3;
 
     #[test]

@@ -173,7 +173,7 @@ fn sides_for<const AXIS: usize, const PLANAR_LEFT: bool>(p: f32) -> (impl Fn(&Aa
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::Side;
+    use crate::kdtree::builder::Side;
     use glam::Vec3;
 
     #[test]

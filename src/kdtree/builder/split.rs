@@ -187,7 +187,7 @@ impl Best {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::builder::BuildConfig;
     use glam::Vec3;
 
     #[test]

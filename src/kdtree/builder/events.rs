@@ -215,7 +215,7 @@ fn merge(kept: Vec<Event>, mut fresh: Vec<Event>) -> Vec<Event> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::{BuildConfig, Candidates, SplitMethod, build};
+    use crate::kdtree::builder::{BuildConfig, Candidates, SplitMethod, build};
     use glam::Vec3;
 
     #[test]

@@ -30,7 +30,7 @@ pub fn find_split(cell: &Aabb, boxes: &[Aabb], model: &CostModel, best: &mut Bes
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::builder::BuildConfig;
     use glam::Vec3;
 
     #[test]

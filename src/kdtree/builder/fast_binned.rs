@@ -173,7 +173,7 @@ fn bin_axis_of<const AXIS: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kdtree::build::BuildConfig;
+    use crate::kdtree::builder::BuildConfig;
     use glam::Vec3;
 
     /// `n` small boxes scattered over the unit cube, denser towards `x = 0`, deterministic.

@@ -11,6 +11,8 @@ pub enum ErrorKind {
     InvalidOperation,
     /// An allocation or a format limit was exceeded.
     OutOfMemory,
+    /// This CPU lacks the instruction set asked for.
+    UnsupportedCpu,
     /// A failure of kdrt itself.
     Unknown,
 }
@@ -38,6 +40,16 @@ impl Error {
     /// An [`ErrorKind::OutOfMemory`] error.
     pub fn out_of_memory(message: impl Into<String>) -> Self {
         Error { kind: ErrorKind::OutOfMemory, message: message.into() }
+    }
+
+    /// An [`ErrorKind::UnsupportedCpu`] error.
+    pub fn unsupported_cpu(message: impl Into<String>) -> Self {
+        Error { kind: ErrorKind::UnsupportedCpu, message: message.into() }
+    }
+
+    /// An [`ErrorKind::Unknown`] error: a failure of kdrt itself.
+    pub fn unknown(message: impl Into<String>) -> Self {
+        Error { kind: ErrorKind::Unknown, message: message.into() }
     }
 }
 

@@ -5,6 +5,7 @@
 //! (`kdrtSetNewGeometryBuffer`). Items are copied out at `kdrtCommitGeometry`.
 
 use super::types::{KDRTBufferType, KDRTFormat, RawBufferType, RawFormat};
+use crate::Error;
 use bytemuck::Pod;
 
 /// Byte alignment Embree requires of offsets and strides.
@@ -29,15 +30,21 @@ pub(crate) enum Slot {
 }
 
 impl Slot {
-    /// The slot for a buffer type and slot number, or a message naming what is wrong.
-    pub(crate) fn from_raw(kind: RawBufferType, slot: u32) -> Result<Slot, String> {
+    /// The slot for a buffer type and slot number, or an error naming what is wrong.
+    pub(crate) fn from_raw(kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
         let found = match kind.0 {
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32 => Slot::Index,
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Slot::Vertex,
-            k => return Err(format!("type {k} is not a buffer type of triangle geometries (INDEX or VERTEX)")),
+            k => {
+                return Err(Error::invalid_argument(format!(
+                    "type {k} is not a buffer type of triangle geometries (INDEX or VERTEX)"
+                )));
+            }
         };
         if slot != 0 {
-            return Err(format!("slot {slot} is out of range: triangle geometries have slot 0 only"));
+            return Err(Error::invalid_argument(format!(
+                "slot {slot} is out of range: triangle geometries have slot 0 only"
+            )));
         }
         Ok(found)
     }
@@ -86,30 +93,32 @@ pub(crate) fn check_layout(
     offset: usize,
     stride: usize,
     count: usize,
-) -> Result<usize, String> {
+) -> Result<usize, Error> {
     if format.0 != slot.format() as u32 {
-        return Err(format!(
+        return Err(Error::invalid_argument(format!(
             "format 0x{:x} is not supported for this buffer: it must be {:?}",
             format.0,
             slot.format()
-        ));
+        )));
     }
     if !offset.is_multiple_of(REQUIRED_ALIGNMENT) {
-        return Err(format!("byteOffset {offset} is not a multiple of {REQUIRED_ALIGNMENT}"));
+        return Err(Error::invalid_argument(format!("byteOffset {offset} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
     if !stride.is_multiple_of(REQUIRED_ALIGNMENT) {
-        return Err(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}"));
+        return Err(Error::invalid_argument(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
     if stride < ITEM_BYTES {
-        return Err(format!("byteStride {stride} is smaller than an item ({ITEM_BYTES} bytes)"));
+        return Err(Error::invalid_argument(format!(
+            "byteStride {stride} is smaller than an item ({ITEM_BYTES} bytes)"
+        )));
     }
     let span = match count {
         0 => Some(0),
         n => (n - 1).checked_mul(stride).and_then(|b| b.checked_add(ITEM_BYTES)),
     };
-    span.and_then(|s| s.checked_add(offset).map(|_| s))
-        .filter(|&s| s <= isize::MAX as usize)
-        .ok_or_else(|| format!("itemCount {count} with byteStride {stride} overflows the address space"))
+    span.and_then(|s| s.checked_add(offset).map(|_| s)).filter(|&s| s <= isize::MAX as usize).ok_or_else(|| {
+        Error::invalid_argument(format!("itemCount {count} with byteStride {stride} overflows the address space"))
+    })
 }
 
 impl Binding {
@@ -170,11 +179,11 @@ mod tests {
     fn layout_checks_name_the_argument() {
         let float3 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3);
         assert!(check_layout(Slot::Vertex, float3, 0, 12, 3).is_ok());
-        assert!(check_layout(Slot::Vertex, float3, 2, 12, 3).unwrap_err().contains("byteOffset"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 14, 3).unwrap_err().contains("byteStride"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 8, 3).unwrap_err().contains("byteStride"));
-        assert!(check_layout(Slot::Index, float3, 0, 12, 3).unwrap_err().contains("format"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 16, usize::MAX).unwrap_err().contains("itemCount"));
+        assert!(check_layout(Slot::Vertex, float3, 2, 12, 3).unwrap_err().message.contains("byteOffset"));
+        assert!(check_layout(Slot::Vertex, float3, 0, 14, 3).unwrap_err().message.contains("byteStride"));
+        assert!(check_layout(Slot::Vertex, float3, 0, 8, 3).unwrap_err().message.contains("byteStride"));
+        assert!(check_layout(Slot::Index, float3, 0, 12, 3).unwrap_err().message.contains("format"));
+        assert!(check_layout(Slot::Vertex, float3, 0, 16, usize::MAX).unwrap_err().message.contains("itemCount"));
     }
 
     #[test]

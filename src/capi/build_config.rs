@@ -3,11 +3,10 @@
 //!
 //! Not in Embree: there is no `rtc` twin of these functions or types.
 
-use super::boundary::{DeviceOwned, guard, with_handle};
+use super::boundary::{DeviceOwned, entry, entry_global};
 use super::error::report;
-use super::handle::borrow;
 use super::scene::KDRTScene;
-use super::types::{KDRTBuildQuality, KDRTError, RawBuildQuality};
+use super::types::{KDRTBuildQuality, RawBuildQuality};
 use crate::kdtree::builder::{Candidates, SplitMethod};
 use crate::{BuildConfig, BuildQuality, Error};
 
@@ -204,24 +203,29 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
     const FUNCTION: &str = "kdrtSetSceneBuildConfig";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
-        let sink = Some(s.device());
+    entry!(scene, FUNCTION, (), |s| {
         if config.is_null() {
-            report(sink, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("{FUNCTION}: config is NULL"));
-            return;
+            return s.fail(FUNCTION, Error::invalid_argument("config is NULL"));
         }
         // SAFETY: non-NULL and readable, per the contract; `read_unaligned` asks nothing of its
         // alignment.
         let raw = unsafe { config.read_unaligned() };
         match BuildConfig::try_from(&raw) {
             Ok(c) => s.set_build_config(c),
-            Err(e) => {
-                let message = format!("{FUNCTION}: config.{}", e.message);
-                report(sink, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
-            }
+            Err(e) => s.fail(FUNCTION, Error { message: format!("config.{}", e.message), ..e }),
         }
     })
+}
+
+/// The builder preset of a `KDRT_BUILD_QUALITY_*` value: the one mapping of the C qualities to
+/// the core's; `None` for `REFIT` and unknown values, which have no preset.
+pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
+    match raw {
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => Some(BuildQuality::Low),
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => Some(BuildQuality::Medium),
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => Some(BuildQuality::High),
+        _ => None,
+    }
 }
 
 /// Writes the preset of `quality` (`KDRT_BUILD_QUALITY_LOW`, `MEDIUM` or `HIGH`) to `config_o`,
@@ -234,16 +238,13 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
     const FUNCTION: &str = "kdrtGetDefaultBuildConfig";
-    guard(None, FUNCTION, (), || {
-        let invalid = |message: String| report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
-        let quality = match quality.0 {
-            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => BuildQuality::Low,
-            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => BuildQuality::Medium,
-            q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => BuildQuality::High,
-            q => return invalid(format!("{FUNCTION}: quality {q} has no preset (LOW, MEDIUM or HIGH)")),
+    entry_global!(FUNCTION, (), || {
+        let invalid = |message: String| report(None, FUNCTION, &Error::invalid_argument(message));
+        let Some(quality) = preset_quality(quality.0) else {
+            return invalid(format!("quality {} has no preset (LOW, MEDIUM or HIGH)", quality.0));
         };
         if config_o.is_null() {
-            return invalid(format!("{FUNCTION}: config_o is NULL"));
+            return invalid("config_o is NULL".to_string());
         }
         let preset = KDRTBuildConfig::from(&BuildConfig::preset(quality));
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
@@ -262,12 +263,9 @@ pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, con
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
     const FUNCTION: &str = "kdrtGetSceneStats";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         if stats_o.is_null() {
-            let message = format!("{FUNCTION}: stats_o is NULL");
-            report(Some(s.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
-            return;
+            return s.fail(FUNCTION, Error::invalid_argument("stats_o is NULL"));
         }
         let Some(stats) = s.with_committed(FUNCTION, None, |c| Some(c.stats())) else { return };
         let out = KDRTSceneStats {

@@ -1,9 +1,10 @@
 //! Devices: `kdrtNewDevice`, refcounting, errors and properties.
 
-use super::boundary::guard;
+use super::boundary::{DeviceOwned, entry, entry_global, refcount};
 use super::error::{ErrorState, report, take_global};
-use super::handle::{borrow, into_handle, release, retain};
+use super::handle::{borrow, into_handle};
 use super::types::*;
+use crate::Error;
 use crate::Isa;
 use std::ffi::{CStr, c_char, c_void};
 use std::sync::Arc;
@@ -18,36 +19,43 @@ pub struct KDRTDeviceTy {
 /// Handle to a device (Embree's `RTCDevice`).
 pub type KDRTDevice = *mut KDRTDeviceTy;
 
-/// Parses a configuration string: comma-separated `key=value` pairs. `threads` and `verbose`
-/// take unsigned integers; unknown keys are ignored. Returns the offending pair on error.
-fn parse_config(config: &str) -> Result<(u32, u32), String> {
-    let (mut threads, mut verbose) = (0, 0);
-    for item in config.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (key, value) = match item.split_once('=') {
-            Some((k, v)) => (k.trim(), Some(v.trim())),
-            None => (item, None),
-        };
-        let target = match key {
-            "threads" => &mut threads,
-            "verbose" => &mut verbose,
-            _ => continue,
-        };
-        *target = value.and_then(|v| v.parse::<u32>().ok()).ok_or_else(|| item.to_string())?;
+/// A device's errors go to the device itself.
+impl DeviceOwned for KDRTDeviceTy {
+    const ARGUMENT: &'static str = "device";
+
+    fn device(&self) -> &KDRTDeviceTy {
+        self
     }
-    Ok((threads, verbose))
 }
 
-/// The path named by the last `isa=NAME` pair of `config`, if any; the offending pair when
-/// NAME is not one of [`Isa::name`]'s.
-fn config_isa(config: &str) -> Result<Option<Isa>, String> {
-    let mut isa = None;
-    for item in config.split(',').map(str::trim) {
+/// What a device configuration string asks for.
+#[derive(Debug, Default, PartialEq, Eq)]
+struct DeviceConfig {
+    /// `threads=N`: accepted; kdrt starts no threads of its own.
+    threads: u32,
+    /// `verbose=N`: accepted; kdrt prints nothing.
+    verbose: u32,
+    /// `isa=NAME` (the last one given): the leaf-test path of the device's commits.
+    isa: Option<Isa>,
+}
+
+/// Parses a configuration string: comma-separated `key=value` pairs. `threads` and `verbose`
+/// take unsigned integers, `isa` one of [`Isa::name`]'s; unknown keys are ignored. The error
+/// names the offending pair.
+fn parse_config(config: &str) -> Result<DeviceConfig, Error> {
+    let mut parsed = DeviceConfig::default();
+    for item in config.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (key, value) = item.split_once('=').map_or((item, None), |(k, v)| (k.trim(), Some(v.trim())));
-        if key == "isa" {
-            isa = Some(value.and_then(Isa::from_name).ok_or_else(|| item.to_string())?);
+        let malformed = || Error::invalid_argument(format!("config: malformed value in '{item}'"));
+        let number = || value.and_then(|v| v.parse::<u32>().ok()).ok_or_else(malformed);
+        match key {
+            "threads" => parsed.threads = number()?,
+            "verbose" => parsed.verbose = number()?,
+            "isa" => parsed.isa = Some(value.and_then(Isa::from_name).ok_or_else(malformed)?),
+            _ => {}
         }
     }
-    Ok(isa)
+    Ok(parsed)
 }
 
 /// Creates a device.
@@ -66,23 +74,22 @@ fn config_isa(config: &str) -> Result<Option<Isa>, String> {
 /// `config` is NULL or points to a NUL-terminated string.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
-    guard(None, "kdrtNewDevice", std::ptr::null_mut(), || {
+    entry_global!("kdrtNewDevice", std::ptr::null_mut(), || {
         let text = if config.is_null() {
             String::new()
         } else {
             // SAFETY: the caller passes a NUL-terminated string.
             unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned()
         };
-        match parse_config(&text).and_then(|_| config_isa(&text)) {
-            Ok(Some(isa)) if !isa.is_supported() => {
-                let message = format!("kdrtNewDevice: config: this CPU does not support isa={isa}");
-                report(None, KDRTError::KDRT_ERROR_UNSUPPORTED_CPU, &message);
+        match parse_config(&text) {
+            Ok(DeviceConfig { isa: Some(isa), .. }) if !isa.is_supported() => {
+                let message = format!("config: this CPU does not support isa={isa}");
+                report(None, "kdrtNewDevice", &Error::unsupported_cpu(message));
                 std::ptr::null_mut()
             }
-            Ok(isa) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default(), isa })),
-            Err(item) => {
-                let message = format!("kdrtNewDevice: config: malformed value in '{item}'");
-                report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            Ok(DeviceConfig { isa, .. }) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default(), isa })),
+            Err(e) => {
+                report(None, "kdrtNewDevice", &e);
                 std::ptr::null_mut()
             }
         }
@@ -95,8 +102,7 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
-    // SAFETY: NULL or live, per the contract.
-    unsafe { retain(device) }
+    refcount!(retain, device, "kdrtRetainDevice")
 }
 
 /// Drops a reference to `device`; the last reference frees it (scenes and geometries keep
@@ -106,8 +112,7 @@ pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
 /// `device` is NULL or a live device handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
-    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
-    unsafe { release(device) }
+    refcount!(release, device, "kdrtReleaseDevice")
 }
 
 /// Returns the calling thread's first unread error on `device` and clears it; with NULL, the
@@ -117,11 +122,13 @@ pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
-    // SAFETY: NULL or live, per the contract.
-    match unsafe { borrow(device) } {
-        Some(device) => device.errors.take(),
-        None => take_global(),
-    }
+    entry_global!("kdrtGetDeviceError", KDRTError::KDRT_ERROR_UNKNOWN, || {
+        // SAFETY: NULL (the thread's global error) or live, per the contract.
+        match unsafe { borrow(device) } {
+            Some(device) => device.errors.take(),
+            None => take_global(),
+        }
+    })
 }
 
 /// Sets the function called with every error reported on `device` (NULL removes it), with
@@ -136,11 +143,7 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
     error: KDRTErrorFunction,
     userPtr: *mut c_void,
 ) {
-    // SAFETY: NULL or live, per the contract.
-    match unsafe { borrow(device) } {
-        Some(device) => device.errors.set_callback(error, userPtr),
-        None => report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtSetDeviceErrorFunction: device is NULL"),
-    }
+    entry!(device, "kdrtSetDeviceErrorFunction", (), |d| d.errors.set_callback(error, userPtr))
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
@@ -152,12 +155,7 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty) -> SsizeT {
-    // SAFETY: NULL or live, per the contract.
-    let Some(dev) = (unsafe { borrow(device) }) else {
-        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtGetDeviceProperty: device is NULL");
-        return 0;
-    };
-    guard(Some(dev), "kdrtGetDeviceProperty", 0, || {
+    entry!(device, "kdrtGetDeviceProperty", 0, |dev| {
         use KDRTDeviceProperty::*;
         const TASKING_SYSTEM_INTERNAL: SsizeT = 0;
         let value: Option<SsizeT> = match prop.0 {
@@ -194,8 +192,8 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             _ => None,
         };
         value.unwrap_or_else(|| {
-            let message = format!("kdrtGetDeviceProperty: prop {} is not a device property", prop.0);
-            report(Some(dev), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            let message = format!("prop {} is not a device property", prop.0);
+            dev.fail("kdrtGetDeviceProperty", Error::invalid_argument(message));
             0
         })
     })
@@ -203,12 +201,13 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
 
 #[cfg(test)]
 mod tests {
-    use super::parse_config;
+    use super::{DeviceConfig, Isa, parse_config};
 
     #[test]
     fn parses_known_keys_and_ignores_others() {
-        assert_eq!(parse_config(""), Ok((0, 0)));
-        assert_eq!(parse_config("threads=2, verbose=1,isa=avx2,frobnicate"), Ok((2, 1)));
+        assert_eq!(parse_config(""), Ok(DeviceConfig::default()));
+        let parsed = parse_config("threads=2, verbose=1,isa=avx2,frobnicate").unwrap();
+        assert_eq!(parsed, DeviceConfig { threads: 2, verbose: 1, isa: Some(Isa::Avx2) });
         assert!(parse_config("threads=abc").is_err());
         assert!(parse_config("threads").is_err());
         assert!(parse_config("verbose=-1").is_err());
@@ -216,11 +215,12 @@ mod tests {
 
     #[test]
     fn parses_the_isa_key() {
-        use super::{Isa, config_isa};
-        assert_eq!(config_isa("threads=2"), Ok(None));
-        assert_eq!(config_isa("isa=avx2, threads=1"), Ok(Some(Isa::Avx2)));
-        assert_eq!(config_isa("isa=scalar,isa = sse4.2"), Ok(Some(Isa::Sse42)));
-        assert_eq!(config_isa("isa=avx1024"), Err("isa=avx1024".to_string()));
-        assert!(config_isa("isa").is_err());
+        let isa = |config: &str| parse_config(config).map(|c| c.isa);
+        assert_eq!(isa("threads=2"), Ok(None));
+        assert_eq!(isa("isa=avx2, threads=1"), Ok(Some(Isa::Avx2)));
+        assert_eq!(isa("isa=scalar,isa = sse4.2"), Ok(Some(Isa::Sse42)));
+        let error = isa("isa=avx1024").unwrap_err();
+        assert_eq!(error.message, "config: malformed value in 'isa=avx1024'");
+        assert!(isa("isa").is_err());
     }
 }

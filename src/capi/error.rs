@@ -64,8 +64,15 @@ pub(crate) fn take_global() -> KDRTError {
     GLOBAL_ERROR.with(|e| e.replace(KDRTError::KDRT_ERROR_NONE))
 }
 
+/// Reports `error`, raised by `function`, to `sink`: the one way an error reaches C. Records
+/// its code for the calling thread (unless an earlier one is unread) and calls the device's
+/// callback with `function: message`.
+pub(crate) fn report(sink: ErrorSink<'_>, function: &str, error: &Error) {
+    record(sink, code_of(error.kind), &format!("{function}: {}", error.message));
+}
+
 /// Records `code` (unless an earlier one is unread) and calls the callback with `message`.
-pub(crate) fn report(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
+fn record(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
     let Some(device) = sink else {
         GLOBAL_ERROR.with(|e| {
             if e.get() == KDRTError::KDRT_ERROR_NONE {
@@ -84,17 +91,13 @@ pub(crate) fn report(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
     }
 }
 
-/// The C code of a core error kind.
-pub(crate) fn code_of(kind: ErrorKind) -> KDRTError {
+/// The C code of a core error kind: the one mapping of the core's errors to Embree's codes.
+fn code_of(kind: ErrorKind) -> KDRTError {
     match kind {
         ErrorKind::InvalidArgument => KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
         ErrorKind::InvalidOperation => KDRTError::KDRT_ERROR_INVALID_OPERATION,
         ErrorKind::OutOfMemory => KDRTError::KDRT_ERROR_OUT_OF_MEMORY,
+        ErrorKind::UnsupportedCpu => KDRTError::KDRT_ERROR_UNSUPPORTED_CPU,
         ErrorKind::Unknown => KDRTError::KDRT_ERROR_UNKNOWN,
     }
-}
-
-/// Reports a core error raised by `function`.
-pub(crate) fn report_error(sink: ErrorSink<'_>, function: &str, error: &Error) {
-    report(sink, code_of(error.kind), &format!("{function}: {}", error.message));
 }

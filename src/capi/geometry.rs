@@ -1,12 +1,13 @@
 //! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
 
-use super::boundary::{DeviceOwned, guard, with_handle};
+use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, Slot, check_layout};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
-use super::error::{lock, report};
-use super::handle::{borrow, into_handle, release, retain, share};
+use super::error::lock;
+use super::handle::{into_handle, share};
 use super::types::*;
+use crate::Error;
 use crate::TriangleMesh;
 use std::ffi::c_void;
 use std::sync::{Arc, Mutex};
@@ -58,10 +59,6 @@ impl KDRTGeometryTy {
         let state = lock(&self.state);
         GeometrySnapshot { mesh: state.committed.clone(), mask: state.mask, enabled: state.enabled }
     }
-
-    fn fail(&self, function: &str, code: KDRTError, message: &str) {
-        report(Some(&self.device), code, &format!("{function}: {message}"));
-    }
 }
 
 /// Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
@@ -73,18 +70,10 @@ impl KDRTGeometryTy {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
-    // SAFETY: NULL or live, per the contract.
-    let Some(dev) = (unsafe { borrow(device) }) else {
-        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtNewGeometry: device is NULL");
-        return std::ptr::null_mut();
-    };
-    guard(Some(dev), "kdrtNewGeometry", std::ptr::null_mut(), || {
+    entry!(device, "kdrtNewGeometry", std::ptr::null_mut(), |dev| {
         if r#type.0 != KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 {
-            let message = format!(
-                "kdrtNewGeometry: type {} is not supported: kdrt supports KDRT_GEOMETRY_TYPE_TRIANGLE only",
-                r#type.0
-            );
-            report(Some(dev), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            let message = format!("type {} is not supported: kdrt supports KDRT_GEOMETRY_TYPE_TRIANGLE only", r#type.0);
+            dev.fail("kdrtNewGeometry", Error::invalid_argument(message));
             return std::ptr::null_mut();
         }
         let state = GeometryState {
@@ -94,7 +83,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
             enabled: true,
             user_data: UserPtr(std::ptr::null_mut()),
         };
-        // SAFETY: `device` is live and non-NULL (borrowed above).
+        // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
         into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) }))
     })
@@ -106,8 +95,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
-    // SAFETY: NULL or live, per the contract.
-    unsafe { retain(geometry) }
+    refcount!(retain, geometry, "kdrtRetainGeometry")
 }
 
 /// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
@@ -117,8 +105,7 @@ pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
-    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
-    unsafe { release(geometry) }
+    refcount!(release, geometry, "kdrtReleaseGeometry")
 }
 
 /// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
@@ -144,12 +131,11 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
     itemCount: usize,
 ) {
     const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    entry!(geometry, FUNCTION, (), |g| {
         let checked = Slot::from_raw(r#type, slot).and_then(|s| {
             check_layout(s, format, byteOffset, byteStride, itemCount)?;
             if ptr.is_null() && itemCount > 0 {
-                return Err("ptr is NULL".to_string());
+                return Err(Error::invalid_argument("ptr is NULL"));
             }
             Ok(s)
         });
@@ -158,7 +144,7 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
                 lock(&g.state).bindings[s.index()] =
                     Some(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount));
             }
-            Err(message) => g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message),
+            Err(e) => g.fail(FUNCTION, e),
         }
     })
 }
@@ -182,20 +168,19 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
     itemCount: usize,
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
         let checked =
             Slot::from_raw(r#type, slot).and_then(|s| check_layout(s, format, 0, byteStride, itemCount).map(|_| s));
         let s = match checked {
             Ok(s) => s,
-            Err(message) => {
-                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            Err(e) => {
+                g.fail(FUNCTION, e);
                 return std::ptr::null_mut();
             }
         };
         let Some(mut binding) = Binding::allocate(byteStride, itemCount) else {
             let message = format!("cannot allocate {itemCount} items of {byteStride} bytes");
-            g.fail(FUNCTION, KDRTError::KDRT_ERROR_OUT_OF_MEMORY, &message);
+            g.fail(FUNCTION, Error::out_of_memory(message));
             return std::ptr::null_mut();
         };
         let data = binding.data().cast();
@@ -217,12 +202,11 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
     slot: u32,
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtGetGeometryBufferData";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, std::ptr::null_mut(), |g| {
+    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
         let s = match Slot::from_raw(r#type, slot) {
             Ok(s) => s,
-            Err(message) => {
-                g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            Err(e) => {
+                g.fail(FUNCTION, e);
                 return std::ptr::null_mut();
             }
         };
@@ -239,17 +223,16 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
     const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    entry!(geometry, FUNCTION, (), |g| {
         let bound = Slot::from_raw(r#type, slot).and_then(|s| {
             let state = lock(&g.state);
             state.bindings[s.index()]
                 .as_ref()
                 .map(|_| ())
-                .ok_or_else(|| "no buffer is bound to this type and slot".to_string())
+                .ok_or_else(|| Error::invalid_argument("no buffer is bound to this type and slot"))
         });
-        if let Err(message) = bound {
-            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        if let Err(e) = bound {
+            g.fail(FUNCTION, e);
         }
     })
 }
@@ -264,12 +247,11 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
     const FUNCTION: &str = "kdrtCommitGeometry";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    entry!(geometry, FUNCTION, (), |g| {
         let mut state = lock(&g.state);
         let [Some(index), Some(vertex)] = &state.bindings else {
             drop(state);
-            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the vertex and index buffers must both be set");
+            g.fail(FUNCTION, Error::invalid_operation("the vertex and index buffers must both be set"));
             return;
         };
         let mesh = TriangleMesh::new(vertex.read(), index.read());
@@ -283,8 +265,7 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, function, (), |g| lock(&g.state).enabled = enabled)
+    entry!(geometry, function, (), |g| lock(&g.state).enabled = enabled)
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -314,8 +295,7 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.
@@ -324,8 +304,7 @@ pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) 
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, "kdrtSetGeometryUserData", (), |g| lock(&g.state).user_data = UserPtr(ptr))
+    entry!(geometry, "kdrtSetGeometryUserData", (), |g| lock(&g.state).user_data = UserPtr(ptr))
 }
 
 /// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
@@ -334,10 +313,7 @@ pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *m
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| {
-        lock(&g.state).user_data.0
-    })
+    entry!(geometry, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| { lock(&g.state).user_data.0 })
 }
 
 /// Sets the build quality of `geometry`. kdrt builds one tree per scene, so the scene's
@@ -349,11 +325,10 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
     const FUNCTION: &str = "kdrtSetGeometryBuildQuality";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(geometry) }, FUNCTION, (), |g| {
+    entry!(geometry, FUNCTION, (), |g| {
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
             let message = format!("quality {} is not a build quality", quality.0);
-            g.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            g.fail(FUNCTION, Error::invalid_argument(message));
         }
     })
 }

@@ -8,11 +8,10 @@
 //! leaf test per lane), which on tiles of primary rays is faster than tracing lane after lane
 //! at every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
-use super::boundary::{DeviceOwned, with_handle};
-use super::error::report;
-use super::handle::borrow;
+use super::boundary::{DeviceOwned, entry};
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
+use crate::Error;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
 use glam::Vec3;
@@ -108,8 +107,7 @@ unsafe fn checked<'a, P: Packet<W>, const W: usize>(
     .into_iter()
     .find_map(|(bad, what)| bad.then_some(what));
     if let Some(what) = problem {
-        let message = format!("{function}: {what} (it must be {}-byte aligned)", P::ALIGN);
-        report(Some(scene.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+        scene.fail(function, Error::invalid_argument(format!("{what} (it must be {}-byte aligned)", P::ALIGN)));
         return None;
     }
     // SAFETY: both are non-NULL and aligned, hence (per the contract) valid for the call.
@@ -134,8 +132,7 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
     scene: KDRTScene,
     rayhit: *mut P,
 ) {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, function, (), |s| {
+    entry!(scene, function, (), |s| {
         // SAFETY: per the contract.
         let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
         let (lanes, rays) = active_rays(valid, rayhit);
@@ -154,8 +151,7 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
 /// # Safety
 /// As for [`kdrtOccluded4`], with `W` lanes.
 unsafe fn occluded<P: Packet<W>, const W: usize>(function: &str, valid: *const c_int, scene: KDRTScene, ray: *mut P) {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, function, (), |s| {
+    entry!(scene, function, (), |s| {
         // SAFETY: per the contract.
         let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
         let (lanes, rays) = active_rays(valid, ray);

@@ -1,9 +1,9 @@
 //! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
 
-use super::boundary::{DeviceOwned, with_handle};
-use super::handle::borrow;
-use super::scene::{KDRTScene, KDRTSceneTy};
+use super::boundary::{DeviceOwned, entry, entry_global};
+use super::scene::KDRTScene;
 use super::types::*;
+use crate::Error;
 use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
 
@@ -19,17 +19,12 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
         filter: None,
         instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
     };
-    if !context.is_null() {
-        // SAFETY: non-NULL and writable, per the contract.
-        unsafe { context.write_unaligned(fresh) }
-    }
-}
-
-/// Reports a NULL ray argument; kept out of the hot path.
-#[cold]
-#[inline(never)]
-fn report_null(scene: &KDRTSceneTy, message: &str) {
-    super::error::report(Some(scene.device()), KDRTError::KDRT_ERROR_INVALID_ARGUMENT, message);
+    entry_global!("kdrtInitIntersectContext", (), || {
+        if !context.is_null() {
+            // SAFETY: non-NULL and writable, per the contract.
+            unsafe { context.write_unaligned(fresh) }
+        }
+    })
 }
 
 /// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
@@ -82,11 +77,10 @@ fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
 pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit) {
     const FUNCTION: &str = "kdrtIntersect1";
     let _ = context;
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
-            report_null(s, "kdrtIntersect1: rayhit is NULL");
+            s.fail(FUNCTION, Error::invalid_argument("rayhit is NULL"));
             return;
         };
         s.with_committed(FUNCTION, (), |c| {
@@ -107,11 +101,10 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
 pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay) {
     const FUNCTION: &str = "kdrtOccluded1";
     let _ = context;
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(ray) = (unsafe { ray.as_mut() }) else {
-            report_null(s, "kdrtOccluded1: ray is NULL");
+            s.fail(FUNCTION, Error::invalid_argument("ray is NULL"));
             return;
         };
         if s.with_committed(FUNCTION, false, |c| c.occluded(&core_ray(ray))) {

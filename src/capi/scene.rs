@@ -1,14 +1,16 @@
 //! Scenes: attaching geometries, flags, build quality, commit and bounds.
 
-use super::boundary::{DeviceOwned, with_handle};
+use super::boundary::{DeviceOwned, entry, refcount};
+use super::build_config::preset_quality;
 use super::device::{KDRTDevice, KDRTDeviceTy};
-use super::error::{lock, report, report_error};
+use super::error::lock;
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
-use super::handle::{borrow, into_handle, release, retain, share};
+use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
+use crate::Error;
 use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
-use crate::{BuildConfig, BuildQuality, CommittedScene, Scene, SceneGeometry};
+use crate::{BuildConfig, CommittedScene, Scene, SceneGeometry};
 use std::sync::{Arc, Mutex};
 
 /// What a scene holds between commits, behind its lock.
@@ -58,7 +60,7 @@ impl KDRTSceneTy {
                 #[cold]
                 #[inline(never)]
                 fn uncommitted(scene: &KDRTSceneTy, function: &str) {
-                    scene.fail(function, KDRTError::KDRT_ERROR_INVALID_OPERATION, "the scene is not committed");
+                    scene.fail(function, Error::invalid_operation("the scene is not committed"));
                 }
                 uncommitted(self, function);
                 default
@@ -70,19 +72,6 @@ impl KDRTSceneTy {
     pub(crate) fn set_build_config(&self, config: BuildConfig) {
         lock(&self.state).config = Some(config);
     }
-
-    fn fail(&self, function: &str, code: KDRTError, message: &str) {
-        report(Some(&self.device), code, &format!("{function}: {message}"));
-    }
-}
-
-/// The core quality of a checked `KDRT_BUILD_QUALITY_*` value.
-fn quality_of(raw: u32) -> BuildQuality {
-    match raw {
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => BuildQuality::Low,
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => BuildQuality::High,
-        _ => BuildQuality::Medium,
-    }
 }
 
 /// Creates an empty, uncommitted scene on `device` (flags `NONE`, quality `MEDIUM`). NULL
@@ -92,19 +81,17 @@ fn quality_of(raw: u32) -> BuildQuality {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
-    if device.is_null() {
-        report(None, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "kdrtNewScene: device is NULL");
-        return std::ptr::null_mut();
-    }
-    // SAFETY: live and non-NULL, per the contract.
-    let device = unsafe { share(device) };
-    let state = SceneState {
-        geometries: IdTable::default(),
-        flags: KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32,
-        quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
-        config: None,
-    };
-    into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: Published::default() }))
+    entry!(device, "kdrtNewScene", std::ptr::null_mut(), |_: &KDRTDeviceTy| {
+        // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
+        let device = unsafe { share(device) };
+        let state = SceneState {
+            geometries: IdTable::default(),
+            flags: KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32,
+            quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
+            config: None,
+        };
+        into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: Published::default() }))
+    })
 }
 
 /// Adds a reference to `scene`. NULL is ignored. Thread-safe.
@@ -113,8 +100,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
-    // SAFETY: NULL or live, per the contract.
-    unsafe { retain(scene) }
+    refcount!(retain, scene, "kdrtRetainScene")
 }
 
 /// Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
@@ -124,8 +110,7 @@ pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
 /// `scene` is NULL or a live scene handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
-    // SAFETY: NULL or live, per the contract; the caller gives up its reference.
-    unsafe { release(scene) }
+    refcount!(release, scene, "kdrtReleaseScene")
 }
 
 /// Checks that `geometry` is non-NULL and on the scene's device, and returns an owning
@@ -134,13 +119,13 @@ pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometry) -> Option<Arc<KDRTGeometryTy>> {
-    // SAFETY: NULL or live, per the contract.
+    // SAFETY: NULL or live, per the contract of the exported function passing it.
     let Some(g) = (unsafe { borrow(geometry) }) else {
-        scene.fail(function, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "geometry is NULL");
+        scene.fail(function, Error::invalid_argument("geometry is NULL"));
         return None;
     };
     if !Arc::ptr_eq(&g.device, &scene.device) {
-        scene.fail(function, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "geometry belongs to another device");
+        scene.fail(function, Error::invalid_argument("geometry belongs to another device"));
         return None;
     }
     // SAFETY: live and non-NULL (borrowed above).
@@ -157,9 +142,8 @@ unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometr
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
     const FUNCTION: &str = "kdrtAttachGeometry";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, INVALID_GEOMETRY_ID, |s| {
-        // SAFETY: NULL or live, per the contract.
+    entry!(scene, FUNCTION, INVALID_GEOMETRY_ID, |s| {
+        // SAFETY: `geometry` is NULL or live, per the contract.
         match unsafe { geometry_of(s, FUNCTION, geometry) } {
             Some(g) => lock(&s.state).geometries.insert(g),
             None => INVALID_GEOMETRY_ID,
@@ -175,13 +159,12 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
     const FUNCTION: &str = "kdrtAttachGeometryByID";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
-        // SAFETY: NULL or live, per the contract.
+    entry!(scene, FUNCTION, (), |s| {
+        // SAFETY: `geometry` is NULL or live, per the contract.
         if let Some(g) = unsafe { geometry_of(s, FUNCTION, geometry) }
             && let Err(e) = lock(&s.state).geometries.insert_at(geomID, g)
         {
-            report_error(Some(&s.device), FUNCTION, &e);
+            s.fail(FUNCTION, e);
         }
     })
 }
@@ -194,11 +177,10 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     const FUNCTION: &str = "kdrtDetachGeometry";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         let removed = lock(&s.state).geometries.remove(geomID);
         if let Err(e) = removed {
-            report_error(Some(&s.device), FUNCTION, &e);
+            s.fail(FUNCTION, e);
         }
     })
 }
@@ -211,12 +193,11 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
     const FUNCTION: &str = "kdrtGetGeometry";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, std::ptr::null_mut(), |s| {
+    entry!(scene, FUNCTION, std::ptr::null_mut(), |s| {
         match lock(&s.state).geometries.get(geomID) {
             Some(g) => Arc::as_ptr(g).cast_mut(),
             None => {
-                s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &format!("geomID {geomID} is not attached"));
+                s.fail(FUNCTION, Error::invalid_argument(format!("geomID {geomID} is not attached")));
                 std::ptr::null_mut()
             }
         }
@@ -233,14 +214,9 @@ pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTG
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
     const FUNCTION: &str = "kdrtSetSceneFlags";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
-            s.fail(
-                FUNCTION,
-                KDRTError::KDRT_ERROR_INVALID_ARGUMENT,
-                &format!("flags 0x{:x} has unknown bits", flags.0),
-            );
+            s.fail(FUNCTION, Error::invalid_argument(format!("flags 0x{:x} has unknown bits", flags.0)));
         } else {
             lock(&s.state).flags = flags.0;
         }
@@ -253,8 +229,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
+    entry!(scene, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
@@ -265,11 +240,10 @@ pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
     const FUNCTION: &str = "kdrtSetSceneBuildQuality";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 {
             let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
-            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, &message);
+            s.fail(FUNCTION, Error::invalid_argument(message));
         } else {
             lock(&s.state).quality = quality.0;
         }
@@ -285,14 +259,15 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
     const FUNCTION: &str = "kdrtCommitScene";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         let mut core = Scene::new();
         let mut uncommitted = Vec::new();
         {
             // Errors are reported after the lock is released: the user's callback may call kdrt.
             let state = lock(&s.state);
-            let config = state.config.unwrap_or_else(|| BuildConfig::preset(quality_of(state.quality)));
+            let config = state.config.unwrap_or_else(|| {
+                BuildConfig::preset(preset_quality(state.quality).expect("a scene's quality is checked when set"))
+            });
             core.set_build_config(config).expect("scene configurations are validated when set");
             core.set_robust(state.flags & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
             if let Some(isa) = s.device().isa {
@@ -313,11 +288,11 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
         }
         for id in uncommitted {
             let message = format!("geometry {id} was never committed");
-            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_OPERATION, &message);
+            s.fail(FUNCTION, Error::invalid_operation(message));
         }
         match core.commit() {
             Ok(built) => s.committed.publish(built),
-            Err(e) => report_error(Some(&s.device), FUNCTION, &e),
+            Err(e) => s.fail(FUNCTION, e),
         }
     })
 }
@@ -331,10 +306,9 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
     const FUNCTION: &str = "kdrtGetSceneBounds";
-    // SAFETY: NULL or live, per the contract.
-    with_handle(unsafe { borrow(scene) }, FUNCTION, (), |s| {
+    entry!(scene, FUNCTION, (), |s| {
         if bounds_o.is_null() {
-            s.fail(FUNCTION, KDRTError::KDRT_ERROR_INVALID_ARGUMENT, "bounds_o is NULL");
+            s.fail(FUNCTION, Error::invalid_argument("bounds_o is NULL"));
             return;
         }
         let Some(b) = s.with_committed(FUNCTION, None, |c| Some(c.bounds())) else { return };

@@ -86,12 +86,12 @@ impl Isa {
         [Isa::Avx2, Isa::Sse42, Isa::Avx512].into_iter().find(|isa| isa.is_supported()).unwrap_or(Isa::Portable)
     }
 
-    /// `self`, or an [`crate::ErrorKind::InvalidArgument`] error when this CPU lacks it.
+    /// `self`, or an [`crate::ErrorKind::UnsupportedCpu`] error when this CPU lacks it.
     pub fn checked(self) -> Result<Isa, Error> {
         if self.is_supported() {
             Ok(self)
         } else {
-            Err(Error::invalid_argument(format!("isa: this CPU does not support {}", self.name())))
+            Err(Error::unsupported_cpu(format!("isa: this CPU does not support {}", self.name())))
         }
     }
 }

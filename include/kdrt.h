@@ -14,13 +14,6 @@
 #  define KDRT_ALIGN(n) __attribute__((aligned(n)))
 #endif
 
-/* The ID no geometry has (Embree's RTC_INVALID_GEOMETRY_ID). */
-#define KDRT_INVALID_GEOMETRY_ID ((unsigned int)-1)
-
-typedef struct KDRTDeviceTy* KDRTDevice;
-typedef struct KDRTSceneTy* KDRTScene;
-typedef struct KDRTGeometryTy* KDRTGeometry;
-
 
 // `KDRTBuildConfig::builder`: the spatial median of the longest side, the cost model deciding
 // between it and a leaf.
@@ -54,6 +47,10 @@ typedef struct KDRTGeometryTy* KDRTGeometry;
 
 // Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
 #define KDRT_MAX_INSTANCE_LEVEL_COUNT 1
+
+// The ID no geometry has (Embree's `RTC_INVALID_GEOMETRY_ID`): `geomID` of a ray that hit
+// nothing, and what a failed attach returns.
+#define KDRT_INVALID_GEOMETRY_ID UINT32_MAX
 
 // Version of kdrt: major.
 #define KDRT_VERSION_MAJOR 0
@@ -255,11 +252,23 @@ enum KDRTIntersectContextFlags {
   KDRT_INTERSECT_CONTEXT_FLAG_COHERENT = 1,
 };
 
+// A device: the root object that owns error state. Opaque to C.
+struct KDRTDeviceTy;
+
+// A triangle geometry. Opaque to C.
+struct KDRTGeometryTy;
+
 // Opaque packet of N hits handed to filter functions (kdrt calls none).
 struct KDRTHitN;
 
 // Opaque packet of N rays handed to filter functions (kdrt calls none).
 struct KDRTRayN;
+
+// A scene. Opaque to C.
+struct KDRTSceneTy;
+
+// Handle to a scene (Embree's `RTCScene`).
+typedef struct KDRTSceneTy *KDRTScene;
 
 // Every parameter of the kd-tree builder (kdrt extension). Start from
 // `kdrtGetDefaultBuildConfig`, change fields, pass to `kdrtSetSceneBuildConfig`. The ranges are
@@ -326,8 +335,14 @@ struct KDRTSceneStats {
   double sah_cost;
 };
 
+// Handle to a device (Embree's `RTCDevice`).
+typedef struct KDRTDeviceTy *KDRTDevice;
+
 // The error callback (Embree's `RTCErrorFunction`).
 typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char *str);
+
+// Handle to a geometry (Embree's `RTCGeometry`).
+typedef struct KDRTGeometryTy *KDRTGeometry;
 
 // Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
 struct KDRTFilterFunctionNArguments {

@@ -11,6 +11,11 @@ use std::ffi::{c_char, c_void};
 /// Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
 pub const KDRT_MAX_INSTANCE_LEVEL_COUNT: usize = 1;
 
+/// The ID no geometry has (Embree's `RTC_INVALID_GEOMETRY_ID`): `geomID` of a ray that hit
+/// nothing, and what a failed attach returns.
+pub const KDRT_INVALID_GEOMETRY_ID: u32 = u32::MAX;
+const _: () = assert!(KDRT_INVALID_GEOMETRY_ID == crate::scene::INVALID_GEOMETRY_ID, "one invalid ID on both sides");
+
 /// Version of kdrt: major.
 pub const KDRT_VERSION_MAJOR: u32 = 0;
 /// Version of kdrt: minor.

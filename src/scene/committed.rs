@@ -35,25 +35,50 @@ pub struct SceneStats {
     pub sah_cost: f64,
 }
 
+/// The leaf test a committed scene runs, with the leaf data it reads: the commit's mode
+/// (default or robust, `KDRT_SCENE_FLAG_ROBUST`: the watertight test with error bounds and its
+/// `f64` fallback) and its ISA (packed groups for a SIMD path, one triangle at a time for
+/// [`Isa::Scalar`]) choose one of four.
+#[derive(Clone, Debug)]
+enum LeafPath {
+    /// The default test, over the leaf triangles in the order of the tree's references.
+    Scalar(Vec<LeafTriangle>),
+    /// The default test, 1:W over packed groups.
+    Packed(PackedLeaves),
+    /// Robust mode's watertight test, over the leaf triangles in the order of the references.
+    RobustScalar(Vec<LeafTriangle>),
+    /// Robust mode's watertight test, 1:W over packed groups (the same answers bit for bit).
+    RobustPacked(PackedWatertightLeaves),
+}
+
+impl Default for LeafPath {
+    fn default() -> Self {
+        LeafPath::Scalar(Vec::new())
+    }
+}
+
+impl LeafPath {
+    /// Bytes of the leaf data.
+    fn bytes(&self) -> usize {
+        match self {
+            LeafPath::Scalar(triangles) | LeafPath::RobustScalar(triangles) => {
+                std::mem::size_of_val(triangles.as_slice())
+            }
+            LeafPath::Packed(packed) => packed.bytes(),
+            LeafPath::RobustPacked(packed) => packed.bytes(),
+        }
+    }
+}
+
 /// The result of [`super::Scene::commit`]: answers ray queries.
 #[derive(Clone, Debug, Default)]
 pub struct CommittedScene {
     tree: KdTree,
     /// The configuration the tree was built with (for its SAH cost in [`Self::stats`]).
     config: BuildConfig,
-    /// The leaf triangle data in the order of the tree's references, for the scalar paths;
-    /// empty once the leaves are packed.
-    triangles: Vec<LeafTriangle>,
+    /// The leaf test and its data.
+    leaves: LeafPath,
     stats: SceneStats,
-    /// Robust mode (`KDRT_SCENE_FLAG_ROBUST`): the watertight leaf test with error bounds and
-    /// its `f64` fallback.
-    robust: bool,
-    /// The leaves packed for a SIMD path (see [`Self::isa`]); `None` on the scalar path and
-    /// in robust mode.
-    packed: Option<PackedLeaves>,
-    /// In robust mode, the leaves packed for the SIMD watertight test; `None` on the scalar
-    /// path and in the default mode.
-    packed_robust: Option<PackedWatertightLeaves>,
     /// The few triangles too large for the default test, kept out of the tree by a commit asked
     /// for the default mode (see [`range`]); tested beside the tree in either mode.
     outliers: Outliers,
@@ -82,15 +107,13 @@ impl CommittedScene {
         // alignment as `f32`'s, so the cast keeps the block); the scalar path reads one leaf
         // triangle per reference.
         let spare: Vec<f32> = bytemuck::allocation::cast_vec(spare);
-        let (packed, packed_robust) = if robust {
-            (None, PackedWatertightLeaves::new(isa, &tree, source, spare)?)
+        let one_by_one = || (0..tree.refs.len()).map(|i| source.triangle(i)).collect();
+        let leaves = if robust {
+            PackedWatertightLeaves::new(isa, &tree, source, spare)?
+                .map_or_else(|| LeafPath::RobustScalar(one_by_one()), LeafPath::RobustPacked)
         } else {
-            (PackedLeaves::new(isa, &tree, source, spare)?, None)
-        };
-        let leaf_triangles: Vec<LeafTriangle> = if packed.is_some() || packed_robust.is_some() {
-            Vec::new()
-        } else {
-            (0..tree.refs.len()).map(|i| source.triangle(i)).collect()
+            PackedLeaves::new(isa, &tree, source, spare)?
+                .map_or_else(|| LeafPath::Scalar(one_by_one()), LeafPath::Packed)
         };
         let stats = SceneStats {
             triangles: triangles.len() + outliers.len(),
@@ -98,24 +121,11 @@ impl CommittedScene {
             leaves: tree.leaf_count(),
             references: tree.refs.len(),
             depth: tree.depth,
-            bytes: tree.bytes()
-                + std::mem::size_of_val(leaf_triangles.as_slice())
-                + packed.as_ref().map_or(0, PackedLeaves::bytes)
-                + packed_robust.as_ref().map_or(0, PackedWatertightLeaves::bytes)
-                + outliers.bytes(),
+            bytes: tree.bytes() + leaves.bytes() + outliers.bytes(),
             build_seconds: 0.0,
             sah_cost: 0.0,
         };
-        let mut scene = CommittedScene {
-            tree,
-            config: *config,
-            triangles: leaf_triangles,
-            stats,
-            robust,
-            packed,
-            packed_robust,
-            outliers,
-        };
+        let mut scene = CommittedScene { tree, config: *config, leaves, stats, outliers };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
@@ -155,13 +165,12 @@ impl CommittedScene {
     /// lane by lane (the scalar path has no packet kernel).
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = || lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
-        // A commit packs at most one of the two, for its mode. The packet kernel checks the
-        // rays' validity itself, in vectors.
+        // The packet kernel checks the rays' validity itself, in vectors.
         let found =
-            match (&self.packed, &self.packed_robust) {
-                (Some(packed), _) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
-                (None, Some(packed)) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
-                (None, None) => {
+            match &self.leaves {
+                LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
+                LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
+                LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => {
                     let valid = valid();
                     return std::array::from_fn(|i| {
                         if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }
@@ -183,26 +192,24 @@ impl CommittedScene {
     /// hit recorded, if any.
     #[inline(always)]
     fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
-        let found = if self.robust {
-            self.trace_robust::<ANY_HIT>(ray)
-        } else if let Some(packed) = &self.packed {
-            packed.trace::<ANY_HIT>(ray)
-        } else {
-            let mut leaves = TriangleLeaves::new(&self.triangles, ray);
-            kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
-            leaves.hit
+        let found = match &self.leaves {
+            LeafPath::Packed(packed) => packed.trace::<ANY_HIT>(ray),
+            LeafPath::Scalar(triangles) => {
+                let mut leaves = TriangleLeaves::new(triangles, ray);
+                kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
+                leaves.hit
+            }
+            LeafPath::RobustPacked(packed) => robust_packed::<ANY_HIT>(packed, ray),
+            LeafPath::RobustScalar(triangles) => self.robust_scalar::<ANY_HIT>(triangles, ray),
         };
         self.outliers.trace::<ANY_HIT>(ray, found)
     }
 
-    /// [`Self::trace`] in robust mode: the watertight leaf test with its error bounds and `f64`
-    /// fallback (1:W on the packed paths, the same answers bit for bit).
+    /// [`Self::trace`] in robust mode on the scalar path: the watertight leaf test with its
+    /// error bounds and `f64` fallback. Out of line, so the default paths stay small.
     #[inline(never)]
-    fn trace_robust<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
-        if let Some(packed) = &self.packed_robust {
-            return packed.trace::<ANY_HIT>(ray);
-        }
-        let mut leaves = WatertightLeaves::new(&self.triangles, ray);
+    fn robust_scalar<const ANY_HIT: bool>(&self, triangles: &[LeafTriangle], ray: &Ray) -> Option<Hit> {
+        let mut leaves = WatertightLeaves::new(triangles, ray);
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
     }
@@ -210,10 +217,10 @@ impl CommittedScene {
     /// The leaf-test path queries take: the one committed with (see [`super::Scene::set_isa`]),
     /// in robust mode too (whose 1:W watertight test answers as its scalar one, bit for bit).
     pub fn isa(&self) -> Isa {
-        match (&self.packed, &self.packed_robust) {
-            (Some(packed), _) => packed.isa(),
-            (None, Some(packed)) => packed.isa(),
-            (None, None) => Isa::Scalar,
+        match &self.leaves {
+            LeafPath::Packed(packed) => packed.isa(),
+            LeafPath::RobustPacked(packed) => packed.isa(),
+            LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => Isa::Scalar,
         }
     }
 
@@ -221,7 +228,7 @@ impl CommittedScene {
     /// [`super::Scene::set_robust`]), or chosen for a scene beyond the default test's `f32`
     /// range (more than 16 triangles with coordinates above 2^42, or an extent below 2^-36).
     pub fn is_robust(&self) -> bool {
-        self.robust
+        matches!(self.leaves, LeafPath::RobustScalar(_) | LeafPath::RobustPacked(_))
     }
 
     /// Bounds of all triangles in the tree (empty for an empty scene).
@@ -238,4 +245,11 @@ impl CommittedScene {
     pub fn tree(&self) -> &KdTree {
         &self.tree
     }
+}
+
+/// [`CommittedScene::trace`] in robust mode on a packed path: the 1:W watertight test, whose
+/// answers are the scalar one's bit for bit. Out of line, as [`CommittedScene::robust_scalar`].
+#[inline(never)]
+fn robust_packed<const ANY_HIT: bool>(packed: &PackedWatertightLeaves, ray: &Ray) -> Option<Hit> {
+    packed.trace::<ANY_HIT>(ray)
 }

@@ -8,8 +8,7 @@
 //! `KDRT_ERROR_UNKNOWN` on the device (or the thread's global error when there is none) and
 //! the function returns its documented default (NULL, 0, nothing).
 
-use super::device::KDRTDeviceTy;
-use super::error::{ErrorSink, report};
+use super::error::{ErrorSink, ErrorState, report};
 use crate::Error;
 use std::any::Any;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -27,19 +26,20 @@ pub(crate) fn guard<T>(sink: ErrorSink<'_>, function: &str, default: T, body: im
     }
 }
 
-/// A handle whose errors go to the device that made it (scenes, geometries).
+/// A handle whose errors go to a device: the device that made it (scenes, geometries), or the
+/// device itself.
 pub(crate) trait DeviceOwned {
     /// The argument's name in the message for a NULL handle ("scene is NULL").
     const ARGUMENT: &'static str;
-    /// The device errors go to.
-    fn device(&self) -> &KDRTDeviceTy;
+    /// The error state of the device errors go to.
+    fn errors(&self) -> &ErrorState;
 
     /// Reports `error`, raised by `function`, to this handle's device. Out of line: errors are
     /// off every hot path.
     #[cold]
     #[inline(never)]
     fn fail(&self, function: &str, error: Error) {
-        report(Some(self.device()), function, &error);
+        report(Some(self.errors()), function, &error);
     }
 }
 
@@ -54,7 +54,7 @@ pub(crate) fn with_handle<H: DeviceOwned, T>(
     body: impl FnOnce(&H) -> T,
 ) -> T {
     match handle {
-        Some(h) => guard(Some(h.device()), function, default, || body(h)),
+        Some(h) => guard(Some(h.errors()), function, default, || body(h)),
         None => {
             report(None, function, &Error::invalid_argument(format!("{} is NULL", H::ARGUMENT)));
             default

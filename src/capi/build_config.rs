@@ -5,10 +5,10 @@
 
 use super::boundary::{DeviceOwned, entry, entry_global};
 use super::error::report;
-use super::scene::KDRTScene;
-use super::types::{KDRTBuildQuality, RawBuildQuality};
+use super::scene::{KDRTScene, preset_quality};
+use super::types::RawBuildQuality;
 use crate::kdtree::builder::{Candidates, SplitMethod};
-use crate::{BuildConfig, BuildQuality, Error};
+use crate::{BuildConfig, Error};
 
 /// `KDRTBuildConfig::builder`: the spatial median of the longest side, the cost model deciding
 /// between it and a leaf.
@@ -217,17 +217,6 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
     })
 }
 
-/// The builder preset of a `KDRT_BUILD_QUALITY_*` value: the one mapping of the C qualities to
-/// the core's; `None` for `REFIT` and unknown values, which have no preset.
-pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
-    match raw {
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => Some(BuildQuality::Low),
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => Some(BuildQuality::Medium),
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => Some(BuildQuality::High),
-        _ => None,
-    }
-}
-
 /// Writes the preset of `quality` (`KDRT_BUILD_QUALITY_LOW`, `MEDIUM` or `HIGH`) to `config_o`,
 /// the starting point for `kdrtSetSceneBuildConfig`. `REFIT`, unknown qualities and a NULL
 /// `config_o` set the thread's `KDRT_ERROR_INVALID_ARGUMENT` (read with
@@ -289,6 +278,7 @@ pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTS
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::BuildQuality;
 
     #[test]
     fn presets_round_trip_through_the_c_struct() {

@@ -23,8 +23,8 @@ pub type KDRTDevice = *mut KDRTDeviceTy;
 impl DeviceOwned for KDRTDeviceTy {
     const ARGUMENT: &'static str = "device";
 
-    fn device(&self) -> &KDRTDeviceTy {
-        self
+    fn errors(&self) -> &ErrorState {
+        &self.errors
     }
 }
 

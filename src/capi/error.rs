@@ -3,7 +3,6 @@
 //! Errors with no device (a NULL handle, a failed `kdrtNewDevice`) go to a per-thread global
 //! code, read with `kdrtGetDeviceError(NULL)`.
 
-use super::device::KDRTDeviceTy;
 use super::types::{KDRTError, KDRTErrorFunction};
 use crate::{Error, ErrorKind};
 use std::cell::Cell;
@@ -16,8 +15,8 @@ thread_local! {
     static GLOBAL_ERROR: Cell<KDRTError> = const { Cell::new(KDRTError::KDRT_ERROR_NONE) };
 }
 
-/// Where an error goes: a device, or the thread's global code.
-pub(crate) type ErrorSink<'a> = Option<&'a KDRTDeviceTy>;
+/// Where an error goes: a device's error state, or the thread's global code.
+pub(crate) type ErrorSink<'a> = Option<&'a ErrorState>;
 
 /// The user's callback and its opaque pointer.
 #[derive(Clone, Copy)]
@@ -73,7 +72,7 @@ pub(crate) fn report(sink: ErrorSink<'_>, function: &str, error: &Error) {
 
 /// Records `code` (unless an earlier one is unread) and calls the callback with `message`.
 fn record(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
-    let Some(device) = sink else {
+    let Some(errors) = sink else {
         GLOBAL_ERROR.with(|e| {
             if e.get() == KDRTError::KDRT_ERROR_NONE {
                 e.set(code);
@@ -81,8 +80,8 @@ fn record(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
         });
         return;
     };
-    device.errors.record(code);
-    let callback = *lock(&device.errors.callback);
+    errors.record(code);
+    let callback = *lock(&errors.callback);
     if let Some(Callback { function: Some(function), user_ptr }) = callback {
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
         // SAFETY: the user registered `function` for this device and promised it accepts

@@ -4,7 +4,7 @@ use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, Slot, check_layout};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
-use super::error::lock;
+use super::error::{ErrorState, lock};
 use super::handle::{into_handle, share};
 use super::types::*;
 use crate::Error;
@@ -37,8 +37,8 @@ pub struct KDRTGeometryTy {
 impl DeviceOwned for KDRTGeometryTy {
     const ARGUMENT: &'static str = "geometry";
 
-    fn device(&self) -> &KDRTDeviceTy {
-        &self.device
+    fn errors(&self) -> &ErrorState {
+        &self.device.errors
     }
 }
 

@@ -1,16 +1,15 @@
 //! Scenes: attaching geometries, flags, build quality, commit and bounds.
 
 use super::boundary::{DeviceOwned, entry, refcount};
-use super::build_config::preset_quality;
 use super::device::{KDRTDevice, KDRTDeviceTy};
-use super::error::lock;
+use super::error::{ErrorState, lock};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
 use crate::Error;
 use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
-use crate::{BuildConfig, CommittedScene, Scene, SceneGeometry};
+use crate::{BuildConfig, BuildQuality, CommittedScene, Scene, SceneGeometry};
 use std::sync::{Arc, Mutex};
 
 /// What a scene holds between commits, behind its lock.
@@ -39,8 +38,8 @@ impl Drop for KDRTSceneTy {
 impl DeviceOwned for KDRTSceneTy {
     const ARGUMENT: &'static str = "scene";
 
-    fn device(&self) -> &KDRTDeviceTy {
-        &self.device
+    fn errors(&self) -> &ErrorState {
+        &self.device.errors
     }
 }
 
@@ -71,6 +70,17 @@ impl KDRTSceneTy {
     /// Sets the (validated) configuration of the next commits; it overrides the quality's preset.
     pub(crate) fn set_build_config(&self, config: BuildConfig) {
         lock(&self.state).config = Some(config);
+    }
+}
+
+/// The builder preset of a `KDRT_BUILD_QUALITY_*` value: the one mapping of the C qualities to
+/// the core's; `None` for `REFIT` and unknown values, which have no preset.
+pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
+    match raw {
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => Some(BuildQuality::Low),
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => Some(BuildQuality::Medium),
+        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => Some(BuildQuality::High),
+        _ => None,
     }
 }
 
@@ -270,7 +280,7 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
             });
             core.set_build_config(config).expect("scene configurations are validated when set");
             core.set_robust(state.flags & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
-            if let Some(isa) = s.device().isa {
+            if let Some(isa) = s.device.isa {
                 core.set_isa(isa).expect("a device's ISA is checked when the device is made");
             }
             for (id, geometry) in state.geometries.iter() {

@@ -2,27 +2,15 @@
 //! invariants (`kdtree::validate`), answers what brute force answers on a sample of rays, and
 //! the same input gives the same tree. The sorted-events builder gives the exact sweep's tree.
 
+mod common;
+
+use common::reference::{closest_hit, prepared, triangles};
 use glam::Vec3;
+use kdrt::Ray;
 use kdrt::geometry::{Aabb, PreparedTriangle};
 use kdrt::kdtree::builder::{Candidates, SplitMethod};
 use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
-use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
-
-fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
-    mesh.indices.iter().map(|idx| idx.map(|i| Vec3::from(mesh.positions[i as usize]))).collect()
-}
-
-/// The closest t of `ray` over all triangles.
-fn brute_force(tris: &[PreparedTriangle], ray: &Ray) -> Option<f32> {
-    let mut best: Option<f32> = None;
-    for tri in tris {
-        if let Some(h) = tri.intersect(ray.origin, ray.direction, ray.tnear, best.unwrap_or(ray.tfar)) {
-            best = Some(h.t);
-        }
-    }
-    best
-}
 
 /// The leaf test over a tree's references, recording the closest t.
 struct Closest<'a> {
@@ -98,12 +86,12 @@ fn configs(scene_index: usize, extras: bool) -> Vec<(String, BuildConfig)> {
 fn check_scene(name: &str, scene_index: usize, extras: bool, stride: usize) {
     let mesh = load_scene(name).unwrap();
     let tris = triangles(&mesh);
-    let prepared: Vec<PreparedTriangle> = tris.iter().map(|&[a, b, c]| PreparedTriangle::new(a, b, c)).collect();
+    let prepared = prepared(&tris);
     let bounds = tris.iter().fold(Aabb::EMPTY, |acc, t| acc.union(Aabb::from_points(t)));
     let mut rays = primary_rays(&View::for_scene(name, &mesh));
     rays.extend(random_rays(bounds.min, bounds.max, 20_000, 7));
     let sample: Vec<Ray> = rays.into_iter().step_by(stride).collect();
-    let expected: Vec<Option<f32>> = sample.iter().map(|r| brute_force(&prepared, r)).collect();
+    let expected: Vec<Option<f32>> = sample.iter().map(|r| closest_hit(&prepared, r).map(|(t, _)| t)).collect();
     for (label, config) in configs(scene_index, extras) {
         let tree = build(&tris, &config).unwrap_or_else(|e| panic!("{name} {label}: {e}"));
         validate(&tree, &tris).unwrap_or_else(|e| panic!("{name} {label}: {e}"));

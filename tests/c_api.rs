@@ -16,7 +16,7 @@
 
 mod common;
 
-use common::{Backend, CProgram, run_c_test};
+use common::c_program::{Backend, CProgram, run_c_test};
 
 /// A C test run against kdrt and against Embree: `NAME::kdrt`, `NAME::embree`.
 macro_rules! kdrt_and_embree {

@@ -1,26 +1,12 @@
 //! The kd-tree over real scenes: its invariants hold after every build, it answers what brute
 //! force answers, and the same input always gives the same tree.
 
-use glam::Vec3;
-use kdrt::geometry::PreparedTriangle;
+mod common;
+
+use common::reference::{closest_hit, prepared, triangles};
 use kdrt::kdtree::{BuildConfig, build, validate::validate};
-use kdrt::{Ray, Scene, TriangleMesh};
+use kdrt::{Ray, Scene};
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
-
-fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
-    mesh.indices.iter().map(|idx| idx.map(|i| Vec3::from(mesh.positions[i as usize]))).collect()
-}
-
-fn brute_force(tris: &[[Vec3; 3]], ray: &Ray) -> Option<f32> {
-    let mut best: Option<f32> = None;
-    for [p0, p1, p2] in tris {
-        let tfar = best.unwrap_or(ray.tfar);
-        if let Some(h) = PreparedTriangle::new(*p0, *p1, *p2).intersect(ray.origin, ray.direction, ray.tnear, tfar) {
-            best = Some(h.t);
-        }
-    }
-    best
-}
 
 #[test]
 fn trees_of_the_small_scenes_are_valid() {
@@ -48,6 +34,7 @@ fn real_scenes_match_brute_force() {
     for name in ["cornell_box", "sponza"] {
         let mesh = load_scene(name).unwrap();
         let tris = triangles(&mesh);
+        let reference = prepared(&tris);
         let mut scene = Scene::new();
         scene.attach(mesh.clone());
         let committed = scene.commit().unwrap();
@@ -58,7 +45,7 @@ fn real_scenes_match_brute_force() {
         let stride = if tris.len() < 100 { 1 } else { SAMPLE_STRIDE };
         let mut compared = 0;
         for ray in rays.iter().step_by(stride) {
-            let expected = brute_force(&tris, ray);
+            let expected = closest_hit(&reference, ray).map(|(t, _)| t);
             assert_eq!(committed.intersect(ray).map(|h| h.t), expected, "{name}: ray {ray:?}");
             assert_eq!(committed.occluded(ray), expected.is_some(), "{name}: ray {ray:?}");
             compared += 1;

@@ -24,8 +24,8 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 mod common;
 
+use common::c_program::{Backend, CProgram, Executable};
 use common::isa::{embree_isas, kdrt_isas};
-use common::{Backend, CProgram, Executable};
 use kdrt::{Hit, Ray, Scene, TriangleMesh};
 use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SCENE_NAMES, View};
 

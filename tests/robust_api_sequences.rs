@@ -1,4 +1,4 @@
-//! Random C API call sequences (proptest), checked against a model: see `tests/api_driver/mod.rs`
+//! Random C API call sequences (proptest), checked against a model: see `tests/common/api_driver/`
 //! for the calls and the properties. Proves, for each of `CASES` random sequences of up to
 //! `api_driver::MAX_CALLS` calls on live handles (devices, scenes, geometries created, retained,
 //! released; shared and new buffers with random formats, offsets, strides and counts, huge and
@@ -9,8 +9,9 @@
 //! match single rays, and after releasing everything the thread's error is `NONE`.
 //! `cargo fuzz run api_sequences` (fuzz/) drives the same decoder with coverage guidance.
 
-mod api_driver;
+mod common;
 
+use common::api_driver;
 use proptest::prelude::*;
 
 const CASES: u32 = 400;

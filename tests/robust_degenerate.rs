@@ -8,13 +8,14 @@
 //! them in robust mode, all but 0.5% in default mode (its f32 test misjudges needles thinner
 //! than its rounding error).
 
-mod robust_support;
+mod common;
 
+use common::reference::{agrees, closest_hit_f64, valid_triangles};
+use common::robust::{commit, random_direction};
 use glam::Vec3;
 use kdrt::kdtree::builder::MAX_DEPTH_LIMIT;
 use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::SplitMix64;
-use robust_support::{agrees, brute_force, commit, random_direction, triangles};
 
 fn mesh(tris: &[[[f32; 3]; 3]]) -> TriangleMesh {
     let positions = tris.iter().flatten().copied().collect();
@@ -33,7 +34,7 @@ fn point(rng: &mut SplitMix64) -> [f32; 3] {
 
 /// Builds `mesh` in both modes and checks the tree's bounds and `rays` random and aimed rays.
 fn check(name: &str, mesh: &TriangleMesh, rays: usize) {
-    let tris = triangles(mesh);
+    let tris = valid_triangles(mesh);
     let mut rng = SplitMix64::new(7);
     let mut ray_list = Vec::new();
     for k in 0..rays {
@@ -63,7 +64,7 @@ fn check(name: &str, mesh: &TriangleMesh, rays: usize) {
         }
         let wrong = ray_list
             .iter()
-            .filter(|r| !agrees(scene.intersect(r).map(|h| (h.t, h.prim_id)), brute_force(&tris, r)))
+            .filter(|r| !agrees(scene.intersect(r).map(|h| (h.t, h.prim_id)), closest_hit_f64(&tris, r)))
             .count();
         println!(
             "{name} (robust {robust}): {} triangles, depth {}, {} references, {} bytes, {wrong} of {} rays wrong",

@@ -8,12 +8,13 @@
 //! (none should run much slower than the clean scene) is measured by `cargo bench --bench
 //! robust`, not asserted here: a test asserts behaviour, never time.
 
-mod robust_support;
+mod common;
 
+use common::reference::hit_f64;
+use common::robust::{commit, hostile_rays, huge_triangle, poisoned};
 use glam::Vec3;
 use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::{self, SplitMix64};
-use robust_support::{commit, hostile_rays, huge_triangle, poisoned};
 
 #[test]
 fn hostile_vertices_and_rays_get_the_documented_answer() {
@@ -55,7 +56,7 @@ fn vertices_of_1e38_are_traced() {
         let scene = commit(&big, robust);
         let mut wrong = 0;
         for r in &rays {
-            let plane = robust_support::hit_f64(r.origin.as_dvec3(), r.direction.as_dvec3(), &huge, 0.0, f64::INFINITY);
+            let plane = hit_f64(r.origin.as_dvec3(), r.direction.as_dvec3(), &huge, 0.0, f64::INFINITY);
             let want = match (clean.intersect(r), plane) {
                 (Some(h), Some(t)) if (h.t as f64) < t => Some(h.prim_id),
                 (_, Some(_)) => Some(mesh.indices.len() as u32),

@@ -8,11 +8,11 @@
 //! a kd-tree kernel tends to drop a cell or a triangle lying in a split plane. Default mode is
 //! held to the same answer except on the plates' outer boundary, where its test may miss.
 
-mod robust_support;
+mod common;
 
+use common::robust::commit;
 use glam::Vec3;
 use kdrt::{Ray, TriangleMesh};
-use robust_support::commit;
 
 /// Plates as `(axis, position)`; each covers `[0, 8]^2` in the other two axes.
 const PLATES: [(usize, f32); 9] =

@@ -10,12 +10,13 @@
 //! targets when scaled (at 2^+-66, beyond its `f32` range, the commit chooses robust mode, as
 //! the scenes report); its translated figures are printed.
 
-mod robust_support;
+mod common;
 
+use common::reference::{agrees, closest_hit_f64, valid_triangles};
+use common::robust::commit;
 use glam::Vec3;
 use kdrt::{CommittedScene, Ray, TriangleMesh};
 use kdrt_cli::workload::{self, View};
-use robust_support::{agrees, brute_force, commit, triangles};
 
 const SCENES: [&str; 4] = ["cornell_box", "bunny", "sponza", "sibenik"];
 const MIN_AGREEMENT: f64 = 0.9999;
@@ -80,10 +81,10 @@ fn translated_scenes_agree_with_double_precision() {
         let shift = Vec3::splat((max - min).max_element() * 1e4);
         let rays = sample_rays(name, &mesh, 4_000);
         let moved_mesh = scaled(&mesh, 1.0, shift);
-        let tris = triangles(&moved_mesh);
+        let tris = valid_triangles(&moved_mesh);
         let moved: Vec<Ray> =
             rays.iter().map(|r| Ray::segment(r.origin + shift, r.direction, r.tnear, r.tfar)).collect();
-        let reference: Vec<_> = moved.iter().map(|r| brute_force(&tris, r)).collect();
+        let reference: Vec<_> = moved.iter().map(|r| closest_hit_f64(&tris, r)).collect();
         for robust in [true, false] {
             let scene = commit(&moved_mesh, robust);
             let good = moved

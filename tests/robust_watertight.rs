@@ -11,16 +11,16 @@
 //! The same rays go through system Embree (default build); the escape rates per kind of ray
 //! are printed side by side (`--nocapture`).
 
+mod common;
 #[allow(dead_code)]
 #[path = "../benches/embree/mod.rs"]
 mod embree;
-mod robust_support;
 
+use common::robust::{commit, random_direction, subdivided_cube, uv_sphere};
 use glam::Vec3;
 use kdrt::capi::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum};
 use kdrt::{CommittedScene, Ray, TriangleMesh};
 use kdrt_cli::workload::{SplitMix64, load_scene};
-use robust_support::{commit, random_direction, subdivided_cube, uv_sphere};
 
 /// Rays per mesh.
 const RAYS: usize = 1_000_000;

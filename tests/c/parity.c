@@ -57,7 +57,7 @@
 
 #if defined(PARITY_SELF_TEST) || defined(KDRT_TEST_AGAINST_EMBREE)
 /* The kdrt API, played by Embree: every kdrt name mapped to its rtc twin. KDRT_TEST_AGAINST_EMBREE
- * is the switch of the other C tests (tests/common/mod.rs, Backend::Embree); it does the same. */
+ * is the switch of the other C tests (tests/common/c_program.rs, Backend::Embree); it does the same. */
 #include "embree_as_kdrt.h"
 #ifndef kdrtSetSceneBuildQuality
 #define kdrtSetSceneBuildQuality rtcSetSceneBuildQuality

@@ -1,10 +1,13 @@
-//! Shared helpers of the `tests/robust_*.rs` tests: meshes, scenes in either mode, a
-//! double-precision brute-force reference and Embree through its C API.
+//! The meshes, scenes and rays of the `tests/robust_*.rs` tests and of `benches/robust.rs`:
+//! closed meshes, meshes with hostile triangles, hostile rays, scenes in either mode.
+//!
+//! Self-contained (it uses no other support module), so that the bench can include this
+//! file alone with `#[path]`.
 
-// Each test crate that declares `mod robust_support;` uses part of this.
+// A bench that includes this file alone uses part of it.
 #![allow(dead_code)]
 
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use kdrt::{CommittedScene, Ray, Scene, TriangleMesh};
 
 /// `mesh` committed in default (`robust = false`) or robust mode.
@@ -74,62 +77,6 @@ pub fn subdivided_cube(n: u32) -> TriangleMesh {
         }
     }
     TriangleMesh::new(positions, indices)
-}
-
-/// The valid triangles of `mesh` (indices in range, finite vertices) with their indices.
-pub fn triangles(mesh: &TriangleMesh) -> Vec<(u32, [Vec3; 3])> {
-    mesh.indices
-        .iter()
-        .enumerate()
-        .filter_map(|(i, tri)| {
-            let v = tri.map(|k| mesh.positions.get(k as usize).map(|&p| Vec3::from(p)));
-            let [Some(a), Some(b), Some(c)] = v else { return None };
-            [a, b, c].iter().all(|p| p.is_finite()).then_some((i as u32, [a, b, c]))
-        })
-        .collect()
-}
-
-/// The ray/triangle test in `f64` on the stored `f32` vertices (Möller-Trumbore, both faces,
-/// `tnear < t <= tfar`): the reference answer.
-pub fn hit_f64(o: DVec3, d: DVec3, tri: &[Vec3; 3], tnear: f64, tfar: f64) -> Option<f64> {
-    let [p0, p1, p2] = tri.map(|p| p.as_dvec3());
-    let (e1, e2) = (p1 - p0, p2 - p0);
-    let pvec = d.cross(e2);
-    let det = e1.dot(pvec);
-    if det == 0.0 || det.is_nan() {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - p0;
-    let u = s.dot(pvec) * inv;
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    let t = e2.dot(q) * inv;
-    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > tnear && t <= tfar).then_some(t)
-}
-
-/// The closest hit of `ray` among `tris` in `f64`: `(t, index into mesh)`.
-pub fn brute_force(tris: &[(u32, [Vec3; 3])], ray: &Ray) -> Option<(f64, u32)> {
-    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
-    let mut best: Option<(f64, u32)> = None;
-    for (prim, tri) in tris {
-        let tfar = best.map_or(ray.tfar as f64, |b| b.0);
-        if let Some(t) = hit_f64(o, d, tri, ray.tnear as f64, tfar) {
-            best = Some((t, *prim));
-        }
-    }
-    best
-}
-
-/// True when kdrt's answer `(t, prim)` matches the brute-force one: both miss, or both hit at
-/// distances within `1e-4` relative (a hit on another triangle at the same distance, a tie on a
-/// shared edge, agrees).
-pub fn agrees(kdrt: Option<(f32, u32)>, reference: Option<(f64, u32)>) -> bool {
-    match (kdrt, reference) {
-        (None, None) => true,
-        (Some((t, p)), Some((tr, pr))) => p == pr || (t as f64 - tr).abs() <= 1e-4 * tr.abs().max(1e-30),
-        _ => false,
-    }
 }
 
 /// A uniform direction (rejection sampling in the unit ball).

@@ -1,28 +1,20 @@
 //! Hostile use of the C API beyond `tests/c/api_bad_args.c`: calls in the wrong order and IDs at
 //! the edge of their range get the documented error, and nothing is written or leaked.
 
+mod common;
+
+use common::capi::committed_geometry;
+use kdrt::TriangleMesh;
 use kdrt::capi::*;
 use std::ffi::c_void;
 
 const TRIANGLE: RawEnum = RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
 const VERTEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
-const INDEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32);
 const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
-const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
 
-const POSITIONS: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
-const INDICES: [[u32; 3]; 1] = [[0, 1, 2]];
-
-/// A committed one-triangle geometry on `device`.
-fn triangle(device: KDRTDevice) -> KDRTGeometry {
-    // SAFETY: a live device; the buffers are constants that outlive the commit copying them.
-    unsafe {
-        let g = kdrtNewGeometry(device, TRIANGLE);
-        kdrtSetSharedGeometryBuffer(g, VERTEX, 0, FLOAT3, POSITIONS.as_ptr().cast::<c_void>(), 0, 12, 3);
-        kdrtSetSharedGeometryBuffer(g, INDEX, 0, UINT3, INDICES.as_ptr().cast::<c_void>(), 0, 12, 1);
-        kdrtCommitGeometry(g);
-        g
-    }
+/// One triangle under (0.25, 0.25).
+fn triangle() -> TriangleMesh {
+    TriangleMesh::new(vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2]])
 }
 
 /// A ray down -z through (0.25, 0.25), from z = 1.
@@ -43,11 +35,12 @@ const KDRT_INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
 #[test]
 fn the_largest_geometry_id_costs_one_entry_and_is_reported() {
-    // SAFETY: every handle is live while used and released once.
+    let mesh = triangle();
+    // SAFETY: every handle is live while used and released once; `mesh` outlives the geometry.
     unsafe {
         let device = kdrtNewDevice(std::ptr::null());
         let scene = kdrtNewScene(device);
-        let g = triangle(device);
+        let g = committed_geometry(device, &mesh, None);
         let id = KDRT_INVALID_GEOMETRY_ID - 1;
         kdrtAttachGeometryByID(scene, g, id);
         assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE);
@@ -72,7 +65,9 @@ fn the_largest_geometry_id_costs_one_entry_and_is_reported() {
 
 #[test]
 fn calls_in_the_wrong_order_are_refused() {
-    // SAFETY: every handle is live while used and released once.
+    let mesh = triangle();
+    // SAFETY: every handle is live while used and released once; `mesh` outlives the geometry
+    // (its index buffer is still read when the geometry is committed again).
     unsafe {
         let device = kdrtNewDevice(std::ptr::null());
         let scene = kdrtNewScene(device);
@@ -96,7 +91,7 @@ fn calls_in_the_wrong_order_are_refused() {
         assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION);
 
         // Buffers set after the geometry was committed take effect only at the next commit.
-        let g = triangle(device);
+        let g = committed_geometry(device, &mesh, None);
         let id = kdrtAttachGeometry(scene, g);
         kdrtCommitScene(scene);
         let moved: [[f32; 3]; 3] = [[10.0, 10.0, 0.0], [11.0, 10.0, 0.0], [10.0, 11.0, 0.0]];

@@ -38,6 +38,7 @@ use kdrt::scene::LeafTriangle;
 #[cfg(target_arch = "x86_64")]
 use kdrt::simd::{Avx2, Avx512, Sse42};
 use kdrt::simd::{Group, Isa, Lanes, Portable, RayLanes, intersect_group};
+use kdrt_cli::machine::CpuInfo;
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -274,16 +275,12 @@ fn cpu_ghz() -> Option<f64> {
         let ghz = value.to_str().and_then(|s| s.parse::<f64>().ok()).filter(|g| *g > 0.0);
         return Some(ghz.unwrap_or_else(|| panic!("{GHZ_VARIABLE}: not a positive number: {value:?}")));
     }
-    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("cpu MHz"))?;
-    line.split_once(':')?.1.trim().parse::<f64>().ok().map(|mhz| mhz / 1000.0)
+    CpuInfo::read().mhz().map(|mhz| mhz / 1000.0)
 }
 
 /// The CPU model from /proc/cpuinfo, or the architecture.
 fn cpu_model() -> String {
-    let text = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = text.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':'));
-    model.map_or_else(|| std::env::consts::ARCH.to_string(), |(_, m)| m.trim().to_string())
+    CpuInfo::read().model().unwrap_or(std::env::consts::ARCH).to_string()
 }
 
 /// The summary: one row per path and case, per group and per triangle, beside the paper.

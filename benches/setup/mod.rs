@@ -40,11 +40,8 @@ pub fn summary_path(file: &str) -> PathBuf {
 
 /// The machine: CPU model from `/proc/cpuinfo` and the number of logical CPUs.
 pub fn machine() -> String {
-    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpuinfo
-        .lines()
-        .find_map(|line| line.strip_prefix("model name").and_then(|rest| rest.split_once(':')))
-        .map_or("unknown CPU", |(_, model)| model.trim());
+    let cpuinfo = kdrt_cli::machine::CpuInfo::read();
+    let model = cpuinfo.model().unwrap_or("unknown CPU");
     let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!("{model}, {cpus} logical CPUs")
 }

@@ -6,6 +6,7 @@
 //! light and one diffuse ray per primary hit (`kdrt_cli::workload`).
 
 use kdrt::{BuildConfig, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt_cli::machine::CpuInfo;
 use kdrt_cli::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
 use std::hint::black_box;
 use std::path::Path;
@@ -91,18 +92,12 @@ pub fn cpu_ghz(given: Option<f64>) -> Result<f64, String> {
     match given {
         Some(ghz) if ghz > 0.0 => Ok(ghz),
         Some(_) => Err("--ghz must be positive".into()),
-        None => std::fs::read_to_string("/proc/cpuinfo")
-            .ok()
-            .and_then(|text| parse_cpu_mhz(&text))
+        None => CpuInfo::read()
+            .mhz()
+            .filter(|mhz| *mhz > 0.0)
             .map(|mhz| mhz / 1000.0)
             .ok_or_else(|| "cannot read the CPU clock from /proc/cpuinfo; pass --ghz".into()),
     }
-}
-
-/// The value of the first "cpu MHz" line of a /proc/cpuinfo text.
-fn parse_cpu_mhz(cpuinfo: &str) -> Option<f64> {
-    let line = cpuinfo.lines().find(|l| l.starts_with("cpu MHz"))?;
-    line.split_once(':')?.1.trim().parse().ok().filter(|mhz: &f64| *mhz > 0.0)
 }
 
 /// The scene name of a file: its file name up to the first dot.
@@ -212,10 +207,7 @@ mod tests {
     }
 
     #[test]
-    fn cpu_mhz_is_read_from_the_first_matching_line_unless_given() {
-        let text = "processor\t: 0\nmodel name\t: Xeon\ncpu MHz\t\t: 2600.000\ncpu MHz\t\t: 1200.0\n";
-        assert_eq!(parse_cpu_mhz(text), Some(2600.0));
-        assert_eq!(parse_cpu_mhz("model name : arm\n"), None);
+    fn a_given_clock_is_used_when_positive() {
         assert_eq!(cpu_ghz(Some(2.5)), Ok(2.5));
         assert!(cpu_ghz(Some(0.0)).is_err());
     }

@@ -1,15 +1,13 @@
 //! Where and when a measurement ran: the CPU, the number of cores and the date, for the report.
 
+use kdrt_cli::machine::CpuInfo;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 /// A one-line description of this machine: CPU model, clock, logical cores and kernel.
 pub fn describe() -> String {
-    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let field = |name: &str| {
-        cpuinfo.lines().find(|l| l.starts_with(name)).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string())
-    };
-    let model = field("model name").unwrap_or_else(|| std::env::consts::ARCH.to_string());
-    let clock = field("cpu MHz").map(|mhz| format!(" at {mhz} MHz")).unwrap_or_default();
+    let cpuinfo = CpuInfo::read();
+    let model = cpuinfo.model().unwrap_or(std::env::consts::ARCH);
+    let clock = cpuinfo.field("cpu MHz").map(|mhz| format!(" at {mhz} MHz")).unwrap_or_default();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let kernel = std::fs::read_to_string("/proc/sys/kernel/osrelease").unwrap_or_default();
     let os = std::env::consts::OS;

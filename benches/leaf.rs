@@ -33,8 +33,8 @@ mod setup;
 use criterion::{Criterion, Throughput};
 use glam::Vec3;
 use kdrt::Ray;
+use kdrt::geometry::LeafTriangle;
 use kdrt::geometry::{PreparedTriangle, WatertightRay};
-use kdrt::scene::LeafTriangle;
 #[cfg(target_arch = "x86_64")]
 use kdrt::simd::{Avx2, Avx512, Sse42};
 use kdrt::simd::{Group, Isa, Lanes, Portable, RayLanes, intersect_group};

@@ -2,6 +2,7 @@
 
 mod aabb;
 mod hit;
+mod leaf_triangle;
 mod ray;
 pub mod rounding;
 mod triangle;
@@ -10,6 +11,7 @@ mod watertight_f64;
 
 pub use aabb::Aabb;
 pub use hit::Hit;
+pub use leaf_triangle::LeafTriangle;
 pub use ray::Ray;
 pub use triangle::{PreparedTriangle, TriangleHit};
 pub use watertight::WatertightRay;

@@ -2,14 +2,14 @@
 //! threads. Queries are `&self` and take no lock.
 
 use super::gather::CommitTriangles;
-use super::leaf::{LeafSource, LeafTriangle, TriangleLeaves};
+use super::leaf::{LeafSource, TriangleLeaves};
 use super::outliers::Outliers;
 use super::watertight_leaves::WatertightLeaves;
 use super::{SceneGeometry, range};
 use crate::Error;
-use crate::geometry::{Aabb, Hit, Ray};
+use crate::geometry::{Aabb, Hit, LeafTriangle, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree};
-use crate::simd::{Isa, PackedLeaves, PackedWatertightLeaves};
+use crate::simd::{Isa, LeafTriangles, PackedLeaves, PackedWatertightLeaves};
 use std::time::Instant;
 
 /// Figures of one build.

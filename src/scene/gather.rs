@@ -10,8 +10,8 @@
 //! `docs/builders.md` ("The LOW commit").
 
 use super::SceneGeometry;
-use super::leaf::LeafTriangle;
 use super::range;
+use crate::geometry::LeafTriangle;
 use crate::geometry::PreparedTriangle;
 use crate::kdtree::Triangles;
 use glam::Vec3;

@@ -1,33 +1,10 @@
-//! Triangle data of the leaves, laid out for the intersection test.
-//!
-//! Every leaf reference gets its own copy of what the test needs (the three vertices), plus
-//! the IDs to report and the geometry mask, so that a leaf's triangles are contiguous in memory
-//! and the test reads nothing else. 48 bytes a reference.
+//! The leaves' triangles of a commit: by reference for packing ([`LeafSource`]), and the
+//! scalar paths' leaf test over an array of [`LeafTriangle`]s ([`TriangleLeaves`]).
 
 use super::gather::CommitTriangles;
-use crate::geometry::{Hit, PreparedTriangle, Ray, TriangleHit, WatertightRay};
+use crate::geometry::{Hit, LeafTriangle, Ray, TriangleHit, WatertightRay};
 use crate::kdtree::Leaves;
-
-/// One triangle reference of a leaf.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LeafTriangle {
-    /// The vertices.
-    pub triangle: PreparedTriangle,
-    /// Geometry ID to report.
-    pub geom_id: u32,
-    /// Primitive ID to report.
-    pub prim_id: u32,
-    /// The geometry's mask; a ray hits only when `ray.mask & mask != 0`.
-    pub mask: u32,
-}
-
-impl LeafTriangle {
-    /// The answer a query reports for hit `h` of this triangle.
-    #[inline(always)]
-    pub fn hit(&self, h: TriangleHit) -> Hit {
-        Hit { t: h.t, u: h.u, v: h.v, ng: self.triangle.normal(), geom_id: self.geom_id, prim_id: self.prim_id }
-    }
-}
+use crate::simd::LeafTriangles;
 
 /// The triangles of a commit as the leaves see them, without an array of [`LeafTriangle`]:
 /// reference `i` of the tree is triangle `refs[i]` of `triangles`. Packing builds its groups
@@ -41,10 +18,9 @@ pub struct LeafSource<'a> {
     pub triangles: &'a CommitTriangles<'a>,
 }
 
-impl LeafSource<'_> {
-    /// The leaf triangle of reference `i`.
+impl LeafTriangles for LeafSource<'_> {
     #[inline(always)]
-    pub fn triangle(&self, i: usize) -> LeafTriangle {
+    fn triangle(&self, i: usize) -> LeafTriangle {
         self.triangles.triangle(self.refs[i] as usize)
     }
 }

@@ -11,7 +11,7 @@ mod watertight_leaves;
 pub use committed::{CommittedScene, SceneStats};
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use leaf::{LeafSource, LeafTriangle, TriangleLeaves};
+pub use leaf::{LeafSource, TriangleLeaves};
 pub use watertight_leaves::WatertightLeaves;
 
 use crate::kdtree::{BuildConfig, BuildQuality};

@@ -2,8 +2,8 @@
 //! tested one by one with the watertight test beside the tree, so one hostile triangle costs
 //! a query one test instead of turning the whole scene robust.
 
-use super::leaf::LeafTriangle;
 use super::watertight_leaves::WatertightLeaves;
+use crate::geometry::LeafTriangle;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::Leaves;
 

@@ -6,8 +6,9 @@
 //! mode's outliers; the packed paths run the 1:W form of the same test
 //! ([`crate::simd::intersect_watertight_group`]), which gives this loop's answers bit for bit.
 
-use super::leaf::{LeafTriangle, closest_in_leaf};
+use super::leaf::closest_in_leaf;
 use crate::geometry::Hit;
+use crate::geometry::LeafTriangle;
 use crate::geometry::{Ray, WatertightRay};
 use crate::kdtree::Leaves;
 

@@ -9,13 +9,13 @@
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable};
 use super::leaves::{Traced, trace_packet_with, trace_with};
+use super::pack::LeafTriangles;
 use super::pack::{LaneGroup, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::KdTree;
-use crate::scene::LeafSource;
 
 /// Work run with the lanes of width `W`: the traversal and the 1:W test of one query.
 pub trait Query<const W: usize> {
@@ -103,7 +103,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPaths<G4, G8, G16> {
     /// of `spare` (see [`super::GroupBuffer::new`]; empty for fresh memory). `None` for
     /// [`Isa::Scalar`], which reads the triangles directly; an invalid-argument error when this
     /// CPU does not support `isa`.
-    pub fn new(isa: Isa, tree: &KdTree, source: LeafSource<'_>, spare: Vec<f32>) -> Result<Option<Self>, Error> {
+    pub fn new(isa: Isa, tree: &KdTree, source: impl LeafTriangles, spare: Vec<f32>) -> Result<Option<Self>, Error> {
         let kernel = match isa {
             Isa::Scalar => return Ok(None),
             Isa::Portable => Kernel::Portable(Packed::new(tree, source, spare)),

@@ -11,7 +11,7 @@ use std::str::FromStr;
 /// A leaf-test path. All give the same answers, bit for bit (`tests/simd.rs`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Isa {
-    /// The reference: one ray against one [`crate::scene::LeafTriangle`] at a time, with
+    /// The reference: one ray against one [`crate::geometry::LeafTriangle`] at a time, with
     /// [`crate::geometry::PreparedTriangle::intersect`] (in robust mode, with
     /// [`crate::geometry::WatertightRay::intersect`]). Not packed. Name `scalar`.
     Scalar,

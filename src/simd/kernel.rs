@@ -189,9 +189,9 @@ impl<const W: usize> Traced<W> for Group<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::LeafTriangle;
     use crate::geometry::PreparedTriangle;
     use crate::rng::SplitMix64;
-    use crate::scene::LeafTriangle;
     use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use glam::Vec3;
 

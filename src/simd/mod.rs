@@ -43,7 +43,7 @@ pub use isa::Isa;
 pub use kernel::{LaneHit, RayLanes, intersect_group};
 pub use lanes::{Lanes, Portable};
 pub use leaves::{GroupLeaves, Traced, trace_packet_with, trace_with};
-pub use pack::{Group, LaneGroup, Packed, PackedGroups};
+pub use pack::{Group, LaneGroup, LeafTriangles, Packed, PackedGroups};
 pub use watertight::{LaneDecisions, WatertightGroup, WatertightLanes, decide, intersect_watertight_group};
 
 #[cfg(target_arch = "x86_64")]

@@ -15,10 +15,18 @@
 use super::group_buffer::GroupBuffer;
 use super::kernel::LaneHit;
 use crate::geometry::Hit;
+use crate::geometry::LeafTriangle;
 use crate::kdtree::{KdTree, Node};
-use crate::scene::{LeafSource, LeafTriangle};
 use glam::Vec3;
 use std::ops::Range;
+
+/// The triangles a commit packs, by reference: reference `i` of the tree is `triangle(i)`.
+/// The scene implements it over its gathered triangles, so packing reads them in place and no
+/// array of [`LeafTriangle`]s is made (48 bytes a reference written and read once).
+pub trait LeafTriangles: Copy {
+    /// The leaf triangle of reference `i`.
+    fn triangle(&self, i: usize) -> LeafTriangle;
+}
 
 /// `W` triangles in structure-of-arrays layout: for each lane the three vertices, exactly as
 /// given, the unnormalised normal `cross(p1 - p0, p2 - p0)` a hit reports (computed by
@@ -68,7 +76,7 @@ impl<const W: usize> Group<W> {
     /// Writes the references `refs` (at most `W`) of `source` into the first lanes; the lanes
     /// after them are left as they are (padding, in a group that was [`Group::EMPTY`]).
     #[inline(always)]
-    pub fn write_refs(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+    pub fn write_refs(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
         self.write_lanes(refs.map(|i| source.triangle(i)));
     }
 
@@ -112,7 +120,7 @@ pub trait LaneGroup: bytemuck::Pod {
     /// Makes this group, [`LaneGroup::EMPTY`] so far, the group of references `refs` (at most
     /// [`LaneGroup::WIDTH`]) of `source`; the lanes after them stay padding. Filled where it
     /// is stored (a group made on the stack and then copied in cost a 480-byte copy a group).
-    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>);
+    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>);
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
     fn hit(&self, h: LaneHit) -> Hit;
@@ -131,7 +139,7 @@ impl<const W: usize> LaneGroup for Group<W> {
     const EMPTY: Group<W> = Group::EMPTY;
 
     #[inline]
-    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
         self.write_refs(source, refs);
     }
 
@@ -157,7 +165,7 @@ pub type PackedGroups<const W: usize> = Packed<Group<W>>;
 impl<G: LaneGroup> Packed<G> {
     /// Packs the leaves of `tree`, whose references index `source` (in the tree's order), into
     /// the memory of `spare` (see [`GroupBuffer::new`]; the tree build's spare memory).
-    pub fn new(tree: &KdTree, source: LeafSource<'_>, spare: Vec<f32>) -> Packed<G> {
+    pub fn new(tree: &KdTree, source: impl LeafTriangles, spare: Vec<f32>) -> Packed<G> {
         let (tree, groups) = pack_leaves(tree, spare, |group: &mut G, refs| group.fill(source, refs));
         Packed { tree, groups }
     }

@@ -20,13 +20,13 @@
 use super::kernel::LaneHit;
 use super::lanes::{Lanes, SIGN_BIT};
 use super::leaves::Traced;
+use super::pack::LeafTriangles;
 use super::pack::{Group, LaneGroup};
 use crate::geometry::watertight::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };
 use crate::geometry::{Hit, Ray, TriangleHit, WatertightRay};
-use crate::scene::LeafSource;
 use std::ops::Range;
 
 /// A robust scene's group of `W` lanes: the default layout, tested with the watertight test.
@@ -45,7 +45,7 @@ impl<const W: usize> LaneGroup for WatertightGroup<W> {
     const EMPTY: WatertightGroup<W> = WatertightGroup(Group::EMPTY);
 
     #[inline]
-    fn fill(&mut self, source: LeafSource<'_>, refs: Range<usize>) {
+    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
         self.0.write_refs(source, refs);
     }
 
@@ -298,9 +298,9 @@ impl<const W: usize> Traced<W> for WatertightGroup<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::LeafTriangle;
     use crate::geometry::PreparedTriangle;
     use crate::rng::SplitMix64;
-    use crate::scene::LeafTriangle;
     use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use glam::Vec3;
 

@@ -3,7 +3,7 @@
 //! FMA stays off (the entry point enables `avx2` only): a fused multiply-add rounds once where
 //! the scalar reference rounds twice, and the paths must agree bit for bit.
 
-use super::dispatch::Query;
+use super::lanes::Query;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 

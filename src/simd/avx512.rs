@@ -1,7 +1,7 @@
 //! The 1:16 path with AVX-512F: [`Avx512`], a token for [`Lanes<16>`] over `__m512`, with
 //! comparisons into mask registers. No FMA, as in `avx2.rs`.
 
-use super::dispatch::Query;
+use super::lanes::Query;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 

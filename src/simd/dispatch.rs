@@ -2,28 +2,21 @@
 //! [`PackedPaths`], generic over the group layout, so the default test ([`super::PackedLeaves`])
 //! and robust mode's watertight test ([`super::PackedWatertightLeaves`]) share it.
 //!
-//! A query is a [`Query`]: what to run, generic over the [`Lanes`] of one width. Each x86 file
+//! A query is a [`Query`] (`lanes.rs`): what to run, generic over the [`Lanes`] of one width. Each x86 file
 //! has one `#[target_feature]` entry point, `run`, that compiles a query together with its
 //! instruction set; the portable path runs it directly.
 
 use super::isa::Isa;
-use super::lanes::{Lanes, Portable};
-use super::leaves::{Traced, trace_packet_with, trace_with};
+use super::lanes::{Lanes, Portable, Query};
+use super::leaves::{trace_packet_with, trace_with};
 use super::pack::LeafTriangles;
+use super::pack::Traced;
 use super::pack::{LaneGroup, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::KdTree;
-
-/// Work run with the lanes of width `W`: the traversal and the 1:W test of one query.
-pub trait Query<const W: usize> {
-    /// What the query answers.
-    type Output;
-    /// Runs the query with `lanes`.
-    fn run<L: Lanes<W>>(self, lanes: L) -> Self::Output;
-}
 
 /// The query of one ray ([`trace_with`]).
 struct Trace<'a, G, const ANY_HIT: bool> {

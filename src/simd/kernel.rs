@@ -14,8 +14,7 @@
 //! [`PreparedTriangle::intersect_prepared`]: crate::geometry::PreparedTriangle::intersect_prepared
 
 use super::lanes::Lanes;
-use super::leaves::Traced;
-use super::pack::Group;
+use super::pack::{Group, LaneHit, Traced};
 use crate::geometry::Ray;
 use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
 
@@ -53,19 +52,6 @@ impl RayLanes {
         let sz = 1.0 / d[kz];
         RayLanes { kz, origin: o, shear: [d[kx] * sz, d[ky] * sz], dir: d, tnear: ray.tnear, mask: ray.mask }
     }
-}
-
-/// A hit in one lane of a group.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LaneHit {
-    /// The lane.
-    pub lane: usize,
-    /// Ray parameter.
-    pub t: f32,
-    /// Barycentric `u`.
-    pub u: f32,
-    /// Barycentric `v`.
-    pub v: f32,
 }
 
 /// One vertex of every lane in the ray's sheared frame.

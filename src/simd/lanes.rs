@@ -162,3 +162,13 @@ impl<const W: usize> Lanes<W> for Portable {
 
 /// The sign bit of an `f32`.
 pub const SIGN_BIT: u32 = 0x8000_0000;
+
+/// Work run with the lanes of width `W`: the traversal and the 1:W test of one query. Each
+/// x86 file's `#[target_feature]` entry point runs one, so the query compiles together with its
+/// instruction set.
+pub trait Query<const W: usize> {
+    /// What the query answers.
+    type Output;
+    /// Runs the query with `lanes`.
+    fn run<L: Lanes<W>>(self, lanes: L) -> Self::Output;
+}

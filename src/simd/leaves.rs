@@ -1,25 +1,11 @@
 //! The [`Leaves`] of packed groups that the traversal kernel calls, written once over the
 //! group layout ([`Traced`]): the default 1:W test (`kernel.rs`) or robust mode's (`watertight.rs`).
 
-use super::kernel::LaneHit;
 use super::lanes::Lanes;
-use super::pack::{LaneGroup, Packed};
+use super::pack::{Packed, Traced};
 use super::packet_steps::LaneSteps;
 use crate::geometry::{Hit, Ray};
 use crate::kdtree::{self, Leaves, traverse_packet};
-
-/// A group layout of width `W` with its 1:W test.
-pub trait Traced<const W: usize>: LaneGroup {
-    /// The ray in every lane as the test reads it, made once per query.
-    type Prepared;
-    /// `ray` prepared for the test.
-    fn prepare(ray: &Ray) -> Self::Prepared;
-
-    /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
-    /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Prepared, tfar: f32)
-    -> Option<LaneHit>;
-}
 
 /// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
 pub struct GroupLeaves<'a, L: Lanes<W>, G: Traced<W>, const W: usize> {

@@ -7,10 +7,10 @@
 //! |---|---|
 //! | `isa.rs` | [`Isa`]: the paths, their names, run-time detection |
 //! | `group_buffer.rs` | [`GroupBuffer`]: the groups' memory, reusing the tree build's |
-//! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing |
-//! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, and [`Portable`] |
+//! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing from any [`LeafTriangles`]; [`Traced`], a layout with its 1:W test, and [`LaneHit`], what the test finds |
+//! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, [`Portable`], and [`Query`], the work run with one width's lanes |
 //! | `kernel.rs` | the 1:W test written once over [`Lanes`] |
-//! | `leaves.rs` | [`Traced`], a layout's test and traversal, and [`GroupLeaves`], the [`crate::kdtree::Leaves`] of packed groups, written once for both layouts |
+//! | `leaves.rs` | a layout's traversal, and [`GroupLeaves`], the [`crate::kdtree::Leaves`] of packed groups, written once for both layouts |
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16), each with one `#[target_feature]` entry point |
 //! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test, and [`WatertightGroup`], the default layout traced with it |
 //! | `dispatch.rs` | [`PackedPaths`] ([`PackedLeaves`], [`PackedWatertightLeaves`]): a scene's packed leaves for one path, and the one dispatch of a [`Query`] to it |
@@ -37,13 +37,13 @@ mod avx512;
 #[cfg(target_arch = "x86_64")]
 mod sse;
 
-pub use dispatch::{PackedPaths, Query};
+pub use dispatch::PackedPaths;
 pub use group_buffer::{CACHE_LINE, GroupBuffer};
 pub use isa::Isa;
-pub use kernel::{LaneHit, RayLanes, intersect_group};
-pub use lanes::{Lanes, Portable};
-pub use leaves::{GroupLeaves, Traced, trace_packet_with, trace_with};
-pub use pack::{Group, LaneGroup, LeafTriangles, Packed, PackedGroups};
+pub use kernel::{RayLanes, intersect_group};
+pub use lanes::{Lanes, Portable, Query};
+pub use leaves::{GroupLeaves, trace_packet_with, trace_with};
+pub use pack::{Group, LaneGroup, LaneHit, LeafTriangles, Packed, PackedGroups, Traced};
 pub use watertight::{LaneDecisions, WatertightGroup, WatertightLanes, decide, intersect_watertight_group};
 
 #[cfg(target_arch = "x86_64")]

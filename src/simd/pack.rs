@@ -13,9 +13,8 @@
 //! to its triangles, and the tree keeps its 8-byte nodes.
 
 use super::group_buffer::GroupBuffer;
-use super::kernel::LaneHit;
-use crate::geometry::Hit;
-use crate::geometry::LeafTriangle;
+use super::lanes::Lanes;
+use crate::geometry::{Hit, LeafTriangle, Ray};
 use crate::kdtree::{KdTree, Node};
 use glam::Vec3;
 use std::ops::Range;
@@ -124,6 +123,32 @@ pub trait LaneGroup: bytemuck::Pod {
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
     fn hit(&self, h: LaneHit) -> Hit;
+}
+
+/// A hit in one lane of a group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneHit {
+    /// The lane.
+    pub lane: usize,
+    /// Ray parameter.
+    pub t: f32,
+    /// Barycentric `u`.
+    pub u: f32,
+    /// Barycentric `v`.
+    pub v: f32,
+}
+
+/// A group layout of width `W` with its 1:W test.
+pub trait Traced<const W: usize>: LaneGroup {
+    /// The ray in every lane as the test reads it, made once per query.
+    type Prepared;
+    /// `ray` prepared for the test.
+    fn prepare(ray: &Ray) -> Self::Prepared;
+
+    /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
+    /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Prepared, tfar: f32)
+    -> Option<LaneHit>;
 }
 
 /// The answer for hit `h` in `lane` of a group with normals `ng` and IDs `geom_id`, `prim_id`.

@@ -1,6 +1,6 @@
 //! The 1:4 path with SSE4.2: [`Sse42`], a token for [`Lanes<4>`] over `__m128`.
 
-use super::dispatch::Query;
+use super::lanes::Query;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 

@@ -1,8 +1,8 @@
 //! Helpers of the tests that hold the 1:W tests (`kernel.rs`, `watertight.rs`) to their
 //! scalar references: every path's lanes, the scalar leaf loop, and hits as bits.
 
-use super::kernel::LaneHit;
 use super::lanes::{Lanes, Portable};
+use super::pack::LaneHit;
 use crate::geometry::{Ray, TriangleHit};
 
 /// A check of one path, run with its lanes.

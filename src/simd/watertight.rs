@@ -17,11 +17,10 @@
 //! monotone in `tfar`) and then walked in lane order, each re-checked against the running
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
-use super::kernel::LaneHit;
 use super::lanes::{Lanes, SIGN_BIT};
-use super::leaves::Traced;
 use super::pack::LeafTriangles;
 use super::pack::{Group, LaneGroup};
+use super::pack::{LaneHit, Traced};
 use crate::geometry::watertight::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,

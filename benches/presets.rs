@@ -96,12 +96,9 @@ impl SceneBench {
     /// The summary's rows for this scene: [`ROUNDS`] interleaved rounds per ray kind.
     fn summary_rows(&self, table: &mut String) {
         for Run { kind, rays, hits } in &self.runs {
-            let rounds = setup::alternating(
-                ROUNDS,
-                &mut [&mut || timed_pass(&self.trees[0], rays, hits[0]), &mut || {
-                    timed_pass(&self.trees[1], rays, hits[1])
-                }],
-            );
+            let what = format!("{} {}", self.name, kind.name());
+            let timed = |i: usize| setup::checked_pass_seconds(&what, hits[i], || count_hits(&self.trees[i], rays));
+            let rounds = setup::alternating(ROUNDS, &mut [&mut || timed(0), &mut || timed(1)]);
             let best = [rounds.best_seconds(0), rounds.best_seconds(1)];
             // Speed of HIGH over speed of LOW.
             let ratios = rounds.ratios(1, 0);
@@ -165,14 +162,6 @@ fn distance(tree: &CommittedScene, ray: &Ray) -> Option<f32> {
 /// One full pass over `rays`: the number that hit.
 fn count_hits(tree: &CommittedScene, rays: &[Ray]) -> usize {
     rays.iter().filter(|r| distance(tree, r).is_some()).count()
-}
-
-/// Seconds of one pass over `rays` on the on-CPU clock (see [`workload::timed_on_cpu`]; the wall
-/// clock where Linux does not report it); panics unless the pass finds the `expected` hits.
-fn timed_pass(tree: &CommittedScene, rays: &[Ray], expected: usize) -> f64 {
-    let (hits, seconds) = setup::on_cpu_seconds(|| count_hits(tree, rays));
-    assert_eq!(hits, expected, "a timed pass found other hits than the check pass");
-    seconds
 }
 
 fn main() {

@@ -370,17 +370,14 @@ impl SceneBench {
     fn summary_rows(&self) -> Vec<Row> {
         let row = |run: &Run| {
             let rays = &run.rays;
-            let pass = |tracer: &dyn Fn() -> usize, expected: usize| {
-                let (hits, seconds) = setup::on_cpu_seconds(tracer);
-                assert_eq!(hits, expected, "{} {}: a timed pass found other hits", self.name, rays.kind.name());
-                seconds
-            };
+            let what = format!("{} {}", self.name, rays.kind.name());
+            let pass = |expected, count: &dyn Fn() -> usize| setup::checked_pass_seconds(&what, expected, count);
             let rounds = setup::alternating(
                 ROUNDS,
                 &mut [
-                    &mut || pass(&|| count_hits(&self.kdrt, rays), run.hits.kdrt),
-                    &mut || pass(&|| count_hits(&self.embree, rays), run.hits.embree),
-                    &mut || pass(&|| count_hits(&self.rust, rays), run.hits.rust),
+                    &mut || pass(run.hits.kdrt, &|| count_hits(&self.kdrt, rays)),
+                    &mut || pass(run.hits.embree, &|| count_hits(&self.embree, rays)),
+                    &mut || pass(run.hits.rust, &|| count_hits(&self.rust, rays)),
                 ],
             );
             let mrays = |i| rays.len() as f64 / rounds.median_seconds(i) / 1e6;

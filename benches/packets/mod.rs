@@ -121,13 +121,6 @@ fn pass<P: Packet>(fresh: &[P], trace: &mut impl FnMut(&mut P)) -> usize {
     packets.iter().map(P::hits).sum()
 }
 
-/// The on-CPU seconds of one [`pass`]; panics unless it finds the `expected` hits.
-fn timed_pass<P: Packet>(fresh: &[P], trace: &mut impl FnMut(&mut P), expected: usize, label: &str) -> f64 {
-    let (hits, seconds) = setup::on_cpu_seconds(|| pass(fresh, trace));
-    assert_eq!(hits, expected, "{label}: a timed pass found other hits");
-    seconds
-}
-
 /// The row of packets of `shape` over the primary rays `rays` (an image `image_width` wide),
 /// traced by kdrt's `scene` and by `embree`, whose single rays hit `hits` (kdrt, Embree) times.
 fn row<P: Packet>(
@@ -152,8 +145,8 @@ fn row<P: Packet>(
     );
     let rounds = setup::alternating(
         ROUNDS,
-        &mut [&mut || timed_pass(&fresh, &mut kdrt, kdrt_hits, &label), &mut || {
-            timed_pass(&fresh, &mut rtc, embree_hits, &label)
+        &mut [&mut || setup::checked_pass_seconds(&label, kdrt_hits, || pass(&fresh, &mut kdrt)), &mut || {
+            setup::checked_pass_seconds(&label, embree_hits, || pass(&fresh, &mut rtc))
         }],
     );
     let mrays = |i| rays.len() as f64 / rounds.median_seconds(i) / 1e6;

@@ -105,6 +105,15 @@ pub fn on_cpu_seconds<T>(work: impl FnOnce() -> T) -> (T, f64) {
     (result, on_cpu.unwrap_or(wall).as_secs_f64())
 }
 
+/// The on-CPU seconds of one timed pass, which returns the hits it found; panics, naming `what`,
+/// unless they are the `expected` hits of the untimed check pass, so a pass that went wrong
+/// cannot give a figure.
+pub fn checked_pass_seconds(what: &str, expected: usize, pass: impl FnOnce() -> usize) -> f64 {
+    let (hits, seconds) = on_cpu_seconds(pass);
+    assert_eq!(hits, expected, "{what}: a timed pass found other hits than the check pass");
+    seconds
+}
+
 /// The times of contenders measured side by side: `seconds[contender][round]`.
 pub struct Rounds {
     seconds: Vec<Vec<f64>>,

@@ -1,7 +1,7 @@
 //! Tx measured directly: the cost of one ray against one packed group of triangles
 //! (`kdrt::simd::intersect_group`, the reference paper's 1:4 test of section 4 and its 8- and
 //! 16-wide variants) on every leaf-test path this CPU has, and of the scalar reference
-//! (`kdrt::geometry::PreparedTriangle::intersect_prepared`), in ns and CPU cycles per triangle
+//! (`kdrt::geometry::Triangle::intersect_sheared`), in ns and CPU cycles per triangle
 //! and per group. The paper: "Vectorized test takes 21 clock ticks/triangle if no intersection happens
 //! and 46 in worst case (intersection), while scalar code takes typically 160-120" (Pentium 4).
 //!
@@ -34,10 +34,10 @@ use criterion::{Criterion, Throughput};
 use glam::Vec3;
 use kdrt::Ray;
 use kdrt::geometry::LeafTriangle;
-use kdrt::geometry::{PreparedTriangle, WatertightRay};
+use kdrt::geometry::{ShearedRay, Triangle};
 #[cfg(target_arch = "x86_64")]
 use kdrt::simd::{Avx2, Avx512, Sse42};
-use kdrt::simd::{Group, Isa, Lanes, Portable, RayLanes, intersect_group};
+use kdrt::simd::{Group, Isa, Lanes, Portable, intersect_group};
 use kdrt_cli::machine::CpuInfo;
 use std::fmt::Write as _;
 use std::hint::black_box;
@@ -123,7 +123,7 @@ fn triangle(index: usize, hit: bool) -> LeafTriangle {
         (false, _) => Vec3::new(0.0, -MISS_OFFSET * size, 0.0),
     };
     let centre = Vec3::new(0.0, 0.0, index as f32 * PLANE_STEP) + beside;
-    let triangle = PreparedTriangle::new(
+    let triangle = Triangle::new(
         centre + Vec3::new(-size, -size, 0.0),
         centre + Vec3::new(size, -size, 0.0),
         centre + Vec3::new(0.0, size, 0.0),
@@ -148,16 +148,16 @@ fn expected_hits(case: Case, width: usize) -> usize {
 /// them, the ray prepared once as a leaf does; the number hit. Each triangle passes through
 /// `black_box`: without it LLVM vectorises the sweep across triangles (four at a time, one
 /// `divps`), which no leaf of a traversal does.
-fn sweep_scalar(triangles: &[PreparedTriangle], ray: &Ray) -> usize {
-    let prepared = WatertightRay::new_fast(ray.origin, ray.direction);
-    let test = |t: &PreparedTriangle| t.intersect_prepared(&prepared, ray.tnear, ray.tfar).is_some();
+fn sweep_scalar(triangles: &[Triangle], ray: &Ray) -> usize {
+    let prepared = ShearedRay::new(ray);
+    let test = |t: &Triangle| t.intersect_sheared(&prepared, ray.tfar).is_some();
     triangles.iter().filter(|t| test(black_box(t))).count()
 }
 
 /// The 1:W test over every group, the ray splatted once as a leaf does; the number of groups hit.
 #[inline(always)]
 fn sweep_groups<L: Lanes<W>, const W: usize>(l: L, groups: &[Group<W>], ray: &Ray) -> usize {
-    let lanes = RayLanes::new(ray);
+    let lanes = ShearedRay::new(ray);
     let mut hit = 0;
     for g in groups {
         hit += usize::from(intersect_group::<L, W, false>(l, g, &lanes, ray.tfar).is_some());
@@ -209,7 +209,7 @@ fn sweep(isa: Isa, case: Case) -> Option<Sweep> {
     let tris = triangles(case, width);
     let sweep: Sweep = match isa {
         Isa::Scalar => {
-            let prepared: Vec<PreparedTriangle> = tris.iter().map(|t| t.triangle).collect();
+            let prepared: Vec<Triangle> = tris.iter().map(|t| t.triangle).collect();
             Box::new(move |ray| sweep_scalar(&prepared, ray))
         }
         Isa::Portable => {

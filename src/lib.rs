@@ -6,10 +6,11 @@
 //!
 //! | module | what it holds |
 //! |---|---|
-//! | [`geometry`] | bounds, rays, hits, the scalar ray/triangle test |
-//! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernel, validation |
+//! | [`geometry`] | bounds, rays, hits, the default scalar ray/triangle test |
+//! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernels, validation |
+//! | [`simd`] | leaf triangles packed in groups of 4, 8, 16, the 1:4/8/16 SIMD tests chosen at run time, and every leaf loop the traversal calls |
+//! | [`robust`] | robust mode: the watertight test with error bounds and its `f64` path, scalar and 1:W, and the default test's range |
 //! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`] |
-//! | [`simd`] | leaf triangles packed in groups of 4, 8, 16 and the 1:4/8/16 SIMD tests, chosen at run time |
 //! | [`rng`] | the deterministic random-number generator of the tests, benchmarks and tools |
 //! | [`capi`] | every `extern "C"` function and `#[repr(C)]` type |
 //!
@@ -38,6 +39,8 @@ pub mod kdtree;
 pub mod mesh;
 /// cbindgen:ignore
 pub mod rng;
+/// cbindgen:ignore
+pub mod robust;
 /// cbindgen:ignore
 pub mod scene;
 /// cbindgen:ignore

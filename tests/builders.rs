@@ -7,7 +7,7 @@ mod common;
 use common::reference::{closest_hit, prepared, triangles};
 use glam::Vec3;
 use kdrt::Ray;
-use kdrt::geometry::{Aabb, PreparedTriangle};
+use kdrt::geometry::{Aabb, Triangle};
 use kdrt::kdtree::builder::{Candidates, SplitMethod};
 use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
@@ -15,7 +15,7 @@ use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
 /// The leaf test over a tree's references, recording the closest t.
 struct Closest<'a> {
     tree: &'a KdTree,
-    tris: &'a [PreparedTriangle],
+    tris: &'a [Triangle],
     t: Option<f32>,
 }
 
@@ -33,7 +33,7 @@ impl Leaves for Closest<'_> {
     }
 }
 
-fn trace(tree: &KdTree, tris: &[PreparedTriangle], ray: &Ray) -> Option<f32> {
+fn trace(tree: &KdTree, tris: &[Triangle], ray: &Ray) -> Option<f32> {
     let mut leaves = Closest { tree, tris, t: None };
     traverse::<_, false>(tree, ray, &mut leaves);
     leaves.t

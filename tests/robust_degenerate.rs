@@ -13,7 +13,7 @@ mod common;
 use common::reference::{agrees, closest_hit_f64, valid_triangles};
 use common::robust::{commit, random_direction};
 use glam::Vec3;
-use kdrt::kdtree::builder::MAX_DEPTH_LIMIT;
+use kdrt::kdtree::{self, builder::MAX_DEPTH_LIMIT};
 use kdrt::{Ray, TriangleMesh};
 use kdrt_cli::workload::SplitMix64;
 
@@ -59,8 +59,12 @@ fn check(name: &str, mesh: &TriangleMesh, rays: usize) {
             stats.triangles
         );
         if stats.triangles <= 100_000 {
-            kdrt::kdtree::validate::validate(scene.tree(), &tris.iter().map(|t| t.1).collect::<Vec<_>>())
-                .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+            // The commit drops its tree's references once the leaves hold the triangles, so
+            // the same build (a scene's default configuration) is validated on its own.
+            let vertices: Vec<[Vec3; 3]> = tris.iter().map(|t| t.1).collect();
+            let tree = kdtree::build(&vertices, scene.build_config()).expect("the tree builds");
+            assert_eq!(tree.nodes.len(), stats.nodes, "{name}: the commit built another tree");
+            kdtree::validate::validate(&tree, &vertices).unwrap_or_else(|e| panic!("{name}: {e:?}"));
         }
         let wrong = ray_list
             .iter()

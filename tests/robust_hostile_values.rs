@@ -40,7 +40,7 @@ fn hostile_vertices_and_rays_get_the_documented_answer() {
 /// `cargo bench --bench robust`; the builder's areas are computed in f64, so they do not
 /// overflow). Robust mode hits the huge triangle wherever it should: the watertight test's
 /// f32 products overflow there, so it takes its f64 path, whose plane-equation distance does
-/// not cancel (see src/geometry/watertight_f64.rs). Default mode's f32 test could not (the
+/// not cancel (see src/robust/f64.rs). Default mode's f32 test could not (the
 /// normal `cross(e1, e2)` of edges near 1e38 overflows; Embree drops vertices beyond 1.8e18
 /// outright), so in default mode a triangle with coordinates beyond 2^42 is kept out of the
 /// tree and tested beside it with the watertight test (the rest of the scene keeps the fast

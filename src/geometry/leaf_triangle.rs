@@ -2,13 +2,13 @@
 //! must match. Every leaf reference gets its own copy, so a leaf's triangles are contiguous in
 //! memory and the test reads nothing else (48 bytes a reference).
 
-use super::{Hit, PreparedTriangle, TriangleHit};
+use super::{Hit, Triangle, TriangleHit};
 
 /// One triangle reference of a leaf.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LeafTriangle {
     /// The vertices.
-    pub triangle: PreparedTriangle,
+    pub triangle: Triangle,
     /// Geometry ID to report.
     pub geom_id: u32,
     /// Primitive ID to report.

@@ -1,17 +1,15 @@
-//! Safe geometric primitives: bounds, rays, hits and the scalar ray/triangle test.
+//! Safe geometric primitives: bounds, rays, hits and the default scalar ray/triangle test.
 
 mod aabb;
+pub mod frame;
 mod hit;
 mod leaf_triangle;
 mod ray;
 pub mod rounding;
 mod triangle;
-pub(crate) mod watertight;
-mod watertight_f64;
 
 pub use aabb::Aabb;
 pub use hit::Hit;
 pub use leaf_triangle::LeafTriangle;
 pub use ray::Ray;
-pub use triangle::{PreparedTriangle, TriangleHit};
-pub use watertight::WatertightRay;
+pub use triangle::{PreparedRay, ShearedRay, Triangle, TriangleHit};

@@ -2,7 +2,7 @@
 //! must agree with bit for bit: the watertight test of Woop, Benthin and Wald ("Watertight
 //! Ray/Triangle Intersection", JCGT 2(1), 2013) in `f32` only.
 //!
-//! Robust mode's form of the same test (`watertight.rs`) adds error bounds and a
+//! Robust mode's form of the same test (`crate::robust`) adds error bounds and a
 //! double-precision fallback, which make its answers exact for the stored vertices (needles,
 //! rays starting on a triangle, vertices of 1e38). Watertightness does not need them: each
 //! vertex is sheared on its own, so a vertex shared by two triangles gets the same `f32`
@@ -13,13 +13,14 @@
 //! accepts zero on either side: of the triangles around a shared edge or vertex, the one
 //! whose rounded projection holds the ray is always accepted, and no ray passes between them.
 
-use super::watertight::{WatertightRay, max2, min2};
+use super::frame::{NEXT_AXIS, largest_axis, max2, min2};
+use super::ray::Ray;
 use glam::Vec3;
 
-/// A triangle prepared for intersection: its three vertices, exactly as given (the same values
-/// in every triangle that shares them, which the watertight test needs).
+/// A triangle: its three vertices, exactly as given (the same values in every triangle that
+/// shares them, which the watertight tests need).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PreparedTriangle {
+pub struct Triangle {
     /// First vertex.
     pub p0: Vec3,
     /// Second vertex (weighted by `u`).
@@ -39,10 +40,84 @@ pub struct TriangleHit {
     pub v: f32,
 }
 
-impl PreparedTriangle {
-    /// Prepares the triangle `(p0, p1, p2)`.
+/// A ray prepared once per query for one triangle test, the scalar leaves' and the 1:W
+/// groups' alike: [`ShearedRay`] for the default test, `crate::robust::RobustRay` for robust
+/// mode's.
+pub trait PreparedRay: Copy {
+    /// `ray` prepared.
+    fn prepare(ray: &Ray) -> Self;
+
+    /// The ray's mask, matched against each triangle's.
+    fn mask(&self) -> u32;
+
+    /// The hit of this ray with `triangle` over `(tnear, tfar]` of the prepared ray's `tnear`.
+    fn intersect(&self, triangle: &Triangle, tfar: f32) -> Option<TriangleHit>;
+}
+
+/// A ray prepared for the default test, scalar ([`Triangle::intersect_sheared`]) and 1:W
+/// (`crate::simd`) alike: the frame of axis `kz`, the largest `|direction|` component, with
+/// `kx = (kz + 1) % 3` and `ky = (kz + 2) % 3` (no swap to keep the winding, which robust mode
+/// makes: the default test hits both faces, and with the axes fixed by `kz` the 1:W form
+/// computes the same bits; the swap negates the edge functions exactly except that `x - x` is
+/// `+0` both ways, which would flip the sign of a zero barycentric), and the shear made from one
+/// reciprocal, `Sz = 1 / d[kz]`, `Sx = d[kx] Sz`, `Sy = d[ky] Sz` (one division where robust
+/// mode makes three; `Sx` and `Sy` rounded twice, which the default test, having no error
+/// bounds, may take). Depths stay unscaled, so no `Sz` is kept.
+///
+/// The origin and direction stay in the world's axis order: the 1:W kernel is instantiated once
+/// per `kz` with constant indices, and indexing by a run-time axis there added work to every
+/// query. Each value is broadcast to the lanes where it is used (one load either way; a struct
+/// of splatted vectors made a packet's per-lane state ten vectors large and cost copies of it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShearedRay {
+    /// The axis of the largest `|direction|` component.
+    pub kz: usize,
+    /// The origin, by world axis.
+    pub origin: [f32; 3],
+    /// `Sx`, `Sy`.
+    pub shear: [f32; 2],
+    /// The direction, by world axis.
+    pub dir: [f32; 3],
+    /// Start of the segment; hits need `t > tnear`.
+    pub tnear: f32,
+    /// The ray's mask.
+    pub mask: u32,
+}
+
+impl ShearedRay {
+    /// `ray` prepared for the default test. For a zero or non-finite direction the shear is NaN
+    /// or infinite and every test misses (no panic).
+    #[inline(always)]
+    pub fn new(ray: &Ray) -> Self {
+        let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
+        let kz = largest_axis(ray.direction);
+        let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
+        let sz = 1.0 / d[kz];
+        ShearedRay { kz, origin: o, shear: [d[kx] * sz, d[ky] * sz], dir: d, tnear: ray.tnear, mask: ray.mask }
+    }
+}
+
+impl PreparedRay for ShearedRay {
+    #[inline(always)]
+    fn prepare(ray: &Ray) -> Self {
+        ShearedRay::new(ray)
+    }
+
+    #[inline(always)]
+    fn mask(&self) -> u32 {
+        self.mask
+    }
+
+    #[inline(always)]
+    fn intersect(&self, triangle: &Triangle, tfar: f32) -> Option<TriangleHit> {
+        triangle.intersect_sheared(self, tfar)
+    }
+}
+
+impl Triangle {
+    /// The triangle `(p0, p1, p2)`.
     pub fn new(p0: Vec3, p1: Vec3, p2: Vec3) -> Self {
-        PreparedTriangle { p0, p1, p2 }
+        Triangle { p0, p1, p2 }
     }
 
     /// The unnormalised geometric normal `cross(p1 - p0, p2 - p0)` (Embree's `Ng`).
@@ -50,33 +125,40 @@ impl PreparedTriangle {
         (self.p1 - self.p0).cross(self.p2 - self.p0)
     }
 
-    /// [`Self::intersect_prepared`] for a ray prepared on the spot (for one-off tests; a
+    /// [`Self::intersect_sheared`] for a ray prepared on the spot (for one-off tests; a
     /// traversal prepares its ray once).
     #[inline(always)]
     pub fn intersect(&self, origin: Vec3, dir: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
-        self.intersect_prepared(&WatertightRay::new_fast(origin, dir), tnear, tfar)
+        self.intersect_sheared(&ShearedRay::new(&Ray::segment(origin, dir, tnear, tfar)), tfar)
     }
 
-    /// The default test, for a ray prepared by [`WatertightRay::new_fast`]. With the vertices
-    /// sheared into the ray's frame, the edge functions `U` (edge `p1 p2`, weighting `p0`), `V`
-    /// and `W` are 2D cross products; the ray misses when one is negative and another positive
-    /// (zero counts as inside, on both sides of an edge) or when `det = U + V + W` is zero.
-    /// Then `u = V / det`, `v = W / det`, and the distance comes from the plane,
-    /// `t = Ng . (p0 - o) / Ng . d` (the dot products summed in the frame's axis order), as in
-    /// Embree's Moller-Trumbore: Woop's `T / det` is a rounding residue for a ray starting on or
-    /// near the triangle (a shadow or diffuse ray leaving a surface), which then hits its own
-    /// surface again.
+    /// The default test over `(ray.tnear, tfar]`. With the vertices sheared into the ray's
+    /// frame, the edge functions `U` (edge `p1 p2`, weighting `p0`), `V` and `W` are 2D cross
+    /// products; the ray misses when one is negative and another positive (zero counts as
+    /// inside, on both sides of an edge) or when `det = U + V + W` is zero. Then `u = V / det`,
+    /// `v = W / det`, and the distance comes from the plane, `t = Ng . (p0 - o) / Ng . d` (the
+    /// dot products summed in the frame's axis order), as in Embree's Moller-Trumbore: Woop's
+    /// `T / det` is a rounding residue for a ray starting on or near the triangle (a shadow or
+    /// diffuse ray leaving a surface), which then hits its own surface again.
     ///
     /// Both faces are hit. Returns `None` for a ray in the triangle's plane or a degenerate
     /// triangle (`det` or `Ng . d` = 0) and whenever any quantity is NaN (a NaN makes `det`
     /// NaN, and every comparison with NaN is false), and only reports `t` with
-    /// `tnear < t <= tfar`.
+    /// `tnear < t <= tfar`. The mask is not looked at.
     #[inline(always)]
-    pub fn intersect_prepared(&self, ray: &WatertightRay, tnear: f32, tfar: f32) -> Option<TriangleHit> {
-        let (a, b, c) = (ray.shear(self.p0), ray.shear(self.p1), ray.shear(self.p2));
-        let u = c.x * b.y - c.y * b.x;
-        let v = a.x * c.y - a.y * c.x;
-        let w = b.x * a.y - b.y * a.x;
+    pub fn intersect_sheared(&self, ray: &ShearedRay, tfar: f32) -> Option<TriangleHit> {
+        let k = [NEXT_AXIS[ray.kz], NEXT_AXIS[NEXT_AXIS[ray.kz]], ray.kz];
+        let origin = Vec3::from_array(ray.origin);
+        // `p` in the frame: `(p - o)[kx] - Sx (p - o)[kz]`, `(p - o)[ky] - Sy (p - o)[kz]`; a
+        // function of the vertex alone, so every triangle sharing it gets the same values.
+        let shear = |p: Vec3| {
+            let a = p - origin;
+            (a[k[0]] - ray.shear[0] * a[k[2]], a[k[1]] - ray.shear[1] * a[k[2]])
+        };
+        let (a, b, c) = (shear(self.p0), shear(self.p1), shear(self.p2));
+        let u = c.0 * b.1 - c.1 * b.0;
+        let v = a.0 * c.1 - a.1 * c.0;
+        let w = b.0 * a.1 - b.1 * a.0;
         let det = u + v + w;
         let (lo, hi) = (min2(min2(u, v), w), max2(max2(u, v), w));
         let outside = lo < 0.0 && hi > 0.0;
@@ -85,13 +167,13 @@ impl PreparedTriangle {
         if outside || !nonzero {
             return None;
         }
-        let (k, d) = ([ray.kx, ray.ky, ray.kz], ray.direction);
-        let (ng, to_p0) = (self.normal(), self.p0 - ray.origin);
+        let d = ray.dir;
+        let (ng, to_p0) = (self.normal(), self.p0 - origin);
         let den = ng[k[0]] * d[k[0]] + ng[k[1]] * d[k[1]] + ng[k[2]] * d[k[2]];
         let t = (ng[k[0]] * to_p0[k[0]] + ng[k[1]] * to_p0[k[1]] + ng[k[2]] * to_p0[k[2]]) / den;
         // False for NaN too.
         let crosses = den.abs() > 0.0;
-        if !(crosses && t > tnear && t <= tfar) {
+        if !(crosses && t > ray.tnear && t <= tfar) {
             return None;
         }
         let inv = 1.0 / det;
@@ -174,12 +256,12 @@ mod tests {
         assert!(control > 0, "the control (Moller-Trumbore) must let some rays through");
         println!("Moller-Trumbore let {control} of {} rays through", (N - 1) * (N - 1) * 32);
         let missed =
-            escapes(N, |p, o, d| PreparedTriangle::new(p[0], p[1], p[2]).intersect(o, d, 0.0, f32::INFINITY).is_some());
+            escapes(N, |p, o, d| Triangle::new(p[0], p[1], p[2]).intersect(o, d, 0.0, f32::INFINITY).is_some());
         assert_eq!(missed, 0, "rays passed between triangles ({control} with Moller-Trumbore)");
     }
 
-    fn unit() -> PreparedTriangle {
-        PreparedTriangle::new(Vec3::ZERO, Vec3::X, Vec3::Y)
+    fn unit() -> Triangle {
+        Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y)
     }
 
     #[test]

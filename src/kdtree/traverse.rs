@@ -33,14 +33,33 @@ fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32
     (lo <= hi).then_some((lo, hi))
 }
 
-/// The interval of `ray` (with `inv_dir = 1 / direction`) inside the root cell of `tree`,
-/// kept widened as the kernels keep every interval (see [`traverse`]); `None` when it misses
-/// the cell. The single-ray kernel starts from it; the packet kernel computes the same for all
-/// its lanes at once (`PacketSteps::clip`).
-#[inline(always)]
-fn clip_root(tree: &KdTree, ray: &Ray, inv_dir: Vec3) -> Option<(f32, f32)> {
-    let (lo, hi) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)?;
-    Some((lo * WIDEN_DOWN, hi * WIDEN_UP))
+/// A ray as the single-ray kernel reads it, made once per query: the components by axis, for
+/// the node steps' indexing by split axis, and `1 / direction` (the packet kernel's lanes are
+/// `PacketRays`).
+#[derive(Clone, Copy)]
+struct TraversalRay {
+    origin: [f32; 3],
+    dir: [f32; 3],
+    inv: [f32; 3],
+}
+
+impl TraversalRay {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        let inv = Vec3::ONE / ray.direction;
+        TraversalRay { origin: ray.origin.to_array(), dir: ray.direction.to_array(), inv: inv.to_array() }
+    }
+
+    /// The interval of `ray` (this ray with its `tnear`, `tfar`) inside the root cell of
+    /// `tree`, kept widened as the kernels keep every interval (see [`traverse`]); `None` when
+    /// it misses the cell. The single-ray kernel starts from it; the packet kernel computes the
+    /// same for all its lanes at once (`PacketSteps::clip`).
+    #[inline(always)]
+    fn clip_root(&self, tree: &KdTree, ray: &Ray) -> Option<(f32, f32)> {
+        let inv_dir = Vec3::from_array(self.inv);
+        let (lo, hi) = clip_widened(&tree.bounds, ray.origin, inv_dir, ray.tnear, ray.tfar)?;
+        Some((lo * WIDEN_DOWN, hi * WIDEN_UP))
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -83,13 +102,11 @@ pub(super) const WIDEN_UP_TWICE: f32 = WIDEN_UP * WIDEN_UP;
 /// children, so triangles lying in the plane are found from either side).
 #[inline(always)]
 pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves: &mut L) -> bool {
-    let inv_dir = Vec3::ONE / ray.direction;
-    let Some((mut tmin, mut tmax)) = clip_root(tree, ray, inv_dir) else {
+    let prepared = TraversalRay::new(ray);
+    let Some((mut tmin, mut tmax)) = prepared.clip_root(tree, ray) else {
         return false;
     };
-    let origin = ray.origin.to_array();
-    let dir = ray.direction.to_array();
-    let inv = inv_dir.to_array();
+    let TraversalRay { origin, dir, inv } = prepared;
     let nodes = tree.nodes.as_slice();
     // Not zeroed first: clearing all entries measured as much as a tenth of a short query.
     let mut stack = ArrayVec::<StackEntry, STACK_CAPACITY>::new();

@@ -1,15 +1,14 @@
 //! A committed scene: the kd-tree and its leaf triangles, immutable and shareable across
 //! threads. Queries are `&self` and take no lock.
 
+use super::SceneGeometry;
 use super::gather::CommitTriangles;
-use super::leaf::{LeafSource, TriangleLeaves};
-use super::outliers::Outliers;
-use super::watertight_leaves::WatertightLeaves;
-use super::{SceneGeometry, range};
+use super::leaf::LeafSource;
 use crate::Error;
-use crate::geometry::{Aabb, Hit, LeafTriangle, Ray};
+use crate::geometry::{Aabb, Hit, LeafTriangle, Ray, ShearedRay};
 use crate::kdtree::{self, BuildConfig, KdTree};
-use crate::simd::{Isa, LeafTriangles, PackedLeaves, PackedWatertightLeaves};
+use crate::robust::{Outliers, RobustPackedLeaves, RobustRay, range};
+use crate::simd::{DefaultPackedLeaves, Isa, LeafTriangles, TriangleLeaves};
 use std::time::Instant;
 
 /// Figures of one build.
@@ -44,11 +43,11 @@ enum LeafPath {
     /// The default test, over the leaf triangles in the order of the tree's references.
     Scalar(Vec<LeafTriangle>),
     /// The default test, 1:W over packed groups.
-    Packed(PackedLeaves),
+    Packed(DefaultPackedLeaves),
     /// Robust mode's watertight test, over the leaf triangles in the order of the references.
     RobustScalar(Vec<LeafTriangle>),
     /// Robust mode's watertight test, 1:W over packed groups (the same answers bit for bit).
-    RobustPacked(PackedWatertightLeaves),
+    RobustPacked(RobustPackedLeaves),
 }
 
 impl Default for LeafPath {
@@ -73,6 +72,8 @@ impl LeafPath {
 /// The result of [`super::Scene::commit`]: answers ray queries.
 #[derive(Clone, Debug, Default)]
 pub struct CommittedScene {
+    /// The tree; its leaves index the leaf data of [`LeafPath`] (packed groups, or leaf
+    /// triangles in the order of the references, which the commit then drops).
     tree: KdTree,
     /// The configuration the tree was built with (for its SAH cost in [`Self::stats`]).
     config: BuildConfig,
@@ -99,27 +100,30 @@ impl CommittedScene {
         let mut triangles = CommitTriangles::gather(geometries);
         let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
         let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
-        let (tree, spare) = kdtree::build_keeping_scratch(&triangles, config)?;
+        let (mut tree, spare) = kdtree::build_keeping_scratch(&triangles, config)?;
         let robust = robust || range::is_too_small(&tree.bounds);
-        let source = LeafSource { refs: &tree.refs, triangles: &triangles };
+        // The leaf data replaces the references: the packed paths point the leaves at their
+        // groups, the scalar path keeps the triangles in reference order.
+        let refs = std::mem::take(&mut tree.refs);
+        let source = LeafSource { refs: &refs, triangles: &triangles };
         // The packed paths build their groups straight from the vertices and IDs (both modes
         // share the layout), in the memory the build wrote its reference boxes in (the same
         // alignment as `f32`'s, so the cast keeps the block); the scalar path reads one leaf
         // triangle per reference.
         let spare: Vec<f32> = bytemuck::allocation::cast_vec(spare);
-        let one_by_one = || (0..tree.refs.len()).map(|i| source.triangle(i)).collect();
+        let one_by_one = || (0..refs.len()).map(|i| source.triangle(i)).collect();
         let leaves = if robust {
-            PackedWatertightLeaves::new(isa, &tree, source, spare)?
+            RobustPackedLeaves::new(isa, &mut tree.nodes, source, spare)?
                 .map_or_else(|| LeafPath::RobustScalar(one_by_one()), LeafPath::RobustPacked)
         } else {
-            PackedLeaves::new(isa, &tree, source, spare)?
+            DefaultPackedLeaves::new(isa, &mut tree.nodes, source, spare)?
                 .map_or_else(|| LeafPath::Scalar(one_by_one()), LeafPath::Packed)
         };
         let stats = SceneStats {
             triangles: triangles.len() + outliers.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
-            references: tree.refs.len(),
+            references: refs.len(),
             depth: tree.depth,
             bytes: tree.bytes() + leaves.bytes() + outliers.bytes(),
             build_seconds: 0.0,
@@ -168,8 +172,8 @@ impl CommittedScene {
         // The packet kernel checks the rays' validity itself, in vectors.
         let found =
             match &self.leaves {
-                LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
-                LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(rays, lanes),
+                LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
+                LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
                 LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => {
                     let valid = valid();
                     return std::array::from_fn(|i| {
@@ -193,23 +197,30 @@ impl CommittedScene {
     #[inline(always)]
     fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
         let found = match &self.leaves {
-            LeafPath::Packed(packed) => packed.trace::<ANY_HIT>(ray),
+            LeafPath::Packed(packed) => packed.trace::<ANY_HIT>(&self.tree, ray),
             LeafPath::Scalar(triangles) => {
-                let mut leaves = TriangleLeaves::new(triangles, ray);
+                let mut leaves = TriangleLeaves::<ShearedRay>::new(triangles, ray);
                 kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
                 leaves.hit
             }
-            LeafPath::RobustPacked(packed) => robust_packed::<ANY_HIT>(packed, ray),
+            LeafPath::RobustPacked(packed) => self.robust_packed::<ANY_HIT>(packed, ray),
             LeafPath::RobustScalar(triangles) => self.robust_scalar::<ANY_HIT>(triangles, ray),
         };
         self.outliers.trace::<ANY_HIT>(ray, found)
     }
 
+    /// [`Self::trace`] in robust mode on a packed path: the 1:W watertight test, whose answers
+    /// are the scalar one's bit for bit. Out of line, so the default paths stay small.
+    #[inline(never)]
+    fn robust_packed<const ANY_HIT: bool>(&self, packed: &RobustPackedLeaves, ray: &Ray) -> Option<Hit> {
+        packed.trace::<ANY_HIT>(&self.tree, ray)
+    }
+
     /// [`Self::trace`] in robust mode on the scalar path: the watertight leaf test with its
-    /// error bounds and `f64` fallback. Out of line, so the default paths stay small.
+    /// error bounds and `f64` fallback. Out of line, as [`Self::robust_packed`].
     #[inline(never)]
     fn robust_scalar<const ANY_HIT: bool>(&self, triangles: &[LeafTriangle], ray: &Ray) -> Option<Hit> {
-        let mut leaves = WatertightLeaves::new(triangles, ray);
+        let mut leaves = TriangleLeaves::<RobustRay>::new(triangles, ray);
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
     }
@@ -236,20 +247,20 @@ impl CommittedScene {
         self.tree.bounds
     }
 
+    /// The configuration the tree was built with.
+    pub fn build_config(&self) -> &BuildConfig {
+        &self.config
+    }
+
     /// Figures of the build.
     pub fn stats(&self) -> SceneStats {
         SceneStats { sah_cost: self.tree.sah_cost(&self.config), ..self.stats }
     }
 
-    /// The kd-tree, for inspection and validation.
+    /// The kd-tree, for inspection: its nodes and bounds. Its leaves index the scene's leaf
+    /// data (packed groups or leaf triangles), and its references are gone (the commit drops
+    /// them once the leaf data holds the triangles); [`SceneStats::references`] counts them.
     pub fn tree(&self) -> &KdTree {
         &self.tree
     }
-}
-
-/// [`CommittedScene::trace`] in robust mode on a packed path: the 1:W watertight test, whose
-/// answers are the scalar one's bit for bit. Out of line, as [`CommittedScene::robust_scalar`].
-#[inline(never)]
-fn robust_packed<const ANY_HIT: bool>(packed: &PackedWatertightLeaves, ray: &Ray) -> Option<Hit> {
-    packed.trace::<ANY_HIT>(ray)
 }

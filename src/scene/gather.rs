@@ -10,10 +10,10 @@
 //! `docs/builders.md` ("The LOW commit").
 
 use super::SceneGeometry;
-use super::range;
 use crate::geometry::LeafTriangle;
-use crate::geometry::PreparedTriangle;
+use crate::geometry::Triangle;
 use crate::kdtree::Triangles;
+use crate::robust::range;
 use glam::Vec3;
 
 /// The bits of an `f32` but its sign: for finite values, ordered as their magnitudes.
@@ -191,7 +191,7 @@ impl<'a> CommitTriangles<'a> {
         let part = self.part(i);
         let prim_id = self.prim(part, i);
         let [p0, p1, p2] = part.vertices(prim_id);
-        LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id: part.geom_id, prim_id, mask: part.mask }
+        LeafTriangle { triangle: Triangle::new(p0, p1, p2), geom_id: part.geom_id, prim_id, mask: part.mask }
     }
 }
 

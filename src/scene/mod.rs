@@ -4,15 +4,11 @@ mod committed;
 mod gather;
 mod ids;
 mod leaf;
-mod outliers;
-mod range;
-mod watertight_leaves;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use leaf::{LeafSource, TriangleLeaves};
-pub use watertight_leaves::WatertightLeaves;
+pub use leaf::LeafSource;
 
 use crate::kdtree::{BuildConfig, BuildQuality};
 use crate::simd::Isa;

@@ -3,7 +3,7 @@
 //! FMA stays off (the entry point enables `avx2` only): a fused multiply-add rounds once where
 //! the scalar reference rounds twice, and the paths must agree bit for bit.
 
-use super::lanes::Query;
+use super::lanes::WithLanes;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 
@@ -142,6 +142,6 @@ impl Lanes<8> for Avx2 {
 /// # Safety
 /// The CPU supports `avx2` (the `Avx2` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx2")]
-pub unsafe fn run<Q: Query<8>>(lanes: Avx2, query: Q) -> Q::Output {
+pub unsafe fn run<Q: WithLanes<8>>(lanes: Avx2, query: Q) -> Q::Output {
     query.run(lanes)
 }

@@ -1,7 +1,7 @@
 //! The 1:16 path with AVX-512F: [`Avx512`], a token for [`Lanes<16>`] over `__m512`, with
 //! comparisons into mask registers. No FMA, as in `avx2.rs`.
 
-use super::lanes::Query;
+use super::lanes::WithLanes;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 
@@ -135,6 +135,6 @@ impl Lanes<16> for Avx512 {
 /// # Safety
 /// The CPU supports `avx512f` (the `Avx512` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "avx512f")]
-pub unsafe fn run<Q: Query<16>>(lanes: Avx512, query: Q) -> Q::Output {
+pub unsafe fn run<Q: WithLanes<16>>(lanes: Avx512, query: Q) -> Q::Output {
     query.run(lanes)
 }

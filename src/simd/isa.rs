@@ -12,8 +12,8 @@ use std::str::FromStr;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Isa {
     /// The reference: one ray against one [`crate::geometry::LeafTriangle`] at a time, with
-    /// [`crate::geometry::PreparedTriangle::intersect`] (in robust mode, with
-    /// [`crate::geometry::WatertightRay::intersect`]). Not packed. Name `scalar`.
+    /// [`crate::geometry::Triangle::intersect`] (in robust mode, with
+    /// [`crate::robust::RobustRay::intersect`]). Not packed. Name `scalar`.
     Scalar,
     /// The packed groups of 4 with the 1:4 test written in plain Rust, for every target.
     /// Name `portable`.

@@ -1,58 +1,19 @@
-//! The 1:W ray/triangle test, written once over [`Lanes`], and the default layout's [`Traced`]
-//! (its packed leaves are `leaves.rs`'s).
+//! The default 1:W ray/triangle test, written once over [`Lanes`], and the default layout's
+//! [`GroupTest`].
 //!
-//! The arithmetic is [`PreparedTriangle::intersect_prepared`]'s, operation for operation and in
-//! the same order (so every lane computes the scalar test's bits): each vertex sheared into
-//! the ray's frame (the axes `kx`, `ky`, `kz` and the shear `Sx`, `Sy` of
-//! [`crate::geometry::WatertightRay::new_fast`], once per query), the edge functions `U`, `V`,
-//! `W`, the inside test on their smallest and largest (`minps`/`maxps` are the scalar
-//! `min2`/`max2`), and only when a lane survives, `det` and the plane distance `t` (a correctly
-//! rounded division), then `1 / det` for the lane reported. Within a leaf, the closest hit wins
-//! and among equal distances the later reference, as in the scalar loop (which accepts
-//! `t <= tfar`).
+//! The arithmetic is [`Triangle::intersect_sheared`]'s, operation for operation and in the same
+//! order (so every lane computes the scalar test's bits): each vertex sheared into the frame of
+//! the [`ShearedRay`] (made once per query), the edge functions `U`, `V`, `W`, the inside test
+//! on their smallest and largest (`minps`/`maxps` are the scalar `min2`/`max2`), and only when a
+//! lane survives, `det` and the plane distance `t` (a correctly rounded division), then
+//! `1 / det` for the lane reported. Within a leaf, the closest hit wins and among equal
+//! distances the later reference, as in the scalar loop (which accepts `t <= tfar`).
 //!
-//! [`PreparedTriangle::intersect_prepared`]: crate::geometry::PreparedTriangle::intersect_prepared
+//! [`Triangle::intersect_sheared`]: crate::geometry::Triangle::intersect_sheared
 
 use super::lanes::Lanes;
-use super::pack::{Group, LaneHit, Traced};
-use crate::geometry::Ray;
-use crate::geometry::watertight::{NEXT_AXIS, largest_axis};
-
-/// The ray as the 1:W test reads it, made once per query; the kernel broadcasts each value to
-/// its lanes where it uses it (one load either way, where a struct of splatted vectors made a
-/// packet's per-lane state ten vectors large and cost copies of it).
-///
-/// The sheared frame's axes are [`crate::geometry::WatertightRay::new_fast`]'s: `kz` (the
-/// largest `|direction|` component), `kx = (kz + 1) % 3`, `ky = (kz + 2) % 3`. The kernel is
-/// instantiated once per `kz` with constant indices, so the origin and direction stay in the
-/// world's axis order (no indexing by a run-time axis here, which added work to every query)
-/// and only the shear is in the frame's.
-#[derive(Clone, Copy)]
-pub struct RayLanes {
-    /// The axis of the largest `|direction|` component.
-    kz: usize,
-    /// The origin, by world axis.
-    origin: [f32; 3],
-    /// `Sx`, `Sy` (the kernel leaves depths unscaled, so it needs no `Sz`).
-    shear: [f32; 2],
-    /// The direction, by world axis.
-    dir: [f32; 3],
-    tnear: f32,
-    mask: u32,
-}
-
-impl RayLanes {
-    /// `ray` prepared for the test (the shear of [`crate::geometry::WatertightRay::new_fast`]).
-    #[inline(always)]
-    pub fn new(ray: &Ray) -> Self {
-        let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
-        let kz = largest_axis(ray.direction);
-        let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
-        // WatertightRay::new_fast's shear.
-        let sz = 1.0 / d[kz];
-        RayLanes { kz, origin: o, shear: [d[kx] * sz, d[ky] * sz], dir: d, tnear: ray.tnear, mask: ray.mask }
-    }
-}
+use super::pack::{Group, GroupTest, LaneHit};
+use crate::geometry::ShearedRay;
 
 /// One vertex of every lane in the ray's sheared frame.
 #[derive(Clone, Copy)]
@@ -66,12 +27,12 @@ struct Sheared<F> {
     along: F,
 }
 
-/// The scalar `WatertightRay::shear` of vertex `p` of every lane in the frame of axes `KX`,
-/// `KY`, `KZ` (the depth left unscaled).
+/// The scalar test's shear of vertex `p` of every lane in the frame of axes `KX`, `KY`, `KZ`
+/// (the depth left unscaled).
 #[inline(always)]
 fn shear<L: Lanes<W>, const W: usize, const KX: usize, const KY: usize, const KZ: usize>(
     l: L,
-    ray: &RayLanes,
+    ray: &ShearedRay,
     p: &[[f32; W]; 3],
 ) -> Sheared<L::F> {
     let o = ray.origin.map(|x| l.splat(x));
@@ -92,7 +53,7 @@ fn shear<L: Lanes<W>, const W: usize, const KX: usize, const KY: usize, const KZ
 pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
     group: &Group<W>,
-    ray: &RayLanes,
+    ray: &ShearedRay,
     tfar: f32,
 ) -> Option<LaneHit> {
     match ray.kz {
@@ -114,7 +75,7 @@ fn intersect_in_frame<
 >(
     l: L,
     group: &Group<W>,
-    ray: &RayLanes,
+    ray: &ShearedRay,
     tfar: f32,
 ) -> Option<LaneHit> {
     let sheared = |p| shear::<L, W, KX, KY, KZ>(l, ray, p);
@@ -158,16 +119,11 @@ fn intersect_in_frame<
     Some(LaneHit { lane, t: t[lane], u: l.store(v)[lane] * inv, v: l.store(w)[lane] * inv })
 }
 
-impl<const W: usize> Traced<W> for Group<W> {
-    type Prepared = RayLanes;
+impl<const W: usize> GroupTest<W> for Group<W> {
+    type Ray = ShearedRay;
 
     #[inline(always)]
-    fn prepare(ray: &Ray) -> RayLanes {
-        RayLanes::new(ray)
-    }
-
-    #[inline(always)]
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &RayLanes, tfar: f32) -> Option<LaneHit> {
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &ShearedRay, tfar: f32) -> Option<LaneHit> {
         intersect_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
     }
 }
@@ -175,8 +131,7 @@ impl<const W: usize> Traced<W> for Group<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::LeafTriangle;
-    use crate::geometry::PreparedTriangle;
+    use crate::geometry::{LeafTriangle, Ray, Triangle};
     use crate::rng::SplitMix64;
     use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use glam::Vec3;
@@ -193,7 +148,7 @@ mod tests {
                 let p1 = if i % 7 == 3 { p0 } else { point(rng) };
                 let p2 = point(rng);
                 let mask = if i % 5 == 4 { 2 } else { u32::MAX };
-                LeafTriangle { triangle: PreparedTriangle::new(p0, p1, p2), geom_id: 0, prim_id: i as u32, mask }
+                LeafTriangle { triangle: Triangle::new(p0, p1, p2), geom_id: 0, prim_id: i as u32, mask }
             })
             .collect()
     }
@@ -213,7 +168,7 @@ mod tests {
                 let mut ray =
                     Ray::segment(origin, target - origin, 0.0, if round % 3 == 0 { 0.9 } else { f32::INFINITY });
                 ray.mask = if round % 4 == 0 { 1 } else { u32::MAX };
-                let ray_lanes = RayLanes::new(&ray);
+                let ray_lanes = ShearedRay::new(&ray);
                 for any in [false, true] {
                     let got = if any {
                         intersect_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)

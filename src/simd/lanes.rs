@@ -166,9 +166,9 @@ pub const SIGN_BIT: u32 = 0x8000_0000;
 /// Work run with the lanes of width `W`: the traversal and the 1:W test of one query. Each
 /// x86 file's `#[target_feature]` entry point runs one, so the query compiles together with its
 /// instruction set.
-pub trait Query<const W: usize> {
-    /// What the query answers.
+pub trait WithLanes<const W: usize> {
+    /// What the work answers.
     type Output;
-    /// Runs the query with `lanes`.
+    /// Runs the work with `lanes`.
     fn run<L: Lanes<W>>(self, lanes: L) -> Self::Output;
 }

@@ -1,23 +1,86 @@
-//! The [`Leaves`] of packed groups that the traversal kernel calls, written once over the
-//! group layout ([`Traced`]): the default 1:W test (`kernel.rs`) or robust mode's (`watertight.rs`).
+//! Every [`Leaves`] the traversal kernels call, in both modes: [`TriangleLeaves`], the scalar
+//! paths' loop over an array of [`LeafTriangle`]s, generic over the triangle test (its
+//! [`PreparedRay`]), and [`GroupLeaves`], the packed paths' loop over groups, generic over the
+//! group layout and its 1:W test ([`GroupTest`]). The default test and robust mode's
+//! (`crate::robust`) plug into both.
 
 use super::lanes::Lanes;
-use super::pack::{Packed, Traced};
+use super::pack::{GroupTest, Packed};
 use super::packet_steps::LaneSteps;
-use crate::geometry::{Hit, Ray};
-use crate::kdtree::{self, Leaves, traverse_packet};
+use crate::geometry::{Hit, LeafTriangle, PreparedRay, Ray, TriangleHit};
+use crate::kdtree::{self, KdTree, Leaves, traverse_packet};
+
+/// The leaf triangles of one scene in leaf order, tested one at a time with the test of `R`,
+/// with the prepared ray and the hit of one query.
+pub struct TriangleLeaves<'a, R> {
+    /// All references, in leaf order.
+    pub triangles: &'a [LeafTriangle],
+    /// The ray, prepared for the test.
+    pub ray: R,
+    /// The hit recorded so far, if any.
+    pub hit: Option<Hit>,
+}
+
+impl<'a, R: PreparedRay> TriangleLeaves<'a, R> {
+    /// The leaves `triangles` for one query of `ray`, with no hit yet.
+    #[inline(always)]
+    pub fn new(triangles: &'a [LeafTriangle], ray: &Ray) -> Self {
+        TriangleLeaves { triangles, ray: R::prepare(ray), hit: None }
+    }
+}
+
+/// The closest-hit loop of the scalar leaves: runs `test` on the triangles `triangles`
+/// (it returns the hit over `(tnear, tfar]`), skips those whose mask misses the ray's `mask`,
+/// and lowers `*tfar` to and records each nearer hit in `hit`, with the triangle's normal and
+/// IDs (read now, while the triangle is in cache). With `ANY_HIT`, returns at the first hit.
+/// True when anything was hit.
+#[inline(always)]
+fn closest_in_leaf<const ANY_HIT: bool>(
+    triangles: &[LeafTriangle],
+    mask: u32,
+    tfar: &mut f32,
+    hit: &mut Option<Hit>,
+    test: impl Fn(&LeafTriangle, f32) -> Option<TriangleHit>,
+) -> bool {
+    let mut found = false;
+    for tri in triangles {
+        let Some(h) = test(tri, *tfar) else {
+            continue;
+        };
+        if tri.mask & mask == 0 {
+            continue;
+        }
+        *tfar = h.t;
+        *hit = Some(tri.hit(h));
+        found = true;
+        if ANY_HIT {
+            return true;
+        }
+    }
+    found
+}
+
+impl<R: PreparedRay> Leaves for TriangleLeaves<'_, R> {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
+        let (triangles, ray) = (&self.triangles[first..first + count], &self.ray);
+        closest_in_leaf::<ANY_HIT>(triangles, ray.mask(), tfar, &mut self.hit, |tri, tfar| {
+            ray.intersect(&tri.triangle, tfar)
+        })
+    }
+}
 
 /// The packed leaves of one scene as the traversal kernel sees them, with the hit of one query.
-pub struct GroupLeaves<'a, L: Lanes<W>, G: Traced<W>, const W: usize> {
+pub struct GroupLeaves<'a, L: Lanes<W>, G: GroupTest<W>, const W: usize> {
     lanes: L,
     /// The scene's groups.
     groups: &'a [G],
-    ray: G::Prepared,
+    ray: G::Ray,
     /// The hit recorded so far.
     pub hit: Option<Hit>,
 }
 
-impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
+impl<'a, L: Lanes<W>, G: GroupTest<W>, const W: usize> GroupLeaves<'a, L, G, W> {
     /// The leaves `groups` for one query of `ray`, with no hit yet.
     #[inline(always)]
     pub fn new(lanes: L, groups: &'a Packed<G>, ray: &Ray) -> Self {
@@ -28,11 +91,11 @@ impl<'a, L: Lanes<W>, G: Traced<W>, const W: usize> GroupLeaves<'a, L, G, W> {
     /// of a packet: taken per lane, every lane paid the checked cast again).
     #[inline(always)]
     fn of_slice(lanes: L, groups: &'a [G], ray: &Ray) -> Self {
-        GroupLeaves { lanes, groups, ray: G::prepare(ray), hit: None }
+        GroupLeaves { lanes, groups, ray: G::Ray::prepare(ray), hit: None }
     }
 }
 
-impl<L: Lanes<W>, G: Traced<W>, const W: usize> Leaves for GroupLeaves<'_, L, G, W> {
+impl<L: Lanes<W>, G: GroupTest<W>, const W: usize> Leaves for GroupLeaves<'_, L, G, W> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
         let mut found = false;
@@ -51,25 +114,27 @@ impl<L: Lanes<W>, G: Traced<W>, const W: usize> Leaves for GroupLeaves<'_, L, G,
     }
 }
 
-/// Traces a valid `ray` through the packed tree of `groups` with the lanes `l`; the hit
-/// recorded, if any.
+/// Traces a valid `ray` through `tree`, whose leaves point at `groups` (see [`Packed::pack`]),
+/// with the lanes `l`; the hit recorded, if any.
 #[inline(always)]
-pub fn trace_with<L: Lanes<W>, G: Traced<W>, const W: usize, const ANY_HIT: bool>(
+pub fn trace_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
+    tree: &KdTree,
     groups: &Packed<G>,
     ray: &Ray,
 ) -> Option<Hit> {
     let mut leaves = GroupLeaves::new(l, groups, ray);
-    kdtree::traverse::<_, ANY_HIT>(&groups.tree, ray, &mut leaves);
+    kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
     leaves.hit
 }
 
-/// Traces the lanes `lanes` of a packet of `P` rays through the packed tree of `groups`
-/// together ([`traverse_packet`], which skips invalid rays), each lane's leaves tested 1:W
-/// with `l`; the hit of each lane.
+/// Traces the lanes `lanes` of a packet of `P` rays through `tree`, whose leaves point at
+/// `groups`, together ([`traverse_packet`], which skips invalid rays), each lane's leaves
+/// tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
-pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
+pub fn trace_packet_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const P: usize, const ANY_HIT: bool>(
     l: L,
+    tree: &KdTree,
     groups: &Packed<G>,
     rays: &[Ray; P],
     lanes: u32,
@@ -77,6 +142,6 @@ pub fn trace_packet_with<L: Lanes<W>, G: Traced<W>, const W: usize, const P: usi
     let slice = groups.groups.as_slice();
     let mut leaves: [GroupLeaves<'_, L, G, W>; P] = std::array::from_fn(|i| GroupLeaves::of_slice(l, slice, &rays[i]));
     let steps = LaneSteps::<L, W>(l);
-    traverse_packet::<_, _, P, ANY_HIT>(steps, &groups.tree, rays, lanes, &mut leaves);
+    traverse_packet::<_, _, P, ANY_HIT>(steps, tree, rays, lanes, &mut leaves);
     leaves.map(|lane| lane.hit)
 }

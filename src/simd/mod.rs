@@ -7,15 +7,16 @@
 //! |---|---|
 //! | `isa.rs` | [`Isa`]: the paths, their names, run-time detection |
 //! | `group_buffer.rs` | [`GroupBuffer`]: the groups' memory, reusing the tree build's |
-//! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing from any [`LeafTriangles`]; [`Traced`], a layout with its 1:W test, and [`LaneHit`], what the test finds |
-//! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, [`Portable`], and [`Query`], the work run with one width's lanes |
-//! | `kernel.rs` | the 1:W test written once over [`Lanes`] |
-//! | `leaves.rs` | a layout's traversal, and [`GroupLeaves`], the [`crate::kdtree::Leaves`] of packed groups, written once for both layouts |
+//! | `pack.rs` | [`Group`], [`Packed`] over any [`LaneGroup`]: the structure-of-arrays layout and the packing from any [`LeafTriangles`], pointing the tree's leaves at their groups; [`GroupTest`], a layout with its 1:W test, and [`LaneHit`], what the test finds |
+//! | `lanes.rs` | [`Lanes`], the vector operations as a trait over the width, [`Portable`], and [`WithLanes`], work run with one width's lanes |
+//! | `kernel.rs` | the default 1:W test written once over [`Lanes`] |
+//! | `leaves.rs` | every [`crate::kdtree::Leaves`] of both modes: [`TriangleLeaves`] (scalar, over any [`crate::geometry::PreparedRay`]) and [`GroupLeaves`] (packed, over any [`GroupTest`]), and a layout's traversal |
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16), each with one `#[target_feature]` entry point |
-//! | `watertight.rs` | robust mode's 1:W watertight test over [`Lanes`], lanes in doubt sent to the scalar test, and [`WatertightGroup`], the default layout traced with it |
-//! | `dispatch.rs` | [`PackedPaths`] ([`PackedLeaves`], [`PackedWatertightLeaves`]): a scene's packed leaves for one path, and the one dispatch of a [`Query`] to it |
+//! | `dispatch.rs` | [`PackedLeaves`] ([`DefaultPackedLeaves`], `crate::robust::RobustPackedLeaves`): a scene's packed leaves for one path, and the one dispatch of [`WithLanes`] work to it |
+//! | `packet_steps.rs` | the packet kernel's per-lane node arithmetic on the path's lanes |
 //!
-//! Every path computes the scalar reference's bits ([`crate::geometry::PreparedTriangle::intersect_prepared`]):
+//! Robust mode's 1:W test builds on these in `crate::robust`. Every path computes its scalar
+//! reference's bits ([`crate::geometry::Triangle::intersect_sheared`] for the default test):
 //! the same operations in the same order, no fused multiply-add, a correctly rounded division.
 
 mod dispatch;
@@ -27,8 +28,7 @@ mod leaves;
 mod pack;
 mod packet_steps;
 #[cfg(test)]
-mod testing;
-mod watertight;
+pub(crate) mod testing;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -37,22 +37,17 @@ mod avx512;
 #[cfg(target_arch = "x86_64")]
 mod sse;
 
-pub use dispatch::PackedPaths;
+pub use dispatch::PackedLeaves;
 pub use group_buffer::{CACHE_LINE, GroupBuffer};
 pub use isa::Isa;
-pub use kernel::{RayLanes, intersect_group};
-pub use lanes::{Lanes, Portable, Query};
-pub use leaves::{GroupLeaves, trace_packet_with, trace_with};
-pub use pack::{Group, LaneGroup, LaneHit, LeafTriangles, Packed, PackedGroups, Traced};
-pub use watertight::{LaneDecisions, WatertightGroup, WatertightLanes, decide, intersect_watertight_group};
+pub use kernel::intersect_group;
+pub use lanes::{Lanes, Portable, SIGN_BIT, WithLanes};
+pub use leaves::{GroupLeaves, TriangleLeaves, trace_packet_with, trace_with};
+pub use pack::{Group, GroupTest, LaneGroup, LaneHit, LeafTriangles, Packed, PackedGroups};
 
 #[cfg(target_arch = "x86_64")]
 pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};
 
 /// A scene's leaves packed for a packed path for the default 1:W test, with
-/// [`PackedPaths::trace_packet`] for packets.
-pub type PackedLeaves = PackedPaths<Group<4>, Group<8>, Group<16>>;
-
-/// A robust scene's leaves packed for a packed path for the 1:W watertight test; queries give
-/// the scalar watertight path's answers bit for bit. Packed as the default leaves are.
-pub type PackedWatertightLeaves = PackedPaths<WatertightGroup<4>, WatertightGroup<8>, WatertightGroup<16>>;
+/// [`PackedLeaves::trace_packet`] for packets.
+pub type DefaultPackedLeaves = PackedLeaves<Group<4>, Group<8>, Group<16>>;

@@ -8,14 +8,14 @@
 //! A group holds what the test reads for every lane (the three vertices, the normal for the
 //! plane distance, the mask) and, last, the IDs a hit reports, so a query's answer comes from
 //! the group it was found in, already in cache. (Recomputing the normal instead of loading it
-//! traced slower; `docs/performance.md`, "Tried and dropped".) The packed copy
-//! of the tree points each leaf straight at its first group, so a leaf costs no lookup on the way
-//! to its triangles, and the tree keeps its 8-byte nodes.
+//! traced slower; `docs/performance.md`, "Tried and dropped".) Packing rewrites each leaf of
+//! the scene's one tree to point straight at its first group, so a leaf costs no lookup on the
+//! way to its triangles, the tree keeps its 8-byte nodes, and the references can go.
 
 use super::group_buffer::GroupBuffer;
 use super::lanes::Lanes;
-use crate::geometry::{Hit, LeafTriangle, Ray};
-use crate::kdtree::{KdTree, Node};
+use crate::geometry::{Hit, LeafTriangle, PreparedRay};
+use crate::kdtree::Node;
 use glam::Vec3;
 use std::ops::Range;
 
@@ -29,7 +29,7 @@ pub trait LeafTriangles: Copy {
 
 /// `W` triangles in structure-of-arrays layout: for each lane the three vertices, exactly as
 /// given, the unnormalised normal `cross(p1 - p0, p2 - p0)` a hit reports (computed by
-/// [`crate::geometry::PreparedTriangle::normal`], so the same bits), the geometry mask, and the
+/// [`crate::geometry::Triangle::normal`], so the same bits), the geometry mask, and the
 /// IDs. 60 W bytes, with no padding (packed one after another from a cache line by
 /// [`GroupBuffer`], so each row starts at a multiple of its size, `4 W` bytes: no row load
 /// crosses a line). Aligned to a line as they were, `Group<8>` took 512 bytes, 32 of them
@@ -108,7 +108,7 @@ impl<const W: usize> Group<W> {
 }
 
 /// A group of lanes as [`Packed`] stores it: [`Group`] for the default test,
-/// [`super::WatertightGroup`] (the same layout) for robust mode's.
+/// `crate::robust::RobustGroup` (the same layout) for robust mode's.
 pub trait LaneGroup: bytemuck::Pod {
     /// Lanes in a group.
     const WIDTH: usize;
@@ -139,16 +139,14 @@ pub struct LaneHit {
 }
 
 /// A group layout of width `W` with its 1:W test.
-pub trait Traced<const W: usize>: LaneGroup {
-    /// The ray in every lane as the test reads it, made once per query.
-    type Prepared;
-    /// `ray` prepared for the test.
-    fn prepare(ray: &Ray) -> Self::Prepared;
+pub trait GroupTest<const W: usize>: LaneGroup {
+    /// The ray as the test reads it, made once per query (the scalar test's prepared ray: one
+    /// type per test).
+    type Ray: PreparedRay;
 
     /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
     /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Prepared, tfar: f32)
-    -> Option<LaneHit>;
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Ray, tfar: f32) -> Option<LaneHit>;
 }
 
 /// The answer for hit `h` in `lane` of a group with normals `ng` and IDs `geom_id`, `prim_id`.
@@ -174,12 +172,9 @@ impl<const W: usize> LaneGroup for Group<W> {
     }
 }
 
-/// The packed groups of all leaves of one tree, with the copy of the tree that finds them.
+/// The packed groups of all leaves of one tree, leaf after leaf.
 #[derive(Clone, Debug, Default)]
 pub struct Packed<G> {
-    /// The tree's nodes and bounds, each leaf's first index naming its first group (its
-    /// count is still the number of triangles); no references.
-    pub tree: KdTree,
     /// Groups, leaf after leaf.
     pub groups: GroupBuffer<G>,
 }
@@ -188,11 +183,30 @@ pub struct Packed<G> {
 pub type PackedGroups<const W: usize> = Packed<Group<W>>;
 
 impl<G: LaneGroup> Packed<G> {
-    /// Packs the leaves of `tree`, whose references index `source` (in the tree's order), into
-    /// the memory of `spare` (see [`GroupBuffer::new`]; the tree build's spare memory).
-    pub fn new(tree: &KdTree, source: impl LeafTriangles, spare: Vec<f32>) -> Packed<G> {
-        let (tree, groups) = pack_leaves(tree, spare, |group: &mut G, refs| group.fill(source, refs));
-        Packed { tree, groups }
+    /// Packs the leaves of the tree `nodes`, whose references index `source` (in the tree's
+    /// order), into the memory of `spare` (see [`GroupBuffer::new`]; the tree build's spare
+    /// memory), and points each leaf at its first group instead of its first reference (its
+    /// count stays the number of triangles): the tree then finds the groups, and its
+    /// references are no longer needed. Each leaf's references, in leaf order, are cut into
+    /// runs of at most [`LaneGroup::WIDTH`], one group each.
+    pub fn pack(nodes: &mut [Node], source: impl LeafTriangles, spare: Vec<f32>) -> Packed<G> {
+        let width = G::WIDTH;
+        // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted
+        // in about twice.
+        let count = nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
+        let mut groups = GroupBuffer::new(spare, count);
+        for node in nodes.iter_mut() {
+            if !node.is_leaf() || node.count() == 0 {
+                continue;
+            }
+            let (first, count) = (node.first_ref(), node.count());
+            let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
+            for start in (first..first + count).step_by(width) {
+                groups.push_copy(&G::EMPTY).fill(source, start..(start + width).min(first + count));
+            }
+            *node = Node::leaf(first_group, count as u32);
+        }
+        Packed { groups }
     }
 
     /// The groups of the leaf whose first group is `first` and that holds `count` triangles,
@@ -202,53 +216,21 @@ impl<G: LaneGroup> Packed<G> {
         &groups[first..first + count.div_ceil(G::WIDTH)]
     }
 
-    /// Bytes of the packed tree and the groups.
+    /// Bytes of the groups.
     pub fn bytes(&self) -> usize {
-        self.tree.bytes() + std::mem::size_of_val(self.groups.as_slice())
+        std::mem::size_of_val(self.groups.as_slice())
     }
-}
-
-/// The packed copy of `tree` and its groups, in the memory of `spare`: each leaf's
-/// references, in leaf order, cut into runs of at most [`LaneGroup::WIDTH`] (`fill` makes an
-/// empty group the group of one run), and each leaf pointed at its first group (its count is
-/// still the number of triangles). The copy has no references.
-fn pack_leaves<G: LaneGroup>(
-    tree: &KdTree,
-    spare: Vec<f32>,
-    mut fill: impl FnMut(&mut G, Range<usize>),
-) -> (KdTree, GroupBuffer<G>) {
-    let width = G::WIDTH;
-    // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted in
-    // about twice.
-    let count = tree.nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
-    let mut groups = GroupBuffer::new(spare, count);
-    let nodes = tree
-        .nodes
-        .iter()
-        .map(|&node| {
-            if !node.is_leaf() || node.count() == 0 {
-                return node;
-            }
-            let (first, count) = (node.first_ref(), node.count());
-            let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-            for start in (first..first + count).step_by(width) {
-                fill(groups.push_copy(&G::EMPTY), start..(start + width).min(first + count));
-            }
-            Node::leaf(first_group, count as u32)
-        })
-        .collect();
-    (KdTree { nodes, refs: Vec::new(), bounds: tree.bounds, depth: tree.depth }, groups)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::PreparedTriangle;
+    use crate::geometry::Triangle;
     use glam::Vec3;
 
     fn triangle(i: u32) -> LeafTriangle {
         let p0 = Vec3::new(i as f32, 0.5, -1.0);
-        let triangle = PreparedTriangle::new(p0, p0 + Vec3::X, p0 + Vec3::new(0.25, 2.0, 0.0));
+        let triangle = Triangle::new(p0, p0 + Vec3::X, p0 + Vec3::new(0.25, 2.0, 0.0));
         LeafTriangle { triangle, geom_id: i / 2, prim_id: i, mask: 1 << (i % 32) }
     }
 

@@ -1,6 +1,6 @@
 //! The 1:4 path with SSE4.2: [`Sse42`], a token for [`Lanes<4>`] over `__m128`.
 
-use super::lanes::Query;
+use super::lanes::WithLanes;
 use super::lanes::{Lanes, SIGN_BIT};
 use core::arch::x86_64::*;
 
@@ -138,6 +138,6 @@ impl Lanes<4> for Sse42 {
 /// # Safety
 /// The CPU supports `sse4.2` (the `Sse42` token proves it, so holding one makes the call sound).
 #[target_feature(enable = "sse4.2")]
-pub unsafe fn run<Q: Query<4>>(lanes: Sse42, query: Q) -> Q::Output {
+pub unsafe fn run<Q: WithLanes<4>>(lanes: Sse42, query: Q) -> Q::Output {
     query.run(lanes)
 }

@@ -1,4 +1,4 @@
-//! Helpers of the tests that hold the 1:W tests (`kernel.rs`, `watertight.rs`) to their
+//! Helpers of the tests that hold the 1:W tests (`kernel.rs`, `crate::robust`'s `lanes.rs`) to their
 //! scalar references: every path's lanes, the scalar leaf loop, and hits as bits.
 
 use super::lanes::{Lanes, Portable};

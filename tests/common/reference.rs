@@ -1,12 +1,12 @@
 //! Brute force: the closest hit of a ray found by testing every triangle, the reference a tree's
 //! answer is compared with. Two tests, for two kinds of comparison:
-//! - [`closest_hit`] runs kdrt's scalar test (`PreparedTriangle`) in `f32`, so a tree that
+//! - [`closest_hit`] runs kdrt's scalar test (`Triangle`) in `f32`, so a tree that
 //!   visits the right leaves gives the same answer to the bit;
 //! - [`closest_hit_f64`] runs Möller-Trumbore in `f64` on the stored vertices, the exact answer
 //!   the robust mode is held to within a tolerance ([`agrees`]).
 
 use glam::{DVec3, Vec3};
-use kdrt::geometry::PreparedTriangle;
+use kdrt::geometry::Triangle;
 use kdrt::{Ray, TriangleMesh};
 
 /// The triangles of `mesh` in index order, as vertex triples. Panics on an index out of range.
@@ -15,13 +15,13 @@ pub fn triangles(mesh: &TriangleMesh) -> Vec<[Vec3; 3]> {
 }
 
 /// `tris` ready for the scalar test, in the same order.
-pub fn prepared(tris: &[[Vec3; 3]]) -> Vec<PreparedTriangle> {
-    tris.iter().map(|&[a, b, c]| PreparedTriangle::new(a, b, c)).collect()
+pub fn prepared(tris: &[[Vec3; 3]]) -> Vec<Triangle> {
+    tris.iter().map(|&[a, b, c]| Triangle::new(a, b, c)).collect()
 }
 
 /// The closest hit of `ray` among `tris` by kdrt's scalar test: `(t, index into tris)`. On a tie
 /// the first triangle in order keeps the hit.
-pub fn closest_hit(tris: &[PreparedTriangle], ray: &Ray) -> Option<(f32, u32)> {
+pub fn closest_hit(tris: &[Triangle], ray: &Ray) -> Option<(f32, u32)> {
     let mut best: Option<(f32, u32)> = None;
     for (prim, tri) in tris.iter().enumerate() {
         let tfar = best.map_or(ray.tfar, |b| b.0);

@@ -2,10 +2,10 @@
 //! tested one by one with the watertight test beside the tree, so one hostile triangle costs
 //! a query one test instead of turning the whole scene robust.
 
-use super::watertight_leaves::WatertightLeaves;
-use crate::geometry::LeafTriangle;
-use crate::geometry::{Hit, Ray};
+use super::RobustRay;
+use crate::geometry::{Hit, LeafTriangle, Ray};
 use crate::kdtree::Leaves;
+use crate::simd::TriangleLeaves;
 
 /// Triangles kept out of the tree (their leaf triangles hold the exact vertices).
 #[derive(Clone, Debug, Default)]
@@ -14,7 +14,7 @@ pub struct Outliers {
 }
 
 impl Outliers {
-    /// The outliers `triangles` (see [`super::gather::CommitTriangles::take_outliers`]).
+    /// The outliers `triangles` (what `crate::scene::CommitTriangles::take_outliers` took out).
     pub fn new(triangles: Vec<LeafTriangle>) -> Outliers {
         Outliers { triangles }
     }
@@ -53,7 +53,7 @@ impl Outliers {
     #[inline(never)]
     fn test<const ANY_HIT: bool>(&self, ray: &Ray, found: Option<Hit>) -> Option<Hit> {
         let mut tfar = found.map_or(ray.tfar, |h| h.t);
-        let mut leaves = WatertightLeaves::new(&self.triangles, ray);
+        let mut leaves = TriangleLeaves::<RobustRay>::new(&self.triangles, ray);
         if leaves.intersect::<ANY_HIT>(0, self.triangles.len(), ray, &mut tfar) { leaves.hit } else { found }
     }
 }
@@ -61,12 +61,12 @@ impl Outliers {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::PreparedTriangle;
+    use crate::geometry::Triangle;
     use glam::Vec3;
 
     #[test]
     fn a_huge_triangle_is_found_beside_the_tree() {
-        let triangle = PreparedTriangle::new(Vec3::ZERO, Vec3::new(1e38, 0.0, 0.0), Vec3::new(0.0, 1e38, 0.0));
+        let triangle = Triangle::new(Vec3::ZERO, Vec3::new(1e38, 0.0, 0.0), Vec3::new(0.0, 1e38, 0.0));
         let outliers = Outliers::new(vec![LeafTriangle { triangle, geom_id: 0, prim_id: 1, mask: u32::MAX }]);
         let ray = Ray::segment(Vec3::new(1e30, 1e30, 1.0), Vec3::NEG_Z, 0.0, f32::INFINITY);
         let hit = outliers.trace::<false>(&ray, None).expect("the huge triangle is hit");

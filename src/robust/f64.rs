@@ -16,7 +16,7 @@
 //! `t = 0`, not a rounding residue) and it does not cancel for huge triangles near the origin
 //! (vertices of 1e38), where the sheared depths are huge and of both signs.
 
-use super::TriangleHit;
+use crate::geometry::TriangleHit;
 use glam::{DVec3, Vec3};
 
 /// The ray as the double-precision path needs it.

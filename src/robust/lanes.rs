@@ -1,15 +1,15 @@
 //! The 1:W watertight test of robust mode, written once over [`Lanes`], and robust scenes'
-//! groups, [`WatertightGroup`]: the default [`Group`] layout (which holds the exact vertices)
-//! traced with this test (its packed leaves are `leaves.rs`'s).
+//! groups, [`RobustGroup`]: the default [`Group`] layout (which holds the exact vertices)
+//! traced with this test (the traversal's leaves for them are `crate::simd::GroupLeaves`).
 //!
-//! Every lane computes what [`WatertightRay::intersect`] computes in `f32`, operation for
+//! Every lane computes what [`RobustRay::intersect`] computes in `f32`, operation for
 //! operation and in the same order (no fused multiply-add; `max`/`min` are `maxps`/`minps`,
 //! which are the scalar test's `if a > b { a } else { b }`), and takes the same decision at
 //! each of its checks: a definite miss, a lane in doubt, or the `f32` hit. A lane the scalar
 //! test would send to the `f64` path (values out of the bounds' range, an edge function or
 //! `|det|` within its error bound, a distance known too loosely) is handed to the scalar
-//! [`WatertightRay::intersect`] itself, so the `f64` fallback stays one code path. The per-ray
-//! shear (`kx`, `ky`, `kz`, `Sx`, `Sy`, `Sz`) is [`WatertightRay::new`]'s, once per query.
+//! [`RobustRay::intersect`] itself, so the `f64` fallback stays one code path. The per-ray
+//! shear (`kx`, `ky`, `kz`, `Sx`, `Sy`, `Sz`) is [`RobustRay::new`]'s, once per query.
 //!
 //! The scalar leaf loop tests triangles in order, each against the `tfar` lowered by the hits
 //! before it; the watertight acceptance `T <= tfar |det|` is not a function of the divided `t`
@@ -17,31 +17,29 @@
 //! monotone in `tfar`) and then walked in lane order, each re-checked against the running
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
-use super::lanes::{Lanes, SIGN_BIT};
-use super::pack::LeafTriangles;
-use super::pack::{Group, LaneGroup};
-use super::pack::{LaneHit, Traced};
-use crate::geometry::watertight::{
+use super::RobustRay;
+use super::ray::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };
-use crate::geometry::{Hit, Ray, TriangleHit, WatertightRay};
+use crate::geometry::{Hit, TriangleHit};
+use crate::simd::{Group, GroupTest, LaneGroup, LaneHit, Lanes, LeafTriangles, SIGN_BIT};
 use std::ops::Range;
 
 /// A robust scene's group of `W` lanes: the default layout, tested with the watertight test.
 #[repr(transparent)]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WatertightGroup<const W: usize>(pub Group<W>);
+pub struct RobustGroup<const W: usize>(pub Group<W>);
 
 // SAFETY: a transparent wrapper of `Group<W>`, which is `Zeroable`.
-unsafe impl<const W: usize> bytemuck::Zeroable for WatertightGroup<W> {}
+unsafe impl<const W: usize> bytemuck::Zeroable for RobustGroup<W> {}
 // SAFETY: a transparent wrapper of `Group<W>`, which is `Pod`.
-unsafe impl<const W: usize> bytemuck::Pod for WatertightGroup<W> {}
+unsafe impl<const W: usize> bytemuck::Pod for RobustGroup<W> {}
 
-impl<const W: usize> LaneGroup for WatertightGroup<W> {
+impl<const W: usize> LaneGroup for RobustGroup<W> {
     const WIDTH: usize = W;
 
-    const EMPTY: WatertightGroup<W> = WatertightGroup(Group::EMPTY);
+    const EMPTY: RobustGroup<W> = RobustGroup(Group::EMPTY);
 
     #[inline]
     fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
@@ -51,33 +49,6 @@ impl<const W: usize> LaneGroup for WatertightGroup<W> {
     #[inline(always)]
     fn hit(&self, h: LaneHit) -> Hit {
         self.0.hit(h)
-    }
-}
-
-/// The watertight ray as the 1:W test reads it (broadcast to the lanes where it is used):
-/// origin and shear in the ray's permuted axes (`[kx, ky, kz]`), made once per query from
-/// [`WatertightRay::new`].
-#[derive(Clone, Copy)]
-pub struct WatertightLanes {
-    /// The scalar form, for the lanes in doubt.
-    ray: WatertightRay,
-    /// `origin[kx]`, `origin[ky]`, `origin[kz]`.
-    origin: [f32; 3],
-    /// `Sx`, `Sy`, `Sz`.
-    shear: [f32; 3],
-    tnear: f32,
-    mask: u32,
-}
-
-impl WatertightLanes {
-    /// `ray` prepared for the watertight test.
-    #[inline(always)]
-    pub fn new(ray: &Ray) -> Self {
-        let prepared = WatertightRay::new(ray.origin, ray.direction);
-        let o = prepared.origin;
-        let origin = [o[prepared.kx], o[prepared.ky], o[prepared.kz]];
-        let shear = [prepared.sx, prepared.sy, prepared.sz];
-        WatertightLanes { ray: prepared, origin, shear, tnear: ray.tnear, mask: ray.mask }
     }
 }
 
@@ -93,11 +64,11 @@ struct Sheared<F> {
 
 /// The scalar `shear`: `x = (p - o)[kx] - Sx (p - o)[kz]`, `y` likewise, `z = Sz (p - o)[kz]`.
 #[inline(always)]
-fn shear<L: Lanes<W>, const W: usize>(l: L, ray: &WatertightLanes, p: &[[f32; W]; 3]) -> Sheared<L::F> {
-    let r = &ray.ray;
+fn shear<L: Lanes<W>, const W: usize>(l: L, ray: &RobustRay, p: &[[f32; W]; 3]) -> Sheared<L::F> {
     let a = |axis: usize, o: f32| l.sub(l.load(&p[axis]), l.splat(o));
-    let (ax, ay, along) = (a(r.kx, ray.origin[0]), a(r.ky, ray.origin[1]), a(r.kz, ray.origin[2]));
-    let [sx, sy, sz] = ray.shear.map(|x| l.splat(x));
+    let o = &ray.frame_origin;
+    let (ax, ay, along) = (a(ray.kx, o[0]), a(ray.ky, o[1]), a(ray.kz, o[2]));
+    let [sx, sy, sz] = [ray.sx, ray.sy, ray.sz].map(|x| l.splat(x));
     Sheared { x: l.sub(ax, l.mul(sx, along)), y: l.sub(ay, l.mul(sy, along)), z: l.mul(sz, along), along }
 }
 
@@ -142,12 +113,7 @@ pub struct LaneDecisions<const W: usize> {
 /// matching the ray's) over `(tnear, tfar]`: which lanes are in doubt, which are hit and with
 /// what. Every check is the scalar test's, in its order.
 #[inline(always)]
-pub fn decide<L: Lanes<W>, const W: usize>(
-    l: L,
-    group: &Group<W>,
-    ray: &WatertightLanes,
-    tfar: f32,
-) -> LaneDecisions<W> {
+pub fn decide<L: Lanes<W>, const W: usize>(l: L, group: &Group<W>, ray: &RobustRay, tfar: f32) -> LaneDecisions<W> {
     let mut out = LaneDecisions {
         doubt: 0,
         hit: 0,
@@ -230,7 +196,7 @@ pub fn decide<L: Lanes<W>, const W: usize>(
 /// The scalar watertight test of one lane (a lane in doubt: it takes the `f64` path).
 #[inline(never)]
 fn scalar_lane<const W: usize>(
-    ray: &WatertightRay,
+    ray: &RobustRay,
     group: &Group<W>,
     lane: usize,
     tnear: f32,
@@ -244,10 +210,10 @@ fn scalar_lane<const W: usize>(
 /// of the scalar leaf loop over them: the closest hit (the last lane among equal distances)
 /// or, with `ANY_HIT`, the first lane hit.
 #[inline(always)]
-pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
+pub fn intersect_robust_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     l: L,
     group: &Group<W>,
-    ray: &WatertightLanes,
+    ray: &RobustRay,
     tfar: f32,
 ) -> Option<LaneHit> {
     let d = decide(l, group, ray, tfar);
@@ -257,7 +223,7 @@ pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bo
         let lane = todo.trailing_zeros() as usize;
         todo &= todo - 1;
         let found = if d.doubt & (1 << lane) != 0 {
-            scalar_lane(&ray.ray, group, lane, ray.tnear, tfar_now)
+            scalar_lane(ray, group, lane, ray.tnear, tfar_now)
         } else {
             // The tfar checks of `finish_f32` again, against the tfar lowered by earlier lanes.
             let lowered = tfar_now < tfar;
@@ -275,30 +241,19 @@ pub fn intersect_watertight_group<L: Lanes<W>, const W: usize, const ANY_HIT: bo
     best
 }
 
-impl<const W: usize> Traced<W> for WatertightGroup<W> {
-    type Prepared = WatertightLanes;
+impl<const W: usize> GroupTest<W> for RobustGroup<W> {
+    type Ray = RobustRay;
 
     #[inline(always)]
-    fn prepare(ray: &Ray) -> WatertightLanes {
-        WatertightLanes::new(ray)
-    }
-
-    #[inline(always)]
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
-        &self,
-        lanes: L,
-        ray: &WatertightLanes,
-        tfar: f32,
-    ) -> Option<LaneHit> {
-        intersect_watertight_group::<L, W, ANY_HIT>(lanes, &self.0, ray, tfar)
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &RobustRay, tfar: f32) -> Option<LaneHit> {
+        intersect_robust_group::<L, W, ANY_HIT>(lanes, &self.0, ray, tfar)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::LeafTriangle;
-    use crate::geometry::PreparedTriangle;
+    use crate::geometry::{LeafTriangle, Ray, Triangle};
     use crate::rng::SplitMix64;
     use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
     use glam::Vec3;
@@ -325,13 +280,7 @@ mod tests {
     }
 
     /// The scalar robust leaf loop over `tris` (as `closest_in_leaf` runs it): lane and hit.
-    fn scalar(
-        ray: &WatertightRay,
-        tris: &[[Vec3; 3]],
-        masks: &[u32],
-        r: &Ray,
-        any: bool,
-    ) -> Option<(usize, TriangleHit)> {
+    fn scalar(ray: &RobustRay, tris: &[[Vec3; 3]], masks: &[u32], r: &Ray, any: bool) -> Option<(usize, TriangleHit)> {
         scalar_leaf(
             r,
             any,
@@ -362,7 +311,7 @@ mod tests {
                     .zip(&masks)
                     .enumerate()
                     .map(|(i, (p, &mask))| LeafTriangle {
-                        triangle: PreparedTriangle::new(p[0], p[1], p[2]),
+                        triangle: Triangle::new(p[0], p[1], p[2]),
                         geom_id: 3,
                         prim_id: i as u32,
                         mask,
@@ -385,20 +334,20 @@ mod tests {
                     if k % 4 == 0 { (target - o).length() / (target - o).length().max(1e-30) } else { f32::INFINITY };
                 let mut ray = Ray::segment(o, target - o, 0.0, tfar);
                 ray.mask = if k % 6 == 0 { 1 } else { u32::MAX };
-                let prepared = WatertightRay::new(ray.origin, ray.direction);
+                let prepared = RobustRay::new(&ray);
                 // A continued query from the scalar closest hit, half the time.
                 if k % 2 == 1
                     && let Some((_, h)) = scalar(&prepared, &tris, &masks, &ray, false)
                 {
                     ray.tnear = h.t;
                 }
-                let ray_lanes = WatertightLanes::new(&ray);
+                let ray_lanes = RobustRay::new(&ray);
                 doubts += decide(lanes, &group, &ray_lanes, ray.tfar).doubt.count_ones();
                 for any in [false, true] {
                     let got = if any {
-                        intersect_watertight_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                        intersect_robust_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
                     } else {
-                        intersect_watertight_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                        intersect_robust_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
                     };
                     let got = lane_bits(got);
                     let want = scalar_bits(scalar(&prepared, &tris, &masks, &ray, any));

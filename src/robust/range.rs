@@ -1,6 +1,6 @@
 //! Scenes whose size leaves the range where the default test's `f32` arithmetic holds.
 //!
-//! The default ray/triangle test ([`crate::geometry::PreparedTriangle::intersect`] and its SIMD
+//! The default ray/triangle test ([`crate::geometry::Triangle::intersect`] and its SIMD
 //! twins) multiplies three lengths of the scene's size: the plane distance `Ng . (p0 - o)` with
 //! `Ng = (p1 - p0) x (p2 - p0)` (its edge functions multiply two). Past about 7e12 (the cube
 //! root of `f32::MAX`) that product overflows and triangles are missed; for a scene much smaller

@@ -17,7 +17,7 @@
 //! bound `deltaE`): a triangle is rejected in `f32` only when one edge is clearly positive and
 //! another clearly negative, accepted only when all three clearly share a sign, and otherwise
 //! (or when the values leave the range where the bounds hold) decided in `f64` by
-//! [`super::watertight_f64`]. The same is done for the distance: `t = T / det` is the average of
+//! [`super::f64`]. The same is done for the distance: `t = T / det` is the average of
 //! the vertices' depths weighted by `e_i / det`, so its error is bounded by the depths' rounding
 //! plus `err_e` times the triangle's depth span over `|det|` (tighter than pbrt's `deltaT`,
 //! which grows with distance over size). When that bound exceeds 2^-10 of `t` (typically a ray
@@ -31,9 +31,10 @@
 //! so a ray through a shared edge or vertex still hits at least one of the triangles and no ray
 //! escapes a closed mesh.
 
-use super::TriangleHit;
-use super::rounding::gamma;
-use super::watertight_f64::{RayF64, intersect_f64, plane_hit};
+use super::f64::{RayF64, intersect_f64, plane_hit};
+use crate::geometry::frame::{NEXT_AXIS, largest_axis, max2, min2};
+use crate::geometry::rounding::gamma;
+use crate::geometry::{PreparedRay, Ray, Triangle, TriangleHit};
 use glam::Vec3;
 
 /// `|det|`, `|T|` and the product of the largest sheared `|x|` and `|y|` below this go to the
@@ -74,9 +75,11 @@ pub(crate) const DET_OVER_EDGE_ERROR: f32 = 12.0;
 /// factor).
 pub(crate) const EDGE_TO_DISTANCE: f32 = 4.0;
 
-/// The per-ray precomputation of the watertight test: the axis permutation and the shear.
+/// A ray prepared for robust mode's test, scalar ([`RobustRay::intersect`]) and 1:W
+/// (`super::lanes`) alike: the axis permutation and the shear, with the origin in the frame's
+/// axis order for the lanes.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WatertightRay {
+pub struct RobustRay {
     /// The ray origin; vertices are taken relative to it.
     pub origin: Vec3,
     /// The ray direction, for the `f64` path.
@@ -93,6 +96,12 @@ pub struct WatertightRay {
     pub sy: f32,
     /// `1 / direction[kz]`.
     pub sz: f32,
+    /// `origin[kx]`, `origin[ky]`, `origin[kz]`.
+    pub frame_origin: [f32; 3],
+    /// Start of the segment; hits need `t > tnear`.
+    pub tnear: f32,
+    /// The ray's mask.
+    pub mask: u32,
 }
 
 /// A vertex in the ray's sheared frame (relative to the origin).
@@ -105,42 +114,10 @@ pub(crate) struct Sheared {
     pub(crate) along: f32,
 }
 
-/// The larger of `a` and `b`, one `maxss` (unlike `f32::max`, whose NaN rule adds compares
-/// and selects in this hot test). With a NaN operand the result is unspecified; every caller
-/// has already sent NaN input to the `f64` path (a NaN makes `det` NaN).
-#[inline(always)]
-pub(crate) fn max2(a: f32, b: f32) -> f32 {
-    if a > b { a } else { b }
-}
-
-/// The smaller of `a` and `b`; see [`max2`].
-#[inline(always)]
-pub(crate) fn min2(a: f32, b: f32) -> f32 {
-    if a < b { a } else { b }
-}
-
 /// The largest of three magnitudes; see [`max2`] for NaN.
 #[inline(always)]
 fn max_abs(a: f32, b: f32, c: f32) -> f32 {
     max2(max2(a.abs(), b.abs()), c.abs())
-}
-
-/// The axis after each: the sheared frame of `kz` has `kx = NEXT_AXIS[kz]`,
-/// `ky = NEXT_AXIS[kx]` (before the swap that keeps the winding).
-pub(crate) const NEXT_AXIS: [usize; 3] = [1, 2, 0];
-
-/// The axis of the largest `|direction|` component, the first among equals: the sheared
-/// frame's `kz`.
-#[inline(always)]
-pub(crate) fn largest_axis(direction: Vec3) -> usize {
-    let abs = direction.abs();
-    if abs.x >= abs.y && abs.x >= abs.z {
-        0
-    } else if abs.y >= abs.z {
-        1
-    } else {
-        2
-    }
 }
 
 /// `kx` and `ky` of the frame of `kz` for `direction`: swapped when `direction[kz] < 0`, which
@@ -151,30 +128,27 @@ fn frame_axes(direction: Vec3, kz: usize) -> (usize, usize) {
     if direction[kz] < 0.0 { (ky, kx) } else { (kx, ky) }
 }
 
-impl WatertightRay {
-    /// Prepares a ray. For a zero or non-finite direction the shear constants are NaN or
+impl RobustRay {
+    /// `ray` prepared. For a zero or non-finite direction the shear constants are NaN or
     /// infinite and every test misses (no panic).
-    pub fn new(origin: Vec3, direction: Vec3) -> Self {
+    pub fn new(ray: &Ray) -> Self {
+        let (origin, direction) = (ray.origin, ray.direction);
         let kz = largest_axis(direction);
         let (kx, ky) = frame_axes(direction, kz);
         let dz = direction[kz];
-        WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] / dz, sy: direction[ky] / dz, sz: 1.0 / dz }
-    }
-
-    /// The default test's ray ([`crate::geometry::PreparedTriangle::intersect_prepared`] and its
-    /// 1:W form): the frame of [`Self::new`] without its swap of `kx` and `ky` (the default test
-    /// hits both faces and needs no winding; the 1:W form then computes the same bits with the
-    /// axes fixed by `kz`: the swap negates the edge functions exactly except that `x - x` is
-    /// `+0` both ways, which would flip the sign of a zero barycentric), and the shear made from
-    /// one reciprocal, `Sz = 1 / d[kz]`, `Sx = d[kx] Sz`, `Sy = d[ky] Sz` (one division where
-    /// `new` makes three; `Sx` and `Sy` rounded twice, which the default test, having no error
-    /// bounds, may take).
-    #[inline(always)]
-    pub fn new_fast(origin: Vec3, direction: Vec3) -> Self {
-        let kz = largest_axis(direction);
-        let (kx, ky) = (NEXT_AXIS[kz], NEXT_AXIS[NEXT_AXIS[kz]]);
-        let sz = 1.0 / direction[kz];
-        WatertightRay { origin, direction, kz, kx, ky, sx: direction[kx] * sz, sy: direction[ky] * sz, sz }
+        RobustRay {
+            origin,
+            direction,
+            kz,
+            kx,
+            ky,
+            sx: direction[kx] / dz,
+            sy: direction[ky] / dz,
+            sz: 1.0 / dz,
+            frame_origin: [origin[kx], origin[ky], origin[kz]],
+            tnear: ray.tnear,
+            mask: ray.mask,
+        }
     }
 
     /// `p` in the ray's sheared frame: `x = (p - o)[kx] - Sx (p - o)[kz]`, `y` likewise,
@@ -264,6 +238,23 @@ impl WatertightRay {
     }
 }
 
+impl PreparedRay for RobustRay {
+    #[inline(always)]
+    fn prepare(ray: &Ray) -> Self {
+        RobustRay::new(ray)
+    }
+
+    #[inline(always)]
+    fn mask(&self) -> u32 {
+        self.mask
+    }
+
+    #[inline(always)]
+    fn intersect(&self, triangle: &Triangle, tfar: f32) -> Option<TriangleHit> {
+        RobustRay::intersect(self, triangle.p0, triangle.p1, triangle.p2, self.tnear, tfar)
+    }
+}
+
 /// The scaled distance test and the division, in `f32`. The test `tnear < T / det <= tfar` is
 /// first made without dividing (`T` and `tnear * |det|` with the sign of `det` folded in), then
 /// on the divided `t` itself, so the reported `t` always lies in `(tnear, tfar]`.
@@ -286,7 +277,7 @@ mod tests {
     const INF: f32 = f32::INFINITY;
 
     fn hit(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<TriangleHit> {
-        WatertightRay::new(o, d).intersect(p[0], p[1], p[2], 0.0, INF)
+        RobustRay::new(&Ray::new(o, d)).intersect(p[0], p[1], p[2], 0.0, INF)
     }
 
     #[test]
@@ -311,7 +302,7 @@ mod tests {
     #[test]
     fn respects_the_open_closed_segment() {
         let tri = [Vec3::ZERO, Vec3::X, Vec3::Y];
-        let r = WatertightRay::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z);
+        let r = RobustRay::new(&Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z));
         assert!(r.intersect(tri[0], tri[1], tri[2], 0.0, 0.999).is_none());
         assert!(r.intersect(tri[0], tri[1], tri[2], 0.0, 1.0).is_some());
         assert!(r.intersect(tri[0], tri[1], tri[2], 1.0, 2.0).is_none());
@@ -329,7 +320,7 @@ mod tests {
         assert!(hit(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z, needle).is_none());
         let nan = [Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Y];
         assert!(hit(Vec3::new(0.1, 0.1, 1.0), -Vec3::Z, nan).is_none());
-        let r = WatertightRay::new(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z);
+        let r = RobustRay::new(&Ray::new(Vec3::new(0.2, 0.2, 1.0), -Vec3::Z));
         assert!(r.intersect(tri[0], tri[1], tri[2], 0.0, f32::NAN).is_none());
     }
 
@@ -362,7 +353,7 @@ mod tests {
                 let s = (j * 40 + k) as f32;
                 let origin = Vec3::new((s * 0.618).sin() * 3.0, (s * 0.377).cos() * 3.0, 2.0 + (s * 0.1).sin());
                 let (o, d) = if k % 2 == 0 { (origin, target - origin) } else { (origin, (target - origin) * 0.37) };
-                let r = WatertightRay::new(o, d);
+                let r = RobustRay::new(&Ray::new(o, d));
                 let hits = tris.iter().filter(|t| r.intersect(t[0], t[1], t[2], 0.0, INF).is_some()).count();
                 assert!(hits >= 1, "ray {o} -> {target} slipped through the fan");
                 rays += 1;
@@ -376,7 +367,7 @@ mod tests {
         // The ray runs exactly along the line x = y through the diagonal edge of two triangles
         // of a unit square: U of the shared edge is exactly 0 in f32.
         let (p00, p10, p01, p11) = (Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(1.0, 1.0, 0.0));
-        let r = WatertightRay::new(Vec3::new(0.3, 0.3, 1.0), -Vec3::Z);
+        let r = RobustRay::new(&Ray::new(Vec3::new(0.3, 0.3, 1.0), -Vec3::Z));
         let a = r.intersect(p00, p10, p11, 0.0, INF);
         let b = r.intersect(p00, p11, p01, 0.0, INF);
         assert!(a.is_some() && b.is_some(), "{a:?} {b:?}");
@@ -416,7 +407,7 @@ mod tests {
             let s = k as f32;
             let o = Vec3::new((s * 0.3).sin(), (s * 0.7).cos(), 3.0 + (s * 0.13).sin());
             let d = Vec3::new((s * 0.17).fract() - 0.5, (s * 0.29).fract() - 0.5, -1.0) * (1.0 + s * 1e-3);
-            let r = WatertightRay::new(o, d);
+            let r = RobustRay::new(&Ray::new(o, d));
             if let Some(h) = r.intersect(tri[0], tri[1], tri[2], 0.0, INF) {
                 assert!(r.intersect(tri[0], tri[1], tri[2], h.t, INF).is_none(), "ray {k} hit twice");
             }
@@ -482,7 +473,7 @@ mod tests {
                 _ => p[0] + (p[1] - p[0]) * a * (1.0 - b) + (p[2] - p[0]) * b,
             };
             let d = target - o;
-            let ray = WatertightRay::new(o, d);
+            let ray = RobustRay::new(&Ray::new(o, d));
             let fast = ray.intersect(p[0], p[1], p[2], 0.0, INF);
             let exact = intersect_f64(&ray.f64_ray(), p, 0.0, INF);
             near_edge += (k % 4 != 3) as usize;

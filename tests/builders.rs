@@ -7,36 +7,25 @@ mod common;
 use common::reference::{closest_hit, prepared, triangles};
 use glam::Vec3;
 use kdrt::Ray;
-use kdrt::geometry::{Aabb, Triangle};
+use kdrt::geometry::{Aabb, LeafTriangle, ShearedRay, Triangle};
 use kdrt::kdtree::builder::{Candidates, SplitMethod};
-use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, Leaves, build, traverse, validate::validate};
+use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, build, traverse, validate::validate};
+use kdrt::simd::TriangleLeaves;
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
 
-/// The leaf test over a tree's references, recording the closest t.
-struct Closest<'a> {
-    tree: &'a KdTree,
-    tris: &'a [Triangle],
-    t: Option<f32>,
+/// The leaf triangles of `tree` over `tris`, in the order of its references (as a commit lays
+/// them out for the scalar path).
+fn leaf_triangles(tree: &KdTree, tris: &[Triangle]) -> Vec<LeafTriangle> {
+    let leaf = |r: u32| LeafTriangle { triangle: tris[r as usize], geom_id: 0, prim_id: r, mask: u32::MAX };
+    tree.refs.iter().map(|&r| leaf(r)).collect()
 }
 
-impl Leaves for Closest<'_> {
-    fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
-        let mut hit = false;
-        for &r in &self.tree.refs[first..first + count] {
-            if let Some(h) = self.tris[r as usize].intersect(ray.origin, ray.direction, ray.tnear, *tfar) {
-                *tfar = h.t;
-                self.t = Some(h.t);
-                hit = true;
-            }
-        }
-        hit
-    }
-}
-
-fn trace(tree: &KdTree, tris: &[Triangle], ray: &Ray) -> Option<f32> {
-    let mut leaves = Closest { tree, tris, t: None };
+/// The closest hit of `ray` in `tree` with its leaf triangles `leaf`, through the library's
+/// scalar leaves.
+fn trace(tree: &KdTree, leaf: &[LeafTriangle], ray: &Ray) -> Option<f32> {
+    let mut leaves = TriangleLeaves::<ShearedRay>::new(leaf, ray);
     traverse::<_, false>(tree, ray, &mut leaves);
-    leaves.t
+    leaves.hit.map(|h| h.t)
 }
 
 const METHODS: [SplitMethod; 5] =
@@ -95,8 +84,9 @@ fn check_scene(name: &str, scene_index: usize, extras: bool, stride: usize) {
     for (label, config) in configs(scene_index, extras) {
         let tree = build(&tris, &config).unwrap_or_else(|e| panic!("{name} {label}: {e}"));
         validate(&tree, &tris).unwrap_or_else(|e| panic!("{name} {label}: {e}"));
+        let leaf = leaf_triangles(&tree, &prepared);
         for (ray, want) in sample.iter().zip(&expected) {
-            assert_eq!(trace(&tree, &prepared, ray), *want, "{name} {label}: ray {ray:?}");
+            assert_eq!(trace(&tree, &leaf, ray), *want, "{name} {label}: ray {ray:?}");
         }
         let again = build(&tris, &config).unwrap();
         assert!(again.nodes == tree.nodes && again.refs == tree.refs, "{name} {label}: the rebuild differs");

@@ -210,9 +210,11 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
         // SAFETY: non-NULL and readable, per the contract; `read_unaligned` asks nothing of its
         // alignment.
         let raw = unsafe { config.read_unaligned() };
-        match BuildConfig::try_from(&raw) {
-            Ok(c) => s.set_build_config(c),
-            Err(e) => s.fail(FUNCTION, Error { message: format!("config.{}", e.message), ..e }),
+        let set = BuildConfig::try_from(&raw)
+            .map_err(|e| Error { message: format!("config.{}", e.message), ..e })
+            .and_then(|c| s.set_build_config(c));
+        if let Err(e) = set {
+            s.fail(FUNCTION, e);
         }
     })
 }

@@ -7,8 +7,8 @@ use super::device::KDRTDeviceTy;
 use super::error::{ErrorState, lock};
 use super::handle::{into_handle, share};
 use super::types::*;
-use crate::Error;
-use crate::TriangleMesh;
+use crate::scene::SceneMember;
+use crate::{Error, SceneGeometry, TriangleMesh};
 use std::ffi::c_void;
 use std::sync::{Arc, Mutex};
 
@@ -19,12 +19,14 @@ struct UserPtr(*mut c_void);
 // SAFETY: kdrt never dereferences the pointer; it only returns it to the user.
 unsafe impl Send for UserPtr {}
 
-/// What a geometry holds, behind its lock.
+/// What a geometry holds, behind its lock: the core geometry its scenes build from, and the
+/// C side's buffer bindings and user pointer.
 struct GeometryState {
     bindings: [Option<Binding>; 2],
-    committed: Option<Arc<TriangleMesh>>,
-    mask: u32,
-    enabled: bool,
+    /// The mesh as of the last `kdrtCommitGeometry` (empty before), mask and enabled state.
+    geometry: SceneGeometry,
+    /// True once `kdrtCommitGeometry` has made the mesh.
+    committed: bool,
     user_data: UserPtr,
 }
 
@@ -45,19 +47,12 @@ impl DeviceOwned for KDRTGeometryTy {
 /// Handle to a geometry (Embree's `RTCGeometry`).
 pub type KDRTGeometry = *mut KDRTGeometryTy;
 
-/// What a scene commit takes from a geometry.
-pub(crate) struct GeometrySnapshot {
-    /// The mesh as of the last `kdrtCommitGeometry`, `None` if never committed.
-    pub(crate) mesh: Option<Arc<TriangleMesh>>,
-    pub(crate) mask: u32,
-    pub(crate) enabled: bool,
-}
-
-impl KDRTGeometryTy {
-    /// The state a scene commit uses.
-    pub(crate) fn snapshot(&self) -> GeometrySnapshot {
+impl SceneMember for Arc<KDRTGeometryTy> {
+    /// The geometry as a scene commit builds it now; a disabled geometry takes no part whether
+    /// or not it was committed.
+    fn current(&self) -> Option<SceneGeometry> {
         let state = lock(&self.state);
-        GeometrySnapshot { mesh: state.committed.clone(), mask: state.mask, enabled: state.enabled }
+        (state.committed || !state.geometry.enabled).then(|| state.geometry.clone())
     }
 }
 
@@ -78,9 +73,8 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
         }
         let state = GeometryState {
             bindings: [None, None],
-            committed: None,
-            mask: u32::MAX,
-            enabled: true,
+            geometry: SceneGeometry::new(TriangleMesh::default()),
+            committed: false,
             user_data: UserPtr(std::ptr::null_mut()),
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
@@ -254,8 +248,8 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
             g.fail(FUNCTION, Error::invalid_operation("the vertex and index buffers must both be set"));
             return;
         };
-        let mesh = TriangleMesh::new(vertex.read(), index.read());
-        state.committed = Some(Arc::new(mesh));
+        state.geometry.mesh = Arc::new(TriangleMesh::new(vertex.read(), index.read()));
+        state.committed = true;
     })
 }
 
@@ -265,7 +259,7 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
-    entry!(geometry, function, (), |g| lock(&g.state).enabled = enabled)
+    entry!(geometry, function, (), |g| lock(&g.state).geometry.enabled = enabled)
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -295,7 +289,7 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
-    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).geometry.mask = mask)
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.

@@ -8,23 +8,18 @@ use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
 use crate::Error;
-use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
-use crate::{BuildConfig, BuildQuality, CommittedScene, Scene, SceneGeometry};
+use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{BuildConfig, BuildQuality, CommittedScene, Scene};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// What a scene holds between commits, behind its lock.
-struct SceneState {
-    geometries: IdTable<Arc<KDRTGeometryTy>>,
-    flags: u32,
-    quality: u32,
-    /// A configuration set explicitly; it overrides the quality's preset.
-    config: Option<BuildConfig>,
-}
-
 /// A scene. Opaque to C.
+// The core scene over the C geometries, behind its lock, and its last commit as queries read it.
 pub struct KDRTSceneTy {
     device: Arc<KDRTDeviceTy>,
-    state: Mutex<SceneState>,
+    scene: Mutex<Scene<Arc<KDRTGeometryTy>>>,
+    /// The flags as last set, for `kdrtGetSceneFlags` (the core scene takes the robust bit).
+    flags: AtomicU32,
     committed: Published,
 }
 
@@ -67,9 +62,9 @@ impl KDRTSceneTy {
         }
     }
 
-    /// Sets the (validated) configuration of the next commits; it overrides the quality's preset.
-    pub(crate) fn set_build_config(&self, config: BuildConfig) {
-        lock(&self.state).config = Some(config);
+    /// Sets the configuration of the next commits; it overrides the quality's preset.
+    pub(crate) fn set_build_config(&self, config: BuildConfig) -> Result<(), Error> {
+        lock(&self.scene).set_build_config(config)
     }
 }
 
@@ -91,16 +86,23 @@ pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
-    entry!(device, "kdrtNewScene", std::ptr::null_mut(), |_: &KDRTDeviceTy| {
+    const FUNCTION: &str = "kdrtNewScene";
+    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+        let mut scene = Scene::default();
+        if let Some(isa) = dev.isa
+            && let Err(e) = scene.set_isa(isa)
+        {
+            dev.fail(FUNCTION, e);
+            return std::ptr::null_mut();
+        }
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
-        let state = SceneState {
-            geometries: IdTable::default(),
-            flags: KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32,
-            quality: KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32,
-            config: None,
-        };
-        into_handle(Arc::new(KDRTSceneTy { device, state: Mutex::new(state), committed: Published::default() }))
+        into_handle(Arc::new(KDRTSceneTy {
+            device,
+            scene: Mutex::new(scene),
+            flags: AtomicU32::new(KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32),
+            committed: Published::default(),
+        }))
     })
 }
 
@@ -155,7 +157,7 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
     entry!(scene, FUNCTION, INVALID_GEOMETRY_ID, |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
         match unsafe { geometry_of(s, FUNCTION, geometry) } {
-            Some(g) => lock(&s.state).geometries.insert(g),
+            Some(g) => lock(&s.scene).attach_geometry(g),
             None => INVALID_GEOMETRY_ID,
         }
     })
@@ -172,7 +174,7 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
     entry!(scene, FUNCTION, (), |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
         if let Some(g) = unsafe { geometry_of(s, FUNCTION, geometry) }
-            && let Err(e) = lock(&s.state).geometries.insert_at(geomID, g)
+            && let Err(e) = lock(&s.scene).attach_at(geomID, g)
         {
             s.fail(FUNCTION, e);
         }
@@ -188,7 +190,7 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     const FUNCTION: &str = "kdrtDetachGeometry";
     entry!(scene, FUNCTION, (), |s| {
-        let removed = lock(&s.state).geometries.remove(geomID);
+        let removed = lock(&s.scene).detach(geomID);
         if let Err(e) = removed {
             s.fail(FUNCTION, e);
         }
@@ -204,7 +206,7 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
     const FUNCTION: &str = "kdrtGetGeometry";
     entry!(scene, FUNCTION, std::ptr::null_mut(), |s| {
-        match lock(&s.state).geometries.get(geomID) {
+        match lock(&s.scene).geometry(geomID) {
             Some(g) => Arc::as_ptr(g).cast_mut(),
             None => {
                 s.fail(FUNCTION, Error::invalid_argument(format!("geomID {geomID} is not attached")));
@@ -228,7 +230,9 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
         if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
             s.fail(FUNCTION, Error::invalid_argument(format!("flags 0x{:x} has unknown bits", flags.0)));
         } else {
-            lock(&s.state).flags = flags.0;
+            let mut scene = lock(&s.scene);
+            scene.set_robust(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
+            s.flags.store(flags.0, Ordering::Relaxed);
         }
     })
 }
@@ -239,7 +243,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
-    entry!(scene, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(lock(&s.state).flags))
+    entry!(scene, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(s.flags.load(Ordering::Relaxed)))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
@@ -251,11 +255,12 @@ pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
 pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
     const FUNCTION: &str = "kdrtSetSceneBuildQuality";
     entry!(scene, FUNCTION, (), |s| {
-        if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 {
-            let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
-            s.fail(FUNCTION, Error::invalid_argument(message));
-        } else {
-            lock(&s.state).quality = quality.0;
+        match preset_quality(quality.0) {
+            Some(q) => lock(&s.scene).set_build_quality(q),
+            None => {
+                let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
+                s.fail(FUNCTION, Error::invalid_argument(message));
+            }
         }
     })
 }
@@ -270,37 +275,13 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
     const FUNCTION: &str = "kdrtCommitScene";
     entry!(scene, FUNCTION, (), |s| {
-        let mut core = Scene::new();
-        let mut uncommitted = Vec::new();
-        {
-            // Errors are reported after the lock is released: the user's callback may call kdrt.
-            let state = lock(&s.state);
-            let config = state.config.unwrap_or_else(|| {
-                BuildConfig::preset(preset_quality(state.quality).expect("a scene's quality is checked when set"))
-            });
-            core.set_build_config(config).expect("scene configurations are validated when set");
-            core.set_robust(state.flags & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
-            if let Some(isa) = s.device.isa {
-                core.set_isa(isa).expect("a device's ISA is checked when the device is made");
-            }
-            for (id, geometry) in state.geometries.iter() {
-                let snapshot = geometry.snapshot();
-                if !snapshot.enabled {
-                    continue;
-                }
-                let Some(mesh) = snapshot.mesh else {
-                    uncommitted.push(id);
-                    continue;
-                };
-                let entry = SceneGeometry { mesh, mask: snapshot.mask, enabled: true };
-                core.attach_at(id, entry).expect("IDs of one table are distinct");
-            }
+        // The build runs outside the lock, and errors are reported after it is released: the
+        // user's callback may call kdrt.
+        let snapshot = lock(&s.scene).snapshot();
+        for id in snapshot.skipped() {
+            s.fail(FUNCTION, Error::invalid_operation(format!("geometry {id} was never committed")));
         }
-        for id in uncommitted {
-            let message = format!("geometry {id} was never committed");
-            s.fail(FUNCTION, Error::invalid_operation(message));
-        }
-        match core.commit() {
+        match snapshot.commit() {
             Ok(built) => s.committed.publish(built),
             Err(e) => s.fail(FUNCTION, e),
         }

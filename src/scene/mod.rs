@@ -15,7 +15,7 @@ use crate::simd::Isa;
 use crate::{Error, TriangleMesh};
 use std::sync::Arc;
 
-/// A geometry as a scene holds it: its mesh, mask and whether it takes part in the next commit.
+/// A geometry as a scene builds it: its mesh, mask and whether it takes part in the next commit.
 #[derive(Clone, Debug)]
 pub struct SceneGeometry {
     /// The triangles.
@@ -33,28 +33,42 @@ impl SceneGeometry {
     }
 }
 
-/// Geometries by ID and the build configuration; [`Scene::commit`] builds the kd-tree.
+/// What a [`Scene`] holds at a geometry ID: a [`SceneGeometry`] itself (a scene of its own
+/// geometries), or a handle to a geometry shared with other scenes, whose state each commit
+/// reads anew (the C API's geometries: a change to one shows in every scene holding it at its
+/// next commit, as in Embree).
+pub trait SceneMember {
+    /// The geometry as a commit now builds it, or `None` when it has no mesh to build from
+    /// yet (a commit leaves it out and says so in [`SceneSnapshot::skipped`]).
+    fn current(&self) -> Option<SceneGeometry>;
+}
+
+impl SceneMember for SceneGeometry {
+    fn current(&self) -> Option<SceneGeometry> {
+        Some(self.clone())
+    }
+}
+
+/// Geometries by ID (each a [`SceneMember`]: [`SceneGeometry`] unless said otherwise) and the
+/// build settings; [`Scene::commit`] builds the kd-tree.
 ///
 /// IDs are assigned from 0 upward, the lowest free one first, so an ID freed by
 /// [`Scene::detach`] is reused (Embree's rule).
 #[derive(Clone, Debug)]
-pub struct Scene {
-    geometries: IdTable<SceneGeometry>,
-    config: BuildConfig,
+pub struct Scene<G = SceneGeometry> {
+    geometries: IdTable<G>,
+    quality: BuildQuality,
+    /// A configuration set explicitly; it overrides the quality's preset.
+    config: Option<BuildConfig>,
     robust: bool,
     /// The leaf-test path of the next commit; `None` for [`Isa::best`].
     isa: Option<Isa>,
 }
 
-impl Default for Scene {
+impl<G> Default for Scene<G> {
     /// An empty scene built with the [`BuildQuality::Medium`] preset, as a C scene is.
     fn default() -> Self {
-        Scene {
-            geometries: IdTable::default(),
-            config: BuildConfig::preset(BuildQuality::Medium),
-            robust: false,
-            isa: None,
-        }
+        Scene { geometries: IdTable::default(), quality: BuildQuality::Medium, config: None, robust: false, isa: None }
     }
 }
 
@@ -68,46 +82,57 @@ impl Scene {
     pub fn attach(&mut self, mesh: impl Into<Arc<TriangleMesh>>) -> u32 {
         self.attach_geometry(SceneGeometry::new(mesh))
     }
+}
 
+impl<G: SceneMember> Scene<G> {
     /// Attaches `geometry` at the lowest free ID and returns it.
-    pub fn attach_geometry(&mut self, geometry: SceneGeometry) -> u32 {
+    pub fn attach_geometry(&mut self, geometry: G) -> u32 {
         self.geometries.insert(geometry)
     }
 
     /// Attaches `geometry` at `id`; fails when `id` is taken or is the invalid ID `u32::MAX`.
-    pub fn attach_at(&mut self, id: u32, geometry: SceneGeometry) -> Result<(), Error> {
+    pub fn attach_at(&mut self, id: u32, geometry: G) -> Result<(), Error> {
         self.geometries.insert_at(id, geometry)
     }
 
     /// Detaches the geometry at `id` and returns it.
-    pub fn detach(&mut self, id: u32) -> Result<SceneGeometry, Error> {
+    pub fn detach(&mut self, id: u32) -> Result<G, Error> {
         self.geometries.remove(id)
     }
 
     /// The geometry at `id`, if any.
-    pub fn geometry(&self, id: u32) -> Option<&SceneGeometry> {
+    pub fn geometry(&self, id: u32) -> Option<&G> {
         self.geometries.get(id)
     }
 
     /// The geometry at `id`, to change its mask or enabled state before the next commit.
-    pub fn geometry_mut(&mut self, id: u32) -> Option<&mut SceneGeometry> {
+    pub fn geometry_mut(&mut self, id: u32) -> Option<&mut G> {
         self.geometries.get_mut(id)
     }
 
     /// The attached geometries with their IDs.
-    pub fn geometries(&self) -> impl Iterator<Item = (u32, &SceneGeometry)> {
+    pub fn geometries(&self) -> impl Iterator<Item = (u32, &G)> {
         self.geometries.iter()
     }
 
-    /// The build configuration used by [`Scene::commit`].
-    pub fn build_config(&self) -> &BuildConfig {
-        &self.config
+    /// The build configuration [`Scene::commit`] uses: the one set with
+    /// [`Scene::set_build_config`], else the preset of the build quality.
+    pub fn build_config(&self) -> BuildConfig {
+        self.config.unwrap_or_else(|| BuildConfig::preset(self.quality))
     }
 
-    /// Sets the build configuration; an invalid one is refused with an error naming the field.
+    /// Sets the build quality (Embree's `rtcSetSceneBuildQuality`; [`BuildQuality::Medium`] by
+    /// default): the next commits use its preset, unless a configuration was set with
+    /// [`Scene::set_build_config`], which stays in force.
+    pub fn set_build_quality(&mut self, quality: BuildQuality) {
+        self.quality = quality;
+    }
+
+    /// Sets the build configuration, which overrides the build quality from now on; an invalid
+    /// one is refused with an error naming the field, changing nothing.
     pub fn set_build_config(&mut self, config: BuildConfig) -> Result<(), Error> {
         config.validate()?;
-        self.config = config;
+        self.config = Some(config);
         Ok(())
     }
 
@@ -115,11 +140,11 @@ impl Scene {
     /// default): the watertight ray/triangle test of Woop, Benthin and Wald with error bounds
     /// and a double-precision fallback, so answers are exact for the stored vertices where the
     /// default's `f32` test rounds (both modes are watertight and traverse conservatively).
-    /// Slower, the same memory; see `docs/robustness.md`. Where
-    /// the default test's `f32` products would overflow or underflow, a default-mode commit
-    /// uses the watertight test anyway: for up to 16 triangles with coordinates beyond 2^42,
-    /// tested beside the tree, and for the whole scene when there are more or when its extent
-    /// is below 2^-36.
+    /// Slower, the same memory; see `docs/robustness.md` and [`crate::robust`]. Where the
+    /// default test's `f32` products would overflow or underflow, a default-mode commit uses
+    /// the watertight test anyway: for up to 16 triangles with coordinates beyond 2^42, tested
+    /// beside the tree, and for the whole scene when there are more or when its extent is
+    /// below 2^-36.
     pub fn set_robust(&mut self, robust: bool) {
         self.robust = robust;
     }
@@ -144,10 +169,48 @@ impl Scene {
         self.isa.unwrap_or_else(Isa::best)
     }
 
-    /// Builds the kd-tree over the triangles of all enabled geometries. Triangles with an
-    /// index out of range or a vertex that is NaN or infinite are left out.
+    /// What the next commit builds, taken now: the current state of every enabled geometry
+    /// and the build settings. Building from it ([`SceneSnapshot::commit`]) needs the scene no
+    /// more, so a scene shared between threads is locked only while this runs.
+    pub fn snapshot(&self) -> SceneSnapshot {
+        let (mut geometries, mut skipped) = (Vec::new(), Vec::new());
+        for (id, member) in self.geometries() {
+            match member.current() {
+                Some(geometry) if geometry.enabled => geometries.push((id, geometry)),
+                Some(_) => {}
+                None => skipped.push(id),
+            }
+        }
+        SceneSnapshot { geometries, skipped, config: self.build_config(), robust: self.robust, isa: self.isa() }
+    }
+
+    /// Builds the kd-tree over the triangles of all enabled geometries (a geometry with no
+    /// mesh yet is left out). Triangles with an index out of range or a vertex that is NaN or
+    /// infinite are left out.
     pub fn commit(&self) -> Result<CommittedScene, Error> {
-        let geometries = self.geometries().filter(|(_, g)| g.enabled);
-        CommittedScene::build(geometries, &self.config, self.robust, self.isa())
+        self.snapshot().commit()
+    }
+}
+
+/// A scene's geometries and settings as one commit builds them ([`Scene::snapshot`]).
+#[derive(Clone, Debug)]
+pub struct SceneSnapshot {
+    geometries: Vec<(u32, SceneGeometry)>,
+    skipped: Vec<u32>,
+    config: BuildConfig,
+    robust: bool,
+    isa: Isa,
+}
+
+impl SceneSnapshot {
+    /// The IDs of the enabled geometries left out for having no mesh yet.
+    pub fn skipped(&self) -> &[u32] {
+        &self.skipped
+    }
+
+    /// Builds the kd-tree and packs its leaves: the committed scene.
+    pub fn commit(&self) -> Result<CommittedScene, Error> {
+        let geometries = self.geometries.iter().map(|(id, g)| (*id, g));
+        CommittedScene::build(geometries, &self.config, self.robust, self.isa)
     }
 }

@@ -252,8 +252,36 @@ enum KDRTIntersectContextFlags {
   KDRT_INTERSECT_CONTEXT_FLAG_COHERENT = 1,
 };
 
+// Subdivision modes (Embree's `RTCSubdivisionMode`), for the signature of
+// `kdrtSetGeometrySubdivisionMode`.
+enum KDRTSubdivisionMode {
+  KDRT_SUBDIVISION_MODE_NO_BOUNDARY = 0,
+  KDRT_SUBDIVISION_MODE_SMOOTH_BOUNDARY = 1,
+  KDRT_SUBDIVISION_MODE_PIN_CORNERS = 2,
+  KDRT_SUBDIVISION_MODE_PIN_BOUNDARY = 3,
+  KDRT_SUBDIVISION_MODE_PIN_ALL = 4,
+};
+
+// A BVH of the builder API (Embree's `RTCBVHTy`).
+struct KDRTBVHTy;
+
+// Arguments of a user geometry's bounds callback (Embree's `RTCBoundsFunctionArguments`).
+struct KDRTBoundsFunctionArguments;
+
+// A buffer. Opaque to C.
+struct KDRTBufferTy;
+
+// Arguments of the builder API (Embree's `RTCBuildArguments`).
+struct KDRTBuildArguments;
+
+// One collision (Embree's `RTCCollision`).
+struct KDRTCollision;
+
 // A device: the root object that owns error state. Opaque to C.
 struct KDRTDeviceTy;
+
+// Arguments of a displacement callback (Embree's `RTCDisplacementFunctionNArguments`).
+struct KDRTDisplacementFunctionNArguments;
 
 // A triangle geometry. Opaque to C.
 struct KDRTGeometryTy;
@@ -261,11 +289,51 @@ struct KDRTGeometryTy;
 // Opaque packet of N hits handed to filter functions (kdrt calls none).
 struct KDRTHitN;
 
+// Arguments of a user geometry's intersect callback (Embree's `RTCIntersectFunctionNArguments`).
+struct KDRTIntersectFunctionNArguments;
+
+// Arguments of a user geometry's occluded callback (Embree's `RTCOccludedFunctionNArguments`).
+struct KDRTOccludedFunctionNArguments;
+
+// A point query (Embree's `RTCPointQuery`).
+struct KDRTPointQuery;
+
+// Sixteen point queries (Embree's `RTCPointQuery16`).
+struct KDRTPointQuery16;
+
+// Four point queries (Embree's `RTCPointQuery4`).
+struct KDRTPointQuery4;
+
+// Eight point queries (Embree's `RTCPointQuery8`).
+struct KDRTPointQuery8;
+
+// A point query's context (Embree's `RTCPointQueryContext`).
+struct KDRTPointQueryContext;
+
+// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`).
+struct KDRTPointQueryFunctionArguments;
+
+// A transform as a quaternion decomposition (Embree's `RTCQuaternionDecomposition`).
+struct KDRTQuaternionDecomposition;
+
+// Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
+// components, `N` of each, then the hit components.
+struct KDRTRayHitN;
+
 // Opaque packet of N rays handed to filter functions (kdrt calls none).
 struct KDRTRayN;
 
 // A scene. Opaque to C.
 struct KDRTSceneTy;
+
+// The builder API's per-thread allocator (Embree's `RTCThreadLocalAllocatorTy`).
+struct KDRTThreadLocalAllocatorTy;
+
+// Handle to a buffer (Embree's `RTCBuffer`).
+typedef struct KDRTBufferTy *KDRTBuffer;
+
+// Handle to a device (Embree's `RTCDevice`).
+typedef struct KDRTDeviceTy *KDRTDevice;
 
 // Handle to a scene (Embree's `RTCScene`).
 typedef struct KDRTSceneTy *KDRTScene;
@@ -335,14 +403,47 @@ struct KDRTSceneStats {
   double sah_cost;
 };
 
-// Handle to a device (Embree's `RTCDevice`).
-typedef struct KDRTDeviceTy *KDRTDevice;
-
 // The error callback (Embree's `RTCErrorFunction`).
 typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char *str);
 
 // Handle to a geometry (Embree's `RTCGeometry`).
 typedef struct KDRTGeometryTy *KDRTGeometry;
+
+// What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
+struct KDRTInterpolateArguments {
+  KDRTGeometry geometry;
+  uint32_t primID;
+  float u;
+  float v;
+  enum KDRTBufferType bufferType;
+  uint32_t bufferSlot;
+  float *P;
+  float *dPdu;
+  float *dPdv;
+  float *ddPdudu;
+  float *ddPdvdv;
+  float *ddPdudv;
+  uint32_t valueCount;
+};
+
+// What `kdrtInterpolateN` interpolates, and where to (Embree's `RTCInterpolateNArguments`).
+struct KDRTInterpolateNArguments {
+  KDRTGeometry geometry;
+  const void *valid;
+  const uint32_t *primIDs;
+  const float *u;
+  const float *v;
+  uint32_t N;
+  enum KDRTBufferType bufferType;
+  uint32_t bufferSlot;
+  float *P;
+  float *dPdu;
+  float *dPdv;
+  float *ddPdudu;
+  float *ddPdvdv;
+  float *ddPdudv;
+  uint32_t valueCount;
+};
 
 // Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
 struct KDRTFilterFunctionNArguments {
@@ -513,9 +614,117 @@ struct KDRT_ALIGN(16) KDRTBounds {
   float align1;
 };
 
+// Bounds at the start and the end of the time range (Embree's `RTCLinearBounds`).
+struct KDRTLinearBounds {
+  struct KDRTBounds bounds0;
+  struct KDRTBounds bounds1;
+};
+
+// Rays in pointer SOA layout (Embree's `RTCRayNp`).
+struct KDRTRayNp {
+  float *org_x;
+  float *org_y;
+  float *org_z;
+  float *tnear;
+  float *dir_x;
+  float *dir_y;
+  float *dir_z;
+  float *time;
+  float *tfar;
+  uint32_t *mask;
+  uint32_t *id;
+  uint32_t *flags;
+};
+
+// Hits in pointer SOA layout (Embree's `RTCHitNp`).
+struct KDRTHitNp {
+  float *Ng_x;
+  float *Ng_y;
+  float *Ng_z;
+  float *u;
+  float *v;
+  uint32_t *primID;
+  uint32_t *geomID;
+  uint32_t *instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+};
+
+// Rays and hits in pointer SOA layout (Embree's `RTCRayHitNp`).
+struct KDRTRayHitNp {
+  struct KDRTRayNp ray;
+  struct KDRTHitNp hit;
+};
+
+// Handle to a BVH of the builder API (Embree's `RTCBVH`); kdrt never makes one.
+typedef struct KDRTBVHTy *KDRTBVH;
+
+// The builder API's allocator handle (Embree's `RTCThreadLocalAllocator`).
+typedef struct KDRTThreadLocalAllocatorTy *KDRTThreadLocalAllocator;
+
+// A collision callback (Embree's `RTCCollideFunc`).
+typedef void (*KDRTCollideFunc)(void *userPtr, struct KDRTCollision *collisions, uint32_t num_collisions);
+
+// A point-query callback (Embree's `RTCPointQueryFunction`).
+typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
+
+// A memory monitor (Embree's `RTCMemoryMonitorFunction`).
+typedef bool (*KDRTMemoryMonitorFunction)(void *ptr, ssize_t bytes, bool post);
+
+// A progress monitor (Embree's `RTCProgressMonitorFunction`).
+typedef bool (*KDRTProgressMonitorFunction)(void *ptr, double n);
+
+// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
+typedef void (*KDRTBoundsFunction)(const struct KDRTBoundsFunctionArguments *args);
+
+// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
+typedef void (*KDRTIntersectFunctionN)(const struct KDRTIntersectFunctionNArguments *args);
+
+// A user geometry's occluded callback (Embree's `RTCOccludedFunctionN`).
+typedef void (*KDRTOccludedFunctionN)(const struct KDRTOccludedFunctionNArguments *args);
+
+// A displacement callback (Embree's `RTCDisplacementFunctionN`).
+typedef void (*KDRTDisplacementFunctionN)(const struct KDRTDisplacementFunctionNArguments *args);
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// Creates a buffer of `byteSize` bytes on `device`, 16-byte aligned and zeroed, for the user
+// to fill through `kdrtGetBufferData`. NULL with `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be
+// allocated, or `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
+//
+// # Safety
+// `device` is NULL or a live device handle.
+KDRTBuffer kdrtNewBuffer(KDRTDevice device, uintptr_t byteSize);
+
+// Creates a buffer over `byteSize` bytes of user memory at `ptr`, which stays the user's:
+// kdrt never writes or frees it, and reads it when a geometry bound to it is committed. NULL
+// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device, or a NULL `ptr` with a non-zero size.
+// The caller owns one reference.
+//
+// # Safety
+// `device` is NULL or a live device handle; `ptr` points to `byteSize` readable bytes that
+// stay valid while the buffer lives.
+KDRTBuffer kdrtNewSharedBuffer(KDRTDevice device, void *ptr, uintptr_t byteSize);
+
+// The address of the first byte of `buffer` (for a shared buffer, the user's pointer); NULL
+// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL buffer.
+//
+// # Safety
+// `buffer` is NULL or a live buffer handle.
+void *kdrtGetBufferData(KDRTBuffer buffer);
+
+// Adds a reference to `buffer`. NULL is ignored. Thread-safe.
+//
+// # Safety
+// `buffer` is NULL or a live buffer handle.
+void kdrtRetainBuffer(KDRTBuffer buffer);
+
+// Drops a reference to `buffer`; the last one frees it (geometries bound to it hold their
+// own). NULL is ignored. Thread-safe.
+//
+// # Safety
+// `buffer` is NULL or a live buffer handle whose reference the caller gives up.
+void kdrtReleaseBuffer(KDRTBuffer buffer);
 
 // Sets every builder parameter of `scene` for its next commits, overriding the preset of the
 // build quality (`kdrtSetSceneBuildQuality` no longer matters for this scene). The
@@ -592,12 +801,20 @@ void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void
 
 // The value of a device property: versions of kdrt (`VERSION` is
 // `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
-// and the packets of 4, 8 and 16 are; streams, filters, other geometry types are not, yet). An unknown property or a NULL device sets
+// and the packets of 4, 8 and 16 and ray streams are; filters and other geometry types are not, yet). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
 // # Safety
 // `device` is NULL or a live device handle.
 ssize_t kdrtGetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop);
+
+// Embree's `rtcSetDeviceProperty`: every documented property is read-only, so any other than
+// Embree's internal debug values sets `KDRT_ERROR_INVALID_ARGUMENT` ("not a writable
+// property"), as in Embree; the debug values are accepted and have no effect.
+//
+// # Safety
+// `device` is NULL or a live device handle.
+void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssize_t value);
 
 // Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
 // any other type sets `KDRT_ERROR_INVALID_ARGUMENT` and returns NULL, as does a NULL device.
@@ -644,6 +861,26 @@ void kdrtSetSharedGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void *kdrtSetNewGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, uintptr_t byteStride, uintptr_t itemCount);
+
+// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
+// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
+// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
+// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
+// unchanged, for any bad argument, a NULL buffer or one of another device.
+//
+// # Safety
+// `geometry` and `buffer` are NULL or live handles.
+void kdrtSetGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, KDRTBuffer buffer, uintptr_t byteOffset, uintptr_t byteStride, uintptr_t itemCount);
+
+// Sets the number of vertex attribute slots of `geometry` (Embree's
+// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
+// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
+// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
+// their bindings.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtSetGeometryVertexAttributeCount(KDRTGeometry geometry, uint32_t vertexAttributeCount);
 
 // The address of the first item of a bound buffer of `geometry` (for a shared buffer,
 // `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
@@ -708,6 +945,46 @@ void *kdrtGetGeometryUserData(KDRTGeometry geometry);
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryBuildQuality(KDRTGeometry geometry, enum KDRTBuildQuality quality);
+
+// Sets the number of time steps of `geometry` (Embree's `rtcSetGeometryTimeStepCount`). kdrt
+// models no motion blur: 1, the default, is accepted; any other count sets
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount);
+
+// Sets the time range of `geometry` (Embree's `rtcSetGeometryTimeRange`). With one time step
+// the range changes nothing; it is checked (`startTime <= endTime`, else
+// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtSetGeometryTimeRange(KDRTGeometry geometry, float startTime, float endTime);
+
+// Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
+// geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
+// floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second derivatives
+// asked for (a triangle is flat). Reads the data of the last `kdrtCommitGeometry`. NULL
+// arguments, a bad type or slot, a triangle or index out of range, or more values than the
+// source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
+// committed, `KDRT_ERROR_INVALID_OPERATION`.
+//
+// # Safety
+// `args` is NULL or readable; its geometry is NULL or a live geometry handle, and each of its
+// output pointers is NULL or holds `valueCount` writable floats.
+void kdrtInterpolate(const struct KDRTInterpolateArguments *args);
+
+// [`kdrtInterpolate`] for `N` locations (Embree's `rtcInterpolateN`): location `i` (skipped
+// where `valid[i]` is 0, when `valid` is not NULL) is triangle `primIDs[i]` at
+// `(u[i], v[i])`, and value `j` of its results goes to index `j * N + i` of each output. The
+// same errors; a bad location stops the call there, the locations before it written.
+//
+// # Safety
+// `args` is NULL or readable; its geometry is NULL or a live geometry handle; `primIDs`, `u`,
+// `v` (and `valid`, if not NULL) hold `N` values; each output is NULL or holds
+// `N * valueCount` writable floats.
+void kdrtInterpolateN(const struct KDRTInterpolateNArguments *args);
 
 // Finds the closest hit of each active ray of a packet of 4 in the committed `scene`: lane
 // `i` is active when `valid[i] == -1` and then gets exactly what `kdrtIntersect1` writes for
@@ -827,6 +1104,13 @@ void kdrtAttachGeometryByID(KDRTScene scene, KDRTGeometry geometry, uint32_t geo
 // `scene` is NULL or a live scene handle.
 void kdrtDetachGeometry(KDRTScene scene, uint32_t geomID);
 
+// [`kdrtGetGeometry`] (Embree's `rtcGetGeometryThreadSafe`): kdrt's lookup takes the
+// scene's lock, so both are safe to call while other threads attach and detach.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+KDRTGeometry kdrtGetGeometryThreadSafe(KDRTScene scene, uint32_t geomID);
+
 // The geometry attached at `geomID`, without adding a reference; NULL with
 // `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
 //
@@ -864,6 +1148,21 @@ void kdrtSetSceneBuildQuality(KDRTScene scene, enum KDRTBuildQuality quality);
 // `scene` is NULL or a live scene handle.
 void kdrtCommitScene(KDRTScene scene);
 
+// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt
+// builds on the calling thread, so this commits as [`kdrtCommitScene`] does; threads calling
+// it at once each commit the same state, and queries see one of the results.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+void kdrtJoinCommitScene(KDRTScene scene);
+
+// The device `scene` was made on, with a reference the caller owns (release it with
+// `kdrtReleaseDevice`), as Embree's `rtcGetSceneDevice`; NULL for a NULL scene.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+KDRTDevice kdrtGetSceneDevice(KDRTScene scene);
+
 // Writes the bounds of the committed scene to `bounds_o` (lower `+inf`, upper `-inf` when
 // empty). `KDRT_ERROR_INVALID_OPERATION` for an uncommitted scene,
 // `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `bounds_o` is then untouched.
@@ -871,6 +1170,358 @@ void kdrtCommitScene(KDRTScene scene);
 // # Safety
 // `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 void kdrtGetSceneBounds(KDRTScene scene, struct KDRTBounds *bounds_o);
+
+// Writes the bounds of the committed scene at the start and the end of the time range to
+// `bounds_o` (Embree's `rtcGetSceneLinearBounds`): kdrt's geometries have one time step, so
+// both are [`kdrtGetSceneBounds`]'s. The same errors, and `bounds_o` untouched on them.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
+void kdrtGetSceneLinearBounds(KDRTScene scene, struct KDRTLinearBounds *bounds_o);
+
+// Finds the closest hit of each of `M` rays at `rayhit`, `byteStride` bytes apart, as
+// `kdrtIntersect1` does for each. NULL `rayhit` with `M > 0` sets
+// `KDRT_ERROR_INVALID_ARGUMENT`; `context` may be NULL.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHit`s
+// `byteStride` bytes apart.
+void kdrtIntersect1M(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit *rayhit, uint32_t M, uintptr_t byteStride);
+
+// Tests each of `M` rays at `ray`, `byteStride` bytes apart, as `kdrtOccluded1` does for each
+// (`tfar = -inf` where blocked). NULL `ray` with `M > 0` sets `KDRT_ERROR_INVALID_ARGUMENT`.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRay`s
+// `byteStride` bytes apart.
+void kdrtOccluded1M(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay *ray, uint32_t M, uintptr_t byteStride);
+
+// [`kdrtIntersect1M`] over an array of `M` pointers to ray-hits. A NULL array with `M > 0`,
+// or a NULL entry, sets `KDRT_ERROR_INVALID_ARGUMENT` (the entries before it are traced).
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `rayhit` holds `M` pointers, each NULL or to a
+// writable `KDRTRayHit`.
+void kdrtIntersect1Mp(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit **rayhit, uint32_t M);
+
+// [`kdrtOccluded1M`] over an array of `M` pointers to rays; NULL as in [`kdrtIntersect1Mp`].
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `ray` holds `M` pointers, each NULL or to a
+// writable `KDRTRay`.
+void kdrtOccluded1Mp(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay **ray, uint32_t M);
+
+// Finds the closest hits of `M` packets of `N` rays in SOA layout (`KDRTRayHitN`, each
+// packet `byteStride` bytes after the one before), as `kdrtIntersect1` does for each ray.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHitN`
+// blocks of `N` rays, `byteStride` bytes apart.
+void kdrtIntersectNM(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHitN *rayhit, uint32_t N, uint32_t M, uintptr_t byteStride);
+
+// Tests `M` packets of `N` rays in SOA layout (`KDRTRayN`), as `kdrtOccluded1` does for each
+// ray (`tfar = -inf` where blocked).
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRayN` blocks of
+// `N` rays, `byteStride` bytes apart.
+void kdrtOccludedNM(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayN *ray, uint32_t N, uint32_t M, uintptr_t byteStride);
+
+// Finds the closest hits of `N` rays in pointer SOA layout (`KDRTRayHitNp`), as
+// `kdrtIntersect1` does for each.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `rayhit` is NULL or readable, and each of its
+// pointers holds `N` values (the ray's readable, the hit's and `tfar` writable).
+void kdrtIntersectNp(KDRTScene scene, struct KDRTIntersectContext *context, const struct KDRTRayHitNp *rayhit, uint32_t N);
+
+// Tests `N` rays in pointer SOA layout (`KDRTRayNp`), as `kdrtOccluded1` does for each.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `ray` is NULL or readable, and each of its pointers
+// holds `N` values (`tfar` writable).
+void kdrtOccludedNp(KDRTScene scene, struct KDRTIntersectContext *context, const struct KDRTRayNp *ray, uint32_t N);
+
+// Embree's `rtcNewBVH`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+//
+// # Safety
+// `device` is NULL or a live handle.
+KDRTBVH kdrtNewBVH(KDRTDevice device);
+
+// Embree's `rtcRetainBVH`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// Any arguments: none is read.
+void kdrtRetainBVH(KDRTBVH bvh);
+
+// Embree's `rtcReleaseBVH`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// Any arguments: none is read.
+void kdrtReleaseBVH(KDRTBVH bvh);
+
+// Embree's `rtcMakeStaticBVH`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// Any arguments: none is read.
+void kdrtMakeStaticBVH(KDRTBVH bvh);
+
+// Embree's `rtcBuildBVH`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+//
+// # Safety
+// Any arguments: none is read.
+void *kdrtBuildBVH(const struct KDRTBuildArguments *args);
+
+// Embree's `rtcThreadLocalAlloc`: kdrt does not model the BVH builder API, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+//
+// # Safety
+// Any arguments: none is read.
+void *kdrtThreadLocalAlloc(KDRTThreadLocalAllocator allocator, uintptr_t bytes, uintptr_t align);
+
+// Embree's `rtcCollide`: kdrt does not model collision detection, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `scene0` is NULL or a live handle; `scene1`, `callback`, `userPtr` are not read.
+void kdrtCollide(KDRTScene scene0, KDRTScene scene1, KDRTCollideFunc callback, void *userPtr);
+
+// Embree's `rtcPointQuery`: kdrt does not model point queries, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+//
+// # Safety
+// `scene` is NULL or a live handle; `query`, `context`, `queryFunc`, `userPtr` are not read.
+bool kdrtPointQuery(KDRTScene scene, struct KDRTPointQuery *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void *userPtr);
+
+// Embree's `rtcPointQuery4`: kdrt does not model point queries, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+//
+// # Safety
+// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
+// read.
+bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// Embree's `rtcPointQuery8`: kdrt does not model point queries, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+//
+// # Safety
+// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
+// read.
+bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// Embree's `rtcPointQuery16`: kdrt does not model point queries, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+//
+// # Safety
+// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
+// read.
+bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// Embree's `rtcSetGeometryPointQueryFunction`: kdrt does not model point queries, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `pointQuery` is not read.
+void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
+
+// Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
+// call this from), so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// Any arguments: none is read.
+void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
+
+// Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
+// this from), so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// Any arguments: none is read.
+void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
+
+// Embree's `rtcSetGeometryIntersectFilterFunction`: kdrt does not support intersection filter
+// functions yet, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `filter` is not read.
+void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// Embree's `rtcSetGeometryOccludedFilterFunction`: kdrt does not support occlusion filter
+// functions yet, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `filter` is not read.
+void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// Embree's `rtcSetGeometryInstancedScene`: kdrt does not support instancing yet, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `scene` is not read.
+void kdrtSetGeometryInstancedScene(KDRTGeometry geometry, KDRTScene scene);
+
+// Embree's `rtcSetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
+// with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `timeStep`, `format`, `xfm` are not read.
+void kdrtSetGeometryTransform(KDRTGeometry geometry, uint32_t timeStep, enum KDRTFormat format, const void *xfm);
+
+// Embree's `rtcGetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
+// with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `time`, `format`, `xfm` are not read.
+void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat format, void *xfm);
+
+// Embree's `rtcSetGeometryTransformQuaternion`: kdrt does not support instance transforms yet, so
+// it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
+void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep, const struct KDRTQuaternionDecomposition *qd);
+
+// Embree's `rtcSetDeviceMemoryMonitorFunction`: kdrt does not support memory monitors yet, so it
+// fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `device` is NULL or a live handle; `memoryMonitor`, `userPtr` are not read.
+void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
+
+// Embree's `rtcSetSceneProgressMonitorFunction`: kdrt does not support progress monitors yet, so
+// it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `scene` is NULL or a live handle; `progress`, `ptr` are not read.
+void kdrtSetSceneProgressMonitorFunction(KDRTScene scene, KDRTProgressMonitorFunction progress, void *ptr);
+
+// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `userPrimitiveCount` is not read.
+void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
+
+// Embree's `rtcSetGeometryBoundsFunction`: kdrt does not model user geometry, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `bounds`, `userPtr` are not read.
+void kdrtSetGeometryBoundsFunction(KDRTGeometry geometry, KDRTBoundsFunction bounds, void *userPtr);
+
+// Embree's `rtcSetGeometryIntersectFunction`: kdrt does not model user geometry, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `intersect` is not read.
+void kdrtSetGeometryIntersectFunction(KDRTGeometry geometry, KDRTIntersectFunctionN intersect);
+
+// Embree's `rtcSetGeometryOccludedFunction`: kdrt does not model user geometry, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `occluded` is not read.
+void kdrtSetGeometryOccludedFunction(KDRTGeometry geometry, KDRTOccludedFunctionN occluded);
+
+// Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
+// fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `displacement` is not read.
+void kdrtSetGeometryDisplacementFunction(KDRTGeometry geometry, KDRTDisplacementFunctionN displacement);
+
+// Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
+// so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `tessellationRate` is not read.
+void kdrtSetGeometryTessellationRate(KDRTGeometry geometry, float tessellationRate);
+
+// Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
+// with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `topologyCount` is not read.
+void kdrtSetGeometryTopologyCount(KDRTGeometry geometry, uint32_t topologyCount);
+
+// Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
+// with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `topologyID`, `mode` are not read.
+void kdrtSetGeometrySubdivisionMode(KDRTGeometry geometry, uint32_t topologyID, enum KDRTSubdivisionMode mode);
+
+// Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
+// it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `vertexAttributeID`, `topologyID` are not read.
+void kdrtSetGeometryVertexAttributeTopology(KDRTGeometry geometry, uint32_t vertexAttributeID, uint32_t topologyID);
+
+// Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
+// so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `faceID` is not read.
+uint32_t kdrtGetGeometryFirstHalfEdge(KDRTGeometry geometry, uint32_t faceID);
+
+// Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
+// fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `edgeID` is not read.
+uint32_t kdrtGetGeometryFace(KDRTGeometry geometry, uint32_t edgeID);
+
+// Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
+// it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `edgeID` is not read.
+uint32_t kdrtGetGeometryNextHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
+
+// Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
+// edges), so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `edgeID` is not read.
+uint32_t kdrtGetGeometryPreviousHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
+
+// Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
+// edges), so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `topologyID`, `edgeID` are not read.
+uint32_t kdrtGetGeometryOppositeHalfEdge(KDRTGeometry geometry, uint32_t topologyID, uint32_t edgeID);
+
+// Embree's `rtcSetGeometryMaxRadiusScale`: kdrt does not model curves and points, so it fails with
+// `KDRT_ERROR_INVALID_OPERATION` naming that.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `maxRadiusScale` is not read.
+void kdrtSetGeometryMaxRadiusScale(KDRTGeometry geometry, float maxRadiusScale);
 
 #ifdef __cplusplus
 }  // extern "C"

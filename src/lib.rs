@@ -49,6 +49,6 @@ pub mod simd;
 pub use error::{Error, ErrorKind};
 pub use geometry::{Aabb, Hit, Ray};
 pub use kdtree::{BuildConfig, BuildQuality};
-pub use mesh::TriangleMesh;
+pub use mesh::{Interpolated, TriangleMesh, VertexAttribute};
 pub use scene::{CommittedScene, Scene, SceneGeometry, SceneStats};
 pub use simd::Isa;

@@ -1,24 +1,24 @@
 //! Geometry buffer bindings: checking a binding when it is set, and reading its items.
 //!
 //! A binding is a view `(base + byteOffset + i * byteStride)` of `itemCount` items, over
-//! either memory the user shares with kdrt or memory kdrt allocated for the user
-//! (`kdrtSetNewGeometryBuffer`). Items are copied out at `kdrtCommitGeometry`.
+//! either memory the user shares with kdrt (`kdrtSetSharedGeometryBuffer`) or a buffer object
+//! (`kdrtSetGeometryBuffer`, and `kdrtSetNewGeometryBuffer`, which makes one). Items are copied
+//! out at `kdrtCommitGeometry`.
 
+use super::buffer_object::KDRTBufferTy;
 use super::types::{KDRTBufferType, KDRTFormat, RawBufferType, RawFormat};
 use crate::Error;
 use bytemuck::Pod;
+use std::sync::Arc;
 
 /// Byte alignment Embree requires of offsets and strides.
 pub(crate) const REQUIRED_ALIGNMENT: usize = 4;
-/// Alignment of buffers kdrt allocates, as Embree's (16 bytes, for SSE loads).
-const ALLOCATION_ALIGNMENT: usize = 16;
+
 /// Bytes of one vertex (FLOAT3) or index triple (UINT3).
 pub(crate) const ITEM_BYTES: usize = 12;
 
-/// One 16-byte, 16-aligned block of kdrt-allocated buffer memory.
-#[repr(C, align(16))]
-#[derive(Clone, Copy, Default)]
-struct Block([u8; ALLOCATION_ALIGNMENT]);
+/// Bytes of one `f32` component of a vertex attribute.
+const COMPONENT_BYTES: usize = 4;
 
 /// The buffer slots a triangle geometry has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,17 +27,29 @@ pub(crate) enum Slot {
     Index,
     /// `KDRT_BUFFER_TYPE_VERTEX`, slot 0, `FLOAT3`.
     Vertex,
+    /// `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE` of this slot, `FLOAT` to `FLOAT16`.
+    VertexAttribute(u32),
 }
 
 impl Slot {
-    /// The slot for a buffer type and slot number, or an error naming what is wrong.
-    pub(crate) fn from_raw(kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
+    /// The slot for a buffer type and slot number of a geometry with `attributes` vertex
+    /// attribute slots, or an error naming what is wrong.
+    pub(crate) fn from_raw(kind: RawBufferType, slot: u32, attributes: u32) -> Result<Slot, Error> {
         let found = match kind.0 {
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32 => Slot::Index,
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Slot::Vertex,
+            k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE as u32 => {
+                if slot >= attributes {
+                    return Err(Error::invalid_argument(format!(
+                        "vertex attribute slot {slot} is out of range: the geometry has {attributes} \
+                         (kdrtSetGeometryVertexAttributeCount)"
+                    )));
+                }
+                return Ok(Slot::VertexAttribute(slot));
+            }
             k => {
                 return Err(Error::invalid_argument(format!(
-                    "type {k} is not a buffer type of triangle geometries (INDEX or VERTEX)"
+                    "type {k} is not a buffer type of triangle geometries (INDEX, VERTEX or VERTEX_ATTRIBUTE)"
                 )));
             }
         };
@@ -49,19 +61,44 @@ impl Slot {
         Ok(found)
     }
 
-    /// The one format this slot takes.
-    pub(crate) fn format(self) -> KDRTFormat {
-        match self {
+    /// Bytes of one item of this slot in `format`, or an error when the slot does not take it:
+    /// `UINT3` indices, `FLOAT3` vertices, attributes of 1 to 16 floats.
+    pub(crate) fn item_bytes(self, format: RawFormat) -> Result<usize, Error> {
+        let (float, float16) = (KDRTFormat::KDRT_FORMAT_FLOAT as u32, KDRTFormat::KDRT_FORMAT_FLOAT16 as u32);
+        let expected = match self {
             Slot::Index => KDRTFormat::KDRT_FORMAT_UINT3,
             Slot::Vertex => KDRTFormat::KDRT_FORMAT_FLOAT3,
+            Slot::VertexAttribute(_) if (float..=float16).contains(&format.0) => {
+                return Ok((format.0 - float + 1) as usize * COMPONENT_BYTES);
+            }
+            Slot::VertexAttribute(_) => {
+                return Err(Error::invalid_argument(format!(
+                    "format 0x{:x} is not supported for a vertex attribute: it must be FLOAT to FLOAT16",
+                    format.0
+                )));
+            }
+        };
+        if format.0 != expected as u32 {
+            return Err(Error::invalid_argument(format!(
+                "format 0x{:x} is not supported for this buffer: it must be {expected:?}",
+                format.0
+            )));
         }
+        Ok(ITEM_BYTES)
     }
 
-    /// Array index of the slot in a geometry's bindings.
+    /// Index of the slot in a geometry's bindings: index, vertex, then the attributes.
     pub(crate) fn index(self) -> usize {
-        self as usize
+        match self {
+            Slot::Index => 0,
+            Slot::Vertex => 1,
+            Slot::VertexAttribute(k) => 2 + k as usize,
+        }
     }
 }
+
+/// Bindings a geometry has before its vertex attributes: index and vertex.
+pub(crate) const FIXED_SLOTS: usize = 2;
 
 /// A pointer to user memory that kdrt only reads.
 #[derive(Clone, Copy, Debug)]
@@ -72,9 +109,12 @@ pub(crate) struct SharedPtr(*const u8);
 // writes through it.
 unsafe impl Send for SharedPtr {}
 
+/// What a binding views.
 enum Storage {
+    /// User memory shared directly.
     Shared(SharedPtr),
-    Owned(Vec<Block>),
+    /// A buffer object, held while bound.
+    Buffer(Arc<KDRTBufferTy>),
 }
 
 /// A checked binding of one buffer slot.
@@ -83,93 +123,111 @@ pub(crate) struct Binding {
     offset: usize,
     stride: usize,
     count: usize,
+    /// Bytes of one item.
+    item: usize,
 }
 
-/// Checks format, offset, stride and count for `slot`; returns the byte length the items
-/// span, or a message naming the argument at fault.
+/// Checks format, offset, stride and count for `slot`; returns the bytes of one item, or an
+/// error naming the argument at fault. `room`, when given, is the size of the buffer object
+/// the items must lie in.
 pub(crate) fn check_layout(
     slot: Slot,
     format: RawFormat,
     offset: usize,
     stride: usize,
     count: usize,
+    room: Option<usize>,
 ) -> Result<usize, Error> {
-    if format.0 != slot.format() as u32 {
-        return Err(Error::invalid_argument(format!(
-            "format 0x{:x} is not supported for this buffer: it must be {:?}",
-            format.0,
-            slot.format()
-        )));
-    }
+    let item = slot.item_bytes(format)?;
     if !offset.is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(Error::invalid_argument(format!("byteOffset {offset} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
     if !stride.is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(Error::invalid_argument(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
-    if stride < ITEM_BYTES {
-        return Err(Error::invalid_argument(format!(
-            "byteStride {stride} is smaller than an item ({ITEM_BYTES} bytes)"
-        )));
+    if stride < item {
+        return Err(Error::invalid_argument(format!("byteStride {stride} is smaller than an item ({item} bytes)")));
     }
     let span = match count {
         0 => Some(0),
-        n => (n - 1).checked_mul(stride).and_then(|b| b.checked_add(ITEM_BYTES)),
+        n => (n - 1).checked_mul(stride).and_then(|b| b.checked_add(item)),
     };
-    span.and_then(|s| s.checked_add(offset).map(|_| s)).filter(|&s| s <= isize::MAX as usize).ok_or_else(|| {
+    let end = span.and_then(|s| s.checked_add(offset)).filter(|&e| e <= isize::MAX as usize).ok_or_else(|| {
         Error::invalid_argument(format!("itemCount {count} with byteStride {stride} overflows the address space"))
-    })
+    })?;
+    if let Some(room) = room
+        && end > room
+    {
+        return Err(Error::invalid_argument(format!(
+            "the items end at byte {end}, past the end of the buffer ({room} bytes)"
+        )));
+    }
+    Ok(item)
 }
 
 impl Binding {
     /// A view of user memory at `ptr`; the layout was checked by [`check_layout`].
-    pub(crate) fn shared(ptr: *const u8, offset: usize, stride: usize, count: usize) -> Binding {
-        Binding { storage: Storage::Shared(SharedPtr(ptr)), offset, stride, count }
+    pub(crate) fn shared(ptr: *const u8, offset: usize, stride: usize, count: usize, item: usize) -> Binding {
+        Binding { storage: Storage::Shared(SharedPtr(ptr)), offset, stride, count, item }
     }
 
-    /// Fresh zeroed memory for `count` items of `stride` bytes, or `None` when it cannot be
-    /// allocated.
-    pub(crate) fn allocate(stride: usize, count: usize) -> Option<Binding> {
-        let bytes = stride.checked_mul(count)?.checked_add(ALLOCATION_ALIGNMENT)?;
-        let blocks = bytes.div_ceil(ALLOCATION_ALIGNMENT);
-        let mut memory = Vec::new();
-        memory.try_reserve_exact(blocks).ok()?;
-        memory.resize(blocks, Block::default());
-        Some(Binding { storage: Storage::Owned(memory), offset: 0, stride, count })
+    /// A view of `buffer`; the layout was checked by [`check_layout`] against its size.
+    pub(crate) fn of_buffer(
+        buffer: Arc<KDRTBufferTy>,
+        offset: usize,
+        stride: usize,
+        count: usize,
+        item: usize,
+    ) -> Binding {
+        Binding { storage: Storage::Buffer(buffer), offset, stride, count, item }
     }
 
     /// Address of the first item (what `kdrtGetGeometryBufferData` returns).
-    pub(crate) fn data(&mut self) -> *mut u8 {
-        match &mut self.storage {
-            Storage::Shared(SharedPtr(ptr)) => ptr.wrapping_add(self.offset).cast_mut(),
-            Storage::Owned(memory) => memory.as_mut_ptr().cast(),
+    pub(crate) fn data(&self) -> *mut u8 {
+        let base = match &self.storage {
+            Storage::Shared(SharedPtr(ptr)) => ptr.cast_mut(),
+            Storage::Buffer(buffer) => buffer.data(),
+        };
+        base.wrapping_add(self.offset)
+    }
+
+    /// The bytes the items span, from the first.
+    fn bytes(&self) -> &[u8] {
+        if self.count == 0 {
+            return &[];
         }
+        let span = (self.count - 1) * self.stride + self.item;
+        // SAFETY: the layout was checked at binding (`check_layout`): for a buffer object the
+        // span lies inside its memory; for shared memory the user guarantees that
+        // `ptr + offset .. + span` is readable while the geometry is committed (Embree's
+        // contract for shared buffers). kdrt reads it only then, and the user does not write
+        // it meanwhile.
+        unsafe { std::slice::from_raw_parts(self.data().cast_const(), span) }
     }
 
     /// Copies the items out as `T` (12-byte `[f32; 3]` or `[u32; 3]`).
     pub(crate) fn read<T: Pod>(&self) -> Vec<T> {
-        debug_assert_eq!(std::mem::size_of::<T>(), ITEM_BYTES);
-        if self.count == 0 {
-            return Vec::new();
+        debug_assert_eq!(std::mem::size_of::<T>(), self.item);
+        let bytes = self.bytes();
+        (0..self.count).map(|i| bytemuck::pod_read_unaligned(&bytes[i * self.stride..][..self.item])).collect()
+    }
+
+    /// Copies the items out as floats, [`Self::components`] of them per item, item after item.
+    pub(crate) fn read_floats(&self) -> Vec<f32> {
+        let bytes = self.bytes();
+        let mut out = Vec::with_capacity(self.count * self.components());
+        for i in 0..self.count {
+            let item = &bytes[i * self.stride..][..self.item];
+            out.extend(item.chunks_exact(COMPONENT_BYTES).map(bytemuck::pod_read_unaligned::<f32>));
         }
-        let span = (self.count - 1) * self.stride + ITEM_BYTES;
-        let bytes: &[u8] = match &self.storage {
-            // SAFETY: the layout was checked at binding (`check_layout`), and the user
-            // guarantees that `ptr + offset .. + span` is readable memory while the geometry
-            // is committed (Embree's contract for shared buffers).
-            Storage::Shared(SharedPtr(ptr)) => unsafe { std::slice::from_raw_parts(ptr.add(self.offset), span) },
-            Storage::Owned(memory) => &bytemuck::cast_slice::<Block, u8>(memory)[self.offset..self.offset + span],
-        };
-        (0..self.count)
-            .map(|i| bytemuck::pod_read_unaligned(&bytes[i * self.stride..i * self.stride + ITEM_BYTES]))
-            .collect()
+        out
+    }
+
+    /// Floats per item.
+    pub(crate) fn components(&self) -> usize {
+        self.item / COMPONENT_BYTES
     }
 }
-
-// SAFETY: `Block` is 16 plain bytes with no padding.
-unsafe impl bytemuck::Zeroable for Block {}
-// SAFETY: as above; any bit pattern is valid.
-unsafe impl Pod for Block {}
 
 #[cfg(test)]
 mod tests {
@@ -178,24 +236,18 @@ mod tests {
     #[test]
     fn layout_checks_name_the_argument() {
         let float3 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3);
-        assert!(check_layout(Slot::Vertex, float3, 0, 12, 3).is_ok());
-        assert!(check_layout(Slot::Vertex, float3, 2, 12, 3).unwrap_err().message.contains("byteOffset"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 14, 3).unwrap_err().message.contains("byteStride"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 8, 3).unwrap_err().message.contains("byteStride"));
-        assert!(check_layout(Slot::Index, float3, 0, 12, 3).unwrap_err().message.contains("format"));
-        assert!(check_layout(Slot::Vertex, float3, 0, 16, usize::MAX).unwrap_err().message.contains("itemCount"));
-    }
-
-    #[test]
-    fn owned_buffers_read_back_with_stride() {
-        let mut binding = Binding::allocate(16, 2).unwrap();
-        let data = binding.data().cast::<f32>();
-        // SAFETY: the allocation holds 2 items of 16 bytes, 16-aligned.
-        unsafe {
-            data.write(1.0);
-            data.add(4).write(5.0);
-        }
-        let items: Vec<[f32; 3]> = binding.read();
-        assert_eq!(items, vec![[1.0, 0.0, 0.0], [5.0, 0.0, 0.0]]);
+        let check = |slot, format, offset, stride, count| check_layout(slot, format, offset, stride, count, None);
+        assert_eq!(check(Slot::Vertex, float3, 0, 12, 3).unwrap(), 12);
+        assert!(check(Slot::Vertex, float3, 2, 12, 3).unwrap_err().message.contains("byteOffset"));
+        assert!(check(Slot::Vertex, float3, 0, 14, 3).unwrap_err().message.contains("byteStride"));
+        assert!(check(Slot::Vertex, float3, 0, 8, 3).unwrap_err().message.contains("byteStride"));
+        assert!(check(Slot::Index, float3, 0, 12, 3).unwrap_err().message.contains("format"));
+        assert!(check(Slot::Vertex, float3, 0, 16, usize::MAX).unwrap_err().message.contains("itemCount"));
+        let float2 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT2);
+        assert_eq!(check(Slot::VertexAttribute(0), float2, 0, 8, 3).unwrap(), 8);
+        assert!(check(Slot::VertexAttribute(0), RawFormat::from(KDRTFormat::KDRT_FORMAT_UINT3), 0, 12, 3).is_err());
+        let room = check_layout(Slot::Vertex, float3, 4, 12, 3, Some(39));
+        assert!(room.unwrap_err().message.contains("past the end"));
+        assert!(check_layout(Slot::Vertex, float3, 4, 12, 3, Some(40)).is_ok());
     }
 }

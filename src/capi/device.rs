@@ -148,7 +148,7 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 
 /// The value of a device property: versions of kdrt (`VERSION` is
 /// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
-/// and the packets of 4, 8 and 16 are; streams, filters, other geometry types are not, yet). An unknown property or a NULL device sets
+/// and the packets of 4, 8 and 16 and ray streams are; filters and other geometry types are not, yet). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
 /// # Safety
@@ -168,9 +168,9 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_TASKING_SYSTEM as u32 => Some(TASKING_SYSTEM_INTERNAL),
             p if [
-                KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED,
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
                 KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED,
@@ -196,6 +196,29 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             dev.fail("kdrtGetDeviceProperty", Error::invalid_argument(message));
             0
         })
+    })
+}
+
+/// Embree's internal debug properties, the only ones its `rtcSetDeviceProperty` accepts (the
+/// documented properties are all read-only); kdrt accepts and ignores them too, with a NULL
+/// device as Embree does.
+const DEBUG_PROPERTIES: std::ops::Range<u32> = 1_000_000..1_000_004;
+
+/// Embree's `rtcSetDeviceProperty`: every documented property is read-only, so any other than
+/// Embree's internal debug values sets `KDRT_ERROR_INVALID_ARGUMENT` ("not a writable
+/// property"), as in Embree; the debug values are accepted and have no effect.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty, value: SsizeT) {
+    const FUNCTION: &str = "kdrtSetDeviceProperty";
+    let _ = value;
+    if DEBUG_PROPERTIES.contains(&prop.0) {
+        return;
+    }
+    entry!(device, FUNCTION, (), |dev| {
+        dev.fail(FUNCTION, Error::invalid_argument(format!("prop {} is not a writable device property", prop.0)));
     })
 }
 

@@ -1,14 +1,15 @@
 //! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
 
 use super::boundary::{DeviceOwned, entry, refcount};
-use super::buffer::{Binding, Slot, check_layout};
+use super::buffer::{Binding, FIXED_SLOTS, Slot, check_layout};
+use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
 use super::error::{ErrorState, lock};
-use super::handle::{into_handle, share};
+use super::handle::{borrow, into_handle, share};
 use super::types::*;
 use crate::scene::SceneMember;
-use crate::{Error, SceneGeometry, TriangleMesh};
+use crate::{Error, SceneGeometry, TriangleMesh, VertexAttribute};
 use std::ffi::c_void;
 use std::sync::{Arc, Mutex};
 
@@ -22,7 +23,8 @@ unsafe impl Send for UserPtr {}
 /// What a geometry holds, behind its lock: the core geometry its scenes build from, and the
 /// C side's buffer bindings and user pointer.
 struct GeometryState {
-    bindings: [Option<Binding>; 2],
+    /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
+    bindings: Vec<Option<Binding>>,
     /// The mesh as of the last `kdrtCommitGeometry` (empty before), mask and enabled state.
     geometry: SceneGeometry,
     /// True once `kdrtCommitGeometry` has made the mesh.
@@ -46,6 +48,52 @@ impl DeviceOwned for KDRTGeometryTy {
 
 /// Handle to a geometry (Embree's `RTCGeometry`).
 pub type KDRTGeometry = *mut KDRTGeometryTy;
+
+impl GeometryState {
+    /// The slot of a buffer type and slot number of this geometry.
+    fn slot(&self, kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
+        let attributes = (self.bindings.len() - FIXED_SLOTS) as u32;
+        Slot::from_raw(kind, slot, attributes)
+    }
+}
+
+impl KDRTGeometryTy {
+    /// Checks the layout of `itemCount` items for a slot and binds them with `bind`, which
+    /// gets the slot's item size; or reports what is wrong, leaving the binding unchanged.
+    fn bind(
+        &self,
+        function: &str,
+        (kind, slot, format): (RawBufferType, u32, RawFormat),
+        (offset, stride, count, room): (usize, usize, usize, Option<usize>),
+        bind: impl FnOnce(usize) -> Result<Binding, Error>,
+    ) -> Option<*mut u8> {
+        let mut state = lock(&self.state);
+        let bound = state.slot(kind, slot).and_then(|s| {
+            let item = check_layout(s, format, offset, stride, count, room)?;
+            Ok((s, bind(item)?))
+        });
+        match bound {
+            Ok((s, binding)) => {
+                let data = binding.data();
+                state.bindings[s.index()] = Some(binding);
+                Some(data)
+            }
+            Err(e) => {
+                drop(state);
+                self.fail(function, e);
+                None
+            }
+        }
+    }
+}
+
+impl KDRTGeometryTy {
+    /// The mesh of the last `kdrtCommitGeometry`, `None` before the first.
+    pub(crate) fn committed_mesh(&self) -> Option<Arc<TriangleMesh>> {
+        let state = lock(&self.state);
+        state.committed.then(|| Arc::clone(&state.geometry.mesh))
+    }
+}
 
 impl SceneMember for Arc<KDRTGeometryTy> {
     /// The geometry as a scene commit builds it now; a disabled geometry takes no part whether
@@ -72,7 +120,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
             return std::ptr::null_mut();
         }
         let state = GeometryState {
-            bindings: [None, None],
+            bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             geometry: SceneGeometry::new(TriangleMesh::default()),
             committed: false,
             user_data: UserPtr(std::ptr::null_mut()),
@@ -126,20 +174,13 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
 ) {
     const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
     entry!(geometry, FUNCTION, (), |g| {
-        let checked = Slot::from_raw(r#type, slot).and_then(|s| {
-            check_layout(s, format, byteOffset, byteStride, itemCount)?;
+        let layout = (byteOffset, byteStride, itemCount, None);
+        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
             if ptr.is_null() && itemCount > 0 {
                 return Err(Error::invalid_argument("ptr is NULL"));
             }
-            Ok(s)
+            Ok(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount, item))
         });
-        match checked {
-            Ok(s) => {
-                lock(&g.state).bindings[s.index()] =
-                    Some(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount));
-            }
-            Err(e) => g.fail(FUNCTION, e),
-        }
     })
 }
 
@@ -163,23 +204,67 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
     entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
-        let checked =
-            Slot::from_raw(r#type, slot).and_then(|s| check_layout(s, format, 0, byteStride, itemCount).map(|_| s));
-        let s = match checked {
-            Ok(s) => s,
-            Err(e) => {
-                g.fail(FUNCTION, e);
-                return std::ptr::null_mut();
-            }
+        let layout = (0, byteStride, itemCount, None);
+        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
+            let bytes = byteStride.checked_mul(itemCount);
+            let buffer = bytes.and_then(|b| KDRTBufferTy::allocate(Arc::clone(&g.device), b)).ok_or_else(|| {
+                Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
+            })?;
+            Ok(Binding::of_buffer(Arc::new(buffer), 0, byteStride, itemCount, item))
+        })
+        .map_or(std::ptr::null_mut(), |data| data.cast())
+    })
+}
+
+/// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
+/// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
+/// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
+/// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
+/// unchanged, for any bad argument, a NULL buffer or one of another device.
+///
+/// # Safety
+/// `geometry` and `buffer` are NULL or live handles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryBuffer(
+    geometry: KDRTGeometry,
+    r#type: RawBufferType,
+    slot: u32,
+    format: RawFormat,
+    buffer: KDRTBuffer,
+    byteOffset: usize,
+    byteStride: usize,
+    itemCount: usize,
+) {
+    const FUNCTION: &str = "kdrtSetGeometryBuffer";
+    entry!(geometry, FUNCTION, (), |g| {
+        // SAFETY: `buffer` is NULL or live, per the contract.
+        let Some(b) = (unsafe { borrow(buffer) }) else {
+            return g.fail(FUNCTION, Error::invalid_argument("buffer is NULL"));
         };
-        let Some(mut binding) = Binding::allocate(byteStride, itemCount) else {
-            let message = format!("cannot allocate {itemCount} items of {byteStride} bytes");
-            g.fail(FUNCTION, Error::out_of_memory(message));
-            return std::ptr::null_mut();
-        };
-        let data = binding.data().cast();
-        lock(&g.state).bindings[s.index()] = Some(binding);
-        data
+        if !Arc::ptr_eq(b.device(), &g.device) {
+            return g.fail(FUNCTION, Error::invalid_argument("buffer belongs to another device"));
+        }
+        let layout = (byteOffset, byteStride, itemCount, Some(b.bytes()));
+        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
+            // SAFETY: live and non-NULL (borrowed above).
+            let held = unsafe { share(buffer) };
+            Ok(Binding::of_buffer(held, byteOffset, byteStride, itemCount, item))
+        });
+    })
+}
+
+/// Sets the number of vertex attribute slots of `geometry` (Embree's
+/// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
+/// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
+/// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
+/// their bindings.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
+    entry!(geometry, "kdrtSetGeometryVertexAttributeCount", (), |g| {
+        lock(&g.state).bindings.resize_with(FIXED_SLOTS + vertexAttributeCount as usize, || None);
     })
 }
 
@@ -197,14 +282,15 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtGetGeometryBufferData";
     entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
-        let s = match Slot::from_raw(r#type, slot) {
-            Ok(s) => s,
+        let state = lock(&g.state);
+        match state.slot(r#type, slot) {
+            Ok(s) => state.bindings[s.index()].as_ref().map_or(std::ptr::null_mut(), |b| b.data().cast()),
             Err(e) => {
+                drop(state);
                 g.fail(FUNCTION, e);
-                return std::ptr::null_mut();
+                std::ptr::null_mut()
             }
-        };
-        lock(&g.state).bindings[s.index()].as_mut().map_or(std::ptr::null_mut(), |b| b.data().cast())
+        }
     })
 }
 
@@ -218,13 +304,15 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
     const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
     entry!(geometry, FUNCTION, (), |g| {
-        let bound = Slot::from_raw(r#type, slot).and_then(|s| {
+        let bound = {
             let state = lock(&g.state);
-            state.bindings[s.index()]
-                .as_ref()
-                .map(|_| ())
-                .ok_or_else(|| Error::invalid_argument("no buffer is bound to this type and slot"))
-        });
+            state.slot(r#type, slot).and_then(|s| {
+                state.bindings[s.index()]
+                    .as_ref()
+                    .map(|_| ())
+                    .ok_or_else(|| Error::invalid_argument("no buffer is bound to this type and slot"))
+            })
+        };
         if let Err(e) = bound {
             g.fail(FUNCTION, e);
         }
@@ -243,12 +331,18 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
     const FUNCTION: &str = "kdrtCommitGeometry";
     entry!(geometry, FUNCTION, (), |g| {
         let mut state = lock(&g.state);
-        let [Some(index), Some(vertex)] = &state.bindings else {
+        let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])
+        else {
             drop(state);
             g.fail(FUNCTION, Error::invalid_operation("the vertex and index buffers must both be set"));
             return;
         };
-        state.geometry.mesh = Arc::new(TriangleMesh::new(vertex.read(), index.read()));
+        let mut mesh = TriangleMesh::new(vertex.read(), index.read());
+        mesh.attributes = state.bindings[FIXED_SLOTS..]
+            .iter()
+            .map(|b| b.as_ref().map(|b| VertexAttribute { components: b.components(), values: b.read_floats() }))
+            .collect();
+        state.geometry.mesh = Arc::new(mesh);
         state.committed = true;
     })
 }
@@ -323,6 +417,39 @@ pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, qua
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
             let message = format!("quality {} is not a build quality", quality.0);
             g.fail(FUNCTION, Error::invalid_argument(message));
+        }
+    })
+}
+
+/// Sets the number of time steps of `geometry` (Embree's `rtcSetGeometryTimeStepCount`). kdrt
+/// models no motion blur: 1, the default, is accepted; any other count sets
+/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, timeStepCount: u32) {
+    const FUNCTION: &str = "kdrtSetGeometryTimeStepCount";
+    entry!(geometry, FUNCTION, (), |g| {
+        if timeStepCount != 1 {
+            let message = format!("{timeStepCount} time steps: kdrt does not model motion blur (one time step only)");
+            g.fail(FUNCTION, Error::invalid_operation(message));
+        }
+    })
+}
+
+/// Sets the time range of `geometry` (Embree's `rtcSetGeometryTimeRange`). With one time step
+/// the range changes nothing; it is checked (`startTime <= endTime`, else
+/// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startTime: f32, endTime: f32) {
+    const FUNCTION: &str = "kdrtSetGeometryTimeRange";
+    entry!(geometry, FUNCTION, (), |g| {
+        if startTime > endTime {
+            g.fail(FUNCTION, Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
         }
     })
 }

@@ -8,21 +8,29 @@
 
 mod boundary;
 mod buffer;
+pub mod buffer_object;
 pub mod build_config;
 pub mod device;
 mod error;
 pub mod geometry;
 mod handle;
+pub mod interpolate;
 pub mod packet;
 mod published;
 pub mod query;
 pub mod scene;
+pub mod stream;
 pub mod types;
+pub mod unsupported;
 
+pub use buffer_object::*;
 pub use build_config::*;
 pub use device::*;
 pub use geometry::*;
+pub use interpolate::*;
 pub use packet::*;
 pub use query::*;
 pub use scene::*;
+pub use stream::*;
 pub use types::*;
+pub use unsupported::*;

@@ -30,7 +30,7 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
 /// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
 /// (checked below), copied whole.
 #[inline]
-fn core_ray(ray: &KDRTRay) -> Ray {
+pub(super) fn core_ray(ray: &KDRTRay) -> Ray {
     bytemuck::pod_read_unaligned(&bytemuck::bytes_of(ray)[..std::mem::size_of::<Ray>()])
 }
 
@@ -48,7 +48,7 @@ const _: () = {
 
 /// Writes a hit in Embree's conventions.
 #[inline]
-fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
+pub(super) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
     rayhit.ray.tfar = hit.t;
     rayhit.hit = KDRTHit {
         Ng_x: hit.ng.x,

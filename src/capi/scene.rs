@@ -7,8 +7,8 @@ use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
-use crate::Error;
 use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{Aabb, Error};
 use crate::{BuildConfig, BuildQuality, CommittedScene, Scene};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
@@ -197,6 +197,17 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     })
 }
 
+/// [`kdrtGetGeometry`] (Embree's `rtcGetGeometryThreadSafe`): kdrt's lookup takes the
+/// scene's lock, so both are safe to call while other threads attach and detach.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetGeometryThreadSafe(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
+    // SAFETY: forwarded contract.
+    unsafe { get_geometry(scene, geomID, "kdrtGetGeometryThreadSafe") }
+}
+
 /// The geometry attached at `geomID`, without adding a reference; NULL with
 /// `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
 ///
@@ -204,12 +215,20 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
-    const FUNCTION: &str = "kdrtGetGeometry";
-    entry!(scene, FUNCTION, std::ptr::null_mut(), |s| {
+    // SAFETY: forwarded contract.
+    unsafe { get_geometry(scene, geomID, "kdrtGetGeometry") }
+}
+
+/// The lookup of [`kdrtGetGeometry`], reported under `function`.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+unsafe fn get_geometry(scene: KDRTScene, geomID: u32, function: &str) -> KDRTGeometry {
+    entry!(scene, function, std::ptr::null_mut(), |s| {
         match lock(&s.scene).geometry(geomID) {
             Some(g) => Arc::as_ptr(g).cast_mut(),
             None => {
-                s.fail(FUNCTION, Error::invalid_argument(format!("geomID {geomID} is not attached")));
+                s.fail(function, Error::invalid_argument(format!("geomID {geomID} is not attached")));
                 std::ptr::null_mut()
             }
         }
@@ -273,19 +292,49 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
-    const FUNCTION: &str = "kdrtCommitScene";
-    entry!(scene, FUNCTION, (), |s| {
+    // SAFETY: forwarded contract.
+    unsafe { commit(scene, "kdrtCommitScene") }
+}
+
+/// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt
+/// builds on the calling thread, so this commits as [`kdrtCommitScene`] does; threads calling
+/// it at once each commit the same state, and queries see one of the results.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtJoinCommitScene(scene: KDRTScene) {
+    // SAFETY: forwarded contract.
+    unsafe { commit(scene, "kdrtJoinCommitScene") }
+}
+
+/// The commit of [`kdrtCommitScene`], reported under `function`.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+unsafe fn commit(scene: KDRTScene, function: &str) {
+    entry!(scene, function, (), |s| {
         // The build runs outside the lock, and errors are reported after it is released: the
         // user's callback may call kdrt.
         let snapshot = lock(&s.scene).snapshot();
         for id in snapshot.skipped() {
-            s.fail(FUNCTION, Error::invalid_operation(format!("geometry {id} was never committed")));
+            s.fail(function, Error::invalid_operation(format!("geometry {id} was never committed")));
         }
         match snapshot.commit() {
             Ok(built) => s.committed.publish(built),
-            Err(e) => s.fail(FUNCTION, e),
+            Err(e) => s.fail(function, e),
         }
     })
+}
+
+/// The device `scene` was made on, with a reference the caller owns (release it with
+/// `kdrtReleaseDevice`), as Embree's `rtcGetSceneDevice`; NULL for a NULL scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
+    entry!(scene, "kdrtGetSceneDevice", std::ptr::null_mut(), |s| into_handle(Arc::clone(&s.device)))
 }
 
 /// Writes the bounds of the committed scene to `bounds_o` (lower `+inf`, upper `-inf` when
@@ -302,19 +351,44 @@ pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDR
             s.fail(FUNCTION, Error::invalid_argument("bounds_o is NULL"));
             return;
         }
-        let Some(b) = s.with_committed(FUNCTION, None, |c| Some(c.bounds())) else { return };
-        let bounds = KDRTBounds {
-            lower_x: b.min.x,
-            lower_y: b.min.y,
-            lower_z: b.min.z,
-            align0: 0.0,
-            upper_x: b.max.x,
-            upper_y: b.max.y,
-            upper_z: b.max.z,
-            align1: 0.0,
-        };
+        let Some(bounds) = s.with_committed(FUNCTION, None, |c| Some(c_bounds(c.bounds()))) else { return };
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
         // of its alignment.
         unsafe { bounds_o.write_unaligned(bounds) };
     })
+}
+
+/// Writes the bounds of the committed scene at the start and the end of the time range to
+/// `bounds_o` (Embree's `rtcGetSceneLinearBounds`): kdrt's geometries have one time step, so
+/// both are [`kdrtGetSceneBounds`]'s. The same errors, and `bounds_o` untouched on them.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetSceneLinearBounds(scene: KDRTScene, bounds_o: *mut KDRTLinearBounds) {
+    const FUNCTION: &str = "kdrtGetSceneLinearBounds";
+    entry!(scene, FUNCTION, (), |s| {
+        if bounds_o.is_null() {
+            s.fail(FUNCTION, Error::invalid_argument("bounds_o is NULL"));
+            return;
+        }
+        let Some(bounds) = s.with_committed(FUNCTION, None, |c| Some(c_bounds(c.bounds()))) else { return };
+        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
+        // of its alignment.
+        unsafe { bounds_o.write_unaligned(KDRTLinearBounds { bounds0: bounds, bounds1: bounds }) };
+    })
+}
+
+/// `b` as C reads it.
+fn c_bounds(b: Aabb) -> KDRTBounds {
+    KDRTBounds {
+        lower_x: b.min.x,
+        lower_y: b.min.y,
+        lower_z: b.min.z,
+        align0: 0.0,
+        upper_x: b.max.x,
+        upper_y: b.max.y,
+        upper_z: b.max.z,
+        align1: 0.0,
+    }
 }

@@ -6,6 +6,7 @@
 //! Field names follow Embree's (`Ng_x`, `primID`), hence the lint allowance.
 #![allow(non_snake_case, non_camel_case_types, missing_docs)]
 
+use super::geometry::KDRTGeometry;
 use std::ffi::{c_char, c_void};
 
 /// Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
@@ -461,6 +462,100 @@ pub type RawDeviceProperty = RawEnum;
 /// `enum KDRTIntersectContextFlags` as stored in a context.
 pub type RawIntersectContextFlags = RawEnum;
 
+/// Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
+/// components, `N` of each, then the hit components.
+pub struct KDRTRayHitN {
+    _private: [u8; 0],
+}
+
+/// Rays in pointer SOA layout (Embree's `RTCRayNp`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTRayNp {
+    pub org_x: *mut f32,
+    pub org_y: *mut f32,
+    pub org_z: *mut f32,
+    pub tnear: *mut f32,
+    pub dir_x: *mut f32,
+    pub dir_y: *mut f32,
+    pub dir_z: *mut f32,
+    pub time: *mut f32,
+    pub tfar: *mut f32,
+    pub mask: *mut u32,
+    pub id: *mut u32,
+    pub flags: *mut u32,
+}
+
+/// Hits in pointer SOA layout (Embree's `RTCHitNp`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTHitNp {
+    pub Ng_x: *mut f32,
+    pub Ng_y: *mut f32,
+    pub Ng_z: *mut f32,
+    pub u: *mut f32,
+    pub v: *mut f32,
+    pub primID: *mut u32,
+    pub geomID: *mut u32,
+    pub instID: [*mut u32; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+}
+
+/// Rays and hits in pointer SOA layout (Embree's `RTCRayHitNp`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTRayHitNp {
+    pub ray: KDRTRayNp,
+    pub hit: KDRTHitNp,
+}
+
+/// What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTInterpolateArguments {
+    pub geometry: KDRTGeometry,
+    pub primID: u32,
+    pub u: f32,
+    pub v: f32,
+    pub bufferType: RawBufferType,
+    pub bufferSlot: u32,
+    pub P: *mut f32,
+    pub dPdu: *mut f32,
+    pub dPdv: *mut f32,
+    pub ddPdudu: *mut f32,
+    pub ddPdvdv: *mut f32,
+    pub ddPdudv: *mut f32,
+    pub valueCount: u32,
+}
+
+/// What `kdrtInterpolateN` interpolates, and where to (Embree's `RTCInterpolateNArguments`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTInterpolateNArguments {
+    pub geometry: KDRTGeometry,
+    pub valid: *const c_void,
+    pub primIDs: *const u32,
+    pub u: *const f32,
+    pub v: *const f32,
+    pub N: u32,
+    pub bufferType: RawBufferType,
+    pub bufferSlot: u32,
+    pub P: *mut f32,
+    pub dPdu: *mut f32,
+    pub dPdv: *mut f32,
+    pub ddPdudu: *mut f32,
+    pub ddPdvdv: *mut f32,
+    pub ddPdudv: *mut f32,
+    pub valueCount: u32,
+}
+
+/// Bounds at the start and the end of the time range (Embree's `RTCLinearBounds`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KDRTLinearBounds {
+    pub bounds0: KDRTBounds,
+    pub bounds1: KDRTBounds,
+}
+
 const _: () = {
     use std::mem::{align_of, size_of};
     assert!(size_of::<KDRTRay>() == 48 && align_of::<KDRTRay>() == 16);
@@ -468,6 +563,9 @@ const _: () = {
     assert!(size_of::<KDRTRayHit>() == 80 && align_of::<KDRTRayHit>() == 16);
     assert!(size_of::<KDRTIntersectContext>() == 24);
     assert!(size_of::<KDRTBounds>() == 32 && align_of::<KDRTBounds>() == 16);
+    assert!(size_of::<KDRTLinearBounds>() == 64 && align_of::<KDRTLinearBounds>() == 16);
+    assert!(size_of::<KDRTRayHitNp>() == 160);
+    assert!(size_of::<KDRTInterpolateArguments>() == 88 && size_of::<KDRTInterpolateNArguments>() == 112);
     assert!(size_of::<KDRTRay4>() == 192 && align_of::<KDRTRay4>() == 16);
     assert!(size_of::<KDRTHit4>() == 128 && align_of::<KDRTHit4>() == 16);
     assert!(size_of::<KDRTRayHit4>() == 320);

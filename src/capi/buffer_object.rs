@@ -1,0 +1,157 @@
+//! Buffer objects (Embree's `RTCBuffer`): memory kdrt allocates for the user, or memory the
+//! user shares, that geometries bind ranges of (`kdrtSetGeometryBuffer`). A binding holds a
+//! reference, so a buffer lives while a geometry uses it.
+
+use super::boundary::{DeviceOwned, entry, refcount};
+use super::device::{KDRTDevice, KDRTDeviceTy};
+use super::error::ErrorState;
+use super::handle::{into_handle, share};
+use crate::Error;
+use std::cell::Cell;
+use std::ffi::c_void;
+use std::sync::Arc;
+
+/// Alignment of the memory kdrt allocates, as Embree's (16 bytes, for SSE loads).
+const ALLOCATION_ALIGNMENT: usize = 16;
+
+/// One 16-byte, 16-aligned block of kdrt-allocated memory. In a `Cell`, since the user
+/// writes the memory through the pointer kdrt hands out while kdrt holds shared references
+/// to the buffer.
+#[repr(C, align(16))]
+#[derive(Clone, Copy, Default)]
+struct Block([u8; ALLOCATION_ALIGNMENT]);
+
+/// Where a buffer's bytes are.
+enum Memory {
+    /// Allocated by kdrt, zeroed, freed with the buffer.
+    Owned(Box<[Cell<Block>]>),
+    /// The user's; never freed or written by kdrt.
+    Shared(*mut u8),
+}
+
+/// A buffer. Opaque to C.
+pub struct KDRTBufferTy {
+    device: Arc<KDRTDeviceTy>,
+    memory: Memory,
+    bytes: usize,
+}
+
+// SAFETY: kdrt reads a buffer's memory only while committing a geometry bound to it, which the
+// user must not overlap with writes (Embree's contract), and never writes it; the pointer of a
+// shared buffer stays valid while the buffer lives (the user's promise when sharing it).
+unsafe impl Send for KDRTBufferTy {}
+// SAFETY: as above; every method takes `&self` and mutates nothing.
+unsafe impl Sync for KDRTBufferTy {}
+
+impl DeviceOwned for KDRTBufferTy {
+    const ARGUMENT: &'static str = "buffer";
+
+    fn errors(&self) -> &ErrorState {
+        &self.device.errors
+    }
+}
+
+/// Handle to a buffer (Embree's `RTCBuffer`).
+pub type KDRTBuffer = *mut KDRTBufferTy;
+
+impl KDRTBufferTy {
+    /// A zeroed buffer of `bytes` bytes, or `None` when it cannot be allocated.
+    pub(crate) fn allocate(device: Arc<KDRTDeviceTy>, bytes: usize) -> Option<KDRTBufferTy> {
+        let blocks = bytes.checked_add(ALLOCATION_ALIGNMENT - 1)? / ALLOCATION_ALIGNMENT;
+        let mut memory = Vec::new();
+        memory.try_reserve_exact(blocks).ok()?;
+        memory.resize(blocks, Cell::new(Block::default()));
+        Some(KDRTBufferTy { device, memory: Memory::Owned(memory.into_boxed_slice()), bytes })
+    }
+
+    /// The device the buffer was made on.
+    pub(crate) fn device(&self) -> &Arc<KDRTDeviceTy> {
+        &self.device
+    }
+
+    /// Size in bytes.
+    pub(crate) fn bytes(&self) -> usize {
+        self.bytes
+    }
+
+    /// Address of the first byte (what `kdrtGetBufferData` returns).
+    pub(crate) fn data(&self) -> *mut u8 {
+        match &self.memory {
+            Memory::Owned(blocks) => blocks.as_ptr().cast::<u8>().cast_mut(),
+            Memory::Shared(ptr) => *ptr,
+        }
+    }
+}
+
+/// Creates a buffer of `byteSize` bytes on `device`, 16-byte aligned and zeroed, for the user
+/// to fill through `kdrtGetBufferData`. NULL with `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be
+/// allocated, or `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
+///
+/// # Safety
+/// `device` is NULL or a live device handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> KDRTBuffer {
+    const FUNCTION: &str = "kdrtNewBuffer";
+    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+        // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
+        let owner = unsafe { share(device) };
+        match KDRTBufferTy::allocate(owner, byteSize) {
+            Some(buffer) => into_handle(Arc::new(buffer)),
+            None => {
+                dev.fail(FUNCTION, Error::out_of_memory(format!("cannot allocate {byteSize} bytes")));
+                std::ptr::null_mut()
+            }
+        }
+    })
+}
+
+/// Creates a buffer over `byteSize` bytes of user memory at `ptr`, which stays the user's:
+/// kdrt never writes or frees it, and reads it when a geometry bound to it is committed. NULL
+/// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device, or a NULL `ptr` with a non-zero size.
+/// The caller owns one reference.
+///
+/// # Safety
+/// `device` is NULL or a live device handle; `ptr` points to `byteSize` readable bytes that
+/// stay valid while the buffer lives.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_void, byteSize: usize) -> KDRTBuffer {
+    const FUNCTION: &str = "kdrtNewSharedBuffer";
+    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+        if ptr.is_null() && byteSize > 0 {
+            dev.fail(FUNCTION, Error::invalid_argument("ptr is NULL"));
+            return std::ptr::null_mut();
+        }
+        // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
+        let owner = unsafe { share(device) };
+        into_handle(Arc::new(KDRTBufferTy { device: owner, memory: Memory::Shared(ptr.cast()), bytes: byteSize }))
+    })
+}
+
+/// The address of the first byte of `buffer` (for a shared buffer, the user's pointer); NULL
+/// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL buffer.
+///
+/// # Safety
+/// `buffer` is NULL or a live buffer handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtGetBufferData(buffer: KDRTBuffer) -> *mut c_void {
+    entry!(buffer, "kdrtGetBufferData", std::ptr::null_mut(), |b| b.data().cast())
+}
+
+/// Adds a reference to `buffer`. NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `buffer` is NULL or a live buffer handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtRetainBuffer(buffer: KDRTBuffer) {
+    refcount!(retain, buffer, "kdrtRetainBuffer")
+}
+
+/// Drops a reference to `buffer`; the last one frees it (geometries bound to it hold their
+/// own). NULL is ignored. Thread-safe.
+///
+/// # Safety
+/// `buffer` is NULL or a live buffer handle whose reference the caller gives up.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtReleaseBuffer(buffer: KDRTBuffer) {
+    refcount!(release, buffer, "kdrtReleaseBuffer")
+}

@@ -1,0 +1,168 @@
+//! Interpolation of vertex data at a hit (Embree's `rtcInterpolate` and `rtcInterpolateN`),
+//! over the geometry's committed mesh ([`crate::TriangleMesh::interpolate`]).
+
+use super::boundary::{DeviceOwned, entry, entry_global};
+use super::error::report;
+use super::geometry::KDRTGeometryTy;
+use super::handle::borrow;
+use super::types::{KDRTBufferType, KDRTInterpolateArguments, KDRTInterpolateNArguments, RawBufferType};
+use crate::{Error, Interpolated, TriangleMesh};
+use std::sync::Arc;
+
+/// Second derivatives of a flat triangle's interpolation.
+const FLAT: f32 = 0.0;
+
+/// The source a buffer type and slot name.
+fn source(kind: RawBufferType, slot: u32) -> Result<Interpolated, Error> {
+    match kind.0 {
+        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 && slot == 0 => Ok(Interpolated::Positions),
+        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Err(Error::invalid_argument(format!(
+            "vertex buffer slot {slot}: kdrt's geometries have one time step, slot 0"
+        ))),
+        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE as u32 => {
+            Ok(Interpolated::Attribute(slot as usize))
+        }
+        k => Err(Error::invalid_argument(format!("type {k} cannot be interpolated (VERTEX or VERTEX_ATTRIBUTE)"))),
+    }
+}
+
+/// The mesh of the geometry's last `kdrtCommitGeometry`, or an error when there was none.
+fn committed_mesh(g: &KDRTGeometryTy) -> Result<Arc<TriangleMesh>, Error> {
+    g.committed_mesh().ok_or_else(|| Error::invalid_operation("the geometry was never committed"))
+}
+
+/// `count` floats at `ptr` as a slice, `None` for NULL.
+///
+/// # Safety
+/// `ptr` is NULL or points to `count` writable floats.
+unsafe fn out<'a>(ptr: *mut f32, count: usize) -> Option<&'a mut [f32]> {
+    // SAFETY: per the contract.
+    (!ptr.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, count) })
+}
+
+/// Runs `body` on the geometry of an interpolation's arguments inside the boundary: NULL
+/// arguments are reported to the thread's error, the body's errors to the geometry's device.
+///
+/// # Safety
+/// `args` is NULL or readable; its geometry is NULL or a live geometry handle.
+unsafe fn with_geometry<A: Copy>(
+    function: &str,
+    args: *const A,
+    geometry: impl FnOnce(&A) -> *mut KDRTGeometryTy,
+    body: impl FnOnce(&KDRTGeometryTy, &A) -> Result<(), Error>,
+) {
+    // SAFETY: NULL or readable, per the contract; `read_unaligned` asks nothing of alignment.
+    let Some(a) = (!args.is_null()).then(|| unsafe { args.read_unaligned() }) else {
+        return entry_global!(function, (), || report(None, function, &Error::invalid_argument("args is NULL")));
+    };
+    let handle = geometry(&a);
+    // SAFETY: the geometry is NULL or live, per the contract.
+    if unsafe { borrow(handle) }.is_none() {
+        return entry_global!(function, (), || report(None, function, &Error::invalid_argument("geometry is NULL")));
+    }
+    entry!(handle, function, (), |g| {
+        if let Err(e) = body(g, &a) {
+            g.fail(function, e);
+        }
+    })
+}
+
+/// Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
+/// geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
+/// floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second derivatives
+/// asked for (a triangle is flat). Reads the data of the last `kdrtCommitGeometry`. NULL
+/// arguments, a bad type or slot, a triangle or index out of range, or more values than the
+/// source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
+/// committed, `KDRT_ERROR_INVALID_OPERATION`.
+///
+/// # Safety
+/// `args` is NULL or readable; its geometry is NULL or a live geometry handle, and each of its
+/// output pointers is NULL or holds `valueCount` writable floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) {
+    // SAFETY: the contract: `args` readable, its geometry NULL or live, its outputs NULL or
+    // `valueCount` writable floats each.
+    unsafe {
+        with_geometry(
+            "kdrtInterpolate",
+            args,
+            |a| a.geometry,
+            |g, a| {
+                let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
+                let n = a.valueCount as usize;
+                let (p, du, dv) = (out(a.P, n), out(a.dPdu, n), out(a.dPdv, n));
+                mesh.interpolate(source, a.primID, a.u, a.v, [p, du, dv])?;
+                for second in [a.ddPdudu, a.ddPdvdv, a.ddPdudv] {
+                    if let Some(d) = out(second, n) {
+                        d.fill(FLAT);
+                    }
+                }
+                Ok(())
+            },
+        )
+    }
+}
+
+/// [`kdrtInterpolate`] for `N` locations (Embree's `rtcInterpolateN`): location `i` (skipped
+/// where `valid[i]` is 0, when `valid` is not NULL) is triangle `primIDs[i]` at
+/// `(u[i], v[i])`, and value `j` of its results goes to index `j * N + i` of each output. The
+/// same errors; a bad location stops the call there, the locations before it written.
+///
+/// # Safety
+/// `args` is NULL or readable; its geometry is NULL or a live geometry handle; `primIDs`, `u`,
+/// `v` (and `valid`, if not NULL) hold `N` values; each output is NULL or holds
+/// `N * valueCount` writable floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtInterpolateN(args: *const KDRTInterpolateNArguments) {
+    // SAFETY: the contract: `args` readable, its geometry NULL or live, its inputs `N` values
+    // each, its outputs NULL or `N * valueCount` writable floats each; every index below is
+    // under those counts.
+    unsafe {
+        with_geometry(
+            "kdrtInterpolateN",
+            args,
+            |a| a.geometry,
+            |g, a| {
+                let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
+                let (n, count) = (a.N as usize, a.valueCount as usize);
+                if n > 0 && (a.primIDs.is_null() || a.u.is_null() || a.v.is_null()) {
+                    return Err(Error::invalid_argument("primIDs, u and v must not be NULL"));
+                }
+                let valid = a.valid.cast::<i32>();
+                let outputs = [a.P, a.dPdu, a.dPdv];
+                let seconds = [a.ddPdudu, a.ddPdvdv, a.ddPdudv];
+                let (mut value, mut du, mut dv) = (vec![0.0; count], vec![0.0; count], vec![0.0; count]);
+                for i in 0..n {
+                    if !valid.is_null() && *valid.add(i) == 0 {
+                        continue;
+                    }
+                    let want = |ptr: *mut f32, buf| (!ptr.is_null()).then_some(buf);
+                    mesh.interpolate(
+                        source,
+                        *a.primIDs.add(i),
+                        *a.u.add(i),
+                        *a.v.add(i),
+                        [
+                            want(outputs[0], value.as_mut_slice()),
+                            want(outputs[1], du.as_mut_slice()),
+                            want(outputs[2], dv.as_mut_slice()),
+                        ],
+                    )?;
+                    for (ptr, results) in outputs.into_iter().zip([&value, &du, &dv]) {
+                        if !ptr.is_null() {
+                            for (j, &r) in results.iter().enumerate() {
+                                *ptr.add(j * n + i) = r;
+                            }
+                        }
+                    }
+                    for ptr in seconds.into_iter().filter(|p| !p.is_null()) {
+                        for j in 0..count {
+                            *ptr.add(j * n + i) = FLAT;
+                        }
+                    }
+                }
+                Ok(())
+            },
+        )
+    }
+}

@@ -1,0 +1,357 @@
+//! Ray streams (Embree's `rtcIntersect1M`, `1Mp`, `NM`, `Np` and the `Occluded` ones): every
+//! layout read ray by ray and traced with the single-ray kernel, the committed state looked
+//! up once per call. Each ray gets exactly the answer `kdrtIntersect1` or `kdrtOccluded1`
+//! gives it.
+
+use super::boundary::{DeviceOwned, entry};
+use super::query::{core_ray, write_hit};
+use super::scene::{KDRTScene, KDRTSceneTy};
+use super::types::*;
+use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{CommittedScene, Error, Hit, Ray};
+use glam::Vec3;
+
+/// Components of a ray in an SOA block, in order, each `N` wide (Embree's `RTCRayN`): origin
+/// x, y, z, `tnear`, direction x, y, z, time, `tfar`, mask, id, flags.
+const RAY_COMPONENTS: usize = 12;
+/// Where `tfar` is among them.
+const TFAR: usize = 8;
+/// Where the mask is.
+const MASK: usize = 9;
+/// Hit components after the ray's in an `RTCRayHitN` block: `Ng` x, y, z, `u`, `v`, `primID`,
+/// `geomID`, `instID`.
+const HIT: usize = RAY_COMPONENTS;
+
+/// Runs `body` on the committed scene, or reports what is missing: a NULL stream pointer (when
+/// there are rays) or an uncommitted scene.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+unsafe fn with_stream(scene: KDRTScene, function: &str, null: bool, rays: usize, body: impl FnOnce(&CommittedScene)) {
+    entry!(scene, function, (), |s: &KDRTSceneTy| {
+        if null && rays > 0 {
+            return s.fail(function, Error::invalid_argument("the ray stream is NULL"));
+        }
+        s.with_committed(function, (), body)
+    })
+}
+
+/// Ray `i` of an SOA block of `n` at `base`.
+///
+/// # Safety
+/// `base` points to a readable block of `RAY_COMPONENTS * n` 4-byte values, `i < n`.
+unsafe fn soa_ray(base: *const f32, n: usize, i: usize) -> Ray {
+    // SAFETY: per the contract, every index below is inside the block.
+    let at = |component: usize| unsafe { base.add(component * n + i).read_unaligned() };
+    let mut ray = Ray::segment(Vec3::new(at(0), at(1), at(2)), Vec3::new(at(4), at(5), at(6)), at(3), at(TFAR));
+    ray.mask = at(MASK).to_bits();
+    ray
+}
+
+/// Writes `hit` for ray `i` of an `RTCRayHitN` block of `n` at `base`, as `kdrtIntersect1`
+/// writes a hit.
+///
+/// # Safety
+/// `base` points to a writable block of `(RAY_COMPONENTS + 8) * n` 4-byte values, `i < n`.
+unsafe fn write_soa_hit(base: *mut f32, n: usize, i: usize, hit: &Hit) {
+    let values = [
+        (TFAR, hit.t),
+        (HIT, hit.ng.x),
+        (HIT + 1, hit.ng.y),
+        (HIT + 2, hit.ng.z),
+        (HIT + 3, hit.u),
+        (HIT + 4, hit.v),
+        (HIT + 5, f32::from_bits(hit.prim_id)),
+        (HIT + 6, f32::from_bits(hit.geom_id)),
+        (HIT + 7, f32::from_bits(INVALID_GEOMETRY_ID)),
+    ];
+    for (component, value) in values {
+        // SAFETY: per the contract, inside the block.
+        unsafe { base.add(component * n + i).write_unaligned(value) };
+    }
+}
+
+/// Ray `i` of a pointer-SOA stream.
+///
+/// # Safety
+/// Every pointer of `r` holds at least `i + 1` readable values.
+unsafe fn np_ray(r: &KDRTRayNp, i: usize) -> Ray {
+    // SAFETY: per the contract.
+    let at = |p: *mut f32| unsafe { p.add(i).read_unaligned() };
+    let mut ray = Ray::segment(
+        Vec3::new(at(r.org_x), at(r.org_y), at(r.org_z)),
+        Vec3::new(at(r.dir_x), at(r.dir_y), at(r.dir_z)),
+        at(r.tnear),
+        at(r.tfar),
+    );
+    // SAFETY: per the contract.
+    ray.mask = unsafe { r.mask.add(i).read_unaligned() };
+    ray
+}
+
+/// Finds the closest hit of each of `M` rays at `rayhit`, `byteStride` bytes apart, as
+/// `kdrtIntersect1` does for each. NULL `rayhit` with `M > 0` sets
+/// `KDRT_ERROR_INVALID_ARGUMENT`; `context` may be NULL.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHit`s
+/// `byteStride` bytes apart.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect1M(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut KDRTRayHit,
+    M: u32,
+    byteStride: usize,
+) {
+    let _ = context;
+    // SAFETY: the contract; each address below is one of the `M` ray-hits.
+    unsafe {
+        with_stream(scene, "kdrtIntersect1M", rayhit.is_null(), M as usize, |c| {
+            for i in 0..M as usize {
+                let at = rayhit.cast::<u8>().add(i * byteStride).cast::<KDRTRayHit>();
+                let mut rh = at.read_unaligned();
+                if let Some(hit) = c.intersect(&core_ray(&rh.ray)) {
+                    write_hit(&mut rh, &hit);
+                    at.write_unaligned(rh);
+                }
+            }
+        })
+    }
+}
+
+/// Tests each of `M` rays at `ray`, `byteStride` bytes apart, as `kdrtOccluded1` does for each
+/// (`tfar = -inf` where blocked). NULL `ray` with `M > 0` sets `KDRT_ERROR_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRay`s
+/// `byteStride` bytes apart.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded1M(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut KDRTRay,
+    M: u32,
+    byteStride: usize,
+) {
+    let _ = context;
+    // SAFETY: the contract; each address below is one of the `M` rays.
+    unsafe {
+        with_stream(scene, "kdrtOccluded1M", ray.is_null(), M as usize, |c| {
+            for i in 0..M as usize {
+                let at = ray.cast::<u8>().add(i * byteStride).cast::<KDRTRay>();
+                let mut r = at.read_unaligned();
+                if c.occluded(&core_ray(&r)) {
+                    r.tfar = f32::NEG_INFINITY;
+                    at.write_unaligned(r);
+                }
+            }
+        })
+    }
+}
+
+/// [`kdrtIntersect1M`] over an array of `M` pointers to ray-hits. A NULL array with `M > 0`,
+/// or a NULL entry, sets `KDRT_ERROR_INVALID_ARGUMENT` (the entries before it are traced).
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `rayhit` holds `M` pointers, each NULL or to a
+/// writable `KDRTRayHit`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersect1Mp(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut *mut KDRTRayHit,
+    M: u32,
+) {
+    let _ = context;
+    let mut null_entry = false;
+    // SAFETY: the contract; each entry is read within the `M` pointers.
+    unsafe {
+        with_stream(scene, "kdrtIntersect1Mp", rayhit.is_null(), M as usize, |c| {
+            for i in 0..M as usize {
+                let at = rayhit.add(i).read_unaligned();
+                if at.is_null() {
+                    null_entry = true;
+                    return;
+                }
+                let mut rh = at.read_unaligned();
+                if let Some(hit) = c.intersect(&core_ray(&rh.ray)) {
+                    write_hit(&mut rh, &hit);
+                    at.write_unaligned(rh);
+                }
+            }
+        });
+        report_null_entry(scene, "kdrtIntersect1Mp", null_entry);
+    }
+}
+
+/// [`kdrtOccluded1M`] over an array of `M` pointers to rays; NULL as in [`kdrtIntersect1Mp`].
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `ray` holds `M` pointers, each NULL or to a
+/// writable `KDRTRay`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccluded1Mp(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut *mut KDRTRay,
+    M: u32,
+) {
+    let _ = context;
+    let mut null_entry = false;
+    // SAFETY: the contract; each entry is read within the `M` pointers.
+    unsafe {
+        with_stream(scene, "kdrtOccluded1Mp", ray.is_null(), M as usize, |c| {
+            for i in 0..M as usize {
+                let at = ray.add(i).read_unaligned();
+                if at.is_null() {
+                    null_entry = true;
+                    return;
+                }
+                let mut r = at.read_unaligned();
+                if c.occluded(&core_ray(&r)) {
+                    r.tfar = f32::NEG_INFINITY;
+                    at.write_unaligned(r);
+                }
+            }
+        });
+        report_null_entry(scene, "kdrtOccluded1Mp", null_entry);
+    }
+}
+
+/// Reports a NULL entry of a pointer stream, after the stream's lookup has ended.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle.
+unsafe fn report_null_entry(scene: KDRTScene, function: &str, null_entry: bool) {
+    if null_entry {
+        entry!(scene, function, (), |s: &KDRTSceneTy| s
+            .fail(function, Error::invalid_argument("an entry of the ray stream is NULL")));
+    }
+}
+
+/// Finds the closest hits of `M` packets of `N` rays in SOA layout (`KDRTRayHitN`, each
+/// packet `byteStride` bytes after the one before), as `kdrtIntersect1` does for each ray.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHitN`
+/// blocks of `N` rays, `byteStride` bytes apart.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersectNM(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *mut KDRTRayHitN,
+    N: u32,
+    M: u32,
+    byteStride: usize,
+) {
+    let _ = context;
+    let n = N as usize;
+    // SAFETY: the contract; each block and index below is inside the stream.
+    unsafe {
+        with_stream(scene, "kdrtIntersectNM", rayhit.is_null(), n * M as usize, |c| {
+            for m in 0..M as usize {
+                let base = rayhit.cast::<u8>().add(m * byteStride).cast::<f32>();
+                for i in 0..n {
+                    if let Some(hit) = c.intersect(&soa_ray(base, n, i)) {
+                        write_soa_hit(base, n, i, &hit);
+                    }
+                }
+            }
+        })
+    }
+}
+
+/// Tests `M` packets of `N` rays in SOA layout (`KDRTRayN`), as `kdrtOccluded1` does for each
+/// ray (`tfar = -inf` where blocked).
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRayN` blocks of
+/// `N` rays, `byteStride` bytes apart.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccludedNM(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut KDRTRayN,
+    N: u32,
+    M: u32,
+    byteStride: usize,
+) {
+    let _ = context;
+    let n = N as usize;
+    // SAFETY: the contract; each block and index below is inside the stream.
+    unsafe {
+        with_stream(scene, "kdrtOccludedNM", ray.is_null(), n * M as usize, |c| {
+            for m in 0..M as usize {
+                let base = ray.cast::<u8>().add(m * byteStride).cast::<f32>();
+                for i in 0..n {
+                    if c.occluded(&soa_ray(base, n, i)) {
+                        base.add(TFAR * n + i).write_unaligned(f32::NEG_INFINITY);
+                    }
+                }
+            }
+        })
+    }
+}
+
+/// Finds the closest hits of `N` rays in pointer SOA layout (`KDRTRayHitNp`), as
+/// `kdrtIntersect1` does for each.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `rayhit` is NULL or readable, and each of its
+/// pointers holds `N` values (the ray's readable, the hit's and `tfar` writable).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtIntersectNp(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    rayhit: *const KDRTRayHitNp,
+    N: u32,
+) {
+    let _ = context;
+    // SAFETY: the contract; each index below is under `N`.
+    unsafe {
+        with_stream(scene, "kdrtIntersectNp", rayhit.is_null(), N as usize, |c| {
+            let KDRTRayHitNp { ray: r, hit: h } = rayhit.read_unaligned();
+            for i in 0..N as usize {
+                let Some(hit) = c.intersect(&np_ray(&r, i)) else { continue };
+                r.tfar.add(i).write_unaligned(hit.t);
+                h.Ng_x.add(i).write_unaligned(hit.ng.x);
+                h.Ng_y.add(i).write_unaligned(hit.ng.y);
+                h.Ng_z.add(i).write_unaligned(hit.ng.z);
+                h.u.add(i).write_unaligned(hit.u);
+                h.v.add(i).write_unaligned(hit.v);
+                h.primID.add(i).write_unaligned(hit.prim_id);
+                h.geomID.add(i).write_unaligned(hit.geom_id);
+                for level in h.instID {
+                    level.add(i).write_unaligned(INVALID_GEOMETRY_ID);
+                }
+            }
+        })
+    }
+}
+
+/// Tests `N` rays in pointer SOA layout (`KDRTRayNp`), as `kdrtOccluded1` does for each.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `ray` is NULL or readable, and each of its pointers
+/// holds `N` values (`tfar` writable).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtOccludedNp(
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *const KDRTRayNp,
+    N: u32,
+) {
+    let _ = context;
+    // SAFETY: the contract; each index below is under `N`.
+    unsafe {
+        with_stream(scene, "kdrtOccludedNp", ray.is_null(), N as usize, |c| {
+            let r = ray.read_unaligned();
+            for i in 0..N as usize {
+                if c.occluded(&np_ray(&r, i)) {
+                    r.tfar.add(i).write_unaligned(f32::NEG_INFINITY);
+                }
+            }
+        })
+    }
+}

@@ -13,6 +13,8 @@ pub enum ErrorKind {
     OutOfMemory,
     /// This CPU lacks the instruction set asked for.
     UnsupportedCpu,
+    /// The caller's progress monitor stopped the work.
+    Cancelled,
     /// A failure of kdrt itself.
     Unknown,
 }
@@ -35,6 +37,11 @@ impl Error {
     /// An [`ErrorKind::InvalidOperation`] error.
     pub fn invalid_operation(message: impl Into<String>) -> Self {
         Error { kind: ErrorKind::InvalidOperation, message: message.into() }
+    }
+
+    /// An [`ErrorKind::Cancelled`] error.
+    pub fn cancelled(message: impl Into<String>) -> Self {
+        Error { kind: ErrorKind::Cancelled, message: message.into() }
     }
 
     /// An [`ErrorKind::OutOfMemory`] error.

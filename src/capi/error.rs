@@ -97,6 +97,7 @@ fn code_of(kind: ErrorKind) -> KDRTError {
         ErrorKind::InvalidOperation => KDRTError::KDRT_ERROR_INVALID_OPERATION,
         ErrorKind::OutOfMemory => KDRTError::KDRT_ERROR_OUT_OF_MEMORY,
         ErrorKind::UnsupportedCpu => KDRTError::KDRT_ERROR_UNSUPPORTED_CPU,
+        ErrorKind::Cancelled => KDRTError::KDRT_ERROR_CANCELLED,
         ErrorKind::Unknown => KDRTError::KDRT_ERROR_UNKNOWN,
     }
 }

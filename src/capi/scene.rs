@@ -7,7 +7,7 @@ use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
-use crate::scene::INVALID_GEOMETRY_ID;
+use crate::scene::{INVALID_GEOMETRY_ID, ProgressMonitor};
 use crate::{Aabb, Error};
 use crate::{BuildConfig, BuildQuality, CommittedScene, Scene};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -391,4 +391,42 @@ fn c_bounds(b: Aabb) -> KDRTBounds {
         upper_z: b.max.z,
         align1: 0.0,
     }
+}
+
+/// The user's pointer for a progress monitor, handed back untouched.
+#[derive(Clone, Copy)]
+struct MonitorPtr(*mut std::ffi::c_void);
+
+// SAFETY: kdrt never dereferences the pointer; it passes it back to the user's own callback,
+// which Embree's contract allows on any thread.
+unsafe impl Send for MonitorPtr {}
+// SAFETY: as above.
+unsafe impl Sync for MonitorPtr {}
+
+/// Sets the function called with the progress of `scene`'s commits, from 0 to 1, with `ptr`
+/// handed back (NULL removes it), as Embree's `rtcSetSceneProgressMonitorFunction`. kdrt calls
+/// it on the committing thread when a commit starts and when its tree is built; when it returns
+/// false the commit fails with `KDRT_ERROR_CANCELLED` and the scene keeps its previous commit
+/// (a later commit works).
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `progress` is NULL or a function with the
+/// `KDRTProgressMonitorFunction` signature, callable while the scene lives.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
+    scene: KDRTScene,
+    progress: KDRTProgressMonitorFunction,
+    ptr: *mut std::ffi::c_void,
+) {
+    entry!(scene, "kdrtSetSceneProgressMonitorFunction", (), |s| {
+        let user = MonitorPtr(ptr);
+        let monitor = progress.map(|f| {
+            ProgressMonitor(Arc::new(move |done: f64| {
+                let user = user;
+                // SAFETY: the user's callback, with the user's pointer, per the contract.
+                unsafe { f(user.0, done) }
+            }))
+        });
+        lock(&s.scene).set_progress_monitor(monitor);
+    })
 }

@@ -373,6 +373,10 @@ pub enum KDRTError {
     KDRT_ERROR_CANCELLED = 6,
 }
 
+/// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
+/// of the commit done; returning false cancels it.
+pub type KDRTProgressMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, n: f64) -> bool>;
+
 /// The error callback (Embree's `RTCErrorFunction`).
 pub type KDRTErrorFunction = Option<unsafe extern "C" fn(userPtr: *mut c_void, code: KDRTError, str: *const c_char)>;
 

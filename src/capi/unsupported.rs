@@ -1,6 +1,6 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
 //! collision, user geometry, subdivision surfaces, curves) or does not support yet (filter
-//! functions, instancing, monitors): each has its `kdrt` twin with Embree's signature, which
+//! functions, instancing, the memory monitor): each has its `kdrt` twin with Embree's signature, which
 //! fails with `KDRT_ERROR_INVALID_OPERATION` and a message naming what is not supported,
 //! reported to the device of its handle argument (or, with none, the thread's error), and
 //! returns its default. A program written for Embree links and runs up to the first such call,
@@ -103,8 +103,6 @@ pub type KDRTCollideFunc =
 pub type KDRTPointQueryFunction = Option<unsafe extern "C" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
 /// A memory monitor (Embree's `RTCMemoryMonitorFunction`).
 pub type KDRTMemoryMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool>;
-/// A progress monitor (Embree's `RTCProgressMonitorFunction`).
-pub type KDRTProgressMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, n: f64) -> bool>;
 /// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 pub type KDRTBoundsFunction = Option<unsafe extern "C" fn(args: *const KDRTBoundsFunctionArguments)>;
 /// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
@@ -321,8 +319,7 @@ pub unsafe extern "C" fn kdrtSetGeometryPointQueryFunction(geometry: KDRTGeometr
 }
 
 /// Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
-/// call this from), so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// call this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// Any arguments: none is read.
@@ -340,8 +337,7 @@ pub unsafe extern "C" fn kdrtFilterIntersection(
 }
 
 /// Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
-/// this from), so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// Any arguments: none is read.
@@ -359,8 +355,7 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
 }
 
 /// Embree's `rtcSetGeometryIntersectFilterFunction`: kdrt does not support intersection filter
-/// functions yet, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `filter` is not read.
@@ -376,8 +371,7 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGe
 }
 
 /// Embree's `rtcSetGeometryOccludedFilterFunction`: kdrt does not support occlusion filter
-/// functions yet, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `filter` is not read.
@@ -404,8 +398,7 @@ pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, s
 }
 
 /// Embree's `rtcSetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-/// with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `timeStep`, `format`, `xfm` are not read.
@@ -421,8 +414,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTransform(
 }
 
 /// Embree's `rtcGetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-/// with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `time`, `format`, `xfm` are not read.
@@ -438,8 +430,7 @@ pub unsafe extern "C" fn kdrtGetGeometryTransform(
 }
 
 /// Embree's `rtcSetGeometryTransformQuaternion`: kdrt does not support instance transforms yet, so
-/// it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
@@ -454,8 +445,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
 }
 
 /// Embree's `rtcSetDeviceMemoryMonitorFunction`: kdrt does not support memory monitors yet, so it
-/// fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `device` is NULL or a live handle; `memoryMonitor`, `userPtr` are not read.
@@ -467,22 +457,6 @@ pub unsafe extern "C" fn kdrtSetDeviceMemoryMonitorFunction(
 ) {
     let _ = (memoryMonitor, userPtr);
     reject!(device, "kdrtSetDeviceMemoryMonitorFunction", "kdrt does not support memory monitors yet", ())
-}
-
-/// Embree's `rtcSetSceneProgressMonitorFunction`: kdrt does not support progress monitors yet, so
-/// it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; `progress`, `ptr` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
-    scene: KDRTScene,
-    progress: KDRTProgressMonitorFunction,
-    ptr: *mut c_void,
-) {
-    let _ = (progress, ptr);
-    reject!(scene, "kdrtSetSceneProgressMonitorFunction", "kdrt does not support progress monitors yet", ())
 }
 
 /// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
@@ -534,8 +508,7 @@ pub unsafe extern "C" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry,
 }
 
 /// Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
-/// fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `displacement` is not read.
@@ -549,8 +522,7 @@ pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
 }
 
 /// Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
-/// so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `tessellationRate` is not read.
@@ -561,8 +533,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry,
 }
 
 /// Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
-/// with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `topologyCount` is not read.
@@ -573,8 +544,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, to
 }
 
 /// Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
-/// with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `topologyID`, `mode` are not read.
@@ -589,8 +559,7 @@ pub unsafe extern "C" fn kdrtSetGeometrySubdivisionMode(
 }
 
 /// Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
-/// it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
+/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `vertexAttributeID`, `topologyID` are not read.
@@ -605,8 +574,7 @@ pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
 }
 
 /// Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
-/// so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+/// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `faceID` is not read.
@@ -617,8 +585,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, fa
 }
 
 /// Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
-/// fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `edgeID` is not read.
@@ -629,8 +596,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32
 }
 
 /// Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
-/// it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `edgeID` is not read.
@@ -641,8 +607,7 @@ pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edg
 }
 
 /// Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
-/// edges), so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+/// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `edgeID` is not read.
@@ -658,8 +623,7 @@ pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry,
 }
 
 /// Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
-/// edges), so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+/// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 ///
 /// # Safety
 /// `geometry` is NULL or a live handle; `topologyID`, `edgeID` are not read.

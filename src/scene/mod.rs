@@ -49,6 +49,29 @@ impl SceneMember for SceneGeometry {
     }
 }
 
+/// A commit's progress monitor (Embree's `rtcSetSceneProgressMonitorFunction`): called on the
+/// committing thread with the fraction of the commit done, from 0 to 1; returning false
+/// cancels the commit, which then fails with a cancelled error and leaves the previous commit
+/// in place.
+#[derive(Clone)]
+pub struct ProgressMonitor(pub Arc<dyn Fn(f64) -> bool + Send + Sync>);
+
+impl std::fmt::Debug for ProgressMonitor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressMonitor")
+    }
+}
+
+impl ProgressMonitor {
+    /// Reports `done`; an error when the monitor cancels.
+    fn report(&self, done: f64) -> Result<(), Error> {
+        match (self.0)(done) {
+            true => Ok(()),
+            false => Err(Error::cancelled(format!("the progress monitor cancelled the commit at {done}"))),
+        }
+    }
+}
+
 /// Geometries by ID (each a [`SceneMember`]: [`SceneGeometry`] unless said otherwise) and the
 /// build settings; [`Scene::commit`] builds the kd-tree.
 ///
@@ -63,12 +86,20 @@ pub struct Scene<G = SceneGeometry> {
     robust: bool,
     /// The leaf-test path of the next commit; `None` for [`Isa::best`].
     isa: Option<Isa>,
+    progress: Option<ProgressMonitor>,
 }
 
 impl<G> Default for Scene<G> {
     /// An empty scene built with the [`BuildQuality::Medium`] preset, as a C scene is.
     fn default() -> Self {
-        Scene { geometries: IdTable::default(), quality: BuildQuality::Medium, config: None, robust: false, isa: None }
+        Scene {
+            geometries: IdTable::default(),
+            quality: BuildQuality::Medium,
+            config: None,
+            robust: false,
+            isa: None,
+            progress: None,
+        }
     }
 }
 
@@ -169,6 +200,12 @@ impl<G: SceneMember> Scene<G> {
         self.isa.unwrap_or_else(Isa::best)
     }
 
+    /// Sets the progress monitor of the next commits (`None`, the default, for none). It is
+    /// called when a commit starts (0) and when its tree is built and packed (1).
+    pub fn set_progress_monitor(&mut self, monitor: Option<ProgressMonitor>) {
+        self.progress = monitor;
+    }
+
     /// What the next commit builds, taken now: the current state of every enabled geometry
     /// and the build settings. Building from it ([`SceneSnapshot::commit`]) needs the scene no
     /// more, so a scene shared between threads is locked only while this runs.
@@ -181,7 +218,8 @@ impl<G: SceneMember> Scene<G> {
                 None => skipped.push(id),
             }
         }
-        SceneSnapshot { geometries, skipped, config: self.build_config(), robust: self.robust, isa: self.isa() }
+        let (config, robust, isa, progress) = (self.build_config(), self.robust, self.isa(), self.progress.clone());
+        SceneSnapshot { geometries, skipped, config, robust, isa, progress }
     }
 
     /// Builds the kd-tree over the triangles of all enabled geometries (a geometry with no
@@ -200,6 +238,7 @@ pub struct SceneSnapshot {
     config: BuildConfig,
     robust: bool,
     isa: Isa,
+    progress: Option<ProgressMonitor>,
 }
 
 impl SceneSnapshot {
@@ -208,9 +247,14 @@ impl SceneSnapshot {
         &self.skipped
     }
 
-    /// Builds the kd-tree and packs its leaves: the committed scene.
+    /// Builds the kd-tree and packs its leaves: the committed scene; a cancelled error when
+    /// the progress monitor says stop.
     pub fn commit(&self) -> Result<CommittedScene, Error> {
+        let report = |done| self.progress.as_ref().map_or(Ok(()), |m| m.report(done));
+        report(0.0)?;
         let geometries = self.geometries.iter().map(|(id, g)| (*id, g));
-        CommittedScene::build(geometries, &self.config, self.robust, self.isa)
+        let built = CommittedScene::build(geometries, &self.config, self.robust, self.isa)?;
+        report(1.0)?;
+        Ok(built)
     }
 }

@@ -104,8 +104,48 @@ impl SceneMember for Arc<KDRTGeometryTy> {
     }
 }
 
+/// The error for a geometry type other than triangles: what kdrt does not model, or a value
+/// that is no geometry type at all.
+fn unsupported_type(raw: u32) -> Error {
+    use KDRTGeometryType::*;
+    const CURVES: [KDRTGeometryType; 15] = [
+        KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE,
+        KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE,
+        KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE,
+        KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE,
+        KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE,
+        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE,
+        KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE,
+        KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE,
+        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE,
+        KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE,
+        KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE,
+        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE,
+        KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE,
+        KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE,
+        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE,
+    ];
+    let what = match raw {
+        r if r == KDRT_GEOMETRY_TYPE_QUAD as u32 => "quads",
+        r if r == KDRT_GEOMETRY_TYPE_GRID as u32 => "grids",
+        r if r == KDRT_GEOMETRY_TYPE_SUBDIVISION as u32 => "subdivision surfaces",
+        r if (KDRT_GEOMETRY_TYPE_SPHERE_POINT as u32..=KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT as u32).contains(&r) => {
+            "points"
+        }
+        r if CURVES.iter().any(|&c| c as u32 == r) => "curves",
+        r if r == KDRT_GEOMETRY_TYPE_USER as u32 => "user geometry",
+        r if r == KDRT_GEOMETRY_TYPE_INSTANCE as u32 => "instances (yet)",
+        r => return Error::invalid_argument(format!("type {r} is not a geometry type")),
+    };
+    Error::invalid_operation(format!(
+        "type {raw}: kdrt does not model {what}; it builds kd-trees over KDRT_GEOMETRY_TYPE_TRIANGLE"
+    ))
+}
+
 /// Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
-/// any other type sets `KDRT_ERROR_INVALID_ARGUMENT` and returns NULL, as does a NULL device.
+/// any other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not
+/// model, a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a
+/// NULL device.
 /// The new geometry is enabled, has mask `0xFFFFFFFF` and no buffers; the caller owns one
 /// reference. Thread-safe.
 ///
@@ -115,8 +155,7 @@ impl SceneMember for Arc<KDRTGeometryTy> {
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
     entry!(device, "kdrtNewGeometry", std::ptr::null_mut(), |dev| {
         if r#type.0 != KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 {
-            let message = format!("type {} is not supported: kdrt supports KDRT_GEOMETRY_TYPE_TRIANGLE only", r#type.0);
-            dev.fail("kdrtNewGeometry", Error::invalid_argument(message));
+            dev.fail("kdrtNewGeometry", unsupported_type(r#type.0));
             return std::ptr::null_mut();
         }
         let state = GeometryState {

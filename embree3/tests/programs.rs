@@ -1,0 +1,153 @@
+//! Embree 3's own programs (Debian's `embree-tools`, linked against `libembree3.so.3`) run
+//! unmodified on the drop-in: each runs once on system Embree and once with
+//! `LD_LIBRARY_PATH` pointing at the drop-in, and the two are compared with the programs' own
+//! means (the same output; `--compare` of the tutorials against Embree's image). Programs that
+//! need what kdrt does not model end with Embree's error callback naming it, never a crash.
+//!
+//! The drop-in is built here (`cargo build -p kdrt-embree3`, the profile of this test): cargo
+//! does not build a cdylib for its package's tests.
+
+use kdrt_cli::workload::{View, load_scene, scene_path};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+/// Where Debian installs Embree 3's library and its programs.
+const SYSTEM_LIBRARY: &str = "/usr/lib/x86_64-linux-gnu/libembree3.so.3";
+/// The folder of Embree's programs.
+const PROGRAMS: &str = "/usr/bin";
+/// The tutorials' image size here: small, so the suite stays short.
+const TUTORIAL_SIZE: &str = "256";
+/// The viewer's image size on the shared scenes.
+const VIEWER_SIZE: [&str; 2] = ["512", "384"];
+
+/// The profile folder holding the built drop-in (`target/<profile>`), built once per process.
+fn drop_in_dir() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        // This test runs from `target/<profile>/deps/`.
+        let exe = std::env::current_exe().expect("the test's path");
+        let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>/deps").to_path_buf();
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        let mut build = Command::new(env!("CARGO"));
+        build.args(["build", "-p", "kdrt-embree3"]).current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+        if release {
+            build.arg("--release");
+        }
+        let status = build.status().expect("cargo runs");
+        assert!(status.success(), "building the drop-in failed: {status}");
+        assert!(profile_dir.join("libembree3.so.3").exists(), "the build links libembree3.so.3 beside the library");
+        profile_dir
+    })
+}
+
+/// Runs Embree's `program` with `args` in `dir`, on the drop-in when `on_kdrt`, else on
+/// system Embree.
+fn run(program: &str, args: &[&str], dir: &Path, on_kdrt: bool) -> Output {
+    let mut command = Command::new(Path::new(PROGRAMS).join(program));
+    command.args(args).current_dir(dir);
+    if on_kdrt {
+        command.env("LD_LIBRARY_PATH", drop_in_dir());
+    }
+    command.output().unwrap_or_else(|e| panic!("{program} cannot run ({e}): is embree-tools installed?"))
+}
+
+/// A fresh folder for one test's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("kdrt-embree3-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+/// The `rtc` symbols a shared library exports.
+fn exported(library: &Path) -> BTreeSet<String> {
+    let out = Command::new("objdump").arg("-T").arg(library).output().expect("objdump (binutils) runs");
+    assert!(out.status.success(), "objdump -T {}", library.display());
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| l.contains(".text"))
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|s| s.starts_with("rtc"))
+        .map(String::from)
+        .collect()
+}
+
+#[test]
+fn the_drop_in_exports_every_symbol_of_embree() {
+    let embree = exported(Path::new(SYSTEM_LIBRARY));
+    let kdrt = exported(&drop_in_dir().join("libembree3.so"));
+    assert!(embree.len() >= 100, "system Embree exports {} rtc symbols", embree.len());
+    let missing: Vec<_> = embree.difference(&kdrt).collect();
+    assert!(missing.is_empty(), "the drop-in lacks {missing:?}");
+    let soname = Command::new("objdump").arg("-p").arg(drop_in_dir().join("libembree3.so")).output().unwrap();
+    assert!(String::from_utf8_lossy(&soname.stdout).contains("SONAME               libembree3.so.3"));
+}
+
+#[test]
+fn minimal_prints_what_it_prints_on_embree() {
+    let dir = scratch("minimal");
+    let (embree, kdrt) = (run("minimal", &[], &dir, false), run("minimal", &[], &dir, true));
+    assert!(embree.status.success() && kdrt.status.success(), "{kdrt:?}");
+    assert!(String::from_utf8_lossy(&kdrt.stdout).contains("Found intersection on geometry 0, primitive 0"));
+    assert_eq!(String::from_utf8_lossy(&kdrt.stdout), String::from_utf8_lossy(&embree.stdout));
+}
+
+/// Renders with Embree, then on kdrt with `--compare` against Embree's image (the tutorials'
+/// own check: it fails the program when too many pixels differ).
+fn renders_as_embree_does(program: &str, args: &[&str], dir: &Path) {
+    let reference = dir.join(format!("{program}-embree.ppm"));
+    let reference = reference.to_str().expect("a UTF-8 path");
+    let embree = run(program, &[args, &["-o", reference]].concat(), dir, false);
+    assert!(embree.status.success(), "{program} on Embree: {embree:?}");
+    let kdrt = run(program, &[args, &["--compare", reference]].concat(), dir, true);
+    let said = format!("{}{}", String::from_utf8_lossy(&kdrt.stdout), String::from_utf8_lossy(&kdrt.stderr));
+    assert!(kdrt.status.success(), "{program} on kdrt differs from Embree's image or failed: {said}");
+}
+
+#[test]
+fn triangle_tutorials_render_what_embree_renders() {
+    let dir = scratch("tutorials");
+    for program in ["triangle_geometry", "dynamic_scene"] {
+        renders_as_embree_does(program, &["--size", TUTORIAL_SIZE, TUTORIAL_SIZE], &dir);
+    }
+}
+
+#[test]
+fn the_viewer_renders_the_shared_scenes_as_embree_does() {
+    let dir = scratch("viewer");
+    for name in ["cornell_box", "sponza", "sibenik", "bunny"] {
+        let obj = dir.join(format!("{name}.obj"));
+        let unzipped = Command::new("gzip").arg("-dc").arg(scene_path(name)).output().expect("gzip runs");
+        assert!(unzipped.status.success(), "gzip -dc {name}");
+        std::fs::write(&obj, unzipped.stdout).expect("the scene is written");
+        let view = View::for_scene(name, &load_scene(name).expect("the scene loads"));
+        let (eye, at) = (view.eye.to_array().map(|x| x.to_string()), view.look_at.to_array().map(|x| x.to_string()));
+        let fov = view.fov_y_degrees.to_string();
+        let mut args = vec!["-i", obj.to_str().expect("a UTF-8 path"), "--size", VIEWER_SIZE[0], VIEWER_SIZE[1]];
+        args.extend(["--vp", &eye[0], &eye[1], &eye[2], "--vi", &at[0], &at[1], &at[2], "--fov", &fov]);
+        renders_as_embree_does("viewer", &args, &dir);
+    }
+}
+
+#[test]
+fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
+    let dir = scratch("unsupported");
+    let programs = [
+        ("instanced_geometry", "instances"),
+        ("intersection_filter", "filter functions"),
+        ("curve_geometry", "curves"),
+        ("user_geometry", "user geometry"),
+        ("point_geometry", "points"),
+        ("subdivision_geometry", "subdivision surfaces"),
+        ("motion_blur_geometry", "motion blur"),
+        ("closest_point", "point queries"),
+    ];
+    for (program, what) in programs {
+        let out = run(program, &["--size", "16", "16", "-o", "out.ppm"], &dir, true);
+        let said = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert!(out.status.code().is_some(), "{program} was killed by a signal: {said}");
+        assert!(said.contains("kdrt does not") && said.contains(what), "{program} should name {what:?}: {said}");
+    }
+}

@@ -620,6 +620,10 @@ struct KDRTLinearBounds {
   struct KDRTBounds bounds1;
 };
 
+// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
+// of the commit done; returning false cancels it.
+typedef bool (*KDRTProgressMonitorFunction)(void *ptr, double n);
+
 // Rays in pointer SOA layout (Embree's `RTCRayNp`).
 struct KDRTRayNp {
   float *org_x;
@@ -668,9 +672,6 @@ typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *a
 
 // A memory monitor (Embree's `RTCMemoryMonitorFunction`).
 typedef bool (*KDRTMemoryMonitorFunction)(void *ptr, ssize_t bytes, bool post);
-
-// A progress monitor (Embree's `RTCProgressMonitorFunction`).
-typedef bool (*KDRTProgressMonitorFunction)(void *ptr, double n);
 
 // A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 typedef void (*KDRTBoundsFunction)(const struct KDRTBoundsFunctionArguments *args);
@@ -761,7 +762,8 @@ void kdrtGetSceneStats(KDRTScene scene, struct KDRTSceneStats *stats_o);
 // `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
 // forces the leaf-test path of the device's scenes (default: the fastest the CPU supports;
 // `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
-// same answers); unknown keys are ignored. Returns NULL and sets the thread's global error
+// same answers; Embree's ISA names, in any case, pick the widest path they allow); unknown
+// keys are ignored. Returns NULL and sets the thread's global error
 // (`kdrtGetDeviceError(NULL)`) to `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a
 // malformed value (an unknown ISA name too), or to `KDRT_ERROR_UNSUPPORTED_CPU` when the CPU
 // lacks the ISA asked for. The caller owns one
@@ -817,7 +819,9 @@ ssize_t kdrtGetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop);
 void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssize_t value);
 
 // Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
-// any other type sets `KDRT_ERROR_INVALID_ARGUMENT` and returns NULL, as does a NULL device.
+// any other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not
+// model, a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a
+// NULL device.
 // The new geometry is enabled, has mask `0xFFFFFFFF` and no buffers; the caller owns one
 // reference. Thread-safe.
 //
@@ -1179,6 +1183,17 @@ void kdrtGetSceneBounds(KDRTScene scene, struct KDRTBounds *bounds_o);
 // `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 void kdrtGetSceneLinearBounds(KDRTScene scene, struct KDRTLinearBounds *bounds_o);
 
+// Sets the function called with the progress of `scene`'s commits, from 0 to 1, with `ptr`
+// handed back (NULL removes it), as Embree's `rtcSetSceneProgressMonitorFunction`. kdrt calls
+// it on the committing thread when a commit starts and when its tree is built; when it returns
+// false the commit fails with `KDRT_ERROR_CANCELLED` and the scene keeps its previous commit
+// (a later commit works).
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `progress` is NULL or a function with the
+// `KDRTProgressMonitorFunction` signature, callable while the scene lives.
+void kdrtSetSceneProgressMonitorFunction(KDRTScene scene, KDRTProgressMonitorFunction progress, void *ptr);
+
 // Finds the closest hit of each of `M` rays at `rayhit`, `byteStride` bytes apart, as
 // `kdrtIntersect1` does for each. NULL `rayhit` with `M > 0` sets
 // `KDRT_ERROR_INVALID_ARGUMENT`; `context` may be NULL.
@@ -1330,32 +1345,28 @@ bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQue
 void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
 
 // Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
-// call this from), so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// call this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
 
 // Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
-// this from), so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
 
 // Embree's `rtcSetGeometryIntersectFilterFunction`: kdrt does not support intersection filter
-// functions yet, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `filter` is not read.
 void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
 
 // Embree's `rtcSetGeometryOccludedFilterFunction`: kdrt does not support occlusion filter
-// functions yet, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `filter` is not read.
@@ -1369,44 +1380,32 @@ void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunc
 void kdrtSetGeometryInstancedScene(KDRTGeometry geometry, KDRTScene scene);
 
 // Embree's `rtcSetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-// with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `timeStep`, `format`, `xfm` are not read.
 void kdrtSetGeometryTransform(KDRTGeometry geometry, uint32_t timeStep, enum KDRTFormat format, const void *xfm);
 
 // Embree's `rtcGetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-// with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `time`, `format`, `xfm` are not read.
 void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat format, void *xfm);
 
 // Embree's `rtcSetGeometryTransformQuaternion`: kdrt does not support instance transforms yet, so
-// it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
 void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep, const struct KDRTQuaternionDecomposition *qd);
 
 // Embree's `rtcSetDeviceMemoryMonitorFunction`: kdrt does not support memory monitors yet, so it
-// fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `device` is NULL or a live handle; `memoryMonitor`, `userPtr` are not read.
 void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
-
-// Embree's `rtcSetSceneProgressMonitorFunction`: kdrt does not support progress monitors yet, so
-// it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `scene` is NULL or a live handle; `progress`, `ptr` are not read.
-void kdrtSetSceneProgressMonitorFunction(KDRTScene scene, KDRTProgressMonitorFunction progress, void *ptr);
 
 // Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
 // `KDRT_ERROR_INVALID_OPERATION` naming that.
@@ -1437,80 +1436,70 @@ void kdrtSetGeometryIntersectFunction(KDRTGeometry geometry, KDRTIntersectFuncti
 void kdrtSetGeometryOccludedFunction(KDRTGeometry geometry, KDRTOccludedFunctionN occluded);
 
 // Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
-// fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `displacement` is not read.
 void kdrtSetGeometryDisplacementFunction(KDRTGeometry geometry, KDRTDisplacementFunctionN displacement);
 
 // Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
-// so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `tessellationRate` is not read.
 void kdrtSetGeometryTessellationRate(KDRTGeometry geometry, float tessellationRate);
 
 // Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
-// with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `topologyCount` is not read.
 void kdrtSetGeometryTopologyCount(KDRTGeometry geometry, uint32_t topologyCount);
 
 // Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
-// with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `topologyID`, `mode` are not read.
 void kdrtSetGeometrySubdivisionMode(KDRTGeometry geometry, uint32_t topologyID, enum KDRTSubdivisionMode mode);
 
 // Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
-// it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `vertexAttributeID`, `topologyID` are not read.
 void kdrtSetGeometryVertexAttributeTopology(KDRTGeometry geometry, uint32_t vertexAttributeID, uint32_t topologyID);
 
 // Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
-// so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `faceID` is not read.
 uint32_t kdrtGetGeometryFirstHalfEdge(KDRTGeometry geometry, uint32_t faceID);
 
 // Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
-// fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `edgeID` is not read.
 uint32_t kdrtGetGeometryFace(KDRTGeometry geometry, uint32_t edgeID);
 
 // Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
-// it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `edgeID` is not read.
 uint32_t kdrtGetGeometryNextHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
 
 // Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
-// edges), so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `edgeID` is not read.
 uint32_t kdrtGetGeometryPreviousHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
 
 // Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
-// edges), so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `topologyID`, `edgeID` are not read.

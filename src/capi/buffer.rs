@@ -40,7 +40,7 @@ impl Slot {
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Slot::Vertex,
             k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE as u32 => {
                 if slot >= attributes {
-                    return Err(Error::invalid_argument(format!(
+                    return Err(Error::invalid_operation(format!(
                         "vertex attribute slot {slot} is out of range: the geometry has {attributes} \
                          (kdrtSetGeometryVertexAttributeCount)"
                     )));
@@ -72,14 +72,14 @@ impl Slot {
                 return Ok((format.0 - float + 1) as usize * COMPONENT_BYTES);
             }
             Slot::VertexAttribute(_) => {
-                return Err(Error::invalid_argument(format!(
+                return Err(Error::invalid_operation(format!(
                     "format 0x{:x} is not supported for a vertex attribute: it must be FLOAT to FLOAT16",
                     format.0
                 )));
             }
         };
         if format.0 != expected as u32 {
-            return Err(Error::invalid_argument(format!(
+            return Err(Error::invalid_operation(format!(
                 "format 0x{:x} is not supported for this buffer: it must be {expected:?}",
                 format.0
             )));
@@ -127,23 +127,32 @@ pub(crate) struct Binding {
     item: usize,
 }
 
-/// Checks format, offset, stride and count for `slot`; returns the bytes of one item, or an
-/// error naming the argument at fault. `room`, when given, is the size of the buffer object
-/// the items must lie in.
+/// Where the items of a binding lie: the address of the memory's first byte and, for a buffer
+/// object, its size (the items must lie inside).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Memory {
+    pub(crate) base: usize,
+    pub(crate) room: Option<usize>,
+}
+
+/// Checks format, offset, stride and count for `slot` over `memory`; returns the bytes of one
+/// item, or an error naming the argument at fault, with Embree's codes: a format the slot does
+/// not take, or items not 4-byte aligned (`base + byteOffset` or `byteStride`), are invalid
+/// operations; the rest invalid arguments.
 pub(crate) fn check_layout(
     slot: Slot,
     format: RawFormat,
-    offset: usize,
-    stride: usize,
-    count: usize,
-    room: Option<usize>,
+    (offset, stride, count): (usize, usize, usize),
+    memory: Memory,
 ) -> Result<usize, Error> {
     let item = slot.item_bytes(format)?;
-    if !offset.is_multiple_of(REQUIRED_ALIGNMENT) {
-        return Err(Error::invalid_argument(format!("byteOffset {offset} is not a multiple of {REQUIRED_ALIGNMENT}")));
+    if !memory.base.wrapping_add(offset).is_multiple_of(REQUIRED_ALIGNMENT) {
+        return Err(Error::invalid_operation(format!(
+            "byteOffset {offset}: the items must be {REQUIRED_ALIGNMENT}-byte aligned"
+        )));
     }
     if !stride.is_multiple_of(REQUIRED_ALIGNMENT) {
-        return Err(Error::invalid_argument(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}")));
+        return Err(Error::invalid_operation(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
     if stride < item {
         return Err(Error::invalid_argument(format!("byteStride {stride} is smaller than an item ({item} bytes)")));
@@ -155,7 +164,7 @@ pub(crate) fn check_layout(
     let end = span.and_then(|s| s.checked_add(offset)).filter(|&e| e <= isize::MAX as usize).ok_or_else(|| {
         Error::invalid_argument(format!("itemCount {count} with byteStride {stride} overflows the address space"))
     })?;
-    if let Some(room) = room
+    if let Some(room) = memory.room
         && end > room
     {
         return Err(Error::invalid_argument(format!(
@@ -236,7 +245,8 @@ mod tests {
     #[test]
     fn layout_checks_name_the_argument() {
         let float3 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3);
-        let check = |slot, format, offset, stride, count| check_layout(slot, format, offset, stride, count, None);
+        let anywhere = Memory { base: 0, room: None };
+        let check = |slot, format, offset, stride, count| check_layout(slot, format, (offset, stride, count), anywhere);
         assert_eq!(check(Slot::Vertex, float3, 0, 12, 3).unwrap(), 12);
         assert!(check(Slot::Vertex, float3, 2, 12, 3).unwrap_err().message.contains("byteOffset"));
         assert!(check(Slot::Vertex, float3, 0, 14, 3).unwrap_err().message.contains("byteStride"));
@@ -246,8 +256,10 @@ mod tests {
         let float2 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT2);
         assert_eq!(check(Slot::VertexAttribute(0), float2, 0, 8, 3).unwrap(), 8);
         assert!(check(Slot::VertexAttribute(0), RawFormat::from(KDRTFormat::KDRT_FORMAT_UINT3), 0, 12, 3).is_err());
-        let room = check_layout(Slot::Vertex, float3, 4, 12, 3, Some(39));
-        assert!(room.unwrap_err().message.contains("past the end"));
-        assert!(check_layout(Slot::Vertex, float3, 4, 12, 3, Some(40)).is_ok());
+        let room = |bytes| Memory { base: 0, room: Some(bytes) };
+        assert!(check_layout(Slot::Vertex, float3, (4, 12, 3), room(39)).unwrap_err().message.contains("past the end"));
+        assert!(check_layout(Slot::Vertex, float3, (4, 12, 3), room(40)).is_ok());
+        let odd = Memory { base: 2, room: None };
+        assert!(check_layout(Slot::Vertex, float3, (2, 12, 3), odd).is_ok(), "the address is what must be aligned");
     }
 }

@@ -42,6 +42,20 @@ struct DeviceConfig {
 /// Parses a configuration string: comma-separated `key=value` pairs. `threads` and `verbose`
 /// take unsigned integers, `isa` one of [`Isa::name`]'s; unknown keys are ignored. The error
 /// names the offending pair.
+/// The leaf-test path an `isa=` value names, in any case: one of kdrt's ([`Isa::name`]) or one
+/// of Embree's, which selects the widest path that ISA allows (Embree's programs pass theirs,
+/// `isa=AVX2`): SSE to SSE4.1 the portable path, SSE4.2 and AVX (no 8-wide integer compares)
+/// SSE4.2, AVX2 AVX2, AVX-512 AVX-512.
+fn config_isa(value: &str) -> Option<Isa> {
+    let name = value.to_ascii_lowercase();
+    Isa::from_name(&name).or(match name.as_str() {
+        "sse" | "sse2" | "sse3" | "ssse3" | "sse4.1" => Some(Isa::Portable),
+        "sse4_2" | "avx" | "avxi" | "avx1" => Some(Isa::Sse42),
+        "avx512skx" | "avx512knl" | "avx-512" => Some(Isa::Avx512),
+        _ => None,
+    })
+}
+
 fn parse_config(config: &str) -> Result<DeviceConfig, Error> {
     let mut parsed = DeviceConfig::default();
     for item in config.split(',').map(str::trim).filter(|s| !s.is_empty()) {
@@ -51,7 +65,7 @@ fn parse_config(config: &str) -> Result<DeviceConfig, Error> {
         match key {
             "threads" => parsed.threads = number()?,
             "verbose" => parsed.verbose = number()?,
-            "isa" => parsed.isa = Some(value.and_then(Isa::from_name).ok_or_else(malformed)?),
+            "isa" => parsed.isa = Some(value.and_then(config_isa).ok_or_else(malformed)?),
             _ => {}
         }
     }
@@ -64,7 +78,8 @@ fn parse_config(config: &str) -> Result<DeviceConfig, Error> {
 /// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
 /// forces the leaf-test path of the device's scenes (default: the fastest the CPU supports;
 /// `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
-/// same answers); unknown keys are ignored. Returns NULL and sets the thread's global error
+/// same answers; Embree's ISA names, in any case, pick the widest path they allow); unknown
+/// keys are ignored. Returns NULL and sets the thread's global error
 /// (`kdrtGetDeviceError(NULL)`) to `KDRT_ERROR_INVALID_ARGUMENT` when a known key has a
 /// malformed value (an unknown ISA name too), or to `KDRT_ERROR_UNSUPPORTED_CPU` when the CPU
 /// lacks the ISA asked for. The caller owns one
@@ -191,7 +206,11 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             }
             _ => None,
         };
-        value.unwrap_or_else(|| {
+        // Embree's hidden properties: its debug values, and the names and results of its
+        // internal regression tests, of which kdrt has none (Embree answers 0 for a test it
+        // lacks).
+        let internal = DEBUG_PROPERTIES.contains(&prop.0) || REGRESSION_TESTS.contains(&prop.0);
+        value.or(internal.then_some(0)).unwrap_or_else(|| {
             let message = format!("prop {} is not a device property", prop.0);
             dev.fail("kdrtGetDeviceProperty", Error::invalid_argument(message));
             0
@@ -203,6 +222,9 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
 /// documented properties are all read-only); kdrt accepts and ignores them too, with a NULL
 /// device as Embree does.
 const DEBUG_PROPERTIES: std::ops::Range<u32> = 1_000_000..1_000_004;
+
+/// Embree's internal regression tests, by name (from 2,000,000) and to run (from 3,000,000).
+const REGRESSION_TESTS: std::ops::Range<u32> = 2_000_000..4_000_000;
 
 /// Embree's `rtcSetDeviceProperty`: every documented property is read-only, so any other than
 /// Embree's internal debug values sets `KDRT_ERROR_INVALID_ARGUMENT` ("not a writable
@@ -242,6 +264,11 @@ mod tests {
         assert_eq!(isa("threads=2"), Ok(None));
         assert_eq!(isa("isa=avx2, threads=1"), Ok(Some(Isa::Avx2)));
         assert_eq!(isa("isa=scalar,isa = sse4.2"), Ok(Some(Isa::Sse42)));
+        // Embree's names, as its programs pass them.
+        assert_eq!(isa(",isa=AVX2"), Ok(Some(Isa::Avx2)));
+        assert_eq!(isa("isa=SSE2"), Ok(Some(Isa::Portable)));
+        assert_eq!(isa("isa=AVX"), Ok(Some(Isa::Sse42)));
+        assert_eq!(isa("isa=AVX512"), Ok(Some(Isa::Avx512)));
         let error = isa("isa=avx1024").unwrap_err();
         assert_eq!(error.message, "config: malformed value in 'isa=avx1024'");
         assert!(isa("isa").is_err());

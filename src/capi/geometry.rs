@@ -1,7 +1,7 @@
 //! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
 
 use super::boundary::{DeviceOwned, entry, refcount};
-use super::buffer::{Binding, FIXED_SLOTS, Slot, check_layout};
+use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
 use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
@@ -64,12 +64,13 @@ impl KDRTGeometryTy {
         &self,
         function: &str,
         (kind, slot, format): (RawBufferType, u32, RawFormat),
-        (offset, stride, count, room): (usize, usize, usize, Option<usize>),
+        layout: (usize, usize, usize),
+        memory: Memory,
         bind: impl FnOnce(usize) -> Result<Binding, Error>,
     ) -> Option<*mut u8> {
         let mut state = lock(&self.state);
         let bound = state.slot(kind, slot).and_then(|s| {
-            let item = check_layout(s, format, offset, stride, count, room)?;
+            let item = check_layout(s, format, layout, memory)?;
             Ok((s, bind(item)?))
         });
         match bound {
@@ -213,8 +214,8 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
 ) {
     const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
     entry!(geometry, FUNCTION, (), |g| {
-        let layout = (byteOffset, byteStride, itemCount, None);
-        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
+        let memory = Memory { base: ptr as usize, room: None };
+        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
             if ptr.is_null() && itemCount > 0 {
                 return Err(Error::invalid_argument("ptr is NULL"));
             }
@@ -243,8 +244,9 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
 ) -> *mut c_void {
     const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
     entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
-        let layout = (0, byteStride, itemCount, None);
-        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
+        // kdrt's allocations are 16-byte aligned.
+        let memory = Memory { base: 0, room: None };
+        g.bind(FUNCTION, (r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
             let bytes = byteStride.checked_mul(itemCount);
             let buffer = bytes.and_then(|b| KDRTBufferTy::allocate(Arc::clone(&g.device), b)).ok_or_else(|| {
                 Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
@@ -283,8 +285,8 @@ pub unsafe extern "C" fn kdrtSetGeometryBuffer(
         if !Arc::ptr_eq(b.device(), &g.device) {
             return g.fail(FUNCTION, Error::invalid_argument("buffer belongs to another device"));
         }
-        let layout = (byteOffset, byteStride, itemCount, Some(b.bytes()));
-        g.bind(FUNCTION, (r#type, slot, format), layout, |item| {
+        let memory = Memory { base: b.data() as usize, room: Some(b.bytes()) };
+        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
             // SAFETY: live and non-NULL (borrowed above).
             let held = unsafe { share(buffer) };
             Ok(Binding::of_buffer(held, byteOffset, byteStride, itemCount, item))

@@ -29,8 +29,8 @@
 #define ERR_PROPERTY KDRT_ERROR_INVALID_ARGUMENT         /* same, "unknown readable property" */
 #define ERR_BUFFER_TYPE KDRT_ERROR_INVALID_ARGUMENT      /* same, "unknown buffer type" */
 #define ERR_SLOT KDRT_ERROR_INVALID_ARGUMENT             /* same, "invalid vertex buffer slot" */
-#define ERR_FORMAT KDRT_ERROR_INVALID_ARGUMENT           /* INVALID_OPERATION, "invalid vertex buffer format" */
-#define ERR_MISALIGNED KDRT_ERROR_INVALID_ARGUMENT       /* INVALID_OPERATION, "data must be 4 bytes aligned" */
+#define ERR_FORMAT KDRT_ERROR_INVALID_OPERATION          /* same, "invalid vertex buffer format" */
+#define ERR_MISALIGNED KDRT_ERROR_INVALID_OPERATION      /* same, "data must be 4 bytes aligned" */
 #define ERR_STRIDE_TOO_SMALL KDRT_ERROR_INVALID_ARGUMENT /* unchecked */
 #define ERR_GEOM_ID KDRT_ERROR_INVALID_ARGUMENT          /* asserts: i < geometries.size() */
 #define ERR_NOT_COMMITTED KDRT_ERROR_INVALID_OPERATION   /* unchecked: rtcIntersect1 checks nothing */

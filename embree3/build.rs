@@ -4,19 +4,28 @@ use std::path::PathBuf;
 
 /// The soname Embree 3's programs are linked against (`objdump -p`: `NEEDED libembree3.so.3`).
 const SONAME: &str = "libembree3.so.3";
+/// The file cargo writes (the library's name in Cargo.toml).
+const ARTIFACT: &str = "libkdrt_embree3.so";
+/// The folder, inside the profile's, that holds the soname link: `LD_LIBRARY_PATH` points here.
+/// A folder of its own, so that the library path cargo gives tests and benchmarks (the profile
+/// folder and `deps/`) never finds it in place of system Embree.
+const FOLDER: &str = "embree3";
 
 fn main() {
     println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,{SONAME}");
-    // The loader looks for the soname; cargo writes `libembree3.so` beside it in the profile's
-    // folder (three levels above OUT_DIR: `<profile>/build/<package>-<hash>/out`), so a link
-    // from the soname to it makes `LD_LIBRARY_PATH=<profile folder>` enough. It points at the
-    // file this build is about to write.
+    // cargo writes the library in the profile's folder, three levels above OUT_DIR
+    // (`<profile>/build/<package>-<hash>/out`); the link points at the file this build is
+    // about to write.
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     if let Some(profile) = out.ancestors().nth(3) {
-        let link = profile.join(SONAME);
-        let _ = std::fs::remove_file(&link);
-        if let Err(e) = std::os::unix::fs::symlink("libembree3.so", &link) {
-            println!("cargo:warning=could not link {} to libembree3.so: {e}", link.display());
+        let folder = profile.join(FOLDER);
+        let link = folder.join(SONAME);
+        let made = std::fs::create_dir_all(&folder).and_then(|()| {
+            let _ = std::fs::remove_file(&link);
+            std::os::unix::fs::symlink(format!("../{ARTIFACT}"), &link)
+        });
+        if let Err(e) = made {
+            println!("cargo:warning=could not link {} to {ARTIFACT}: {e}", link.display());
         }
     }
     println!("cargo:rerun-if-changed=build.rs");

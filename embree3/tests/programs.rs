@@ -22,7 +22,8 @@ const TUTORIAL_SIZE: &str = "256";
 /// The viewer's image size on the shared scenes.
 const VIEWER_SIZE: [&str; 2] = ["512", "384"];
 
-/// The profile folder holding the built drop-in (`target/<profile>`), built once per process.
+/// The folder holding the built drop-in's soname (`target/<profile>/embree3`), built once per
+/// process.
 fn drop_in_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
@@ -37,8 +38,9 @@ fn drop_in_dir() -> &'static Path {
         }
         let status = build.status().expect("cargo runs");
         assert!(status.success(), "building the drop-in failed: {status}");
-        assert!(profile_dir.join("libembree3.so.3").exists(), "the build links libembree3.so.3 beside the library");
-        profile_dir
+        let dir = profile_dir.join("embree3");
+        assert!(dir.join("libembree3.so.3").exists(), "the build links embree3/libembree3.so.3 to the library");
+        dir
     })
 }
 
@@ -47,8 +49,12 @@ fn drop_in_dir() -> &'static Path {
 fn run(program: &str, args: &[&str], dir: &Path, on_kdrt: bool) -> Output {
     let mut command = Command::new(Path::new(PROGRAMS).join(program));
     command.args(args).current_dir(dir);
+    // cargo's library path for tests holds no Embree (see embree3/Cargo.toml), so without the
+    // drop-in's folder the program loads system Embree.
     if on_kdrt {
         command.env("LD_LIBRARY_PATH", drop_in_dir());
+    } else {
+        command.env_remove("LD_LIBRARY_PATH");
     }
     command.output().unwrap_or_else(|e| panic!("{program} cannot run ({e}): is embree-tools installed?"))
 }
@@ -77,11 +83,11 @@ fn exported(library: &Path) -> BTreeSet<String> {
 #[test]
 fn the_drop_in_exports_every_symbol_of_embree() {
     let embree = exported(Path::new(SYSTEM_LIBRARY));
-    let kdrt = exported(&drop_in_dir().join("libembree3.so"));
+    let kdrt = exported(&drop_in_dir().join("libembree3.so.3"));
     assert!(embree.len() >= 100, "system Embree exports {} rtc symbols", embree.len());
     let missing: Vec<_> = embree.difference(&kdrt).collect();
     assert!(missing.is_empty(), "the drop-in lacks {missing:?}");
-    let soname = Command::new("objdump").arg("-p").arg(drop_in_dir().join("libembree3.so")).output().unwrap();
+    let soname = Command::new("objdump").arg("-p").arg(drop_in_dir().join("libembree3.so.3")).output().unwrap();
     assert!(String::from_utf8_lossy(&soname.stdout).contains("SONAME               libembree3.so.3"));
 }
 

@@ -3,11 +3,59 @@
 
 use super::boundary::{DeviceOwned, entry, entry_global};
 use super::error::report;
+use super::geometry::KDRTGeometry;
 use super::geometry::KDRTGeometryTy;
 use super::handle::borrow;
-use super::types::{KDRTBufferType, KDRTInterpolateArguments, KDRTInterpolateNArguments, RawBufferType};
+use super::types::{KDRTBufferType, RawBufferType};
 use crate::{Error, Interpolated, TriangleMesh};
+use std::ffi::c_void;
 use std::sync::Arc;
+
+/// What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+#[allow(non_snake_case, missing_docs)]
+pub struct KDRTInterpolateArguments {
+    pub geometry: KDRTGeometry,
+    pub primID: u32,
+    pub u: f32,
+    pub v: f32,
+    pub bufferType: RawBufferType,
+    pub bufferSlot: u32,
+    pub P: *mut f32,
+    pub dPdu: *mut f32,
+    pub dPdv: *mut f32,
+    pub ddPdudu: *mut f32,
+    pub ddPdvdv: *mut f32,
+    pub ddPdudv: *mut f32,
+    pub valueCount: u32,
+}
+
+/// What `kdrtInterpolateN` interpolates, and where to (Embree's `RTCInterpolateNArguments`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+#[allow(non_snake_case, missing_docs)]
+pub struct KDRTInterpolateNArguments {
+    pub geometry: KDRTGeometry,
+    pub valid: *const c_void,
+    pub primIDs: *const u32,
+    pub u: *const f32,
+    pub v: *const f32,
+    pub N: u32,
+    pub bufferType: RawBufferType,
+    pub bufferSlot: u32,
+    pub P: *mut f32,
+    pub dPdu: *mut f32,
+    pub dPdv: *mut f32,
+    pub ddPdudu: *mut f32,
+    pub ddPdvdv: *mut f32,
+    pub ddPdudv: *mut f32,
+    pub valueCount: u32,
+}
+
+const _: () = assert!(
+    std::mem::size_of::<KDRTInterpolateArguments>() == 88 && std::mem::size_of::<KDRTInterpolateNArguments>() == 112
+);
 
 /// Second derivatives of a flat triangle's interpolation.
 const FLAT: f32 = 0.0;

@@ -6,7 +6,6 @@
 //! Field names follow Embree's (`Ng_x`, `primID`), hence the lint allowance.
 #![allow(non_snake_case, non_camel_case_types, missing_docs)]
 
-use super::geometry::KDRTGeometry;
 use std::ffi::{c_char, c_void};
 
 /// Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
@@ -512,46 +511,6 @@ pub struct KDRTRayHitNp {
     pub hit: KDRTHitNp,
 }
 
-/// What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug)]
-pub struct KDRTInterpolateArguments {
-    pub geometry: KDRTGeometry,
-    pub primID: u32,
-    pub u: f32,
-    pub v: f32,
-    pub bufferType: RawBufferType,
-    pub bufferSlot: u32,
-    pub P: *mut f32,
-    pub dPdu: *mut f32,
-    pub dPdv: *mut f32,
-    pub ddPdudu: *mut f32,
-    pub ddPdvdv: *mut f32,
-    pub ddPdudv: *mut f32,
-    pub valueCount: u32,
-}
-
-/// What `kdrtInterpolateN` interpolates, and where to (Embree's `RTCInterpolateNArguments`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug)]
-pub struct KDRTInterpolateNArguments {
-    pub geometry: KDRTGeometry,
-    pub valid: *const c_void,
-    pub primIDs: *const u32,
-    pub u: *const f32,
-    pub v: *const f32,
-    pub N: u32,
-    pub bufferType: RawBufferType,
-    pub bufferSlot: u32,
-    pub P: *mut f32,
-    pub dPdu: *mut f32,
-    pub dPdv: *mut f32,
-    pub ddPdudu: *mut f32,
-    pub ddPdvdv: *mut f32,
-    pub ddPdudv: *mut f32,
-    pub valueCount: u32,
-}
-
 /// Bounds at the start and the end of the time range (Embree's `RTCLinearBounds`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -569,7 +528,6 @@ const _: () = {
     assert!(size_of::<KDRTBounds>() == 32 && align_of::<KDRTBounds>() == 16);
     assert!(size_of::<KDRTLinearBounds>() == 64 && align_of::<KDRTLinearBounds>() == 16);
     assert!(size_of::<KDRTRayHitNp>() == 160);
-    assert!(size_of::<KDRTInterpolateArguments>() == 88 && size_of::<KDRTInterpolateNArguments>() == 112);
     assert!(size_of::<KDRTRay4>() == 192 && align_of::<KDRTRay4>() == 16);
     assert!(size_of::<KDRTHit4>() == 128 && align_of::<KDRTHit4>() == 16);
     assert!(size_of::<KDRTRayHit4>() == 320);

@@ -123,4 +123,38 @@
 #define kdrtOccluded8 rtcOccluded8
 #define kdrtOccluded16 rtcOccluded16
 
+
+/* Buffer objects, vertex attributes, interpolation, streams, monitors. */
+#define KDRTBuffer RTCBuffer
+#define KDRTInterpolateArguments RTCInterpolateArguments
+#define KDRTInterpolateNArguments RTCInterpolateNArguments
+#define KDRTLinearBounds RTCLinearBounds
+#define KDRTRayNp RTCRayNp
+#define KDRTHitNp RTCHitNp
+#define KDRTRayHitNp RTCRayHitNp
+#define KDRTRayHitN RTCRayHitN
+#define KDRTRayN RTCRayN
+#define KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE
+#define KDRT_FORMAT_FLOAT2 RTC_FORMAT_FLOAT2
+#define kdrtNewBuffer rtcNewBuffer
+#define kdrtNewSharedBuffer rtcNewSharedBuffer
+#define kdrtRetainBuffer rtcRetainBuffer
+#define kdrtReleaseBuffer rtcReleaseBuffer
+#define kdrtGetBufferData rtcGetBufferData
+#define kdrtSetGeometryBuffer rtcSetGeometryBuffer
+#define kdrtSetGeometryVertexAttributeCount rtcSetGeometryVertexAttributeCount
+#define kdrtSetGeometryTimeStepCount rtcSetGeometryTimeStepCount
+#define kdrtInterpolate rtcInterpolate
+#define kdrtInterpolateN rtcInterpolateN
+#define kdrtGetSceneDevice rtcGetSceneDevice
+#define kdrtGetSceneLinearBounds rtcGetSceneLinearBounds
+#define kdrtGetGeometryThreadSafe rtcGetGeometryThreadSafe
+#define kdrtSetSceneProgressMonitorFunction rtcSetSceneProgressMonitorFunction
+#define kdrtIntersect1M rtcIntersect1M
+#define kdrtIntersect1Mp rtcIntersect1Mp
+#define kdrtIntersectNM rtcIntersectNM
+#define kdrtIntersectNp rtcIntersectNp
+#define kdrtOccluded1M rtcOccluded1M
+#define kdrtOccludedNM rtcOccludedNM
+
 #endif /* KDRT_TESTS_EMBREE_AS_KDRT_H */

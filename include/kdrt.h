@@ -409,6 +409,27 @@ typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char
 // Handle to a geometry (Embree's `RTCGeometry`).
 typedef struct KDRTGeometryTy *KDRTGeometry;
 
+// Per-query context (Embree's `RTCIntersectContext`): 24 bytes.
+struct KDRTIntersectContext {
+  enum KDRTIntersectContextFlags flags;
+  KDRTFilterFunctionN filter;
+  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+};
+
+// Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
+struct KDRTFilterFunctionNArguments {
+  int32_t *valid;
+  void *geometryUserPtr;
+  struct KDRTIntersectContext *context;
+  struct KDRTRayN *ray;
+  struct KDRTHitN *hit;
+  uint32_t N;
+};
+
+// A filter callback (Embree's `RTCFilterFunctionN`); kdrt keeps the field for layout and
+// ignores it.
+typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *args);
+
 // What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
 struct KDRTInterpolateArguments {
   KDRTGeometry geometry;
@@ -443,27 +464,6 @@ struct KDRTInterpolateNArguments {
   float *ddPdvdv;
   float *ddPdudv;
   uint32_t valueCount;
-};
-
-// Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
-struct KDRTFilterFunctionNArguments {
-  int32_t *valid;
-  void *geometryUserPtr;
-  struct KDRTIntersectContext *context;
-  struct KDRTRayN *ray;
-  struct KDRTHitN *hit;
-  uint32_t N;
-};
-
-// A filter callback (Embree's `RTCFilterFunctionN`); kdrt keeps the field for layout and
-// ignores it.
-typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *args);
-
-// Per-query context (Embree's `RTCIntersectContext`): 24 bytes.
-struct KDRTIntersectContext {
-  enum KDRTIntersectContextFlags flags;
-  KDRTFilterFunctionN filter;
-  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
 };
 
 // A packet of 4 rays in structure-of-arrays layout (Embree's `RTCRay4`).
@@ -966,6 +966,26 @@ void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount)
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryTimeRange(KDRTGeometry geometry, float startTime, float endTime);
 
+// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
+// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
+// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
+// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
+// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
+// left it.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
+// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
 // Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
 // geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
 // floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second derivatives
@@ -1048,13 +1068,14 @@ void kdrtInitIntersectContext(struct KDRTIntersectContext *context);
 // hit writes `ray.tfar`, `Ng` (unnormalised `cross(p1 - p0, p2 - p0)`), `u`, `v`, `primID`,
 // `geomID` and `instID[0] = KDRT_INVALID_GEOMETRY_ID`; on a miss writes nothing. Rays with
 // NaN or infinite components, a zero direction, `tnear < 0` or `tnear > tfar` miss. Only
-// geometries with `mask & ray.mask != 0` are hit. `context` may be NULL (kdrt calls no
-// filters). NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
+// geometries with `mask & ray.mask != 0` are hit, and only hits the geometries' intersection
+// filters and, in a scene with `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`, `context`'s filter
+// keep. `context` may be NULL. NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
 // for a committed scene.
 //
 // # Safety
-// `scene` is NULL or a live scene handle; `rayhit` is NULL or points to a writable
-// `KDRTRayHit` (16-byte aligned, as Embree requires).
+// `scene` is NULL or a live scene handle; `context` is NULL or readable; `rayhit` is NULL or
+// points to a writable `KDRTRayHit` (16-byte aligned, as Embree requires).
 void kdrtIntersect1(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit *rayhit);
 
 // Tests whether anything blocks `ray` in the committed `scene` over `(tnear, tfar]`; if so
@@ -1062,7 +1083,8 @@ void kdrtIntersect1(KDRTScene scene, struct KDRTIntersectContext *context, struc
 // invalid rays, masks, NULL arguments and threads as [`kdrtIntersect1`].
 //
 // # Safety
-// `scene` is NULL or a live scene handle; `ray` is NULL or points to a writable `KDRTRay`.
+// `scene` is NULL or a live scene handle; `context` is NULL or readable; `ray` is NULL or
+// points to a writable `KDRTRay`.
 void kdrtOccluded1(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay *ray);
 
 // Creates an empty, uncommitted scene on `device` (flags `NONE`, quality `MEDIUM`). NULL
@@ -1357,20 +1379,6 @@ void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, 
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
-
-// Embree's `rtcSetGeometryIntersectFilterFunction`: kdrt does not support intersection filter
-// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `filter` is not read.
-void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
-
-// Embree's `rtcSetGeometryOccludedFilterFunction`: kdrt does not support occlusion filter
-// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `filter` is not read.
-void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
 
 // Embree's `rtcSetGeometryInstancedScene`: kdrt does not support instancing yet, so it fails with
 // `KDRT_ERROR_INVALID_OPERATION` naming that.

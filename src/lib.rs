@@ -47,7 +47,7 @@ pub mod scene;
 pub mod simd;
 
 pub use error::{Error, ErrorKind};
-pub use geometry::{Aabb, Hit, Ray};
+pub use geometry::{Aabb, Hit, HitFilter, NoFilter, Ray};
 pub use kdtree::{BuildConfig, BuildQuality};
 pub use mesh::{Interpolated, TriangleMesh, VertexAttribute};
 pub use scene::{CommittedScene, Scene, SceneGeometry, SceneStats};

@@ -113,9 +113,9 @@ fn renders_as_embree_does(program: &str, args: &[&str], dir: &Path) {
 }
 
 #[test]
-fn triangle_tutorials_render_what_embree_renders() {
+fn triangle_and_filter_tutorials_render_what_embree_renders() {
     let dir = scratch("tutorials");
-    for program in ["triangle_geometry", "dynamic_scene"] {
+    for program in ["triangle_geometry", "dynamic_scene", "intersection_filter"] {
         renders_as_embree_does(program, &["--size", TUTORIAL_SIZE, TUTORIAL_SIZE], &dir);
     }
 }
@@ -142,7 +142,6 @@ fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
     let dir = scratch("unsupported");
     let programs = [
         ("instanced_geometry", "instances"),
-        ("intersection_filter", "filter functions"),
         ("curve_geometry", "curves"),
         ("user_geometry", "user geometry"),
         ("point_geometry", "points"),

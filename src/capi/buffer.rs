@@ -161,7 +161,8 @@ pub(crate) fn check_layout(
         0 => Some(0),
         n => (n - 1).checked_mul(stride).and_then(|b| b.checked_add(item)),
     };
-    let end = span.and_then(|s| s.checked_add(offset)).filter(|&e| e <= isize::MAX as usize).ok_or_else(|| {
+    let span = span.filter(|&s| s <= isize::MAX as usize);
+    let end = span.and_then(|s| s.checked_add(offset)).ok_or_else(|| {
         Error::invalid_argument(format!("itemCount {count} with byteStride {stride} overflows the address space"))
     })?;
     if let Some(room) = memory.room

@@ -6,6 +6,7 @@ use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
 use super::error::{ErrorState, lock};
+use super::filter::GeometryFilters;
 use super::handle::{borrow, into_handle, share};
 use super::types::*;
 use crate::scene::SceneMember;
@@ -30,6 +31,8 @@ struct GeometryState {
     /// True once `kdrtCommitGeometry` has made the mesh.
     committed: bool,
     user_data: UserPtr,
+    intersect_filter: KDRTFilterFunctionN,
+    occluded_filter: KDRTFilterFunctionN,
 }
 
 /// A triangle geometry. Opaque to C.
@@ -89,6 +92,16 @@ impl KDRTGeometryTy {
 }
 
 impl KDRTGeometryTy {
+    /// The filters and user pointer a scene commit takes.
+    pub(crate) fn filters(&self) -> GeometryFilters {
+        let state = lock(&self.state);
+        GeometryFilters {
+            intersect: state.intersect_filter,
+            occluded: state.occluded_filter,
+            user_ptr: state.user_data.0,
+        }
+    }
+
     /// The mesh of the last `kdrtCommitGeometry`, `None` before the first.
     pub(crate) fn committed_mesh(&self) -> Option<Arc<TriangleMesh>> {
         let state = lock(&self.state);
@@ -164,6 +177,8 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
             geometry: SceneGeometry::new(TriangleMesh::default()),
             committed: false,
             user_data: UserPtr(std::ptr::null_mut()),
+            intersect_filter: None,
+            occluded_filter: None,
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
@@ -493,4 +508,30 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startT
             g.fail(FUNCTION, Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
         }
     })
+}
+
+/// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
+/// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
+/// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
+/// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
+/// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
+/// left it.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+/// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
+    entry!(geometry, "kdrtSetGeometryIntersectFilterFunction", (), |g| lock(&g.state).intersect_filter = filter)
+}
+
+/// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
+/// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
+///
+/// # Safety
+/// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+/// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetGeometryOccludedFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
+    entry!(geometry, "kdrtSetGeometryOccludedFilterFunction", (), |g| lock(&g.state).occluded_filter = filter)
 }

@@ -12,6 +12,7 @@ pub mod buffer_object;
 pub mod build_config;
 pub mod device;
 mod error;
+mod filter;
 pub mod geometry;
 mod handle;
 pub mod interpolate;

@@ -23,6 +23,8 @@ trait Packet<const W: usize> {
     const ALIGN: usize;
     /// Lane `i` as a core ray.
     fn ray(&self, i: usize) -> Ray;
+    /// Lane `i` as a C ray, every field (what a filter function is shown).
+    fn c_ray(&self, i: usize) -> KDRTRay;
     /// Sets lane `i`'s `tfar`.
     fn set_tfar(&mut self, i: usize, tfar: f32);
 }
@@ -48,6 +50,22 @@ macro_rules! packet {
                     mask: self.mask[i],
                 }
             }
+            fn c_ray(&self, i: usize) -> KDRTRay {
+                KDRTRay {
+                    org_x: self.org_x[i],
+                    org_y: self.org_y[i],
+                    org_z: self.org_z[i],
+                    tnear: self.tnear[i],
+                    dir_x: self.dir_x[i],
+                    dir_y: self.dir_y[i],
+                    dir_z: self.dir_z[i],
+                    time: self.time[i],
+                    tfar: self.tfar[i],
+                    mask: self.mask[i],
+                    id: self.id[i],
+                    flags: self.flags[i],
+                }
+            }
             #[inline]
             fn set_tfar(&mut self, i: usize, tfar: f32) {
                 self.tfar[i] = tfar;
@@ -59,6 +77,9 @@ macro_rules! packet {
             #[inline]
             fn ray(&self, i: usize) -> Ray {
                 self.ray.ray(i)
+            }
+            fn c_ray(&self, i: usize) -> KDRTRay {
+                self.ray.c_ray(i)
             }
             #[inline]
             fn set_tfar(&mut self, i: usize, tfar: f32) {
@@ -130,6 +151,7 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
     function: &str,
     valid: *const c_int,
     scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
     rayhit: *mut P,
 ) {
     entry!(scene, function, (), |s| {
@@ -137,6 +159,16 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
         let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
         let (lanes, rays) = active_rays(valid, rayhit);
         s.with_committed(function, (), |c| {
+            if c.filtered(false, context) {
+                // Filters see one ray at a time: the lanes go through the single-ray query.
+                for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                    // SAFETY: `context` is NULL or readable, per the contract.
+                    if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) } {
+                        rayhit.write_hit(i, &hit);
+                    }
+                }
+                return;
+            }
             for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
                 if let Some(hit) = hit {
                     rayhit.write_hit(i, hit);
@@ -150,13 +182,25 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
 ///
 /// # Safety
 /// As for [`kdrtOccluded4`], with `W` lanes.
-unsafe fn occluded<P: Packet<W>, const W: usize>(function: &str, valid: *const c_int, scene: KDRTScene, ray: *mut P) {
+unsafe fn occluded<P: Packet<W>, const W: usize>(
+    function: &str,
+    valid: *const c_int,
+    scene: KDRTScene,
+    context: *mut KDRTIntersectContext,
+    ray: *mut P,
+) {
     entry!(scene, function, (), |s| {
         // SAFETY: per the contract.
         let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
         let (lanes, rays) = active_rays(valid, ray);
         s.with_committed(function, (), |c| {
-            let blocked = c.occluded_packet(&rays, lanes);
+            let blocked = if c.filtered(true, context) {
+                // SAFETY: `context` is NULL or readable, per the contract.
+                let blocked = |i: usize| lanes & (1 << i) != 0 && unsafe { c.occluded(context, &ray.c_ray(i)) };
+                (0..W).fold(0, |bits, i| bits | (u32::from(blocked(i)) << i))
+            } else {
+                c.occluded_packet(&rays, lanes)
+            };
             for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
                 ray.set_tfar(i, f32::NEG_INFINITY);
             }
@@ -182,9 +226,8 @@ pub unsafe extern "C" fn kdrtIntersect4(
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHit4,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 4>("kdrtIntersect4", valid, scene, rayhit) }
+    unsafe { intersect::<_, 4>("kdrtIntersect4", valid, scene, context, rayhit) }
 }
 
 /// [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
@@ -198,9 +241,8 @@ pub unsafe extern "C" fn kdrtIntersect8(
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHit8,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 8>("kdrtIntersect8", valid, scene, rayhit) }
+    unsafe { intersect::<_, 8>("kdrtIntersect8", valid, scene, context, rayhit) }
 }
 
 /// [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
@@ -214,9 +256,8 @@ pub unsafe extern "C" fn kdrtIntersect16(
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHit16,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 16>("kdrtIntersect16", valid, scene, rayhit) }
+    unsafe { intersect::<_, 16>("kdrtIntersect16", valid, scene, context, rayhit) }
 }
 
 /// Tests each active ray of a packet of 4 for occlusion in the committed `scene`: lane `i` is
@@ -234,9 +275,8 @@ pub unsafe extern "C" fn kdrtOccluded4(
     context: *mut KDRTIntersectContext,
     ray: *mut KDRTRay4,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 4>("kdrtOccluded4", valid, scene, ray) }
+    unsafe { occluded::<_, 4>("kdrtOccluded4", valid, scene, context, ray) }
 }
 
 /// [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
@@ -250,9 +290,8 @@ pub unsafe extern "C" fn kdrtOccluded8(
     context: *mut KDRTIntersectContext,
     ray: *mut KDRTRay8,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 8>("kdrtOccluded8", valid, scene, ray) }
+    unsafe { occluded::<_, 8>("kdrtOccluded8", valid, scene, context, ray) }
 }
 
 /// [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
@@ -266,7 +305,6 @@ pub unsafe extern "C" fn kdrtOccluded16(
     context: *mut KDRTIntersectContext,
     ray: *mut KDRTRay16,
 ) {
-    let _ = context;
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 16>("kdrtOccluded16", valid, scene, ray) }
+    unsafe { occluded::<_, 16>("kdrtOccluded16", valid, scene, context, ray) }
 }

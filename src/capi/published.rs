@@ -14,7 +14,7 @@
 //! calls [`forget_on_this_thread`] (releasing the scene does so on the releasing thread) or
 //! exits.
 
-use crate::CommittedScene;
+use super::filter::SceneCommit;
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, RwLock};
@@ -23,7 +23,7 @@ use std::sync::{Arc, RwLock};
 static NEXT_NUMBER: AtomicU64 = AtomicU64::new(1);
 
 /// A commit and its number.
-type Numbered = (u64, Arc<CommittedScene>);
+type Numbered = (u64, Arc<SceneCommit>);
 
 thread_local! {
     /// The committed state this thread queried last.
@@ -40,7 +40,7 @@ pub(crate) struct Published {
 
 impl Published {
     /// Makes `scene` the state later queries see.
-    pub(crate) fn publish(&self, scene: CommittedScene) {
+    pub(crate) fn publish(&self, scene: SceneCommit) {
         let number = NEXT_NUMBER.fetch_add(1, Ordering::Relaxed);
         let mut current = self.current.write().unwrap_or_else(|p| p.into_inner());
         *current = Some((number, Arc::new(scene)));
@@ -49,7 +49,7 @@ impl Published {
 
     /// Runs `body` on the current state; `None` when nothing was committed.
     #[inline]
-    pub(crate) fn with<T>(&self, body: impl FnOnce(&CommittedScene) -> T) -> Option<T> {
+    pub(crate) fn with<T>(&self, body: impl FnOnce(&SceneCommit) -> T) -> Option<T> {
         let number = self.number.load(Ordering::Acquire);
         if number == 0 {
             return None;
@@ -98,28 +98,28 @@ mod tests {
     fn queries_see_the_latest_commit_and_nothing_before_the_first() {
         let published = Published::default();
         assert!(published.with(|_| ()).is_none());
-        published.publish(CommittedScene::default());
-        let first = published.with(|s| s as *const CommittedScene).unwrap();
-        assert_eq!(published.with(|s| s as *const CommittedScene), Some(first), "the copy is reused");
-        published.publish(CommittedScene::default());
-        let second = published.with(|s| s as *const CommittedScene).unwrap();
+        published.publish(SceneCommit::default());
+        let first = published.with(|s| s as *const SceneCommit).unwrap();
+        assert_eq!(published.with(|s| s as *const SceneCommit), Some(first), "the copy is reused");
+        published.publish(SceneCommit::default());
+        let second = published.with(|s| s as *const SceneCommit).unwrap();
         assert_ne!(first, second, "a new commit is seen at once");
         forget_on_this_thread();
-        assert_eq!(published.with(|s| s as *const CommittedScene), Some(second));
+        assert_eq!(published.with(|s| s as *const SceneCommit), Some(second));
     }
 
     #[test]
     fn nested_queries_on_one_thread_work() {
         let (outer, inner) = (Published::default(), Published::default());
-        outer.publish(CommittedScene::default());
-        inner.publish(CommittedScene::default());
+        outer.publish(SceneCommit::default());
+        inner.publish(SceneCommit::default());
         assert_eq!(outer.with(|_| inner.with(|_| 7)), Some(Some(7)));
     }
 
     #[test]
     fn other_threads_see_commits() {
         let published = Arc::new(Published::default());
-        published.publish(CommittedScene::default());
+        published.publish(SceneCommit::default());
         let worker = Arc::clone(&published);
         let seen = std::thread::spawn(move || worker.with(|_| true)).join().unwrap();
         assert_eq!(seen, Some(true));

@@ -66,17 +66,17 @@ pub(super) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
 /// hit writes `ray.tfar`, `Ng` (unnormalised `cross(p1 - p0, p2 - p0)`), `u`, `v`, `primID`,
 /// `geomID` and `instID[0] = KDRT_INVALID_GEOMETRY_ID`; on a miss writes nothing. Rays with
 /// NaN or infinite components, a zero direction, `tnear < 0` or `tnear > tfar` miss. Only
-/// geometries with `mask & ray.mask != 0` are hit. `context` may be NULL (kdrt calls no
-/// filters). NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
+/// geometries with `mask & ray.mask != 0` are hit, and only hits the geometries' intersection
+/// filters and, in a scene with `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`, `context`'s filter
+/// keep. `context` may be NULL. NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
 /// for a committed scene.
 ///
 /// # Safety
-/// `scene` is NULL or a live scene handle; `rayhit` is NULL or points to a writable
-/// `KDRTRayHit` (16-byte aligned, as Embree requires).
+/// `scene` is NULL or a live scene handle; `context` is NULL or readable; `rayhit` is NULL or
+/// points to a writable `KDRTRayHit` (16-byte aligned, as Embree requires).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit) {
     const FUNCTION: &str = "kdrtIntersect1";
-    let _ = context;
     entry!(scene, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
@@ -84,7 +84,8 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
             return;
         };
         s.with_committed(FUNCTION, (), |c| {
-            if let Some(hit) = c.intersect(&core_ray(&rayhit.ray)) {
+            // SAFETY: `context` is NULL or readable, per the contract.
+            if let Some(hit) = unsafe { c.intersect(context, &rayhit.ray) } {
                 write_hit(rayhit, &hit);
             }
         });
@@ -96,18 +97,19 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
 /// invalid rays, masks, NULL arguments and threads as [`kdrtIntersect1`].
 ///
 /// # Safety
-/// `scene` is NULL or a live scene handle; `ray` is NULL or points to a writable `KDRTRay`.
+/// `scene` is NULL or a live scene handle; `context` is NULL or readable; `ray` is NULL or
+/// points to a writable `KDRTRay`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay) {
     const FUNCTION: &str = "kdrtOccluded1";
-    let _ = context;
     entry!(scene, FUNCTION, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
         let Some(ray) = (unsafe { ray.as_mut() }) else {
             s.fail(FUNCTION, Error::invalid_argument("ray is NULL"));
             return;
         };
-        if s.with_committed(FUNCTION, false, |c| c.occluded(&core_ray(ray))) {
+        // SAFETY: `context` is NULL or readable, per the contract.
+        if s.with_committed(FUNCTION, false, |c| unsafe { c.occluded(context, ray) }) {
             ray.tfar = f32::NEG_INFINITY;
         }
     })

@@ -3,13 +3,14 @@
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::device::{KDRTDevice, KDRTDeviceTy};
 use super::error::{ErrorState, lock};
+use super::filter::{Filters, SceneCommit};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
 use crate::scene::{INVALID_GEOMETRY_ID, ProgressMonitor};
 use crate::{Aabb, Error};
-use crate::{BuildConfig, BuildQuality, CommittedScene, Scene};
+use crate::{BuildConfig, BuildQuality, Scene};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -46,7 +47,7 @@ impl KDRTSceneTy {
     /// count on this path), or reports an error naming `function` and returns `default` when
     /// there is none.
     #[inline]
-    pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&CommittedScene) -> T) -> T {
+    pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&SceneCommit) -> T) -> T {
         match self.committed.with(body) {
             Some(value) => value,
             None => {
@@ -316,12 +317,18 @@ unsafe fn commit(scene: KDRTScene, function: &str) {
     entry!(scene, function, (), |s| {
         // The build runs outside the lock, and errors are reported after it is released: the
         // user's callback may call kdrt.
-        let snapshot = lock(&s.scene).snapshot();
+        let (snapshot, filters) = {
+            let scene = lock(&s.scene);
+            let context_filters =
+                s.flags.load(Ordering::Relaxed) & KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION as u32 != 0;
+            let filters = scene.geometries().map(|(id, g)| (id, g.filters()));
+            (scene.snapshot(), Filters::new(filters, context_filters))
+        };
         for id in snapshot.skipped() {
             s.fail(function, Error::invalid_operation(format!("geometry {id} was never committed")));
         }
         match snapshot.commit() {
-            Ok(built) => s.committed.publish(built),
+            Ok(built) => s.committed.publish(SceneCommit { scene: built, filters }),
             Err(e) => s.fail(function, e),
         }
     })

@@ -4,12 +4,12 @@
 //! gives it.
 
 use super::boundary::{DeviceOwned, entry};
-use super::query::{core_ray, write_hit};
+use super::filter::SceneCommit;
+use super::query::write_hit;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;
-use crate::{CommittedScene, Error, Hit, Ray};
-use glam::Vec3;
+use crate::{Error, Hit};
 
 /// Components of a ray in an SOA block, in order, each `N` wide (Embree's `RTCRayN`): origin
 /// x, y, z, `tnear`, direction x, y, z, time, `tfar`, mask, id, flags.
@@ -18,6 +18,10 @@ const RAY_COMPONENTS: usize = 12;
 const TFAR: usize = 8;
 /// Where the mask is.
 const MASK: usize = 9;
+/// Where the id is.
+const ID: usize = 10;
+/// Where the flags are.
+const FLAGS: usize = 11;
 /// Hit components after the ray's in an `RTCRayHitN` block: `Ng` x, y, z, `u`, `v`, `primID`,
 /// `geomID`, `instID`.
 const HIT: usize = RAY_COMPONENTS;
@@ -27,7 +31,7 @@ const HIT: usize = RAY_COMPONENTS;
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
-unsafe fn with_stream(scene: KDRTScene, function: &str, null: bool, rays: usize, body: impl FnOnce(&CommittedScene)) {
+unsafe fn with_stream(scene: KDRTScene, function: &str, null: bool, rays: usize, body: impl FnOnce(&SceneCommit)) {
     entry!(scene, function, (), |s: &KDRTSceneTy| {
         if null && rays > 0 {
             return s.fail(function, Error::invalid_argument("the ray stream is NULL"));
@@ -40,12 +44,23 @@ unsafe fn with_stream(scene: KDRTScene, function: &str, null: bool, rays: usize,
 ///
 /// # Safety
 /// `base` points to a readable block of `RAY_COMPONENTS * n` 4-byte values, `i < n`.
-unsafe fn soa_ray(base: *const f32, n: usize, i: usize) -> Ray {
+unsafe fn soa_ray(base: *const f32, n: usize, i: usize) -> KDRTRay {
     // SAFETY: per the contract, every index below is inside the block.
     let at = |component: usize| unsafe { base.add(component * n + i).read_unaligned() };
-    let mut ray = Ray::segment(Vec3::new(at(0), at(1), at(2)), Vec3::new(at(4), at(5), at(6)), at(3), at(TFAR));
-    ray.mask = at(MASK).to_bits();
-    ray
+    KDRTRay {
+        org_x: at(0),
+        org_y: at(1),
+        org_z: at(2),
+        tnear: at(3),
+        dir_x: at(4),
+        dir_y: at(5),
+        dir_z: at(6),
+        time: at(7),
+        tfar: at(TFAR),
+        mask: at(MASK).to_bits(),
+        id: at(ID).to_bits(),
+        flags: at(FLAGS).to_bits(),
+    }
 }
 
 /// Writes `hit` for ray `i` of an `RTCRayHitN` block of `n` at `base`, as `kdrtIntersect1`
@@ -75,18 +90,25 @@ unsafe fn write_soa_hit(base: *mut f32, n: usize, i: usize, hit: &Hit) {
 ///
 /// # Safety
 /// Every pointer of `r` holds at least `i + 1` readable values.
-unsafe fn np_ray(r: &KDRTRayNp, i: usize) -> Ray {
+unsafe fn np_ray(r: &KDRTRayNp, i: usize) -> KDRTRay {
     // SAFETY: per the contract.
     let at = |p: *mut f32| unsafe { p.add(i).read_unaligned() };
-    let mut ray = Ray::segment(
-        Vec3::new(at(r.org_x), at(r.org_y), at(r.org_z)),
-        Vec3::new(at(r.dir_x), at(r.dir_y), at(r.dir_z)),
-        at(r.tnear),
-        at(r.tfar),
-    );
     // SAFETY: per the contract.
-    ray.mask = unsafe { r.mask.add(i).read_unaligned() };
-    ray
+    let bits = |p: *mut u32| unsafe { p.add(i).read_unaligned() };
+    KDRTRay {
+        org_x: at(r.org_x),
+        org_y: at(r.org_y),
+        org_z: at(r.org_z),
+        tnear: at(r.tnear),
+        dir_x: at(r.dir_x),
+        dir_y: at(r.dir_y),
+        dir_z: at(r.dir_z),
+        time: at(r.time),
+        tfar: at(r.tfar),
+        mask: bits(r.mask),
+        id: bits(r.id),
+        flags: bits(r.flags),
+    }
 }
 
 /// Finds the closest hit of each of `M` rays at `rayhit`, `byteStride` bytes apart, as
@@ -104,14 +126,13 @@ pub unsafe extern "C" fn kdrtIntersect1M(
     M: u32,
     byteStride: usize,
 ) {
-    let _ = context;
     // SAFETY: the contract; each address below is one of the `M` ray-hits.
     unsafe {
         with_stream(scene, "kdrtIntersect1M", rayhit.is_null(), M as usize, |c| {
             for i in 0..M as usize {
                 let at = rayhit.cast::<u8>().add(i * byteStride).cast::<KDRTRayHit>();
                 let mut rh = at.read_unaligned();
-                if let Some(hit) = c.intersect(&core_ray(&rh.ray)) {
+                if let Some(hit) = c.intersect(context, &rh.ray) {
                     write_hit(&mut rh, &hit);
                     at.write_unaligned(rh);
                 }
@@ -134,14 +155,13 @@ pub unsafe extern "C" fn kdrtOccluded1M(
     M: u32,
     byteStride: usize,
 ) {
-    let _ = context;
     // SAFETY: the contract; each address below is one of the `M` rays.
     unsafe {
         with_stream(scene, "kdrtOccluded1M", ray.is_null(), M as usize, |c| {
             for i in 0..M as usize {
                 let at = ray.cast::<u8>().add(i * byteStride).cast::<KDRTRay>();
                 let mut r = at.read_unaligned();
-                if c.occluded(&core_ray(&r)) {
+                if c.occluded(context, &r) {
                     r.tfar = f32::NEG_INFINITY;
                     at.write_unaligned(r);
                 }
@@ -163,7 +183,6 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
     rayhit: *mut *mut KDRTRayHit,
     M: u32,
 ) {
-    let _ = context;
     let mut null_entry = false;
     // SAFETY: the contract; each entry is read within the `M` pointers.
     unsafe {
@@ -175,7 +194,7 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
                     return;
                 }
                 let mut rh = at.read_unaligned();
-                if let Some(hit) = c.intersect(&core_ray(&rh.ray)) {
+                if let Some(hit) = c.intersect(context, &rh.ray) {
                     write_hit(&mut rh, &hit);
                     at.write_unaligned(rh);
                 }
@@ -197,7 +216,6 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
     ray: *mut *mut KDRTRay,
     M: u32,
 ) {
-    let _ = context;
     let mut null_entry = false;
     // SAFETY: the contract; each entry is read within the `M` pointers.
     unsafe {
@@ -209,7 +227,7 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
                     return;
                 }
                 let mut r = at.read_unaligned();
-                if c.occluded(&core_ray(&r)) {
+                if c.occluded(context, &r) {
                     r.tfar = f32::NEG_INFINITY;
                     at.write_unaligned(r);
                 }
@@ -245,7 +263,6 @@ pub unsafe extern "C" fn kdrtIntersectNM(
     M: u32,
     byteStride: usize,
 ) {
-    let _ = context;
     let n = N as usize;
     // SAFETY: the contract; each block and index below is inside the stream.
     unsafe {
@@ -253,7 +270,7 @@ pub unsafe extern "C" fn kdrtIntersectNM(
             for m in 0..M as usize {
                 let base = rayhit.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
-                    if let Some(hit) = c.intersect(&soa_ray(base, n, i)) {
+                    if let Some(hit) = c.intersect(context, &soa_ray(base, n, i)) {
                         write_soa_hit(base, n, i, &hit);
                     }
                 }
@@ -277,7 +294,6 @@ pub unsafe extern "C" fn kdrtOccludedNM(
     M: u32,
     byteStride: usize,
 ) {
-    let _ = context;
     let n = N as usize;
     // SAFETY: the contract; each block and index below is inside the stream.
     unsafe {
@@ -285,7 +301,7 @@ pub unsafe extern "C" fn kdrtOccludedNM(
             for m in 0..M as usize {
                 let base = ray.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
-                    if c.occluded(&soa_ray(base, n, i)) {
+                    if c.occluded(context, &soa_ray(base, n, i)) {
                         base.add(TFAR * n + i).write_unaligned(f32::NEG_INFINITY);
                     }
                 }
@@ -307,13 +323,12 @@ pub unsafe extern "C" fn kdrtIntersectNp(
     rayhit: *const KDRTRayHitNp,
     N: u32,
 ) {
-    let _ = context;
     // SAFETY: the contract; each index below is under `N`.
     unsafe {
         with_stream(scene, "kdrtIntersectNp", rayhit.is_null(), N as usize, |c| {
             let KDRTRayHitNp { ray: r, hit: h } = rayhit.read_unaligned();
             for i in 0..N as usize {
-                let Some(hit) = c.intersect(&np_ray(&r, i)) else { continue };
+                let Some(hit) = c.intersect(context, &np_ray(&r, i)) else { continue };
                 r.tfar.add(i).write_unaligned(hit.t);
                 h.Ng_x.add(i).write_unaligned(hit.ng.x);
                 h.Ng_y.add(i).write_unaligned(hit.ng.y);
@@ -342,13 +357,12 @@ pub unsafe extern "C" fn kdrtOccludedNp(
     ray: *const KDRTRayNp,
     N: u32,
 ) {
-    let _ = context;
     // SAFETY: the contract; each index below is under `N`.
     unsafe {
         with_stream(scene, "kdrtOccludedNp", ray.is_null(), N as usize, |c| {
             let r = ray.read_unaligned();
             for i in 0..N as usize {
-                if c.occluded(&np_ray(&r, i)) {
+                if c.occluded(context, &np_ray(&r, i)) {
                     r.tfar.add(i).write_unaligned(f32::NEG_INFINITY);
                 }
             }

@@ -1,6 +1,6 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, user geometry, subdivision surfaces, curves) or does not support yet (filter
-//! functions, instancing, the memory monitor): each has its `kdrt` twin with Embree's signature, which
+//! collision, user geometry, subdivision surfaces, curves) or does not support yet (instancing,
+//! the memory monitor): each has its `kdrt` twin with Embree's signature, which
 //! fails with `KDRT_ERROR_INVALID_OPERATION` and a message naming what is not supported,
 //! reported to the device of its handle argument (or, with none, the thread's error), and
 //! returns its default. A program written for Embree links and runs up to the first such call,
@@ -13,7 +13,7 @@ use super::device::KDRTDevice;
 use super::error::report;
 use super::geometry::KDRTGeometry;
 use super::scene::KDRTScene;
-use super::types::{KDRTFilterFunctionN, KDRTFilterFunctionNArguments, RawFormat, SsizeT};
+use super::types::{KDRTFilterFunctionNArguments, RawFormat, SsizeT};
 use crate::Error;
 use std::ffi::c_void;
 
@@ -351,38 +351,6 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
         "kdrtFilterOcclusion",
         "kdrt does not model user geometry (no occluded callback to call this from)",
         (),
-    )
-}
-
-/// Embree's `rtcSetGeometryIntersectFilterFunction`: kdrt does not support intersection filter
-/// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `filter` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    let _ = (filter,);
-    reject!(
-        geometry,
-        "kdrtSetGeometryIntersectFilterFunction",
-        "kdrt does not support intersection filter functions yet",
-        ()
-    )
-}
-
-/// Embree's `rtcSetGeometryOccludedFilterFunction`: kdrt does not support occlusion filter
-/// functions yet, so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `filter` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryOccludedFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    let _ = (filter,);
-    reject!(
-        geometry,
-        "kdrtSetGeometryOccludedFilterFunction",
-        "kdrt does not support occlusion filter functions yet",
-        ()
     )
 }
 

@@ -25,3 +25,34 @@ pub struct Hit {
     /// Ray parameter of the hit.
     pub t: f32,
 }
+
+/// Decides, hit by hit, which hits a query keeps (Embree's filter functions): a query asks it
+/// about every hit it finds, in the order the traversal finds them, and goes on as if there
+/// were none where it answers false. It may change the hit it keeps (the C layer's filters may).
+pub trait HitFilter {
+    /// False when no hit is ever refused: the queries then skip every call (see [`NoFilter`]).
+    const ACTIVE: bool = true;
+
+    /// True when the query keeps `hit` (as changed here).
+    fn accept(&self, hit: &mut Hit) -> bool;
+}
+
+/// The filter of unfiltered queries: keeps every hit, and compiles to nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoFilter;
+
+impl HitFilter for NoFilter {
+    const ACTIVE: bool = false;
+
+    #[inline(always)]
+    fn accept(&self, _: &mut Hit) -> bool {
+        true
+    }
+}
+
+impl<F: Fn(&mut Hit) -> bool> HitFilter for F {
+    #[inline]
+    fn accept(&self, hit: &mut Hit) -> bool {
+        self(hit)
+    }
+}

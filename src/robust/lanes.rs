@@ -110,10 +110,16 @@ pub struct LaneDecisions<const W: usize> {
 }
 
 /// The `f32` part of the watertight test of `ray` against every live lane of `group` (mask
-/// matching the ray's) over `(tnear, tfar]`: which lanes are in doubt, which are hit and with
+/// matching the ray's, not in `exclude`) over `(tnear, tfar]`: which lanes are in doubt, which are hit and with
 /// what. Every check is the scalar test's, in its order.
 #[inline(always)]
-pub fn decide<L: Lanes<W>, const W: usize>(l: L, group: &Group<W>, ray: &RobustRay, tfar: f32) -> LaneDecisions<W> {
+pub fn decide<L: Lanes<W>, const W: usize>(
+    l: L,
+    group: &Group<W>,
+    ray: &RobustRay,
+    tfar: f32,
+    exclude: u32,
+) -> LaneDecisions<W> {
     let mut out = LaneDecisions {
         doubt: 0,
         hit: 0,
@@ -123,7 +129,7 @@ pub fn decide<L: Lanes<W>, const W: usize>(l: L, group: &Group<W>, ray: &RobustR
         u: [0.0; W],
         v: [0.0; W],
     };
-    let live = l.mask_bits(&group.mask, ray.mask);
+    let live = l.mask_bits(&group.mask, ray.mask) & !exclude;
     if live == 0 {
         return out;
     }
@@ -215,8 +221,9 @@ pub fn intersect_robust_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     group: &Group<W>,
     ray: &RobustRay,
     tfar: f32,
+    exclude: u32,
 ) -> Option<LaneHit> {
-    let d = decide(l, group, ray, tfar);
+    let d = decide(l, group, ray, tfar, exclude);
     let mut todo = d.doubt | d.hit;
     let (mut tfar_now, mut best) = (tfar, None);
     while todo != 0 {
@@ -245,8 +252,14 @@ impl<const W: usize> GroupTest<W> for RobustGroup<W> {
     type Ray = RobustRay;
 
     #[inline(always)]
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &RobustRay, tfar: f32) -> Option<LaneHit> {
-        intersect_robust_group::<L, W, ANY_HIT>(lanes, &self.0, ray, tfar)
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &RobustRay,
+        tfar: f32,
+        exclude: u32,
+    ) -> Option<LaneHit> {
+        intersect_robust_group::<L, W, ANY_HIT>(lanes, &self.0, ray, tfar, exclude)
     }
 }
 
@@ -342,12 +355,12 @@ mod tests {
                     ray.tnear = h.t;
                 }
                 let ray_lanes = RobustRay::new(&ray);
-                doubts += decide(lanes, &group, &ray_lanes, ray.tfar).doubt.count_ones();
+                doubts += decide(lanes, &group, &ray_lanes, ray.tfar, 0).doubt.count_ones();
                 for any in [false, true] {
                     let got = if any {
-                        intersect_robust_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar)
+                        intersect_robust_group::<L, W, true>(lanes, &group, &ray_lanes, ray.tfar, 0)
                     } else {
-                        intersect_robust_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar)
+                        intersect_robust_group::<L, W, false>(lanes, &group, &ray_lanes, ray.tfar, 0)
                     };
                     let got = lane_bits(got);
                     let want = scalar_bits(scalar(&prepared, &tris, &masks, &ray, any));

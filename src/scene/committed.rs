@@ -5,7 +5,7 @@ use super::SceneGeometry;
 use super::gather::CommitTriangles;
 use super::leaf::LeafSource;
 use crate::Error;
-use crate::geometry::{Aabb, Hit, LeafTriangle, Ray, ShearedRay};
+use crate::geometry::{Aabb, Hit, HitFilter, LeafTriangle, NoFilter, Ray, ShearedRay};
 use crate::kdtree::{self, BuildConfig, KdTree};
 use crate::robust::{Outliers, RobustPackedLeaves, RobustRay, range};
 use crate::simd::{DefaultPackedLeaves, Isa, LeafTriangles, TriangleLeaves};
@@ -141,13 +141,30 @@ impl CommittedScene {
         if !ray.is_valid() {
             return None;
         }
-        self.trace::<false>(ray)
+        self.trace::<false, _>(ray, &NoFilter)
     }
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
-        ray.is_valid() && self.trace::<true>(ray).is_some()
+        ray.is_valid() && self.trace::<true, _>(ray, &NoFilter).is_some()
+    }
+
+    /// [`Self::intersect`] keeping only the hits `filter` accepts (Embree's intersection
+    /// filters): every hit the traversal finds nearer than the closest accepted so far is
+    /// offered to it, and a refused one is passed over, the traversal going on in the same
+    /// call. The answer is the closest accepted hit, as the filter left it.
+    pub fn intersect_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> Option<Hit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        self.trace::<false, _>(ray, filter)
+    }
+
+    /// [`Self::occluded`] counting only the hits `filter` accepts (Embree's occlusion filters):
+    /// the hits found are offered to it in traversal order until it accepts one.
+    pub fn occluded_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> bool {
+        ray.is_valid() && self.trace::<true, _>(ray, filter).is_some()
     }
 
     /// The closest hits of the rays of a packet of `P` (at most 32) whose bits are set in
@@ -170,57 +187,66 @@ impl CommittedScene {
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = || lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
         // The packet kernel checks the rays' validity itself, in vectors.
-        let found =
-            match &self.leaves {
-                LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
-                LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
-                LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => {
-                    let valid = valid();
-                    return std::array::from_fn(|i| {
-                        if valid & (1 << i) != 0 { self.trace::<ANY_HIT>(&rays[i]) } else { None }
-                    });
-                }
-            };
+        let found = match &self.leaves {
+            LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
+            LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
+            LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => {
+                let valid = valid();
+                return std::array::from_fn(|i| {
+                    if valid & (1 << i) != 0 { self.trace::<ANY_HIT, _>(&rays[i], &NoFilter) } else { None }
+                });
+            }
+        };
         if self.outliers.is_empty() {
             // Lanes outside `lanes` and invalid rays were never traced, so they are `None` already.
             return found;
         }
         let valid = valid();
         std::array::from_fn(|i| {
-            if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT>(&rays[i], found[i]) } else { None }
+            if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT, _>(&rays[i], found[i], &NoFilter) } else { None }
         })
     }
 
     /// Runs the traversal kernel with this scene's leaf test, then tests the outliers (in
     /// either mode: a commit that kept them out of the tree may still have turned robust); the
-    /// hit recorded, if any.
+    /// hit recorded, if any, among those `filter` accepts.
     #[inline(always)]
-    fn trace<const ANY_HIT: bool>(&self, ray: &Ray) -> Option<Hit> {
+    fn trace<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
         let found = match &self.leaves {
-            LeafPath::Packed(packed) => packed.trace::<ANY_HIT>(&self.tree, ray),
+            LeafPath::Packed(packed) => packed.trace::<ANY_HIT, F>(&self.tree, ray, filter),
             LeafPath::Scalar(triangles) => {
-                let mut leaves = TriangleLeaves::<ShearedRay>::new(triangles, ray);
+                let mut leaves = TriangleLeaves::<ShearedRay, F>::filtered(triangles, ray, filter);
                 kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
                 leaves.hit
             }
-            LeafPath::RobustPacked(packed) => self.robust_packed::<ANY_HIT>(packed, ray),
-            LeafPath::RobustScalar(triangles) => self.robust_scalar::<ANY_HIT>(triangles, ray),
+            LeafPath::RobustPacked(packed) => self.robust_packed::<ANY_HIT, F>(packed, ray, filter),
+            LeafPath::RobustScalar(triangles) => self.robust_scalar::<ANY_HIT, F>(triangles, ray, filter),
         };
-        self.outliers.trace::<ANY_HIT>(ray, found)
+        self.outliers.trace::<ANY_HIT, F>(ray, found, filter)
     }
 
     /// [`Self::trace`] in robust mode on a packed path: the 1:W watertight test, whose answers
     /// are the scalar one's bit for bit. Out of line, so the default paths stay small.
     #[inline(never)]
-    fn robust_packed<const ANY_HIT: bool>(&self, packed: &RobustPackedLeaves, ray: &Ray) -> Option<Hit> {
-        packed.trace::<ANY_HIT>(&self.tree, ray)
+    fn robust_packed<const ANY_HIT: bool, F: HitFilter>(
+        &self,
+        packed: &RobustPackedLeaves,
+        ray: &Ray,
+        filter: &F,
+    ) -> Option<Hit> {
+        packed.trace::<ANY_HIT, F>(&self.tree, ray, filter)
     }
 
     /// [`Self::trace`] in robust mode on the scalar path: the watertight leaf test with its
     /// error bounds and `f64` fallback. Out of line, as [`Self::robust_packed`].
     #[inline(never)]
-    fn robust_scalar<const ANY_HIT: bool>(&self, triangles: &[LeafTriangle], ray: &Ray) -> Option<Hit> {
-        let mut leaves = TriangleLeaves::<RobustRay>::new(triangles, ray);
+    fn robust_scalar<const ANY_HIT: bool, F: HitFilter>(
+        &self,
+        triangles: &[LeafTriangle],
+        ray: &Ray,
+        filter: &F,
+    ) -> Option<Hit> {
+        let mut leaves = TriangleLeaves::<RobustRay, F>::filtered(triangles, ray, filter);
         kdtree::traverse::<_, ANY_HIT>(&self.tree, ray, &mut leaves);
         leaves.hit
     }

@@ -14,21 +14,22 @@ use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
-use crate::geometry::{Hit, Ray};
+use crate::geometry::{Hit, HitFilter, Ray};
 use crate::kdtree::{KdTree, Node};
 
 /// The query of one ray ([`trace_with`]).
-struct Trace<'a, G, const ANY_HIT: bool> {
+struct Trace<'a, G, F, const ANY_HIT: bool> {
     tree: &'a KdTree,
     packed: &'a Packed<G>,
     ray: &'a Ray,
+    filter: &'a F,
 }
 
-impl<G: GroupTest<W>, const W: usize, const ANY_HIT: bool> WithLanes<W> for Trace<'_, G, ANY_HIT> {
+impl<G: GroupTest<W>, F: HitFilter, const W: usize, const ANY_HIT: bool> WithLanes<W> for Trace<'_, G, F, ANY_HIT> {
     type Output = Option<Hit>;
     #[inline(always)]
     fn run<L: Lanes<W>>(self, lanes: L) -> Option<Hit> {
-        trace_with::<L, G, W, ANY_HIT>(lanes, self.tree, self.packed, self.ray)
+        trace_with::<L, G, W, ANY_HIT, F>(lanes, self.tree, self.packed, self.ray, self.filter)
     }
 }
 
@@ -161,10 +162,10 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
 impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedLeaves<G4, G8, G16> {
     /// Traces a valid `ray` through `tree`, the tree these leaves were packed from, with the
     /// layout's 1:W test ([`GroupTest`]; the robust layout's answers are the scalar robust
-    /// path's bit for bit); the hit recorded.
+    /// path's bit for bit), keeping the hits `filter` accepts; the hit recorded.
     #[inline]
-    pub fn trace<const ANY_HIT: bool>(&self, tree: &KdTree, ray: &Ray) -> Option<Hit> {
-        dispatch!(&self.groups, |p| Trace::<_, ANY_HIT> { tree, packed: p, ray })
+    pub fn trace<const ANY_HIT: bool, F: HitFilter>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
+        dispatch!(&self.groups, |p| Trace::<_, F, ANY_HIT> { tree, packed: p, ray, filter })
     }
 
     /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree` together;

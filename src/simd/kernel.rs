@@ -56,10 +56,22 @@ pub fn intersect_group<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
     ray: &ShearedRay,
     tfar: f32,
 ) -> Option<LaneHit> {
+    intersect_group_excluding::<L, W, ANY_HIT>(l, group, ray, tfar, 0)
+}
+
+/// [`intersect_group`] with the lanes of `exclude` left out (those a filter refused).
+#[inline(always)]
+pub fn intersect_group_excluding<L: Lanes<W>, const W: usize, const ANY_HIT: bool>(
+    l: L,
+    group: &Group<W>,
+    ray: &ShearedRay,
+    tfar: f32,
+    exclude: u32,
+) -> Option<LaneHit> {
     match ray.kz {
-        0 => intersect_in_frame::<L, W, ANY_HIT, 1, 2, 0>(l, group, ray, tfar),
-        1 => intersect_in_frame::<L, W, ANY_HIT, 2, 0, 1>(l, group, ray, tfar),
-        _ => intersect_in_frame::<L, W, ANY_HIT, 0, 1, 2>(l, group, ray, tfar),
+        0 => intersect_in_frame::<L, W, ANY_HIT, 1, 2, 0>(l, group, ray, tfar, exclude),
+        1 => intersect_in_frame::<L, W, ANY_HIT, 2, 0, 1>(l, group, ray, tfar, exclude),
+        _ => intersect_in_frame::<L, W, ANY_HIT, 0, 1, 2>(l, group, ray, tfar, exclude),
     }
 }
 
@@ -77,6 +89,7 @@ fn intersect_in_frame<
     group: &Group<W>,
     ray: &ShearedRay,
     tfar: f32,
+    exclude: u32,
 ) -> Option<LaneHit> {
     let sheared = |p| shear::<L, W, KX, KY, KZ>(l, ray, p);
     let (a, b, c) = (sheared(&group.p[0]), sheared(&group.p[1]), sheared(&group.p[2]));
@@ -86,7 +99,7 @@ fn intersect_in_frame<
     let (lo, hi) = (l.min(l.min(u, v), w), l.max(l.max(u, v), w));
     let zero = l.splat(0.0);
     let outside = l.bits(l.and(l.lt(lo, zero), l.gt(hi, zero)));
-    let inside = !outside & l.mask_bits(&group.mask, ray.mask);
+    let inside = !outside & l.mask_bits(&group.mask, ray.mask) & !exclude;
     if inside == 0 {
         return None;
     }
@@ -123,8 +136,14 @@ impl<const W: usize> GroupTest<W> for Group<W> {
     type Ray = ShearedRay;
 
     #[inline(always)]
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &ShearedRay, tfar: f32) -> Option<LaneHit> {
-        intersect_group::<L, W, ANY_HIT>(lanes, self, ray, tfar)
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &ShearedRay,
+        tfar: f32,
+        exclude: u32,
+    ) -> Option<LaneHit> {
+        intersect_group_excluding::<L, W, ANY_HIT>(lanes, self, ray, tfar, exclude)
     }
 }
 

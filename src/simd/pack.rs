@@ -144,9 +144,16 @@ pub trait GroupTest<const W: usize>: LaneGroup {
     /// type per test).
     type Ray: PreparedRay;
 
-    /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`: the
-    /// closest hit (the last lane among equal distances) or, with `ANY_HIT`, the first lane hit.
-    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(&self, lanes: L, ray: &Self::Ray, tfar: f32) -> Option<LaneHit>;
+    /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`, the
+    /// lanes of `exclude` left out: the closest hit (the last lane among equal distances) or,
+    /// with `ANY_HIT`, the first lane hit.
+    fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
+        &self,
+        lanes: L,
+        ray: &Self::Ray,
+        tfar: f32,
+        exclude: u32,
+    ) -> Option<LaneHit>;
 }
 
 /// The answer for hit `h` in `lane` of a group with normals `ng` and IDs `geom_id`, `prim_id`.

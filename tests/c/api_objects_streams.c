@@ -143,7 +143,7 @@ static void streams(KDRTScene scene)
         occluded[i] = ray_toward(xs[i], ys[i], -1, 0, 0, 1).ray;
     kdrtOccluded1M(scene, &context, occluded, 4, sizeof(struct KDRTRay));
     for (int i = 0; i < 4; i++)
-        CHECK(isinf(occluded[i].tfar) == (i < 3), "kdrtOccluded1M sets tfar = -inf for the blocked rays only");
+        CHECK((occluded[i].tfar == -INFINITY) == (i < 3), "kdrtOccluded1M sets tfar = -inf for the blocked rays only");
 
     /* Two packets of 4 rays in SOA layout (RTCRayHitN), 20 values of 4 lanes each. */
     float soa[2][20 * 4];
@@ -249,16 +249,24 @@ static void monitors_device_and_bounds(KDRTScene scene)
     CHECK(lb.bounds0.lower_x == b.lower_x && lb.bounds0.upper_x == b.upper_x && lb.bounds1.upper_y == b.upper_y,
           "with one time step the linear bounds are the bounds, at both ends");
 
+    /* A commit with something to build: Embree skips a scene that did not change. */
+    KDRTGeometry geometry = kdrtGetGeometry(scene, 0);
     kdrtSetSceneProgressMonitorFunction(scene, refuse, NULL);
+    kdrtCommitGeometry(geometry);
     kdrtCommitScene(scene);
     CHECK(calls > 0, "the progress monitor is called during a commit");
     expect_error(device, &log_, KDRT_ERROR_CANCELLED, "progress", "a commit the monitor cancels");
-    CHECK_EQ_U(hit_id(scene, 0.25f, 0.25f, -1, 0, 0, 1), 0, "the scene stays usable after a cancelled commit");
+#ifndef KDRT_TEST_AGAINST_EMBREE
+    /* kdrt keeps the previous commit for queries; Embree leaves the scene to be committed again. */
+    CHECK_EQ_U(hit_id(scene, 0.25f, 0.25f, -1, 0, 0, 1), 0, "queries see the previous commit after a cancelled one");
+#endif
     int accepted = 0;
     kdrtSetSceneProgressMonitorFunction(scene, accept, &accepted);
+    kdrtCommitGeometry(geometry);
     kdrtCommitScene(scene);
     expect_no_error(device, "a commit the monitor lets finish");
     CHECK(accepted > 0, "the monitor gets its user pointer");
+    CHECK_EQ_U(hit_id(scene, 0.25f, 0.25f, -1, 0, 0, 1), 0, "a commit after a cancelled one works");
     kdrtSetSceneProgressMonitorFunction(scene, NULL, NULL);
 }
 

@@ -156,5 +156,13 @@
 #define kdrtIntersectNp rtcIntersectNp
 #define kdrtOccluded1M rtcOccluded1M
 #define kdrtOccludedNM rtcOccludedNM
+#define KDRTFilterFunctionNArguments RTCFilterFunctionNArguments
+#define KDRTHitN RTCHitN
+#define KDRTSceneFlags RTCSceneFlags
+#define KDRT_SCENE_FLAG_NONE RTC_SCENE_FLAG_NONE
+#define KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
+#define kdrtSetSceneFlags rtcSetSceneFlags
+#define kdrtSetGeometryIntersectFilterFunction rtcSetGeometryIntersectFilterFunction
+#define kdrtSetGeometryOccludedFilterFunction rtcSetGeometryOccludedFilterFunction
 
 #endif /* KDRT_TESTS_EMBREE_AS_KDRT_H */

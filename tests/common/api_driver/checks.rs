@@ -3,6 +3,12 @@
 
 use super::*;
 
+/// The bytes a buffer binding's items span, or the error the binding gets, with Embree's codes:
+/// a type other than index or vertex, or a slot other than 0, is an invalid argument (a
+/// vertex-attribute slot, of which the driver's geometries have none, an invalid operation);
+/// a format the slot does not take, an offset or a stride not a multiple of 4, an invalid
+/// operation; a stride shorter than an item or a span past the address space, an invalid
+/// argument. In that order, as kdrt checks them.
 pub(super) fn ok_layout(
     kind: u32,
     slot: u32,
@@ -10,22 +16,23 @@ pub(super) fn ok_layout(
     offset: usize,
     stride: usize,
     count: usize,
-) -> Option<usize> {
+) -> Result<usize, KDRTError> {
+    const VERTEX_ATTRIBUTE: u32 = 2;
+    if kind == VERTEX_ATTRIBUTE {
+        return Err(INVALID_OPERATION);
+    }
+    if !(kind == INDEX || kind == VERTEX) || slot != 0 {
+        return Err(INVALID_ARGUMENT);
+    }
     let want = if kind == INDEX { UINT3 } else { FLOAT3 };
-    if !(kind == INDEX || kind == VERTEX)
-        || slot != 0
-        || format != want
-        || !offset.is_multiple_of(4)
-        || !stride.is_multiple_of(4)
-    {
-        return None;
+    if format != want || !offset.is_multiple_of(4) || !stride.is_multiple_of(4) {
+        return Err(INVALID_OPERATION);
     }
     if stride < 12 {
-        return None;
+        return Err(INVALID_ARGUMENT);
     }
-    let span = if count == 0 { Some(0) } else { (count - 1).checked_mul(stride).and_then(|s| s.checked_add(12)) }?;
-    span.checked_add(offset)?;
-    (span <= isize::MAX as usize).then_some(span)
+    let span = if count == 0 { Some(0) } else { (count - 1).checked_mul(stride).and_then(|s| s.checked_add(12)) };
+    span.filter(|&s| s.checked_add(offset).is_some() && s <= isize::MAX as usize).ok_or(INVALID_ARGUMENT)
 }
 
 pub(super) fn valid_ray(r: &KDRTRay) -> bool {

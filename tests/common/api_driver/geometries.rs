@@ -95,6 +95,9 @@ impl Driver {
         match (dev.is_null(), kind) {
             (true, _) => self.expect(std::ptr::null_mut(), &[INVALID_ARGUMENT]),
             (false, 0) => self.expect(dev, &[NONE]),
+            // Embree's geometry types kdrt does not model are invalid operations; other values,
+            // invalid arguments.
+            (false, k) if EMBREE_GEOMETRY_TYPES.contains(&k) => self.expect(dev, &[INVALID_OPERATION]),
             (false, _) => self.expect(dev, &[INVALID_ARGUMENT]),
         }
         if !handle.is_null() {
@@ -217,7 +220,9 @@ impl Driver {
         }) else {
             return;
         };
-        let span = ok_layout(kind, slot, format, offset, stride, count).filter(|_| !(null && count > 0));
+        let layout = ok_layout(kind, slot, format, offset, stride, count)
+            .and_then(|s| if null && count > 0 { Err(INVALID_ARGUMENT) } else { Ok(s) });
+        let span = layout.ok();
         if span.is_some_and(|s| s + offset > MAX_SHARED_BYTES && count > 0) {
             return; // a valid layout the driver cannot back with memory: never sent
         }
@@ -244,12 +249,13 @@ impl Driver {
         unsafe {
             kdrtSetSharedGeometryBuffer(h, RawEnum(kind), slot, RawEnum(format), ptr.cast(), offset, stride, count)
         };
-        if span.is_some() {
-            self.expect(dev, &[NONE]);
-            let index = usize::from(kind == VERTEX);
-            self.geoms[i].borrow_mut().bound[index] = Some(Bound { items, _memory: Some(memory) });
-        } else {
-            self.expect(dev, &[INVALID_ARGUMENT]);
+        match layout {
+            Ok(_) => {
+                self.expect(dev, &[NONE]);
+                let index = usize::from(kind == VERTEX);
+                self.geoms[i].borrow_mut().bound[index] = Some(Bound { items, _memory: Some(memory) });
+            }
+            Err(code) => self.expect(dev, &[code]),
         }
     }
 
@@ -272,12 +278,13 @@ impl Driver {
         };
         // SAFETY: a held geometry.
         let p = unsafe { kdrtSetNewGeometryBuffer(h, RawEnum(kind), slot, RawEnum(format), stride, count) };
-        let valid = ok_layout(kind, slot, format, 0, stride, count).is_some();
+        let layout = ok_layout(kind, slot, format, 0, stride, count);
+        let valid = layout.is_ok();
         let huge = stride.saturating_mul(count) > 1 << 30;
-        match (valid, huge) {
-            (false, _) => self.expect(dev, &[INVALID_ARGUMENT]),
-            (true, true) => self.expect(dev, &[OUT_OF_MEMORY]),
-            (true, false) => self.expect(dev, &[NONE]),
+        match (layout, huge) {
+            (Err(code), _) => self.expect(dev, &[code]),
+            (Ok(_), true) => self.expect(dev, &[OUT_OF_MEMORY]),
+            (Ok(_), false) => self.expect(dev, &[NONE]),
         }
         if p.is_null() == (valid && !huge) || !(p as usize).is_multiple_of(16) {
             self.fail("kdrtSetNewGeometryBuffer returns a 16-aligned buffer exactly when it sets no error");
@@ -361,3 +368,7 @@ impl Driver {
         self.expect(dev, &[NONE]);
     }
 }
+
+/// The values of Embree 3's geometry types other than triangles (`RTCGeometryType`).
+const EMBREE_GEOMETRY_TYPES: [u32; 23] =
+    [1, 2, 8, 15, 16, 17, 24, 25, 26, 32, 33, 34, 40, 41, 42, 50, 51, 52, 58, 59, 60, 120, 121];

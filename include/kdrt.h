@@ -8,6 +8,11 @@
 #include <stdint.h>
 #include <stdbool.h>
 #include <sys/types.h>
+/* A filter callback (Embree's `RTCFilterFunctionN`): declared here, ahead of the context that
+ * holds one and of the arguments that hold the context, which cbindgen cannot order. */
+struct KDRTFilterFunctionNArguments;
+typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *args);
+
 #if defined(_MSC_VER)
 #  define KDRT_ALIGN(n) __declspec(align(n))
 #else
@@ -406,29 +411,12 @@ struct KDRTSceneStats {
 // The error callback (Embree's `RTCErrorFunction`).
 typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char *str);
 
+// A memory monitor (Embree's `RTCMemoryMonitorFunction`): told of `bytes` taken (`post`
+// false; returning false refuses them) or given back (negative, `post` true).
+typedef bool (*KDRTMemoryMonitorFunction)(void *ptr, ssize_t bytes, bool post);
+
 // Handle to a geometry (Embree's `RTCGeometry`).
 typedef struct KDRTGeometryTy *KDRTGeometry;
-
-// Per-query context (Embree's `RTCIntersectContext`): 24 bytes.
-struct KDRTIntersectContext {
-  enum KDRTIntersectContextFlags flags;
-  KDRTFilterFunctionN filter;
-  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
-};
-
-// Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
-struct KDRTFilterFunctionNArguments {
-  int32_t *valid;
-  void *geometryUserPtr;
-  struct KDRTIntersectContext *context;
-  struct KDRTRayN *ray;
-  struct KDRTHitN *hit;
-  uint32_t N;
-};
-
-// A filter callback (Embree's `RTCFilterFunctionN`); kdrt keeps the field for layout and
-// ignores it.
-typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *args);
 
 // What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
 struct KDRTInterpolateArguments {
@@ -464,6 +452,13 @@ struct KDRTInterpolateNArguments {
   float *ddPdvdv;
   float *ddPdudv;
   uint32_t valueCount;
+};
+
+// Per-query context (Embree's `RTCIntersectContext`): 24 bytes.
+struct KDRTIntersectContext {
+  enum KDRTIntersectContextFlags flags;
+  KDRTFilterFunctionN filter;
+  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
 };
 
 // A packet of 4 rays in structure-of-arrays layout (Embree's `RTCRay4`).
@@ -670,8 +665,15 @@ typedef void (*KDRTCollideFunc)(void *userPtr, struct KDRTCollision *collisions,
 // A point-query callback (Embree's `RTCPointQueryFunction`).
 typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
 
-// A memory monitor (Embree's `RTCMemoryMonitorFunction`).
-typedef bool (*KDRTMemoryMonitorFunction)(void *ptr, ssize_t bytes, bool post);
+// Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
+struct KDRTFilterFunctionNArguments {
+  int32_t *valid;
+  void *geometryUserPtr;
+  struct KDRTIntersectContext *context;
+  struct KDRTRayN *ray;
+  struct KDRTHitN *hit;
+  uint32_t N;
+};
 
 // A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 typedef void (*KDRTBoundsFunction)(const struct KDRTBoundsFunctionArguments *args);
@@ -691,7 +693,8 @@ extern "C" {
 
 // Creates a buffer of `byteSize` bytes on `device`, 16-byte aligned and zeroed, for the user
 // to fill through `kdrtGetBufferData`. NULL with `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be
-// allocated, or `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
+// allocated or the device's memory monitor refuses it, or `KDRT_ERROR_INVALID_ARGUMENT` for a
+// NULL device. The caller owns one reference.
 //
 // # Safety
 // `device` is NULL or a live device handle.
@@ -817,6 +820,19 @@ ssize_t kdrtGetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop);
 // # Safety
 // `device` is NULL or a live device handle.
 void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssize_t value);
+
+// Sets the function told of the memory kdrt takes and gives back for `device`'s scenes and
+// buffer objects (Embree's `rtcSetDeviceMemoryMonitorFunction`; NULL removes it), with
+// `userPtr` handed back: a commit's tree and leaf data once built, before it is kept, and a
+// buffer object's memory before it is allocated, with `post` false (returning false refuses
+// them: the commit or `kdrtNewBuffer` fails with `KDRT_ERROR_OUT_OF_MEMORY` and what was taken
+// is freed), and the same counts negated with `post` true when they are freed. A commit keeps
+// the monitor it was made with.
+//
+// # Safety
+// `device` is NULL or a live device handle; `memoryMonitor` is NULL or a function with the
+// `KDRTMemoryMonitorFunction` signature, callable from any thread that calls kdrt.
+void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
 
 // Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
 // any other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not
@@ -1407,13 +1423,6 @@ void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat
 // # Safety
 // `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
 void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep, const struct KDRTQuaternionDecomposition *qd);
-
-// Embree's `rtcSetDeviceMemoryMonitorFunction`: kdrt does not support memory monitors yet, so it
-// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `device` is NULL or a live handle; `memoryMonitor`, `userPtr` are not read.
-void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
 
 // Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
 // `KDRT_ERROR_INVALID_OPERATION` naming that.

@@ -6,6 +6,7 @@ use super::boundary::{DeviceOwned, entry, refcount};
 use super::device::{KDRTDevice, KDRTDeviceTy};
 use super::error::ErrorState;
 use super::handle::{into_handle, share};
+use super::memory::Reservation;
 use crate::Error;
 use std::cell::Cell;
 use std::ffi::c_void;
@@ -34,6 +35,8 @@ pub struct KDRTBufferTy {
     device: Arc<KDRTDeviceTy>,
     memory: Memory,
     bytes: usize,
+    /// The memory monitor's grant of kdrt's allocation, given back when the buffer is freed.
+    _reservation: Option<Reservation>,
 }
 
 // SAFETY: kdrt reads a buffer's memory only while committing a geometry bound to it, which the
@@ -55,13 +58,17 @@ impl DeviceOwned for KDRTBufferTy {
 pub type KDRTBuffer = *mut KDRTBufferTy;
 
 impl KDRTBufferTy {
-    /// A zeroed buffer of `bytes` bytes, or `None` when it cannot be allocated.
-    pub(crate) fn allocate(device: Arc<KDRTDeviceTy>, bytes: usize) -> Option<KDRTBufferTy> {
-        let blocks = bytes.checked_add(ALLOCATION_ALIGNMENT - 1)? / ALLOCATION_ALIGNMENT;
+    /// A zeroed buffer of `bytes` bytes, or an out-of-memory error when it cannot be allocated
+    /// or the device's memory monitor refuses it.
+    pub(crate) fn allocate(device: Arc<KDRTDeviceTy>, bytes: usize) -> Result<KDRTBufferTy, Error> {
+        let cannot = || Error::out_of_memory(format!("cannot allocate {bytes} bytes"));
+        let blocks = bytes.checked_add(ALLOCATION_ALIGNMENT - 1).ok_or_else(cannot)? / ALLOCATION_ALIGNMENT;
+        let reservation = device.reserve(blocks * ALLOCATION_ALIGNMENT, "a buffer")?;
         let mut memory = Vec::new();
-        memory.try_reserve_exact(blocks).ok()?;
+        memory.try_reserve_exact(blocks).map_err(|_| cannot())?;
         memory.resize(blocks, Cell::new(Block::default()));
-        Some(KDRTBufferTy { device, memory: Memory::Owned(memory.into_boxed_slice()), bytes })
+        let memory = Memory::Owned(memory.into_boxed_slice());
+        Ok(KDRTBufferTy { device, memory, bytes, _reservation: reservation })
     }
 
     /// The device the buffer was made on.
@@ -85,7 +92,8 @@ impl KDRTBufferTy {
 
 /// Creates a buffer of `byteSize` bytes on `device`, 16-byte aligned and zeroed, for the user
 /// to fill through `kdrtGetBufferData`. NULL with `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be
-/// allocated, or `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
+/// allocated or the device's memory monitor refuses it, or `KDRT_ERROR_INVALID_ARGUMENT` for a
+/// NULL device. The caller owns one reference.
 ///
 /// # Safety
 /// `device` is NULL or a live device handle.
@@ -96,9 +104,9 @@ pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> K
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let owner = unsafe { share(device) };
         match KDRTBufferTy::allocate(owner, byteSize) {
-            Some(buffer) => into_handle(Arc::new(buffer)),
-            None => {
-                dev.fail(FUNCTION, Error::out_of_memory(format!("cannot allocate {byteSize} bytes")));
+            Ok(buffer) => into_handle(Arc::new(buffer)),
+            Err(e) => {
+                dev.fail(FUNCTION, e);
                 std::ptr::null_mut()
             }
         }
@@ -123,7 +131,8 @@ pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_voi
         }
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let owner = unsafe { share(device) };
-        into_handle(Arc::new(KDRTBufferTy { device: owner, memory: Memory::Shared(ptr.cast()), bytes: byteSize }))
+        let memory = Memory::Shared(ptr.cast());
+        into_handle(Arc::new(KDRTBufferTy { device: owner, memory, bytes: byteSize, _reservation: None }))
     })
 }
 

@@ -1,17 +1,20 @@
 //! Devices: `kdrtNewDevice`, refcounting, errors and properties.
 
 use super::boundary::{DeviceOwned, entry, entry_global, refcount};
-use super::error::{ErrorState, report, take_global};
+use super::error::{ErrorState, lock, report, take_global};
 use super::handle::{borrow, into_handle};
+use super::memory::{MemoryMonitor, Reservation};
 use super::types::*;
 use crate::Error;
 use crate::Isa;
 use std::ffi::{CStr, c_char, c_void};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// A device: the root object that owns error state. Opaque to C.
 pub struct KDRTDeviceTy {
     pub(crate) errors: ErrorState,
+    /// The memory monitor, if the user set one.
+    memory_monitor: Mutex<Option<MemoryMonitor>>,
     /// The leaf-test path of the device's scene commits (`isa=`); `None` for [`Isa::best`].
     pub(crate) isa: Option<Isa>,
 }
@@ -25,6 +28,17 @@ impl DeviceOwned for KDRTDeviceTy {
 
     fn errors(&self) -> &ErrorState {
         &self.errors
+    }
+}
+
+impl KDRTDeviceTy {
+    /// Asks the memory monitor, if there is one, for `bytes` of `what`: `Ok(None)` without a
+    /// monitor, the reservation to keep with the memory, or an out-of-memory error when the
+    /// monitor refuses.
+    pub(crate) fn reserve(&self, bytes: usize, what: &str) -> Result<Option<Reservation>, Error> {
+        // The lock is released before the user's callback runs: it may call kdrt.
+        let monitor = *lock(&self.memory_monitor);
+        monitor.map(|m| m.reserve(bytes, what)).transpose()
     }
 }
 
@@ -102,7 +116,11 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
                 report(None, "kdrtNewDevice", &Error::unsupported_cpu(message));
                 std::ptr::null_mut()
             }
-            Ok(DeviceConfig { isa, .. }) => into_handle(Arc::new(KDRTDeviceTy { errors: ErrorState::default(), isa })),
+            Ok(DeviceConfig { isa, .. }) => into_handle(Arc::new(KDRTDeviceTy {
+                errors: ErrorState::default(),
+                memory_monitor: Mutex::new(None),
+                isa,
+            })),
             Err(e) => {
                 report(None, "kdrtNewDevice", &e);
                 std::ptr::null_mut()
@@ -241,6 +259,28 @@ pub unsafe extern "C" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDevi
     }
     entry!(device, FUNCTION, (), |dev| {
         dev.fail(FUNCTION, Error::invalid_argument(format!("prop {} is not a writable device property", prop.0)));
+    })
+}
+
+/// Sets the function told of the memory kdrt takes and gives back for `device`'s scenes and
+/// buffer objects (Embree's `rtcSetDeviceMemoryMonitorFunction`; NULL removes it), with
+/// `userPtr` handed back: a commit's tree and leaf data once built, before it is kept, and a
+/// buffer object's memory before it is allocated, with `post` false (returning false refuses
+/// them: the commit or `kdrtNewBuffer` fails with `KDRT_ERROR_OUT_OF_MEMORY` and what was taken
+/// is freed), and the same counts negated with `post` true when they are freed. A commit keeps
+/// the monitor it was made with.
+///
+/// # Safety
+/// `device` is NULL or a live device handle; `memoryMonitor` is NULL or a function with the
+/// `KDRTMemoryMonitorFunction` signature, callable from any thread that calls kdrt.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kdrtSetDeviceMemoryMonitorFunction(
+    device: KDRTDevice,
+    memoryMonitor: KDRTMemoryMonitorFunction,
+    userPtr: *mut c_void,
+) {
+    entry!(device, "kdrtSetDeviceMemoryMonitorFunction", (), |d| {
+        *lock(&d.memory_monitor) = MemoryMonitor::new(memoryMonitor, userPtr);
     })
 }
 

@@ -9,6 +9,7 @@
 //! A commit takes each geometry's filters as they are then, with its user pointer
 //! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]).
 
+use super::memory::Reservation;
 use super::query::core_ray;
 use super::types::{
     KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN,
@@ -78,11 +79,13 @@ unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFuncti
     (!context.is_null()).then(|| unsafe { context.read_unaligned() }.filter).flatten()
 }
 
-/// A commit as the queries read it: the tree and the filters taken with it.
+/// A commit as the queries read it: the tree and the filters taken with it, and the memory
+/// monitor's grant of its bytes, given back when the commit is freed.
 #[derive(Debug, Default)]
 pub(crate) struct SceneCommit {
     pub(crate) scene: CommittedScene,
     pub(crate) filters: Filters,
+    pub(crate) _memory: Option<Reservation>,
 }
 
 impl Deref for SceneCommit {

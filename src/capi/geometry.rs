@@ -262,10 +262,10 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
         // kdrt's allocations are 16-byte aligned.
         let memory = Memory { base: 0, room: None };
         g.bind(FUNCTION, (r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
-            let bytes = byteStride.checked_mul(itemCount);
-            let buffer = bytes.and_then(|b| KDRTBufferTy::allocate(Arc::clone(&g.device), b)).ok_or_else(|| {
+            let bytes = byteStride.checked_mul(itemCount).ok_or_else(|| {
                 Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
             })?;
+            let buffer = KDRTBufferTy::allocate(Arc::clone(&g.device), bytes)?;
             Ok(Binding::of_buffer(Arc::new(buffer), 0, byteStride, itemCount, item))
         })
         .map_or(std::ptr::null_mut(), |data| data.cast())

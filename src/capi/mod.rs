@@ -16,6 +16,7 @@ mod filter;
 pub mod geometry;
 mod handle;
 pub mod interpolate;
+mod memory;
 pub mod packet;
 mod published;
 pub mod query;

@@ -327,8 +327,12 @@ unsafe fn commit(scene: KDRTScene, function: &str) {
         for id in snapshot.skipped() {
             s.fail(function, Error::invalid_operation(format!("geometry {id} was never committed")));
         }
-        match snapshot.commit() {
-            Ok(built) => s.committed.publish(SceneCommit { scene: built, filters }),
+        let built = snapshot.commit().and_then(|built| {
+            let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
+            Ok(SceneCommit { scene: built, filters, _memory: memory })
+        });
+        match built {
+            Ok(commit) => s.committed.publish(commit),
             Err(e) => s.fail(function, e),
         }
     })

@@ -1,6 +1,6 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, user geometry, subdivision surfaces, curves) or does not support yet (instancing,
-//! the memory monitor): each has its `kdrt` twin with Embree's signature, which
+//! collision, user geometry, subdivision surfaces, curves) or does not support yet
+//! (instancing): each has its `kdrt` twin with Embree's signature, which
 //! fails with `KDRT_ERROR_INVALID_OPERATION` and a message naming what is not supported,
 //! reported to the device of its handle argument (or, with none, the thread's error), and
 //! returns its default. A program written for Embree links and runs up to the first such call,
@@ -13,7 +13,7 @@ use super::device::KDRTDevice;
 use super::error::report;
 use super::geometry::KDRTGeometry;
 use super::scene::KDRTScene;
-use super::types::{KDRTFilterFunctionNArguments, RawFormat, SsizeT};
+use super::types::{KDRTFilterFunctionNArguments, RawFormat};
 use crate::Error;
 use std::ffi::c_void;
 
@@ -101,8 +101,6 @@ pub type KDRTCollideFunc =
     Option<unsafe extern "C" fn(userPtr: *mut c_void, collisions: *mut KDRTCollision, num_collisions: u32)>;
 /// A point-query callback (Embree's `RTCPointQueryFunction`).
 pub type KDRTPointQueryFunction = Option<unsafe extern "C" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
-/// A memory monitor (Embree's `RTCMemoryMonitorFunction`).
-pub type KDRTMemoryMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool>;
 /// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 pub type KDRTBoundsFunction = Option<unsafe extern "C" fn(args: *const KDRTBoundsFunctionArguments)>;
 /// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
@@ -410,21 +408,6 @@ pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
 ) {
     let _ = (timeStep, qd);
     reject!(geometry, "kdrtSetGeometryTransformQuaternion", "kdrt does not support instance transforms yet", ())
-}
-
-/// Embree's `rtcSetDeviceMemoryMonitorFunction`: kdrt does not support memory monitors yet, so it
-/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `device` is NULL or a live handle; `memoryMonitor`, `userPtr` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetDeviceMemoryMonitorFunction(
-    device: KDRTDevice,
-    memoryMonitor: KDRTMemoryMonitorFunction,
-    userPtr: *mut c_void,
-) {
-    let _ = (memoryMonitor, userPtr);
-    reject!(device, "kdrtSetDeviceMemoryMonitorFunction", "kdrt does not support memory monitors yet", ())
 }
 
 /// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with

@@ -273,6 +273,12 @@ impl CommittedScene {
         self.tree.bounds
     }
 
+    /// Bytes of the tree, the leaf data and the outliers (what [`SceneStats::bytes`] says,
+    /// without the SAH walk of [`Self::stats`]).
+    pub fn bytes(&self) -> usize {
+        self.stats.bytes
+    }
+
     /// The configuration the tree was built with.
     pub fn build_config(&self) -> &BuildConfig {
         &self.config

@@ -270,6 +270,45 @@ static void monitors_device_and_bounds(KDRTScene scene)
     kdrtSetSceneProgressMonitorFunction(scene, NULL, NULL);
 }
 
+static long long monitored;
+static int refuse_memory;
+static bool memory_monitor(void *ptr, ssize_t bytes, bool post)
+{
+    (void)ptr;
+    if (bytes > 0 && !post && refuse_memory)
+        return false;
+    monitored += bytes;
+    return true;
+}
+
+static void memory_monitors(void)
+{
+    kdrtSetDeviceMemoryMonitorFunction(device, memory_monitor, NULL);
+    long long before = monitored;
+    KDRTBuffer buffer = kdrtNewBuffer(device, 4096);
+    CHECK(buffer != NULL, "a buffer the monitor grants is made");
+    CHECK(monitored - before >= 4096, "the monitor is told of its bytes");
+    kdrtReleaseBuffer(buffer);
+    CHECK(monitored == before, "and of their release");
+
+    refuse_memory = 1;
+    CHECK(kdrtNewBuffer(device, 4096) == NULL, "a buffer the monitor refuses is not made");
+    expect_error(device, &log_, KDRT_ERROR_OUT_OF_MEMORY, "memory", "a refused buffer");
+
+    KDRTScene scene = kdrtNewScene(device);
+    KDRTGeometry geometry = new_triangles(device, corners, 6, triangles, 2);
+    kdrtAttachGeometry(scene, geometry);
+    kdrtReleaseGeometry(geometry);
+    kdrtCommitScene(scene);
+    expect_error(device, &log_, KDRT_ERROR_OUT_OF_MEMORY, "memory", "a commit the monitor refuses");
+    refuse_memory = 0;
+    kdrtCommitScene(scene);
+    expect_no_error(device, "a commit after the monitor grants again");
+    CHECK_EQ_U(hit_id(scene, 0.25f, 0.25f, -1, 0, 0, 1), 0, "and it is traced");
+    kdrtReleaseScene(scene);
+    kdrtSetDeviceMemoryMonitorFunction(device, NULL, NULL);
+}
+
 int main(void)
 {
     device = new_test_device();
@@ -284,6 +323,7 @@ int main(void)
     streams(scene);
     monitors_device_and_bounds(scene);
     kdrtReleaseScene(scene);
+    memory_monitors();
     kdrtReleaseDevice(device);
     return check_summary();
 }

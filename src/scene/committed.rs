@@ -153,18 +153,21 @@ impl CommittedScene {
     /// [`Self::intersect`] keeping only the hits `filter` accepts (Embree's intersection
     /// filters): every hit the traversal finds nearer than the closest accepted so far is
     /// offered to it, and a refused one is passed over, the traversal going on in the same
-    /// call. The answer is the closest accepted hit, as the filter left it.
+    /// call. Each triangle is offered once per query (a kd-tree references a triangle from
+    /// every leaf it crosses; a repeat gets the first answer). The answer is the closest
+    /// accepted hit, as the filter left it.
     pub fn intersect_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> Option<Hit> {
         if !ray.is_valid() {
             return None;
         }
-        self.trace::<false, _>(ray, filter)
+        self.trace::<false, _>(ray, &Once::new(filter))
     }
 
     /// [`Self::occluded`] counting only the hits `filter` accepts (Embree's occlusion filters):
-    /// the hits found are offered to it in traversal order until it accepts one.
+    /// the hits found are offered to it in traversal order until it accepts one, each triangle
+    /// once.
     pub fn occluded_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> bool {
-        ray.is_valid() && self.trace::<true, _>(ray, filter).is_some()
+        ray.is_valid() && self.trace::<true, _>(ray, &Once::new(filter)).is_some()
     }
 
     /// The closest hits of the rays of a packet of `P` (at most 32) whose bits are set in
@@ -294,5 +297,38 @@ impl CommittedScene {
     /// them once the leaf data holds the triangles); [`SceneStats::references`] counts them.
     pub fn tree(&self) -> &KdTree {
         &self.tree
+    }
+}
+
+/// A filter that is asked about each triangle once per query: a triangle met again (from
+/// another leaf that references it) gets the answer, and the hit, of the first time.
+struct Once<'a, F> {
+    filter: &'a F,
+    /// `(geomID, primID)` of each triangle offered, with the hit it was kept as (`None` when
+    /// refused).
+    answers: std::cell::RefCell<Vec<((u32, u32), Option<Hit>)>>,
+}
+
+impl<'a, F: HitFilter> Once<'a, F> {
+    fn new(filter: &'a F) -> Self {
+        Once { filter, answers: std::cell::RefCell::new(Vec::new()) }
+    }
+}
+
+impl<F: HitFilter> HitFilter for Once<'_, F> {
+    fn accept(&self, hit: &mut Hit) -> bool {
+        let key = (hit.geom_id, hit.prim_id);
+        if let Some((_, answer)) = self.answers.borrow().iter().find(|(k, _)| *k == key) {
+            return match answer {
+                Some(kept) => {
+                    *hit = *kept;
+                    true
+                }
+                None => false,
+            };
+        }
+        let kept = self.filter.accept(hit);
+        self.answers.borrow_mut().push((key, kept.then_some(*hit)));
+        kept
     }
 }

@@ -7,6 +7,8 @@
  * Build (from the repository, after `cargo build`):
  *   cc -std=c99 -Wall -Wextra -Werror -Iinclude c_examples/minimal.c \
  *      target/debug/libkdrt.a -lpthread -ldl -lm -o minimal
+ * or, against an installed kdrt (./install --prefix DIR), with the Makefile:
+ *   PKG_CONFIG_PATH=DIR/lib/pkgconfig make -C c_examples
  *
  * kdrt's API is Embree 3's with kdrt in place of rtc: a program written for
  * Embree 3 ports by renaming rtcFoo to kdrtFoo, RTCFoo to KDRTFoo and

@@ -120,14 +120,30 @@ fn triangle_and_filter_tutorials_render_what_embree_renders() {
     }
 }
 
+/// Writes the shared scene `name` as a plain OBJ in `dir` (Embree's programs read no gzip).
+fn unpacked(name: &str, dir: &Path) -> PathBuf {
+    let obj = dir.join(format!("{name}.obj"));
+    let unzipped = Command::new("gzip").arg("-dc").arg(scene_path(name)).output().expect("gzip runs");
+    assert!(unzipped.status.success(), "gzip -dc {name}");
+    std::fs::write(&obj, unzipped.stdout).expect("the scene is written");
+    obj
+}
+
+#[test]
+fn the_path_tracer_and_the_stream_viewer_render_what_embree_renders() {
+    let dir = scratch("scene-tutorials");
+    let obj = unpacked("cornell_box", &dir);
+    let obj = obj.to_str().expect("a UTF-8 path");
+    for program in ["pathtracer", "viewer_stream"] {
+        renders_as_embree_does(program, &["-i", obj, "--size", "128", "128"], &dir);
+    }
+}
+
 #[test]
 fn the_viewer_renders_the_shared_scenes_as_embree_does() {
     let dir = scratch("viewer");
     for name in ["cornell_box", "sponza", "sibenik", "bunny"] {
-        let obj = dir.join(format!("{name}.obj"));
-        let unzipped = Command::new("gzip").arg("-dc").arg(scene_path(name)).output().expect("gzip runs");
-        assert!(unzipped.status.success(), "gzip -dc {name}");
-        std::fs::write(&obj, unzipped.stdout).expect("the scene is written");
+        let obj = unpacked(name, &dir);
         let view = View::for_scene(name, &load_scene(name).expect("the scene loads"));
         let (eye, at) = (view.eye.to_array().map(|x| x.to_string()), view.look_at.to_array().map(|x| x.to_string()));
         let fov = view.fov_y_degrees.to_string();

@@ -1,6 +1,5 @@
-//! Gives `libkdrt.so` its soname, and looks for the system's Embree 3, which only the tests and
-//! benchmarks use: they compare kdrt with it ray by ray and in speed. The library itself never
-//! links it.
+//! Looks for the system's Embree 3, which only the tests and benchmarks use: they compare kdrt
+//! with it ray by ray and in speed. The library itself never links it.
 //!
 //! Debian's `libembree-dev` ships no pkg-config file, so the check is the one that matters: the
 //! C compiler the tests use compiles and links a call of Embree (`-lembree3`). Where it cannot,
@@ -28,11 +27,7 @@ const NEVER_WRITTEN: &str = "rerun-until-embree-is-found";
 /// The probe: the smallest program that needs Embree's header and library.
 const PROBE: &str = "#include <embree3/rtcore.h>\nint main(void) { return (int)rtcGetDeviceError(NULL); }\n";
 
-/// The soname of `libkdrt.so`: programs linked with `-lkdrt` need `libkdrt.so.0`.
-const SONAME: &str = "libkdrt.so.0";
-
 fn main() {
-    soname();
     println!("cargo::rustc-check-cfg=cfg(kdrt_no_embree)");
     println!("cargo::rerun-if-changed=build.rs");
     match probe_embree() {
@@ -42,22 +37,6 @@ fn main() {
             println!("cargo::rustc-cfg=kdrt_no_embree");
             let never = std::env::var_os("OUT_DIR").map(|out| PathBuf::from(out).join(NEVER_WRITTEN));
             println!("cargo::rerun-if-changed={}", never.unwrap_or_else(|| NEVER_WRITTEN.into()).display());
-        }
-    }
-}
-
-/// Links `libkdrt.so` under [`SONAME`], and names the soname beside it in the profile's folder
-/// (three levels above OUT_DIR: `<profile>/build/kdrt-<hash>/out`), so a program linked against
-/// `target/<profile>/libkdrt.so` with that folder as its run path finds it; `./install` makes
-/// the same links under its prefix.
-fn soname() {
-    println!("cargo::rustc-cdylib-link-arg=-Wl,-soname,{SONAME}");
-    let Some(out) = std::env::var_os("OUT_DIR").map(PathBuf::from) else { return };
-    if let Some(profile) = out.ancestors().nth(3) {
-        let link = profile.join(SONAME);
-        let _ = std::fs::remove_file(&link);
-        if let Err(e) = std::os::unix::fs::symlink("libkdrt.so", &link) {
-            println!("cargo::warning=could not link {} to libkdrt.so: {e}", link.display());
         }
     }
 }

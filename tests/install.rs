@@ -31,7 +31,9 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn installs_under_a_prefix_and_the_examples_build_through_pkg_config() {
     let prefix = scratch("prefix");
-    run(Command::new(Path::new(ROOT).join("install")).arg("--prefix").arg(&prefix));
+    // Built in a target folder of its own (see embree3/tests/programs.rs).
+    let target = Path::new(ROOT).join("target/nested");
+    run(Command::new(Path::new(ROOT).join("install")).arg("--prefix").arg(&prefix).env("CARGO_TARGET_DIR", &target));
     for file in ["include/kdrt.h", "lib/libkdrt.a", "lib/libkdrt.so", "lib/pkgconfig/kdrt.pc"] {
         assert!(prefix.join(file).exists(), "{file} is installed");
     }

@@ -27,15 +27,20 @@ const VIEWER_SIZE: [&str; 2] = ["512", "384"];
 fn drop_in_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        // This test runs from `target/<profile>/deps/`.
+        // This test runs from `target/<profile>/deps/`. The drop-in is built in a target folder
+        // of its own: built here, kdrt's library with this package's features alone would sit
+        // beside the one the other tests were built with, and rustc (doctests) cannot choose.
         let exe = std::env::current_exe().expect("the test's path");
-        let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>/deps").to_path_buf();
-        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        let profile = exe.parent().and_then(Path::parent).and_then(Path::file_name).expect("target/<profile>/deps");
+        let release = profile == "release";
+        let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/nested");
         let mut build = Command::new(env!("CARGO"));
-        build.args(["build", "-p", "kdrt-embree3"]).current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+        build.args(["build", "-p", "kdrt-embree3", "--target-dir"]).arg(&target);
+        build.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).env_remove("CARGO_TARGET_DIR");
         if release {
             build.arg("--release");
         }
+        let profile_dir = target.join(profile);
         let status = build.status().expect("cargo runs");
         assert!(status.success(), "building the drop-in failed: {status}");
         let dir = profile_dir.join("embree3");

@@ -9,8 +9,8 @@
 //! A commit takes each geometry's filters as they are then, with its user pointer
 //! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]).
 
+use super::convert::core_ray;
 use super::memory::Reservation;
-use super::query::core_ray;
 use super::types::{
     KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN,
     KDRTIntersectContext, KDRTRay, KDRTRayN,

@@ -10,6 +10,7 @@ mod boundary;
 mod buffer;
 pub mod buffer_object;
 pub mod build_config;
+mod convert;
 pub mod device;
 mod error;
 mod filter;

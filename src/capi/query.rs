@@ -1,11 +1,11 @@
 //! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
 
 use super::boundary::{DeviceOwned, entry, entry_global};
+use super::convert::write_hit;
 use super::scene::KDRTScene;
 use super::types::*;
 use crate::Error;
 use crate::scene::INVALID_GEOMETRY_ID;
-use crate::{Hit, Ray};
 
 /// Resets `context` as Embree's inline function does: incoherent flags, no filter, no
 /// instance. NULL is ignored.
@@ -25,41 +25,6 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
             unsafe { context.write_unaligned(fresh) }
         }
     })
-}
-
-/// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
-/// (checked below), copied whole.
-#[inline]
-pub(super) fn core_ray(ray: &KDRTRay) -> Ray {
-    bytemuck::pod_read_unaligned(&bytemuck::bytes_of(ray)[..std::mem::size_of::<Ray>()])
-}
-
-// The layout `core_ray` relies on.
-const _: () = {
-    use std::mem::{offset_of, size_of};
-    assert!(size_of::<Ray>() == 40);
-    assert!(offset_of!(Ray, origin) == offset_of!(KDRTRay, org_x));
-    assert!(offset_of!(Ray, tnear) == offset_of!(KDRTRay, tnear));
-    assert!(offset_of!(Ray, direction) == offset_of!(KDRTRay, dir_x));
-    assert!(offset_of!(Ray, reserved) == offset_of!(KDRTRay, time));
-    assert!(offset_of!(Ray, tfar) == offset_of!(KDRTRay, tfar));
-    assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
-};
-
-/// Writes a hit in Embree's conventions.
-#[inline]
-pub(super) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
-    rayhit.ray.tfar = hit.t;
-    rayhit.hit = KDRTHit {
-        Ng_x: hit.ng.x,
-        Ng_y: hit.ng.y,
-        Ng_z: hit.ng.z,
-        u: hit.u,
-        v: hit.v,
-        primID: hit.prim_id,
-        geomID: hit.geom_id,
-        instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
-    };
 }
 
 /// Finds the closest hit of `rayhit->ray` in the committed `scene` over `(tnear, tfar]`. On a

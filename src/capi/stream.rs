@@ -4,8 +4,8 @@
 //! gives it.
 
 use super::boundary::{DeviceOwned, entry};
+use super::convert::write_hit;
 use super::filter::SceneCommit;
-use super::query::write_hit;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::scene::INVALID_GEOMETRY_ID;

@@ -300,13 +300,15 @@ impl CommittedScene {
     }
 }
 
+/// A triangle's `(geomID, primID)` and the hit it was kept as (`None` when refused).
+type Answer = ((u32, u32), Option<Hit>);
+
 /// A filter that is asked about each triangle once per query: a triangle met again (from
 /// another leaf that references it) gets the answer, and the hit, of the first time.
 struct Once<'a, F> {
     filter: &'a F,
-    /// `(geomID, primID)` of each triangle offered, with the hit it was kept as (`None` when
-    /// refused).
-    answers: std::cell::RefCell<Vec<((u32, u32), Option<Hit>)>>,
+    /// The answer about each triangle offered so far.
+    answers: std::cell::RefCell<Vec<Answer>>,
 }
 
 impl<'a, F: HitFilter> Once<'a, F> {

@@ -1,0 +1,41 @@
+//! Between the C structs and the core's: a `KDRTRay` as a [`Ray`], a [`Hit`] written into a
+//! `KDRTRayHit`.
+
+use super::types::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTRay, KDRTRayHit};
+use crate::scene::INVALID_GEOMETRY_ID;
+use crate::{Hit, Ray};
+
+/// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
+/// (checked below), copied whole.
+#[inline]
+pub(crate) fn core_ray(ray: &KDRTRay) -> Ray {
+    bytemuck::pod_read_unaligned(&bytemuck::bytes_of(ray)[..std::mem::size_of::<Ray>()])
+}
+
+// The layout `core_ray` relies on.
+const _: () = {
+    use std::mem::{offset_of, size_of};
+    assert!(size_of::<Ray>() == 40);
+    assert!(offset_of!(Ray, origin) == offset_of!(KDRTRay, org_x));
+    assert!(offset_of!(Ray, tnear) == offset_of!(KDRTRay, tnear));
+    assert!(offset_of!(Ray, direction) == offset_of!(KDRTRay, dir_x));
+    assert!(offset_of!(Ray, reserved) == offset_of!(KDRTRay, time));
+    assert!(offset_of!(Ray, tfar) == offset_of!(KDRTRay, tfar));
+    assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
+};
+
+/// Writes a hit in Embree's conventions.
+#[inline]
+pub(crate) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
+    rayhit.ray.tfar = hit.t;
+    rayhit.hit = KDRTHit {
+        Ng_x: hit.ng.x,
+        Ng_y: hit.ng.y,
+        Ng_z: hit.ng.z,
+        u: hit.u,
+        v: hit.v,
+        primID: hit.prim_id,
+        geomID: hit.geom_id,
+        instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    };
+}

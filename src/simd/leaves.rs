@@ -133,7 +133,12 @@ impl<L: Lanes<W>, G: GroupTest<W>, const W: usize, F: HitFilter> Leaves for Grou
                 if ANY_HIT {
                     return true;
                 }
-                break;
+                if !F::ACTIVE {
+                    break;
+                }
+                // A filter may keep a hit at a farther `t` than the lane's (Embree's next-hit
+                // loops do): the group's other lanes nearer than that are offered too.
+                refused |= 1 << h.lane;
             }
         }
         found

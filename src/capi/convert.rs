@@ -24,11 +24,10 @@ const _: () = {
     assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
 };
 
-/// Writes a hit in Embree's conventions.
+/// `hit` as Embree writes a hit (no instance: `instID[0]` is `KDRT_INVALID_GEOMETRY_ID`).
 #[inline]
-pub(crate) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
-    rayhit.ray.tfar = hit.t;
-    rayhit.hit = KDRTHit {
+pub(crate) fn c_hit(hit: &Hit) -> KDRTHit {
+    KDRTHit {
         Ng_x: hit.ng.x,
         Ng_y: hit.ng.y,
         Ng_z: hit.ng.z,
@@ -37,5 +36,12 @@ pub(crate) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
         primID: hit.prim_id,
         geomID: hit.geom_id,
         instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
-    };
+    }
+}
+
+/// Writes a hit in Embree's conventions.
+#[inline]
+pub(crate) fn write_hit(rayhit: &mut KDRTRayHit, hit: &Hit) {
+    rayhit.ray.tfar = hit.t;
+    rayhit.hit = c_hit(hit);
 }

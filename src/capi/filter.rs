@@ -9,13 +9,12 @@
 //! A commit takes each geometry's filters as they are then, with its user pointer
 //! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]).
 
-use super::convert::core_ray;
+use super::convert::{c_hit, core_ray};
 use super::memory::Reservation;
 use super::types::{
-    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN,
-    KDRTIntersectContext, KDRTRay, KDRTRayN,
+    KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
 };
-use crate::scene::{INVALID_GEOMETRY_ID, IdTable};
+use crate::scene::IdTable;
 use crate::{CommittedScene, Hit, HitFilter};
 use glam::Vec3;
 use std::ffi::c_void;
@@ -148,16 +147,7 @@ impl HitFilter for CFilter<'_> {
         }
         // The ray as the filter sees it: the user's, with `tfar` at the hit, as Embree passes it.
         let mut ray = KDRTRay { tfar: hit.t, ..*self.ray };
-        let mut c_hit = KDRTHit {
-            Ng_x: hit.ng.x,
-            Ng_y: hit.ng.y,
-            Ng_z: hit.ng.z,
-            u: hit.u,
-            v: hit.v,
-            primID: hit.prim_id,
-            geomID: hit.geom_id,
-            instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
-        };
+        let mut c_hit = c_hit(hit);
         let mut valid = VALID;
         let args = KDRTFilterFunctionNArguments {
             valid: &mut valid,

@@ -5,7 +5,6 @@ use super::boundary::{DeviceOwned, entry, entry_global};
 use super::error::report;
 use super::geometry::KDRTGeometry;
 use super::geometry::KDRTGeometryTy;
-use super::handle::borrow;
 use super::types::{KDRTBufferType, RawBufferType};
 use crate::{Error, Interpolated, TriangleMesh};
 use std::ffi::c_void;
@@ -89,7 +88,8 @@ unsafe fn out<'a>(ptr: *mut f32, count: usize) -> Option<&'a mut [f32]> {
 }
 
 /// Runs `body` on the geometry of an interpolation's arguments inside the boundary: NULL
-/// arguments are reported to the thread's error, the body's errors to the geometry's device.
+/// arguments and a NULL geometry are reported to the thread's error, the body's errors to the
+/// geometry's device.
 ///
 /// # Safety
 /// `args` is NULL or readable; its geometry is NULL or a live geometry handle.
@@ -103,12 +103,8 @@ unsafe fn with_geometry<A: Copy>(
     let Some(a) = (!args.is_null()).then(|| unsafe { args.read_unaligned() }) else {
         return entry_global!(function, (), || report(None, function, &Error::invalid_argument("args is NULL")));
     };
-    let handle = geometry(&a);
-    // SAFETY: the geometry is NULL or live, per the contract.
-    if unsafe { borrow(handle) }.is_none() {
-        return entry_global!(function, (), || report(None, function, &Error::invalid_argument("geometry is NULL")));
-    }
-    entry!(handle, function, (), |g| {
+    // `entry!` refuses a NULL geometry as every function refuses a NULL handle.
+    entry!(geometry(&a), function, (), |g| {
         if let Err(e) = body(g, &a) {
             g.fail(function, e);
         }

@@ -27,17 +27,61 @@ const FLAGS: usize = 11;
 const HIT: usize = RAY_COMPONENTS;
 
 /// Runs `body` on the committed scene, or reports what is missing: a NULL stream pointer (when
-/// there are rays) or an uncommitted scene.
+/// there are rays), an uncommitted scene, or what `body` found wrong (reported once the
+/// committed state is let go).
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
-unsafe fn with_stream(scene: KDRTScene, function: &str, null: bool, rays: usize, body: impl FnOnce(&SceneCommit)) {
+unsafe fn with_stream(
+    scene: KDRTScene,
+    function: &str,
+    null: bool,
+    rays: usize,
+    body: impl FnOnce(&SceneCommit) -> Result<(), Error>,
+) {
     entry!(scene, function, (), |s: &KDRTSceneTy| {
         if null && rays > 0 {
             return s.fail(function, Error::invalid_argument("the ray stream is NULL"));
         }
-        s.with_committed(function, (), body)
+        if let Err(e) = s.with_committed(function, Ok(()), body) {
+            s.fail(function, e);
+        }
     })
+}
+
+/// The closest hit of the ray-hit at `at`, written back as `kdrtIntersect1` writes it.
+///
+/// # Safety
+/// `at` points to a readable and writable `KDRTRayHit`; `context` is NULL or readable.
+unsafe fn intersect_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRayHit) {
+    // SAFETY: per the contract; `*_unaligned` ask nothing of the stream's alignment.
+    unsafe {
+        let mut rh = at.read_unaligned();
+        if let Some(hit) = c.intersect(context, &rh.ray) {
+            write_hit(&mut rh, &hit);
+            at.write_unaligned(rh);
+        }
+    }
+}
+
+/// The occlusion test of the ray at `at`: `tfar = -inf` when blocked, as `kdrtOccluded1` sets it.
+///
+/// # Safety
+/// `at` points to a readable and writable `KDRTRay`; `context` is NULL or readable.
+unsafe fn occlude_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRay) {
+    // SAFETY: per the contract; `*_unaligned` ask nothing of the stream's alignment.
+    unsafe {
+        let mut r = at.read_unaligned();
+        if c.occluded(context, &r) {
+            r.tfar = f32::NEG_INFINITY;
+            at.write_unaligned(r);
+        }
+    }
+}
+
+/// The error of a pointer stream's NULL entry.
+fn null_entry() -> Error {
+    Error::invalid_argument("an entry of the ray stream is NULL")
 }
 
 /// Ray `i` of an SOA block of `n` at `base`.
@@ -130,13 +174,9 @@ pub unsafe extern "C" fn kdrtIntersect1M(
     unsafe {
         with_stream(scene, "kdrtIntersect1M", rayhit.is_null(), M as usize, |c| {
             for i in 0..M as usize {
-                let at = rayhit.cast::<u8>().add(i * byteStride).cast::<KDRTRayHit>();
-                let mut rh = at.read_unaligned();
-                if let Some(hit) = c.intersect(context, &rh.ray) {
-                    write_hit(&mut rh, &hit);
-                    at.write_unaligned(rh);
-                }
+                intersect_at(c, context, rayhit.cast::<u8>().add(i * byteStride).cast());
             }
+            Ok(())
         })
     }
 }
@@ -159,13 +199,9 @@ pub unsafe extern "C" fn kdrtOccluded1M(
     unsafe {
         with_stream(scene, "kdrtOccluded1M", ray.is_null(), M as usize, |c| {
             for i in 0..M as usize {
-                let at = ray.cast::<u8>().add(i * byteStride).cast::<KDRTRay>();
-                let mut r = at.read_unaligned();
-                if c.occluded(context, &r) {
-                    r.tfar = f32::NEG_INFINITY;
-                    at.write_unaligned(r);
-                }
+                occlude_at(c, context, ray.cast::<u8>().add(i * byteStride).cast());
             }
+            Ok(())
         })
     }
 }
@@ -183,24 +219,18 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
     rayhit: *mut *mut KDRTRayHit,
     M: u32,
 ) {
-    let mut null_entry = false;
     // SAFETY: the contract; each entry is read within the `M` pointers.
     unsafe {
         with_stream(scene, "kdrtIntersect1Mp", rayhit.is_null(), M as usize, |c| {
             for i in 0..M as usize {
                 let at = rayhit.add(i).read_unaligned();
                 if at.is_null() {
-                    null_entry = true;
-                    return;
+                    return Err(null_entry());
                 }
-                let mut rh = at.read_unaligned();
-                if let Some(hit) = c.intersect(context, &rh.ray) {
-                    write_hit(&mut rh, &hit);
-                    at.write_unaligned(rh);
-                }
+                intersect_at(c, context, at);
             }
-        });
-        report_null_entry(scene, "kdrtIntersect1Mp", null_entry);
+            Ok(())
+        })
     }
 }
 
@@ -216,35 +246,18 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
     ray: *mut *mut KDRTRay,
     M: u32,
 ) {
-    let mut null_entry = false;
     // SAFETY: the contract; each entry is read within the `M` pointers.
     unsafe {
         with_stream(scene, "kdrtOccluded1Mp", ray.is_null(), M as usize, |c| {
             for i in 0..M as usize {
                 let at = ray.add(i).read_unaligned();
                 if at.is_null() {
-                    null_entry = true;
-                    return;
+                    return Err(null_entry());
                 }
-                let mut r = at.read_unaligned();
-                if c.occluded(context, &r) {
-                    r.tfar = f32::NEG_INFINITY;
-                    at.write_unaligned(r);
-                }
+                occlude_at(c, context, at);
             }
-        });
-        report_null_entry(scene, "kdrtOccluded1Mp", null_entry);
-    }
-}
-
-/// Reports a NULL entry of a pointer stream, after the stream's lookup has ended.
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-unsafe fn report_null_entry(scene: KDRTScene, function: &str, null_entry: bool) {
-    if null_entry {
-        entry!(scene, function, (), |s: &KDRTSceneTy| s
-            .fail(function, Error::invalid_argument("an entry of the ray stream is NULL")));
+            Ok(())
+        })
     }
 }
 
@@ -275,6 +288,7 @@ pub unsafe extern "C" fn kdrtIntersectNM(
                     }
                 }
             }
+            Ok(())
         })
     }
 }
@@ -306,6 +320,7 @@ pub unsafe extern "C" fn kdrtOccludedNM(
                     }
                 }
             }
+            Ok(())
         })
     }
 }
@@ -341,6 +356,7 @@ pub unsafe extern "C" fn kdrtIntersectNp(
                     level.add(i).write_unaligned(INVALID_GEOMETRY_ID);
                 }
             }
+            Ok(())
         })
     }
 }
@@ -366,6 +382,7 @@ pub unsafe extern "C" fn kdrtOccludedNp(
                     r.tfar.add(i).write_unaligned(f32::NEG_INFINITY);
                 }
             }
+            Ok(())
         })
     }
 }

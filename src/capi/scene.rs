@@ -356,17 +356,8 @@ pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
-    const FUNCTION: &str = "kdrtGetSceneBounds";
-    entry!(scene, FUNCTION, (), |s| {
-        if bounds_o.is_null() {
-            s.fail(FUNCTION, Error::invalid_argument("bounds_o is NULL"));
-            return;
-        }
-        let Some(bounds) = s.with_committed(FUNCTION, None, |c| Some(c_bounds(c.bounds()))) else { return };
-        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
-        // of its alignment.
-        unsafe { bounds_o.write_unaligned(bounds) };
-    })
+    // SAFETY: forwarded contract.
+    unsafe { write_bounds(scene, "kdrtGetSceneBounds", bounds_o, |bounds| bounds) }
 }
 
 /// Writes the bounds of the committed scene at the start and the end of the time range to
@@ -377,16 +368,30 @@ pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDR
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneLinearBounds(scene: KDRTScene, bounds_o: *mut KDRTLinearBounds) {
-    const FUNCTION: &str = "kdrtGetSceneLinearBounds";
-    entry!(scene, FUNCTION, (), |s| {
+    // SAFETY: forwarded contract.
+    unsafe {
+        write_bounds(scene, "kdrtGetSceneLinearBounds", bounds_o, |bounds| KDRTLinearBounds {
+            bounds0: bounds,
+            bounds1: bounds,
+        })
+    }
+}
+
+/// Writes `form` of the committed scene's bounds to `bounds_o`, reported under `function`:
+/// NULL arguments and an uncommitted scene are errors, `bounds_o` then untouched.
+///
+/// # Safety
+/// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
+unsafe fn write_bounds<T>(scene: KDRTScene, function: &str, bounds_o: *mut T, form: impl FnOnce(KDRTBounds) -> T) {
+    entry!(scene, function, (), |s| {
         if bounds_o.is_null() {
-            s.fail(FUNCTION, Error::invalid_argument("bounds_o is NULL"));
+            s.fail(function, Error::invalid_argument("bounds_o is NULL"));
             return;
         }
-        let Some(bounds) = s.with_committed(FUNCTION, None, |c| Some(c_bounds(c.bounds()))) else { return };
+        let Some(bounds) = s.with_committed(function, None, |c| Some(c_bounds(c.bounds()))) else { return };
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
         // of its alignment.
-        unsafe { bounds_o.write_unaligned(KDRTLinearBounds { bounds0: bounds, bounds1: bounds }) };
+        unsafe { bounds_o.write_unaligned(form(bounds)) };
     })
 }
 

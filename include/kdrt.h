@@ -318,9 +318,6 @@ struct KDRTPointQueryContext;
 // Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`).
 struct KDRTPointQueryFunctionArguments;
 
-// A transform as a quaternion decomposition (Embree's `RTCQuaternionDecomposition`).
-struct KDRTQuaternionDecomposition;
-
 // Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
 // components, `N` of each, then the hit components.
 struct KDRTRayHitN;
@@ -417,6 +414,27 @@ typedef bool (*KDRTMemoryMonitorFunction)(void *ptr, ssize_t bytes, bool post);
 
 // Handle to a geometry (Embree's `RTCGeometry`).
 typedef struct KDRTGeometryTy *KDRTGeometry;
+
+// A transform as a scale, skew and shift, a rotation and a translation (Embree's
+// `RTCQuaternionDecomposition`): the transform is `translation * rotation * scale-skew-shift`.
+struct KDRT_ALIGN(16) KDRTQuaternionDecomposition {
+  float scale_x;
+  float scale_y;
+  float scale_z;
+  float skew_xy;
+  float skew_xz;
+  float skew_yz;
+  float shift_x;
+  float shift_y;
+  float shift_z;
+  float quaternion_r;
+  float quaternion_i;
+  float quaternion_j;
+  float quaternion_k;
+  float translation_x;
+  float translation_y;
+  float translation_z;
+};
 
 // What `kdrtInterpolate` interpolates, and where to (Embree's `RTCInterpolateArguments`).
 struct KDRTInterpolateArguments {
@@ -834,11 +852,11 @@ void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssiz
 // `KDRTMemoryMonitorFunction` signature, callable from any thread that calls kdrt.
 void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
 
-// Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
-// any other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not
-// model, a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a
-// NULL device.
-// The new geometry is enabled, has mask `0xFFFFFFFF` and no buffers; the caller owns one
+// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
+// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
+// a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
+// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
 // reference. Thread-safe.
 //
 // # Safety
@@ -918,10 +936,11 @@ void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type,
 // `geometry` is NULL or a live geometry handle.
 void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
 
-// Copies the vertex and index buffers of `geometry` into kdrt; the copy is what the next
-// `kdrtCommitScene` of any scene holding the geometry builds from. Without both buffers,
-// sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with indices
-// out of range or vertices that are not finite are kept here and left out of trees.
+// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
+// transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
+// geometry builds from (for an instance, with its scene's commit as of then). A mesh without
+// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
+// indices out of range or vertices that are not finite are kept here and left out of trees.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle; shared buffers are still valid.
@@ -1001,6 +1020,51 @@ void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFun
 // `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
 // `KDRTFilterFunctionN` signature, callable from any thread that queries.
 void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
+// each commit of a scene holding the instance places `scene`'s commit as of then (commit it
+// first). The instance holds a reference to `scene`. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
+// scene or one of another device, `KDRT_ERROR_INVALID_OPERATION` when `geometry` is no
+// instance; the setting is then unchanged.
+//
+// # Safety
+// `geometry` and `scene` are NULL or live handles.
+void kdrtSetGeometryInstancedScene(KDRTGeometry geometry, KDRTScene scene);
+
+// Sets the transform of `geometry`, an instance, from the instanced scene's space to the
+// instancing scene's (Embree's `rtcSetGeometryTransform`): `xfm` holds a 3x4 matrix
+// `[linear | translation]` as `KDRT_FORMAT_FLOAT3X4_ROW_MAJOR`, `FLOAT3X4_COLUMN_MAJOR` or
+// `FLOAT4X4_COLUMN_MAJOR` (whose bottom row is not read); it takes effect at the next
+// `kdrtCommitGeometry`. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`,
+// `KDRT_ERROR_INVALID_OPERATION` for another format, a time step other than 0 or a geometry
+// that is no instance; the transform is then unchanged.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
+// readable floats.
+void kdrtSetGeometryTransform(KDRTGeometry geometry, uint32_t timeStep, enum KDRTFormat format, const void *xfm);
+
+// Sets the transform of `geometry`, an instance, as a quaternion decomposition (Embree's
+// `rtcSetGeometryTransformQuaternion`; the quaternion is normalised first). With one time
+// step it places the instance as the affine transform it makes, which
+// [`kdrtGetGeometryTransform`] returns. The errors of [`kdrtSetGeometryTransform`], for a NULL
+// `qd` among them.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `qd` is NULL or points to a readable
+// `KDRTQuaternionDecomposition`.
+void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep, const struct KDRTQuaternionDecomposition *qd);
+
+// Writes the transform of `geometry`, an instance, to `xfm` in `format` (Embree's
+// `rtcGetGeometryTransform`; one of the three of [`kdrtSetGeometryTransform`], a 4x4 matrix
+// with the bottom row `0 0 0 1`): the transform as last set, at any `time` (one time step).
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for another
+// format or a geometry that is no instance; `xfm` is then untouched.
+//
+// # Safety
+// `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
+// writable floats.
+void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat format, void *xfm);
 
 // Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
 // geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
@@ -1395,34 +1459,6 @@ void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, 
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
-
-// Embree's `rtcSetGeometryInstancedScene`: kdrt does not support instancing yet, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `scene` is not read.
-void kdrtSetGeometryInstancedScene(KDRTGeometry geometry, KDRTScene scene);
-
-// Embree's `rtcSetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `timeStep`, `format`, `xfm` are not read.
-void kdrtSetGeometryTransform(KDRTGeometry geometry, uint32_t timeStep, enum KDRTFormat format, const void *xfm);
-
-// Embree's `rtcGetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `time`, `format`, `xfm` are not read.
-void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat format, void *xfm);
-
-// Embree's `rtcSetGeometryTransformQuaternion`: kdrt does not support instance transforms yet, so
-// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-//
-// # Safety
-// `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
-void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep, const struct KDRTQuaternionDecomposition *qd);
 
 // Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
 // `KDRT_ERROR_INVALID_OPERATION` naming that.

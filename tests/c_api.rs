@@ -44,6 +44,7 @@ kdrt_and_embree!(api_hit, "tests/c/api_hit.c");
 kdrt_and_embree!(api_packets, "tests/c/api_packets.c");
 kdrt_and_embree!(api_objects_streams, "tests/c/api_objects_streams.c");
 kdrt_and_embree!(api_filters, "tests/c/api_filters.c");
+kdrt_and_embree!(api_instances, "tests/c/api_instances.c");
 kdrt_and_embree!(header_c, "tests/c/header_c.c");
 kdrt_and_embree!(header_cpp, "tests/c/header_cpp.cpp");
 

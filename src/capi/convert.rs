@@ -1,8 +1,7 @@
 //! Between the C structs and the core's: a `KDRTRay` as a [`Ray`], a [`Hit`] written into a
 //! `KDRTRayHit`.
 
-use super::types::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTRay, KDRTRayHit};
-use crate::scene::INVALID_GEOMETRY_ID;
+use super::types::{KDRTHit, KDRTRay, KDRTRayHit};
 use crate::{Hit, Ray};
 
 /// The core ray of a C ray: its first 40 bytes, which are [`Ray`]'s fields in the same order
@@ -24,7 +23,8 @@ const _: () = {
     assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
 };
 
-/// `hit` as Embree writes a hit (no instance: `instID[0]` is `KDRT_INVALID_GEOMETRY_ID`).
+/// `hit` as Embree writes a hit (`instID[0]` is `KDRT_INVALID_GEOMETRY_ID` for a hit on the
+/// scene's own triangles).
 #[inline]
 pub(crate) fn c_hit(hit: &Hit) -> KDRTHit {
     KDRTHit {
@@ -35,7 +35,7 @@ pub(crate) fn c_hit(hit: &Hit) -> KDRTHit {
         v: hit.v,
         primID: hit.prim_id,
         geomID: hit.geom_id,
-        instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+        instID: [hit.inst_id],
     }
 }
 

@@ -7,39 +7,58 @@
 //! context's. A scene with neither takes the unfiltered path, which costs nothing more.
 //!
 //! A commit takes each geometry's filters as they are then, with its user pointer
-//! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]).
+//! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]). A hit on an instanced
+//! scene's triangle is offered to that scene's filters, with the ray in its object space and
+//! the instance's ID in the context's `instID[0]` while they run, as Embree offers it.
 
 use super::convert::{c_hit, core_ray};
 use super::memory::Reservation;
 use super::types::{
     KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
 };
+use crate::geometry::NO_INSTANCE;
 use crate::scene::IdTable;
 use crate::{CommittedScene, Hit, HitFilter};
 use glam::Vec3;
 use std::ffi::c_void;
 use std::ops::Deref;
+use std::sync::Arc;
 
 /// `valid` of a hit a filter keeps; a filter clears it to refuse the hit.
 const VALID: i32 = -1;
 
-/// One geometry's filters and the user pointer they receive.
-#[derive(Clone, Copy, Debug)]
+/// One geometry's filters and the user pointer they receive; for an instance, the filters of
+/// the instanced scene's commit.
+#[derive(Clone, Debug)]
 pub(crate) struct GeometryFilters {
     pub(crate) intersect: KDRTFilterFunctionN,
     pub(crate) occluded: KDRTFilterFunctionN,
     pub(crate) user_ptr: *mut c_void,
+    pub(crate) instanced: Option<Arc<Filters>>,
+}
+
+impl GeometryFilters {
+    /// True when a hit through this geometry may be offered to a filter.
+    fn any(&self) -> bool {
+        self.intersect.is_some() || self.occluded.is_some() || self.instanced.as_ref().is_some_and(|f| f.any())
+    }
 }
 
 /// The filters of one commit.
 #[derive(Debug, Default)]
 pub(crate) struct Filters {
-    /// By geometry ID, only the geometries that have a filter.
+    /// By geometry ID, only the geometries that have a filter (instances: whose scene has one,
+    /// or the context's filter).
     by_geometry: IdTable<GeometryFilters>,
+    /// Some geometry has an intersection filter, here or in an instanced scene.
     any_intersect: bool,
+    /// Some geometry has an occlusion filter, here or in an instanced scene.
     any_occluded: bool,
-    /// The scene has `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`: a context's filter is called.
+    /// The scene has `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`: a context's filter is called for
+    /// hits on its own triangles.
     context_filters: bool,
+    /// This scene or an instanced one has `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`.
+    any_context_filters: bool,
 }
 
 // SAFETY: the user pointers are handed back to the user's own callbacks, never dereferenced by
@@ -52,20 +71,27 @@ impl Filters {
     /// The filters of `geometries` (ID, filters); `context_filters` for a scene with
     /// `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`.
     pub(crate) fn new(geometries: impl Iterator<Item = (u32, GeometryFilters)>, context_filters: bool) -> Filters {
-        let mut filters = Filters { context_filters, ..Filters::default() };
-        for (id, f) in geometries.filter(|(_, f)| f.intersect.is_some() || f.occluded.is_some()) {
-            filters.any_intersect |= f.intersect.is_some();
-            filters.any_occluded |= f.occluded.is_some();
+        let mut filters = Filters { context_filters, any_context_filters: context_filters, ..Filters::default() };
+        for (id, f) in geometries.filter(|(_, f)| f.any()) {
+            let instanced = f.instanced.as_deref();
+            filters.any_intersect |= f.intersect.is_some() || instanced.is_some_and(|i| i.any_intersect);
+            filters.any_occluded |= f.occluded.is_some() || instanced.is_some_and(|i| i.any_occluded);
+            filters.any_context_filters |= instanced.is_some_and(|i| i.any_context_filters);
             filters.by_geometry.insert_at(id, f).expect("IDs of one scene are distinct");
         }
         filters
+    }
+
+    /// True when a query of some kind may call a filter.
+    fn any(&self) -> bool {
+        self.any_intersect || self.any_occluded || self.any_context_filters
     }
 
     /// True when a query of this kind with `context` has a filter to call.
     fn apply(&self, occlusion: bool, context: *mut KDRTIntersectContext) -> bool {
         let geometry = if occlusion { self.any_occluded } else { self.any_intersect };
         // SAFETY: NULL or readable, the contract of every query.
-        geometry || (self.context_filters && unsafe { context_filter(context) }.is_some())
+        geometry || (self.any_context_filters && unsafe { context_filter(context) }.is_some())
     }
 }
 
@@ -78,12 +104,13 @@ unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFuncti
     (!context.is_null()).then(|| unsafe { context.read_unaligned() }.filter).flatten()
 }
 
-/// A commit as the queries read it: the tree and the filters taken with it, and the memory
-/// monitor's grant of its bytes, given back when the commit is freed.
+/// A commit as the queries read it: the tree and the filters taken with it (both shared with
+/// the commits of scenes instancing this one), and the memory monitor's grant of its bytes,
+/// given back when the commit is freed.
 #[derive(Debug, Default)]
 pub(crate) struct SceneCommit {
-    pub(crate) scene: CommittedScene,
-    pub(crate) filters: Filters,
+    pub(crate) scene: Arc<CommittedScene>,
+    pub(crate) filters: Arc<Filters>,
     pub(crate) _memory: Option<Reservation>,
 }
 
@@ -106,7 +133,8 @@ impl SceneCommit {
         if !self.filters.apply(false, context) {
             return self.scene.intersect(&core);
         }
-        self.scene.intersect_filtered(&core, &CFilter { filters: &self.filters, context, ray, occlusion: false })
+        let filter = CFilter { commit: self, context, ray, occlusion: false };
+        self.scene.intersect_filtered(&core, &filter)
     }
 
     /// True when something the filters accept blocks the C ray `ray`.
@@ -119,7 +147,8 @@ impl SceneCommit {
         if !self.filters.apply(true, context) {
             return self.scene.occluded(&core);
         }
-        self.scene.occluded_filtered(&core, &CFilter { filters: &self.filters, context, ray, occlusion: true })
+        let filter = CFilter { commit: self, context, ray, occlusion: true };
+        self.scene.occluded_filtered(&core, &filter)
     }
 
     /// True when queries of this kind with `context` call filters (packets then go ray by ray).
@@ -128,25 +157,48 @@ impl SceneCommit {
     }
 }
 
-/// The user's filters for one query of the C ray `ray`.
+/// The user's filters for one query of the C ray `ray` in `commit`.
 struct CFilter<'a> {
-    filters: &'a Filters,
+    commit: &'a SceneCommit,
     context: *mut KDRTIntersectContext,
     ray: &'a KDRTRay,
     occlusion: bool,
 }
 
+impl CFilter<'_> {
+    /// The filters that decide on `hit` and the ray they are shown: this commit's and the
+    /// user's ray, or for a hit through an instance its scene's and the ray in its object space.
+    fn for_hit(&self, hit: &Hit) -> (Option<&Filters>, KDRTRay) {
+        if hit.inst_id == NO_INSTANCE {
+            return (Some(&self.commit.filters), *self.ray);
+        }
+        let filters = self.commit.filters.by_geometry.get(hit.inst_id).and_then(|g| g.instanced.as_deref());
+        let ray = match self.commit.scene.instance(hit.inst_id) {
+            Some(instance) => {
+                let local = instance.object_ray(&core_ray(self.ray));
+                let ([org_x, org_y, org_z], [dir_x, dir_y, dir_z]) =
+                    (local.origin.to_array(), local.direction.to_array());
+                KDRTRay { org_x, org_y, org_z, dir_x, dir_y, dir_z, ..*self.ray }
+            }
+            None => *self.ray,
+        };
+        (filters, ray)
+    }
+}
+
 impl HitFilter for CFilter<'_> {
     fn accept(&self, hit: &mut Hit) -> bool {
-        let geometry = self.filters.by_geometry.get(hit.geom_id).copied();
+        let (filters, ray) = self.for_hit(hit);
+        let Some(filters) = filters else { return true };
+        let geometry = filters.by_geometry.get(hit.geom_id);
         let own = geometry.and_then(|g| if self.occlusion { g.occluded } else { g.intersect });
         // SAFETY: NULL or readable, the contract of every query.
-        let context = if self.filters.context_filters { unsafe { context_filter(self.context) } } else { None };
+        let context = if filters.context_filters { unsafe { context_filter(self.context) } } else { None };
         if own.is_none() && context.is_none() {
             return true;
         }
-        // The ray as the filter sees it: the user's, with `tfar` at the hit, as Embree passes it.
-        let mut ray = KDRTRay { tfar: hit.t, ..*self.ray };
+        // The ray as the filter sees it, with `tfar` at the hit, as Embree passes it.
+        let mut ray = KDRTRay { tfar: hit.t, ..ray };
         let mut c_hit = c_hit(hit);
         let mut valid = VALID;
         let args = KDRTFilterFunctionNArguments {
@@ -158,6 +210,8 @@ impl HitFilter for CFilter<'_> {
             hit: (&mut c_hit as *mut KDRTHit).cast::<KDRTHitN>(),
             N: 1,
         };
+        // SAFETY: NULL or writable, the contract of every query.
+        let _instance = unsafe { InstanceStack::push(self.context, hit.inst_id) };
         for filter in [own, context].into_iter().flatten() {
             // SAFETY: the user's callback with Embree's arguments, all live for the call.
             unsafe { filter(&args) };
@@ -172,8 +226,35 @@ impl HitFilter for CFilter<'_> {
             v: c_hit.v,
             prim_id: c_hit.primID,
             geom_id: c_hit.geomID,
+            inst_id: c_hit.instID[0],
             t: ray.tfar,
         };
         true
+    }
+}
+
+/// The context's `instID[0]` set to an instance's ID while its scene's filters run, as
+/// Embree's instance stack sets it, and set back to `KDRT_INVALID_GEOMETRY_ID` on drop.
+struct InstanceStack(*mut KDRTIntersectContext);
+
+impl InstanceStack {
+    /// Pushes `inst_id` onto `context`'s stack; nothing for [`NO_INSTANCE`] or a NULL context.
+    ///
+    /// # Safety
+    /// `context` is NULL or writable until the guard drops.
+    unsafe fn push(context: *mut KDRTIntersectContext, inst_id: u32) -> Option<InstanceStack> {
+        if context.is_null() || inst_id == NO_INSTANCE {
+            return None;
+        }
+        // SAFETY: non-NULL and writable, per the contract; unaligned writes ask nothing of it.
+        unsafe { std::ptr::addr_of_mut!((*context).instID).write_unaligned([inst_id]) };
+        Some(InstanceStack(context))
+    }
+}
+
+impl Drop for InstanceStack {
+    fn drop(&mut self) {
+        // SAFETY: writable until now, per the contract of `push`.
+        unsafe { std::ptr::addr_of_mut!((*self.0).instID).write_unaligned([NO_INSTANCE]) };
     }
 }

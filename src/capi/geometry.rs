@@ -1,4 +1,5 @@
-//! Geometries: triangle meshes with their buffers, mask, user data and enabled state.
+//! Geometries: triangle meshes with their buffers, and instances of scenes (their transforms
+//! are set in `instance.rs`), with their mask, user data and enabled state.
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
@@ -8,9 +9,11 @@ use super::device::KDRTDeviceTy;
 use super::error::{ErrorState, lock};
 use super::filter::GeometryFilters;
 use super::handle::{borrow, into_handle, share};
+use super::scene::KDRTSceneTy;
 use super::types::*;
-use crate::scene::SceneMember;
+use crate::scene::{Instance, SceneMember, Shape};
 use crate::{Error, SceneGeometry, TriangleMesh, VertexAttribute};
+use glam::Affine3A;
 use std::ffi::c_void;
 use std::sync::{Arc, Mutex};
 
@@ -21,15 +24,36 @@ struct UserPtr(*mut c_void);
 // SAFETY: kdrt never dereferences the pointer; it only returns it to the user.
 unsafe impl Send for UserPtr {}
 
-/// What a geometry holds, behind its lock: the core geometry its scenes build from, and the
-/// C side's buffer bindings and user pointer.
+/// An instance's scene and transform, as last set.
+#[derive(Clone)]
+pub(crate) struct InstanceSettings {
+    /// The instanced scene; its commit as of each commit of a scene holding the instance is
+    /// what that commit places.
+    pub(crate) scene: Option<Arc<KDRTSceneTy>>,
+    /// From the instanced scene's space to the instancing scene's.
+    pub(crate) object_to_world: Affine3A,
+}
+
+/// What the last `kdrtCommitGeometry` made, which scene commits build from.
+enum Committed {
+    /// Nothing yet.
+    Nothing,
+    /// The triangles, copied out of the buffers.
+    Mesh(Arc<TriangleMesh>),
+    /// The instance's settings.
+    Instance(InstanceSettings),
+}
+
+/// What a geometry holds, behind its lock: what its scenes build from (committed, mask,
+/// enabled), and the C side's buffer bindings or instance settings, user pointer and filters.
 struct GeometryState {
     /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
     bindings: Vec<Option<Binding>>,
-    /// The mesh as of the last `kdrtCommitGeometry` (empty before), mask and enabled state.
-    geometry: SceneGeometry,
-    /// True once `kdrtCommitGeometry` has made the mesh.
-    committed: bool,
+    /// For an instance, its settings as last set; `None` for triangles.
+    instance: Option<InstanceSettings>,
+    committed: Committed,
+    mask: u32,
+    enabled: bool,
     user_data: UserPtr,
     intersect_filter: KDRTFilterFunctionN,
     occluded_filter: KDRTFilterFunctionN,
@@ -73,6 +97,9 @@ impl KDRTGeometryTy {
     ) -> Option<*mut u8> {
         let mut state = lock(&self.state);
         let bound = state.slot(kind, slot).and_then(|s| {
+            if state.instance.is_some() {
+                return Err(Error::invalid_operation("an instance has no buffers"));
+            }
             let item = check_layout(s, format, layout, memory)?;
             Ok((s, bind(item)?))
         });
@@ -92,29 +119,66 @@ impl KDRTGeometryTy {
 }
 
 impl KDRTGeometryTy {
-    /// The filters and user pointer a scene commit takes.
+    /// The filters and user pointer a scene commit takes (for an instance, with the filters of
+    /// its scene's current commit).
     pub(crate) fn filters(&self) -> GeometryFilters {
         let state = lock(&self.state);
+        let instanced = match &state.committed {
+            Committed::Instance(InstanceSettings { scene: Some(scene), .. }) => {
+                scene.current_commit().map(|c| Arc::clone(&c.filters))
+            }
+            _ => None,
+        };
         GeometryFilters {
             intersect: state.intersect_filter,
             occluded: state.occluded_filter,
             user_ptr: state.user_data.0,
+            instanced,
         }
     }
 
-    /// The mesh of the last `kdrtCommitGeometry`, `None` before the first.
+    /// The mesh of the last `kdrtCommitGeometry`, `None` before the first and for an instance.
     pub(crate) fn committed_mesh(&self) -> Option<Arc<TriangleMesh>> {
-        let state = lock(&self.state);
-        state.committed.then(|| Arc::clone(&state.geometry.mesh))
+        match &lock(&self.state).committed {
+            Committed::Mesh(mesh) => Some(Arc::clone(mesh)),
+            Committed::Nothing | Committed::Instance(_) => None,
+        }
+    }
+
+    /// Runs `body` on the settings of an instance, or reports under `function` that this
+    /// geometry is none.
+    pub(crate) fn with_instance<T>(&self, function: &str, body: impl FnOnce(&mut InstanceSettings) -> T) -> Option<T> {
+        let mut state = lock(&self.state);
+        match state.instance.as_mut() {
+            Some(settings) => Some(body(settings)),
+            None => {
+                drop(state);
+                self.fail(function, Error::invalid_operation("the geometry is not an instance"));
+                None
+            }
+        }
     }
 }
 
 impl SceneMember for Arc<KDRTGeometryTy> {
-    /// The geometry as a scene commit builds it now; a disabled geometry takes no part whether
-    /// or not it was committed.
+    /// The geometry as a scene commit builds it now: its last `kdrtCommitGeometry`, for an
+    /// instance with its scene's current commit. `None` when there is nothing to build yet
+    /// (never committed; an instance of no scene or of one not committed); a disabled geometry
+    /// takes no part either way.
     fn current(&self) -> Option<SceneGeometry> {
         let state = lock(&self.state);
-        (state.committed || !state.geometry.enabled).then(|| state.geometry.clone())
+        if !state.enabled {
+            return Some(SceneGeometry { enabled: false, ..SceneGeometry::new(TriangleMesh::default()) });
+        }
+        let shape = match &state.committed {
+            Committed::Nothing => return None,
+            Committed::Mesh(mesh) => Shape::Triangles(Arc::clone(mesh)),
+            Committed::Instance(settings) => {
+                let commit = settings.scene.as_ref()?.current_commit()?;
+                Shape::Instance(Instance::new(Arc::clone(&commit.scene), settings.object_to_world))
+            }
+        };
+        Some(SceneGeometry { shape, mask: state.mask, enabled: true })
     }
 }
 
@@ -148,7 +212,6 @@ fn unsupported_type(raw: u32) -> Error {
         }
         r if CURVES.iter().any(|&c| c as u32 == r) => "curves",
         r if r == KDRT_GEOMETRY_TYPE_USER as u32 => "user geometry",
-        r if r == KDRT_GEOMETRY_TYPE_INSTANCE as u32 => "instances (yet)",
         r => return Error::invalid_argument(format!("type {r} is not a geometry type")),
     };
     Error::invalid_operation(format!(
@@ -156,11 +219,11 @@ fn unsupported_type(raw: u32) -> Error {
     ))
 }
 
-/// Creates a geometry of `type` on `device`. kdrt supports `KDRT_GEOMETRY_TYPE_TRIANGLE`;
-/// any other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not
-/// model, a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a
-/// NULL device.
-/// The new geometry is enabled, has mask `0xFFFFFFFF` and no buffers; the caller owns one
+/// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
+/// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+/// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
+/// a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
+/// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
 /// reference. Thread-safe.
 ///
 /// # Safety
@@ -168,14 +231,22 @@ fn unsupported_type(raw: u32) -> Error {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
     entry!(device, "kdrtNewGeometry", std::ptr::null_mut(), |dev| {
-        if r#type.0 != KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 {
-            dev.fail("kdrtNewGeometry", unsupported_type(r#type.0));
-            return std::ptr::null_mut();
-        }
+        let instance = match r#type.0 {
+            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 => None,
+            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_INSTANCE as u32 => {
+                Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY })
+            }
+            t => {
+                dev.fail("kdrtNewGeometry", unsupported_type(t));
+                return std::ptr::null_mut();
+            }
+        };
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
-            geometry: SceneGeometry::new(TriangleMesh::default()),
-            committed: false,
+            instance,
+            committed: Committed::Nothing,
+            mask: u32::MAX,
+            enabled: true,
             user_data: UserPtr(std::ptr::null_mut()),
             intersect_filter: None,
             occluded_filter: None,
@@ -375,10 +446,11 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
     })
 }
 
-/// Copies the vertex and index buffers of `geometry` into kdrt; the copy is what the next
-/// `kdrtCommitScene` of any scene holding the geometry builds from. Without both buffers,
-/// sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with indices
-/// out of range or vertices that are not finite are kept here and left out of trees.
+/// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
+/// transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
+/// geometry builds from (for an instance, with its scene's commit as of then). A mesh without
+/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
+/// indices out of range or vertices that are not finite are kept here and left out of trees.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; shared buffers are still valid.
@@ -387,6 +459,10 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
     const FUNCTION: &str = "kdrtCommitGeometry";
     entry!(geometry, FUNCTION, (), |g| {
         let mut state = lock(&g.state);
+        if let Some(settings) = &state.instance {
+            state.committed = Committed::Instance(settings.clone());
+            return;
+        }
         let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])
         else {
             drop(state);
@@ -398,8 +474,7 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
             .iter()
             .map(|b| b.as_ref().map(|b| VertexAttribute { components: b.components(), values: b.read_floats() }))
             .collect();
-        state.geometry.mesh = Arc::new(mesh);
-        state.committed = true;
+        state.committed = Committed::Mesh(Arc::new(mesh));
     })
 }
 
@@ -409,7 +484,7 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
-    entry!(geometry, function, (), |g| lock(&g.state).geometry.enabled = enabled)
+    entry!(geometry, function, (), |g| lock(&g.state).enabled = enabled)
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -439,7 +514,7 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
-    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).geometry.mask = mask)
+    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.

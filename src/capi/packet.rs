@@ -12,7 +12,6 @@ use super::boundary::{DeviceOwned, entry};
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::Error;
-use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Hit, Ray};
 use glam::Vec3;
 use std::ffi::c_int;
@@ -95,9 +94,7 @@ macro_rules! packet {
                 (h.Ng_x[i], h.Ng_y[i], h.Ng_z[i]) = (hit.ng.x, hit.ng.y, hit.ng.z);
                 (h.u[i], h.v[i]) = (hit.u, hit.v);
                 (h.primID[i], h.geomID[i]) = (hit.prim_id, hit.geom_id);
-                for level in h.instID.iter_mut() {
-                    level[i] = INVALID_GEOMETRY_ID;
-                }
+                h.instID[0][i] = hit.inst_id;
             }
         }
     };

@@ -47,6 +47,13 @@ impl Published {
         self.number.store(number, Ordering::Release);
     }
 
+    /// The current state (taking the lock: not for the query path), `None` when nothing was
+    /// committed.
+    pub(crate) fn current(&self) -> Option<Arc<SceneCommit>> {
+        let current = self.current.read().unwrap_or_else(|p| p.into_inner());
+        current.as_ref().map(|(_, scene)| Arc::clone(scene))
+    }
+
     /// Runs `body` on the current state; `None` when nothing was committed.
     #[inline]
     pub(crate) fn with<T>(&self, body: impl FnOnce(&SceneCommit) -> T) -> Option<T> {

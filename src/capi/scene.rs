@@ -63,6 +63,16 @@ impl KDRTSceneTy {
         }
     }
 
+    /// The last commit (taking a lock: not for queries), for the scenes that instance this one.
+    pub(crate) fn current_commit(&self) -> Option<Arc<SceneCommit>> {
+        self.committed.current()
+    }
+
+    /// The device the scene was made on.
+    pub(crate) fn device(&self) -> &Arc<KDRTDeviceTy> {
+        &self.device
+    }
+
     /// Sets the configuration of the next commits; it overrides the quality's preset.
     pub(crate) fn set_build_config(&self, config: BuildConfig) -> Result<(), Error> {
         lock(&self.scene).set_build_config(config)
@@ -325,11 +335,14 @@ unsafe fn commit(scene: KDRTScene, function: &str) {
             (scene.snapshot(), Filters::new(filters, context_filters))
         };
         for id in snapshot.skipped() {
-            s.fail(function, Error::invalid_operation(format!("geometry {id} was never committed")));
+            let message = format!(
+                "geometry {id} was left out: it was never committed, or it instances no scene or one not committed"
+            );
+            s.fail(function, Error::invalid_operation(message));
         }
         let built = snapshot.commit().and_then(|built| {
             let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
-            Ok(SceneCommit { scene: built, filters, _memory: memory })
+            Ok(SceneCommit { scene: Arc::new(built), filters: Arc::new(filters), _memory: memory })
         });
         match built {
             Ok(commit) => s.committed.publish(commit),

@@ -8,7 +8,6 @@ use super::convert::write_hit;
 use super::filter::SceneCommit;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
-use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Error, Hit};
 
 /// Components of a ray in an SOA block, in order, each `N` wide (Embree's `RTCRayN`): origin
@@ -122,7 +121,7 @@ unsafe fn write_soa_hit(base: *mut f32, n: usize, i: usize, hit: &Hit) {
         (HIT + 4, hit.v),
         (HIT + 5, f32::from_bits(hit.prim_id)),
         (HIT + 6, f32::from_bits(hit.geom_id)),
-        (HIT + 7, f32::from_bits(INVALID_GEOMETRY_ID)),
+        (HIT + 7, f32::from_bits(hit.inst_id)),
     ];
     for (component, value) in values {
         // SAFETY: per the contract, inside the block.
@@ -352,9 +351,7 @@ pub unsafe extern "C" fn kdrtIntersectNp(
                 h.v.add(i).write_unaligned(hit.v);
                 h.primID.add(i).write_unaligned(hit.prim_id);
                 h.geomID.add(i).write_unaligned(hit.geom_id);
-                for level in h.instID {
-                    level.add(i).write_unaligned(INVALID_GEOMETRY_ID);
-                }
+                h.instID[0].add(i).write_unaligned(hit.inst_id);
             }
             Ok(())
         })

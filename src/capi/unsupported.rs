@@ -1,6 +1,6 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, user geometry, subdivision surfaces, curves) or does not support yet
-//! (instancing): each has its `kdrt` twin with Embree's signature, which
+//! collision, user geometry, subdivision surfaces, curves): each has its `kdrt` twin with
+//! Embree's signature, which
 //! fails with `KDRT_ERROR_INVALID_OPERATION` and a message naming what is not supported,
 //! reported to the device of its handle argument (or, with none, the thread's error), and
 //! returns its default. A program written for Embree links and runs up to the first such call,
@@ -13,7 +13,7 @@ use super::device::KDRTDevice;
 use super::error::report;
 use super::geometry::KDRTGeometry;
 use super::scene::KDRTScene;
-use super::types::{KDRTFilterFunctionNArguments, RawFormat};
+use super::types::KDRTFilterFunctionNArguments;
 use crate::Error;
 use std::ffi::c_void;
 
@@ -84,11 +84,6 @@ pub struct KDRTPointQueryFunctionArguments {
 
 /// One collision (Embree's `RTCCollision`).
 pub struct KDRTCollision {
-    _private: [u8; 0],
-}
-
-/// A transform as a quaternion decomposition (Embree's `RTCQuaternionDecomposition`).
-pub struct KDRTQuaternionDecomposition {
     _private: [u8; 0],
 }
 
@@ -350,64 +345,6 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
         "kdrt does not model user geometry (no occluded callback to call this from)",
         (),
     )
-}
-
-/// Embree's `rtcSetGeometryInstancedScene`: kdrt does not support instancing yet, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `scene` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, scene: KDRTScene) {
-    let _ = (scene,);
-    reject!(geometry, "kdrtSetGeometryInstancedScene", "kdrt does not support instancing yet", ())
-}
-
-/// Embree's `rtcSetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `timeStep`, `format`, `xfm` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTransform(
-    geometry: KDRTGeometry,
-    timeStep: u32,
-    format: RawFormat,
-    xfm: *const c_void,
-) {
-    let _ = (timeStep, format, xfm);
-    reject!(geometry, "kdrtSetGeometryTransform", "kdrt does not support instance transforms yet", ())
-}
-
-/// Embree's `rtcGetGeometryTransform`: kdrt does not support instance transforms yet, so it fails
-/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `time`, `format`, `xfm` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryTransform(
-    geometry: KDRTGeometry,
-    time: f32,
-    format: RawFormat,
-    xfm: *mut c_void,
-) {
-    let _ = (time, format, xfm);
-    reject!(geometry, "kdrtGetGeometryTransform", "kdrt does not support instance transforms yet", ())
-}
-
-/// Embree's `rtcSetGeometryTransformQuaternion`: kdrt does not support instance transforms yet, so
-/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `timeStep`, `qd` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
-    geometry: KDRTGeometry,
-    timeStep: u32,
-    qd: *const KDRTQuaternionDecomposition,
-) {
-    let _ = (timeStep, qd);
-    reject!(geometry, "kdrtSetGeometryTransformQuaternion", "kdrt does not support instance transforms yet", ())
 }
 
 /// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with

@@ -2,13 +2,18 @@
 
 use glam::Vec3;
 
+/// [`Hit::inst_id`] of a hit on a scene's own triangles (Embree's `RTC_INVALID_GEOMETRY_ID`).
+pub const NO_INSTANCE: u32 = u32::MAX;
+
 /// A ray/triangle hit, in Embree's conventions.
 ///
 /// `ng` is `cross(p1 - p0, p2 - p0)`, unnormalised and not flipped toward the ray;
 /// the hit point is `(1 - u - v) * p0 + u * p1 + v * p2`.
 ///
-/// The fields are in the order of Embree's `RTCHit` (normal, `u`, `v`, primitive, geometry),
-/// `t` last, so the C layer writes a hit with a few wide moves.
+/// The fields are in the order of Embree's `RTCHit` (normal, `u`, `v`, primitive, geometry,
+/// instance), `t` last, so the C layer writes a hit with a few wide moves. A hit on an
+/// instanced scene's triangle has `ng`, `u`, `v`, `prim_id` and `geom_id` of that scene, in
+/// its object space, and the instance's geometry ID in `inst_id` (Embree's conventions).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Hit {
@@ -22,6 +27,8 @@ pub struct Hit {
     pub prim_id: u32,
     /// Geometry the triangle belongs to.
     pub geom_id: u32,
+    /// The instance the triangle was hit through, or [`NO_INSTANCE`].
+    pub inst_id: u32,
     /// Ray parameter of the hit.
     pub t: f32,
 }

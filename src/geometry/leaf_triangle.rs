@@ -2,7 +2,7 @@
 //! must match. Every leaf reference gets its own copy, so a leaf's triangles are contiguous in
 //! memory and the test reads nothing else (48 bytes a reference).
 
-use super::{Hit, Triangle, TriangleHit};
+use super::{Hit, NO_INSTANCE, Triangle, TriangleHit};
 
 /// One triangle reference of a leaf.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,6 +21,7 @@ impl LeafTriangle {
     /// The answer a query reports for hit `h` of this triangle.
     #[inline(always)]
     pub fn hit(&self, h: TriangleHit) -> Hit {
-        Hit { t: h.t, u: h.u, v: h.v, ng: self.triangle.normal(), geom_id: self.geom_id, prim_id: self.prim_id }
+        let (geom_id, prim_id, inst_id) = (self.geom_id, self.prim_id, NO_INSTANCE);
+        Hit { t: h.t, u: h.u, v: h.v, ng: self.triangle.normal(), geom_id, prim_id, inst_id }
     }
 }

@@ -9,7 +9,7 @@ pub mod rounding;
 mod triangle;
 
 pub use aabb::Aabb;
-pub use hit::{Hit, HitFilter, NoFilter};
+pub use hit::{Hit, HitFilter, NO_INSTANCE, NoFilter};
 pub use leaf_triangle::LeafTriangle;
 pub use ray::Ray;
 pub use triangle::{PreparedRay, ShearedRay, Triangle, TriangleHit};

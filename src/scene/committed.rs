@@ -3,6 +3,7 @@
 
 use super::SceneGeometry;
 use super::gather::CommitTriangles;
+use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
 use crate::Error;
 use crate::geometry::{Aabb, Hit, HitFilter, LeafTriangle, NoFilter, Ray, ShearedRay};
@@ -16,6 +17,8 @@ use std::time::Instant;
 pub struct SceneStats {
     /// Triangles that went into the tree (invalid ones are left out).
     pub triangles: usize,
+    /// Instances placed (see [`super::Instance`]), in a tree of their own.
+    pub instances: usize,
     /// Nodes, interior and leaf.
     pub nodes: usize,
     /// Leaves.
@@ -83,21 +86,25 @@ pub struct CommittedScene {
     /// The few triangles too large for the default test, kept out of the tree by a commit asked
     /// for the default mode (see [`range`]); tested beside the tree in either mode.
     outliers: Outliers,
+    /// The instances, with their own tree; empty in a scene without.
+    pub(super) instances: InstanceLevel,
 }
 
 impl CommittedScene {
-    /// Builds the tree over the given `(geomID, geometry)` pairs and packs its leaves for
-    /// `isa` (nothing for [`Isa::Scalar`]); `robust` selects robust mode, which a scene beyond the default test's
-    /// range gets anyway (see [`range`]). An invalid-argument error when this CPU lacks `isa`.
-    pub(super) fn build<'a>(
-        geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>,
+    /// Builds the tree over the triangles of the given `(geomID, geometry)` pairs and packs its
+    /// leaves for `isa` (nothing for [`Isa::Scalar`]), and the tree over their instances;
+    /// `robust` selects robust mode, which a scene beyond the default test's range gets anyway
+    /// (see [`range`]). An invalid-argument error when this CPU lacks `isa`.
+    pub(super) fn build(
+        geometries: &[(u32, SceneGeometry)],
         config: &BuildConfig,
         robust: bool,
         isa: Isa,
     ) -> Result<Self, Error> {
         let start = Instant::now();
         let isa = isa.checked()?;
-        let mut triangles = CommitTriangles::gather(geometries);
+        let instances = InstanceLevel::build(geometries, config)?;
+        let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)));
         let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
         let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
         let (mut tree, spare) = kdtree::build_keeping_scratch(&triangles, config)?;
@@ -121,15 +128,16 @@ impl CommittedScene {
         };
         let stats = SceneStats {
             triangles: triangles.len() + outliers.len(),
+            instances: instances.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
             references: refs.len(),
             depth: tree.depth,
-            bytes: tree.bytes() + leaves.bytes() + outliers.bytes(),
+            bytes: tree.bytes() + leaves.bytes() + outliers.bytes() + instances.bytes(),
             build_seconds: 0.0,
             sah_cost: 0.0,
         };
-        let mut scene = CommittedScene { tree, config: *config, leaves, stats, outliers };
+        let mut scene = CommittedScene { tree, config: *config, leaves, stats, outliers, instances };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
@@ -200,21 +208,40 @@ impl CommittedScene {
                 });
             }
         };
-        if self.outliers.is_empty() {
+        if self.outliers.is_empty() && self.instances.is_empty() {
             // Lanes outside `lanes` and invalid rays were never traced, so they are `None` already.
             return found;
         }
         let valid = valid();
         std::array::from_fn(|i| {
-            if valid & (1 << i) != 0 { self.outliers.trace::<ANY_HIT, _>(&rays[i], found[i], &NoFilter) } else { None }
+            if valid & (1 << i) == 0 {
+                return None;
+            }
+            let own = self.outliers.trace::<ANY_HIT, _>(&rays[i], found[i], &NoFilter);
+            self.beside_tree::<ANY_HIT, _>(&rays[i], own, &NoFilter)
         })
+    }
+
+    /// The hit of `ray` among those `filter` accepts: on the scene's own triangles
+    /// ([`Self::trace_own`]), then through its instances.
+    #[inline(always)]
+    fn trace<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
+        let own = self.trace_own::<ANY_HIT, F>(ray, filter);
+        self.beside_tree::<ANY_HIT, F>(ray, own, filter)
+    }
+
+    /// `found`, or a nearer hit (for `ANY_HIT`, any hit) through the instances.
+    #[inline(always)]
+    fn beside_tree<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, found: Option<Hit>, filter: &F) -> Option<Hit> {
+        if self.instances.is_empty() { found } else { self.instances.trace::<ANY_HIT, F>(ray, found, filter) }
     }
 
     /// Runs the traversal kernel with this scene's leaf test, then tests the outliers (in
     /// either mode: a commit that kept them out of the tree may still have turned robust); the
-    /// hit recorded, if any, among those `filter` accepts.
+    /// hit recorded on the scene's own triangles, if any, among those `filter` accepts (what an
+    /// instance of the scene traces).
     #[inline(always)]
-    fn trace<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
+    pub(super) fn trace_own<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
         let found = match &self.leaves {
             LeafPath::Packed(packed) => packed.trace::<ANY_HIT, F>(&self.tree, ray, filter),
             LeafPath::Scalar(triangles) => {
@@ -271,9 +298,15 @@ impl CommittedScene {
         matches!(self.leaves, LeafPath::RobustScalar(_) | LeafPath::RobustPacked(_))
     }
 
-    /// Bounds of all triangles in the tree (empty for an empty scene).
+    /// Bounds of all triangles in the tree and all instances (empty for an empty scene).
     pub fn bounds(&self) -> Aabb {
-        self.tree.bounds
+        self.tree.bounds.union(self.instances.bounds())
+    }
+
+    /// The instance placed with geometry ID `inst_id` by this commit, if any (to take a ray into
+    /// its object space, as a filter of its hits is shown it).
+    pub fn instance(&self, inst_id: u32) -> Option<&PlacedInstance> {
+        self.instances.get(inst_id)
     }
 
     /// Bytes of the tree, the leaf data and the outliers (what [`SceneStats::bytes`] says,
@@ -300,8 +333,8 @@ impl CommittedScene {
     }
 }
 
-/// A triangle's `(geomID, primID)` and the hit it was kept as (`None` when refused).
-type Answer = ((u32, u32), Option<Hit>);
+/// A triangle's `(instID, geomID, primID)` and the hit it was kept as (`None` when refused).
+type Answer = ((u32, u32, u32), Option<Hit>);
 
 /// A filter that is asked about each triangle once per query: a triangle met again (from
 /// another leaf that references it) gets the answer, and the hit, of the first time.
@@ -319,7 +352,7 @@ impl<'a, F: HitFilter> Once<'a, F> {
 
 impl<F: HitFilter> HitFilter for Once<'_, F> {
     fn accept(&self, hit: &mut Hit) -> bool {
-        let key = (hit.geom_id, hit.prim_id);
+        let key = (hit.inst_id, hit.geom_id, hit.prim_id);
         if let Some((_, answer)) = self.answers.borrow().iter().find(|(k, _)| *k == key) {
             return match answer {
                 Some(kept) => {

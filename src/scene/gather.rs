@@ -9,7 +9,8 @@
 //! the packing read the vertices through the mesh's indices. The commit's memory is measured in
 //! `docs/builders.md` ("The LOW commit").
 
-use super::SceneGeometry;
+use super::{SceneGeometry, Shape};
+use crate::TriangleMesh;
 use crate::geometry::LeafTriangle;
 use crate::geometry::Triangle;
 use crate::kdtree::Triangles;
@@ -74,13 +75,18 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<bool> {
 }
 
 impl<'a> CommitTriangles<'a> {
-    /// The valid triangles of the `(geomID, geometry)` pairs.
+    /// The valid triangles of the triangle meshes among the `(geomID, geometry)` pairs.
     pub fn gather(geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>) -> Self {
-        let geometries: Vec<(u32, &SceneGeometry)> = geometries.collect();
-        let mut gathered = CommitTriangles { parts: Vec::with_capacity(geometries.len()), ..Self::default() };
-        for (geom_id, geometry) in geometries {
-            let (positions, indices) = (geometry.mesh.positions.as_slice(), geometry.mesh.indices.as_slice());
-            gathered.parts.push(Part { first: gathered.len, geom_id, mask: geometry.mask, positions, indices });
+        let meshes: Vec<(u32, u32, &TriangleMesh)> = geometries
+            .filter_map(|(id, g)| match &g.shape {
+                Shape::Triangles(mesh) => Some((id, g.mask, mesh.as_ref())),
+                Shape::Instance(_) => None,
+            })
+            .collect();
+        let mut gathered = CommitTriangles { parts: Vec::with_capacity(meshes.len()), ..Self::default() };
+        for (geom_id, mask, mesh) in meshes {
+            let (positions, indices) = (mesh.positions.as_slice(), mesh.indices.as_slice());
+            gathered.parts.push(Part { first: gathered.len, geom_id, mask, positions, indices });
             for (prim, &triangle) in indices.iter().enumerate() {
                 match valid_triangle(positions, triangle) {
                     Some(outlier) => {

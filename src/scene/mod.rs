@@ -3,11 +3,13 @@
 mod committed;
 mod gather;
 mod ids;
+mod instances;
 mod leaf;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
+pub use instances::{Instance, PlacedInstance};
 pub use leaf::LeafSource;
 
 use crate::kdtree::{BuildConfig, BuildQuality};
@@ -15,21 +17,45 @@ use crate::simd::Isa;
 use crate::{Error, TriangleMesh};
 use std::sync::Arc;
 
-/// A geometry as a scene builds it: its mesh, mask and whether it takes part in the next commit.
+/// What a geometry is: the scene's own triangles, or an instance of another committed scene.
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// A triangle mesh.
+    Triangles(Arc<TriangleMesh>),
+    /// A committed scene placed by a transform (Embree's `RTC_GEOMETRY_TYPE_INSTANCE`).
+    Instance(Instance),
+}
+
+/// A geometry as a scene builds it: its shape, mask and whether it takes part in the next
+/// commit.
 #[derive(Clone, Debug)]
 pub struct SceneGeometry {
-    /// The triangles.
-    pub mesh: Arc<TriangleMesh>,
-    /// Ray mask bits; a ray hits the geometry only when `ray.mask & mask != 0`.
+    /// The triangles, or the instance.
+    pub shape: Shape,
+    /// Ray mask bits; a ray hits the geometry only when `ray.mask & mask != 0` (for an
+    /// instance, enters it only then, and its scene's geometries test their own masks).
     pub mask: u32,
     /// Disabled geometries are left out of the next commit.
     pub enabled: bool,
 }
 
 impl SceneGeometry {
-    /// An enabled geometry with every mask bit set.
+    /// An enabled mesh with every mask bit set.
     pub fn new(mesh: impl Into<Arc<TriangleMesh>>) -> Self {
-        SceneGeometry { mesh: mesh.into(), mask: u32::MAX, enabled: true }
+        SceneGeometry { shape: Shape::Triangles(mesh.into()), mask: u32::MAX, enabled: true }
+    }
+
+    /// An enabled instance with every mask bit set.
+    pub fn instance(instance: Instance) -> Self {
+        SceneGeometry { shape: Shape::Instance(instance), mask: u32::MAX, enabled: true }
+    }
+
+    /// The mesh, for a geometry of triangles.
+    pub fn mesh(&self) -> Option<&Arc<TriangleMesh>> {
+        match &self.shape {
+            Shape::Triangles(mesh) => Some(mesh),
+            Shape::Instance(_) => None,
+        }
     }
 }
 
@@ -112,6 +138,12 @@ impl Scene {
     /// Attaches an enabled mesh with every mask bit set; returns its ID.
     pub fn attach(&mut self, mesh: impl Into<Arc<TriangleMesh>>) -> u32 {
         self.attach_geometry(SceneGeometry::new(mesh))
+    }
+
+    /// Attaches an enabled instance with every mask bit set; returns its ID (the `inst_id` of
+    /// the hits found through it).
+    pub fn attach_instance(&mut self, instance: Instance) -> u32 {
+        self.attach_geometry(SceneGeometry::instance(instance))
     }
 }
 
@@ -223,8 +255,11 @@ impl<G: SceneMember> Scene<G> {
     }
 
     /// Builds the kd-tree over the triangles of all enabled geometries (a geometry with no
-    /// mesh yet is left out). Triangles with an index out of range or a vertex that is NaN or
-    /// infinite are left out.
+    /// mesh yet is left out), and one over the enabled instances (see [`Instance`]).
+    /// Triangles with an index out of range or a vertex that is NaN or infinite are left out,
+    /// and so are instances whose transform is not finite or not invertible. An instance of a
+    /// scene that holds instances itself is an invalid-operation error: kdrt models one level
+    /// of instancing, as Embree's default build does.
     pub fn commit(&self) -> Result<CommittedScene, Error> {
         self.snapshot().commit()
     }
@@ -252,8 +287,7 @@ impl SceneSnapshot {
     pub fn commit(&self) -> Result<CommittedScene, Error> {
         let report = |done| self.progress.as_ref().map_or(Ok(()), |m| m.report(done));
         report(0.0)?;
-        let geometries = self.geometries.iter().map(|(id, g)| (*id, g));
-        let built = CommittedScene::build(geometries, &self.config, self.robust, self.isa)?;
+        let built = CommittedScene::build(&self.geometries, &self.config, self.robust, self.isa)?;
         report(1.0)?;
         Ok(built)
     }

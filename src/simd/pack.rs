@@ -14,7 +14,7 @@
 
 use super::group_buffer::GroupBuffer;
 use super::lanes::Lanes;
-use crate::geometry::{Hit, LeafTriangle, PreparedRay};
+use crate::geometry::{Hit, LeafTriangle, NO_INSTANCE, PreparedRay};
 use crate::kdtree::Node;
 use glam::Vec3;
 use std::ops::Range;
@@ -161,7 +161,7 @@ pub trait GroupTest<const W: usize>: LaneGroup {
 pub fn lane_hit<const W: usize>(h: LaneHit, ng: &[[f32; W]; 3], geom_id: &[u32; W], prim_id: &[u32; W]) -> Hit {
     let lane = h.lane;
     let ng = Vec3::new(ng[0][lane], ng[1][lane], ng[2][lane]);
-    Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: geom_id[lane], prim_id: prim_id[lane] }
+    Hit { t: h.t, u: h.u, v: h.v, ng, geom_id: geom_id[lane], prim_id: prim_id[lane], inst_id: NO_INSTANCE }
 }
 
 impl<const W: usize> LaneGroup for Group<W> {

@@ -166,4 +166,15 @@
 #define kdrtSetGeometryIntersectFilterFunction rtcSetGeometryIntersectFilterFunction
 #define kdrtSetGeometryOccludedFilterFunction rtcSetGeometryOccludedFilterFunction
 
+/* Instances. */
+#define KDRTQuaternionDecomposition RTCQuaternionDecomposition
+#define KDRT_GEOMETRY_TYPE_INSTANCE RTC_GEOMETRY_TYPE_INSTANCE
+#define KDRT_FORMAT_FLOAT3X4_ROW_MAJOR RTC_FORMAT_FLOAT3X4_ROW_MAJOR
+#define KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR
+#define KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR
+#define kdrtSetGeometryInstancedScene rtcSetGeometryInstancedScene
+#define kdrtSetGeometryTransform rtcSetGeometryTransform
+#define kdrtGetGeometryTransform rtcGetGeometryTransform
+#define kdrtSetGeometryTransformQuaternion rtcSetGeometryTransformQuaternion
+
 #endif /* KDRT_TESTS_EMBREE_AS_KDRT_H */

@@ -113,7 +113,8 @@ mod tests {
     /// down) and from below (from `y = -2`, looking up), plus a miss. Its normal points down
     /// (-y), so the hit from above sees its back.
     fn floor_hits() -> (Vec<Ray>, Vec<Option<Hit>>) {
-        let hit = Hit { t: 2.0, u: 0.25, v: 0.25, ng: Vec3::new(0.0, -3.0, 0.0), geom_id: 0, prim_id: 7 };
+        let hit =
+            Hit { t: 2.0, u: 0.25, v: 0.25, ng: Vec3::new(0.0, -3.0, 0.0), geom_id: 0, prim_id: 7, inst_id: u32::MAX };
         let primaries = vec![
             Ray::new(Vec3::new(0.5, 2.0, 0.5), Vec3::NEG_Y),
             Ray::new(Vec3::new(0.5, -2.0, 0.5), Vec3::Y),

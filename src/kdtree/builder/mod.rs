@@ -43,12 +43,59 @@ use refs::RefStack;
 /// The reference stack starts with room for `n + n / REFERENCE_HEADROOM_DIVISOR` references.
 const REFERENCE_HEADROOM_DIVISOR: usize = 4;
 
+/// Primitives by number, as the builder reads them: their bounds, and their bounds inside a
+/// cell for perfect splits. Triangles are primitives through [`Triangles`]; a scene's level of
+/// instances builds over the instances' boxes.
+pub trait Primitives {
+    /// Number of primitives.
+    fn count(&self) -> usize;
+    /// The bounds of primitive `i` (`i < count()`), finite.
+    fn bounds(&self, i: usize) -> Aabb;
+    /// The bounds of the part of primitive `i` inside `cell`, or `None` when it does not meet
+    /// `cell`.
+    fn clipped(&self, i: usize, cell: &Aabb) -> Option<Aabb>;
+}
+
 /// Triangles by number, as the builder reads them.
 pub trait Triangles {
     /// Number of triangles.
     fn count(&self) -> usize;
     /// The three vertices of triangle `i` (`i < count()`), all finite.
     fn vertices(&self, i: usize) -> [Vec3; 3];
+}
+
+impl<T: Triangles> Primitives for T {
+    #[inline(always)]
+    fn count(&self) -> usize {
+        Triangles::count(self)
+    }
+
+    #[inline(always)]
+    fn bounds(&self, i: usize) -> Aabb {
+        Aabb::from_points(&self.vertices(i))
+    }
+
+    /// The triangle clipped to the cell (see [`clip`]).
+    #[inline(always)]
+    fn clipped(&self, i: usize, cell: &Aabb) -> Option<Aabb> {
+        clip::clipped_bounds(&self.vertices(i), cell)
+    }
+}
+
+/// Boxes are primitives of their own: an instance's bounds in its scene.
+impl Primitives for &[Aabb] {
+    fn count(&self) -> usize {
+        self.len()
+    }
+
+    fn bounds(&self, i: usize) -> Aabb {
+        self[i]
+    }
+
+    fn clipped(&self, i: usize, cell: &Aabb) -> Option<Aabb> {
+        let part = self[i].intersection(*cell);
+        (!part.is_empty()).then_some(part)
+    }
 }
 
 impl Triangles for &[[Vec3; 3]] {
@@ -70,9 +117,9 @@ pub fn build(triangles: &[[Vec3; 3]], config: &BuildConfig) -> Result<KdTree, Er
     build_from(&triangles, config)
 }
 
-/// [`build`] over any [`Triangles`], such as a scene's meshes read through their indices
+/// [`build`] over any [`Primitives`], such as a scene's meshes read through their indices
 /// instead of a copy of their vertices.
-pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<KdTree, Error> {
+pub fn build_from<T: Primitives>(triangles: &T, config: &BuildConfig) -> Result<KdTree, Error> {
     build_keeping_scratch(triangles, config).map(|(tree, _)| tree)
 }
 
@@ -81,7 +128,7 @@ pub fn build_from<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<K
 /// [`SplitMethod::SortedEvents`], which keeps no such stack). Its pages are written already,
 /// so memory the caller writes next is faster there than freshly allocated (a page fault a 4
 /// KiB page saved; a commit packs its leaves into it).
-pub fn build_keeping_scratch<T: Triangles>(triangles: &T, config: &BuildConfig) -> Result<(KdTree, Vec<Aabb>), Error> {
+pub fn build_keeping_scratch<T: Primitives>(triangles: &T, config: &BuildConfig) -> Result<(KdTree, Vec<Aabb>), Error> {
     config.validate()?;
     let n = triangles.count();
     // Room for the references that crossing triangles add on the reference stack (it stayed
@@ -89,7 +136,7 @@ pub fn build_keeping_scratch<T: Triangles>(triangles: &T, config: &BuildConfig) 
     // copied into one twice as large early on.
     let capacity = n + n / REFERENCE_HEADROOM_DIVISOR;
     let mut boxes = Vec::with_capacity(capacity);
-    boxes.extend((0..n).map(|i| zero_folded(Aabb::from_points(&triangles.vertices(i)))));
+    boxes.extend((0..n).map(|i| zero_folded(triangles.bounds(i))));
     let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
     let context = Context {
         triangles,
@@ -133,7 +180,7 @@ fn zero_folded(b: Aabb) -> Aabb {
 
 /// What every driver needs to know about the build.
 pub(super) struct Context<'a> {
-    triangles: &'a dyn Triangles,
+    triangles: &'a dyn Primitives,
     config: BuildConfig,
     model: CostModel,
     depth_limit: u32,
@@ -166,7 +213,7 @@ impl Context<'_> {
     #[inline(always)]
     fn child_box(&self, prim: u32, b: &Aabb, child: &Aabb, perfect: bool) -> Option<Aabb> {
         if perfect {
-            clip::clipped_bounds(&self.triangles.vertices(prim as usize), child).map(zero_folded)
+            self.triangles.clipped(prim as usize, child).map(zero_folded)
         } else {
             // The intersection of boxes and cells without `-0` has none.
             Some(b.intersection(*child))

@@ -151,7 +151,8 @@ fn crossings(scene: &CommittedScene, o: Vec3, dir: Vec3) -> usize {
     let mut tnear = 0.0;
     while let Some(h) = scene.intersect(&Ray::segment(o, dir, tnear, f32::INFINITY)) {
         n += 1;
-        tnear = h.t;
+        // Robust mode's interval is closed at tnear: go on from just past the hit.
+        tnear = h.t.next_up();
         if n > 10_000 {
             break;
         }

@@ -118,9 +118,11 @@ fn renders_as_embree_does(program: &str, args: &[&str], dir: &Path) {
 }
 
 #[test]
-fn triangle_and_filter_tutorials_render_what_embree_renders() {
+fn triangle_filter_and_instance_tutorials_render_what_embree_renders() {
     let dir = scratch("tutorials");
-    for program in ["triangle_geometry", "dynamic_scene", "intersection_filter"] {
+    let programs =
+        ["triangle_geometry", "dynamic_scene", "intersection_filter", "instanced_geometry", "multiscene_geometry"];
+    for program in programs {
         renders_as_embree_does(program, &["--size", TUTORIAL_SIZE, TUTORIAL_SIZE], &dir);
     }
 }
@@ -135,11 +137,13 @@ fn unpacked(name: &str, dir: &Path) -> PathBuf {
 }
 
 #[test]
-fn the_path_tracer_and_the_stream_viewer_render_what_embree_renders() {
+fn the_path_tracer_the_stream_viewer_and_next_hit_render_what_embree_renders() {
     let dir = scratch("scene-tutorials");
     let obj = unpacked("cornell_box", &dir);
     let obj = obj.to_str().expect("a UTF-8 path");
-    for program in ["pathtracer", "viewer_stream"] {
+    // next_hit gathers every hit along a ray in passes through a filter, each pass continued
+    // at the last hit's t in robust mode: it needs robust mode's interval closed at tnear.
+    for program in ["pathtracer", "viewer_stream", "next_hit"] {
         renders_as_embree_does(program, &["-i", obj, "--size", "128", "128"], &dir);
     }
 }
@@ -162,8 +166,8 @@ fn the_viewer_renders_the_shared_scenes_as_embree_does() {
 fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
     let dir = scratch("unsupported");
     let programs = [
-        ("instanced_geometry", "instances"),
         ("curve_geometry", "curves"),
+        ("lazy_geometry", "user geometry"),
         ("user_geometry", "user geometry"),
         ("point_geometry", "points"),
         ("subdivision_geometry", "subdivision surfaces"),

@@ -215,7 +215,7 @@ fn unsupported_type(raw: u32) -> Error {
         r => return Error::invalid_argument(format!("type {r} is not a geometry type")),
     };
     Error::invalid_operation(format!(
-        "type {raw}: kdrt does not model {what}; it builds kd-trees over KDRT_GEOMETRY_TYPE_TRIANGLE"
+        "type {raw}: kdrt does not model {what}; it builds kd-trees over triangles and instances"
     ))
 }
 

@@ -1,4 +1,5 @@
-//! A ray segment: origin, direction and the open-closed interval `(tnear, tfar]`.
+//! A ray segment: origin, direction and the interval `(tnear, tfar]` (closed at `tnear` in
+//! robust mode, as in Embree).
 
 use glam::{Vec3, Vec3A};
 
@@ -18,7 +19,8 @@ use glam::{Vec3, Vec3A};
 pub struct Ray {
     /// Where the ray starts.
     pub origin: Vec3,
-    /// Start of the segment; hits need `t > tnear`.
+    /// Start of the segment; hits need `t > tnear` (in robust mode `t >= tnear` and `t > 0`:
+    /// Embree's robust test is closed at `tnear` too).
     pub tnear: f32,
     /// Direction; need not be normalised (t is measured in units of its length).
     pub direction: Vec3,

@@ -30,7 +30,8 @@ pub(super) struct RayF64 {
     pub axes: [usize; 3],
 }
 
-/// The hit of `ray` with the triangle `p` over `tnear < t <= tfar` in double precision, with
+/// The hit of `ray` with the triangle `p` over `[tnear, tfar]` in double precision (and `t > 0`;
+/// `tnear` is compared with the `f32` distance the query reports), with
 /// the conventions of the `f32` test (both faces, `u` weights `p[1]`, degenerate triangles and
 /// NaN miss).
 #[cold]
@@ -56,11 +57,15 @@ pub(super) fn intersect_f64(ray: &RayF64, p: [Vec3; 3], tnear: f32, tfar: f32) -
     }
     let q = p.map(Vec3::as_dvec3);
     let t = plane_distance(q, o, d);
-    if !(t > tnear as f64 && t <= tfar as f64) {
+    if !(t > 0.0 && t <= tfar as f64) {
         return None;
     }
     let t32 = t as f32;
-    (t32 > tnear && t32 <= tfar).then_some(TriangleHit { t: t32, u: (v / det) as f32, v: (w / det) as f32 })
+    (t32 > 0.0 && t32 >= tnear && t32 <= tfar).then_some(TriangleHit {
+        t: t32,
+        u: (v / det) as f32,
+        v: (w / det) as f32,
+    })
 }
 
 /// The hit at the plane-equation distance in `f64`, for a triangle the `f32` test found the
@@ -69,11 +74,11 @@ pub(super) fn intersect_f64(ray: &RayF64, p: [Vec3; 3], tnear: f32, tfar: f32) -
 #[inline(never)]
 pub(super) fn plane_hit(ray: &RayF64, p: [Vec3; 3], u: f32, v: f32, tnear: f32, tfar: f32) -> Option<TriangleHit> {
     let t = plane_distance(p.map(Vec3::as_dvec3), ray.origin.as_dvec3(), ray.direction.as_dvec3());
-    if !(t > tnear as f64 && t <= tfar as f64) {
+    if !(t > 0.0 && t <= tfar as f64) {
         return None;
     }
     let t32 = t as f32;
-    (t32 > tnear && t32 <= tfar).then_some(TriangleHit { t: t32, u, v })
+    (t32 > 0.0 && t32 >= tnear && t32 <= tfar).then_some(TriangleHit { t: t32, u, v })
 }
 
 /// `Ng . (q0 - o) / Ng . d` with `Ng = (q1 - q0) x (q2 - q0)`: NaN for a zero normal or a ray

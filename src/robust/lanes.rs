@@ -95,7 +95,7 @@ fn within<L: Lanes<W>, const W: usize>(l: L, a: L::F, lo: f32, hi: f32) -> u32 {
 pub struct LaneDecisions<const W: usize> {
     /// Lanes the scalar test sends to the `f64` path (live lanes only).
     pub doubt: u32,
-    /// Lanes hit in `f32` over `(tnear, tfar]` of the group's `tfar`.
+    /// Lanes hit in `f32` over `[tnear, tfar]` of the group's `tfar` (and `t > 0`).
     pub hit: u32,
     /// For the hit lanes: `T` with the sign of `det` folded in.
     pub t_signed: [f32; W],
@@ -110,7 +110,7 @@ pub struct LaneDecisions<const W: usize> {
 }
 
 /// The `f32` part of the watertight test of `ray` against every live lane of `group` (mask
-/// matching the ray's, not in `exclude`) over `(tnear, tfar]`: which lanes are in doubt, which are hit and with
+/// matching the ray's, not in `exclude`) over `[tnear, tfar]`: which lanes are in doubt, which are hit and with
 /// what. Every check is the scalar test's, in its order.
 #[inline(always)]
 pub fn decide<L: Lanes<W>, const W: usize>(
@@ -180,15 +180,15 @@ pub fn decide<L: Lanes<W>, const W: usize>(
     out.doubt |= rest & !t_known;
     rest &= t_known;
     // The scalar `finish_f32`: the undivided check, then the divided one.
-    let undivided = l.bits(l.gt(t_signed, l.mul(l.splat(ray.tnear), abs_det)))
-        & l.bits(l.le(t_signed, l.mul(l.splat(tfar), abs_det)));
+    let undivided = l.bits(l.gt(t_signed, l.splat(0.0))) & l.bits(l.le(t_signed, l.mul(l.splat(tfar), abs_det)));
     rest &= undivided;
     if rest == 0 {
         return out;
     }
     let inv = l.div(l.splat(1.0), det);
     let t = l.mul(t_scaled, inv);
-    out.hit = rest & l.bits(l.gt(t, l.splat(ray.tnear))) & l.bits(l.le(t, l.splat(tfar)));
+    out.hit =
+        rest & l.bits(l.gt(t, l.splat(0.0))) & l.bits(l.ge(t, l.splat(ray.tnear))) & l.bits(l.le(t, l.splat(tfar)));
     if out.hit != 0 {
         out.t_signed = l.store(t_signed);
         out.abs_det = l.store(abs_det);
@@ -212,7 +212,7 @@ fn scalar_lane<const W: usize>(
     ray.intersect(p0, p1, p2, tnear, tfar)
 }
 
-/// Tests one ray against the `W` triangles of `group` over `(tnear, tfar]`, with the answer
+/// Tests one ray against the `W` triangles of `group` over `[tnear, tfar]`, with the answer
 /// of the scalar leaf loop over them: the closest hit (the last lane among equal distances)
 /// or, with `ANY_HIT`, the first lane hit.
 #[inline(always)]

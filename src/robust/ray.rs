@@ -98,7 +98,7 @@ pub struct RobustRay {
     pub sz: f32,
     /// `origin[kx]`, `origin[ky]`, `origin[kz]`.
     pub frame_origin: [f32; 3],
-    /// Start of the segment; hits need `t > tnear`.
+    /// Start of the segment; hits need `t >= tnear` (and `t > 0`).
     pub tnear: f32,
     /// The ray's mask.
     pub mask: u32,
@@ -161,8 +161,10 @@ impl RobustRay {
         Sheared { x: a[self.kx] - self.sx * along, y: a[self.ky] - self.sy * along, z: self.sz * along, along }
     }
 
-    /// The hit of this ray with the triangle `(p0, p1, p2)` over `tnear < t <= tfar`, or
-    /// `None`. Both faces are hit; `u` weights `p1` and `v` weights `p2` (Embree's
+    /// The hit of this ray with the triangle `(p0, p1, p2)` over `[tnear, tfar]` and `t > 0`, or
+    /// `None` (closed at `tnear`, as Embree's robust test is: a query continued at a hit's `t`
+    /// finds it again, one continued at `t.next_up()` does not; an origin on the triangle
+    /// never hits it). Both faces are hit; `u` weights `p1` and `v` weights `p2` (Embree's
     /// conventions). Degenerate triangles (`det` = 0) and any NaN miss.
     #[inline(always)]
     pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, tnear: f32, tfar: f32) -> Option<TriangleHit> {
@@ -216,7 +218,8 @@ impl RobustRay {
             return None;
         }
         // The choice depends on the ray and the triangle only, never on tnear or tfar, so a
-        // query continued from a hit (tnear = its t) does not find the same triangle again.
+        // query continued from a hit (tnear = its t) finds the same t again, and one continued
+        // from just past it does not find the triangle.
         let t_known = err_t <= MAX_RELATIVE_ERROR * t_scaled.abs();
         if !t_known {
             let inv = 1.0 / det;
@@ -255,19 +258,20 @@ impl PreparedRay for RobustRay {
     }
 }
 
-/// The scaled distance test and the division, in `f32`. The test `tnear < T / det <= tfar` is
-/// first made without dividing (`T` and `tnear * |det|` with the sign of `det` folded in), then
-/// on the divided `t` itself, so the reported `t` always lies in `(tnear, tfar]`.
+/// The scaled distance test and the division, in `f32`. The test `0 < T / det <= tfar` is first
+/// made without dividing (`T` and `tfar * |det|` with the sign of `det` folded in), then on the
+/// divided `t` itself, with `t >= tnear`, so the reported `t` always lies in `[tnear, tfar]`
+/// and a query continued at it (`tnear = t`) computes the same `t` and finds it again.
 #[inline(always)]
 fn finish_f32(det: f32, t_scaled: f32, v: f32, w: f32, tnear: f32, tfar: f32) -> Option<TriangleHit> {
     let sign = if det < 0.0 { -1.0f32 } else { 1.0 };
     let (abs_det, t_signed) = (det * sign, t_scaled * sign);
-    if !(t_signed > tnear * abs_det && t_signed <= tfar * abs_det) {
+    if !(t_signed > 0.0 && t_signed <= tfar * abs_det) {
         return None;
     }
     let inv = 1.0 / det;
     let t = t_scaled * inv;
-    (t > tnear && t <= tfar).then_some(TriangleHit { t, u: v * inv, v: w * inv })
+    (t > 0.0 && t >= tnear && t <= tfar).then_some(TriangleHit { t, u: v * inv, v: w * inv })
 }
 
 #[cfg(test)]
@@ -300,12 +304,15 @@ mod tests {
     }
 
     #[test]
-    fn respects_the_open_closed_segment() {
+    fn respects_the_closed_segment_and_never_hits_at_the_origin() {
         let tri = [Vec3::ZERO, Vec3::X, Vec3::Y];
         let r = RobustRay::new(&Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z));
         assert!(r.intersect(tri[0], tri[1], tri[2], 0.0, 0.999).is_none());
         assert!(r.intersect(tri[0], tri[1], tri[2], 0.0, 1.0).is_some());
-        assert!(r.intersect(tri[0], tri[1], tri[2], 1.0, 2.0).is_none());
+        assert!(r.intersect(tri[0], tri[1], tri[2], 1.0, 2.0).is_some());
+        assert!(r.intersect(tri[0], tri[1], tri[2], 1.0f32.next_up(), 2.0).is_none());
+        let on = RobustRay::new(&Ray::new(Vec3::new(0.25, 0.25, 0.0), -Vec3::Z));
+        assert!(on.intersect(tri[0], tri[1], tri[2], 0.0, 2.0).is_none(), "t = 0 hits");
     }
 
     #[test]
@@ -387,7 +394,7 @@ mod tests {
     #[test]
     fn a_ray_starting_on_a_far_wall_does_not_hit_it() {
         // An axis-aligned wall far from the origin; the ray starts exactly in its plane, where
-        // the f32 T is a rounding residue of either sign and the exact t is 0 (not > tnear).
+        // the f32 T is a rounding residue of either sign and the exact t is 0 (never a hit).
         let shift = 348_200.0f32;
         let wall = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(37.0, 0.0, 0.0), Vec3::new(0.0, 29.0, 0.0)];
         let wall = wall.map(|p| p + Vec3::splat(shift));
@@ -401,7 +408,7 @@ mod tests {
     }
 
     #[test]
-    fn a_continued_query_does_not_find_the_same_triangle_again() {
+    fn a_query_continued_at_a_hit_finds_it_again_and_one_continued_past_it_does_not() {
         let tri = [Vec3::new(-1.0, -1.0, 0.3), Vec3::new(2.0, -0.5, 0.1), Vec3::new(0.1, 1.7, -0.2)];
         for k in 0..2000 {
             let s = k as f32;
@@ -409,7 +416,8 @@ mod tests {
             let d = Vec3::new((s * 0.17).fract() - 0.5, (s * 0.29).fract() - 0.5, -1.0) * (1.0 + s * 1e-3);
             let r = RobustRay::new(&Ray::new(o, d));
             if let Some(h) = r.intersect(tri[0], tri[1], tri[2], 0.0, INF) {
-                assert!(r.intersect(tri[0], tri[1], tri[2], h.t, INF).is_none(), "ray {k} hit twice");
+                assert_eq!(r.intersect(tri[0], tri[1], tri[2], h.t, INF), Some(h), "ray {k} at tnear = t");
+                assert!(r.intersect(tri[0], tri[1], tri[2], h.t.next_up(), INF).is_none(), "ray {k} hit twice");
             }
         }
     }

@@ -1570,3 +1570,112 @@ void kdrtSetGeometryMaxRadiusScale(KDRTGeometry geometry, float maxRadiusScale);
 #endif  // __cplusplus
 
 #endif  /* KDRT_H */
+
+#if defined(__cplusplus) && !defined(KDRT_SOA_HELPERS)
+#define KDRT_SOA_HELPERS
+/* C++ access to ray and hit `i` of the blocks of `N` in SOA layout that filter callbacks and
+ * the N-streams receive (Embree's `RTCRayN_*`, `RTCHitN_*` and `rtcGet...FromRayN` helpers of
+ * rtcore_ray.h): component `c` of element `i` is the 4-byte value at `c * N + i`, the hit
+ * after the ray's 12 components in a `KDRTRayHitN`, and instance level `l` of `instID` at
+ * component `7 + l`. */
+namespace kdrt_soa {
+template <typename T> inline T &at(void *block, unsigned int c, unsigned int N, unsigned int i)
+{
+    return static_cast<T *>(block)[c * N + i];
+}
+const unsigned int RAY_COMPONENTS = 12;
+const unsigned int HIT_INST_ID = 7;
+}
+
+inline float &KDRTRayN_org_x(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 0, N, i); }
+inline float &KDRTRayN_org_y(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 1, N, i); }
+inline float &KDRTRayN_org_z(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 2, N, i); }
+inline float &KDRTRayN_tnear(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 3, N, i); }
+inline float &KDRTRayN_dir_x(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 4, N, i); }
+inline float &KDRTRayN_dir_y(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 5, N, i); }
+inline float &KDRTRayN_dir_z(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 6, N, i); }
+inline float &KDRTRayN_time(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 7, N, i); }
+inline float &KDRTRayN_tfar(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(ray, 8, N, i); }
+inline unsigned int &KDRTRayN_mask(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<unsigned int>(ray, 9, N, i); }
+inline unsigned int &KDRTRayN_id(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<unsigned int>(ray, 10, N, i); }
+inline unsigned int &KDRTRayN_flags(struct KDRTRayN *ray, unsigned int N, unsigned int i) { return kdrt_soa::at<unsigned int>(ray, 11, N, i); }
+inline float &KDRTHitN_Ng_x(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(hit, 0, N, i); }
+inline float &KDRTHitN_Ng_y(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(hit, 1, N, i); }
+inline float &KDRTHitN_Ng_z(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(hit, 2, N, i); }
+inline float &KDRTHitN_u(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(hit, 3, N, i); }
+inline float &KDRTHitN_v(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<float>(hit, 4, N, i); }
+inline unsigned int &KDRTHitN_primID(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<unsigned int>(hit, 5, N, i); }
+inline unsigned int &KDRTHitN_geomID(struct KDRTHitN *hit, unsigned int N, unsigned int i) { return kdrt_soa::at<unsigned int>(hit, 6, N, i); }
+inline unsigned int &KDRTHitN_instID(struct KDRTHitN *hit, unsigned int N, unsigned int i, unsigned int l)
+{
+    return kdrt_soa::at<unsigned int>(hit, kdrt_soa::HIT_INST_ID + l, N, i);
+}
+
+inline struct KDRTRayN *KDRTRayHitN_RayN(struct KDRTRayHitN *rayhit, unsigned int N)
+{
+    (void)N;
+    return reinterpret_cast<struct KDRTRayN *>(rayhit);
+}
+inline struct KDRTHitN *KDRTRayHitN_HitN(struct KDRTRayHitN *rayhit, unsigned int N)
+{
+    return reinterpret_cast<struct KDRTHitN *>(reinterpret_cast<float *>(rayhit) + kdrt_soa::RAY_COMPONENTS * N);
+}
+
+/* Ray `i` of `rayN`, as a single ray. */
+inline struct KDRTRay kdrtGetRayFromRayN(struct KDRTRayN *rayN, unsigned int N, unsigned int i)
+{
+    struct KDRTRay ray;
+    ray.org_x = KDRTRayN_org_x(rayN, N, i);
+    ray.org_y = KDRTRayN_org_y(rayN, N, i);
+    ray.org_z = KDRTRayN_org_z(rayN, N, i);
+    ray.tnear = KDRTRayN_tnear(rayN, N, i);
+    ray.dir_x = KDRTRayN_dir_x(rayN, N, i);
+    ray.dir_y = KDRTRayN_dir_y(rayN, N, i);
+    ray.dir_z = KDRTRayN_dir_z(rayN, N, i);
+    ray.time = KDRTRayN_time(rayN, N, i);
+    ray.tfar = KDRTRayN_tfar(rayN, N, i);
+    ray.mask = KDRTRayN_mask(rayN, N, i);
+    ray.id = KDRTRayN_id(rayN, N, i);
+    ray.flags = KDRTRayN_flags(rayN, N, i);
+    return ray;
+}
+
+/* Hit `i` of `hitN`, as a single hit. */
+inline struct KDRTHit kdrtGetHitFromHitN(struct KDRTHitN *hitN, unsigned int N, unsigned int i)
+{
+    struct KDRTHit hit;
+    hit.Ng_x = KDRTHitN_Ng_x(hitN, N, i);
+    hit.Ng_y = KDRTHitN_Ng_y(hitN, N, i);
+    hit.Ng_z = KDRTHitN_Ng_z(hitN, N, i);
+    hit.u = KDRTHitN_u(hitN, N, i);
+    hit.v = KDRTHitN_v(hitN, N, i);
+    hit.primID = KDRTHitN_primID(hitN, N, i);
+    hit.geomID = KDRTHitN_geomID(hitN, N, i);
+    for (unsigned int l = 0; l < KDRT_MAX_INSTANCE_LEVEL_COUNT; l++)
+        hit.instID[l] = KDRTHitN_instID(hitN, N, i, l);
+    return hit;
+}
+
+/* Writes `hit` as hit `i` of `hitN`. */
+inline void kdrtCopyHitToHitN(struct KDRTHitN *hitN, const struct KDRTHit *hit, unsigned int N, unsigned int i)
+{
+    KDRTHitN_Ng_x(hitN, N, i) = hit->Ng_x;
+    KDRTHitN_Ng_y(hitN, N, i) = hit->Ng_y;
+    KDRTHitN_Ng_z(hitN, N, i) = hit->Ng_z;
+    KDRTHitN_u(hitN, N, i) = hit->u;
+    KDRTHitN_v(hitN, N, i) = hit->v;
+    KDRTHitN_primID(hitN, N, i) = hit->primID;
+    KDRTHitN_geomID(hitN, N, i) = hit->geomID;
+    for (unsigned int l = 0; l < KDRT_MAX_INSTANCE_LEVEL_COUNT; l++)
+        KDRTHitN_instID(hitN, N, i, l) = hit->instID[l];
+}
+
+/* Ray and hit `i` of `rayhitN`, as a single ray with its hit. */
+inline struct KDRTRayHit kdrtGetRayHitFromRayHitN(struct KDRTRayHitN *rayhitN, unsigned int N, unsigned int i)
+{
+    struct KDRTRayHit rayhit;
+    rayhit.ray = kdrtGetRayFromRayN(KDRTRayHitN_RayN(rayhitN, N), N, i);
+    rayhit.hit = kdrtGetHitFromHitN(KDRTRayHitN_HitN(rayhitN, N), N, i);
+    return rayhit;
+}
+#endif

@@ -177,4 +177,11 @@
 #define kdrtGetGeometryTransform rtcGetGeometryTransform
 #define kdrtSetGeometryTransformQuaternion rtcSetGeometryTransformQuaternion
 
+/* The C++ helpers over rays and hits in SOA layout. */
+#define KDRTHitN RTCHitN
+#define kdrtGetRayFromRayN rtcGetRayFromRayN
+#define kdrtGetHitFromHitN rtcGetHitFromHitN
+#define kdrtCopyHitToHitN rtcCopyHitToHitN
+#define kdrtGetRayHitFromRayHitN rtcGetRayHitFromRayHitN
+
 #endif /* KDRT_TESTS_EMBREE_AS_KDRT_H */

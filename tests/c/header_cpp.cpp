@@ -66,6 +66,26 @@ int main()
     CHECK_T(rayhit.ray.tfar, 1.0f, "at t = 1");
     check(kdrtGetDeviceError(device) == KDRT_ERROR_NONE, "no error");
 
+    // The helpers over rays and hits in SOA layout (what filter callbacks receive): a block of
+    // N = 4 rayhits, element 2 read out and a hit written back.
+    const unsigned N = 4;
+    float block[20 * N];
+    for (unsigned k = 0; k < 20 * N; k++)
+        block[k] = static_cast<float>(k);
+    KDRTRayHitN *rayhitN = reinterpret_cast<KDRTRayHitN *>(block);
+    KDRTRayHit element = kdrtGetRayHitFromRayHitN(rayhitN, N, 2);
+    check(element.ray.org_x == 2 && element.ray.tnear == 3 * N + 2 && element.ray.tfar == 8 * N + 2,
+          "kdrtGetRayHitFromRayHitN reads ray 2's components N apart");
+    check(element.hit.u == 12 * N + 3 * N + 2, "and its hit after the ray's 12 components");
+    KDRTHitN *hitN = reinterpret_cast<KDRTHitN *>(block + 12 * N);
+    KDRTHit written = rayhit.hit;
+    kdrtCopyHitToHitN(hitN, &written, N, 1);
+    KDRTHit read = kdrtGetHitFromHitN(hitN, N, 1);
+    check(read.geomID == written.geomID && read.primID == written.primID && read.u == written.u &&
+              read.instID[0] == written.instID[0],
+          "kdrtCopyHitToHitN writes what kdrtGetHitFromHitN reads back");
+    check(block[12 * N + 6 * N + 2] == 6 * N + 2 + 12 * N, "and nothing of the other elements");
+
     kdrtReleaseScene(scene);
     kdrtReleaseDevice(device);
     return check_summary();

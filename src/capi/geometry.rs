@@ -9,7 +9,7 @@ use super::device::KDRTDeviceTy;
 use super::error::{ErrorState, lock};
 use super::filter::GeometryFilters;
 use super::handle::{borrow, into_handle, share};
-use super::scene::KDRTSceneTy;
+use super::published::Published;
 use super::types::*;
 use crate::scene::{Instance, SceneMember, Shape};
 use crate::{Error, SceneGeometry, TriangleMesh, VertexAttribute};
@@ -27,9 +27,10 @@ unsafe impl Send for UserPtr {}
 /// An instance's scene and transform, as last set.
 #[derive(Clone)]
 pub(crate) struct InstanceSettings {
-    /// The instanced scene; its commit as of each commit of a scene holding the instance is
-    /// what that commit places.
-    pub(crate) scene: Option<Arc<KDRTSceneTy>>,
+    /// The commits of the instanced scene (held apart from the scene's handle, so a scene and
+    /// the instances of it import each other in neither direction); its commit as of each
+    /// commit of a scene holding the instance is what that commit places.
+    pub(crate) scene: Option<Arc<Published>>,
     /// From the instanced scene's space to the instancing scene's.
     pub(crate) object_to_world: Affine3A,
 }
@@ -125,7 +126,7 @@ impl KDRTGeometryTy {
         let state = lock(&self.state);
         let instanced = match &state.committed {
             Committed::Instance(InstanceSettings { scene: Some(scene), .. }) => {
-                scene.current_commit().map(|c| Arc::clone(&c.filters))
+                scene.current().map(|c| Arc::clone(&c.filters))
             }
             _ => None,
         };
@@ -174,7 +175,7 @@ impl SceneMember for Arc<KDRTGeometryTy> {
             Committed::Nothing => return None,
             Committed::Mesh(mesh) => Shape::Triangles(Arc::clone(mesh)),
             Committed::Instance(settings) => {
-                let commit = settings.scene.as_ref()?.current_commit()?;
+                let commit = settings.scene.as_ref()?.current()?;
                 Shape::Instance(Instance::new(Arc::clone(&commit.scene), settings.object_to_world))
             }
         };

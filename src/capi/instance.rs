@@ -4,7 +4,7 @@
 
 use super::boundary::{DeviceOwned, entry};
 use super::geometry::KDRTGeometry;
-use super::handle::{borrow, share};
+use super::handle::borrow;
 use super::scene::KDRTScene;
 use super::types::{KDRTFormat, RawFormat};
 use crate::Error;
@@ -115,7 +115,7 @@ fn check_time_step(timeStep: u32) -> Result<(), Error> {
 
 /// Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
 /// each commit of a scene holding the instance places `scene`'s commit as of then (commit it
-/// first). The instance holds a reference to `scene`. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
+/// first). The instance keeps `scene`'s commits alive, not its handle. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
 /// scene or one of another device, `KDRT_ERROR_INVALID_OPERATION` when `geometry` is no
 /// instance; the setting is then unchanged.
 ///
@@ -132,9 +132,8 @@ pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, s
         if !std::sync::Arc::ptr_eq(s.device(), &g.device) {
             return g.fail(FUNCTION, Error::invalid_argument("scene belongs to another device"));
         }
-        // SAFETY: live and non-NULL (borrowed above).
-        let held = unsafe { share(scene) };
-        g.with_instance(FUNCTION, |settings| settings.scene = Some(held));
+        let commits = s.published();
+        g.with_instance(FUNCTION, |settings| settings.scene = Some(commits));
     })
 }
 

@@ -21,7 +21,7 @@ pub struct KDRTSceneTy {
     scene: Mutex<Scene<Arc<KDRTGeometryTy>>>,
     /// The flags as last set, for `kdrtGetSceneFlags` (the core scene takes the robust bit).
     flags: AtomicU32,
-    committed: Published,
+    committed: Arc<Published>,
 }
 
 impl Drop for KDRTSceneTy {
@@ -63,9 +63,9 @@ impl KDRTSceneTy {
         }
     }
 
-    /// The last commit (taking a lock: not for queries), for the scenes that instance this one.
-    pub(crate) fn current_commit(&self) -> Option<Arc<SceneCommit>> {
-        self.committed.current()
+    /// The scene's commits, for the instances of it.
+    pub(crate) fn published(&self) -> Arc<Published> {
+        Arc::clone(&self.committed)
     }
 
     /// The device the scene was made on.
@@ -112,7 +112,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
             device,
             scene: Mutex::new(scene),
             flags: AtomicU32::new(KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32),
-            committed: Published::default(),
+            committed: Arc::default(),
         }))
     })
 }

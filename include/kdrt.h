@@ -1023,7 +1023,7 @@ void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunc
 
 // Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
 // each commit of a scene holding the instance places `scene`'s commit as of then (commit it
-// first). The instance holds a reference to `scene`. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
+// first). The instance keeps `scene`'s commits alive, not its handle. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
 // scene or one of another device, `KDRT_ERROR_INVALID_OPERATION` when `geometry` is no
 // instance; the setting is then unchanged.
 //

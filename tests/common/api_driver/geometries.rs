@@ -89,12 +89,22 @@ impl Driver {
         self.log(format!("kdrtNewGeometry(dev{}, type {kind})", i.map_or(-1, |i| i as i64)));
         // SAFETY: NULL or a held device.
         let handle = unsafe { kdrtNewGeometry(dev, RawEnum(kind)) };
-        if handle.is_null() != (dev.is_null() || kind != 0) {
-            self.fail("kdrtNewGeometry returns NULL exactly for a NULL device or a type other than TRIANGLE");
+        let modelled = kind == TRIANGLE || kind == INSTANCE;
+        if handle.is_null() != (dev.is_null() || !modelled) {
+            self.fail(
+                "kdrtNewGeometry returns NULL exactly for a NULL device or a type other than TRIANGLE and INSTANCE",
+            );
         }
         match (dev.is_null(), kind) {
             (true, _) => self.expect(std::ptr::null_mut(), &[INVALID_ARGUMENT]),
-            (false, 0) => self.expect(dev, &[NONE]),
+            (false, TRIANGLE) => self.expect(dev, &[NONE]),
+            (false, INSTANCE) => {
+                self.expect(dev, &[NONE]);
+                // The driver models triangle geometries; an instance is made and let go.
+                // SAFETY: the handle just made, released once.
+                unsafe { kdrtReleaseGeometry(handle) };
+                return;
+            }
             // Embree's geometry types kdrt does not model are invalid operations; other values,
             // invalid arguments.
             (false, k) if EMBREE_GEOMETRY_TYPES.contains(&k) => self.expect(dev, &[INVALID_OPERATION]),
@@ -370,5 +380,9 @@ impl Driver {
 }
 
 /// The values of Embree 3's geometry types other than triangles (`RTCGeometryType`).
+/// `KDRT_GEOMETRY_TYPE_TRIANGLE` and `KDRT_GEOMETRY_TYPE_INSTANCE`.
+const TRIANGLE: u32 = 0;
+const INSTANCE: u32 = 121;
+
 const EMBREE_GEOMETRY_TYPES: [u32; 23] =
     [1, 2, 8, 15, 16, 17, 24, 25, 26, 32, 33, 34, 40, 41, 42, 50, 51, 52, 58, 59, 60, 120, 121];

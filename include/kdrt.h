@@ -823,8 +823,9 @@ enum KDRTError kdrtGetDeviceError(KDRTDevice device);
 void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void *userPtr);
 
 // The value of a device property: versions of kdrt (`VERSION` is
-// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
-// and the packets of 4, 8 and 16 and ray streams are; filters and other geometry types are not, yet). An unknown property or a NULL device sets
+// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
+// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
+// not). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
 // # Safety

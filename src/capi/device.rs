@@ -180,8 +180,9 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
-/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks
-/// and the packets of 4, 8 and 16 and ray streams are; filters and other geometry types are not, yet). An unknown property or a NULL device sets
+/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
+/// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
+/// not). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
 /// # Safety
@@ -202,11 +203,11 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
             p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED as u32 => Some(1),
+            p if p == KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED as u32 => Some(1),
             p if p == KDRT_DEVICE_PROPERTY_TASKING_SYSTEM as u32 => Some(TASKING_SYSTEM_INTERNAL),
             p if [
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
                 KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
-                KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED,
                 KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED,
                 KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED,
                 KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED,

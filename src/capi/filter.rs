@@ -34,13 +34,14 @@ pub(crate) struct GeometryFilters {
     pub(crate) intersect: KDRTFilterFunctionN,
     pub(crate) occluded: KDRTFilterFunctionN,
     pub(crate) user_ptr: *mut c_void,
-    pub(crate) instanced: Option<Arc<Filters>>,
+    /// The instanced scene's commit, whose filters decide on the hits through the instance.
+    pub(crate) instanced: Option<Arc<SceneCommit>>,
 }
 
 impl GeometryFilters {
     /// True when a hit through this geometry may be offered to a filter.
     fn any(&self) -> bool {
-        self.intersect.is_some() || self.occluded.is_some() || self.instanced.as_ref().is_some_and(|f| f.any())
+        self.intersect.is_some() || self.occluded.is_some() || self.instanced.as_ref().is_some_and(|c| c.filters.any())
     }
 }
 
@@ -73,7 +74,7 @@ impl Filters {
     pub(crate) fn new(geometries: impl Iterator<Item = (u32, GeometryFilters)>, context_filters: bool) -> Filters {
         let mut filters = Filters { context_filters, any_context_filters: context_filters, ..Filters::default() };
         for (id, f) in geometries.filter(|(_, f)| f.any()) {
-            let instanced = f.instanced.as_deref();
+            let instanced = f.instanced.as_ref().map(|c| &c.filters);
             filters.any_intersect |= f.intersect.is_some() || instanced.is_some_and(|i| i.any_intersect);
             filters.any_occluded |= f.occluded.is_some() || instanced.is_some_and(|i| i.any_occluded);
             filters.any_context_filters |= instanced.is_some_and(|i| i.any_context_filters);
@@ -104,14 +105,21 @@ unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFuncti
     (!context.is_null()).then(|| unsafe { context.read_unaligned() }.filter).flatten()
 }
 
-/// A commit as the queries read it: the tree and the filters taken with it (both shared with
-/// the commits of scenes instancing this one), and the memory monitor's grant of its bytes,
-/// given back when the commit is freed.
+/// A commit as the queries read it: the tree and the filters taken with it, and the memory
+/// monitor's grant of its bytes, given back when the commit is freed. Held inline (the query
+/// path reaches the tree with no pointer more than the commit's own); the commits of scenes
+/// instancing this one share it whole.
 #[derive(Debug, Default)]
 pub(crate) struct SceneCommit {
-    pub(crate) scene: Arc<CommittedScene>,
-    pub(crate) filters: Arc<Filters>,
+    pub(crate) scene: CommittedScene,
+    pub(crate) filters: Filters,
     pub(crate) _memory: Option<Reservation>,
+}
+
+impl AsRef<CommittedScene> for SceneCommit {
+    fn as_ref(&self) -> &CommittedScene {
+        &self.scene
+    }
 }
 
 impl Deref for SceneCommit {
@@ -172,7 +180,8 @@ impl CFilter<'_> {
         if hit.inst_id == NO_INSTANCE {
             return (Some(&self.commit.filters), *self.ray);
         }
-        let filters = self.commit.filters.by_geometry.get(hit.inst_id).and_then(|g| g.instanced.as_deref());
+        let filters =
+            self.commit.filters.by_geometry.get(hit.inst_id).and_then(|g| g.instanced.as_ref()).map(|c| &c.filters);
         let ray = match self.commit.scene.instance(hit.inst_id) {
             Some(instance) => {
                 let local = instance.object_ray(&core_ray(self.ray));

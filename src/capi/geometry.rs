@@ -125,9 +125,7 @@ impl KDRTGeometryTy {
     pub(crate) fn filters(&self) -> GeometryFilters {
         let state = lock(&self.state);
         let instanced = match &state.committed {
-            Committed::Instance(InstanceSettings { scene: Some(scene), .. }) => {
-                scene.current().map(|c| Arc::clone(&c.filters))
-            }
+            Committed::Instance(InstanceSettings { scene: Some(scene), .. }) => scene.current(),
             _ => None,
         };
         GeometryFilters {
@@ -176,7 +174,7 @@ impl SceneMember for Arc<KDRTGeometryTy> {
             Committed::Mesh(mesh) => Shape::Triangles(Arc::clone(mesh)),
             Committed::Instance(settings) => {
                 let commit = settings.scene.as_ref()?.current()?;
-                Shape::Instance(Instance::new(Arc::clone(&commit.scene), settings.object_to_world))
+                Shape::Instance(Instance::shared(commit, settings.object_to_world))
             }
         };
         Some(SceneGeometry { shape, mask: state.mask, enabled: true })

@@ -342,7 +342,7 @@ unsafe fn commit(scene: KDRTScene, function: &str) {
         }
         let built = snapshot.commit().and_then(|built| {
             let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
-            Ok(SceneCommit { scene: Arc::new(built), filters: Arc::new(filters), _memory: memory })
+            Ok(SceneCommit { scene: built, filters, _memory: memory })
         });
         match built {
             Ok(commit) => s.committed.publish(commit),

@@ -15,30 +15,66 @@ use crate::kdtree::{self, BuildConfig, KdTree, Leaves};
 use glam::{Affine3A, Vec3};
 use std::sync::Arc;
 
+/// A committed scene as instances hold it: shared, and reached through `as_ref`, so that what
+/// holds it may hold more beside it (the C API's commits hold their filters).
+pub type SharedScene = Arc<dyn AsRef<CommittedScene> + Send + Sync>;
+
+impl AsRef<CommittedScene> for CommittedScene {
+    fn as_ref(&self) -> &CommittedScene {
+        self
+    }
+}
+
 /// A committed scene and where it is placed.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Instance {
     /// The instanced scene, as committed (later commits of it are not seen).
-    pub scene: Arc<CommittedScene>,
+    pub scene: SharedScene,
     /// From the instanced scene's object space to the instancing scene's space.
     pub object_to_world: Affine3A,
+}
+
+impl std::fmt::Debug for Instance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let scene = self.scene.as_ref().as_ref();
+        f.debug_struct("Instance")
+            .field("bounds", &scene.bounds())
+            .field("object_to_world", &self.object_to_world)
+            .finish()
+    }
 }
 
 impl Instance {
     /// `scene` placed by `object_to_world`.
     pub fn new(scene: Arc<CommittedScene>, object_to_world: Affine3A) -> Self {
+        Self::shared(scene, object_to_world)
+    }
+
+    /// A scene held with more beside it (see [`SharedScene`]) placed by `object_to_world`.
+    pub fn shared(scene: SharedScene, object_to_world: Affine3A) -> Self {
         Instance { scene, object_to_world }
+    }
+
+    /// The instanced scene.
+    fn committed(&self) -> &CommittedScene {
+        self.scene.as_ref().as_ref()
     }
 }
 
 /// An instance as a commit placed it: its scene, the inverse transform rays are taken into
 /// object space by, its geometry ID and mask.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct PlacedInstance {
-    scene: Arc<CommittedScene>,
+    scene: SharedScene,
     world_to_object: Affine3A,
     inst_id: u32,
     mask: u32,
+}
+
+impl std::fmt::Debug for PlacedInstance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlacedInstance").field("inst_id", &self.inst_id).field("mask", &self.mask).finish()
+    }
 }
 
 impl PlacedInstance {
@@ -90,13 +126,13 @@ impl InstanceLevel {
         let (mut placed, mut boxes) = (Vec::new(), Vec::new());
         for (inst_id, geometry) in geometries {
             let Shape::Instance(instance) = &geometry.shape else { continue };
-            if !instance.scene.instances.is_empty() {
+            if !instance.committed().instances.is_empty() {
                 return Err(Error::invalid_operation(format!(
                     "geometry {inst_id} instances a scene that holds instances: kdrt models one level of instancing"
                 )));
             }
             let Some(world_to_object) = finite_inverse(&instance.object_to_world) else { continue };
-            let bounds = moved_bounds(&instance.scene.bounds(), &instance.object_to_world);
+            let bounds = moved_bounds(&instance.committed().bounds(), &instance.object_to_world);
             if bounds.is_empty() || !(bounds.min.is_finite() && bounds.max.is_finite()) {
                 continue;
             }
@@ -181,7 +217,8 @@ impl<F: HitFilter> Leaves for InstanceLeaves<'_, F> {
                 continue;
             }
             let filter = Instanced { filter: self.filter, inst_id: instance.inst_id };
-            if let Some(hit) = instance.scene.trace_own::<ANY_HIT, _>(&local, &filter) {
+            let scene: &CommittedScene = instance.scene.as_ref().as_ref();
+            if let Some(hit) = scene.trace_own::<ANY_HIT, _>(&local, &filter) {
                 *tfar = hit.t;
                 self.hit = Some(Hit { inst_id: instance.inst_id, ..hit });
                 found = true;

@@ -9,7 +9,7 @@ mod leaf;
 pub use committed::{CommittedScene, SceneStats};
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use instances::{Instance, PlacedInstance};
+pub use instances::{Instance, PlacedInstance, SharedScene};
 pub use leaf::LeafSource;
 
 use crate::kdtree::{BuildConfig, BuildQuality};

@@ -151,7 +151,7 @@ fn the_path_tracer_the_stream_viewer_and_next_hit_render_what_embree_renders() {
 #[test]
 fn the_viewer_renders_the_shared_scenes_as_embree_does() {
     let dir = scratch("viewer");
-    for name in ["cornell_box", "sponza", "sibenik", "bunny"] {
+    for name in ["cornell_box", "sponza", "sibenik", "bunny", "dragon"] {
         let obj = unpacked(name, &dir);
         let view = View::for_scene(name, &load_scene(name).expect("the scene loads"));
         let (eye, at) = (view.eye.to_array().map(|x| x.to_string()), view.look_at.to_array().map(|x| x.to_string()));

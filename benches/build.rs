@@ -237,6 +237,42 @@ fn minor_faults() -> Option<u64> {
     fields.split_whitespace().nth(7)?.parse().ok()
 }
 
+/// The qualities of the thread-scaling rows (HIGH's sorted-events builder is serial).
+const SCALING_QUALITIES: [(&str, u32); 2] = [("LOW", RTC_BUILD_QUALITY_LOW), ("MEDIUM", RTC_BUILD_QUALITY_MEDIUM)];
+
+/// The rows of the thread-scaling table for one scene: both libraries' commits on one build
+/// thread and on `threads`, in alternating rounds, wall clock (the committing thread waits for
+/// the pool; [`setup::alternating`]'s clock counts that as time taken).
+fn scaling_rows(input: &SceneInput, threads: u32, table: &mut String) {
+    for (label, quality) in SCALING_QUALITIES {
+        let mesh = &input.mesh;
+        let rounds = setup::alternating(
+            ROUNDS,
+            &mut [
+                &mut || seconds(|| KdrtScene::build_on(mesh, quality, Isa::best(), 1)),
+                &mut || seconds(|| KdrtScene::build_on(mesh, quality, Isa::best(), threads)),
+                &mut || seconds(|| EmbreeScene::build_on(mesh, quality, 1)),
+                &mut || seconds(|| EmbreeScene::build_on(mesh, quality, threads)),
+            ],
+        );
+        let ms = |i| rounds.median_seconds(i) * 1e3;
+        let row = format!(
+            "| {} | {label} | {:.1} | {:.1} | {:.2}x | {:.1} | {:.1} | {:.2}x | {:.2} | {:.2} |",
+            input.name,
+            ms(0),
+            ms(1),
+            rounds.median_ratio(1, 0),
+            ms(2),
+            ms(3),
+            rounds.median_ratio(3, 2),
+            rounds.median_ratio(0, 2),
+            rounds.median_ratio(1, 3),
+        );
+        eprintln!("{row}");
+        writeln!(table, "{row}").expect("writing to a String");
+    }
+}
+
 fn main() {
     if let Ok(spec) = std::env::var(ONCE_VARIABLE) {
         return build_once(&spec);
@@ -267,6 +303,20 @@ fn main() {
     eprintln!("{table}");
     for input in &inputs {
         summary_rows(input, &mut table);
+    }
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get() as u32).max(2);
+    writeln!(
+        table,
+        "\n## Build threads: one against {threads}\n\nMedians of {ROUNDS} rounds, wall clock (both libraries' \
+         `threads=N`, the quality on scene and geometry); speed-up is the median of the per-round ratios of the \
+         one-thread time to the {threads}-thread time, kdrt/Embree that of Embree's time to kdrt's.\n\n\
+         | scene | quality | kdrt 1 thread ms | kdrt {threads} threads ms | kdrt speed-up | Embree 1 thread ms | \
+         Embree {threads} threads ms | Embree speed-up | kdrt/Embree, 1 thread | kdrt/Embree, {threads} threads |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+    )
+    .expect("writing to a String");
+    for input in &inputs {
+        scaling_rows(input, threads, &mut table);
     }
     let path = setup::summary_path(SUMMARY_FILE);
     if let Some(parent) = path.parent() {

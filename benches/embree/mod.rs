@@ -15,7 +15,7 @@ compile_error!(
 
 use kdrt::TriangleMesh;
 use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTRayHit4, KDRTRayHit8, KDRTRayHit16};
-use std::ffi::{CStr, c_char, c_void};
+use std::ffi::{CString, c_char, c_void};
 use std::time::Duration;
 
 /// Opaque Embree device.
@@ -65,9 +65,10 @@ pub const RTC_INTERSECT_CONTEXT_FLAG_COHERENT: u32 = 1;
 /// `RTC_INVALID_GEOMETRY_ID`: `geomID` of a ray that hit nothing.
 pub const RTC_INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
-/// Device configuration: one build thread, like kdrt's single-threaded builder, so the build
-/// times compare like with like. Tracing is single-threaded either way (the calling thread).
-const DEVICE_CONFIG: &CStr = c"threads=1";
+/// Build threads of the device unless asked otherwise: one, as kdrt's device of the
+/// single-threaded comparisons (`threads=1`). Tracing is single-threaded either way (the
+/// calling thread).
+const DEFAULT_BUILD_THREADS: u32 = 1;
 /// Bytes of one shared vertex or index triple.
 const ITEM_BYTES: usize = 12;
 /// Floats of padding after the last vertex: Embree may read a vertex with a 16-byte load.
@@ -136,11 +137,18 @@ impl EmbreeScene {
     /// build is timed with too. Panics if Embree reports
     /// an error.
     pub fn build_with_quality(mesh: &TriangleMesh, quality: u32) -> (EmbreeScene, Duration) {
+        Self::build_on(mesh, quality, DEFAULT_BUILD_THREADS)
+    }
+
+    /// [`EmbreeScene::build_with_quality`] on a device of `threads` build threads
+    /// (`threads=N`).
+    pub fn build_on(mesh: &TriangleMesh, quality: u32, threads: u32) -> (EmbreeScene, Duration) {
+        let config = CString::new(format!("threads={threads}")).expect("no NUL in a number");
         let mut vertices: Vec<f32> = mesh.positions.iter().flatten().copied().collect();
         vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
         let indices = mesh.indices.clone();
         // SAFETY: a NUL-terminated configuration string.
-        let device = unsafe { rtcNewDevice(DEVICE_CONFIG.as_ptr()) };
+        let device = unsafe { rtcNewDevice(config.as_ptr()) };
         assert!(!device.is_null(), "rtcNewDevice failed");
         // SAFETY: `device` is live. The shared buffers hold `positions.len()` (padded) vertices
         // and `indices.len()` triples of 12 bytes; they live in `self` as long as the scene.

@@ -21,12 +21,17 @@ pub struct KdrtScene {
 impl KdrtScene {
     /// Builds `mesh` at build `quality` (a `KDRT_BUILD_QUALITY_*` value, whose numbers are
     /// Embree's; set on the scene and on the geometry, as for Embree) on a device whose leaf
-    /// test is `isa`, and returns the scene with the on-CPU time from `kdrtNewScene` to the end of
+    /// test is `isa`, building on the calling thread (`threads=1`), and returns the scene with the on-CPU time from `kdrtNewScene` to the end of
     /// `kdrtCommitScene` (`kdrt_cli::workload::timed_on_cpu`): the span and the clock Embree's
     /// build is timed with. Panics if kdrt reports an
     /// error.
     pub fn build(mesh: &TriangleMesh, quality: u32, isa: Isa) -> (KdrtScene, Duration) {
-        let config = CString::new(format!("isa={isa}")).expect("no NUL in an ISA name");
+        Self::build_on(mesh, quality, isa, 1)
+    }
+
+    /// [`KdrtScene::build`] on a device of `threads` build threads (`threads=N`).
+    pub fn build_on(mesh: &TriangleMesh, quality: u32, isa: Isa, threads: u32) -> (KdrtScene, Duration) {
+        let config = CString::new(format!("isa={isa},threads={threads}")).expect("no NUL in an ISA name");
         // SAFETY: a NUL-terminated configuration string.
         let device = unsafe { kdrtNewDevice(config.as_ptr()) };
         assert!(!device.is_null(), "kdrtNewDevice failed");

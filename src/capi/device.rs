@@ -7,6 +7,7 @@ use super::memory::{MemoryMonitor, Reservation};
 use super::types::*;
 use crate::Error;
 use crate::Isa;
+use crate::scene::BuildThreads;
 use std::ffi::{CStr, c_char, c_void};
 use std::sync::{Arc, Mutex};
 
@@ -17,6 +18,8 @@ pub struct KDRTDeviceTy {
     memory_monitor: Mutex<Option<MemoryMonitor>>,
     /// The leaf-test path of the device's scene commits (`isa=`); `None` for [`Isa::best`].
     pub(crate) isa: Option<Isa>,
+    /// The threads the device's scene commits build on (`threads=`).
+    pub(crate) threads: BuildThreads,
 }
 
 /// Handle to a device (Embree's `RTCDevice`).
@@ -45,7 +48,8 @@ impl KDRTDeviceTy {
 /// What a device configuration string asks for.
 #[derive(Debug, Default, PartialEq, Eq)]
 struct DeviceConfig {
-    /// `threads=N`: accepted; kdrt starts no threads of its own.
+    /// `threads=N`: the commits build on the calling thread for 1, on a pool of N threads
+    /// of the device's own for more, on every core for 0 (the default).
     threads: u32,
     /// `verbose=N`: accepted; kdrt prints nothing.
     verbose: u32,
@@ -86,10 +90,27 @@ fn parse_config(config: &str) -> Result<DeviceConfig, Error> {
     Ok(parsed)
 }
 
+/// The threads of `threads=count`: every core for 0, the calling thread for 1, else a pool of
+/// exactly `count` threads (the committing thread waits while they build).
+fn build_threads(count: u32) -> Result<BuildThreads, Error> {
+    match count {
+        0 => Ok(BuildThreads::All),
+        1 => Ok(BuildThreads::Calling),
+        n => rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .thread_name(|i| format!("kdrt-build-{i}"))
+            .build()
+            .map(|pool| BuildThreads::Pool(Arc::new(pool)))
+            .map_err(|e| Error::out_of_memory(format!("threads={n}: cannot start the build threads: {e}"))),
+    }
+}
+
 /// Creates a device.
 ///
 /// `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
-/// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
+/// `verbose=N` (unsigned integers) are understood (`threads=1` builds on the committing thread
+/// only, `threads=N` on a pool of exactly N threads of the device's own, and without it commits
+/// build on every core; the trees are the same bit for bit), and `isa=sse4.2|avx2|avx512|portable|scalar`
 /// forces the leaf-test path of the device's scenes (default: the fastest the CPU supports;
 /// `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
 /// same answers; Embree's ISA names, in any case, pick the widest path they allow); unknown
@@ -116,11 +137,18 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
                 report(None, "kdrtNewDevice", &Error::unsupported_cpu(message));
                 std::ptr::null_mut()
             }
-            Ok(DeviceConfig { isa, .. }) => into_handle(Arc::new(KDRTDeviceTy {
-                errors: ErrorState::default(),
-                memory_monitor: Mutex::new(None),
-                isa,
-            })),
+            Ok(DeviceConfig { isa, threads, .. }) => match build_threads(threads) {
+                Ok(threads) => into_handle(Arc::new(KDRTDeviceTy {
+                    errors: ErrorState::default(),
+                    memory_monitor: Mutex::new(None),
+                    isa,
+                    threads,
+                })),
+                Err(e) => {
+                    report(None, "kdrtNewDevice", &e);
+                    std::ptr::null_mut()
+                }
+            },
             Err(e) => {
                 report(None, "kdrtNewDevice", &e);
                 std::ptr::null_mut()

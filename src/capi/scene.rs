@@ -100,6 +100,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
     const FUNCTION: &str = "kdrtNewScene";
     entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
         let mut scene = Scene::default();
+        scene.set_threads(dev.threads.clone());
         if let Some(isa) = dev.isa
             && let Err(e) = scene.set_isa(isa)
         {
@@ -307,9 +308,10 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
     unsafe { commit(scene, "kdrtCommitScene") }
 }
 
-/// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt
-/// builds on the calling thread, so this commits as [`kdrtCommitScene`] does; threads calling
-/// it at once each commit the same state, and queries see one of the results.
+/// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
+/// commits run on the device's build threads (`threads=`), so this commits as
+/// [`kdrtCommitScene`] does, waiting for them; threads calling it at once each commit the same
+/// state (the same tree), and queries see one of the results.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.

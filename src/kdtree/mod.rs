@@ -7,7 +7,9 @@ mod traverse;
 mod traverse_packet;
 pub mod validate;
 
-pub use builder::{BuildConfig, BuildQuality, Primitives, Triangles, build, build_from, build_keeping_scratch};
+pub use builder::{
+    BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_from, build_keeping_scratch, build_with,
+};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
 pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketRays, PacketSteps, ScalarSteps, traverse_packet};

@@ -7,7 +7,7 @@ use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
 use crate::Error;
 use crate::geometry::{Aabb, Hit, HitFilter, LeafTriangle, NoFilter, Ray, ShearedRay};
-use crate::kdtree::{self, BuildConfig, KdTree};
+use crate::kdtree::{self, BuildConfig, KdTree, Parallelism};
 use crate::robust::{Outliers, RobustPackedLeaves, RobustRay, range};
 use crate::simd::{DefaultPackedLeaves, Isa, LeafTriangles, TriangleLeaves};
 use std::time::Instant;
@@ -98,16 +98,16 @@ impl CommittedScene {
     pub(super) fn build(
         geometries: &[(u32, SceneGeometry)],
         config: &BuildConfig,
-        robust: bool,
-        isa: Isa,
+        (robust, isa): (bool, Isa),
+        parallelism: Parallelism,
     ) -> Result<Self, Error> {
         let start = Instant::now();
         let isa = isa.checked()?;
-        let instances = InstanceLevel::build(geometries, config)?;
-        let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)));
+        let instances = InstanceLevel::build(geometries, config, parallelism)?;
+        let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)), parallelism);
         let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
         let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
-        let (mut tree, spare) = kdtree::build_keeping_scratch(&triangles, config)?;
+        let (mut tree, spare) = kdtree::build_with(&triangles, config, parallelism)?;
         let robust = robust || range::is_too_small(&tree.bounds);
         // The leaf data replaces the references: the packed paths point the leaves at their
         // groups, the scalar path keeps the triangles in reference order.
@@ -120,10 +120,10 @@ impl CommittedScene {
         let spare: Vec<f32> = bytemuck::allocation::cast_vec(spare);
         let one_by_one = || (0..refs.len()).map(|i| source.triangle(i)).collect();
         let leaves = if robust {
-            RobustPackedLeaves::new(isa, &mut tree.nodes, source, spare)?
+            RobustPackedLeaves::new(isa, &mut tree.nodes, (source, spare), parallelism)?
                 .map_or_else(|| LeafPath::RobustScalar(one_by_one()), LeafPath::RobustPacked)
         } else {
-            DefaultPackedLeaves::new(isa, &mut tree.nodes, source, spare)?
+            DefaultPackedLeaves::new(isa, &mut tree.nodes, (source, spare), parallelism)?
                 .map_or_else(|| LeafPath::Scalar(one_by_one()), LeafPath::Packed)
         };
         let stats = SceneStats {

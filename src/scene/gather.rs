@@ -13,9 +13,10 @@ use super::{SceneGeometry, Shape};
 use crate::TriangleMesh;
 use crate::geometry::LeafTriangle;
 use crate::geometry::Triangle;
-use crate::kdtree::Triangles;
+use crate::kdtree::{Parallelism, Triangles};
 use crate::robust::range;
 use glam::Vec3;
+use rayon::prelude::*;
 
 /// The bits of an `f32` but its sign: for finite values, ordered as their magnitudes.
 const MAGNITUDE_BITS: u32 = 0x7fff_ffff;
@@ -74,15 +75,34 @@ fn valid_triangle(positions: &[[f32; 3]], indices: [u32; 3]) -> Option<bool> {
     Some(f32::from_bits(largest) > range::MAX_COORDINATE)
 }
 
+/// True when every triangle of `mesh` is valid and none is an outlier (see [`valid_triangle`]),
+/// checked in parallel.
+fn all_plain(mesh: &TriangleMesh) -> bool {
+    let positions = mesh.positions.as_slice();
+    mesh.indices.par_iter().all(|&triangle| valid_triangle(positions, triangle) == Some(false))
+}
+
 impl<'a> CommitTriangles<'a> {
-    /// The valid triangles of the triangle meshes among the `(geomID, geometry)` pairs.
-    pub fn gather(geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>) -> Self {
+    /// The valid triangles of the triangle meshes among the `(geomID, geometry)` pairs. With
+    /// [`Parallelism::Pool`] the meshes are first checked in parallel: when every triangle is
+    /// valid and in the default test's range (the common case) nothing more is to be found
+    /// and the triangles are numbered without a second pass; else the serial pass lists them.
+    pub fn gather(geometries: impl Iterator<Item = (u32, &'a SceneGeometry)>, parallelism: Parallelism) -> Self {
         let meshes: Vec<(u32, u32, &TriangleMesh)> = geometries
             .filter_map(|(id, g)| match &g.shape {
                 Shape::Triangles(mesh) => Some((id, g.mask, mesh.as_ref())),
                 Shape::Instance(_) => None,
             })
             .collect();
+        if parallelism == Parallelism::Pool && meshes.iter().all(|(_, _, mesh)| all_plain(mesh)) {
+            let mut gathered = CommitTriangles { parts: Vec::with_capacity(meshes.len()), ..Self::default() };
+            for (geom_id, mask, mesh) in meshes {
+                let (positions, indices) = (mesh.positions.as_slice(), mesh.indices.as_slice());
+                gathered.parts.push(Part { first: gathered.len, geom_id, mask, positions, indices });
+                gathered.len += indices.len();
+            }
+            return gathered;
+        }
         let mut gathered = CommitTriangles { parts: Vec::with_capacity(meshes.len()), ..Self::default() };
         for (geom_id, mask, mesh) in meshes {
             let (positions, indices) = (mesh.positions.as_slice(), mesh.indices.as_slice());
@@ -228,13 +248,29 @@ mod tests {
     }
 
     #[test]
+    fn the_parallel_check_gathers_what_the_serial_pass_gathers() {
+        let plain = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [2, 1, 0]]);
+        let invalid = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 9, 2], [2, 1, 0]]);
+        let outlier = geometry(vec![[0.0; 3], [1e30, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 2, 0]]);
+        for (name, second) in [("plain", &plain), ("invalid", &invalid), ("outlier", &outlier)] {
+            let [serial, pool] = [Parallelism::Serial, Parallelism::Pool]
+                .map(|p| CommitTriangles::gather([(3, &plain), (7, second)].into_iter(), p));
+            assert_eq!((serial.len(), serial.outlier_count()), (pool.len(), pool.outlier_count()), "{name}");
+            for i in 0..serial.len() {
+                assert_eq!(ids(&serial, i), ids(&pool, i), "{name} {i}");
+                assert_eq!(serial.vertices(i), pool.vertices(i), "{name} {i}");
+            }
+        }
+    }
+
+    #[test]
     fn keeps_valid_triangles_in_order_across_geometries() {
         let a = geometry(
             vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [f32::NAN; 3]],
             vec![[0, 1, 2], [0, 1, 3], [0, 9, 2], [2, 1, 0]],
         );
         let b = geometry(vec![[5.0; 3], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]], vec![[0, 1, 2]]);
-        let t = CommitTriangles::gather([(3, &a), (7, &b)].into_iter());
+        let t = CommitTriangles::gather([(3, &a), (7, &b)].into_iter(), Parallelism::Serial);
         assert_eq!(t.len(), 3);
         assert_eq!((ids(&t, 0), ids(&t, 1), ids(&t, 2)), ((3, 0, u32::MAX), (3, 3, u32::MAX), (7, 0, u32::MAX)));
         assert_eq!(t.vertices(1), [Vec3::new(0.0, 1.0, 0.0), Vec3::X, Vec3::ZERO]);
@@ -246,7 +282,7 @@ mod tests {
         let a = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [2, 1, 0]]);
         let b = geometry(vec![[5.0; 3], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0]], vec![[0, 1, 2], [1, 2, 0], [2, 0, 1]]);
         let empty = geometry(vec![], vec![]);
-        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &b)].into_iter());
+        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &b)].into_iter(), Parallelism::Serial);
         assert!(!t.listed && t.prims.is_empty());
         assert_eq!(t.len(), 5);
         let all: Vec<(u32, u32, u32)> = (0..5).map(|i| ids(&t, i)).collect();
@@ -255,7 +291,7 @@ mod tests {
         assert_eq!(t.vertices(3)[0], Vec3::new(6.0, 5.0, 5.0));
         // A triangle left out in the last geometry lists the IDs of all before it.
         let c = geometry(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 1, 9], [1, 2, 0]]);
-        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &c)].into_iter());
+        let t = CommitTriangles::gather([(3, &a), (4, &empty), (7, &c)].into_iter(), Parallelism::Serial);
         assert!(t.listed);
         assert_eq!((0..4).map(|i| ids(&t, i).1).collect::<Vec<_>>(), [0, 1, 0, 2]);
         assert_eq!(ids(&t, 3).0, 7);
@@ -283,7 +319,7 @@ mod tests {
             geometry(positions, indices)
         };
         let (a, b) = (mesh(&[small(0.0), huge, small(2.0), huge]), mesh(&[huge, small(4.0)]));
-        let mut t = CommitTriangles::gather([(0, &a), (1, &b)].into_iter());
+        let mut t = CommitTriangles::gather([(0, &a), (1, &b)].into_iter(), Parallelism::Serial);
         assert_eq!(t.outlier_count(), 3);
         let taken = t.take_outliers();
         assert_eq!(taken.iter().map(|o| (o.geom_id, o.prim_id)).collect::<Vec<_>>(), [(0, 1), (0, 3), (1, 0)]);

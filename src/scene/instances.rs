@@ -11,7 +11,7 @@
 use super::{CommittedScene, SceneGeometry, Shape};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, HitFilter, Ray};
-use crate::kdtree::{self, BuildConfig, KdTree, Leaves};
+use crate::kdtree::{self, BuildConfig, KdTree, Leaves, Parallelism};
 use glam::{Affine3A, Vec3};
 use std::sync::Arc;
 
@@ -122,7 +122,11 @@ impl InstanceLevel {
     /// Places the enabled instances among `geometries` and builds the tree over their boxes
     /// with `config`. An instance whose transform is not finite or not invertible, or whose
     /// scene is empty, is left out; one whose scene holds instances is an error.
-    pub(super) fn build(geometries: &[(u32, SceneGeometry)], config: &BuildConfig) -> Result<Self, Error> {
+    pub(super) fn build(
+        geometries: &[(u32, SceneGeometry)],
+        config: &BuildConfig,
+        parallelism: Parallelism,
+    ) -> Result<Self, Error> {
         let (mut placed, mut boxes) = (Vec::new(), Vec::new());
         for (inst_id, geometry) in geometries {
             let Shape::Instance(instance) = &geometry.shape else { continue };
@@ -143,7 +147,7 @@ impl InstanceLevel {
         if placed.is_empty() {
             return Ok(InstanceLevel::default());
         }
-        let tree = kdtree::build_from(&boxes.as_slice(), config)?;
+        let (tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
         Ok(InstanceLevel { tree, placed })
     }
 

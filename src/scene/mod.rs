@@ -12,7 +12,7 @@ pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, PlacedInstance, SharedScene};
 pub use leaf::LeafSource;
 
-use crate::kdtree::{BuildConfig, BuildQuality};
+use crate::kdtree::{BuildConfig, BuildQuality, Parallelism};
 use crate::simd::Isa;
 use crate::{Error, TriangleMesh};
 use std::sync::Arc;
@@ -75,6 +75,30 @@ impl SceneMember for SceneGeometry {
     }
 }
 
+/// The threads a commit builds on. Every choice builds the same tree, bit for bit.
+#[derive(Clone, Debug, Default)]
+pub enum BuildThreads {
+    /// Every core: the subtrees of large nodes are tasks of rayon's global pool.
+    #[default]
+    All,
+    /// The calling thread only.
+    Calling,
+    /// The threads of this pool (the C API's `threads=N`), the calling thread waiting.
+    Pool(Arc<rayon::ThreadPool>),
+}
+
+impl BuildThreads {
+    /// Runs `build` as these threads build: given the parallelism it may use, and inside the
+    /// pool for [`BuildThreads::Pool`].
+    fn run<T: Send>(&self, build: impl FnOnce(Parallelism) -> T + Send) -> T {
+        match self {
+            BuildThreads::All => build(Parallelism::Pool),
+            BuildThreads::Calling => build(Parallelism::Serial),
+            BuildThreads::Pool(pool) => pool.install(|| build(Parallelism::Pool)),
+        }
+    }
+}
+
 /// A commit's progress monitor (Embree's `rtcSetSceneProgressMonitorFunction`): called on the
 /// committing thread with the fraction of the commit done, from 0 to 1; returning false
 /// cancels the commit, which then fails with a cancelled error and leaves the previous commit
@@ -113,6 +137,7 @@ pub struct Scene<G = SceneGeometry> {
     /// The leaf-test path of the next commit; `None` for [`Isa::best`].
     isa: Option<Isa>,
     progress: Option<ProgressMonitor>,
+    threads: BuildThreads,
 }
 
 impl<G> Default for Scene<G> {
@@ -125,6 +150,7 @@ impl<G> Default for Scene<G> {
             robust: false,
             isa: None,
             progress: None,
+            threads: BuildThreads::All,
         }
     }
 }
@@ -238,6 +264,11 @@ impl<G: SceneMember> Scene<G> {
         self.progress = monitor;
     }
 
+    /// Sets the threads the next commits build on ([`BuildThreads::All`] by default).
+    pub fn set_threads(&mut self, threads: BuildThreads) {
+        self.threads = threads;
+    }
+
     /// What the next commit builds, taken now: the current state of every enabled geometry
     /// and the build settings. Building from it ([`SceneSnapshot::commit`]) needs the scene no
     /// more, so a scene shared between threads is locked only while this runs.
@@ -251,7 +282,7 @@ impl<G: SceneMember> Scene<G> {
             }
         }
         let (config, robust, isa, progress) = (self.build_config(), self.robust, self.isa(), self.progress.clone());
-        SceneSnapshot { geometries, skipped, config, robust, isa, progress }
+        SceneSnapshot { geometries, skipped, config, robust, isa, progress, threads: self.threads.clone() }
     }
 
     /// Builds the kd-tree over the triangles of all enabled geometries (a geometry with no
@@ -274,6 +305,7 @@ pub struct SceneSnapshot {
     robust: bool,
     isa: Isa,
     progress: Option<ProgressMonitor>,
+    threads: BuildThreads,
 }
 
 impl SceneSnapshot {
@@ -287,7 +319,10 @@ impl SceneSnapshot {
     pub fn commit(&self) -> Result<CommittedScene, Error> {
         let report = |done| self.progress.as_ref().map_or(Ok(()), |m| m.report(done));
         report(0.0)?;
-        let built = CommittedScene::build(&self.geometries, &self.config, self.robust, self.isa)?;
+        let (geometries, config) = (&self.geometries, &self.config);
+        let built = self
+            .threads
+            .run(|parallelism| CommittedScene::build(geometries, config, (self.robust, self.isa), parallelism))?;
         report(1.0)?;
         Ok(built)
     }

@@ -15,7 +15,7 @@ use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
 use crate::geometry::{Hit, HitFilter, Ray};
-use crate::kdtree::{KdTree, Node};
+use crate::kdtree::{KdTree, Node, Parallelism};
 
 /// The query of one ray ([`trace_with`]).
 struct Trace<'a, G, F, const ANY_HIT: bool> {
@@ -101,30 +101,31 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
     /// the memory of `spare` (see [`super::GroupBuffer::new`]; empty for fresh memory), and
     /// points the leaves at their groups ([`Packed::pack`]). `None`, the nodes untouched, for
     /// [`Isa::Scalar`], which reads the triangles directly; an invalid-argument error, the nodes
-    /// untouched, when this CPU does not support `isa`.
+    /// untouched, when this CPU does not support `isa`. With [`Parallelism::Pool`] the groups
+    /// are made as tasks of the pool.
     pub fn new(
         isa: Isa,
         nodes: &mut [Node],
-        source: impl LeafTriangles,
-        spare: Vec<f32>,
+        (source, spare): (impl LeafTriangles + Sync, Vec<f32>),
+        parallelism: Parallelism,
     ) -> Result<Option<Self>, Error> {
         let groups = match isa {
             Isa::Scalar => return Ok(None),
-            Isa::Portable => IsaGroups::Portable(Packed::pack(nodes, source, spare)),
+            Isa::Portable => IsaGroups::Portable(Packed::pack(nodes, source, spare, parallelism)),
             #[cfg(target_arch = "x86_64")]
             Isa::Sse42 => {
                 let token = Sse42::detect().ok_or_else(|| unsupported(isa))?;
-                IsaGroups::Sse42(token, Packed::pack(nodes, source, spare))
+                IsaGroups::Sse42(token, Packed::pack(nodes, source, spare, parallelism))
             }
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2 => {
                 let token = Avx2::detect().ok_or_else(|| unsupported(isa))?;
-                IsaGroups::Avx2(token, Packed::pack(nodes, source, spare))
+                IsaGroups::Avx2(token, Packed::pack(nodes, source, spare, parallelism))
             }
             #[cfg(target_arch = "x86_64")]
             Isa::Avx512 => {
                 let token = Avx512::detect().ok_or_else(|| unsupported(isa))?;
-                IsaGroups::Avx512(token, Packed::pack(nodes, source, spare))
+                IsaGroups::Avx512(token, Packed::pack(nodes, source, spare, parallelism))
             }
             #[cfg(not(target_arch = "x86_64"))]
             Isa::Sse42 | Isa::Avx2 | Isa::Avx512 => return Err(unsupported(isa)),

@@ -11,13 +11,22 @@
 //!
 //! The groups live at the first cache-line boundary of a `Vec<f32>` (the box stack's block,
 //! cast by `bytemuck`: same alignment, so the block is freed with the layout it was allocated
-//! with), written as plain `f32`s and read as `G` through `bytemuck`'s checked casts (no
-//! `unsafe` here; `G: Pod` is what makes the casts sound, and the groups' `Pod` impls say why
-//! they are). A group's rows then start at multiples of their own size (16, 32 or 64 bytes for
+//! with), written as plain `f32`s and read as `G` through `bytemuck`'s checked casts (`G: Pod`
+//! is what makes the casts sound, and the groups' `Pod` impls say why they are). A parallel
+//! fill ([`GroupBuffer::extend_with`]) writes the floats of fresh memory on the threads that
+//! make its groups, so its page faults are taken in parallel too, and then takes them into the
+//! vector's length: the one `unsafe` here. A group's rows then start at multiples of their own size (16, 32 or 64 bytes for
 //! 4, 8 or 16 lanes): no row load crosses a cache line.
 
+use crate::kdtree::Parallelism;
 use bytemuck::Pod;
+use rayon::prelude::*;
 use std::marker::PhantomData;
+use std::mem::MaybeUninit;
+
+/// Groups a task of a parallel fill makes: enough to pay for the task, few enough that the
+/// threads share the work evenly.
+const GROUPS_A_TASK: usize = 256;
 
 /// Bytes of a cache line: the groups start at a multiple of it.
 pub const CACHE_LINE: usize = 64;
@@ -72,15 +81,38 @@ impl<G> GroupBuffer<G> {
 }
 
 impl<G: Pod> GroupBuffer<G> {
-    /// Appends a copy of `init` and returns it, to be filled where it is stored; panics when
-    /// the buffer is full.
-    #[inline(always)]
-    pub fn push_copy(&mut self, init: &G) -> &mut G {
-        assert!(self.len < self.room, "a group buffer holds the groups it was made for");
-        self.floats.extend_from_slice(bytemuck::cast_slice(std::slice::from_ref(init)));
-        self.len += 1;
-        let at = self.floats.len() - Self::FLOATS;
-        &mut bytemuck::cast_slice_mut(&mut self.floats[at..])[0]
+    /// Appends `count` groups, group `k` of them made from `init` by `fill(k, group)` (on the
+    /// stack, then stored), on the calling thread or as tasks of the pool as `parallelism` says.
+    pub fn extend_with(&mut self, init: &G, count: usize, parallelism: Parallelism, fill: impl Fn(usize, &mut G) + Sync)
+    where
+        G: Sync,
+    {
+        assert!(self.len + count <= self.room, "a group buffer holds the groups it was made for");
+        let old = self.floats.len();
+        let floats = count * Self::FLOATS;
+        // `new` reserved room for every group the buffer was made for.
+        let slots = &mut self.floats.spare_capacity_mut()[..floats];
+        let make = |first: usize, chunk: &mut [MaybeUninit<f32>]| {
+            for (k, slot) in chunk.chunks_exact_mut(Self::FLOATS).enumerate() {
+                let mut group = *init;
+                fill(first + k, &mut group);
+                let made: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&group));
+                for (to, &from) in slot.iter_mut().zip(made) {
+                    to.write(from);
+                }
+            }
+        };
+        match parallelism {
+            Parallelism::Serial => make(0, slots),
+            Parallelism::Pool => slots
+                .par_chunks_mut(GROUPS_A_TASK * Self::FLOATS)
+                .enumerate()
+                .for_each(|(task, chunk)| make(task * GROUPS_A_TASK, chunk)),
+        }
+        // SAFETY: `make` wrote every float of `slots`, the `floats` spare floats after the first
+        // `old`, and `new` reserved them (so they are within the capacity).
+        unsafe { self.floats.set_len(old + floats) };
+        self.len += count;
     }
 
     /// The groups (a cast checked once per call: take it once per query, not per leaf).
@@ -120,9 +152,8 @@ mod tests {
             // Spare memory of some other use, of blocks of several sizes.
             let spare = vec![7.5f32; 1 + 100 * size];
             let mut buffer = GroupBuffer::<Line>::new(spare, 40);
-            for i in 0..40 {
-                buffer.push_copy(&[[i; 4]; 15]);
-            }
+            let parallelism = if size % 2 == 0 { Parallelism::Serial } else { Parallelism::Pool };
+            buffer.extend_with(&[[0; 4]; 15], 40, parallelism, |i, line| *line = [[i as u32; 4]; 15]);
             let copy = buffer.clone();
             for b in [&buffer, &copy] {
                 assert_eq!(b.as_slice().as_ptr().addr() % CACHE_LINE, 0);
@@ -137,7 +168,6 @@ mod tests {
     #[should_panic(expected = "holds the groups it was made for")]
     fn a_full_buffer_refuses_more() {
         let mut buffer = GroupBuffer::<Line>::new(Vec::new(), 1);
-        buffer.push_copy(&[[0; 4]; 15]);
-        buffer.push_copy(&[[1; 4]; 15]);
+        buffer.extend_with(&[[0; 4]; 15], 2, Parallelism::Serial, |_, _| ());
     }
 }

@@ -15,7 +15,7 @@
 use super::group_buffer::GroupBuffer;
 use super::lanes::Lanes;
 use crate::geometry::{Hit, LeafTriangle, NO_INSTANCE, PreparedRay};
-use crate::kdtree::Node;
+use crate::kdtree::{Node, Parallelism};
 use glam::Vec3;
 use std::ops::Range;
 
@@ -109,7 +109,7 @@ impl<const W: usize> Group<W> {
 
 /// A group of lanes as [`Packed`] stores it: [`Group`] for the default test,
 /// `crate::robust::RobustGroup` (the same layout) for robust mode's.
-pub trait LaneGroup: bytemuck::Pod {
+pub trait LaneGroup: bytemuck::Pod + Sync {
     /// Lanes in a group.
     const WIDTH: usize;
 
@@ -196,23 +196,36 @@ impl<G: LaneGroup> Packed<G> {
     /// count stays the number of triangles): the tree then finds the groups, and its
     /// references are no longer needed. Each leaf's references, in leaf order, are cut into
     /// runs of at most [`LaneGroup::WIDTH`], one group each.
-    pub fn pack(nodes: &mut [Node], source: impl LeafTriangles, spare: Vec<f32>) -> Packed<G> {
+    ///
+    /// With [`Parallelism::Pool`] the groups are made as tasks of the pool (the same groups).
+    pub fn pack(
+        nodes: &mut [Node],
+        source: impl LeafTriangles + Sync,
+        spare: Vec<f32>,
+        parallelism: Parallelism,
+    ) -> Packed<G> {
         let width = G::WIDTH;
-        // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted
-        // in about twice.
+        // The references of each group, leaf after leaf, each leaf pointed at its first group.
         let count = nodes.iter().filter(|n| n.is_leaf()).map(|n| n.count().div_ceil(width)).sum();
-        let mut groups = GroupBuffer::new(spare, count);
+        let mut runs: Vec<(u32, u32)> = Vec::with_capacity(count);
         for node in nodes.iter_mut() {
             if !node.is_leaf() || node.count() == 0 {
                 continue;
             }
             let (first, count) = (node.first_ref(), node.count());
-            let first_group = u32::try_from(groups.len()).expect("fewer than 2^32 groups");
-            for start in (first..first + count).step_by(width) {
-                groups.push_copy(&G::EMPTY).fill(source, start..(start + width).min(first + count));
-            }
+            let first_group = u32::try_from(runs.len()).expect("fewer than 2^32 groups");
+            runs.extend(
+                (first..first + count).step_by(width).map(|s| (s as u32, (s + width).min(first + count) as u32)),
+            );
             *node = Node::leaf(first_group, count as u32);
         }
+        // Sized once: grown by doubling, the dragon's 100 MB of groups were copied and faulted
+        // in about twice.
+        let mut groups = GroupBuffer::new(spare, count);
+        groups.extend_with(&G::EMPTY, count, parallelism, |k, group| {
+            let (start, end) = runs[k];
+            group.fill(source, start as usize..end as usize);
+        });
         Packed { groups }
     }
 

@@ -9,7 +9,9 @@
 //!
 //! Searches, one file each: [`median`] (spatial median of the longest side), [`binned`]
 //! (`2^k` bins), [`sweep`] (every candidate, sorting per node); these share the recursive
-//! driver here. [`events`] sorts the events once and splits the sorted lists down the tree
+//! driver here, which with [`Parallelism::Pool`] builds the two subtrees of each large node as
+//! tasks of the rayon pool it runs in (see [`TopDown::fork`]: the tree is the same bit for bit
+//! whatever the thread count and the schedule). [`events`] sorts the events once and splits the sorted lists down the tree
 //! (Wald and Havran 2006), with a driver of its own over the same [`Context`] and [`Output`].
 
 mod binned;
@@ -38,15 +40,37 @@ use super::node::{MAX_PAYLOAD, Node};
 use crate::Error;
 use crate::geometry::Aabb;
 use glam::Vec3;
+use rayon::prelude::*;
 use refs::RefStack;
 
 /// The reference stack starts with room for `n + n / REFERENCE_HEADROOM_DIVISOR` references.
 const REFERENCE_HEADROOM_DIVISOR: usize = 4;
 
+/// A node with at least this many references builds its two subtrees as parallel tasks (when
+/// the build may): smaller subtrees take too little time to pay for a task and for copying
+/// their references out and their nodes back.
+const FORK_MIN_REFS: usize = 8 * 1024;
+
+/// Levels of forks beyond the `log2(threads)` that give every thread a task: spare tasks for
+/// the threads whose subtrees finish first (the cost model splits cells, not work, evenly).
+/// Each level copies the left children's references once more, so no more than needed.
+const SPARE_FORK_LEVELS: u32 = 5;
+
+/// Whether a build may split its work across threads.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Parallelism {
+    /// On the calling thread only.
+    #[default]
+    Serial,
+    /// As tasks of the rayon pool the build runs in (the global pool outside any), the large
+    /// nodes' subtrees in parallel. The tree is the one [`Parallelism::Serial`] builds.
+    Pool,
+}
+
 /// Primitives by number, as the builder reads them: their bounds, and their bounds inside a
 /// cell for perfect splits. Triangles are primitives through [`Triangles`]; a scene's level of
 /// instances builds over the instances' boxes.
-pub trait Primitives {
+pub trait Primitives: Sync {
     /// Number of primitives.
     fn count(&self) -> usize;
     /// The bounds of primitive `i` (`i < count()`), finite.
@@ -57,7 +81,7 @@ pub trait Primitives {
 }
 
 /// Triangles by number, as the builder reads them.
-pub trait Triangles {
+pub trait Triangles: Sync {
     /// Number of triangles.
     fn count(&self) -> usize;
     /// The three vertices of triangle `i` (`i < count()`), all finite.
@@ -129,6 +153,16 @@ pub fn build_from<T: Primitives>(triangles: &T, config: &BuildConfig) -> Result<
 /// so memory the caller writes next is faster there than freshly allocated (a page fault a 4
 /// KiB page saved; a commit packs its leaves into it).
 pub fn build_keeping_scratch<T: Primitives>(triangles: &T, config: &BuildConfig) -> Result<(KdTree, Vec<Aabb>), Error> {
+    build_with(triangles, config, Parallelism::Serial)
+}
+
+/// [`build_keeping_scratch`] with the work split across threads as `parallelism` says; the
+/// same tree either way (the sorted-events method builds on the calling thread).
+pub fn build_with<T: Primitives>(
+    triangles: &T,
+    config: &BuildConfig,
+    parallelism: Parallelism,
+) -> Result<(KdTree, Vec<Aabb>), Error> {
     config.validate()?;
     let n = triangles.count();
     // Room for the references that crossing triangles add on the reference stack (it stayed
@@ -136,15 +170,28 @@ pub fn build_keeping_scratch<T: Primitives>(triangles: &T, config: &BuildConfig)
     // copied into one twice as large early on.
     let capacity = n + n / REFERENCE_HEADROOM_DIVISOR;
     let mut boxes = Vec::with_capacity(capacity);
-    boxes.extend((0..n).map(|i| zero_folded(triangles.bounds(i))));
-    let bounds = boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
+    let bounds = match parallelism {
+        Parallelism::Serial => {
+            boxes.extend((0..n).map(|i| zero_folded(triangles.bounds(i))));
+            boxes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b))
+        }
+        Parallelism::Pool => {
+            // A union of boxes is exact (minima and maxima), so any grouping gives the same.
+            boxes.par_extend((0..n).into_par_iter().map(|i| zero_folded(triangles.bounds(i))));
+            boxes.par_iter().fold(|| Aabb::EMPTY, |acc, b| acc.union(*b)).reduce(|| Aabb::EMPTY, Aabb::union)
+        }
+    };
     let context = Context {
         triangles,
         config: *config,
         model: CostModel::for_root(config, &bounds),
         depth_limit: config.depth_limit(n),
+        fork_depth: match parallelism {
+            Parallelism::Serial => 0,
+            Parallelism::Pool => rayon::current_num_threads().max(1).ilog2() + 1 + SPARE_FORK_LEVELS,
+        },
     };
-    let mut out = Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() };
+    let mut out = Output::root();
     let mut prims = Vec::with_capacity(capacity);
     prims.extend(0..n as u32);
     let spare = if config.method == SplitMethod::SortedEvents {
@@ -184,6 +231,9 @@ pub(super) struct Context<'a> {
     config: BuildConfig,
     model: CostModel,
     depth_limit: u32,
+    /// Nodes above this depth with [`FORK_MIN_REFS`] references or more build their subtrees
+    /// as parallel tasks; 0 for a serial build.
+    fork_depth: u32,
 }
 
 impl Context<'_> {
@@ -233,6 +283,36 @@ pub(super) struct Output {
 }
 
 impl Output {
+    /// An output holding only its root, node 0, a leaf to be written.
+    fn root() -> Output {
+        Output { nodes: vec![Node::leaf(0, 0)], refs: Vec::new() }
+    }
+
+    /// Appends `subtree` (built as an output of its own, its root at 0) as the subtree of
+    /// node `slot`: its root goes to `slot`, the rest after the nodes so far, with child and
+    /// reference indices moved along, exactly where building it in place would have put them
+    /// (depth-first, children in adjacent pairs, references leaf after leaf).
+    fn splice(&mut self, slot: usize, subtree: Output) -> Result<(), Error> {
+        // Local node k >= 1 lands at base + k - 1; local reference r at ref_base + r.
+        let (base, ref_base) = (self.nodes.len() as u32 - 1, self.refs.len() as u32);
+        if base as usize + subtree.nodes.len() > MAX_PAYLOAD as usize
+            || ref_base as usize + subtree.refs.len() > u32::MAX as usize
+        {
+            return Err(Error::out_of_memory("kd-tree node count exceeds the node format's limit"));
+        }
+        let mut moved = subtree.nodes.iter().map(|node| {
+            if node.is_leaf() {
+                Node::leaf(ref_base + node.first_ref() as u32, node.count() as u32)
+            } else {
+                Node::interior(node.axis(), node.split(), base + node.first_child() as u32)
+            }
+        });
+        self.nodes[slot] = moved.next().expect("a subtree has its root");
+        self.nodes.extend(moved);
+        self.refs.extend_from_slice(&subtree.refs);
+        Ok(())
+    }
+
     /// Makes node `index` a leaf over `prims`; returns its weighted cost.
     fn leaf(&mut self, context: &Context, index: usize, cell: &Aabb, prims: &[u32]) -> Result<f64, Error> {
         let first = self.refs.len();
@@ -342,9 +422,39 @@ impl TopDown<'_, '_> {
         let (left_cell, right_cell) = split.cells(&cell);
         let left_start = self.refs.divide(context, start, &split, (&left_cell, &right_cell), perfect);
         let mark = self.out.split(index, &split)?;
-        let l = self.node(mark.0, left_cell, left_start, depth + 1)?;
-        let r = self.node(mark.0 + 1, right_cell, start, depth + 1)?;
+        let (l, r) = if depth < context.fork_depth && n >= FORK_MIN_REFS {
+            self.fork(mark.0, (left_cell, left_start), (right_cell, start), depth + 1)?
+        } else {
+            let l = self.node(mark.0, left_cell, left_start, depth + 1)?;
+            (l, self.node(mark.0 + 1, right_cell, start, depth + 1)?)
+        };
         self.out.finish(context, index, &cell, n, mark, l + r)
+    }
+
+    /// Builds the children `first_child` (over the references from `left_start`, in
+    /// `left_cell`) and `first_child + 1` (from `start` to `left_start`, in `right_cell`) at
+    /// `depth` as two tasks of the pool, each into an output of its own, the left one on a
+    /// stack of its own seeded with its range; then splices both in, left first, as the serial
+    /// build writes them. Returns their weighted costs.
+    fn fork(
+        &mut self,
+        first_child: usize,
+        (left_cell, left_start): (Aabb, usize),
+        (right_cell, start): (Aabb, usize),
+        depth: u32,
+    ) -> Result<(f64, f64), Error> {
+        let context = self.context;
+        let (mut left_out, mut right_out) = (Output::root(), Output::root());
+        let left_refs = self.refs.split_off(left_start);
+        let mut left = TopDown { context, out: &mut left_out, refs: left_refs, scratch: Scratch::default() };
+        let (refs, scratch) = (std::mem::take(&mut self.refs), std::mem::take(&mut self.scratch));
+        let mut right = TopDown { context, out: &mut right_out, refs, scratch };
+        let (l, r) = rayon::join(|| left.node(0, left_cell, 0, depth), || right.node(0, right_cell, start, depth));
+        (self.refs, self.scratch) = (right.refs, right.scratch);
+        let (l, r) = (l?, r?);
+        self.out.splice(first_child, left_out)?;
+        self.out.splice(first_child + 1, right_out)?;
+        Ok((l, r))
     }
 }
 

@@ -16,8 +16,8 @@
 //!
 //! The left child is built first, on top; when it is done its range is dropped and the right
 //! child's range is the top. The arrays only grow to the deepest path's needs, and are reused
-//! from node to node and level to level. A parallel build would give each task a stack of its
-//! own, seeded with a copy of its subtree's range.
+//! from node to node and level to level. A parallel build gives the left child's task a stack of
+//! its own, seeded with its range ([`RefStack::split_off`]).
 
 use super::Context;
 use super::split::{PlanarSide, Split};
@@ -44,6 +44,11 @@ impl RefStack {
     /// Number of references on the stack.
     pub fn len(&self) -> usize {
         self.prims.len()
+    }
+
+    /// Moves the references from `start` on into a stack of their own.
+    pub fn split_off(&mut self, start: usize) -> RefStack {
+        RefStack::new(self.prims.split_off(start), self.boxes.split_off(start))
     }
 
     /// Drops the references from `start` on (a finished node's range).

@@ -780,7 +780,9 @@ void kdrtGetSceneStats(KDRTScene scene, struct KDRTSceneStats *stats_o);
 // Creates a device.
 //
 // `config` is NULL or a string of comma-separated `key=value` pairs: `threads=N` and
-// `verbose=N` (unsigned integers) are understood, and `isa=sse4.2|avx2|avx512|portable|scalar`
+// `verbose=N` (unsigned integers) are understood (`threads=1` builds on the committing thread
+// only, `threads=N` on a pool of exactly N threads of the device's own, and without it commits
+// build on every core; the trees are the same bit for bit), and `isa=sse4.2|avx2|avx512|portable|scalar`
 // forces the leaf-test path of the device's scenes (default: the fastest the CPU supports;
 // `scalar` is the unpacked reference, `portable` the packed test in plain Rust; all give the
 // same answers; Embree's ISA names, in any case, pick the widest path they allow); unknown
@@ -1255,9 +1257,10 @@ void kdrtSetSceneBuildQuality(KDRTScene scene, enum KDRTBuildQuality quality);
 // `scene` is NULL or a live scene handle.
 void kdrtCommitScene(KDRTScene scene);
 
-// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt
-// builds on the calling thread, so this commits as [`kdrtCommitScene`] does; threads calling
-// it at once each commit the same state, and queries see one of the results.
+// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
+// commits run on the device's build threads (`threads=`), so this commits as
+// [`kdrtCommitScene`] does, waiting for them; threads calling it at once each commit the same
+// state (the same tree), and queries see one of the results.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.

@@ -11,8 +11,9 @@
 //! (`2^k` bins), [`sweep`] (every candidate, sorting per node); these share the recursive
 //! driver here, which with [`Parallelism::Pool`] builds the two subtrees of each large node as
 //! tasks of the rayon pool it runs in (see [`TopDown::fork`]: the tree is the same bit for bit
-//! whatever the thread count and the schedule). [`events`] sorts the events once and splits the sorted lists down the tree
-//! (Wald and Havran 2006), with a driver of its own over the same [`Context`] and [`Output`].
+//! whatever the thread count and the schedule). [`events`] sorts the events once and splits
+//! the sorted lists down the tree (Wald and Havran 2006), with a driver of its own over the
+//! same [`Context`] and [`Output`], on one thread.
 
 mod binned;
 mod clip;

@@ -73,9 +73,12 @@ fn source(kind: RawBufferType, slot: u32) -> Result<Interpolated, Error> {
     }
 }
 
-/// The mesh of the geometry's last `kdrtCommitGeometry`, or an error when there was none.
+/// The mesh of the geometry's last `kdrtCommitGeometry`, or an error when there was none (an
+/// instance has none: it has no vertices of its own).
 fn committed_mesh(g: &KDRTGeometryTy) -> Result<Arc<TriangleMesh>, Error> {
-    g.committed_mesh().ok_or_else(|| Error::invalid_operation("the geometry was never committed"))
+    g.committed_mesh().ok_or_else(|| {
+        Error::invalid_operation("the geometry was never committed as a mesh (an instance has no vertices)")
+    })
 }
 
 /// `count` floats at `ptr` as a slice, `None` for NULL.

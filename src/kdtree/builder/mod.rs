@@ -434,9 +434,10 @@ impl TopDown<'_, '_> {
 
     /// Builds the children `first_child` (over the references from `left_start`, in
     /// `left_cell`) and `first_child + 1` (from `start` to `left_start`, in `right_cell`) at
-    /// `depth` as two tasks of the pool, each into an output of its own, the left one on a
-    /// stack of its own seeded with its range; then splices both in, left first, as the serial
-    /// build writes them. Returns their weighted costs.
+    /// `depth` as two tasks of the pool, each into an output of its own; the smaller child's
+    /// references are copied to a stack of their own, the larger one is built where it lies on
+    /// this stack. Then splices both in, left first, as the serial build writes them. Returns
+    /// their weighted costs.
     fn fork(
         &mut self,
         first_child: usize,
@@ -446,12 +447,31 @@ impl TopDown<'_, '_> {
     ) -> Result<(f64, f64), Error> {
         let context = self.context;
         let (mut left_out, mut right_out) = (Output::root(), Output::root());
-        let left_refs = self.refs.split_off(left_start);
-        let mut left = TopDown { context, out: &mut left_out, refs: left_refs, scratch: Scratch::default() };
         let (refs, scratch) = (std::mem::take(&mut self.refs), std::mem::take(&mut self.scratch));
-        let mut right = TopDown { context, out: &mut right_out, refs, scratch };
-        let (l, r) = rayon::join(|| left.node(0, left_cell, 0, depth), || right.node(0, right_cell, start, depth));
-        (self.refs, self.scratch) = (right.refs, right.scratch);
+        let mut here = TopDown { context, out: &mut left_out, refs, scratch };
+        let left_is_smaller = here.refs.len() - left_start <= left_start - start;
+        let (l, r) = if left_is_smaller {
+            // The left range is the top of the stack: moved out whole.
+            let mut left =
+                TopDown { context, out: here.out, refs: here.refs.split_off(left_start), scratch: Scratch::default() };
+            let mut right = TopDown { context, out: &mut right_out, refs: here.refs, scratch: here.scratch };
+            let (l, r) = rayon::join(|| left.node(0, left_cell, 0, depth), || right.node(0, right_cell, start, depth));
+            (self.refs, self.scratch) = (right.refs, right.scratch);
+            (l, r)
+        } else {
+            // The right range lies under the left one: copied, and dropped with it afterwards.
+            let mut right = TopDown {
+                context,
+                out: &mut right_out,
+                refs: here.refs.copy_range(start..left_start),
+                scratch: Scratch::default(),
+            };
+            let (l, r) =
+                rayon::join(|| here.node(0, left_cell, left_start, depth), || right.node(0, right_cell, 0, depth));
+            here.refs.truncate(start);
+            (self.refs, self.scratch) = (here.refs, here.scratch);
+            (l, r)
+        };
         let (l, r) = (l?, r?);
         self.out.splice(first_child, left_out)?;
         self.out.splice(first_child + 1, right_out)?;

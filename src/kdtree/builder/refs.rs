@@ -16,8 +16,8 @@
 //!
 //! The left child is built first, on top; when it is done its range is dropped and the right
 //! child's range is the top. The arrays only grow to the deepest path's needs, and are reused
-//! from node to node and level to level. A parallel build gives the left child's task a stack of
-//! its own, seeded with its range ([`RefStack::split_off`]).
+//! from node to node and level to level. A parallel build gives the smaller child's task a stack
+//! of its own, seeded with its range ([`RefStack::split_off`], [`RefStack::copy_range`]).
 
 use super::Context;
 use super::split::{PlanarSide, Split};
@@ -49,6 +49,11 @@ impl RefStack {
     /// Moves the references from `start` on into a stack of their own.
     pub fn split_off(&mut self, start: usize) -> RefStack {
         RefStack::new(self.prims.split_off(start), self.boxes.split_off(start))
+    }
+
+    /// A stack of its own holding a copy of the references `range`.
+    pub fn copy_range(&self, range: std::ops::Range<usize>) -> RefStack {
+        RefStack::new(self.prims[range.clone()].to_vec(), self.boxes[range].to_vec())
     }
 
     /// Drops the references from `start` on (a finished node's range).

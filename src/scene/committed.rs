@@ -309,8 +309,8 @@ impl CommittedScene {
         self.instances.get(inst_id)
     }
 
-    /// Bytes of the tree, the leaf data and the outliers (what [`SceneStats::bytes`] says,
-    /// without the SAH walk of [`Self::stats`]).
+    /// Bytes of the tree, the leaf data, the outliers and the instance level (what
+    /// [`SceneStats::bytes`] says, without the SAH walk of [`Self::stats`]).
     pub fn bytes(&self) -> usize {
         self.stats.bytes
     }

@@ -94,19 +94,15 @@ impl<'a> CommitTriangles<'a> {
                 Shape::Instance(_) => None,
             })
             .collect();
-        if parallelism == Parallelism::Pool && meshes.iter().all(|(_, _, mesh)| all_plain(mesh)) {
-            let mut gathered = CommitTriangles { parts: Vec::with_capacity(meshes.len()), ..Self::default() };
-            for (geom_id, mask, mesh) in meshes {
-                let (positions, indices) = (mesh.positions.as_slice(), mesh.indices.as_slice());
-                gathered.parts.push(Part { first: gathered.len, geom_id, mask, positions, indices });
-                gathered.len += indices.len();
-            }
-            return gathered;
-        }
+        let plain = parallelism == Parallelism::Pool && meshes.iter().all(|(_, _, mesh)| all_plain(mesh));
         let mut gathered = CommitTriangles { parts: Vec::with_capacity(meshes.len()), ..Self::default() };
         for (geom_id, mask, mesh) in meshes {
             let (positions, indices) = (mesh.positions.as_slice(), mesh.indices.as_slice());
             gathered.parts.push(Part { first: gathered.len, geom_id, mask, positions, indices });
+            if plain {
+                gathered.len += indices.len();
+                continue;
+            }
             for (prim, &triangle) in indices.iter().enumerate() {
                 match valid_triangle(positions, triangle) {
                     Some(outlier) => {

@@ -25,6 +25,11 @@ impl AsRef<CommittedScene> for CommittedScene {
     }
 }
 
+/// The committed scene `scene` holds.
+fn committed(scene: &SharedScene) -> &CommittedScene {
+    scene.as_ref().as_ref()
+}
+
 /// A committed scene and where it is placed.
 #[derive(Clone)]
 pub struct Instance {
@@ -36,9 +41,8 @@ pub struct Instance {
 
 impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let scene = self.scene.as_ref().as_ref();
         f.debug_struct("Instance")
-            .field("bounds", &scene.bounds())
+            .field("bounds", &self.committed().bounds())
             .field("object_to_world", &self.object_to_world)
             .finish()
     }
@@ -57,7 +61,7 @@ impl Instance {
 
     /// The instanced scene.
     fn committed(&self) -> &CommittedScene {
-        self.scene.as_ref().as_ref()
+        committed(&self.scene)
     }
 }
 
@@ -84,11 +88,6 @@ impl PlacedInstance {
         let origin = self.world_to_object.transform_point3(ray.origin);
         let direction = self.world_to_object.transform_vector3(ray.direction);
         Ray { origin, direction, ..*ray }
-    }
-
-    /// The instance's geometry ID in the instancing scene.
-    pub fn inst_id(&self) -> u32 {
-        self.inst_id
     }
 }
 
@@ -221,8 +220,7 @@ impl<F: HitFilter> Leaves for InstanceLeaves<'_, F> {
                 continue;
             }
             let filter = Instanced { filter: self.filter, inst_id: instance.inst_id };
-            let scene: &CommittedScene = instance.scene.as_ref().as_ref();
-            if let Some(hit) = scene.trace_own::<ANY_HIT, _>(&local, &filter) {
+            if let Some(hit) = committed(&instance.scene).trace_own::<ANY_HIT, _>(&local, &filter) {
                 *tfar = hit.t;
                 self.hit = Some(Hit { inst_id: instance.inst_id, ..hit });
                 found = true;

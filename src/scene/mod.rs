@@ -49,14 +49,6 @@ impl SceneGeometry {
     pub fn instance(instance: Instance) -> Self {
         SceneGeometry { shape: Shape::Instance(instance), mask: u32::MAX, enabled: true }
     }
-
-    /// The mesh, for a geometry of triangles.
-    pub fn mesh(&self) -> Option<&Arc<TriangleMesh>> {
-        match &self.shape {
-            Shape::Triangles(mesh) => Some(mesh),
-            Shape::Instance(_) => None,
-        }
-    }
 }
 
 /// What a [`Scene`] holds at a geometry ID: a [`SceneGeometry`] itself (a scene of its own

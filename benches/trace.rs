@@ -128,23 +128,9 @@ fn is_blocked(ray: &KDRTRay) -> bool {
     ray.tfar == f32::NEG_INFINITY
 }
 
-/// `ray` in the C layout: time 0, every mask bit set, id and flags 0.
+/// `ray` in the C layout (the workload's rays have every mask bit set).
 fn c_ray(ray: &Ray) -> KDRTRay {
-    let (o, d) = (ray.origin, ray.direction);
-    KDRTRay {
-        org_x: o.x,
-        org_y: o.y,
-        org_z: o.z,
-        tnear: ray.tnear,
-        dir_x: d.x,
-        dir_y: d.y,
-        dir_z: d.z,
-        time: 0.0,
-        tfar: ray.tfar,
-        mask: u32::MAX,
-        id: 0,
-        flags: 0,
-    }
+    KDRTRay::from(ray)
 }
 
 impl Tracer for KdrtScene {

@@ -12,11 +12,15 @@ else
 LDLIBS += $(shell pkg-config --libs kdrt) -lm
 endif
 
-all: minimal
+all: minimal render
 
 minimal: minimal.c
 
+# render.c traces tiles on POSIX threads.
+render: render.c
+render: LDLIBS += -lpthread
+
 clean:
-	rm -f minimal
+	rm -f minimal render
 
 .PHONY: all clean

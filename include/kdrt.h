@@ -401,8 +401,14 @@ struct KDRTSceneStats {
   double mean_leaf_size;
   // Wall-clock seconds the build took.
   double build_seconds;
-  // Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH).
+  // Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH;
+  // of the tree over the meshes' boxes in a `KDRT_SCENE_FLAG_DYNAMIC` scene).
   double sah_cost;
+  // Meshes built into kd-trees of their own (a `KDRT_SCENE_FLAG_DYNAMIC` scene's; else 0).
+  uint32_t parts;
+  // Of those, the ones this commit built; the others' buffers had not changed since the
+  // last commit, which built them.
+  uint32_t parts_rebuilt;
 };
 
 // The error callback (Embree's `RTCErrorFunction`).
@@ -477,6 +483,40 @@ struct KDRTIntersectContext {
   enum KDRTIntersectContextFlags flags;
   KDRTFilterFunctionN filter;
   uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+};
+
+// A single ray (Embree's `RTCRay`): 48 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTRay {
+  float org_x;
+  float org_y;
+  float org_z;
+  float tnear;
+  float dir_x;
+  float dir_y;
+  float dir_z;
+  float time;
+  float tfar;
+  uint32_t mask;
+  uint32_t id;
+  uint32_t flags;
+};
+
+// A single hit (Embree's `RTCHit`): 32 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTHit {
+  float Ng_x;
+  float Ng_y;
+  float Ng_z;
+  float u;
+  float v;
+  uint32_t primID;
+  uint32_t geomID;
+  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+};
+
+// A ray with its hit (Embree's `RTCRayHit`): 80 bytes.
+struct KDRTRayHit {
+  struct KDRTRay ray;
+  struct KDRTHit hit;
 };
 
 // A packet of 4 rays in structure-of-arrays layout (Embree's `RTCRay4`).
@@ -579,40 +619,6 @@ struct KDRT_ALIGN(64) KDRTHit16 {
 struct KDRTRayHit16 {
   struct KDRTRay16 ray;
   struct KDRTHit16 hit;
-};
-
-// A single ray (Embree's `RTCRay`): 48 bytes, aligned to 16.
-struct KDRT_ALIGN(16) KDRTRay {
-  float org_x;
-  float org_y;
-  float org_z;
-  float tnear;
-  float dir_x;
-  float dir_y;
-  float dir_z;
-  float time;
-  float tfar;
-  uint32_t mask;
-  uint32_t id;
-  uint32_t flags;
-};
-
-// A single hit (Embree's `RTCHit`): 32 bytes, aligned to 16.
-struct KDRT_ALIGN(16) KDRTHit {
-  float Ng_x;
-  float Ng_y;
-  float Ng_z;
-  float u;
-  float v;
-  uint32_t primID;
-  uint32_t geomID;
-  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
-};
-
-// A ray with its hit (Embree's `RTCRayHit`): 80 bytes.
-struct KDRTRayHit {
-  struct KDRTRay ray;
-  struct KDRTHit hit;
 };
 
 // Bounding box (Embree's `RTCBounds`).
@@ -941,7 +947,9 @@ void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, u
 
 // Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
 // transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
-// geometry builds from (for an instance, with its scene's commit as of then). A mesh without
+// geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
+// buffers hold what they held at the last commit keeps what was made of it: in a scene with
+// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
 // both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
 // indices out of range or vertices that are not finite are kept here and left out of trees.
 //
@@ -980,9 +988,10 @@ void kdrtSetGeometryUserData(KDRTGeometry geometry, void *ptr);
 // `geometry` is NULL or a live geometry handle.
 void *kdrtGetGeometryUserData(KDRTGeometry geometry);
 
-// Sets the build quality of `geometry`. kdrt builds one tree per scene, so the scene's
-// quality decides; the value is checked (`LOW`, `MEDIUM`, `HIGH` or `REFIT`, else
-// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+// Sets the build quality of `geometry`. Every tree of a scene (one, or one per geometry with
+// `KDRT_SCENE_FLAG_DYNAMIC`) is built at the scene's quality; the value is checked (`LOW`,
+// `MEDIUM`, `HIGH` or `REFIT`, else `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no
+// effect.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -1092,6 +1101,42 @@ void kdrtInterpolate(const struct KDRTInterpolateArguments *args);
 // `v` (and `valid`, if not NULL) hold `N` values; each output is NULL or holds
 // `N * valueCount` writable floats.
 void kdrtInterpolateN(const struct KDRTInterpolateNArguments *args);
+
+// The leaf of `scene`'s committed kd-tree whose cell holds the point `(x, y, z)`, for
+// [`kdrtIntersect1FromLeaf`] and [`kdrtOccluded1FromLeaf`]; `KDRT_INVALID_GEOMETRY_ID` for a
+// point outside the tree or not finite, or a scene whose queries do not start in leaves
+// (those queries then trace from the root whatever leaf they are given). An uncommitted scene
+// sets `KDRT_ERROR_INVALID_OPERATION`. A leaf is valid for the commit it was found in.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+uint32_t kdrtGetSceneLeaf(KDRTScene scene, float x, float y, float z);
+
+// [`kdrtIntersect1`](super::kdrtIntersect1), returning the leaf its hit was found in, where the
+// hit's secondary rays start ([`kdrtIntersect1FromLeaf`], [`kdrtOccluded1FromLeaf`]), at no
+// extra cost; `KDRT_INVALID_GEOMETRY_ID` on a miss, an error, where filters are called or the
+// scene's queries do not start in leaves (instanced, robust mode).
+//
+// # Safety
+// As `kdrtIntersect1`'s.
+uint32_t kdrtIntersect1WithLeaf(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit *rayhit);
+
+// [`kdrtIntersect1`](super::kdrtIntersect1) of a ray whose origin lies in the cell of `leaf`
+// ([`kdrtIntersect1WithLeaf`] of the ray whose hit it leaves, or [`kdrtGetSceneLeaf`] of its
+// origin), traced from that leaf: the same answer, sooner.
+// Where the origin is not in that leaf's cell, the scene is instanced or in robust mode, or
+// filters are called, the ray is traced from the root. The same errors as `kdrtIntersect1`.
+//
+// # Safety
+// As `kdrtIntersect1`'s.
+void kdrtIntersect1FromLeaf(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit *rayhit, uint32_t leaf);
+
+// [`kdrtOccluded1`](super::kdrtOccluded1) of a ray whose origin lies in the cell of `leaf`,
+// traced from that leaf, as [`kdrtIntersect1FromLeaf`].
+//
+// # Safety
+// As `kdrtOccluded1`'s.
+void kdrtOccluded1FromLeaf(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay *ray, uint32_t leaf);
 
 // Finds the closest hit of each active ray of a packet of 4 in the committed `scene`: lane
 // `i` is active when `valid[i] == -1` and then gets exactly what `kdrtIntersect1` writes for
@@ -1230,7 +1275,9 @@ KDRTGeometry kdrtGetGeometry(KDRTScene scene, uint32_t geomID);
 // Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
 // `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags` and take effect at
 // the next commit: `KDRT_SCENE_FLAG_ROBUST` selects robust mode (watertight triangle test,
-// conservative traversal; see `docs/robustness.md`); the others trace alike.
+// conservative traversal; see `docs/robustness.md`); `KDRT_SCENE_FLAG_DYNAMIC` builds each
+// mesh into a kd-tree of its own, kept while its buffers do not change, and a tree over them,
+// with the `LOW` quality unless one is set (see `docs/builders.md`); the others trace alike.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.

@@ -44,6 +44,21 @@ impl TriangleMesh {
         self.indices.len()
     }
 
+    /// True when `other` holds the same values bit for bit (`==` takes `-0` for `+0` and no
+    /// NaN for itself): whatever was built from one mesh is what the other builds.
+    pub fn same_bits(&self, other: &Self) -> bool {
+        let same = |a: &[f32], b: &[f32]| bytemuck::cast_slice::<f32, u32>(a) == bytemuck::cast_slice::<f32, u32>(b);
+        let same_attribute = |a: &Option<VertexAttribute>, b: &Option<VertexAttribute>| match (a, b) {
+            (None, None) => true,
+            (Some(a), Some(b)) => a.components == b.components && same(&a.values, &b.values),
+            _ => false,
+        };
+        same(self.positions.as_flattened(), other.positions.as_flattened())
+            && self.indices == other.indices
+            && self.attributes.len() == other.attributes.len()
+            && self.attributes.iter().zip(&other.attributes).all(|(a, b)| same_attribute(a, b))
+    }
+
     /// Interpolates `source` over triangle `prim` at barycentrics `u` (the weight of its
     /// second vertex) and `v` (its third), as Embree's `rtcInterpolate`, into the slices of
     /// `[value, du, dv]` that are given: the first `n` components of `(1 - u - v) a + u b + v c`

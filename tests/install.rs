@@ -49,7 +49,7 @@ fn installs_under_a_prefix_and_the_examples_build_through_pkg_config() {
 
     for static_link in [false, true] {
         let build = scratch(if static_link { "static" } else { "shared" });
-        for file in ["Makefile", "minimal.c"] {
+        for file in ["Makefile", "minimal.c", "render.c"] {
             std::fs::copy(Path::new(ROOT).join("c_examples").join(file), build.join(file)).expect("copied");
         }
         let mut make = Command::new("make");
@@ -63,6 +63,15 @@ fn installs_under_a_prefix_and_the_examples_build_through_pkg_config() {
             output.contains("hit geometry 0") && output.contains("triangle 0"),
             "the example runs ({static_link}): {output}"
         );
+        // The renderer draws one triangle lit from the camera.
+        std::fs::write(build.join("one.obj"), "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n").expect("written");
+        let args = ["one.obj", "one.ppm", "32", "24", "1", "0", "0", "3", "0", "0", "0", "p", "0", "0", "3", "9"];
+        let output = run(Command::new(build.join("render"))
+            .args(args)
+            .current_dir(&build)
+            .env("LD_LIBRARY_PATH", prefix.join("lib")));
+        assert!(output.contains("triangles 1, lights 1"), "the renderer runs ({static_link}): {output}");
+        assert!(build.join("one.ppm").exists(), "and writes its picture");
         let _ = std::fs::remove_dir_all(&build);
     }
     let _ = std::fs::remove_dir_all(&prefix);

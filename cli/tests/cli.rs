@@ -159,3 +159,57 @@ fn profile_set_changes_the_configuration_and_refuses_bad_settings() {
         assert!(stderr.contains(message), "{setting}: {stderr}");
     }
 }
+
+/// The counts of the report's line on the rays whose first hit differs between the libraries.
+fn disagreeing_rays(report: &str) -> (usize, usize) {
+    let line = report.lines().find(|l| l.starts_with("Rays whose first hit differs")).expect("the agreement line");
+    let counts = line.split(": ").nth(1).expect("counts after the colon");
+    let mut numbers = counts.split(' ').filter_map(|w| w.parse::<usize>().ok());
+    (numbers.next().expect("rays differing"), numbers.next().expect("rays in all"))
+}
+
+#[test]
+fn animate_traces_every_frame_in_both_libraries_and_they_agree() {
+    // The bunny turning inside the Cornell box: the box's tree is kept, the bunny's rebuilt.
+    let result = run(&[
+        "animate",
+        "--scene",
+        "bunny",
+        "--backdrop",
+        "cornell_box",
+        "--frames",
+        "4",
+        "--width",
+        "128",
+        "--height",
+        "96",
+    ]);
+    assert!(result.status.success(), "stderr: {}", text(&result.stderr));
+    let report = text(&result.stdout);
+    let rows: Vec<&str> = report.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| frame")).collect();
+    assert_eq!(rows.len(), 4, "a row per frame:\n{report}");
+    assert!(rows[0].ends_with("| 2 of 2 |"), "the first frame builds both meshes: {}", rows[0]);
+    for row in &rows[1..] {
+        assert!(row.ends_with("| 1 of 2 |"), "later frames rebuild the moving mesh only: {row}");
+    }
+    assert!(report.contains("kdrt/Embree frames per second"), "{report}");
+    let (differing, all) = disagreeing_rays(&report);
+    assert_eq!(all, 4 * 128 * 96);
+    // Ties (another triangle at the same distance) are counted apart; a hit against a miss or
+    // another distance is a wrong answer, but for a ray grazing an edge.
+    assert!(differing * 1000 <= all, "{differing} of {all} rays differ:\n{report}");
+}
+
+#[test]
+fn animate_runs_kdrt_alone_and_refuses_bad_options() {
+    let result =
+        run(&["animate", "--scene", "cornell_box", "--motion", "perturb", "--frames", "2", "--kdrt-only", "--static"]);
+    assert!(result.status.success(), "stderr: {}", text(&result.stderr));
+    let report = text(&result.stdout);
+    assert!(report.contains("| 1 |") && !report.contains("Embree"), "{report}");
+    for bad in [["--frames", "0"], ["--threads", "0"], ["--quality", "REFIT"]] {
+        let result = run(&["animate", "--scene", "cornell_box", "--kdrt-only", bad[0], bad[1]]);
+        assert!(!result.status.success(), "{bad:?} accepted");
+        assert!(text(&result.stderr).contains(bad[0]), "{bad:?}: {}", text(&result.stderr));
+    }
+}

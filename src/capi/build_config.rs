@@ -99,14 +99,20 @@ pub struct KDRTSceneStats {
     pub mean_leaf_size: f64,
     /// Wall-clock seconds the build took.
     pub build_seconds: f64,
-    /// Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH).
+    /// Expected cost, in ray/triangle tests, of a ray through the root's box (normalised SAH;
+    /// of the tree over the meshes' boxes in a `KDRT_SCENE_FLAG_DYNAMIC` scene).
     pub sah_cost: f64,
+    /// Meshes built into kd-trees of their own (a `KDRT_SCENE_FLAG_DYNAMIC` scene's; else 0).
+    pub parts: u32,
+    /// Of those, the ones this commit built; the others' buffers had not changed since the
+    /// last commit, which built them.
+    pub parts_rebuilt: u32,
 }
 
 const _: () = {
     use std::mem::{align_of, size_of};
     assert!(size_of::<KDRTBuildConfig>() == 60 && align_of::<KDRTBuildConfig>() == 4);
-    assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8);
+    assert!(size_of::<KDRTSceneStats>() == 5 * size_of::<usize>() + 8 + 3 * 8 + 8);
     assert!(align_of::<KDRTSceneStats>() == 8);
 };
 
@@ -270,11 +276,18 @@ pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTS
             mean_leaf_size: if stats.leaves == 0 { 0.0 } else { stats.references as f64 / stats.leaves as f64 },
             build_seconds: stats.build_seconds,
             sah_cost: stats.sah_cost,
+            parts: saturating_u32(stats.parts),
+            parts_rebuilt: saturating_u32(stats.parts_rebuilt),
         };
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
         // alignment.
         unsafe { stats_o.write_unaligned(out) };
     })
+}
+
+/// `n`, or `u32::MAX` when it does not fit.
+fn saturating_u32(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
-//! Between the C structs and the core's: a `KDRTRay` as a [`Ray`], a [`Hit`] written into a
-//! `KDRTRayHit`.
+//! Between the C structs and the core's: a `KDRTRay` as a [`Ray`] and back, a [`Hit`] written
+//! into a `KDRTRayHit`.
 
 use super::types::{KDRTHit, KDRTRay, KDRTRayHit};
 use crate::{Hit, Ray};
@@ -22,6 +22,28 @@ const _: () = {
     assert!(offset_of!(Ray, tfar) == offset_of!(KDRTRay, tfar));
     assert!(offset_of!(Ray, mask) == offset_of!(KDRTRay, mask));
 };
+
+impl From<&Ray> for KDRTRay {
+    /// `ray` in the C layout, for a program that makes its rays in Rust and traces them through
+    /// the C API: origin, direction, interval and mask; time, `id` and `flags` 0.
+    fn from(ray: &Ray) -> Self {
+        let (o, d) = (ray.origin, ray.direction);
+        KDRTRay {
+            org_x: o.x,
+            org_y: o.y,
+            org_z: o.z,
+            tnear: ray.tnear,
+            dir_x: d.x,
+            dir_y: d.y,
+            dir_z: d.z,
+            time: 0.0,
+            tfar: ray.tfar,
+            mask: ray.mask,
+            id: 0,
+            flags: 0,
+        }
+    }
+}
 
 /// `hit` as Embree writes a hit (`instID[0]` is `KDRT_INVALID_GEOMETRY_ID` for a hit on the
 /// scene's own triangles).

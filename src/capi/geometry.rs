@@ -447,7 +447,9 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
 
 /// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
 /// transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
-/// geometry builds from (for an instance, with its scene's commit as of then). A mesh without
+/// geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
+/// buffers hold what they held at the last commit keeps what was made of it: in a scene with
+/// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
 /// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
 /// indices out of range or vertices that are not finite are kept here and left out of trees.
 ///
@@ -473,7 +475,11 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
             .iter()
             .map(|b| b.as_ref().map(|b| VertexAttribute { components: b.components(), values: b.read_floats() }))
             .collect();
-        state.committed = Committed::Mesh(Arc::new(mesh));
+        // A mesh the same as at the last commit stays the same `Arc`, so that a dynamic scene
+        // keeps the tree it built from it.
+        if !matches!(&state.committed, Committed::Mesh(last) if last.same_bits(&mesh)) {
+            state.committed = Committed::Mesh(Arc::new(mesh));
+        }
     })
 }
 
@@ -534,9 +540,10 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
     entry!(geometry, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| { lock(&g.state).user_data.0 })
 }
 
-/// Sets the build quality of `geometry`. kdrt builds one tree per scene, so the scene's
-/// quality decides; the value is checked (`LOW`, `MEDIUM`, `HIGH` or `REFIT`, else
-/// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+/// Sets the build quality of `geometry`. Every tree of a scene (one, or one per geometry with
+/// `KDRT_SCENE_FLAG_DYNAMIC`) is built at the scene's quality; the value is checked (`LOW`,
+/// `MEDIUM`, `HIGH` or `REFIT`, else `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no
+/// effect.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.

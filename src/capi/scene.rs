@@ -250,7 +250,9 @@ unsafe fn get_geometry(scene: KDRTScene, geomID: u32, function: &str) -> KDRTGeo
 /// Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
 /// `KDRT_ERROR_INVALID_ARGUMENT`. They are recorded for `kdrtGetSceneFlags` and take effect at
 /// the next commit: `KDRT_SCENE_FLAG_ROBUST` selects robust mode (watertight triangle test,
-/// conservative traversal; see `docs/robustness.md`); the others trace alike.
+/// conservative traversal; see `docs/robustness.md`); `KDRT_SCENE_FLAG_DYNAMIC` builds each
+/// mesh into a kd-tree of its own, kept while its buffers do not change, and a tree over them,
+/// with the `LOW` quality unless one is set (see `docs/builders.md`); the others trace alike.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
@@ -263,6 +265,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
         } else {
             let mut scene = lock(&s.scene);
             scene.set_robust(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
+            scene.set_dynamic(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_DYNAMIC as u32 != 0);
             s.flags.store(flags.0, Ordering::Relaxed);
         }
     })

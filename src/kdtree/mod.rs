@@ -3,6 +3,7 @@
 pub mod builder;
 pub mod counters;
 mod node;
+mod ropes;
 mod traverse;
 mod traverse_packet;
 pub mod validate;
@@ -11,6 +12,7 @@ pub use builder::{
     BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_from, build_keeping_scratch, build_with,
 };
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
+pub use ropes::Ropes;
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
 pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
 

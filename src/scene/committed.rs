@@ -5,6 +5,7 @@ use super::SceneGeometry;
 use super::gather::CommitTriangles;
 use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
+use super::parts::{PartCache, PartLevel, PartSettings};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, HitFilter, LeafTriangle, NoFilter, Ray, ShearedRay};
 use crate::kdtree::{self, BuildConfig, KdTree, Parallelism};
@@ -29,6 +30,10 @@ pub struct SceneStats {
     pub depth: u32,
     /// Bytes of nodes, references and leaf triangle data.
     pub bytes: usize,
+    /// Geometries built into trees of their own (a dynamic scene's parts; 0 otherwise).
+    pub parts: usize,
+    /// Parts this commit built; the others were kept from the scene's last commit.
+    pub parts_rebuilt: usize,
     /// Wall-clock seconds the build took.
     pub build_seconds: f64,
     /// Normalised SAH cost of the tree under the build's cost model (see `KdTree::sah_cost`),
@@ -51,6 +56,9 @@ enum LeafPath {
     RobustScalar(Vec<LeafTriangle>),
     /// Robust mode's watertight test, 1:W over packed groups (the same answers bit for bit).
     RobustPacked(RobustPackedLeaves),
+    /// A dynamic scene's geometries, each a committed scene of its own, which the leaves of
+    /// the tree (over their boxes) reference by index.
+    Parts(PartLevel),
 }
 
 impl Default for LeafPath {
@@ -68,6 +76,7 @@ impl LeafPath {
             }
             LeafPath::Packed(packed) => packed.bytes(),
             LeafPath::RobustPacked(packed) => packed.bytes(),
+            LeafPath::Parts(level) => level.parts().iter().map(|p| p.bytes()).sum(),
         }
     }
 }
@@ -88,22 +97,34 @@ pub struct CommittedScene {
     outliers: Outliers,
     /// The instances, with their own tree; empty in a scene without.
     pub(super) instances: InstanceLevel,
+    /// Neighbour links of the leaves, made when a query from a leaf first needs them.
+    ropes: std::sync::OnceLock<kdtree::Ropes>,
 }
 
 impl CommittedScene {
     /// Builds the tree over the triangles of the given `(geomID, geometry)` pairs and packs its
     /// leaves for `isa` (nothing for [`Isa::Scalar`]), and the tree over their instances;
     /// `robust` selects robust mode, which a scene beyond the default test's range gets anyway
-    /// (see [`range`]). An invalid-argument error when this CPU lacks `isa`.
+    /// (see [`range`]). With `parts` (a dynamic scene), each mesh gets a tree of its own, kept
+    /// from the cache where it did not change, and the tree is over their boxes. An
+    /// invalid-argument error when this CPU lacks `isa`.
     pub(super) fn build(
         geometries: &[(u32, SceneGeometry)],
         config: &BuildConfig,
         (robust, isa): (bool, Isa),
         parallelism: Parallelism,
+        parts: Option<&PartCache>,
     ) -> Result<Self, Error> {
         let start = Instant::now();
         let isa = isa.checked()?;
         let instances = InstanceLevel::build(geometries, config, parallelism)?;
+        if let Some(cache) = parts {
+            let settings = PartSettings { config: *config, robust, isa };
+            if let Some((level, boxes)) = PartLevel::build(geometries, settings, parallelism, cache)? {
+                let (tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
+                return Ok(Self::of_parts(tree, level, *config, instances, start));
+            }
+        }
         let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)), parallelism);
         let robust = robust || triangles.outlier_count() > range::MAX_OUTLIERS;
         let outliers = if robust { Outliers::default() } else { Outliers::new(triangles.take_outliers()) };
@@ -134,12 +155,48 @@ impl CommittedScene {
             references: refs.len(),
             depth: tree.depth,
             bytes: tree.bytes() + leaves.bytes() + outliers.bytes() + instances.bytes(),
-            build_seconds: 0.0,
-            sah_cost: 0.0,
+            ..SceneStats::default()
         };
-        let mut scene = CommittedScene { tree, config: *config, leaves, stats, outliers, instances };
+        let mut scene =
+            CommittedScene { tree, config: *config, leaves, stats, outliers, instances, ropes: Default::default() };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
+    }
+
+    /// A dynamic scene's commit: `tree` over the boxes of `level`'s parts, its figures those
+    /// of the parts and the tree together.
+    fn of_parts(tree: KdTree, level: PartLevel, config: BuildConfig, instances: InstanceLevel, start: Instant) -> Self {
+        let own = level.parts().iter().map(|p| p.stats).fold(SceneStats::default(), |sum, part| SceneStats {
+            triangles: sum.triangles + part.triangles,
+            nodes: sum.nodes + part.nodes,
+            leaves: sum.leaves + part.leaves,
+            references: sum.references + part.references,
+            depth: sum.depth.max(part.depth),
+            ..sum
+        });
+        let (parts, parts_rebuilt) = (level.parts().len(), level.rebuilt());
+        let leaves = LeafPath::Parts(level);
+        let stats = SceneStats {
+            instances: instances.len(),
+            nodes: own.nodes + tree.nodes.len(),
+            leaves: own.leaves + tree.leaf_count(),
+            depth: own.depth + tree.depth,
+            bytes: tree.bytes() + leaves.bytes() + instances.bytes(),
+            parts,
+            parts_rebuilt,
+            ..own
+        };
+        let mut scene = CommittedScene {
+            tree,
+            config,
+            leaves,
+            stats,
+            outliers: Outliers::default(),
+            instances,
+            ropes: Default::default(),
+        };
+        scene.stats.build_seconds = start.elapsed().as_secs_f64();
+        scene
     }
 
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
@@ -194,14 +251,15 @@ impl CommittedScene {
     }
 
     /// The packet form of [`Self::trace`]: together on the packed paths (in both modes), else
-    /// lane by lane (the scalar path has no packet kernel).
+    /// lane by lane.
     fn trace_packet<const P: usize, const ANY_HIT: bool>(&self, rays: &[Ray; P], lanes: u32) -> [Option<Hit>; P] {
         let valid = || lanes & (0..P).fold(0, |bits, i| bits | (u32::from(rays[i].is_valid()) << i));
-        // The packet kernel checks the rays' validity itself, in vectors.
+        // The packet kernel checks the rays' validity itself, in vectors. The scalar path has
+        // no packet kernel, nor has a dynamic scene's top level (whose parts each have one).
         let found = match &self.leaves {
             LeafPath::Packed(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
             LeafPath::RobustPacked(packed) => packed.trace_packet::<P, ANY_HIT>(&self.tree, rays, lanes),
-            LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => {
+            LeafPath::Scalar(_) | LeafPath::RobustScalar(_) | LeafPath::Parts(_) => {
                 let valid = valid();
                 return std::array::from_fn(|i| {
                     if valid & (1 << i) != 0 { self.trace::<ANY_HIT, _>(&rays[i], &NoFilter) } else { None }
@@ -251,6 +309,8 @@ impl CommittedScene {
             }
             LeafPath::RobustPacked(packed) => self.robust_packed::<ANY_HIT, F>(packed, ray, filter),
             LeafPath::RobustScalar(triangles) => self.robust_scalar::<ANY_HIT, F>(triangles, ray, filter),
+            // The parts test their own outliers.
+            LeafPath::Parts(level) => return level.trace::<ANY_HIT, F>(&self.tree, ray, filter),
         };
         self.outliers.trace::<ANY_HIT, F>(ray, found, filter)
     }
@@ -288,6 +348,7 @@ impl CommittedScene {
             LeafPath::Packed(packed) => packed.isa(),
             LeafPath::RobustPacked(packed) => packed.isa(),
             LeafPath::Scalar(_) | LeafPath::RobustScalar(_) => Isa::Scalar,
+            LeafPath::Parts(level) => level.parts().first().map_or(Isa::Scalar, |p| p.isa()),
         }
     }
 
@@ -295,7 +356,11 @@ impl CommittedScene {
     /// [`super::Scene::set_robust`]), or chosen for a scene beyond the default test's `f32`
     /// range (more than 16 triangles with coordinates above 2^42, or an extent below 2^-36).
     pub fn is_robust(&self) -> bool {
-        matches!(self.leaves, LeafPath::RobustScalar(_) | LeafPath::RobustPacked(_))
+        match &self.leaves {
+            LeafPath::RobustScalar(_) | LeafPath::RobustPacked(_) => true,
+            LeafPath::Parts(level) => level.parts().iter().all(|p| p.is_robust()),
+            LeafPath::Scalar(_) | LeafPath::Packed(_) => false,
+        }
     }
 
     /// Bounds of all triangles in the tree and all instances (empty for an empty scene).
@@ -325,9 +390,87 @@ impl CommittedScene {
         SceneStats { sah_cost: self.tree.sah_cost(&self.config), ..self.stats }
     }
 
+    /// The leaf whose cell holds `point` (a hit point, say), for the queries from a leaf
+    /// ([`Self::occluded_from_leaf`], [`Self::intersect_from_leaf`]); `None` outside the tree.
+    pub fn leaf_at(&self, point: glam::Vec3) -> Option<u32> {
+        kdtree::Ropes::leaf_at(&self.tree, point)
+    }
+
+    /// [`Self::intersect`], also giving the leaf the hit was found in, for the secondary rays
+    /// of the hit ([`Self::occluded_from_leaf`], [`Self::intersect_from_leaf`]), at no cost to
+    /// the query: no [`Self::leaf_at`] descent. The leaf is `None` where the scene's queries
+    /// do not start in leaves (not packed in the default mode, or with outliers or instances);
+    /// the hit may lie outside the leaf's cell (a triangle found in a cell before the one its hit
+    /// lies in), and a secondary ray whose origin does then is traced from the root.
+    pub fn intersect_with_leaf(&self, ray: &Ray) -> Option<(Hit, Option<u32>)> {
+        if !ray.is_valid() {
+            return None;
+        }
+        match self.rope_leaves() {
+            Some(packed) => {
+                let (hit, first) = packed.trace_reporting(&self.tree, ray);
+                hit.map(|hit| (hit, self.ropes().leaf_of_first(first)))
+            }
+            None => self.intersect(ray).map(|hit| (hit, None)),
+        }
+    }
+
+    /// The leaf data of a scene whose queries start in leaves: packed in the default mode, with
+    /// neither outliers nor instances (whose hits the walk along the ropes would miss).
+    fn rope_leaves(&self) -> Option<&DefaultPackedLeaves> {
+        match &self.leaves {
+            LeafPath::Packed(packed) if self.outliers.is_empty() && self.instances.is_empty() => Some(packed),
+            _ => None,
+        }
+    }
+
+    /// The ropes of the tree, made on first use.
+    fn ropes(&self) -> &kdtree::Ropes {
+        self.ropes.get_or_init(|| kdtree::Ropes::new(&self.tree))
+    }
+
+    /// The answer of `ray` from `leaf` along the ropes where that is sure to be the answer from
+    /// the root: the scene packed in the default mode with neither outliers nor instances, the
+    /// ray's origin in the leaf's cell, and no step of the walk in doubt; else `None`.
+    fn trace_from_leaf<const ANY_HIT: bool>(&self, ray: &Ray, leaf: u32) -> Option<Option<Hit>> {
+        let packed = self.rope_leaves()?;
+        let ropes = self.ropes();
+        if !ropes.contains(leaf, ray.origin) {
+            return None;
+        }
+        packed.trace_from_leaf::<ANY_HIT>((&self.tree, ropes, leaf), ray)
+    }
+
+    /// [`Self::occluded`] of a ray whose origin lies in the cell of `leaf` ([`Self::leaf_at`]
+    /// of the point it starts from, or of the hit it leaves): traced from that leaf along the
+    /// tree's ropes (Havran's neighbour links, made on first use) instead of from the root,
+    /// which saves the descent a secondary ray spends reaching its own cell. The answer is
+    /// [`Self::occluded`]'s: where the ray does not start in the leaf's cell, the scene has
+    /// outliers or instances or is not packed in the default mode, or the walk meets a step
+    /// that rounding leaves in doubt, the ray is traced from the root.
+    pub fn occluded_from_leaf(&self, ray: &Ray, leaf: u32) -> bool {
+        if !ray.is_valid() {
+            return false;
+        }
+        match self.trace_from_leaf::<true>(ray, leaf) {
+            Some(hit) => hit.is_some(),
+            None => self.occluded(ray),
+        }
+    }
+
+    /// [`Self::intersect`] of a ray whose origin lies in the cell of `leaf`, as
+    /// [`Self::occluded_from_leaf`].
+    pub fn intersect_from_leaf(&self, ray: &Ray, leaf: u32) -> Option<Hit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        self.trace_from_leaf::<false>(ray, leaf).unwrap_or_else(|| self.intersect(ray))
+    }
+
     /// The kd-tree, for inspection: its nodes and bounds. Its leaves index the scene's leaf
     /// data (packed groups or leaf triangles), and its references are gone (the commit drops
     /// them once the leaf data holds the triangles); [`SceneStats::references`] counts them.
+    /// A dynamic scene's is the tree over its meshes' trees, whose references index them.
     pub fn tree(&self) -> &KdTree {
         &self.tree
     }

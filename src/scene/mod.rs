@@ -5,12 +5,15 @@ mod gather;
 mod ids;
 mod instances;
 mod leaf;
+mod parts;
 
 pub use committed::{CommittedScene, SceneStats};
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, PlacedInstance, SharedScene};
 pub use leaf::LeafSource;
+
+use parts::PartCache;
 
 use crate::kdtree::{BuildConfig, BuildQuality, Parallelism};
 use crate::simd::Isa;
@@ -122,7 +125,9 @@ impl ProgressMonitor {
 #[derive(Clone, Debug)]
 pub struct Scene<G = SceneGeometry> {
     geometries: IdTable<G>,
-    quality: BuildQuality,
+    /// `None` until set: then [`BuildQuality::Low`] for a dynamic scene, else
+    /// [`BuildQuality::Medium`].
+    quality: Option<BuildQuality>,
     /// A configuration set explicitly; it overrides the quality's preset.
     config: Option<BuildConfig>,
     robust: bool,
@@ -130,6 +135,10 @@ pub struct Scene<G = SceneGeometry> {
     isa: Option<Isa>,
     progress: Option<ProgressMonitor>,
     threads: BuildThreads,
+    /// Whether each mesh gets a tree of its own (see [`Scene::set_dynamic`]).
+    dynamic: bool,
+    /// The trees of the last dynamic commit.
+    parts: PartCache,
 }
 
 impl<G> Default for Scene<G> {
@@ -137,12 +146,14 @@ impl<G> Default for Scene<G> {
     fn default() -> Self {
         Scene {
             geometries: IdTable::default(),
-            quality: BuildQuality::Medium,
+            quality: None,
             config: None,
             robust: false,
             isa: None,
             progress: None,
             threads: BuildThreads::All,
+            dynamic: false,
+            parts: PartCache::default(),
         }
     }
 }
@@ -199,14 +210,38 @@ impl<G: SceneMember> Scene<G> {
     /// The build configuration [`Scene::commit`] uses: the one set with
     /// [`Scene::set_build_config`], else the preset of the build quality.
     pub fn build_config(&self) -> BuildConfig {
-        self.config.unwrap_or_else(|| BuildConfig::preset(self.quality))
+        self.config.unwrap_or_else(|| BuildConfig::preset(self.build_quality()))
     }
 
-    /// Sets the build quality (Embree's `rtcSetSceneBuildQuality`; [`BuildQuality::Medium`] by
-    /// default): the next commits use its preset, unless a configuration was set with
-    /// [`Scene::set_build_config`], which stays in force.
+    /// The build quality whose preset the commits use: the one set, else
+    /// [`BuildQuality::Low`] for a dynamic scene and [`BuildQuality::Medium`] for others.
+    pub fn build_quality(&self) -> BuildQuality {
+        let default = if self.dynamic { BuildQuality::Low } else { BuildQuality::Medium };
+        self.quality.unwrap_or(default)
+    }
+
+    /// Sets the build quality (Embree's `rtcSetSceneBuildQuality`; by default
+    /// [`BuildQuality::Medium`], [`BuildQuality::Low`] for a dynamic scene): the next commits
+    /// use its preset, unless a configuration was set with [`Scene::set_build_config`], which
+    /// stays in force.
     pub fn set_build_quality(&mut self, quality: BuildQuality) {
-        self.quality = quality;
+        self.quality = Some(quality);
+    }
+
+    /// Makes the scene dynamic, or static again (Embree's `RTC_SCENE_FLAG_DYNAMIC`; static by
+    /// default). A dynamic scene's commit builds each mesh into a kd-tree of its own and one
+    /// tree over their boxes; a mesh whose [`TriangleMesh`] is the same `Arc` as at the last
+    /// commit, with the same mask and build settings, keeps its tree, so moving one geometry
+    /// of many rebuilds that one. Unless a quality or configuration is set, a dynamic scene
+    /// builds with [`BuildQuality::Low`]. Rays cost more where meshes overlap (a ray traces
+    /// every mesh whose box it crosses); `docs/builders.md` has the figures.
+    pub fn set_dynamic(&mut self, dynamic: bool) {
+        self.dynamic = dynamic;
+    }
+
+    /// True when the scene is dynamic (see [`Scene::set_dynamic`]).
+    pub fn is_dynamic(&self) -> bool {
+        self.dynamic
     }
 
     /// Sets the build configuration, which overrides the build quality from now on; an invalid
@@ -274,7 +309,8 @@ impl<G: SceneMember> Scene<G> {
             }
         }
         let (config, robust, isa, progress) = (self.build_config(), self.robust, self.isa(), self.progress.clone());
-        SceneSnapshot { geometries, skipped, config, robust, isa, progress, threads: self.threads.clone() }
+        let parts = self.dynamic.then(|| self.parts.clone());
+        SceneSnapshot { geometries, skipped, config, robust, isa, progress, threads: self.threads.clone(), parts }
     }
 
     /// Builds the kd-tree over the triangles of all enabled geometries (a geometry with no
@@ -298,6 +334,8 @@ pub struct SceneSnapshot {
     isa: Isa,
     progress: Option<ProgressMonitor>,
     threads: BuildThreads,
+    /// The scene's trees of its last commit, for a dynamic scene.
+    parts: Option<PartCache>,
 }
 
 impl SceneSnapshot {
@@ -311,10 +349,10 @@ impl SceneSnapshot {
     pub fn commit(&self) -> Result<CommittedScene, Error> {
         let report = |done| self.progress.as_ref().map_or(Ok(()), |m| m.report(done));
         report(0.0)?;
-        let (geometries, config) = (&self.geometries, &self.config);
-        let built = self
-            .threads
-            .run(|parallelism| CommittedScene::build(geometries, config, (self.robust, self.isa), parallelism))?;
+        let (geometries, config, parts) = (&self.geometries, &self.config, self.parts.as_ref());
+        let mode = (self.robust, self.isa);
+        let built =
+            self.threads.run(|parallelism| CommittedScene::build(geometries, config, mode, parallelism, parts))?;
         report(1.0)?;
         Ok(built)
     }

@@ -33,6 +33,43 @@ impl<G: GroupTest<W>, F: HitFilter, const W: usize, const ANY_HIT: bool> WithLan
     }
 }
 
+/// The closest-hit query that also gives the leaf of its hit ([`trace_reporting_with`]).
+struct TraceReporting<'a, G> {
+    tree: &'a KdTree,
+    packed: &'a Packed<G>,
+    ray: &'a Ray,
+}
+
+impl<G: GroupTest<W>, const W: usize> WithLanes<W> for TraceReporting<'_, G> {
+    type Output = (Option<Hit>, u32);
+    #[inline(always)]
+    fn run<L: Lanes<W>>(self, lanes: L) -> (Option<Hit>, u32) {
+        super::trace_reporting_with::<L, G, W>(lanes, self.tree, self.packed, self.ray)
+    }
+}
+
+/// The query of a ray from a known leaf ([`trace_from_leaf_with`]).
+struct TraceFrom<'a, G, const ANY_HIT: bool> {
+    tree: &'a KdTree,
+    ropes: &'a crate::kdtree::Ropes,
+    start: u32,
+    packed: &'a Packed<G>,
+    ray: &'a Ray,
+}
+
+impl<G: GroupTest<W>, const W: usize, const ANY_HIT: bool> WithLanes<W> for TraceFrom<'_, G, ANY_HIT> {
+    type Output = Option<Option<Hit>>;
+    #[inline(always)]
+    fn run<L: Lanes<W>>(self, lanes: L) -> Option<Option<Hit>> {
+        super::trace_from_leaf_with::<L, G, W, ANY_HIT>(
+            lanes,
+            (self.tree, self.ropes, self.start),
+            self.packed,
+            self.ray,
+        )
+    }
+}
+
 /// The query of the lanes `lanes` of a packet of `P` rays ([`trace_packet_with`]).
 struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
     tree: &'a KdTree,
@@ -167,6 +204,24 @@ impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedLeaves<G4, G8
     #[inline]
     pub fn trace<const ANY_HIT: bool, F: HitFilter>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
         dispatch!(&self.groups, |p| Trace::<_, F, ANY_HIT> { tree, packed: p, ray, filter })
+    }
+
+    /// [`PackedLeaves::trace`] of the closest hit (no filter), also giving the first group of
+    /// the leaf the hit was found in (`u32::MAX` for none).
+    #[inline]
+    pub fn trace_reporting(&self, tree: &KdTree, ray: &Ray) -> (Option<Hit>, u32) {
+        dispatch!(&self.groups, |p| TraceReporting { tree, packed: p, ray })
+    }
+
+    /// [`PackedLeaves::trace`] (no filter) of a ray whose origin lies in leaf `start` of
+    /// `tree`, walking `ropes` from there; `None` where the walk was in doubt.
+    #[inline]
+    pub fn trace_from_leaf<const ANY_HIT: bool>(
+        &self,
+        (tree, ropes, start): (&KdTree, &crate::kdtree::Ropes, u32),
+        ray: &Ray,
+    ) -> Option<Option<Hit>> {
+        dispatch!(&self.groups, |p| TraceFrom::<_, ANY_HIT> { tree, ropes, start, packed: p, ray })
     }
 
     /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree` together;

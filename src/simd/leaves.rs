@@ -94,6 +94,8 @@ pub struct GroupLeaves<'a, L: Lanes<W>, G: GroupTest<W>, const W: usize, F = NoF
     ray: G::Ray,
     /// The hit recorded so far.
     pub hit: Option<Hit>,
+    /// The first group of the leaf that recorded [`Self::hit`] (`u32::MAX` before any).
+    pub found_in: u32,
     /// What decides which hits count.
     filter: &'a F,
 }
@@ -110,7 +112,7 @@ impl<'a, L: Lanes<W>, G: GroupTest<W>, const W: usize, F: HitFilter> GroupLeaves
     /// of a packet: taken per lane, every lane paid the checked cast again).
     #[inline(always)]
     fn of_slice(lanes: L, groups: &'a [G], ray: &Ray, filter: &'a F) -> Self {
-        GroupLeaves { lanes, groups, ray: G::Ray::prepare(ray), hit: None, filter }
+        GroupLeaves { lanes, groups, ray: G::Ray::prepare(ray), hit: None, found_in: u32::MAX, filter }
     }
 }
 
@@ -129,6 +131,7 @@ impl<L: Lanes<W>, G: GroupTest<W>, const W: usize, F: HitFilter> Leaves for Grou
                 }
                 *tfar = candidate.t;
                 self.hit = Some(candidate);
+                self.found_in = first as u32;
                 found = true;
                 if ANY_HIT {
                     return true;
@@ -158,6 +161,34 @@ pub fn trace_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const ANY_HIT: b
     let mut leaves = GroupLeaves::new(l, groups, ray, filter);
     kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
     leaves.hit
+}
+
+/// [`trace_with`] with no filter, also giving the first group of the leaf the hit was found in
+/// (`u32::MAX` for none).
+#[inline(always)]
+pub fn trace_reporting_with<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
+    l: L,
+    tree: &KdTree,
+    groups: &Packed<G>,
+    ray: &Ray,
+) -> (Option<Hit>, u32) {
+    let mut leaves = GroupLeaves::new(l, groups, ray, &NoFilter);
+    kdtree::traverse::<_, false>(tree, ray, &mut leaves);
+    (leaves.hit, leaves.found_in)
+}
+
+/// [`trace_with`] (with no filter) of a ray whose origin lies in leaf `start`, walking `ropes`
+/// from there: the hit, or `None` where the walk was in doubt ([`kdtree::Ropes::traverse`]).
+#[inline(always)]
+pub fn trace_from_leaf_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const ANY_HIT: bool>(
+    l: L,
+    (tree, ropes, start): (&KdTree, &kdtree::Ropes, u32),
+    groups: &Packed<G>,
+    ray: &Ray,
+) -> Option<Option<Hit>> {
+    let mut leaves = GroupLeaves::new(l, groups, ray, &NoFilter);
+    ropes.traverse::<_, ANY_HIT>(tree, start, ray, &mut leaves)?;
+    Some(leaves.hit)
 }
 
 /// Traces the lanes `lanes` of a packet of `P` rays through `tree`, whose leaves point at

@@ -42,7 +42,9 @@ pub use group_buffer::{CACHE_LINE, GroupBuffer};
 pub use isa::Isa;
 pub use kernel::intersect_group;
 pub use lanes::{Lanes, Portable, SIGN_BIT, WithLanes};
-pub use leaves::{GroupLeaves, TriangleLeaves, trace_packet_with, trace_with};
+pub use leaves::{
+    GroupLeaves, TriangleLeaves, trace_from_leaf_with, trace_packet_with, trace_reporting_with, trace_with,
+};
 pub use pack::{Group, GroupTest, LaneGroup, LaneHit, LeafTriangles, Packed, PackedGroups};
 
 #[cfg(target_arch = "x86_64")]

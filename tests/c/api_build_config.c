@@ -10,8 +10,8 @@
 
 _Static_assert(sizeof(struct KDRTBuildConfig) == 60, "KDRTBuildConfig is fifteen 4-byte fields");
 _Static_assert(_Alignof(struct KDRTBuildConfig) == 4, "KDRTBuildConfig aligns to 4");
-_Static_assert(sizeof(struct KDRTSceneStats) == 5 * sizeof(size_t) + 8 + 3 * sizeof(double),
-               "KDRTSceneStats: five sizes, depth and padding, three doubles");
+_Static_assert(sizeof(struct KDRTSceneStats) == 5 * sizeof(size_t) + 8 + 3 * sizeof(double) + 8,
+               "KDRTSceneStats: five sizes, depth and padding, three doubles, two part counts");
 _Static_assert(_Alignof(struct KDRTSceneStats) == 8, "KDRTSceneStats aligns to 8");
 
 /* A grid of GRID x GRID unit squares (two triangles each) in the plane z = 0. */

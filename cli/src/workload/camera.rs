@@ -1,4 +1,5 @@
-//! Primary rays: one per pixel of a pinhole camera, through the pixel centre.
+//! Primary rays: one per pixel of a pinhole camera, through the pixel centre, and the camera
+//! itself for rays through any point of the image.
 
 use glam::Vec3;
 
@@ -8,8 +9,12 @@ use kdrt::Ray;
 /// Offset of a pixel centre from its top-left corner, in pixels.
 const PIXEL_CENTRE: f32 = 0.5;
 
-/// The camera frame of a view: where a pixel's ray points.
-struct PinholeFrame {
+/// The pinhole camera of a view: the ray through any point of its image.
+pub struct Pinhole {
+    eye: Vec3,
+    /// Pixels across and down.
+    width: f32,
+    height: f32,
     /// Unit vector from the eye toward the look-at point.
     forward: Vec3,
     /// Image-plane step per unit of normalised x, at unit distance: right * tan(fov/2) * aspect.
@@ -18,25 +23,28 @@ struct PinholeFrame {
     up: Vec3,
 }
 
-impl PinholeFrame {
-    /// The frame of `view`.
+impl Pinhole {
+    /// The camera of `view`.
     ///
     /// `tan` comes from libm in `f64` and is rounded to `f32`, so the rays do not depend on the
     /// platform's last-bit differences in `f32` trigonometry.
-    fn new(view: &View) -> Self {
+    pub fn new(view: &View) -> Self {
         let forward = (view.look_at - view.eye).normalize();
         let right = forward.cross(view.up).normalize();
         let up = right.cross(forward);
         let half_height = (f64::from(view.fov_y_degrees).to_radians() * 0.5).tan() as f32;
         let aspect = view.width as f32 / view.height as f32;
-        PinholeFrame { forward, right: right * (half_height * aspect), up: up * half_height }
+        let (width, height) = (view.width as f32, view.height as f32);
+        Pinhole { eye: view.eye, width, height, forward, right: right * (half_height * aspect), up: up * half_height }
     }
 
-    /// The unit direction through pixel `(x, y)` (from the top-left) of a `width` x `height` image.
-    fn direction(&self, x: u32, y: u32, width: u32, height: u32) -> Vec3 {
-        let ndc_x = 2.0 * (x as f32 + PIXEL_CENTRE) / width as f32 - 1.0;
-        let ndc_y = 1.0 - 2.0 * (y as f32 + PIXEL_CENTRE) / height as f32;
-        (self.forward + self.right * ndc_x + self.up * ndc_y).normalize()
+    /// The ray from the eye (unit direction, over `(0, +inf]`, every mask bit set) through the
+    /// image point `(x, y)`, in pixels from the image's top-left corner (`(0.5, 0.5)` is the
+    /// first pixel's centre).
+    pub fn ray(&self, x: f32, y: f32) -> Ray {
+        let ndc_x = 2.0 * x / self.width - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / self.height;
+        Ray::new(self.eye, (self.forward + self.right * ndc_x + self.up * ndc_y).normalize())
     }
 }
 
@@ -47,12 +55,11 @@ impl PinholeFrame {
 /// is empty when the image is. The view must be well formed: `eye != look_at` and `up` not
 /// parallel to the view direction (otherwise the directions are NaN).
 pub fn primary_rays(view: &View) -> Vec<Ray> {
-    let frame = PinholeFrame::new(view);
-    let (width, height) = (view.width, view.height);
+    let camera = Pinhole::new(view);
     let mut rays = Vec::with_capacity(view.pixel_count());
-    for y in 0..height {
-        for x in 0..width {
-            rays.push(Ray::new(view.eye, frame.direction(x, y, width, height)));
+    for y in 0..view.height {
+        for x in 0..view.width {
+            rays.push(camera.ray(x as f32 + PIXEL_CENTRE, y as f32 + PIXEL_CENTRE));
         }
     }
     rays

@@ -35,12 +35,12 @@ mod scenes;
 mod view;
 
 pub use bounds::mesh_bounds;
-pub use camera::primary_rays;
+pub use camera::{Pinhole, primary_rays};
 pub use clock::{run_delay_nanos, timed_on_cpu};
 pub use error::{LoadError, LoadErrorKind};
 pub use kdrt::rng::SplitMix64;
 pub use kind::RayKind;
-pub use obj::{load_obj, parse_obj};
+pub use obj::{load_obj, obj_load_options, open_obj, parse_obj};
 pub use rays::{
     DIFFUSE_SEED, LIGHT_MARGIN_RELATIVE, RANDOM_BOX_SCALE, RANDOM_SEED, SURFACE_OFFSET_RELATIVE, diffuse_rays,
     random_rays, shadow_rays, surface_origin,

@@ -16,7 +16,7 @@ use kdrt::TriangleMesh;
 const GZIP_EXTENSION: &str = "gz";
 
 /// How `tobj` must read a mesh for the core: triangles, one index per corner, no points or lines.
-fn obj_load_options() -> tobj::LoadOptions {
+pub fn obj_load_options() -> tobj::LoadOptions {
     tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true }
 }
 
@@ -26,14 +26,20 @@ fn obj_load_options() -> tobj::LoadOptions {
 /// valid OBJ; the message names the path. Thread-safe (reads only its own file).
 pub fn load_obj(path: impl AsRef<Path>) -> Result<TriangleMesh, LoadError> {
     let path = path.as_ref();
-    let error = |kind| LoadError::new(Some(path.to_path_buf()), kind);
-    let file = File::open(path).map_err(|e| error(LoadErrorKind::Io(e)))?;
-    let mut reader: Box<dyn BufRead> = if is_gzip_path(path) {
+    let mut reader = open_obj(path)?;
+    parse_obj_reader(&mut reader).map_err(|kind| LoadError::new(Some(path.to_path_buf()), kind))
+}
+
+/// The text of an OBJ file, decompressed with gzip when the path ends in `.gz`, for a reader
+/// that wants more of it than [`load_obj`] keeps (materials, texture coordinates). Errors: the
+/// file cannot be opened; the message names the path.
+pub fn open_obj(path: &Path) -> Result<Box<dyn BufRead>, LoadError> {
+    let file = File::open(path).map_err(|e| LoadError::new(Some(path.to_path_buf()), LoadErrorKind::Io(e)))?;
+    Ok(if is_gzip_path(path) {
         Box::new(BufReader::new(MultiGzDecoder::new(BufReader::new(file))))
     } else {
         Box::new(BufReader::new(file))
-    };
-    parse_obj_reader(&mut reader).map_err(error)
+    })
 }
 
 /// Parses an OBJ document held in memory, as [`load_obj`] does a file.

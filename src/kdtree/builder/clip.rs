@@ -39,9 +39,14 @@ impl Polygon {
         self.len += 1;
     }
 
-    /// Keeps the part on the side `sign * (p[axis] - bound) <= 0`.
-    fn clip(&self, axis: usize, bound: f64, sign: f64) -> Polygon {
-        let mut out = Polygon { vertices: self.vertices, len: 0 };
+    /// True when a vertex lies beyond the plane, on the side `sign * (p[axis] - bound) > 0`.
+    fn crosses(&self, axis: usize, bound: f64, sign: f64) -> bool {
+        self.vertices[..self.len].iter().any(|v| sign * (v.p[axis] - bound) > 0.0)
+    }
+
+    /// Writes to `out` the part on the side `sign * (p[axis] - bound) <= 0`.
+    fn clip_into(&self, axis: usize, bound: f64, sign: f64, out: &mut Polygon) {
+        out.len = 0;
         for i in 0..self.len {
             let a = self.vertices[i];
             let b = self.vertices[(i + 1) % self.len];
@@ -58,7 +63,6 @@ impl Polygon {
                 out.push(Vertex { p, exact });
             }
         }
-        out
     }
 }
 
@@ -78,19 +82,31 @@ fn round_up(x: f64, exact: bool) -> f32 {
 /// cell; `None` when the triangle certainly does not meet the cell.
 pub fn clipped_bounds(triangle: &[Vec3; 3], cell: &Aabb) -> Option<Aabb> {
     let start = Vertex { p: DVec3::ZERO, exact: [true; 3] };
-    let mut polygon = Polygon { vertices: [start; MAX_VERTICES], len: 0 };
+    let empty = Polygon { vertices: [start; MAX_VERTICES], len: 0 };
+    // Clipped back and forth between two polygons, so that no clip copies a whole one.
+    let mut polygons = [empty, empty];
+    let mut current = 0;
     for v in triangle {
-        polygon.push(Vertex { p: v.as_dvec3(), exact: [true; 3] });
+        polygons[0].push(Vertex { p: v.as_dvec3(), exact: [true; 3] });
     }
     let (min, max) = (cell.min.as_dvec3(), cell.max.as_dvec3());
     let margin = CLIP_MARGIN_RELATIVE * (max - min).max_element().max(min.abs().max(max.abs()).max_element());
     for axis in 0..3 {
-        polygon = polygon.clip(axis, min[axis] - margin, -1.0);
-        polygon = polygon.clip(axis, max[axis] + margin, 1.0);
-        if polygon.len == 0 {
+        for (bound, sign) in [(min[axis] - margin, -1.0), (max[axis] + margin, 1.0)] {
+            // A plane no vertex lies beyond would keep the polygon as it is: most planes, as
+            // most of a triangle's cells hold it whole on most sides.
+            if polygons[current].crosses(axis, bound, sign) {
+                let [a, b] = &mut polygons;
+                let (from, to) = if current == 0 { (&*a, b) } else { (&*b, a) };
+                from.clip_into(axis, bound, sign, to);
+                current = 1 - current;
+            }
+        }
+        if polygons[current].len == 0 {
             return None;
         }
     }
+    let polygon = &polygons[current];
     let mut bounds = Aabb::EMPTY;
     for v in &polygon.vertices[..polygon.len] {
         for axis in 0..3 {

@@ -14,14 +14,13 @@
 
 use crate::configs;
 use crate::trade::machine;
-use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, fastest_of, parse_isa};
+use crate::workset::{Clock, FrameRays, LoadedScene, busy_machine_warning, cpu_ghz, fastest_of, parse_isa, scene_file};
 use crate::workset::{TimingArgs, time_closest, time_occluded};
 use clap::Args;
 use kdrt::kdtree::counters::{self, Counts};
 use kdrt::{CommittedScene, Ray};
-use kdrt_cli::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind, SCENE_NAMES};
+use kdrt_cli::workload::{self, DEFAULT_HEIGHT, DEFAULT_WIDTH, RANDOM_SEED, RayKind};
 use std::hint::black_box;
-use std::path::PathBuf;
 
 /// The scenes profiled when no `--scene` is given: those of `cargo bench --bench trace`.
 const DEFAULT_SCENES: [&str; 4] = ["sponza", "sibenik", "bunny", "dragon"];
@@ -136,11 +135,6 @@ pub fn run(args: &ProfileArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// The file of `name`: a scene of `tests/scenes` when it is one's name, else `name` as a path.
-fn scene_file(name: &str) -> PathBuf {
-    if SCENE_NAMES.contains(&name) { workload::scene_path(name) } else { PathBuf::from(name) }
-}
-
 /// The four kinds of rays of `scene`, as `benches/trace.rs` makes them (secondary rays from the
 /// hits of `committed`, random rays in the enlarged bounds).
 fn ray_kinds(scene: &LoadedScene, committed: &CommittedScene, args: &ProfileArgs) -> Vec<(RayKind, Vec<Ray>)> {
@@ -217,6 +211,7 @@ fn counters_note() -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
 
     fn row(rays: usize, counts: Option<Counts>) -> Row {
         Row { scene: "s".into(), triangles: 36, kind: RayKind::Shadow, rays, hits: rays / 2, seconds: 1e-3, counts }

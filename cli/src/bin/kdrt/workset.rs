@@ -5,11 +5,11 @@
 //! tree is timed on exactly the same rays: the primary rays of the view, one shadow ray toward the
 //! light and one diffuse ray per primary hit (`kdrt_cli::workload`).
 
-use kdrt::{BuildConfig, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt::{BuildConfig, BuildQuality, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use kdrt_cli::machine::CpuInfo;
 use kdrt_cli::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
 use std::hint::black_box;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// A scene with its name (which selects its standard view) and mesh.
@@ -97,6 +97,22 @@ pub fn cpu_ghz(given: Option<f64>) -> Result<f64, String> {
             .filter(|mhz| *mhz > 0.0)
             .map(|mhz| mhz / 1000.0)
             .ok_or_else(|| "cannot read the CPU clock from /proc/cpuinfo; pass --ghz".into()),
+    }
+}
+
+/// The file of `name`: a scene of `tests/scenes` when it is one's name, else `name` as a path.
+pub fn scene_file(name: &str) -> PathBuf {
+    if workload::SCENE_NAMES.contains(&name) { workload::scene_path(name) } else { PathBuf::from(name) }
+}
+
+/// The build quality called `name` (`LOW`, `MEDIUM` or `HIGH`, in any case); the error names
+/// the option `--quality` and the choices.
+pub fn parse_quality(name: &str) -> Result<BuildQuality, String> {
+    match name.to_ascii_uppercase().as_str() {
+        "LOW" => Ok(BuildQuality::Low),
+        "MEDIUM" => Ok(BuildQuality::Medium),
+        "HIGH" => Ok(BuildQuality::High),
+        _ => Err(format!("--quality {name}: one of LOW, MEDIUM, HIGH")),
     }
 }
 

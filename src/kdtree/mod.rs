@@ -14,7 +14,7 @@ pub use builder::{
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use ropes::Ropes;
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
-pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
+pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketLeaves, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
 
 use crate::geometry::Aabb;
 

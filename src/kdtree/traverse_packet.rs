@@ -10,6 +10,10 @@
 //! with the lanes that need that. Lanes that disagree on which child is near (origins on
 //! different sides of the plane) are split: one side's lanes are pushed at the same node and
 //! processed later, so diverging lanes continue correctly.
+//!
+//! At a leaf the packet's lanes are tested through [`PacketLeaves`]: lane by lane with a
+//! [`Leaves`] each (any layout), or all lanes together against one triangle at a time (the
+//! default layout's N:1 test, `crate::simd`).
 
 use super::KdTree;
 use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE};
@@ -19,6 +23,43 @@ use glam::Vec3;
 
 /// Entries the packet stack can hold: per level, one far child and one split-off group of lanes.
 pub const PACKET_STACK_CAPACITY: usize = 2 * STACK_CAPACITY + 1;
+
+/// The triangles of the leaves as the packet kernel sees them.
+pub trait PacketLeaves<const W: usize> {
+    /// Tests references `first .. first + count` against the lanes `lanes` of `rays`, lane
+    /// `i` over `(rays[i].tnear, tfar[i]]`, exactly as [`Leaves::intersect`] would for that
+    /// lane alone: lowers `tfar[i]` of each lane hit to its hit and records it. Returns the
+    /// lanes hit. With `ANY_HIT`, a lane may stop at its first hit.
+    fn intersect<const ANY_HIT: bool>(
+        &mut self,
+        first: usize,
+        count: usize,
+        lanes: u32,
+        rays: &[Ray; W],
+        tfar: &mut [f32; W],
+    ) -> u32;
+}
+
+/// Each lane its own [`Leaves`], tested one lane after another.
+impl<L: Leaves, const W: usize> PacketLeaves<W> for [L; W] {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(
+        &mut self,
+        first: usize,
+        count: usize,
+        lanes: u32,
+        rays: &[Ray; W],
+        tfar: &mut [f32; W],
+    ) -> u32 {
+        let mut found = 0;
+        for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+            if self[i].intersect::<ANY_HIT>(first, count, &rays[i], &mut tfar[i]) {
+                found |= 1 << i;
+            }
+        }
+        found
+    }
+}
 
 #[derive(Clone, Copy)]
 struct Entry<const W: usize> {
@@ -164,17 +205,17 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
 }
 
 /// Traces the lanes of `rays` set in `lanes` whose rays are valid (see [`Ray::is_valid`]; the
-/// others are skipped) through `tree`; lane `i` calls `leaves[i]` for each leaf it meets front
-/// to back, as [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
+/// others are skipped) through `tree`; `leaves` tests the lanes that reach a leaf, each lane
+/// meeting its leaves front to back, as [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
 /// most 32. `steps` computes the lanes' plane distances and comparisons at each node. Every
 /// lane keeps its interval widened as the single-ray kernel does.
 #[inline(always)]
-pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_HIT: bool>(
+pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, const ANY_HIT: bool>(
     steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
     lanes: u32,
-    leaves: &mut [L; W],
+    leaves: &mut L,
 ) -> u32 {
     const { assert!(W <= 32, "lane masks are 32 bits") };
     // All lanes at once, in vectors (validity, and `clip_root` of each valid lane; the other
@@ -228,14 +269,10 @@ pub fn traverse_packet<S: PacketSteps<W>, L: Leaves, const W: usize, const ANY_H
             continue;
         }
         if node.is_leaf() && node.count() > 0 {
-            for i in (0..W).filter(|&i| active & (1 << i) != 0) {
-                if leaves[i].intersect::<ANY_HIT>(node.first_ref(), node.count(), &rays[i], &mut tfar[i]) {
-                    found |= 1 << i;
-                    if ANY_HIT || tfar[i] <= tmax[i] {
-                        done |= 1 << i;
-                    }
-                }
-            }
+            let hit = leaves.intersect::<ANY_HIT>(node.first_ref(), node.count(), active, rays, &mut tfar);
+            found |= hit;
+            // A closest hit inside the lane's cell ends the lane: later cells are farther.
+            done |= if ANY_HIT { hit } else { hit & steps.le(&tfar, &tmax) };
         }
         loop {
             let Some(entry) = stack.pop() else {

@@ -9,7 +9,7 @@
 
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable, WithLanes};
-use super::leaves::{trace_packet_with, trace_with};
+use super::leaves::trace_with;
 use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
@@ -70,7 +70,7 @@ impl<G: GroupTest<W>, const W: usize, const ANY_HIT: bool> WithLanes<W> for Trac
     }
 }
 
-/// The query of the lanes `lanes` of a packet of `P` rays ([`trace_packet_with`]).
+/// The query of the lanes `lanes` of a packet of `P` rays ([`GroupTest::trace_packet`]).
 struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
     tree: &'a KdTree,
     groups: &'a Packed<G>,
@@ -84,7 +84,7 @@ impl<G: GroupTest<W>, const W: usize, const P: usize, const ANY_HIT: bool> WithL
     type Output = [Option<Hit>; P];
     #[inline(always)]
     fn run<L: Lanes<W>>(self, lanes: L) -> [Option<Hit>; P] {
-        trace_packet_with::<_, G, W, P, ANY_HIT>(lanes, self.tree, self.groups, self.rays, self.lanes)
+        G::trace_packet::<L, P, ANY_HIT>(lanes, self.tree, self.groups, self.rays, self.lanes)
     }
 }
 

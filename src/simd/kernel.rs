@@ -12,8 +12,11 @@
 //! [`Triangle::intersect_sheared`]: crate::geometry::Triangle::intersect_sheared
 
 use super::lanes::Lanes;
-use super::pack::{Group, GroupTest, LaneHit};
-use crate::geometry::ShearedRay;
+use super::pack::{Group, GroupTest, LaneHit, Packed};
+use super::packet_leaf::PacketGroupLeaves;
+use super::packet_steps::LaneSteps;
+use crate::geometry::{Hit, Ray, ShearedRay};
+use crate::kdtree::{self, KdTree};
 
 /// One vertex of every lane in the ray's sheared frame.
 #[derive(Clone, Copy)]
@@ -144,6 +147,20 @@ impl<const W: usize> GroupTest<W> for Group<W> {
         exclude: u32,
     ) -> Option<LaneHit> {
         intersect_group_excluding::<L, W, ANY_HIT>(lanes, self, ray, tfar, exclude)
+    }
+
+    /// Packets test each triangle against all their lanes at once ([`PacketGroupLeaves`]).
+    #[inline(always)]
+    fn trace_packet<L: Lanes<W>, const P: usize, const ANY_HIT: bool>(
+        lanes: L,
+        tree: &KdTree,
+        groups: &Packed<Self>,
+        rays: &[Ray; P],
+        active: u32,
+    ) -> [Option<Hit>; P] {
+        let mut leaves = PacketGroupLeaves::new(lanes, groups, rays);
+        kdtree::traverse_packet::<_, _, P, ANY_HIT>(LaneSteps::<L, W>(lanes), tree, rays, active, &mut leaves);
+        leaves.hits
     }
 }
 

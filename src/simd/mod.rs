@@ -14,6 +14,7 @@
 //! | `sse.rs`, `avx2.rs`, `avx512.rs` | the x86 tokens: SSE4.2 (W=4), AVX2 (W=8), AVX-512F (W=16), each with one `#[target_feature]` entry point |
 //! | `dispatch.rs` | [`PackedLeaves`] ([`DefaultPackedLeaves`], `crate::robust::RobustPackedLeaves`): a scene's packed leaves for one path, and the one dispatch of [`WithLanes`] work to it |
 //! | `packet_steps.rs` | the packet kernel's per-lane node arithmetic on the path's lanes |
+//! | `packet_leaf.rs` | the default layout's N:1 leaf test of packets: one triangle against all the packet's lanes |
 //!
 //! Robust mode's 1:W test builds on these in `crate::robust`. Every path computes its scalar
 //! reference's bits ([`crate::geometry::Triangle::intersect_sheared`] for the default test):
@@ -26,6 +27,7 @@ mod kernel;
 mod lanes;
 mod leaves;
 mod pack;
+mod packet_leaf;
 mod packet_steps;
 #[cfg(test)]
 pub(crate) mod testing;

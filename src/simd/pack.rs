@@ -14,8 +14,8 @@
 
 use super::group_buffer::GroupBuffer;
 use super::lanes::Lanes;
-use crate::geometry::{Hit, LeafTriangle, NO_INSTANCE, PreparedRay};
-use crate::kdtree::{Node, Parallelism};
+use crate::geometry::{Hit, LeafTriangle, NO_INSTANCE, PreparedRay, Ray};
+use crate::kdtree::{KdTree, Node, Parallelism};
 use glam::Vec3;
 use std::ops::Range;
 
@@ -154,6 +154,22 @@ pub trait GroupTest<const W: usize>: LaneGroup {
         tfar: f32,
         exclude: u32,
     ) -> Option<LaneHit>;
+
+    /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree`, whose
+    /// leaves point at `groups`, together: the hit of each lane, exactly as a single ray's
+    /// ([`crate::kdtree::traverse_packet`] skips invalid rays). By default each lane's leaves
+    /// are tested 1:W, one lane after another ([`super::trace_packet_with`]); a layout with a
+    /// test of many rays against one triangle plugs it in here.
+    #[inline(always)]
+    fn trace_packet<L: Lanes<W>, const P: usize, const ANY_HIT: bool>(
+        lanes: L,
+        tree: &KdTree,
+        groups: &Packed<Self>,
+        rays: &[Ray; P],
+        active: u32,
+    ) -> [Option<Hit>; P] {
+        super::trace_packet_with::<L, Self, W, P, ANY_HIT>(lanes, tree, groups, rays, active)
+    }
 }
 
 /// The answer for hit `h` in `lane` of a group with normals `ng` and IDs `geom_id`, `prim_id`.

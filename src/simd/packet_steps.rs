@@ -19,8 +19,8 @@ pub struct LaneSteps<L, const W: usize>(pub L);
 /// Vector `c` of `a`: lanes `c * W .. (c + 1) * W`, or for a packet narrower than `W` its
 /// lanes followed by zeros.
 #[inline(always)]
-fn vector<const W: usize, const P: usize>(a: &[f32; P], c: usize) -> [f32; W] {
-    let mut lanes = [0.0; W];
+pub(super) fn vector<T: Copy + Default, const W: usize, const P: usize>(a: &[T; P], c: usize) -> [T; W] {
+    let mut lanes = [T::default(); W];
     let (start, count) = (c * W, W.min(P));
     lanes[..count].copy_from_slice(&a[start..start + count]);
     lanes

@@ -1,0 +1,255 @@
+//! The default layout's N:1 leaf test for packets: each triangle of a leaf against all the
+//! packet's lanes that reached it, the rays in vectors of the path's `W` lanes and the
+//! triangle's values broadcast.
+//!
+//! The 1:W test fills a group's lanes with a leaf's triangles, and a kd-tree's leaves hold a
+//! few triangles, so most lanes of a 16-lane group are padding; a coherent packet's lanes all
+//! reach the same leaves, so testing one triangle against 8 or 16 rays keeps every lane busy.
+//!
+//! Each lane computes exactly what [`Triangle::intersect_sheared`] computes for its ray (the
+//! same operations in the same order, the ray's values now in the vector and the triangle's in
+//! every lane), and within a leaf the triangles are taken in leaf order, a hit accepted at
+//! `t <= tfar`: so the last of the nearest triangles wins, as in the 1:W test and the scalar
+//! loop, and every lane's answer is its single ray's bit for bit. Lanes whose rays have
+//! different largest direction axes (the frame of the shear) are tested frame by frame.
+//!
+//! [`Triangle::intersect_sheared`]: crate::geometry::Triangle::intersect_sheared
+
+use super::lanes::Lanes;
+use super::pack::{Group, LaneGroup, LaneHit, Packed};
+use super::packet_steps::vector;
+use crate::geometry::{Hit, Ray, ShearedRay};
+use crate::kdtree::PacketLeaves;
+
+/// The rays of a packet of `P` prepared for the default test: each lane's [`ShearedRay`],
+/// field by field across the lanes.
+struct PacketShear<const P: usize> {
+    /// Origins, by world axis.
+    origin: [[f32; P]; 3],
+    /// Directions, by world axis.
+    dir: [[f32; P]; 3],
+    /// `Sx`, `Sy` of each lane's own frame.
+    shear: [[f32; 2]; P],
+    /// Starts of the segments.
+    tnear: [f32; P],
+    /// The rays' masks.
+    mask: [u32; P],
+    /// For each axis, the lanes whose largest direction component lies along it.
+    frames: [u32; 3],
+}
+
+impl<const P: usize> PacketShear<P> {
+    #[inline(always)]
+    fn new(rays: &[Ray; P]) -> Self {
+        let mut packet = PacketShear {
+            origin: [[0.0; P]; 3],
+            dir: [[0.0; P]; 3],
+            shear: [[0.0; 2]; P],
+            tnear: [0.0; P],
+            mask: [0; P],
+            frames: [0; 3],
+        };
+        for (i, ray) in rays.iter().enumerate() {
+            let sheared = ShearedRay::new(ray);
+            for axis in 0..3 {
+                packet.origin[axis][i] = sheared.origin[axis];
+                packet.dir[axis][i] = sheared.dir[axis];
+            }
+            packet.shear[i] = sheared.shear;
+            (packet.tnear[i], packet.mask[i]) = (sheared.tnear, sheared.mask);
+            packet.frames[sheared.kz] |= 1 << i;
+        }
+        packet
+    }
+
+    /// The lanes' `Sx` (`k = 0`) or `Sy` (`k = 1`).
+    #[inline(always)]
+    fn shear_row(&self, k: usize) -> [f32; P] {
+        let mut row = [0.0; P];
+        for (lane, shear) in row.iter_mut().zip(&self.shear) {
+            *lane = shear[k];
+        }
+        row
+    }
+}
+
+/// One vector of a packet's rays in the frame `KX`, `KY`, `KZ`: the lanes' values the test
+/// reads, loaded once for a whole leaf.
+#[derive(Clone, Copy)]
+struct FrameRays<F> {
+    /// Origin along `KX`, `KY`, `KZ`.
+    o: [F; 3],
+    /// Direction along `KX`, `KY`, `KZ`.
+    d: [F; 3],
+    /// `Sx`, `Sy`.
+    s: [F; 2],
+    tnear: F,
+}
+
+/// The leaves of one scene's default groups as a packet of `P` rays sees them, with the lanes'
+/// hits.
+pub struct PacketGroupLeaves<'a, L, const W: usize, const P: usize> {
+    lanes: L,
+    groups: &'a [Group<W>],
+    rays: PacketShear<P>,
+    /// `Sx` and `Sy` of the lanes, row by row.
+    shear: [[f32; P]; 2],
+    /// The hit of each lane so far.
+    pub hits: [Option<Hit>; P],
+}
+
+impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W, P> {
+    /// The leaves `groups` for the rays `rays`, no lane hit yet.
+    #[inline(always)]
+    pub fn new(lanes: L, groups: &'a Packed<Group<W>>, rays: &[Ray; P]) -> Self {
+        let rays = PacketShear::new(rays);
+        let shear = [rays.shear_row(0), rays.shear_row(1)];
+        PacketGroupLeaves { lanes, groups: groups.groups.as_slice(), rays, shear, hits: [None; P] }
+    }
+
+    /// Vector `c` of the rays in the frame `K = [KX, KY, KZ]`.
+    #[inline(always)]
+    fn frame_rays(&self, k: [usize; 3], c: usize) -> FrameRays<L::F> {
+        let l = self.lanes;
+        let (origin, dir) = (&self.rays.origin, &self.rays.dir);
+        FrameRays {
+            o: [load(l, &origin[k[0]], c), load(l, &origin[k[1]], c), load(l, &origin[k[2]], c)],
+            d: [load(l, &dir[k[0]], c), load(l, &dir[k[1]], c), load(l, &dir[k[2]], c)],
+            s: [load(l, &self.shear[0], c), load(l, &self.shear[1], c)],
+            tnear: load(l, &self.rays.tnear, c),
+        }
+    }
+
+    /// The lanes `lanes` (all with the frame `KX`, `KY`, `KZ`) against the `count` triangles
+    /// of `groups`; returns the lanes hit.
+    #[inline(always)]
+    fn intersect_in_frame<const ANY_HIT: bool, const KX: usize, const KY: usize, const KZ: usize>(
+        &mut self,
+        groups: &[Group<W>],
+        count: usize,
+        lanes: u32,
+        tfar: &mut [f32; P],
+    ) -> u32 {
+        let l = self.lanes;
+        let zero = l.splat(0.0);
+        let mut found = 0;
+        for c in 0..P.div_ceil(W) {
+            let shift = c * W;
+            let mut live = (lanes >> shift) & lane_bits::<W>();
+            if live == 0 {
+                continue;
+            }
+            let r = self.frame_rays([KX, KY, KZ], c);
+            let masks: [u32; W] = vector(&self.rays.mask, c);
+            let mut far = l.load(&vector(tfar, c));
+            'leaf: for (g, group) in groups.iter().enumerate() {
+                for j in 0..W.min(count - g * W) {
+                    let candidates = live & l.mask_bits(&masks, group.mask[j]);
+                    if candidates == 0 {
+                        continue;
+                    }
+                    let vertex = |v: usize| [group.p[v][KX][j], group.p[v][KY][j], group.p[v][KZ][j]];
+                    let (ax, ay, to_p0) = shear(l, &r, vertex(0));
+                    let (bx, by, _) = shear(l, &r, vertex(1));
+                    let (cx, cy, _) = shear(l, &r, vertex(2));
+                    let u = l.sub(l.mul(cx, by), l.mul(cy, bx));
+                    let v = l.sub(l.mul(ax, cy), l.mul(ay, cx));
+                    let w = l.sub(l.mul(bx, ay), l.mul(by, ax));
+                    let (lo, hi) = (l.min(l.min(u, v), w), l.max(l.max(u, v), w));
+                    let inside = candidates & !l.bits(l.and(l.lt(lo, zero), l.gt(hi, zero)));
+                    if inside == 0 {
+                        continue;
+                    }
+                    let det = l.add(l.add(u, v), w);
+                    let ng = [group.ng[KX][j], group.ng[KY][j], group.ng[KZ][j]];
+                    let den = frame_dot(l, ng, r.d);
+                    let t = l.div(frame_dot(l, ng, to_p0), den);
+                    let nonzero = l.and(l.gt(l.abs(det), zero), l.gt(l.abs(den), zero));
+                    let in_segment = l.and(l.gt(t, r.tnear), l.le(t, far));
+                    let hits = inside & l.bits(l.and(nonzero, in_segment));
+                    if hits == 0 {
+                        continue;
+                    }
+                    found |= hits << shift;
+                    let (t, det, v, w) = (l.store(t), l.store(det), l.store(v), l.store(w));
+                    let mut each = hits;
+                    while each != 0 {
+                        let i = each.trailing_zeros() as usize;
+                        each &= each - 1;
+                        // The scalar test's `1 / det`, lane by lane.
+                        let inv = 1.0 / det[i];
+                        let hit = LaneHit { lane: j, t: t[i], u: v[i] * inv, v: w[i] * inv };
+                        tfar[shift + i] = t[i];
+                        self.hits[shift + i] = Some(group.hit(hit));
+                    }
+                    if ANY_HIT {
+                        live &= !hits;
+                        if live == 0 {
+                            break 'leaf;
+                        }
+                    } else {
+                        far = l.load(&vector(tfar, c));
+                    }
+                }
+            }
+        }
+        found
+    }
+}
+
+/// Vector `c` of the packet row `row`. (Helpers, not closures, here and below: a closure may
+/// stay a call compiled without the path's target features, its intrinsics calls too.)
+#[inline(always)]
+fn load<L: Lanes<W>, const W: usize, const P: usize>(l: L, row: &[f32; P], c: usize) -> L::F {
+    l.load(&vector(row, c))
+}
+
+/// The vertex `p` in the frame of the rays `r`, as the 1:W test shears it: `x`, `y` and
+/// `p - o` along the frame's axes.
+#[inline(always)]
+fn shear<L: Lanes<W>, const W: usize>(l: L, r: &FrameRays<L::F>, p: [f32; 3]) -> (L::F, L::F, [L::F; 3]) {
+    let along = l.sub(l.splat(p[2]), r.o[2]);
+    let (ax, ay) = (l.sub(l.splat(p[0]), r.o[0]), l.sub(l.splat(p[1]), r.o[1]));
+    let x = l.sub(ax, l.mul(r.s[0], along));
+    let y = l.sub(ay, l.mul(r.s[1], along));
+    (x, y, [ax, ay, along])
+}
+
+/// `ng . x` summed in the frame's axis order, as the 1:W test sums it.
+#[inline(always)]
+fn frame_dot<L: Lanes<W>, const W: usize>(l: L, ng: [f32; 3], x: [L::F; 3]) -> L::F {
+    let n = [l.splat(ng[0]), l.splat(ng[1]), l.splat(ng[2])];
+    l.add(l.add(l.mul(n[0], x[0]), l.mul(n[1], x[1])), l.mul(n[2], x[2]))
+}
+
+/// The low `W` bits set.
+#[inline(always)]
+const fn lane_bits<const W: usize>() -> u32 {
+    if W < 32 { (1 << W) - 1 } else { u32::MAX }
+}
+
+impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGroupLeaves<'_, L, W, P> {
+    #[inline(always)]
+    fn intersect<const ANY_HIT: bool>(
+        &mut self,
+        first: usize,
+        count: usize,
+        lanes: u32,
+        _: &[Ray; P],
+        tfar: &mut [f32; P],
+    ) -> u32 {
+        let groups = Packed::leaf(self.groups, first, count);
+        let frames = self.rays.frames;
+        let mut found = 0;
+        if lanes & frames[0] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 1, 2, 0>(groups, count, lanes & frames[0], tfar);
+        }
+        if lanes & frames[1] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 2, 0, 1>(groups, count, lanes & frames[1], tfar);
+        }
+        if lanes & frames[2] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, lanes & frames[2], tfar);
+        }
+        found
+    }
+}

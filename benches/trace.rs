@@ -250,22 +250,32 @@ fn timed<R>(f: impl FnOnce() -> R) -> (R, Duration) {
     (result, start.elapsed())
 }
 
+/// The rays of one kind.
+type KindRays = (RayKind, Vec<Ray>);
+
 /// The rays of every kind for scene `name`: primaries of its standard view, shadow and
-/// diffuse rays from their hits (found with `rust`), and [`RANDOM_RAY_COUNT`] random rays.
-fn ray_kinds(name: &str, mesh: &TriangleMesh, rust: &CommittedScene) -> Vec<(RayKind, Vec<Ray>)> {
+/// diffuse rays from their hits (found with `rust`), and [`RANDOM_RAY_COUNT`] random rays; and
+/// the shadow rays once more pixel by pixel (`None` where there is none), for the packets.
+fn ray_kinds(name: &str, mesh: &TriangleMesh, rust: &CommittedScene) -> (Vec<KindRays>, Vec<Option<Ray>>) {
     let view = View::for_scene(name, mesh);
     let primaries = workload::primary_rays(&view);
     let hits: Vec<Option<Hit>> = primaries.iter().map(|ray| rust.intersect(ray)).collect();
     let (min, max) = workload::mesh_bounds(mesh).expect("a scene has vertices");
     let shadow = workload::shadow_rays(&primaries, &hits, view.light);
+    let shadow_pixels = primaries
+        .iter()
+        .zip(&hits)
+        .map(|(ray, hit)| workload::shadow_rays(std::slice::from_ref(ray), std::slice::from_ref(hit), view.light).pop())
+        .collect();
     let diffuse = workload::diffuse_rays(&primaries, &hits, DIFFUSE_SEED);
     let random = workload::random_rays(min, max, RANDOM_RAY_COUNT, RANDOM_SEED);
-    vec![
+    let kinds = vec![
         (RayKind::Primary, primaries),
         (RayKind::Shadow, shadow),
         (RayKind::Diffuse, diffuse),
         (RayKind::Random, random),
-    ]
+    ];
+    (kinds, shadow_pixels)
 }
 
 // ---- scenes ------------------------------------------------------------------------------
@@ -279,6 +289,8 @@ struct SceneBench {
     runs: Vec<Run>,
     /// Pixels across the primary rays' image.
     width: usize,
+    /// The shadow rays pixel by pixel, `None` for a pixel without one.
+    shadow_pixels: Vec<Option<KDRTRay>>,
 }
 
 impl SceneBench {
@@ -300,9 +312,11 @@ impl SceneBench {
             rust,
             runs: Vec::new(),
             width: View::for_scene(name, &mesh).width as usize,
+            shadow_pixels: Vec::new(),
         };
-        bench.runs =
-            ray_kinds(name, &mesh, &bench.rust).into_iter().map(|(kind, rays)| bench.check(kind, rays)).collect();
+        let (kinds, shadow_pixels) = ray_kinds(name, &mesh, &bench.rust);
+        bench.runs = kinds.into_iter().map(|(kind, rays)| bench.check(kind, rays)).collect();
+        bench.shadow_pixels = shadow_pixels.iter().map(|ray| ray.as_ref().map(c_ray)).collect();
         bench
     }
 
@@ -345,11 +359,26 @@ impl SceneBench {
         }
     }
 
-    /// The summary's packet rows for this scene: coherent tiles and rows of its primary rays.
+    /// The summary's packet rows for this scene: coherent tiles and rows of its primary rays
+    /// and of their shadow rays.
     fn packet_rows(&self) -> Vec<packets::PacketRow> {
-        let primary = self.runs.iter().find(|run| run.rays.kind == RayKind::Primary).expect("primary rays");
-        let hits = (primary.hits.kdrt, primary.hits.embree);
-        packets::rows(self.kdrt.scene, &self.embree, &primary.rays.c, self.width, hits)
+        let run = |kind| self.runs.iter().find(|run: &&Run| run.rays.kind == kind).expect("every kind has a run");
+        let (primary, shadow) = (run(RayKind::Primary), run(RayKind::Shadow));
+        let primary_pixels: Vec<Option<KDRTRay>> = primary.rays.c.iter().copied().map(Some).collect();
+        let libraries = (self.kdrt.scene, &self.embree);
+        let mut rows = packets::rows(
+            libraries,
+            packets::Query::Closest,
+            (&primary_pixels, self.width),
+            (primary.hits.kdrt, primary.hits.embree),
+        );
+        rows.extend(packets::rows(
+            libraries,
+            packets::Query::Occluded,
+            (&self.shadow_pixels, self.width),
+            (shadow.hits.kdrt, shadow.hits.embree),
+        ));
+        rows
     }
 
     /// The summary's rows for this scene: [`ROUNDS`] rounds of every tracer on every run.
@@ -439,17 +468,20 @@ fn summary(benches: &[SceneBench]) -> String {
         }
     }
     md.push_str(
-        "\nCoherent primary packets (the same rays in tiles and rows, every lane active, context COHERENT for \
-         both), medians of the same rounds:\n\n",
+        "\nCoherent packets (the same rays in tiles and rows: primary rays with every lane active, closest \
+         hit; their shadow rays, occlusion, a lane active where its pixel's primary ray hit; context COHERENT \
+         for both), medians of the same rounds:\n\n",
     );
-    md.push_str("| scene | packet | shape | rays | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree |\n");
-    md.push_str("|---|---:|---|---:|---:|---:|---:|\n");
+    md.push_str("| scene | rays | packet | shape | rays traced | kdrt Mrays/s | Embree Mrays/s | kdrt/Embree |\n");
+    md.push_str("|---|---|---:|---|---:|---:|---:|---:|\n");
     for bench in benches {
         for row in bench.packet_rows() {
             let ((kdrt, embree), (across, down)) = (row.mrays, row.shape);
-            let (name, width, rays, ratio) = (&bench.name, row.width, row.rays, row.ratio);
-            let _ =
-                writeln!(md, "| {name} | {width} | {across}x{down} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} |");
+            let (name, kind, width, rays, ratio) = (&bench.name, row.query.name(), row.width, row.rays, row.ratio);
+            let _ = writeln!(
+                md,
+                "| {name} | {kind} | {width} | {across}x{down} | {rays} | {kdrt:.2} | {embree:.2} | {ratio:.2} |"
+            );
         }
     }
     md

@@ -14,7 +14,9 @@ compile_error!(
 );
 
 use kdrt::TriangleMesh;
-use kdrt::capi::{KDRTIntersectContext, KDRTRay, KDRTRayHit, KDRTRayHit4, KDRTRayHit8, KDRTRayHit16};
+use kdrt::capi::{
+    KDRTIntersectContext, KDRTRay, KDRTRay4, KDRTRay8, KDRTRay16, KDRTRayHit, KDRTRayHit4, KDRTRayHit8, KDRTRayHit16,
+};
 use std::ffi::{CString, c_char, c_void};
 use std::time::Duration;
 
@@ -110,6 +112,9 @@ unsafe extern "C" {
         context: *mut KDRTIntersectContext,
         rayhit: *mut KDRTRayHit16,
     );
+    fn rtcOccluded4(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay4);
+    fn rtcOccluded8(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay8);
+    fn rtcOccluded16(valid: *const i32, scene: RTCScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay16);
 }
 
 /// A committed Embree scene of one triangle mesh (build quality MEDIUM unless asked, set on the
@@ -226,6 +231,27 @@ impl EmbreeScene {
     pub fn occluded(&self, context: &mut KDRTIntersectContext, ray: &mut KDRTRay) {
         // SAFETY: as in `intersect`; `KDRTRay` is 16-byte aligned.
         unsafe { rtcOccluded1(self.scene, context, ray) }
+    }
+
+    /// `rtcOccluded4` on this scene; `valid` is 16-byte aligned.
+    pub fn occluded4(&self, valid: &[i32; 4], context: &mut KDRTIntersectContext, ray: &mut KDRTRay4) {
+        assert!(valid.as_ptr().addr().is_multiple_of(16), "Embree needs a 16-byte aligned valid mask");
+        // SAFETY: as in `intersect4`; `KDRTRay4` is 16-byte aligned.
+        unsafe { rtcOccluded4(valid.as_ptr(), self.scene, context, ray) }
+    }
+
+    /// `rtcOccluded8` on this scene; `valid` is 32-byte aligned.
+    pub fn occluded8(&self, valid: &[i32; 8], context: &mut KDRTIntersectContext, ray: &mut KDRTRay8) {
+        assert!(valid.as_ptr().addr().is_multiple_of(32), "Embree needs a 32-byte aligned valid mask");
+        // SAFETY: as in `intersect8`; `KDRTRay8` is 32-byte aligned.
+        unsafe { rtcOccluded8(valid.as_ptr(), self.scene, context, ray) }
+    }
+
+    /// `rtcOccluded16` on this scene; `valid` is 64-byte aligned.
+    pub fn occluded16(&self, valid: &[i32; 16], context: &mut KDRTIntersectContext, ray: &mut KDRTRay16) {
+        assert!(valid.as_ptr().addr().is_multiple_of(64), "Embree needs a 64-byte aligned valid mask");
+        // SAFETY: as in `intersect16`; `KDRTRay16` is 64-byte aligned.
+        unsafe { rtcOccluded16(valid.as_ptr(), self.scene, context, ray) }
     }
 }
 

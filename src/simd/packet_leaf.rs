@@ -5,6 +5,9 @@
 //! The 1:W test fills a group's lanes with a leaf's triangles, and a kd-tree's leaves hold a
 //! few triangles, so most lanes of a 16-lane group are padding; a coherent packet's lanes all
 //! reach the same leaves, so testing one triangle against 8 or 16 rays keeps every lane busy.
+//! Where few lanes reach a leaf (diverging rays, or a packet's last lanes), that costs more than
+//! testing those lanes 1:W, so each leaf takes the way with fewer vector tests: `lanes x groups`
+//! against `triangles x vectors of lanes`.
 //!
 //! Each lane computes exactly what [`Triangle::intersect_sheared`] computes for its ray (the
 //! same operations in the same order, the ray's values now in the vector and the triangle's in
@@ -15,21 +18,24 @@
 //!
 //! [`Triangle::intersect_sheared`]: crate::geometry::Triangle::intersect_sheared
 
+use super::kernel::intersect_group;
 use super::lanes::Lanes;
 use super::pack::{Group, LaneGroup, LaneHit, Packed};
 use super::packet_steps::vector;
 use crate::geometry::{Hit, Ray, ShearedRay};
 use crate::kdtree::PacketLeaves;
 
-/// The rays of a packet of `P` prepared for the default test: each lane's [`ShearedRay`],
-/// field by field across the lanes.
+/// The rays of a packet of `P` prepared for the default test: each lane's [`ShearedRay`], and
+/// its fields across the lanes.
 struct PacketShear<const P: usize> {
+    /// Each lane's ray, for the 1:W test.
+    lanes: [ShearedRay; P],
     /// Origins, by world axis.
     origin: [[f32; P]; 3],
     /// Directions, by world axis.
     dir: [[f32; P]; 3],
-    /// `Sx`, `Sy` of each lane's own frame.
-    shear: [[f32; 2]; P],
+    /// `Sx` and `Sy` of each lane's own frame.
+    shear: [[f32; P]; 2],
     /// Starts of the segments.
     tnear: [f32; P],
     /// The rays' masks.
@@ -42,9 +48,10 @@ impl<const P: usize> PacketShear<P> {
     #[inline(always)]
     fn new(rays: &[Ray; P]) -> Self {
         let mut packet = PacketShear {
+            lanes: [ShearedRay { kz: 0, origin: [0.0; 3], shear: [0.0; 2], dir: [0.0; 3], tnear: 0.0, mask: 0 }; P],
             origin: [[0.0; P]; 3],
             dir: [[0.0; P]; 3],
-            shear: [[0.0; 2]; P],
+            shear: [[0.0; P]; 2],
             tnear: [0.0; P],
             mask: [0; P],
             frames: [0; 3],
@@ -55,21 +62,12 @@ impl<const P: usize> PacketShear<P> {
                 packet.origin[axis][i] = sheared.origin[axis];
                 packet.dir[axis][i] = sheared.dir[axis];
             }
-            packet.shear[i] = sheared.shear;
+            (packet.shear[0][i], packet.shear[1][i]) = (sheared.shear[0], sheared.shear[1]);
             (packet.tnear[i], packet.mask[i]) = (sheared.tnear, sheared.mask);
             packet.frames[sheared.kz] |= 1 << i;
+            packet.lanes[i] = sheared;
         }
         packet
-    }
-
-    /// The lanes' `Sx` (`k = 0`) or `Sy` (`k = 1`).
-    #[inline(always)]
-    fn shear_row(&self, k: usize) -> [f32; P] {
-        let mut row = [0.0; P];
-        for (lane, shear) in row.iter_mut().zip(&self.shear) {
-            *lane = shear[k];
-        }
-        row
     }
 }
 
@@ -92,8 +90,6 @@ pub struct PacketGroupLeaves<'a, L, const W: usize, const P: usize> {
     lanes: L,
     groups: &'a [Group<W>],
     rays: PacketShear<P>,
-    /// `Sx` and `Sy` of the lanes, row by row.
-    shear: [[f32; P]; 2],
     /// The hit of each lane so far.
     pub hits: [Option<Hit>; P],
 }
@@ -102,9 +98,7 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
     /// The leaves `groups` for the rays `rays`, no lane hit yet.
     #[inline(always)]
     pub fn new(lanes: L, groups: &'a Packed<Group<W>>, rays: &[Ray; P]) -> Self {
-        let rays = PacketShear::new(rays);
-        let shear = [rays.shear_row(0), rays.shear_row(1)];
-        PacketGroupLeaves { lanes, groups: groups.groups.as_slice(), rays, shear, hits: [None; P] }
+        PacketGroupLeaves { lanes, groups: groups.groups.as_slice(), rays: PacketShear::new(rays), hits: [None; P] }
     }
 
     /// Vector `c` of the rays in the frame `K = [KX, KY, KZ]`.
@@ -115,9 +109,37 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         FrameRays {
             o: [load(l, &origin[k[0]], c), load(l, &origin[k[1]], c), load(l, &origin[k[2]], c)],
             d: [load(l, &dir[k[0]], c), load(l, &dir[k[1]], c), load(l, &dir[k[2]], c)],
-            s: [load(l, &self.shear[0], c), load(l, &self.shear[1], c)],
+            s: [load(l, &self.rays.shear[0], c), load(l, &self.rays.shear[1], c)],
             tnear: load(l, &self.rays.tnear, c),
         }
+    }
+
+    /// The lanes `lanes` one after another, each against the groups `groups` 1:W, as a single
+    /// ray's leaf loop tests them; returns the lanes hit.
+    #[inline(always)]
+    fn intersect_lane_by_lane<const ANY_HIT: bool>(
+        &mut self,
+        groups: &[Group<W>],
+        lanes: u32,
+        tfar: &mut [f32; P],
+    ) -> u32 {
+        let mut found = 0;
+        let mut each = lanes;
+        while each != 0 {
+            let i = each.trailing_zeros() as usize;
+            each &= each - 1;
+            for group in groups {
+                if let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.rays.lanes[i], tfar[i]) {
+                    found |= 1 << i;
+                    tfar[i] = h.t;
+                    self.hits[i] = Some(group.hit(h));
+                    if ANY_HIT {
+                        break;
+                    }
+                }
+            }
+        }
+        found
     }
 
     /// The lanes `lanes` (all with the frame `KX`, `KY`, `KZ`) against the `count` triangles
@@ -222,6 +244,18 @@ fn frame_dot<L: Lanes<W>, const W: usize>(l: L, ng: [f32; 3], x: [L::F; 3]) -> L
     l.add(l.add(l.mul(n[0], x[0]), l.mul(n[1], x[1])), l.mul(n[2], x[2]))
 }
 
+/// The vectors of `W` lanes in which `lanes` has a lane.
+#[inline(always)]
+fn vectors_with<const W: usize>(lanes: u32) -> usize {
+    let mut vectors = 0;
+    let mut rest = lanes;
+    while rest != 0 {
+        vectors += 1;
+        rest &= !(lane_bits::<W>() << (rest.trailing_zeros() as usize / W * W));
+    }
+    vectors
+}
+
 /// The low `W` bits set.
 #[inline(always)]
 const fn lane_bits<const W: usize>() -> u32 {
@@ -239,6 +273,9 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGrou
         tfar: &mut [f32; P],
     ) -> u32 {
         let groups = Packed::leaf(self.groups, first, count);
+        if lanes.count_ones() as usize * groups.len() <= count * vectors_with::<W>(lanes) {
+            return self.intersect_lane_by_lane::<ANY_HIT>(groups, lanes, tfar);
+        }
         let frames = self.rays.frames;
         let mut found = 0;
         if lanes & frames[0] != 0 {

@@ -4,9 +4,10 @@
 //! with a `valid` array of `W` ints; lane `i` is traced only when `valid[i] == -1`, and the
 //! fields of every other lane are neither read nor written. Each active lane gets exactly the
 //! answer of the single-ray query on the same ray (`kdrtIntersect1`, `kdrtOccluded1`). The
-//! lanes walk the kd-tree together ([`crate::kdtree::traverse_packet`], N:1, with the SIMD 1:W
-//! leaf test per lane), which on tiles of primary rays is faster than tracing lane after lane
-//! at every packet width (`cargo bench --bench walk`; `docs/simd.md`).
+//! lanes walk the kd-tree together ([`crate::kdtree::traverse_packet`]) and test each leaf
+//! triangle by triangle against all of them, or lane by lane with the SIMD 1:W test where fewer
+//! lanes reach it, which on tiles of primary rays is faster than tracing lane after lane at
+//! every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
 use super::boundary::{DeviceOwned, entry};
 use super::scene::{KDRTScene, KDRTSceneTy};

@@ -1,5 +1,5 @@
 //! Packet traversal: `W` rays walk the tree together (N:1, the hybrid the reference paper's
-//! conclusion proposes, with the 1:W leaf test per lane).
+//! conclusion proposes).
 //!
 //! Each lane makes exactly the decisions [`super::traverse`] makes for it alone (the same
 //! interval arithmetic, the same near child first, the same early exit and the same culling of

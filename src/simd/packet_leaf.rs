@@ -274,8 +274,24 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGrou
     ) -> u32 {
         let groups = Packed::leaf(self.groups, first, count);
         if lanes.count_ones() as usize * groups.len() <= count * vectors_with::<W>(lanes) {
-            return self.intersect_lane_by_lane::<ANY_HIT>(groups, lanes, tfar);
+            self.intersect_lane_by_lane::<ANY_HIT>(groups, lanes, tfar)
+        } else {
+            self.intersect_together::<ANY_HIT>(groups, count, lanes, tfar)
         }
+    }
+}
+
+impl<L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'_, L, W, P> {
+    /// The lanes `lanes` against the `count` triangles of `groups` N:1, frame by frame;
+    /// returns the lanes hit.
+    #[inline(always)]
+    fn intersect_together<const ANY_HIT: bool>(
+        &mut self,
+        groups: &[Group<W>],
+        count: usize,
+        lanes: u32,
+        tfar: &mut [f32; P],
+    ) -> u32 {
         let frames = self.rays.frames;
         let mut found = 0;
         if lanes & frames[0] != 0 {
@@ -288,5 +304,119 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGrou
             found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, lanes & frames[2], tfar);
         }
         found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{LeafTriangle, Triangle};
+    use crate::rng::SplitMix64;
+    use crate::simd::testing::{PathCheck, every_path, scalar_leaf};
+    use glam::Vec3;
+
+    /// Rays in a packet.
+    const P: usize = 16;
+
+    fn point(rng: &mut SplitMix64) -> Vec3 {
+        Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32())
+    }
+
+    /// A hit as bits: IDs, `t`, `u`, `v`, the normal.
+    fn bits(hit: Option<Hit>) -> Option<[u32; 7]> {
+        hit.map(|h| {
+            [
+                h.prim_id,
+                h.t.to_bits(),
+                h.u.to_bits(),
+                h.v.to_bits(),
+                h.ng.x.to_bits(),
+                h.ng.y.to_bits(),
+                h.ng.z.to_bits(),
+            ]
+        })
+    }
+
+    /// Both ways of testing a packet's leaf give every lane the scalar leaf loop's answer, bit
+    /// for bit, on random leaves (some triangles degenerate or masked) and packets whose lanes
+    /// have every frame, some lanes inactive, some segments short, some triangles repeated.
+    struct BothWaysAgreeWithScalar;
+
+    impl PathCheck for BothWaysAgreeWithScalar {
+        fn check<L: Lanes<W>, const W: usize>(&self, lanes: L) {
+            let mut rng = SplitMix64::new(99 + W as u64);
+            let mut hits = 0;
+            for round in 0..300 {
+                let count = 1 + round % (3 * W);
+                // Every sixth triangle repeats the one before it: equal distances, where the
+                // later must win.
+                let mut tris: Vec<LeafTriangle> = Vec::with_capacity(count);
+                for i in 0..count {
+                    let triangle = match tris.last() {
+                        Some(before) if i % 6 == 5 => before.triangle,
+                        _ => {
+                            let p0 = point(&mut rng);
+                            let p1 = if i % 7 == 3 { p0 } else { point(&mut rng) };
+                            Triangle::new(p0, p1, point(&mut rng))
+                        }
+                    };
+                    let mask = if i % 5 == 4 { 2 } else { u32::MAX };
+                    tris.push(LeafTriangle { triangle, geom_id: 0, prim_id: i as u32, mask });
+                }
+                let groups: Vec<Group<W>> = tris.chunks(W).map(Group::pack).collect();
+                let rays: [Ray; P] = std::array::from_fn(|i| {
+                    let origin = point(&mut rng) * 3.0;
+                    let target = point(&mut rng) * 0.5;
+                    let tfar = if (round + i) % 3 == 0 { 0.9 } else { f32::INFINITY };
+                    let mut ray = Ray::segment(origin, target - origin, 0.0, tfar);
+                    ray.mask = if (round + i) % 4 == 0 { 1 } else { u32::MAX };
+                    ray
+                });
+                let active = (rng.next_u64() as u32 & 0xffff) | 1;
+                let rays_tfar = rays.map(|r| r.tfar);
+                for any in [false, true] {
+                    let answers = [false, true].map(|together| {
+                        let rays = PacketShear::new(&rays);
+                        let mut leaves = PacketGroupLeaves::<L, W, P> { lanes, groups: &groups, rays, hits: [None; P] };
+                        let mut tfar = std::array::from_fn(|i| rays_tfar[i]);
+                        let found = match (together, any) {
+                            (true, false) => leaves.intersect_together::<false>(&groups, count, active, &mut tfar),
+                            (true, true) => leaves.intersect_together::<true>(&groups, count, active, &mut tfar),
+                            (false, false) => leaves.intersect_lane_by_lane::<false>(&groups, active, &mut tfar),
+                            (false, true) => leaves.intersect_lane_by_lane::<true>(&groups, active, &mut tfar),
+                        };
+                        (found, leaves.hits)
+                    });
+                    for (i, ray) in rays.iter().enumerate() {
+                        let want = if active & (1 << i) == 0 {
+                            None
+                        } else {
+                            scalar_leaf(
+                                ray,
+                                any,
+                                count,
+                                |k| tris[k].mask,
+                                |k, tfar| tris[k].triangle.intersect(ray.origin, ray.direction, ray.tnear, tfar),
+                            )
+                        };
+                        for (found, got) in &answers {
+                            assert_eq!(found & (1 << i) != 0, want.is_some(), "W = {W}, round {round}, lane {i}");
+                            if any {
+                                continue;
+                            }
+                            let want = want.map(|(k, h)| tris[k].hit(h));
+                            assert_eq!(bits(got[i]), bits(want), "W = {W}, round {round}, lane {i}");
+                        }
+                        hits += usize::from(want.is_some());
+                    }
+                }
+            }
+            assert!(hits > 1000, "the test rays must hit often ({hits} hits)");
+        }
+    }
+
+    #[test]
+    fn both_ways_agree_with_the_scalar_leaf_loop_on_every_path() {
+        every_path(&BothWaysAgreeWithScalar);
     }
 }

@@ -206,9 +206,10 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
 
 /// Traces the lanes of `rays` set in `lanes` whose rays are valid (see [`Ray::is_valid`]; the
 /// others are skipped) through `tree`; `leaves` tests the lanes that reach a leaf, each lane
-/// meeting its leaves front to back, as [`super::traverse`] would for `rays[i]` alone. Returns the lanes that found a hit. `W` is at
-/// most 32. `steps` computes the lanes' plane distances and comparisons at each node. Every
-/// lane keeps its interval widened as the single-ray kernel does.
+/// meeting its leaves front to back, as [`super::traverse`] would for `rays[i]` alone.
+/// Returns the lanes that found a hit. `W` is at most 32. `steps` computes the lanes' plane
+/// distances and comparisons at each node. Every lane keeps its interval widened as the
+/// single-ray kernel does.
 #[inline(always)]
 pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, const ANY_HIT: bool>(
     steps: S,

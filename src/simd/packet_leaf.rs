@@ -18,9 +18,8 @@
 //!
 //! [`Triangle::intersect_sheared`]: crate::geometry::Triangle::intersect_sheared
 
-use super::kernel::intersect_group;
 use super::lanes::Lanes;
-use super::pack::{Group, LaneGroup, LaneHit, Packed};
+use super::pack::{Group, GroupTest, LaneGroup, LaneHit, Packed};
 use super::packet_steps::vector;
 use crate::geometry::{Hit, Ray, ShearedRay};
 use crate::kdtree::PacketLeaves;
@@ -129,7 +128,7 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
             let i = each.trailing_zeros() as usize;
             each &= each - 1;
             for group in groups {
-                if let Some(h) = intersect_group::<L, W, ANY_HIT>(self.lanes, group, &self.rays.lanes[i], tfar[i]) {
+                if let Some(h) = group.intersect::<L, ANY_HIT>(self.lanes, &self.rays.lanes[i], tfar[i], 0) {
                     found |= 1 << i;
                     tfar[i] = h.t;
                     self.hits[i] = Some(group.hit(h));

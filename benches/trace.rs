@@ -261,12 +261,13 @@ fn ray_kinds(name: &str, mesh: &TriangleMesh, rust: &CommittedScene) -> (Vec<Kin
     let primaries = workload::primary_rays(&view);
     let hits: Vec<Option<Hit>> = primaries.iter().map(|ray| rust.intersect(ray)).collect();
     let (min, max) = workload::mesh_bounds(mesh).expect("a scene has vertices");
-    let shadow = workload::shadow_rays(&primaries, &hits, view.light);
-    let shadow_pixels = primaries
+    // Pixel by pixel for the packets; the single-ray run takes the same rays in the same order.
+    let shadow_pixels: Vec<Option<Ray>> = primaries
         .iter()
         .zip(&hits)
         .map(|(ray, hit)| workload::shadow_rays(std::slice::from_ref(ray), std::slice::from_ref(hit), view.light).pop())
         .collect();
+    let shadow = shadow_pixels.iter().flatten().copied().collect();
     let diffuse = workload::diffuse_rays(&primaries, &hits, DIFFUSE_SEED);
     let random = workload::random_rays(min, max, RANDOM_RAY_COUNT, RANDOM_SEED);
     let kinds = vec![

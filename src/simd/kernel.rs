@@ -169,12 +169,7 @@ mod tests {
     use super::*;
     use crate::geometry::{LeafTriangle, Ray, Triangle};
     use crate::rng::SplitMix64;
-    use crate::simd::testing::{PathCheck, every_path, lane_bits, scalar_bits, scalar_leaf};
-    use glam::Vec3;
-
-    fn point(rng: &mut SplitMix64) -> Vec3 {
-        Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32())
-    }
+    use crate::simd::testing::{PathCheck, every_path, lane_bits, point, scalar_bits, scalar_leaf};
 
     /// Random triangles around the origin, some degenerate, some sharing the plane of others.
     fn triangles(rng: &mut SplitMix64, n: usize) -> Vec<LeafTriangle> {

@@ -311,15 +311,10 @@ mod tests {
     use super::*;
     use crate::geometry::{LeafTriangle, Triangle};
     use crate::rng::SplitMix64;
-    use crate::simd::testing::{PathCheck, every_path, scalar_leaf};
-    use glam::Vec3;
+    use crate::simd::testing::{PathCheck, every_path, point, scalar_leaf};
 
     /// Rays in a packet.
     const P: usize = 16;
-
-    fn point(rng: &mut SplitMix64) -> Vec3 {
-        Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32())
-    }
 
     /// A hit as bits: IDs, `t`, `u`, `v`, the normal.
     fn bits(hit: Option<Hit>) -> Option<[u32; 7]> {

@@ -4,6 +4,13 @@
 use super::lanes::{Lanes, Portable};
 use super::pack::LaneHit;
 use crate::geometry::{Ray, TriangleHit};
+use crate::rng::SplitMix64;
+use glam::Vec3;
+
+/// A point with coordinates uniform in `[-1, 1)`.
+pub fn point(rng: &mut SplitMix64) -> Vec3 {
+    Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32())
+}
 
 /// A check of one path, run with its lanes.
 pub trait PathCheck {

@@ -20,7 +20,7 @@
 
 use super::lanes::Lanes;
 use super::pack::{Group, GroupTest, LaneGroup, LaneHit, Packed};
-use super::packet_steps::vector;
+use super::packet_steps::{packet_bits, vector};
 use crate::geometry::{Hit, Ray, ShearedRay};
 use crate::kdtree::PacketLeaves;
 
@@ -141,6 +141,30 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         found
     }
 
+    /// The lanes `lanes` against the `count` triangles of `groups` N:1, frame by frame;
+    /// returns the lanes hit.
+    #[inline(always)]
+    fn intersect_together<const ANY_HIT: bool>(
+        &mut self,
+        groups: &[Group<W>],
+        count: usize,
+        lanes: u32,
+        tfar: &mut [f32; P],
+    ) -> u32 {
+        let frames = self.rays.frames;
+        let mut found = 0;
+        if lanes & frames[0] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 1, 2, 0>(groups, count, lanes & frames[0], tfar);
+        }
+        if lanes & frames[1] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 2, 0, 1>(groups, count, lanes & frames[1], tfar);
+        }
+        if lanes & frames[2] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, lanes & frames[2], tfar);
+        }
+        found
+    }
+
     /// The lanes `lanes` (all with the frame `KX`, `KY`, `KZ`) against the `count` triangles
     /// of `groups`; returns the lanes hit.
     #[inline(always)]
@@ -156,7 +180,7 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         let mut found = 0;
         for c in 0..P.div_ceil(W) {
             let shift = c * W;
-            let mut live = (lanes >> shift) & lane_bits::<W>();
+            let mut live = packet_bits::<W>(lanes >> shift);
             if live == 0 {
                 continue;
             }
@@ -250,15 +274,9 @@ fn vectors_with<const W: usize>(lanes: u32) -> usize {
     let mut rest = lanes;
     while rest != 0 {
         vectors += 1;
-        rest &= !(lane_bits::<W>() << (rest.trailing_zeros() as usize / W * W));
+        rest &= !(packet_bits::<W>(u32::MAX) << (rest.trailing_zeros() as usize / W * W));
     }
     vectors
-}
-
-/// The low `W` bits set.
-#[inline(always)]
-const fn lane_bits<const W: usize>() -> u32 {
-    if W < 32 { (1 << W) - 1 } else { u32::MAX }
 }
 
 impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGroupLeaves<'_, L, W, P> {
@@ -277,32 +295,6 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGrou
         } else {
             self.intersect_together::<ANY_HIT>(groups, count, lanes, tfar)
         }
-    }
-}
-
-impl<L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'_, L, W, P> {
-    /// The lanes `lanes` against the `count` triangles of `groups` N:1, frame by frame;
-    /// returns the lanes hit.
-    #[inline(always)]
-    fn intersect_together<const ANY_HIT: bool>(
-        &mut self,
-        groups: &[Group<W>],
-        count: usize,
-        lanes: u32,
-        tfar: &mut [f32; P],
-    ) -> u32 {
-        let frames = self.rays.frames;
-        let mut found = 0;
-        if lanes & frames[0] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 1, 2, 0>(groups, count, lanes & frames[0], tfar);
-        }
-        if lanes & frames[1] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 2, 0, 1>(groups, count, lanes & frames[1], tfar);
-        }
-        if lanes & frames[2] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, lanes & frames[2], tfar);
-        }
-        found
     }
 }
 

@@ -28,7 +28,7 @@ pub(super) fn vector<T: Copy + Default, const W: usize, const P: usize>(a: &[T; 
 
 /// `bits` without those past a packet's `P` lanes (the zero lanes of its last vector).
 #[inline(always)]
-fn packet_bits<const P: usize>(bits: u32) -> u32 {
+pub(super) fn packet_bits<const P: usize>(bits: u32) -> u32 {
     if P < 32 { bits & ((1 << P) - 1) } else { bits }
 }
 

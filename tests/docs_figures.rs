@@ -3,6 +3,9 @@
 //! - The README's speed table is a verbatim copy of the summary table of `docs/performance.md`
 //!   (the first table under its `### Summary` heading), and every cell of that summary is the
 //!   kdrt/Embree cell of the trace or build bench's table it summarises.
+//! - `docs/api-coverage.md` states how many functions kdrt exports ("kdrt exports **N**
+//!   functions"), and that number is the count of functions `include/kdrt.h` declares (cbindgen
+//!   writes one declaration an export; `tests/header.rs` keeps the header equal to `src/capi`).
 
 use std::path::Path;
 
@@ -130,4 +133,59 @@ fn performance_summary_cells_are_the_bench_tables() {
         }
     }
     assert!(checked >= 16, "the summary has too few cells to check ({checked})");
+}
+
+/// The functions `include/kdrt.h` declares: a line at the start of a line that names a
+/// `kdrt...(` function and ends with `);`, not an inline definition or a typedef.
+fn header_functions() -> Vec<String> {
+    let header = read("include/kdrt.h");
+    let mut names: Vec<String> = header
+        .lines()
+        .filter(|line| {
+            line.starts_with(|c: char| c.is_ascii_alphabetic())
+                && !line.starts_with("typedef")
+                && !line.starts_with("inline")
+                && !line.starts_with("static")
+        })
+        .filter_map(|line| {
+            let start = line.find("kdrt")?;
+            let name: String = line[start..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+            line[start + name.len()..].starts_with('(').then_some(name)
+        })
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+/// The number after `phrase` in `text`, as in "kdrt exports **109** functions".
+fn number_after(text: &str, phrase: &str) -> usize {
+    let at = text.find(phrase).unwrap_or_else(|| panic!("no `{phrase}` in the text"));
+    let digits: String =
+        text[at + phrase.len()..].trim_start_matches('*').chars().take_while(char::is_ascii_digit).collect();
+    digits.parse().unwrap_or_else(|_| panic!("no number after `{phrase}`"))
+}
+
+#[test]
+fn api_coverage_counts_the_exported_functions() {
+    let coverage = read("docs/api-coverage.md").split_whitespace().collect::<Vec<_>>().join(" ");
+    let at = coverage.find("kdrt exports ").expect("docs/api-coverage.md says `kdrt exports **N** functions: ...`");
+    let sentence = &coverage[at..at + coverage[at..].find(" extensions").unwrap_or(coverage.len() - at)];
+    let stated = number_after(sentence, "kdrt exports ");
+    let twins = number_after(sentence, "a twin of each of the ");
+    let extensions = number_after(sentence, "and kdrt's ");
+    let exported = header_functions();
+    // Embree's exported symbols, rtcInitIntersectContext (inline in Embree, exported by kdrt),
+    // and kdrt's own functions.
+    assert_eq!(
+        stated,
+        twins + 1 + extensions,
+        "docs/api-coverage.md: {stated} functions should be {twins} twins, rtcInitIntersectContext and {extensions} extensions"
+    );
+    assert_eq!(
+        exported.len(),
+        stated,
+        "include/kdrt.h declares {} functions, docs/api-coverage.md says kdrt exports {stated}: {exported:?}",
+        exported.len()
+    );
 }

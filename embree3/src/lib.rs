@@ -5,7 +5,7 @@
 //! branch per call.
 //!
 //! The list is every symbol `objdump -T /usr/lib/x86_64-linux-gnu/libembree3.so.3` shows for
-//! Embree 3.13.5 (101); `tests/embree_programs.rs` checks that the built library exports each.
+//! Embree 3.13.5 (101); `embree3/tests/programs.rs` checks that the built library exports each.
 
 /// Defines `rtcFoo` as a jump to `kdrt::capi::kdrtFoo` for each pair.
 macro_rules! forward {

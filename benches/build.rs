@@ -33,15 +33,14 @@
 // The trace benchmark's query wrappers are not used here.
 #[allow(dead_code)]
 mod embree;
-mod kdrt_c;
 mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
 use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
 use glam::Vec3;
 use kdrt::{BuildConfig, BuildQuality, Isa, Scene, TriangleMesh, kdtree};
-use kdrt_c::KdrtScene;
 use kdrt_cli::workload;
+use kdrt_support::capi::KdrtScene;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 

@@ -7,7 +7,7 @@
 //! - hostile input's cost, in both modes, on the bunny: the time of the same random rays through
 //!   the bunny with hostile triangles appended (NaN and infinite vertices, indices out of
 //!   range), through the bunny beside a triangle of vertices of 1e38, and of invalid rays
-//!   (`tests/common/robust.rs`'s `hostile_rays`) through the poisoned bunny, each over the clean
+//!   (`kdrt_support::robust::hostile_rays`) through the poisoned bunny, each over the clean
 //!   run's time in the same round (median of the rounds). Embree's criterion for such input is
 //!   at most 2.5 times the clean time ([`MAX_SLOWDOWN`], shown beside each ratio).
 //!
@@ -15,13 +15,11 @@
 //! Run with `cargo bench --bench robust` (`KDRT_BENCH_SCENES` picks the scenes of the first
 //! table, default `sponza,sibenik,bunny,dragon`).
 
-#[path = "../tests/common/robust.rs"]
-mod robust_support;
 mod setup;
 
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, SplitMix64, View};
-use robust_support::{commit, hostile_rays, huge_triangle, poisoned};
+use kdrt_support::robust::{commit, hostile_rays, huge_triangle, poisoned};
 use std::fmt::Write as _;
 
 /// Scenes of the robust-mode table when `KDRT_BENCH_SCENES` is not set.

@@ -30,7 +30,6 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 mod embree;
-mod kdrt_c;
 mod packets;
 mod setup;
 
@@ -38,15 +37,13 @@ use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput};
 use embree::{
     EmbreeScene, RTC_BUILD_QUALITY_MEDIUM, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT,
-    RTC_INVALID_GEOMETRY_ID,
+    RTC_INVALID_GEOMETRY_ID, context,
 };
-use kdrt::capi::{
-    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum, kdrtIntersect1,
-    kdrtOccluded1,
-};
+use kdrt::capi::{KDRTRay, KDRTRayHit, kdrtIntersect1, kdrtOccluded1};
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
-use kdrt_c::KdrtScene;
 use kdrt_cli::workload::{self, DIFFUSE_SEED, RANDOM_SEED, RayKind, View};
+use kdrt_support::capi::KdrtScene;
+use kdrt_support::rays::fresh_rayhit;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
@@ -96,26 +93,6 @@ fn context_flags(kind: RayKind) -> u32 {
 /// The flag's name, for the summary.
 fn flag_name(flags: u32) -> &'static str {
     if flags == RTC_INTERSECT_CONTEXT_FLAG_COHERENT { "COHERENT" } else { "INCOHERENT" }
-}
-
-/// A fresh ray-hit for `ray`: no hit yet (`geomID` and `instID` invalid), as Embree requires.
-fn fresh_rayhit(ray: &KDRTRay) -> KDRTRayHit {
-    let hit = KDRTHit {
-        geomID: RTC_INVALID_GEOMETRY_ID,
-        instID: [RTC_INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
-        ..KDRTHit::default()
-    };
-    KDRTRayHit { ray: *ray, hit }
-}
-
-/// What Embree's inline `rtcInitIntersectContext` writes, with context flags `flags`: no filter,
-/// no instance.
-fn context(flags: u32) -> KDRTIntersectContext {
-    KDRTIntersectContext {
-        flags: RawEnum(flags),
-        filter: None,
-        instID: [RTC_INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
-    }
 }
 
 /// The hit distance a closest-hit query left in `rayhit`, or `None` when it hit nothing.

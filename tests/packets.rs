@@ -20,7 +20,8 @@ fn c_scene(config: &str, mesh: &TriangleMesh) -> (KDRTDevice, KDRTScene) {
     // SAFETY: a NUL-terminated configuration string.
     let device = unsafe { kdrtNewDevice(config.as_ptr()) };
     assert!(!device.is_null(), "kdrtNewDevice({config:?}) failed");
-    (device, committed_scene(device, mesh))
+    // SAFETY: the device made above, live.
+    (device, unsafe { committed_scene(device, mesh) })
 }
 
 /// A random 32-bit pattern (any float, NaNs included) for fields the query must not touch.

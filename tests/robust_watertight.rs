@@ -12,15 +12,14 @@
 //! are printed side by side (`--nocapture`).
 
 mod common;
-#[allow(dead_code)]
-#[path = "../benches/embree/mod.rs"]
-mod embree;
 
 use common::robust::{commit, random_direction, subdivided_cube, uv_sphere};
 use glam::Vec3;
-use kdrt::capi::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum};
 use kdrt::{CommittedScene, Ray, TriangleMesh};
 use kdrt_cli::workload::{SplitMix64, load_scene};
+use kdrt_support::constants::rtc::{RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT, RTC_INVALID_GEOMETRY_ID};
+use kdrt_support::embree::{EmbreeScene, context};
+use kdrt_support::rays::fresh_rayhit;
 
 /// Rays per mesh.
 const RAYS: usize = 1_000_000;
@@ -66,30 +65,12 @@ fn kdrt_escapes(scene: &CommittedScene, rays: &[Ray]) -> Vec<bool> {
 
 /// Which rays of `rays` Embree does not hit.
 fn embree_escapes(mesh: &TriangleMesh, rays: &[Ray]) -> Vec<bool> {
-    let (scene, _) = embree::EmbreeScene::build(mesh);
-    let invalid = u32::MAX;
-    let mut context =
-        KDRTIntersectContext { flags: RawEnum(0), filter: None, instID: [invalid; KDRT_MAX_INSTANCE_LEVEL_COUNT] };
+    let (scene, _) = EmbreeScene::build(mesh);
+    let mut context = context(RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
     let trace = |r: &Ray| {
-        let (o, d) = (r.origin, r.direction);
-        let ray = KDRTRay {
-            org_x: o.x,
-            org_y: o.y,
-            org_z: o.z,
-            tnear: r.tnear,
-            dir_x: d.x,
-            dir_y: d.y,
-            dir_z: d.z,
-            time: 0.0,
-            tfar: r.tfar,
-            mask: u32::MAX,
-            id: 0,
-            flags: 0,
-        };
-        let hit = KDRTHit { geomID: invalid, instID: [invalid; KDRT_MAX_INSTANCE_LEVEL_COUNT], ..KDRTHit::default() };
-        let mut rayhit = KDRTRayHit { ray, hit };
+        let mut rayhit = fresh_rayhit(&r.into());
         scene.intersect(&mut context, &mut rayhit);
-        rayhit.hit.geomID == invalid
+        rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID
     };
     rays.iter().map(trace).collect()
 }

@@ -56,7 +56,8 @@ fn four_threads_answer_as_one() {
     let view = View::for_scene("bunny", &mesh);
     // SAFETY: NULL config is allowed.
     let device = unsafe { kdrtNewDevice(std::ptr::null()) };
-    let scene = SharedScene(committed_scene(device, &mesh));
+    // SAFETY: the device made above, live.
+    let scene = SharedScene(unsafe { committed_scene(device, &mesh) });
     let bounds = kdrt_cli::workload::mesh_bounds(&mesh).unwrap();
     let mut rays = primary_rays(&view);
     rays.extend(random_rays(bounds.0, bounds.1, 100_000, RANDOM_SEED));
@@ -93,7 +94,8 @@ fn queries_during_commits_see_one_commit_or_the_other() {
     let rays = primary_rays(&view);
     // SAFETY: NULL config is allowed.
     let device = unsafe { kdrtNewDevice(std::ptr::null()) };
-    let scene = SharedScene(committed_scene(device, &mesh));
+    // SAFETY: the device made above, live.
+    let scene = SharedScene(unsafe { committed_scene(device, &mesh) });
     let enabled = trace(scene.get(), &rays);
     let hits = enabled.iter().filter(|h| h.hit.geomID != u32::MAX).count();
     assert!(hits > rays.len() / 10, "too few hits ({hits}) to mean anything");

@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 use kdrt_cli::workload;
+pub use kdrt_support::stats::median;
 use std::path::PathBuf;
 
 /// The least fraction of a run's rays on which two tracers must agree (two kd-trees, or kdrt
@@ -159,12 +160,4 @@ impl Rounds {
     pub fn median_ratio(&self, i: usize, j: usize) -> f64 {
         median(self.ratios(i, j))
     }
-}
-
-/// The median of non-empty `values`.
-pub fn median(mut values: Vec<f64>) -> f64 {
-    assert!(!values.is_empty(), "the median of no values");
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    if values.len() % 2 == 1 { values[mid] } else { (values[mid - 1] + values[mid]) / 2.0 }
 }

@@ -6,6 +6,8 @@
 #![warn(missing_docs)]
 
 pub mod calibration;
-pub mod machine;
 pub mod render;
 pub mod workload;
+
+/// The machine's CPU, from the support crate shared with the tests and benchmarks.
+pub use kdrt_support::machine;

@@ -25,7 +25,6 @@
 
 mod bounds;
 mod camera;
-mod clock;
 mod error;
 mod kind;
 mod obj;
@@ -36,9 +35,9 @@ mod view;
 
 pub use bounds::mesh_bounds;
 pub use camera::{Pinhole, primary_rays};
-pub use clock::{run_delay_nanos, timed_on_cpu};
 pub use error::{LoadError, LoadErrorKind};
 pub use kdrt::rng::SplitMix64;
+pub use kdrt_support::clock::{run_delay_nanos, timed_on_cpu};
 pub use kind::RayKind;
 pub use obj::{load_obj, obj_load_options, open_obj, parse_obj};
 pub use rays::{

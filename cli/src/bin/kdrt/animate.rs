@@ -1,7 +1,7 @@
 //! `kdrt animate`: a mesh moves for a number of frames (it turns, or its vertices jitter),
 //! optionally inside a backdrop that stays still; every frame updates the vertex buffer,
 //! commits the scene and traces the view's primary rays, in kdrt and in Embree 3 alike, through
-//! the same C calls (`rtc`), and prints the build and trace times and frames per second of each.
+//! the same C calls (`kdrt_support::embree`), and prints the build and trace times and frames per second of each.
 //!
 //! Both libraries are configured as Embree's documentation tells users of dynamic scenes: the
 //! DYNAMIC scene flag (unless `--static`), the build quality on the scene and on the geometry,
@@ -11,7 +11,6 @@
 //! then the trace.
 
 mod motion;
-mod rtc;
 
 use crate::trade::machine;
 use clap::Args;
@@ -19,8 +18,14 @@ use glam::Vec3;
 use kdrt::capi::{KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawEnum};
 use kdrt::{BuildQuality, TriangleMesh};
 use kdrt_cli::workload::{self, View};
+use kdrt_support::constants::rtc::{
+    RTC_BUFFER_TYPE_INDEX, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, RTC_FORMAT_UINT3, RTC_GEOMETRY_TYPE_TRIANGLE,
+    RTC_INTERSECT_CONTEXT_FLAG_COHERENT, RTC_SCENE_FLAG_DYNAMIC, RTC_SCENE_FLAG_NONE,
+};
+use kdrt_support::embree::{Device, Rtc, context};
+use kdrt_support::rays::fresh_rayhit;
+use kdrt_support::stats::median;
 use motion::{Animated, Motion};
-use rtc::{Device, Rtc};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -138,7 +143,7 @@ impl Animation {
     fn new(rtc: Rtc, threads: usize, meshes: &[&TriangleMesh], args: &AnimateArgs) -> Result<Self, String> {
         let device = Device::new(rtc, &format!("threads={threads}"))?;
         let quality = quality_value(&args.quality)?;
-        let flags = if args.static_scene { rtc::SCENE_FLAG_NONE } else { rtc::SCENE_FLAG_DYNAMIC };
+        let flags = RawEnum(if args.static_scene { RTC_SCENE_FLAG_NONE } else { RTC_SCENE_FLAG_DYNAMIC });
         // SAFETY: a live device; every buffer shared below lives in the returned value, with
         // the scene, and holds the item counts given.
         unsafe {
@@ -151,16 +156,16 @@ impl Animation {
                 let mut vertices: Vec<f32> = mesh.positions.as_flattened().to_vec();
                 vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
                 let indices = mesh.indices.clone();
-                let geometry = (rtc.new_geometry)(device.handle, rtc::GEOMETRY_TYPE_TRIANGLE);
+                let geometry = (rtc.new_geometry)(device.handle, RawEnum(RTC_GEOMETRY_TYPE_TRIANGLE));
                 (rtc.set_geometry_build_quality)(geometry, quality);
                 let (vertex_count, triangle_count) = (mesh.positions.len(), indices.len());
                 let (vertex_bytes, index_bytes) = (std::mem::size_of::<[f32; 3]>(), std::mem::size_of::<[u32; 3]>());
                 let set = rtc.set_shared_geometry_buffer;
                 set(
                     geometry,
-                    rtc::BUFFER_TYPE_VERTEX,
+                    RawEnum(RTC_BUFFER_TYPE_VERTEX),
                     0,
-                    rtc::FORMAT_FLOAT3,
+                    RawEnum(RTC_FORMAT_FLOAT3),
                     vertices.as_ptr().cast(),
                     0,
                     vertex_bytes,
@@ -168,9 +173,9 @@ impl Animation {
                 );
                 set(
                     geometry,
-                    rtc::BUFFER_TYPE_INDEX,
+                    RawEnum(RTC_BUFFER_TYPE_INDEX),
                     0,
-                    rtc::FORMAT_UINT3,
+                    RawEnum(RTC_FORMAT_UINT3),
                     indices.as_ptr().cast(),
                     0,
                     index_bytes,
@@ -205,7 +210,7 @@ impl Animation {
         // SAFETY: the geometry and scene are live; the vertex buffer they share was written
         // above and is announced as changed.
         unsafe {
-            (rtc.update_geometry_buffer)(self.moving, rtc::BUFFER_TYPE_VERTEX, 0);
+            (rtc.update_geometry_buffer)(self.moving, RawEnum(RTC_BUFFER_TYPE_VERTEX), 0);
             (rtc.commit_geometry)(self.moving);
             (rtc.commit_scene)(self.scene);
         }
@@ -244,7 +249,7 @@ fn trace(rtc: Rtc, scene: SharedScene, rays: &mut [KDRTRayHit], threads: usize) 
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
-                let mut context = rtc::context(rtc::CONTEXT_FLAG_COHERENT);
+                let mut context = context(RTC_INTERSECT_CONTEXT_FLAG_COHERENT);
                 loop {
                     let Some(chunk) = chunks.lock().unwrap_or_else(|e| e.into_inner()).next() else { break };
                     for rayhit in chunk {
@@ -287,8 +292,7 @@ fn agreement(a: &KDRTRayHit, b: &KDRTRayHit) -> Agreement {
 
 /// The view's primary rays as fresh ray-hits (no hit yet, as Embree requires).
 fn fresh_rays(view: &View) -> Vec<KDRTRayHit> {
-    let no_hit = kdrt::capi::KDRTHit { geomID: u32::MAX, primID: u32::MAX, instID: [u32::MAX], ..Default::default() };
-    workload::primary_rays(view).iter().map(|r| KDRTRayHit { ray: r.into(), hit: no_hit }).collect()
+    workload::primary_rays(view).iter().map(|r| fresh_rayhit(&r.into())).collect()
 }
 
 /// The moving mesh's rest positions: as loaded, or scaled into `backdrop` at its centre.
@@ -298,12 +302,6 @@ fn rest_positions(mesh: &TriangleMesh, backdrop: Option<&TriangleMesh>) -> Vec<[
     let scale = SIZE_IN_BACKDROP * (high - low).length() / (max - min).length();
     let (centre, target) = ((min + max) / 2.0, (low + high) / 2.0);
     mesh.positions.iter().map(|&p| (target + (Vec3::from(p) - centre) * scale).to_array()).collect()
-}
-
-/// The median of `values` (which is not empty).
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
 }
 
 /// Runs the animation in both libraries and prints the table.

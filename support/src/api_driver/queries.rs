@@ -83,19 +83,23 @@ impl Driver {
             if null_valid { None } else { Some(&valid.0[..width]) },
             &rays[..width]
         ));
+        let null = std::ptr::null_mut();
+        // Each query below is called on a live scene (the driver holds it), a `valid` mask that
+        // is NULL or 64-byte aligned (`Valid`) and a packet `run_packet` owns; a NULL context
+        // is the API's default one.
         let out = match (width, occluded) {
-            (4, false) => {
-                run_packet::<KDRTRayHit4>(&rays, |p| unsafe { kdrtIntersect4(vp, sh, std::ptr::null_mut(), p) })
-            }
-            (8, false) => {
-                run_packet::<KDRTRayHit8>(&rays, |p| unsafe { kdrtIntersect8(vp, sh, std::ptr::null_mut(), p) })
-            }
-            (16, false) => {
-                run_packet::<KDRTRayHit16>(&rays, |p| unsafe { kdrtIntersect16(vp, sh, std::ptr::null_mut(), p) })
-            }
-            (4, true) => run_packet::<KDRTRay4>(&rays, |p| unsafe { kdrtOccluded4(vp, sh, std::ptr::null_mut(), p) }),
-            (8, true) => run_packet::<KDRTRay8>(&rays, |p| unsafe { kdrtOccluded8(vp, sh, std::ptr::null_mut(), p) }),
-            _ => run_packet::<KDRTRay16>(&rays, |p| unsafe { kdrtOccluded16(vp, sh, std::ptr::null_mut(), p) }),
+            // SAFETY: as said above the match.
+            (4, false) => run_packet::<KDRTRayHit4>(&rays, |p| unsafe { kdrtIntersect4(vp, sh, null, p) }),
+            // SAFETY: as said above the match.
+            (8, false) => run_packet::<KDRTRayHit8>(&rays, |p| unsafe { kdrtIntersect8(vp, sh, null, p) }),
+            // SAFETY: as said above the match.
+            (16, false) => run_packet::<KDRTRayHit16>(&rays, |p| unsafe { kdrtIntersect16(vp, sh, null, p) }),
+            // SAFETY: as said above the match.
+            (4, true) => run_packet::<KDRTRay4>(&rays, |p| unsafe { kdrtOccluded4(vp, sh, null, p) }),
+            // SAFETY: as said above the match.
+            (8, true) => run_packet::<KDRTRay8>(&rays, |p| unsafe { kdrtOccluded8(vp, sh, null, p) }),
+            // SAFETY: as said above the match.
+            _ => run_packet::<KDRTRay16>(&rays, |p| unsafe { kdrtOccluded16(vp, sh, null, p) }),
         };
         let committed = self.scenes[s].committed.is_some();
         let code = if null_valid {

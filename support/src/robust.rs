@@ -1,13 +1,8 @@
 //! The meshes, scenes and rays of the `tests/robust_*.rs` tests and of `benches/robust.rs`:
 //! closed meshes, meshes with hostile triangles, hostile rays, scenes in either mode.
-//!
-//! Self-contained (it uses no other support module), so that the bench can include this
-//! file alone with `#[path]`.
-
-// A bench that includes this file alone uses part of it.
-#![allow(dead_code)]
 
 use glam::Vec3;
+use kdrt::rng::SplitMix64;
 use kdrt::{CommittedScene, Ray, Scene, TriangleMesh};
 
 /// `mesh` committed in default (`robust = false`) or robust mode.
@@ -80,7 +75,7 @@ pub fn subdivided_cube(n: u32) -> TriangleMesh {
 }
 
 /// A uniform direction (rejection sampling in the unit ball).
-pub fn random_direction(rng: &mut kdrt_cli::workload::SplitMix64) -> Vec3 {
+pub fn random_direction(rng: &mut SplitMix64) -> Vec3 {
     loop {
         let v = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32());
         let l = v.length_squared();
@@ -109,7 +104,7 @@ pub fn poisoned(mesh: &TriangleMesh) -> TriangleMesh {
 
 /// `n` invalid rays near the origin, eight kinds in turn: a NaN or infinite origin or direction,
 /// a zero direction, `tnear < 0`, `tnear > tfar`, `tfar` NaN.
-pub fn hostile_rays(rng: &mut kdrt_cli::workload::SplitMix64, n: usize) -> Vec<Ray> {
+pub fn hostile_rays(rng: &mut SplitMix64, n: usize) -> Vec<Ray> {
     let (nan, inf) = (f32::NAN, f32::INFINITY);
     (0..n)
         .map(|k| {

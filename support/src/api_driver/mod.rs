@@ -14,7 +14,6 @@
 //! - after every handle is released, `kdrtGetDeviceError(NULL)` is `NONE`.
 //!
 //! A violated property panics with the call sequence so far: that is the reproducer.
-#![allow(dead_code)]
 
 use kdrt::capi::*;
 use std::cell::RefCell;
@@ -26,11 +25,7 @@ use std::rc::Rc;
 use KDRTError::{KDRT_ERROR_INVALID_ARGUMENT as INVALID_ARGUMENT, KDRT_ERROR_NONE as NONE};
 use KDRTError::{KDRT_ERROR_INVALID_OPERATION as INVALID_OPERATION, KDRT_ERROR_OUT_OF_MEMORY as OUT_OF_MEMORY};
 
-const INVALID_ID: u32 = u32::MAX;
-const INDEX: u32 = KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32;
-const VERTEX: u32 = KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32;
-const UINT3: u32 = KDRTFormat::KDRT_FORMAT_UINT3 as u32;
-const FLOAT3: u32 = KDRTFormat::KDRT_FORMAT_FLOAT3 as u32;
+use crate::constants::kdrt::{FLOAT3, INDEX, INVALID_GEOMETRY_ID as INVALID_ID, UINT3, VERTEX};
 /// Largest shared buffer the driver backs with memory (a valid layout needing more is skipped).
 const MAX_SHARED_BYTES: usize = 1 << 16;
 /// Most calls one input makes.

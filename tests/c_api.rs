@@ -97,8 +97,7 @@ fn render_example(
 ) -> (Vec<u8>, String) {
     use kdrt_cli::workload::{View, load_scene};
     let mesh = load_scene(scene).unwrap();
-    let dir = std::env::temp_dir().join(format!("kdrt-render-c-{}-{scene}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = kdrt_support::dirs::fresh_dir(&format!("render-c-{scene}"));
     let obj = dir.join(format!("{scene}.obj"));
     let mut text = String::new();
     for p in &mesh.positions {

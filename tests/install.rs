@@ -22,10 +22,7 @@ fn run(command: &mut Command) -> String {
 
 /// A fresh folder.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kdrt-install-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a scratch folder");
-    dir
+    kdrt_support::dirs::fresh_dir(&format!("install-{name}"))
 }
 
 #[test]

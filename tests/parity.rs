@@ -20,7 +20,6 @@
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::time::{SystemTime, UNIX_EPOCH};
 
 mod common;
 
@@ -127,10 +126,7 @@ fn write_rays(path: &Path, rays: &[Vec<Ray>]) -> io::Result<()> {
 
 /// A new, empty folder for this run under Cargo's `target/tmp/`.
 fn fresh_dir(label: &str) -> PathBuf {
-    let nanos = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_nanos());
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("parity-{label}-{}-{nanos}", std::process::id()));
-    fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
+    kdrt_support::dirs::fresh_dir_in(Path::new(env!("CARGO_TARGET_TMPDIR")), &format!("parity-{label}"))
 }
 
 // ---- the C harness ---------------------------------------------------------------------------

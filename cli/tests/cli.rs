@@ -9,10 +9,7 @@ const KDRT: &str = env!("CARGO_BIN_EXE_kdrt");
 
 /// A fresh, empty folder under the system's temporary directory, unique to this test.
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kdrt-cli-{test}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    kdrt_support::dirs::fresh_dir(&format!("cli-{test}"))
 }
 
 fn run(args: &[&str]) -> Output {

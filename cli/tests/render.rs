@@ -166,8 +166,7 @@ fn bad_options_and_files_are_refused_with_what_is_wrong() {
 
 #[test]
 fn an_obj_with_its_mtl_and_texture_is_drawn_in_the_texture_s_colours() {
-    let dir = std::env::temp_dir().join(format!("kdrt-render-obj-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = kdrt_support::dirs::fresh_dir("render-obj");
     // An 8 x 8 texture: left half pure red, right half pure blue.
     let pixels = (0..64).map(|i| if i % 8 < 4 { Vec3::X } else { Vec3::Z }).collect();
     let red_blue = Image { width: 8, height: 8, pixels };

@@ -139,8 +139,7 @@ f 5 6 7
         use flate2::{Compression, write::GzEncoder};
         use std::io::Write;
 
-        let dir = std::env::temp_dir().join(format!("kdrt-obj-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = kdrt_support::dirs::fresh_dir("obj-test");
         let plain = dir.join("mesh.obj");
         let gzip = dir.join("mesh.obj.gz");
         std::fs::write(&plain, TWO_GROUPS).unwrap();

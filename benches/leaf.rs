@@ -38,7 +38,7 @@ use kdrt::geometry::{ShearedRay, Triangle};
 #[cfg(target_arch = "x86_64")]
 use kdrt::simd::{Avx2, Avx512, Sse42};
 use kdrt::simd::{Group, Isa, Lanes, Portable, intersect_group};
-use kdrt_cli::machine::CpuInfo;
+use kdrt_support::machine::CpuInfo;
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -278,16 +278,11 @@ fn cpu_ghz() -> Option<f64> {
     CpuInfo::read().mhz().map(|mhz| mhz / 1000.0)
 }
 
-/// The CPU model from /proc/cpuinfo, or the architecture.
-fn cpu_model() -> String {
-    CpuInfo::read().model().unwrap_or(std::env::consts::ARCH).to_string()
-}
-
 /// The summary: one row per path and case, per group and per triangle, beside the paper.
 fn summary(ghz: Option<f64>) -> String {
     let mut table = String::new();
     let clock = ghz.map_or("cycles not shown: no CPU clock (set KDRT_BENCH_GHZ)".into(), |g| format!("{g:.3} GHz"));
-    let _ = writeln!(table, "Machine: {}, {clock}. Command: `cargo bench --bench leaf`.", cpu_model());
+    let _ = writeln!(table, "Machine: {}, {clock}. Command: `cargo bench --bench leaf`.", setup::machine());
     let _ = writeln!(
         table,
         "One ray against {TRIANGLES} triangles in L1, fastest of {BATCHES} batches of about {} µs.\n",

@@ -39,12 +39,10 @@ pub fn summary_path(file: &str) -> PathBuf {
     target.join(file)
 }
 
-/// The machine: CPU model from `/proc/cpuinfo` and the number of logical CPUs.
+/// The machine, as every summary records it (`kdrt_support::machine::describe`: CPU model,
+/// clock, logical cores, vector instruction sets, system).
 pub fn machine() -> String {
-    let cpuinfo = kdrt_cli::machine::CpuInfo::read();
-    let model = cpuinfo.model().unwrap_or("unknown CPU");
-    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{model}, {cpus} logical CPUs")
+    kdrt_support::machine::describe()
 }
 
 /// The current date and time in UTC, from `date`.

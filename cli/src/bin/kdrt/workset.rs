@@ -6,8 +6,8 @@
 //! light and one diffuse ray per primary hit (`kdrt_cli::workload`).
 
 use kdrt::{BuildConfig, BuildQuality, CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
-use kdrt_cli::machine::CpuInfo;
 use kdrt_cli::workload::{self, DIFFUSE_SEED, View, diffuse_rays, load_obj, primary_rays, shadow_rays};
+use kdrt_support::machine::CpuInfo;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -1,18 +1,8 @@
-//! Where and when a measurement ran: the CPU, the number of cores and the date, for the report.
+//! Where and when a measurement ran: the machine (the support crate's one description, as the
+//! benchmarks' summaries give it) and the date, for the report.
 
-use kdrt_cli::machine::CpuInfo;
+pub use kdrt_support::machine::describe;
 use std::time::{SystemTime, UNIX_EPOCH};
-
-/// A one-line description of this machine: CPU model, clock, logical cores and kernel.
-pub fn describe() -> String {
-    let cpuinfo = CpuInfo::read();
-    let model = cpuinfo.model().unwrap_or(std::env::consts::ARCH);
-    let clock = cpuinfo.field("cpu MHz").map(|mhz| format!(" at {mhz} MHz")).unwrap_or_default();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let kernel = std::fs::read_to_string("/proc/sys/kernel/osrelease").unwrap_or_default();
-    let os = std::env::consts::OS;
-    format!("{model}{clock}, {cores} logical cores, {os} {}", kernel.trim()).trim_end().to_string()
-}
 
 /// Today's date in UTC, `YYYY-MM-DD`.
 pub fn today() -> String {

@@ -239,7 +239,7 @@ fn packet_lanes_equal_single_rays_and_inactive_lanes_are_untouched() {
 
 #[test]
 fn packets_agree_on_every_leaf_test_path() {
-    for isa in Isa::supported() {
+    for isa in kdrt_support::isa::kdrt_paths() {
         check_scene("sibenik", &format!("isa={isa}"));
     }
 }

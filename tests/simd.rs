@@ -49,7 +49,7 @@ fn rays(name: &str, mesh: &TriangleMesh, reference: &CommittedScene) -> Vec<(&'s
 /// Every supported path of the mode `robust` answers as that mode's scalar path on every
 /// scene, ray kind and query.
 fn every_path_matches_the_scalar_path(robust: bool) {
-    let paths = Isa::supported();
+    let paths = kdrt_support::isa::kdrt_paths();
     assert!(paths.contains(&Isa::Portable) && paths.contains(&Isa::Scalar));
     #[cfg(target_arch = "x86_64")]
     assert!(paths.contains(&Isa::Sse42), "every x86-64 CPU this runs on has SSE4.2");
@@ -123,7 +123,7 @@ fn packets_match_the_scalar_path(robust: bool) {
         let mesh = workload::load_scene(name).expect("the scene loads");
         let reference = commit(&mesh, Isa::Scalar, robust);
         let kinds = rays(name, &mesh, &reference);
-        for isa in Isa::supported() {
+        for isa in kdrt_support::isa::kdrt_paths() {
             let scene = commit(&mesh, isa, robust);
             for (_, rays) in &kinds {
                 let hits: Vec<_> = rays.iter().map(|r| key(reference.intersect(r))).collect();

@@ -281,8 +281,9 @@ fn cpu_ghz() -> Option<f64> {
 /// The summary: one row per path and case, per group and per triangle, beside the paper.
 fn summary(ghz: Option<f64>) -> String {
     let mut table = String::new();
-    let clock = ghz.map_or("cycles not shown: no CPU clock (set KDRT_BENCH_GHZ)".into(), |g| format!("{g:.3} GHz"));
-    let _ = writeln!(table, "Machine: {}, {clock}. Command: `cargo bench --bench leaf`.", setup::machine());
+    let clock =
+        ghz.map_or("cycles not shown: no CPU clock (set KDRT_BENCH_GHZ)".into(), |g| format!("cycles at {g:.3} GHz"));
+    let _ = writeln!(table, "Machine: {}; {clock}. Command: `cargo bench --bench leaf`.", setup::machine());
     let _ = writeln!(
         table,
         "One ray against {TRIANGLES} triangles in L1, fastest of {BATCHES} batches of about {} µs.\n",

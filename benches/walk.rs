@@ -99,6 +99,7 @@ fn main() {
         rows.push(measure::<16>(&mut criterion, name, &scene, &view, 4));
     }
     criterion.final_summary();
+    println!("\nMachine: {}. Date: {}. Command: `cargo bench --bench walk`.", setup::machine(), setup::now());
     println!("\n| scene | tile | rays | together Mrays/s | lane by lane Mrays/s | ratio |");
     println!("|---|---|---:|---:|---:|---:|");
     for row in rows {

@@ -3,7 +3,7 @@
 //!
 //! For each scene (`dragon`, `sponza`, `sibenik`; `KDRT_BENCH_SCENES=bunny,sponza` picks
 //! others) the benchmark builds the mesh at build quality LOW, MEDIUM and HIGH in both
-//! libraries through the same C calls ([`kdrt_c::KdrtScene::build`],
+//! libraries through the same C calls ([`kdrt_support::capi::KdrtScene::build`],
 //! [`embree::EmbreeScene::build_with_quality`]): the quality set on the scene and on the
 //! geometry (Embree's fast Morton builder for dynamic scenes runs only when both are LOW), one
 //! build thread on both sides (Embree's device `threads=1`; kdrt builds on the calling thread),

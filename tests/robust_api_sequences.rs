@@ -1,4 +1,4 @@
-//! Random C API call sequences (proptest), checked against a model: see `tests/common/api_driver/`
+//! Random C API call sequences (proptest), checked against a model: see `kdrt_support::api_driver`
 //! for the calls and the properties. Proves, for each of `CASES` random sequences of up to
 //! `api_driver::MAX_CALLS` calls on live handles (devices, scenes, geometries created, retained,
 //! released; shared and new buffers with random formats, offsets, strides and counts, huge and

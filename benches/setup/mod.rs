@@ -1,5 +1,5 @@
 //! What the benchmarks share: which scenes to run, when two tracers agree, where a summary
-//! goes, and the machine and the date it names. (The on-CPU clock is `kdrt_cli::workload`'s.)
+//! goes, and the machine and the date it names. (The on-CPU clock is `kdrt_support::clock`.)
 
 // Each benchmark that declares `mod setup;` uses part of this.
 #![allow(dead_code)]
@@ -96,7 +96,7 @@ pub fn agreement(a: &[Option<f32>], b: &[Option<f32>]) -> f64 {
     if a.is_empty() { 1.0 } else { agreeing as f64 / a.len() as f64 }
 }
 
-/// Seconds of `work` on the on-CPU clock (`kdrt_cli::workload::timed_on_cpu`: the wall time less the
+/// Seconds of `work` on the on-CPU clock (`kdrt_support::clock::timed_on_cpu`: the wall time less the
 /// time the thread waited for a CPU; the wall time where the system does not say), with its
 /// result.
 pub fn on_cpu_seconds<T>(work: impl FnOnce() -> T) -> (T, f64) {

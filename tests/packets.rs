@@ -12,7 +12,7 @@ use kdrt_cli::workload::{self, RANDOM_SEED, SplitMix64, View};
 use std::ffi::CString;
 
 /// `KDRT_INVALID_GEOMETRY_ID`.
-const INVALID: u32 = u32::MAX;
+const INVALID: u32 = kdrt_support::constants::kdrt::INVALID_GEOMETRY_ID;
 
 /// A device made with `config`, and a committed scene over `mesh` on it.
 fn c_scene(config: &str, mesh: &TriangleMesh) -> (KDRTDevice, KDRTScene) {

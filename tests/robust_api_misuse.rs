@@ -6,11 +6,12 @@ mod common;
 use common::capi::committed_geometry;
 use kdrt::TriangleMesh;
 use kdrt::capi::*;
+use kdrt_support::constants::kdrt as raw;
 use std::ffi::c_void;
 
-const TRIANGLE: RawEnum = RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
-const VERTEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
-const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
+const TRIANGLE: RawEnum = RawEnum(raw::TRIANGLE);
+const VERTEX: RawEnum = RawEnum(raw::VERTEX);
+const FLOAT3: RawEnum = RawEnum(raw::FLOAT3);
 
 /// One triangle under (0.25, 0.25).
 fn triangle() -> TriangleMesh {
@@ -30,8 +31,6 @@ fn down_ray() -> KDRTRayHit {
     };
     KDRTRayHit { ray, hit: KDRTHit { geomID: KDRT_INVALID_GEOMETRY_ID, ..KDRTHit::default() } }
 }
-
-const KDRT_INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
 #[test]
 fn the_largest_geometry_id_costs_one_entry_and_is_reported() {

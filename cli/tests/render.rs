@@ -28,8 +28,9 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// A path `name` in a new scratch folder.
 fn temp_file(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("kdrt-render-{}-{name}", std::process::id()))
+    kdrt_support::dirs::fresh_dir("render").join(name)
 }
 
 /// The sRGB bytes of a PNG.

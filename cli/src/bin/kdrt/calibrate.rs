@@ -198,7 +198,7 @@ mod tests {
     #[test]
     fn a_stored_calibration_is_what_the_builders_read_back() {
         let fit = Fit { tt: 3.0e-9, tx: 2.0e-9, rms_relative_error: 0.01, max_relative_error: 0.03 };
-        let path = std::env::temp_dir().join(format!("kdrt-calibration-{}.txt", std::process::id()));
+        let path = kdrt_support::dirs::fresh_dir("calibration").join("calibration.txt");
         store(&path, &fit, "sponza", 60).unwrap();
         let config = kdrt_cli::calibration::build_config(&path).unwrap();
         std::fs::remove_file(&path).unwrap();

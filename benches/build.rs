@@ -3,7 +3,7 @@
 //!
 //! For each scene (`dragon`, `sponza`, `sibenik`; `KDRT_BENCH_SCENES=bunny,sponza` picks
 //! others) the benchmark builds the mesh at build quality LOW, MEDIUM and HIGH in both
-//! libraries through the same C calls ([`kdrt_c::KdrtScene::build`],
+//! libraries through the same C calls ([`kdrt_support::capi::KdrtScene::build`],
 //! [`embree::EmbreeScene::build_with_quality`]): the quality set on the scene and on the
 //! geometry (Embree's fast Morton builder for dynamic scenes runs only when both are LOW), one
 //! build thread on both sides (Embree's device `threads=1`; kdrt builds on the calling thread),
@@ -33,15 +33,14 @@
 // The trace benchmark's query wrappers are not used here.
 #[allow(dead_code)]
 mod embree;
-mod kdrt_c;
 mod setup;
 
 use criterion::{Criterion, SamplingMode, Throughput};
 use embree::{EmbreeScene, RTC_BUILD_QUALITY_HIGH, RTC_BUILD_QUALITY_LOW, RTC_BUILD_QUALITY_MEDIUM};
 use glam::Vec3;
 use kdrt::{BuildConfig, BuildQuality, Isa, Scene, TriangleMesh, kdtree};
-use kdrt_c::KdrtScene;
 use kdrt_cli::workload;
+use kdrt_support::capi::KdrtScene;
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 

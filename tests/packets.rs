@@ -12,7 +12,7 @@ use kdrt_cli::workload::{self, RANDOM_SEED, SplitMix64, View};
 use std::ffi::CString;
 
 /// `KDRT_INVALID_GEOMETRY_ID`.
-const INVALID: u32 = u32::MAX;
+const INVALID: u32 = kdrt_support::constants::kdrt::INVALID_GEOMETRY_ID;
 
 /// A device made with `config`, and a committed scene over `mesh` on it.
 fn c_scene(config: &str, mesh: &TriangleMesh) -> (KDRTDevice, KDRTScene) {
@@ -20,7 +20,8 @@ fn c_scene(config: &str, mesh: &TriangleMesh) -> (KDRTDevice, KDRTScene) {
     // SAFETY: a NUL-terminated configuration string.
     let device = unsafe { kdrtNewDevice(config.as_ptr()) };
     assert!(!device.is_null(), "kdrtNewDevice({config:?}) failed");
-    (device, committed_scene(device, mesh))
+    // SAFETY: the device made above, live.
+    (device, unsafe { committed_scene(device, mesh) })
 }
 
 /// A random 32-bit pattern (any float, NaNs included) for fields the query must not touch.
@@ -238,7 +239,7 @@ fn packet_lanes_equal_single_rays_and_inactive_lanes_are_untouched() {
 
 #[test]
 fn packets_agree_on_every_leaf_test_path() {
-    for isa in Isa::supported() {
+    for isa in kdrt_support::isa::kdrt_paths() {
         check_scene("sibenik", &format!("isa={isa}"));
     }
 }

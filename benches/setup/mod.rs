@@ -1,10 +1,11 @@
 //! What the benchmarks share: which scenes to run, when two tracers agree, where a summary
-//! goes, and the machine and the date it names. (The on-CPU clock is `kdrt_cli::workload`'s.)
+//! goes, and the machine and the date it names. (The on-CPU clock is `kdrt_support::clock`.)
 
 // Each benchmark that declares `mod setup;` uses part of this.
 #![allow(dead_code)]
 
 use kdrt_cli::workload;
+pub use kdrt_support::stats::median;
 use std::path::PathBuf;
 
 /// The least fraction of a run's rays on which two tracers must agree (two kd-trees, or kdrt
@@ -38,12 +39,10 @@ pub fn summary_path(file: &str) -> PathBuf {
     target.join(file)
 }
 
-/// The machine: CPU model from `/proc/cpuinfo` and the number of logical CPUs.
+/// The machine, as every summary records it (`kdrt_support::machine::describe`: CPU model,
+/// clock, logical cores, vector instruction sets, system).
 pub fn machine() -> String {
-    let cpuinfo = kdrt_cli::machine::CpuInfo::read();
-    let model = cpuinfo.model().unwrap_or("unknown CPU");
-    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{model}, {cpus} logical CPUs")
+    kdrt_support::machine::describe()
 }
 
 /// The current date and time in UTC, from `date`.
@@ -97,7 +96,7 @@ pub fn agreement(a: &[Option<f32>], b: &[Option<f32>]) -> f64 {
     if a.is_empty() { 1.0 } else { agreeing as f64 / a.len() as f64 }
 }
 
-/// Seconds of `work` on the on-CPU clock (`kdrt_cli::workload::timed_on_cpu`: the wall time less the
+/// Seconds of `work` on the on-CPU clock (`kdrt_support::clock::timed_on_cpu`: the wall time less the
 /// time the thread waited for a CPU; the wall time where the system does not say), with its
 /// result.
 pub fn on_cpu_seconds<T>(work: impl FnOnce() -> T) -> (T, f64) {
@@ -159,12 +158,4 @@ impl Rounds {
     pub fn median_ratio(&self, i: usize, j: usize) -> f64 {
         median(self.ratios(i, j))
     }
-}
-
-/// The median of non-empty `values`.
-pub fn median(mut values: Vec<f64>) -> f64 {
-    assert!(!values.is_empty(), "the median of no values");
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    if values.len() % 2 == 1 { values[mid] } else { (values[mid - 1] + values[mid]) / 2.0 }
 }

@@ -1,7 +1,7 @@
 //! `kdrt animate`: a mesh moves for a number of frames (it turns, or its vertices jitter),
 //! optionally inside a backdrop that stays still; every frame updates the vertex buffer,
 //! commits the scene and traces the view's primary rays, in kdrt and in Embree 3 alike, through
-//! the same C calls (`rtc`), and prints the build and trace times and frames per second of each.
+//! the same C calls (`kdrt_support::embree`), and prints the build and trace times and frames per second of each.
 //!
 //! Both libraries are configured as Embree's documentation tells users of dynamic scenes: the
 //! DYNAMIC scene flag (unless `--static`), the build quality on the scene and on the geometry,
@@ -11,7 +11,7 @@
 //! then the trace.
 
 mod motion;
-mod rtc;
+mod report;
 
 use crate::trade::machine;
 use clap::Args;
@@ -19,8 +19,14 @@ use glam::Vec3;
 use kdrt::capi::{KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawEnum};
 use kdrt::{BuildQuality, TriangleMesh};
 use kdrt_cli::workload::{self, View};
+use kdrt_support::constants::rtc::{
+    RTC_BUFFER_TYPE_INDEX, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, RTC_FORMAT_UINT3, RTC_GEOMETRY_TYPE_TRIANGLE,
+    RTC_INTERSECT_CONTEXT_FLAG_COHERENT, RTC_SCENE_FLAG_DYNAMIC, RTC_SCENE_FLAG_NONE,
+};
+use kdrt_support::embree::{Device, Rtc, context};
+use kdrt_support::rays::fresh_rayhit;
 use motion::{Animated, Motion};
-use rtc::{Device, Rtc};
+use report::{Frame, Measured, print_frames, print_medians};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -118,27 +124,12 @@ struct Animation {
     kdrt: bool,
 }
 
-/// What a frame took in one library.
-#[derive(Clone, Copy, Default)]
-struct Frame {
-    build_ms: f64,
-    trace_ms: f64,
-    /// Meshes kdrt rebuilt, of how many (kdrt only).
-    parts: Option<(u32, u32)>,
-}
-
-impl Frame {
-    fn fps(&self) -> f64 {
-        1000.0 / (self.build_ms + self.trace_ms)
-    }
-}
-
 impl Animation {
     /// A scene of `meshes` on a device of `rtc` with `threads` threads; the first mesh moves.
     fn new(rtc: Rtc, threads: usize, meshes: &[&TriangleMesh], args: &AnimateArgs) -> Result<Self, String> {
         let device = Device::new(rtc, &format!("threads={threads}"))?;
         let quality = quality_value(&args.quality)?;
-        let flags = if args.static_scene { rtc::SCENE_FLAG_NONE } else { rtc::SCENE_FLAG_DYNAMIC };
+        let flags = RawEnum(if args.static_scene { RTC_SCENE_FLAG_NONE } else { RTC_SCENE_FLAG_DYNAMIC });
         // SAFETY: a live device; every buffer shared below lives in the returned value, with
         // the scene, and holds the item counts given.
         unsafe {
@@ -151,16 +142,16 @@ impl Animation {
                 let mut vertices: Vec<f32> = mesh.positions.as_flattened().to_vec();
                 vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
                 let indices = mesh.indices.clone();
-                let geometry = (rtc.new_geometry)(device.handle, rtc::GEOMETRY_TYPE_TRIANGLE);
+                let geometry = (rtc.new_geometry)(device.handle, RawEnum(RTC_GEOMETRY_TYPE_TRIANGLE));
                 (rtc.set_geometry_build_quality)(geometry, quality);
                 let (vertex_count, triangle_count) = (mesh.positions.len(), indices.len());
                 let (vertex_bytes, index_bytes) = (std::mem::size_of::<[f32; 3]>(), std::mem::size_of::<[u32; 3]>());
                 let set = rtc.set_shared_geometry_buffer;
                 set(
                     geometry,
-                    rtc::BUFFER_TYPE_VERTEX,
+                    RawEnum(RTC_BUFFER_TYPE_VERTEX),
                     0,
-                    rtc::FORMAT_FLOAT3,
+                    RawEnum(RTC_FORMAT_FLOAT3),
                     vertices.as_ptr().cast(),
                     0,
                     vertex_bytes,
@@ -168,9 +159,9 @@ impl Animation {
                 );
                 set(
                     geometry,
-                    rtc::BUFFER_TYPE_INDEX,
+                    RawEnum(RTC_BUFFER_TYPE_INDEX),
                     0,
-                    rtc::FORMAT_UINT3,
+                    RawEnum(RTC_FORMAT_UINT3),
                     indices.as_ptr().cast(),
                     0,
                     index_bytes,
@@ -205,7 +196,7 @@ impl Animation {
         // SAFETY: the geometry and scene are live; the vertex buffer they share was written
         // above and is announced as changed.
         unsafe {
-            (rtc.update_geometry_buffer)(self.moving, rtc::BUFFER_TYPE_VERTEX, 0);
+            (rtc.update_geometry_buffer)(self.moving, RawEnum(RTC_BUFFER_TYPE_VERTEX), 0);
             (rtc.commit_geometry)(self.moving);
             (rtc.commit_scene)(self.scene);
         }
@@ -244,7 +235,7 @@ fn trace(rtc: Rtc, scene: SharedScene, rays: &mut [KDRTRayHit], threads: usize) 
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
-                let mut context = rtc::context(rtc::CONTEXT_FLAG_COHERENT);
+                let mut context = context(RTC_INTERSECT_CONTEXT_FLAG_COHERENT);
                 loop {
                     let Some(chunk) = chunks.lock().unwrap_or_else(|e| e.into_inner()).next() else { break };
                     for rayhit in chunk {
@@ -287,8 +278,7 @@ fn agreement(a: &KDRTRayHit, b: &KDRTRayHit) -> Agreement {
 
 /// The view's primary rays as fresh ray-hits (no hit yet, as Embree requires).
 fn fresh_rays(view: &View) -> Vec<KDRTRayHit> {
-    let no_hit = kdrt::capi::KDRTHit { geomID: u32::MAX, primID: u32::MAX, instID: [u32::MAX], ..Default::default() };
-    workload::primary_rays(view).iter().map(|r| KDRTRayHit { ray: r.into(), hit: no_hit }).collect()
+    workload::primary_rays(view).iter().map(|r| fresh_rayhit(&r.into())).collect()
 }
 
 /// The moving mesh's rest positions: as loaded, or scaled into `backdrop` at its centre.
@@ -298,12 +288,6 @@ fn rest_positions(mesh: &TriangleMesh, backdrop: Option<&TriangleMesh>) -> Vec<[
     let scale = SIZE_IN_BACKDROP * (high - low).length() / (max - min).length();
     let (centre, target) = ((min + max) / 2.0, (low + high) / 2.0);
     mesh.positions.iter().map(|&p| (target + (Vec3::from(p) - centre) * scale).to_array()).collect()
-}
-
-/// The median of `values` (which is not empty).
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
 }
 
 /// Runs the animation in both libraries and prints the table.
@@ -380,71 +364,4 @@ pub fn run(args: &AnimateArgs) -> Result<(), String> {
     print_frames(&measured);
     print_medians(&measured);
     Ok(())
-}
-
-/// What the frames measured: each library's frames, and how the libraries' first hits compare.
-struct Measured<'a> {
-    names: Vec<&'a str>,
-    frames: Vec<Vec<Frame>>,
-    disagreeing: usize,
-    ties: usize,
-    /// Rays a frame.
-    rays: usize,
-}
-
-/// The table of the frames, a row each.
-fn print_frames(m: &Measured<'_>) {
-    let mut header = String::from("| frame |");
-    for n in &m.names {
-        header += &format!(" {n} build ms | {n} trace ms | {n} fps |");
-    }
-    if m.names.len() == 2 {
-        header += " kdrt/Embree fps |";
-    }
-    header += " kdrt meshes rebuilt |";
-    println!("{header}");
-    println!("|{}", "---:|".repeat(header.matches('|').count() - 1));
-    for f in 0..m.frames[0].len() {
-        let mut line = format!("| {f} |");
-        for per_library in &m.frames {
-            let x = per_library[f];
-            line += &format!(" {:.1} | {:.1} | {:.1} |", x.build_ms, x.trace_ms, x.fps());
-        }
-        if m.frames.len() == 2 {
-            line += &format!(" {:.2} |", m.frames[0][f].fps() / m.frames[1][f].fps());
-        }
-        let (rebuilt, parts) = m.frames[0][f].parts.unwrap_or_default();
-        line += &format!(" {rebuilt} of {parts} |");
-        println!("{line}");
-    }
-}
-
-/// The medians over the frames after the first (which builds from scratch in both), and the
-/// agreement of the libraries' answers.
-fn print_medians(m: &Measured<'_>) {
-    let count = m.frames[0].len();
-    let warm = if count > 1 { 1 } else { 0 };
-    println!();
-    for (i, n) in m.names.iter().enumerate() {
-        let of = |f: fn(&Frame) -> f64| median(m.frames[i][warm..].iter().map(f).collect());
-        println!(
-            "{n}: median build {:.1} ms, trace {:.1} ms, {:.1} frames/s",
-            of(|x| x.build_ms),
-            of(|x| x.trace_ms),
-            of(Frame::fps)
-        );
-    }
-    if m.frames.len() == 2 {
-        let ratios = m.frames[0][warm..].iter().zip(&m.frames[1][warm..]).map(|(k, e)| k.fps() / e.fps());
-        println!("kdrt/Embree frames per second: {:.2} (median of the frames' ratios)", median(ratios.collect()));
-        let total = m.rays * count;
-        let share = |n: usize| 100.0 * n as f64 / total as f64;
-        println!(
-            "Rays whose first hit differs between the libraries (a hit and a miss, or distances apart by more than {DISTANCE_TOLERANCE:e} of either): {} of {total} ({:.3}%); rays that hit another triangle at the same distance: {} ({:.3}%)",
-            m.disagreeing,
-            share(m.disagreeing),
-            m.ties,
-            share(m.ties)
-        );
-    }
 }

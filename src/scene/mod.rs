@@ -5,13 +5,17 @@ mod gather;
 mod ids;
 mod instances;
 mod leaf;
+mod leaf_path;
 mod parts;
+mod query;
+mod stats;
 
-pub use committed::{CommittedScene, SceneStats};
+pub use committed::CommittedScene;
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, PlacedInstance, SharedScene};
 pub use leaf::LeafSource;
+pub use stats::SceneStats;
 
 use parts::PartCache;
 

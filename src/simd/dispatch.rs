@@ -3,88 +3,46 @@
 //! ([`super::DefaultPackedLeaves`]) and robust mode's (`crate::robust::RobustPackedLeaves`)
 //! share it.
 //!
-//! A query is [`WithLanes`] work (`lanes.rs`): what to run, generic over the [`Lanes`] of one
-//! width. Each x86 file has one `#[target_feature]` entry point, `run`, that compiles the work
+//! A query is a [`PackedQuery`], generic over the [`Lanes`] of one width and the group layout,
+//! run as [`WithLanes`] work (`lanes.rs`). Each x86 file has one `#[target_feature]` entry point, `run`, that compiles the work
 //! together with its instruction set; the portable path runs it directly.
 
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable, WithLanes};
-use super::leaves::trace_with;
 use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
-use crate::geometry::{Hit, HitFilter, Ray};
 use crate::kdtree::{KdTree, Node, Parallelism};
 
-/// The query of one ray ([`trace_with`]).
-struct Trace<'a, G, F, const ANY_HIT: bool> {
-    tree: &'a KdTree,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-    filter: &'a F,
+/// A query as it runs on a scene's packed groups: generic over the lanes of one width and the
+/// group layout, so one body serves every packed path of both modes. A query kind implements
+/// it once (the scene's query kinds, `crate::scene`); [`PackedLeaves::run`] picks the path.
+pub trait PackedQuery {
+    /// What the query finds in the tree.
+    type Found;
+
+    /// Runs the query through `tree`, whose leaves point at `groups`, with the lanes `lanes`.
+    fn run<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
+        &self,
+        lanes: L,
+        tree: &KdTree,
+        groups: &Packed<G>,
+    ) -> Self::Found;
 }
 
-impl<G: GroupTest<W>, F: HitFilter, const W: usize, const ANY_HIT: bool> WithLanes<W> for Trace<'_, G, F, ANY_HIT> {
-    type Output = Option<Hit>;
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> Option<Hit> {
-        trace_with::<L, G, W, ANY_HIT, F>(lanes, self.tree, self.packed, self.ray, self.filter)
-    }
-}
-
-/// The closest-hit query that also gives the leaf of its hit ([`trace_reporting_with`]).
-struct TraceReporting<'a, G> {
-    tree: &'a KdTree,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-}
-
-impl<G: GroupTest<W>, const W: usize> WithLanes<W> for TraceReporting<'_, G> {
-    type Output = (Option<Hit>, u32);
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> (Option<Hit>, u32) {
-        super::trace_reporting_with::<L, G, W>(lanes, self.tree, self.packed, self.ray)
-    }
-}
-
-/// The query of a ray from a known leaf ([`trace_from_leaf_with`]).
-struct TraceFrom<'a, G, const ANY_HIT: bool> {
-    tree: &'a KdTree,
-    ropes: &'a crate::kdtree::Ropes,
-    start: u32,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-}
-
-impl<G: GroupTest<W>, const W: usize, const ANY_HIT: bool> WithLanes<W> for TraceFrom<'_, G, ANY_HIT> {
-    type Output = Option<Option<Hit>>;
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> Option<Option<Hit>> {
-        super::trace_from_leaf_with::<L, G, W, ANY_HIT>(
-            lanes,
-            (self.tree, self.ropes, self.start),
-            self.packed,
-            self.ray,
-        )
-    }
-}
-
-/// The query of the lanes `lanes` of a packet of `P` rays ([`GroupTest::trace_packet`]).
-struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
+/// A [`PackedQuery`] with the tree and the groups of one width it runs on: [`WithLanes`] work.
+struct OnGroups<'a, Q, G> {
+    query: &'a Q,
     tree: &'a KdTree,
     groups: &'a Packed<G>,
-    rays: &'a [Ray; P],
-    lanes: u32,
 }
 
-impl<G: GroupTest<W>, const W: usize, const P: usize, const ANY_HIT: bool> WithLanes<W>
-    for TracePacket<'_, G, P, ANY_HIT>
-{
-    type Output = [Option<Hit>; P];
+impl<Q: PackedQuery, G: GroupTest<W>, const W: usize> WithLanes<W> for OnGroups<'_, Q, G> {
+    type Output = Q::Found;
     #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> [Option<Hit>; P] {
-        G::trace_packet::<L, P, ANY_HIT>(lanes, self.tree, self.groups, self.rays, self.lanes)
+    fn run<L: Lanes<W>>(self, lanes: L) -> Q::Found {
+        self.query.run::<L, G, W>(lanes, self.tree, self.groups)
     }
 }
 
@@ -198,42 +156,11 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
 }
 
 impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedLeaves<G4, G8, G16> {
-    /// Traces a valid `ray` through `tree`, the tree these leaves were packed from, with the
+    /// Runs `query` through `tree`, the tree these leaves were packed from, on their path: the
     /// layout's 1:W test ([`GroupTest`]; the robust layout's answers are the scalar robust
-    /// path's bit for bit), keeping the hits `filter` accepts; the hit recorded.
+    /// path's bit for bit) with the lanes of the path's instruction set.
     #[inline]
-    pub fn trace<const ANY_HIT: bool, F: HitFilter>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
-        dispatch!(&self.groups, |p| Trace::<_, F, ANY_HIT> { tree, packed: p, ray, filter })
-    }
-
-    /// [`PackedLeaves::trace`] of the closest hit (no filter), also giving the first group of
-    /// the leaf the hit was found in (`u32::MAX` for none).
-    #[inline]
-    pub fn trace_reporting(&self, tree: &KdTree, ray: &Ray) -> (Option<Hit>, u32) {
-        dispatch!(&self.groups, |p| TraceReporting { tree, packed: p, ray })
-    }
-
-    /// [`PackedLeaves::trace`] (no filter) of a ray whose origin lies in leaf `start` of
-    /// `tree`, walking `ropes` from there; `None` where the walk was in doubt.
-    #[inline]
-    pub fn trace_from_leaf<const ANY_HIT: bool>(
-        &self,
-        (tree, ropes, start): (&KdTree, &crate::kdtree::Ropes, u32),
-        ray: &Ray,
-    ) -> Option<Option<Hit>> {
-        dispatch!(&self.groups, |p| TraceFrom::<_, ANY_HIT> { tree, ropes, start, packed: p, ray })
-    }
-
-    /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree` together;
-    /// the hit of each lane, exactly as [`PackedLeaves::trace`] finds it (`None` for an invalid
-    /// ray, see [`Ray::is_valid`]).
-    #[inline]
-    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(
-        &self,
-        tree: &KdTree,
-        rays: &[Ray; P],
-        lanes: u32,
-    ) -> [Option<Hit>; P] {
-        dispatch!(&self.groups, |p| TracePacket::<_, P, ANY_HIT> { tree, groups: p, rays, lanes })
+    pub fn run<Q: PackedQuery>(&self, tree: &KdTree, query: &Q) -> Q::Found {
+        dispatch!(&self.groups, |p| OnGroups { query, tree, groups: p })
     }
 }

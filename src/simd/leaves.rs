@@ -10,7 +10,7 @@ use super::lanes::Lanes;
 use super::pack::{GroupTest, Packed};
 use super::packet_steps::LaneSteps;
 use crate::geometry::{Hit, HitFilter, LeafTriangle, NoFilter, PreparedRay, Ray, TriangleHit};
-use crate::kdtree::{self, KdTree, Leaves, traverse_packet};
+use crate::kdtree::{KdTree, Leaves, traverse_packet};
 
 /// The leaf triangles of one scene in leaf order, tested one at a time with the test of `R`,
 /// with the prepared ray and the hit of one query.
@@ -146,49 +146,6 @@ impl<L: Lanes<W>, G: GroupTest<W>, const W: usize, F: HitFilter> Leaves for Grou
         }
         found
     }
-}
-
-/// Traces a valid `ray` through `tree`, whose leaves point at `groups` (see [`Packed::pack`]),
-/// with the lanes `l`, keeping the hits `filter` accepts; the hit recorded, if any.
-#[inline(always)]
-pub fn trace_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const ANY_HIT: bool, F: HitFilter>(
-    l: L,
-    tree: &KdTree,
-    groups: &Packed<G>,
-    ray: &Ray,
-    filter: &F,
-) -> Option<Hit> {
-    let mut leaves = GroupLeaves::new(l, groups, ray, filter);
-    kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
-    leaves.hit
-}
-
-/// [`trace_with`] with no filter, also giving the first group of the leaf the hit was found in
-/// (`u32::MAX` for none).
-#[inline(always)]
-pub fn trace_reporting_with<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
-    l: L,
-    tree: &KdTree,
-    groups: &Packed<G>,
-    ray: &Ray,
-) -> (Option<Hit>, u32) {
-    let mut leaves = GroupLeaves::new(l, groups, ray, &NoFilter);
-    kdtree::traverse::<_, false>(tree, ray, &mut leaves);
-    (leaves.hit, leaves.found_in)
-}
-
-/// [`trace_with`] (with no filter) of a ray whose origin lies in leaf `start`, walking `ropes`
-/// from there: the hit, or `None` where the walk was in doubt ([`kdtree::Ropes::traverse`]).
-#[inline(always)]
-pub fn trace_from_leaf_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const ANY_HIT: bool>(
-    l: L,
-    (tree, ropes, start): (&KdTree, &kdtree::Ropes, u32),
-    groups: &Packed<G>,
-    ray: &Ray,
-) -> Option<Option<Hit>> {
-    let mut leaves = GroupLeaves::new(l, groups, ray, &NoFilter);
-    ropes.traverse::<_, ANY_HIT>(tree, start, ray, &mut leaves)?;
-    Some(leaves.hit)
 }
 
 /// Traces the lanes `lanes` of a packet of `P` rays through `tree`, whose leaves point at

@@ -1,0 +1,61 @@
+//! Queries whose hits a filter decides on (Embree's intersection and occlusion filters):
+//! [`super::trace::Trace`] with a filter asked about each triangle once ([`Once`]).
+
+use super::trace::Trace;
+use crate::geometry::{Hit, HitFilter, Ray};
+use crate::scene::CommittedScene;
+use std::cell::RefCell;
+
+impl CommittedScene {
+    /// [`Self::intersect`] keeping only the hits `filter` accepts (Embree's intersection
+    /// filters): every hit the traversal finds nearer than the closest accepted so far is
+    /// offered to it, and a refused one is passed over, the traversal going on in the same
+    /// call. Each triangle is offered once per query (a kd-tree references a triangle from
+    /// every leaf it crosses; a repeat gets the first answer). The answer is the closest
+    /// accepted hit, as the filter left it.
+    pub fn intersect_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> Option<Hit> {
+        self.run(&Trace::<_, false>::new(ray, &Once::new(filter)))
+    }
+
+    /// [`Self::occluded`] counting only the hits `filter` accepts (Embree's occlusion filters):
+    /// the hits found are offered to it in traversal order until it accepts one, each triangle
+    /// once.
+    pub fn occluded_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> bool {
+        self.run(&Trace::<_, true>::new(ray, &Once::new(filter))).is_some()
+    }
+}
+
+/// A triangle's `(instID, geomID, primID)` and the hit it was kept as (`None` when refused).
+type Answer = ((u32, u32, u32), Option<Hit>);
+
+/// A filter that is asked about each triangle once per query: a triangle met again (from
+/// another leaf that references it) gets the answer, and the hit, of the first time.
+struct Once<'a, F> {
+    filter: &'a F,
+    /// The answer about each triangle offered so far.
+    answers: RefCell<Vec<Answer>>,
+}
+
+impl<'a, F: HitFilter> Once<'a, F> {
+    fn new(filter: &'a F) -> Self {
+        Once { filter, answers: RefCell::new(Vec::new()) }
+    }
+}
+
+impl<F: HitFilter> HitFilter for Once<'_, F> {
+    fn accept(&self, hit: &mut Hit) -> bool {
+        let key = (hit.inst_id, hit.geom_id, hit.prim_id);
+        if let Some((_, answer)) = self.answers.borrow().iter().find(|(k, _)| *k == key) {
+            return match answer {
+                Some(kept) => {
+                    *hit = *kept;
+                    true
+                }
+                None => false,
+            };
+        }
+        let kept = self.filter.accept(hit);
+        self.answers.borrow_mut().push((key, kept.then_some(*hit)));
+        kept
+    }
+}

@@ -1,9 +1,29 @@
-//! The kd-tree: packed nodes, the builder, the one traversal kernel and the invariant checks.
+//! The kd-tree: packed nodes, the builder, the traversal loops and the invariant checks.
+//!
+//! There are three traversal loops, one per way of walking the tree, each generic over the
+//! leaf test and over closest hit and any hit:
+//!
+//! - `traverse.rs`, [`traverse`]: one ray from the root, with a stack of far children; every
+//!   query that has no better way takes it.
+//! - `traverse_packet.rs`, [`traverse_packet`]: the rays of a packet together, sharing the
+//!   node fetches, with lane masks for the lanes that go to each child and a stack of lane
+//!   groups; a single-ray loop run once per lane would fetch every node once per lane.
+//! - `ropes.rs`, [`Ropes::traverse`]: one ray from a known leaf, along the leaves' neighbour
+//!   links, with no stack and no descent from the root; it can give up where rounding leaves
+//!   the next cell in doubt, which the other two never do.
+//!
+//! Their state and their steps differ (a stack of intervals, of lane masks, none), so one loop
+//! over all three would branch on the way of walking at every node. What must not differ, the
+//! rounding bound of a plane distance, the widening of the intervals made from it and the side
+//! of a split plane a ray visits first, is written once in `rules.rs`: each lane of a packet
+//! and each walk along the ropes makes the single-ray kernel's decisions, so all three give
+//! the same answers bit for bit.
 
 pub mod builder;
 pub mod counters;
 mod node;
 mod ropes;
+mod rules;
 mod traverse;
 mod traverse_packet;
 pub mod validate;

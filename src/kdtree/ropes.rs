@@ -3,6 +3,7 @@
 //! in a leaf starts there and walks from cell to cell without a stack and without descending
 //! from the root.
 
+use super::rules::{PLANE_ERROR, below_first, near_far};
 use super::{KdTree, Leaves};
 use crate::geometry::{Aabb, Ray};
 
@@ -103,8 +104,8 @@ impl Ropes {
             if axis != exact && (point[axis] - split).abs() <= tolerance[axis] {
                 return None;
             }
-            let right = point[axis] > split || (point[axis] == split && direction[axis] > 0.0);
-            node = n.first_child() + usize::from(right);
+            let (p, d) = (point[axis], direction[axis]);
+            (node, _) = near_far(n.first_child(), below_first(p < split, p <= split, d <= 0.0));
         }
     }
 
@@ -193,10 +194,8 @@ impl Ropes {
     }
 }
 
-/// `gamma(3)`: the relative error bound of a plane distance `(plane - origin) / direction`.
-const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 /// Two exit distances closer than this factor may be in either order.
-const AMBIGUOUS_EXIT: f32 = 1.0 + 8.0 * GAMMA3;
+const AMBIGUOUS_EXIT: f32 = 1.0 + 8.0 * PLANE_ERROR;
 /// The error of an exit point's coordinate `origin + direction * t_exit`, relative to the
 /// sizes of its terms (the distance's own error and two roundings), with a margin of two.
-const POINT_ERROR: f32 = 2.0 * (GAMMA3 + 2.0 * f32::EPSILON);
+const POINT_ERROR: f32 = 2.0 * (PLANE_ERROR + 2.0 * f32::EPSILON);

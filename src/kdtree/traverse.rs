@@ -1,4 +1,4 @@
-//! The one traversal kernel, serving closest-hit and any-hit queries.
+//! The single-ray traversal kernel, serving closest-hit and any-hit queries.
 //!
 //! Front-to-back descent with an explicit stack of far children (no recursion): at each
 //! interior node the ray's interval `[tmin, tmax]` is cut at the split plane; the near child is
@@ -8,6 +8,7 @@
 use super::KdTree;
 use super::builder::MAX_DEPTH_LIMIT;
 use super::counters;
+use super::rules::{WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE, below_first, near_far};
 use crate::geometry::{Aabb, Ray};
 use arrayvec::ArrayVec;
 use glam::Vec3;
@@ -69,22 +70,6 @@ struct StackEntry {
     tmax: f32,
 }
 
-/// `gamma(3) = 3u / (1 - 3u)` with `u = 2^-24`: the relative error bound of a slab distance
-/// `(plane - origin) * (1 / direction)` (three roundings; pbrt, section 3.9).
-const GAMMA3: f32 = 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
-/// The traversal multiplies a computed entry distance by this, an exit distance by
-/// [`WIDEN_UP`]: `1 -/+ 2 gamma(3)` (Ize, "Robust BVH Ray Traversal", JCGT 2013) bounds the
-/// error of both the plane distance and the interval end it is compared with; twice that also
-/// covers the rounding of the multiplication itself.
-pub(super) const WIDEN_DOWN: f32 = 1.0 - 4.0 * GAMMA3;
-/// See [`WIDEN_DOWN`].
-pub(super) const WIDEN_UP: f32 = 1.0 + 4.0 * GAMMA3;
-/// An interval end made from a plane distance is widened twice: once for its own error, once
-/// for the raw plane distances it will be compared with (see [`traverse`]).
-pub(super) const WIDEN_DOWN_TWICE: f32 = WIDEN_DOWN * WIDEN_DOWN;
-/// See [`WIDEN_DOWN_TWICE`].
-pub(super) const WIDEN_UP_TWICE: f32 = WIDEN_UP * WIDEN_UP;
-
 /// The kernel: traces `ray` through `tree`, calling `leaves` for each leaf it meets front to
 /// back. Returns true when a hit was found (for `ANY_HIT`, as soon as one is). The caller must
 /// pass a valid ray (see [`Ray::is_valid`]).
@@ -119,9 +104,8 @@ pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves
             let axis = node.axis();
             let split = node.split();
             let t_plane = (split - origin[axis]) * inv[axis];
-            let below_first = origin[axis] < split || (origin[axis] == split && dir[axis] <= 0.0);
-            let child = node.first_child();
-            let (near, far) = if below_first { (child, child + 1) } else { (child + 1, child) };
+            let (o, d) = (origin[axis], dir[axis]);
+            let (near, far) = near_far(node.first_child(), below_first(o < split, o <= split, d <= 0.0));
             if t_plane > tmax || t_plane <= 0.0 {
                 node = nodes[near];
             } else if t_plane < tmin {

@@ -16,7 +16,8 @@
 //! default layout's N:1 test, `crate::simd`).
 
 use super::KdTree;
-use super::traverse::{Leaves, STACK_CAPACITY, WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE};
+use super::rules::{WIDEN_DOWN, WIDEN_DOWN_TWICE, WIDEN_UP, WIDEN_UP_TWICE, below_first, near_far};
+use super::traverse::{Leaves, STACK_CAPACITY};
 use crate::geometry::{Aabb, Ray};
 use arrayvec::ArrayVec;
 use glam::Vec3;
@@ -238,15 +239,15 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
             let (o, d) = (&origin[axis], &dir[axis]);
             let t_plane = steps.planes(split, o, &inv[axis]);
             let splits = [split; W];
-            // `o < split || (o == split && d <= 0)`, as the single-ray kernel decides.
-            let below = active & (steps.lt(o, &splits) | (steps.le(o, &splits) & steps.le(d, &[0.0; W])));
+            // The near side of each lane, as the single-ray kernel decides it.
+            let below = active & below_first(steps.lt(o, &splits), steps.le(o, &splits), steps.le(d, &[0.0; W]));
             if below != 0 && below != active {
                 // Lanes disagree on the near child: finish the lanes below first, the others later.
                 stack.push(Entry { node: node_index as u32, lanes: active & !below, tmin, tmax });
                 active = below;
                 continue;
             }
-            let (near, far) = if below != 0 { (child, child + 1) } else { (child + 1, child) };
+            let (near, far) = near_far(child, below != 0);
             let near_only = steps.lt(&tmax, &t_plane) | steps.le(&t_plane, &[0.0; W]);
             let far_only = !near_only & steps.lt(&t_plane, &tmin);
             let (to_near, to_far) = (active & !far_only, active & !near_only);

@@ -28,9 +28,7 @@ mod traverse;
 mod traverse_packet;
 pub mod validate;
 
-pub use builder::{
-    BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_from, build_keeping_scratch, build_with,
-};
+pub use builder::{BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_with};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use ropes::Ropes;
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};

@@ -282,7 +282,7 @@ fn record(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
 #[inline(always)]
 fn count_at_extremes(bins: &mut [Bin], lo: f32, hi: f32, lo_bin: usize, hi_bin: usize) {
     // Compared as bits, which is cheaper than as floats (no NaN case) and as exact: the
-    // builder folds `-0` into `+0` in every box (`super::zero_folded`).
+    // builder folds `-0` into `+0` in every box (`super::context::zero_folded`).
     debug_assert!(lo.to_bits() != (-0.0f32).to_bits() && hi.to_bits() != (-0.0f32).to_bits());
     let (lo, hi) = (lo.to_bits(), hi.to_bits());
     let last = bins.len() - 1;

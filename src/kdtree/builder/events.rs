@@ -8,9 +8,10 @@
 //! child in order; triangles crossing the plane get new clipped bounds per child, whose few
 //! events are sorted and merged in. Same input, same tree as [`super::SplitMethod::Sweep`].
 
+use super::context::Context;
+use super::output::Output;
 use super::split::{Best, Side, Split};
 use super::sweep::{box_events, sweep_sorted};
-use super::{Context, Output};
 use crate::Error;
 use crate::geometry::Aabb;
 

@@ -162,7 +162,7 @@ fn bin_axis_of<const AXIS: usize>(
         *both = start | end << END_BIN_SHIFT;
     }
     for (b, &both) in boxes.iter().zip(box_bins.iter()) {
-        // As bits, exact as in `super::binned` (no box has a `-0`: `super::zero_folded`).
+        // As bits, exact as in `super::binned` (no box has a `-0`: `super::context::zero_folded`).
         let (lo, hi) = (b.min[AXIS].to_bits(), b.max[AXIS].to_bits());
         let solid = lo != hi;
         bins[slot(both & START_BIN_MASK)].count_start(lo, solid);

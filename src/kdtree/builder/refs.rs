@@ -19,7 +19,7 @@
 //! from node to node and level to level. A parallel build gives the smaller child's task a stack
 //! of its own, seeded with its range ([`RefStack::split_off`], [`RefStack::copy_range`]).
 
-use super::Context;
+use super::context::Context;
 use super::split::{PlanarSide, Split};
 use crate::geometry::Aabb;
 

@@ -18,7 +18,7 @@
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
 use super::RobustRay;
-use super::ray::{
+use super::bounds::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };

@@ -6,7 +6,8 @@
 //!
 //! | file | what it holds |
 //! |---|---|
-//! | `ray.rs` | [`RobustRay`]: the ray prepared for the test, and the scalar test with its error bounds |
+//! | `ray.rs` | [`RobustRay`]: the ray prepared for the test, and the scalar test |
+//! | `bounds.rs` | the error bounds both forms of the test compare their values with |
 //! | `f64.rs` | the double-precision path the scalar test takes when a sign or a distance is in doubt |
 //! | `lanes.rs` | the 1:W form over [`crate::simd::Lanes`], lanes in doubt sent to the scalar test, and [`RobustGroup`], the default group layout traced with it |
 //! | `range.rs` | the coordinates and extents beyond which the default test's `f32` arithmetic fails |
@@ -16,6 +17,7 @@
 //! `crate::simd::TriangleLeaves` and `GroupLeaves`), generic over the test; this module holds
 //! only what differs.
 
+mod bounds;
 mod f64;
 mod lanes;
 mod outliers;

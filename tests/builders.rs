@@ -10,7 +10,7 @@ use kdrt::Ray;
 use kdrt::geometry::{Aabb, LeafTriangle, ShearedRay, Triangle};
 use kdrt::kdtree::builder::{Candidates, SplitMethod};
 use kdrt::kdtree::{BuildConfig, BuildQuality, KdTree, build, traverse, validate::validate};
-use kdrt::simd::TriangleLeaves;
+use kdrt::simd::ScalarLeaves;
 use kdrt_cli::workload::{View, load_scene, primary_rays, random_rays};
 
 /// The leaf triangles of `tree` over `tris`, in the order of its references (as a commit lays
@@ -23,7 +23,7 @@ fn leaf_triangles(tree: &KdTree, tris: &[Triangle]) -> Vec<LeafTriangle> {
 /// The closest hit of `ray` in `tree` with its leaf triangles `leaf`, through the library's
 /// scalar leaves.
 fn trace(tree: &KdTree, leaf: &[LeafTriangle], ray: &Ray) -> Option<f32> {
-    let mut leaves = TriangleLeaves::<ShearedRay>::new(leaf, ray);
+    let mut leaves = ScalarLeaves::<ShearedRay>::new(leaf, ray);
     traverse::<_, false>(tree, ray, &mut leaves);
     leaves.hit.map(|h| h.t)
 }

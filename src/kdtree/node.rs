@@ -34,7 +34,7 @@ impl Node {
         Node { data: split.to_bits(), tag: (first_child << PAYLOAD_SHIFT) | axis as u32 }
     }
 
-    /// A leaf over `count` triangle references starting at `first`.
+    /// A leaf over `count` triangles whose data starts at `first` (see [`Node::first_index`]).
     pub fn leaf(first: u32, count: u32) -> Self {
         debug_assert!(count <= MAX_PAYLOAD);
         Node { data: first, tag: (count << PAYLOAD_SHIFT) | LEAF_TAG }
@@ -64,10 +64,26 @@ impl Node {
         (self.tag >> PAYLOAD_SHIFT) as usize
     }
 
-    /// Index of a leaf's first triangle reference.
+    /// Where a leaf's data starts, whatever the data: [`Node::first_ref`] in a tree as built,
+    /// [`Node::first_group`] in one whose leaves were pointed at their packed groups. What the
+    /// traversals hand the leaf test, which knows which it reads.
+    #[inline(always)]
+    pub fn first_index(&self) -> usize {
+        self.data as usize
+    }
+
+    /// Index of a leaf's first triangle reference, in a tree whose leaves index its
+    /// references (as built; the scalar paths keep that order).
     #[inline(always)]
     pub fn first_ref(&self) -> usize {
-        self.data as usize
+        self.first_index()
+    }
+
+    /// Index of a leaf's first packed group, in a tree whose leaves were pointed at their
+    /// groups (`crate::simd::Packed::pack`).
+    #[inline(always)]
+    pub fn first_group(&self) -> usize {
+        self.first_index()
     }
 
     /// Number of triangles in a leaf.

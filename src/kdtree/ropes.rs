@@ -24,7 +24,7 @@ pub struct Ropes {
 impl Ropes {
     /// The ropes of `tree`.
     pub fn new(tree: &KdTree) -> Self {
-        let firsts = tree.nodes.iter().filter(|n| n.is_leaf() && n.count() > 0).map(|n| n.first_ref() + 1).max();
+        let firsts = tree.nodes.iter().filter(|n| n.is_leaf() && n.count() > 0).map(|n| n.first_index() + 1).max();
         let mut ropes = Ropes {
             cells: vec![Aabb::EMPTY; tree.nodes.len()],
             links: vec![[NO_ROPE; 6]; tree.nodes.len()],
@@ -36,7 +36,7 @@ impl Ropes {
                 let node = tree.nodes[index];
                 if node.is_leaf() {
                     if node.count() > 0 {
-                        ropes.leaf_of_first[node.first_ref()] = index as u32;
+                        ropes.leaf_of_first[node.first_index()] = index as u32;
                     }
                     ropes.cells[index] = cell;
                     ropes.links[index] = std::array::from_fn(|face| tightened(tree, links[face], face, &cell));
@@ -167,7 +167,7 @@ impl Ropes {
                 }
             }
             let node = tree.nodes[index];
-            if node.count() > 0 && leaves.intersect::<ANY_HIT>(node.first_ref(), node.count(), ray, &mut tfar) {
+            if node.count() > 0 && leaves.intersect::<ANY_HIT>(node.first_index(), node.count(), ray, &mut tfar) {
                 found = true;
                 if ANY_HIT || tfar <= t_exit {
                     return Some(true);

@@ -18,7 +18,9 @@ pub const STACK_CAPACITY: usize = MAX_DEPTH_LIMIT as usize;
 
 /// The triangles of the leaves, as the kernel sees them.
 pub trait Leaves {
-    /// Tests references `first .. first + count` against `ray` over `(ray.tnear, *tfar]`.
+    /// Tests the `count` triangles of the leaf whose data starts at `first`
+    /// ([`super::Node::first_index`]: references `first .. first + count`, or the groups from
+    /// `first` of a packed leaf) against `ray` over `(ray.tnear, *tfar]`.
     /// On a hit, lowers `*tfar` to it and records it; returns true when anything was hit.
     /// With `ANY_HIT`, may return after the first hit.
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool;
@@ -121,7 +123,7 @@ pub fn traverse<L: Leaves, const ANY_HIT: bool>(tree: &KdTree, ray: &Ray, leaves
             continue;
         }
         counters::record_tests(node.count());
-        if node.count() > 0 && leaves.intersect::<ANY_HIT>(node.first_ref(), node.count(), ray, &mut tfar) {
+        if node.count() > 0 && leaves.intersect::<ANY_HIT>(node.first_index(), node.count(), ray, &mut tfar) {
             found = true;
             if ANY_HIT || tfar <= tmax {
                 return true;

@@ -27,15 +27,15 @@ pub const PACKET_STACK_CAPACITY: usize = 2 * STACK_CAPACITY + 1;
 
 /// The triangles of the leaves as the packet kernel sees them.
 pub trait PacketLeaves<const W: usize> {
-    /// Tests references `first .. first + count` against the lanes `lanes` of `rays`, lane
-    /// `i` over `(rays[i].tnear, tfar[i]]`, exactly as [`Leaves::intersect`] would for that
+    /// Tests the leaf whose data starts at `first` (see [`Leaves::intersect`]) against the
+    /// lanes of `rays` whose bits are set in `active`, lane `i` over `(rays[i].tnear, tfar[i]]`, exactly as [`Leaves::intersect`] would for that
     /// lane alone: lowers `tfar[i]` of each lane hit to its hit and records it. Returns the
     /// lanes hit. With `ANY_HIT`, a lane may stop at its first hit.
     fn intersect<const ANY_HIT: bool>(
         &mut self,
         first: usize,
         count: usize,
-        lanes: u32,
+        active: u32,
         rays: &[Ray; W],
         tfar: &mut [f32; W],
     ) -> u32;
@@ -48,12 +48,12 @@ impl<L: Leaves, const W: usize> PacketLeaves<W> for [L; W] {
         &mut self,
         first: usize,
         count: usize,
-        lanes: u32,
+        active: u32,
         rays: &[Ray; W],
         tfar: &mut [f32; W],
     ) -> u32 {
         let mut found = 0;
-        for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+        for i in (0..W).filter(|&i| active & (1 << i) != 0) {
             if self[i].intersect::<ANY_HIT>(first, count, &rays[i], &mut tfar[i]) {
                 found |= 1 << i;
             }
@@ -65,7 +65,8 @@ impl<L: Leaves, const W: usize> PacketLeaves<W> for [L; W] {
 #[derive(Clone, Copy)]
 struct Entry<const W: usize> {
     node: u32,
-    lanes: u32,
+    /// The lanes that take the entry.
+    active: u32,
     tmin: [f32; W],
     tmax: [f32; W],
 }
@@ -205,7 +206,7 @@ impl<const W: usize> PacketSteps<W> for ScalarSteps {
     }
 }
 
-/// Traces the lanes of `rays` set in `lanes` whose rays are valid (see [`Ray::is_valid`]; the
+/// Traces the lanes of `rays` set in `active` whose rays are valid (see [`Ray::is_valid`]; the
 /// others are skipped) through `tree`; `leaves` tests the lanes that reach a leaf, each lane
 /// meeting its leaves front to back, as [`super::traverse`] would for `rays[i]` alone.
 /// Returns the lanes that found a hit. `W` is at most 32. `steps` computes the lanes' plane
@@ -216,7 +217,7 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
     steps: S,
     tree: &KdTree,
     rays: &[Ray; W],
-    lanes: u32,
+    active: u32,
     leaves: &mut L,
 ) -> u32 {
     const { assert!(W <= 32, "lane masks are 32 bits") };
@@ -225,7 +226,7 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
     // kdrtIntersect8 and the validity check as much again.
     let packet = PacketRays::new(steps, rays);
     let (mut tmin, mut tmax, inside) = steps.clip(&tree.bounds, &packet, WIDEN_DOWN, WIDEN_UP);
-    let mut active = lanes & steps.valid(&packet) & inside;
+    let mut active = active & steps.valid(&packet) & inside;
     let PacketRays { origin, dir, inv, mut tfar, .. } = packet;
     let nodes = tree.nodes.as_slice();
     // Not zeroed first: for 16 lanes the stack is 17 KiB.
@@ -243,7 +244,7 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
             let below = active & below_first(steps.lt(o, &splits), steps.le(o, &splits), steps.le(d, &[0.0; W]));
             if below != 0 && below != active {
                 // Lanes disagree on the near child: finish the lanes below first, the others later.
-                stack.push(Entry { node: node_index as u32, lanes: active & !below, tmin, tmax });
+                stack.push(Entry { node: node_index as u32, active: active & !below, tmin, tmax });
                 active = below;
                 continue;
             }
@@ -265,13 +266,13 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
                 // so every lane that goes on keeps its interval; the others are never read.
                 // Against the lane loop with a select per lane: see the commit message.
                 let (entry_tmin, cut_tmax) = steps.cut(&t_plane, WIDEN_DOWN_TWICE, WIDEN_UP_TWICE, &tmin, &tmax);
-                stack.push(Entry { node: far as u32, lanes: to_far, tmin: entry_tmin, tmax });
+                stack.push(Entry { node: far as u32, active: to_far, tmin: entry_tmin, tmax });
                 (node_index, active, tmax) = (near, to_near, cut_tmax);
             }
             continue;
         }
         if node.is_leaf() && node.count() > 0 {
-            let hit = leaves.intersect::<ANY_HIT>(node.first_ref(), node.count(), active, rays, &mut tfar);
+            let hit = leaves.intersect::<ANY_HIT>(node.first_index(), node.count(), active, rays, &mut tfar);
             found |= hit;
             // A closest hit inside the lane's cell ends the lane: later cells are farther.
             done |= if ANY_HIT { hit } else { hit & steps.le(&tfar, &tmax) };
@@ -280,9 +281,9 @@ pub fn traverse_packet<S: PacketSteps<W>, L: PacketLeaves<W>, const W: usize, co
             let Some(entry) = stack.pop() else {
                 return found;
             };
-            let lanes = entry.lanes & !done & steps.le(&entry.tmin, &tfar);
-            if lanes != 0 {
-                (node_index, active, tmin, tmax) = (entry.node as usize, lanes, entry.tmin, entry.tmax);
+            let resumed = entry.active & !done & steps.le(&entry.tmin, &tfar);
+            if resumed != 0 {
+                (node_index, active, tmin, tmax) = (entry.node as usize, resumed, entry.tmin, entry.tmax);
                 break;
             }
         }

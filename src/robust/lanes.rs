@@ -23,7 +23,7 @@ use super::bounds::{
     SAFE_MAX, SAFE_MIN,
 };
 use crate::geometry::{Hit, TriangleHit};
-use crate::simd::{Group, GroupTest, LaneGroup, LaneHit, Lanes, LeafTriangles, SIGN_BIT};
+use crate::simd::{Group, GroupTest, LaneGroup, LaneHit, Lanes, SIGN_BIT, TriangleSource};
 use std::ops::Range;
 
 /// A robust scene's group of `W` lanes: the default layout, tested with the watertight test.
@@ -42,7 +42,7 @@ impl<const W: usize> LaneGroup for RobustGroup<W> {
     const EMPTY: RobustGroup<W> = RobustGroup(Group::EMPTY);
 
     #[inline]
-    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
+    fn fill(&mut self, source: impl TriangleSource, refs: Range<usize>) {
         self.0.write_refs(source, refs);
     }
 

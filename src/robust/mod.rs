@@ -14,7 +14,7 @@
 //! | `outliers.rs` | [`Outliers`]: the few triangles beyond that range, tested beside a default-mode tree |
 //!
 //! The traversal and the leaves' loops are the default mode's (`crate::kdtree::traverse`,
-//! `crate::simd::TriangleLeaves` and `GroupLeaves`), generic over the test; this module holds
+//! `crate::simd::ScalarLeaves` and `GroupLeaves`), generic over the test; this module holds
 //! only what differs.
 
 mod bounds;
@@ -28,8 +28,8 @@ pub use lanes::{LaneDecisions, RobustGroup, decide, intersect_robust_group};
 pub use outliers::Outliers;
 pub use ray::RobustRay;
 
-use crate::simd::PackedLeaves;
+use crate::simd::PackedPath;
 
 /// A robust scene's leaves packed for a packed path for the 1:W watertight test; queries give
 /// the scalar robust path's answers bit for bit. Packed as the default leaves are.
-pub type RobustPackedLeaves = PackedLeaves<RobustGroup<4>, RobustGroup<8>, RobustGroup<16>>;
+pub type RobustPackedPath = PackedPath<RobustGroup<4>, RobustGroup<8>, RobustGroup<16>>;

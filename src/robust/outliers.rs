@@ -5,7 +5,7 @@
 use super::RobustRay;
 use crate::geometry::{Hit, HitFilter, LeafTriangle, Ray};
 use crate::kdtree::Leaves;
-use crate::simd::TriangleLeaves;
+use crate::simd::ScalarLeaves;
 
 /// Triangles kept out of the tree (their leaf triangles hold the exact vertices).
 #[derive(Clone, Debug, Default)]
@@ -53,7 +53,7 @@ impl Outliers {
     #[inline(never)]
     fn test<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, found: Option<Hit>, filter: &F) -> Option<Hit> {
         let mut tfar = found.map_or(ray.tfar, |h| h.t);
-        let mut leaves = TriangleLeaves::<RobustRay, F>::filtered(&self.triangles, ray, filter);
+        let mut leaves = ScalarLeaves::<RobustRay, F>::filtered(&self.triangles, ray, filter);
         if leaves.intersect::<ANY_HIT>(0, self.triangles.len(), ray, &mut tfar) { leaves.hit } else { found }
     }
 }

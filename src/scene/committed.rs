@@ -12,8 +12,8 @@ use super::stats::SceneStats;
 use crate::Error;
 use crate::geometry::Aabb;
 use crate::kdtree::{self, BuildConfig, KdTree, Parallelism};
-use crate::robust::{Outliers, RobustPackedLeaves, range};
-use crate::simd::{DefaultPackedLeaves, Isa, LeafTriangles};
+use crate::robust::{Outliers, RobustPackedPath, range};
+use crate::simd::{DefaultPackedPath, Isa, TriangleSource};
 use std::time::Instant;
 
 /// The result of [`super::Scene::commit`]: answers ray queries.
@@ -76,10 +76,10 @@ impl CommittedScene {
         let spare: Vec<f32> = bytemuck::allocation::cast_vec(spare);
         let one_by_one = || (0..refs.len()).map(|i| source.triangle(i)).collect();
         let leaves = if robust {
-            RobustPackedLeaves::new(isa, &mut tree.nodes, (source, spare), parallelism)?
+            RobustPackedPath::new(isa, &mut tree.nodes, (source, spare), parallelism)?
                 .map_or_else(|| LeafPath::RobustScalar(one_by_one()), LeafPath::RobustPacked)
         } else {
-            DefaultPackedLeaves::new(isa, &mut tree.nodes, (source, spare), parallelism)?
+            DefaultPackedPath::new(isa, &mut tree.nodes, (source, spare), parallelism)?
                 .map_or_else(|| LeafPath::Scalar(one_by_one()), LeafPath::Packed)
         };
         let stats = SceneStats {

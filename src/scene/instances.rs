@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 /// A committed scene as instances hold it: shared, and reached through `as_ref`, so that what
 /// holds it may hold more beside it (the C API's commits hold their filters).
-pub type SharedScene = Arc<dyn AsRef<CommittedScene> + Send + Sync>;
+pub type InstancedScene = Arc<dyn AsRef<CommittedScene> + Send + Sync>;
 
 impl AsRef<CommittedScene> for CommittedScene {
     fn as_ref(&self) -> &CommittedScene {
@@ -26,7 +26,7 @@ impl AsRef<CommittedScene> for CommittedScene {
 }
 
 /// The committed scene `scene` holds.
-fn committed(scene: &SharedScene) -> &CommittedScene {
+fn committed(scene: &InstancedScene) -> &CommittedScene {
     scene.as_ref().as_ref()
 }
 
@@ -34,7 +34,7 @@ fn committed(scene: &SharedScene) -> &CommittedScene {
 #[derive(Clone)]
 pub struct Instance {
     /// The instanced scene, as committed (later commits of it are not seen).
-    pub scene: SharedScene,
+    pub scene: InstancedScene,
     /// From the instanced scene's object space to the instancing scene's space.
     pub object_to_world: Affine3A,
 }
@@ -54,8 +54,8 @@ impl Instance {
         Self::shared(scene, object_to_world)
     }
 
-    /// A scene held with more beside it (see [`SharedScene`]) placed by `object_to_world`.
-    pub fn shared(scene: SharedScene, object_to_world: Affine3A) -> Self {
+    /// A scene held with more beside it (see [`InstancedScene`]) placed by `object_to_world`.
+    pub fn shared(scene: InstancedScene, object_to_world: Affine3A) -> Self {
         Instance { scene, object_to_world }
     }
 
@@ -69,7 +69,7 @@ impl Instance {
 /// object space by, its geometry ID and mask.
 #[derive(Clone)]
 pub struct PlacedInstance {
-    scene: SharedScene,
+    scene: InstancedScene,
     world_to_object: Affine3A,
     inst_id: u32,
     mask: u32,

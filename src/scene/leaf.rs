@@ -3,7 +3,7 @@
 
 use super::gather::CommitTriangles;
 use crate::geometry::LeafTriangle;
-use crate::simd::LeafTriangles;
+use crate::simd::TriangleSource;
 
 /// The triangles of a commit as the leaves see them, without an array of [`LeafTriangle`]:
 /// reference `i` of the tree is triangle `refs[i]` of `triangles`. Packing builds its groups
@@ -17,7 +17,7 @@ pub struct LeafSource<'a> {
     pub triangles: &'a CommitTriangles<'a>,
 }
 
-impl LeafTriangles for LeafSource<'_> {
+impl TriangleSource for LeafSource<'_> {
     #[inline(always)]
     fn triangle(&self, i: usize) -> LeafTriangle {
         self.triangles.triangle(self.refs[i] as usize)

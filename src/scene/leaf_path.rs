@@ -2,8 +2,8 @@
 
 use super::parts::PartLevel;
 use crate::geometry::LeafTriangle;
-use crate::robust::RobustPackedLeaves;
-use crate::simd::{DefaultPackedLeaves, Isa};
+use crate::robust::RobustPackedPath;
+use crate::simd::{DefaultPackedPath, Isa};
 
 /// The leaf test a committed scene runs, with the leaf data it reads: the commit's mode
 /// (default or robust, `KDRT_SCENE_FLAG_ROBUST`: the watertight test with error bounds and its
@@ -14,11 +14,11 @@ pub(super) enum LeafPath {
     /// The default test, over the leaf triangles in the order of the tree's references.
     Scalar(Vec<LeafTriangle>),
     /// The default test, 1:W over packed groups.
-    Packed(DefaultPackedLeaves),
+    Packed(DefaultPackedPath),
     /// Robust mode's watertight test, over the leaf triangles in the order of the references.
     RobustScalar(Vec<LeafTriangle>),
     /// Robust mode's watertight test, 1:W over packed groups (the same answers bit for bit).
-    RobustPacked(RobustPackedLeaves),
+    RobustPacked(RobustPackedPath),
     /// A dynamic scene's geometries, each a committed scene of its own, which the leaves of
     /// the tree (over their boxes) reference by index.
     Parts(PartLevel),

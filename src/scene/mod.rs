@@ -13,7 +13,7 @@ mod stats;
 pub use committed::CommittedScene;
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use instances::{Instance, PlacedInstance, SharedScene};
+pub use instances::{Instance, InstancedScene, PlacedInstance};
 pub use leaf::LeafSource;
 pub use stats::SceneStats;
 

@@ -1,6 +1,6 @@
 //! A scene's leaves packed for one packed path, and the one dispatch of a query to that path:
-//! [`PackedLeaves`], generic over the group layout, so the default test
-//! ([`super::DefaultPackedLeaves`]) and robust mode's (`crate::robust::RobustPackedLeaves`)
+//! [`PackedPath`], generic over the group layout, so the default test
+//! ([`super::DefaultPackedPath`]) and robust mode's (`crate::robust::RobustPackedPath`)
 //! share it.
 //!
 //! A query is a [`PackedQuery`], generic over the [`Lanes`] of one width and the group layout,
@@ -9,7 +9,7 @@
 
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable, WithLanes};
-use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
+use super::pack::{GroupTest, LaneGroup, Packed, TriangleSource};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
@@ -17,12 +17,12 @@ use crate::kdtree::{KdTree, Node, Parallelism};
 
 /// A query as it runs on a scene's packed groups: generic over the lanes of one width and the
 /// group layout, so one body serves every packed path of both modes. A query kind implements
-/// it once (the scene's query kinds, `crate::scene`); [`PackedLeaves::run`] picks the path.
+/// it once (the scene's query kinds, `crate::scene`); [`PackedPath::run`] picks the path.
 pub trait PackedQuery {
     /// What the query finds in the tree.
     type Found;
 
-    /// Runs the query through `tree`, whose leaves point at `groups`, with the lanes `lanes`.
+    /// Runs the query through `tree`, whose leaves point at `groups`, with the lanes (the instruction-set token) `lanes`.
     fn run<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
         &self,
         lanes: L,
@@ -63,7 +63,7 @@ enum IsaGroups<G4, G8, G16> {
 /// the group layouts `G4`, `G8`, `G16`, found through the scene's tree, whose leaves point at
 /// them. Immutable once packed, so safe to share between threads.
 #[derive(Clone, Debug)]
-pub struct PackedLeaves<G4, G8, G16> {
+pub struct PackedPath<G4, G8, G16> {
     groups: IsaGroups<G4, G8, G16>,
 }
 
@@ -91,7 +91,7 @@ fn unsupported(isa: Isa) -> Error {
     isa.checked().expect_err("called for unsupported paths only")
 }
 
-impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
+impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPath<G4, G8, G16> {
     /// Packs the leaves of the tree `nodes`, whose references index `source`, for `isa`, into
     /// the memory of `spare` (see [`super::GroupBuffer::new`]; empty for fresh memory), and
     /// points the leaves at their groups ([`Packed::pack`]). `None`, the nodes untouched, for
@@ -101,7 +101,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
     pub fn new(
         isa: Isa,
         nodes: &mut [Node],
-        (source, spare): (impl LeafTriangles + Sync, Vec<f32>),
+        (source, spare): (impl TriangleSource + Sync, Vec<f32>),
         parallelism: Parallelism,
     ) -> Result<Option<Self>, Error> {
         let groups = match isa {
@@ -125,7 +125,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
             #[cfg(not(target_arch = "x86_64"))]
             Isa::Sse42 | Isa::Avx2 | Isa::Avx512 => return Err(unsupported(isa)),
         };
-        Ok(Some(PackedLeaves { groups }))
+        Ok(Some(PackedPath { groups }))
     }
 
     /// The path these leaves were packed for.
@@ -155,7 +155,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
     }
 }
 
-impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedLeaves<G4, G8, G16> {
+impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedPath<G4, G8, G16> {
     /// Runs `query` through `tree`, the tree these leaves were packed from, on their path: the
     /// layout's 1:W test ([`GroupTest`]; the robust layout's answers are the scalar robust
     /// path's bit for bit) with the lanes of the path's instruction set.

@@ -1,4 +1,4 @@
-//! Every [`Leaves`] the traversal kernels call, in both modes: [`TriangleLeaves`], the scalar
+//! Every [`Leaves`] the traversal kernels call, in both modes: [`ScalarLeaves`], the scalar
 //! paths' loop over an array of [`LeafTriangle`]s, generic over the triangle test (its
 //! [`PreparedRay`]), and [`GroupLeaves`], the packed paths' loop over groups, generic over the
 //! group layout and its 1:W test ([`GroupTest`]). The default test and robust mode's
@@ -14,7 +14,7 @@ use crate::kdtree::{KdTree, Leaves, traverse_packet};
 
 /// The leaf triangles of one scene in leaf order, tested one at a time with the test of `R`,
 /// with the prepared ray and the hit of one query.
-pub struct TriangleLeaves<'a, R, F = NoFilter> {
+pub struct ScalarLeaves<'a, R, F = NoFilter> {
     /// All references, in leaf order.
     pub triangles: &'a [LeafTriangle],
     /// The ray, prepared for the test.
@@ -25,7 +25,7 @@ pub struct TriangleLeaves<'a, R, F = NoFilter> {
     filter: &'a F,
 }
 
-impl<'a, R: PreparedRay> TriangleLeaves<'a, R> {
+impl<'a, R: PreparedRay> ScalarLeaves<'a, R> {
     /// The leaves `triangles` for one query of `ray`, with no hit yet.
     #[inline(always)]
     pub fn new(triangles: &'a [LeafTriangle], ray: &Ray) -> Self {
@@ -33,11 +33,11 @@ impl<'a, R: PreparedRay> TriangleLeaves<'a, R> {
     }
 }
 
-impl<'a, R: PreparedRay, F: HitFilter> TriangleLeaves<'a, R, F> {
-    /// [`TriangleLeaves::new`] whose hits `filter` decides on.
+impl<'a, R: PreparedRay, F: HitFilter> ScalarLeaves<'a, R, F> {
+    /// [`ScalarLeaves::new`] whose hits `filter` decides on.
     #[inline(always)]
     pub fn filtered(triangles: &'a [LeafTriangle], ray: &Ray, filter: &'a F) -> Self {
-        TriangleLeaves { triangles, ray: R::prepare(ray), hit: None, filter }
+        ScalarLeaves { triangles, ray: R::prepare(ray), hit: None, filter }
     }
 }
 
@@ -76,7 +76,7 @@ fn closest_in_leaf<const ANY_HIT: bool, F: HitFilter>(
     found
 }
 
-impl<R: PreparedRay, F: HitFilter> Leaves for TriangleLeaves<'_, R, F> {
+impl<R: PreparedRay, F: HitFilter> Leaves for ScalarLeaves<'_, R, F> {
     #[inline(always)]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, _: &Ray, tfar: &mut f32) -> bool {
         let (triangles, ray) = (&self.triangles[first..first + count], &self.ray);
@@ -148,7 +148,7 @@ impl<L: Lanes<W>, G: GroupTest<W>, const W: usize, F: HitFilter> Leaves for Grou
     }
 }
 
-/// Traces the lanes `lanes` of a packet of `P` rays through `tree`, whose leaves point at
+/// Traces the lanes `active` of a packet of `P` rays through `tree`, whose leaves point at
 /// `groups`, together ([`traverse_packet`], which skips invalid rays), each lane's leaves
 /// tested 1:W with `l`; the hit of each lane.
 #[inline(always)]
@@ -157,12 +157,12 @@ pub fn trace_packet_with<L: Lanes<W>, G: GroupTest<W>, const W: usize, const P: 
     tree: &KdTree,
     groups: &Packed<G>,
     rays: &[Ray; P],
-    lanes: u32,
+    active: u32,
 ) -> [Option<Hit>; P] {
     let slice = groups.groups.as_slice();
     let mut leaves: [GroupLeaves<'_, L, G, W>; P] =
         std::array::from_fn(|i| GroupLeaves::of_slice(l, slice, &rays[i], &NoFilter));
     let steps = LaneSteps::<L, W>(l);
-    traverse_packet::<_, _, P, ANY_HIT>(steps, tree, rays, lanes, &mut leaves);
+    traverse_packet::<_, _, P, ANY_HIT>(steps, tree, rays, active, &mut leaves);
     leaves.map(|lane| lane.hit)
 }

@@ -22,7 +22,7 @@ use std::ops::Range;
 /// The triangles a commit packs, by reference: reference `i` of the tree is `triangle(i)`.
 /// The scene implements it over its gathered triangles, so packing reads them in place and no
 /// array of [`LeafTriangle`]s is made (48 bytes a reference written and read once).
-pub trait LeafTriangles: Copy {
+pub trait TriangleSource: Copy {
     /// The leaf triangle of reference `i`.
     fn triangle(&self, i: usize) -> LeafTriangle;
 }
@@ -75,7 +75,7 @@ impl<const W: usize> Group<W> {
     /// Writes the references `refs` (at most `W`) of `source` into the first lanes; the lanes
     /// after them are left as they are (padding, in a group that was [`Group::EMPTY`]).
     #[inline(always)]
-    pub fn write_refs(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
+    pub fn write_refs(&mut self, source: impl TriangleSource, refs: Range<usize>) {
         self.write_lanes(refs.map(|i| source.triangle(i)));
     }
 
@@ -119,7 +119,7 @@ pub trait LaneGroup: bytemuck::Pod + Sync {
     /// Makes this group, [`LaneGroup::EMPTY`] so far, the group of references `refs` (at most
     /// [`LaneGroup::WIDTH`]) of `source`; the lanes after them stay padding. Filled where it
     /// is stored (a group made on the stack and then copied in cost a 480-byte copy a group).
-    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>);
+    fn fill(&mut self, source: impl TriangleSource, refs: Range<usize>);
 
     /// The answer a query reports for hit `h` of one of this group's lanes.
     fn hit(&self, h: LaneHit) -> Hit;
@@ -155,7 +155,7 @@ pub trait GroupTest<const W: usize>: LaneGroup {
         exclude: u32,
     ) -> Option<LaneHit>;
 
-    /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree`, whose
+    /// Traces the lanes `active` of a packet of `P` rays (at most 32) through `tree`, whose
     /// leaves point at `groups`, together: the hit of each lane, exactly as a single ray's
     /// ([`crate::kdtree::traverse_packet`] skips invalid rays). By default each lane's leaves
     /// are tested 1:W, one lane after another ([`super::trace_packet_with`]); a layout with a
@@ -185,7 +185,7 @@ impl<const W: usize> LaneGroup for Group<W> {
     const EMPTY: Group<W> = Group::EMPTY;
 
     #[inline]
-    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
+    fn fill(&mut self, source: impl TriangleSource, refs: Range<usize>) {
         self.write_refs(source, refs);
     }
 
@@ -216,7 +216,7 @@ impl<G: LaneGroup> Packed<G> {
     /// With [`Parallelism::Pool`] the groups are made as tasks of the pool (the same groups).
     pub fn pack(
         nodes: &mut [Node],
-        source: impl LeafTriangles + Sync,
+        source: impl TriangleSource + Sync,
         spare: Vec<f32>,
         parallelism: Parallelism,
     ) -> Packed<G> {

@@ -28,7 +28,7 @@ use crate::kdtree::PacketLeaves;
 /// its fields across the lanes.
 struct PacketShear<const P: usize> {
     /// Each lane's ray, for the 1:W test.
-    lanes: [ShearedRay; P],
+    sheared: [ShearedRay; P],
     /// Origins, by world axis.
     origin: [[f32; P]; 3],
     /// Directions, by world axis.
@@ -47,7 +47,7 @@ impl<const P: usize> PacketShear<P> {
     #[inline(always)]
     fn new(rays: &[Ray; P]) -> Self {
         let mut packet = PacketShear {
-            lanes: [ShearedRay { kz: 0, origin: [0.0; 3], shear: [0.0; 2], dir: [0.0; 3], tnear: 0.0, mask: 0 }; P],
+            sheared: [ShearedRay { kz: 0, origin: [0.0; 3], shear: [0.0; 2], dir: [0.0; 3], tnear: 0.0, mask: 0 }; P],
             origin: [[0.0; P]; 3],
             dir: [[0.0; P]; 3],
             shear: [[0.0; P]; 2],
@@ -64,7 +64,7 @@ impl<const P: usize> PacketShear<P> {
             (packet.shear[0][i], packet.shear[1][i]) = (sheared.shear[0], sheared.shear[1]);
             (packet.tnear[i], packet.mask[i]) = (sheared.tnear, sheared.mask);
             packet.frames[sheared.kz] |= 1 << i;
-            packet.lanes[i] = sheared;
+            packet.sheared[i] = sheared;
         }
         packet
     }
@@ -113,22 +113,22 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         }
     }
 
-    /// The lanes `lanes` one after another, each against the groups `groups` 1:W, as a single
+    /// The lanes of `active` one after another, each against the groups `groups` 1:W, as a single
     /// ray's leaf loop tests them; returns the lanes hit.
     #[inline(always)]
     fn intersect_lane_by_lane<const ANY_HIT: bool>(
         &mut self,
         groups: &[Group<W>],
-        lanes: u32,
+        active: u32,
         tfar: &mut [f32; P],
     ) -> u32 {
         let mut found = 0;
-        let mut each = lanes;
+        let mut each = active;
         while each != 0 {
             let i = each.trailing_zeros() as usize;
             each &= each - 1;
             for group in groups {
-                if let Some(h) = group.intersect::<L, ANY_HIT>(self.lanes, &self.rays.lanes[i], tfar[i], 0) {
+                if let Some(h) = group.intersect::<L, ANY_HIT>(self.lanes, &self.rays.sheared[i], tfar[i], 0) {
                     found |= 1 << i;
                     tfar[i] = h.t;
                     self.hits[i] = Some(group.hit(h));
@@ -141,38 +141,38 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         found
     }
 
-    /// The lanes `lanes` against the `count` triangles of `groups` N:1, frame by frame;
+    /// The lanes of `active` against the `count` triangles of `groups` N:1, frame by frame;
     /// returns the lanes hit.
     #[inline(always)]
     fn intersect_together<const ANY_HIT: bool>(
         &mut self,
         groups: &[Group<W>],
         count: usize,
-        lanes: u32,
+        active: u32,
         tfar: &mut [f32; P],
     ) -> u32 {
         let frames = self.rays.frames;
         let mut found = 0;
-        if lanes & frames[0] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 1, 2, 0>(groups, count, lanes & frames[0], tfar);
+        if active & frames[0] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 1, 2, 0>(groups, count, active & frames[0], tfar);
         }
-        if lanes & frames[1] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 2, 0, 1>(groups, count, lanes & frames[1], tfar);
+        if active & frames[1] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 2, 0, 1>(groups, count, active & frames[1], tfar);
         }
-        if lanes & frames[2] != 0 {
-            found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, lanes & frames[2], tfar);
+        if active & frames[2] != 0 {
+            found |= self.intersect_in_frame::<ANY_HIT, 0, 1, 2>(groups, count, active & frames[2], tfar);
         }
         found
     }
 
-    /// The lanes `lanes` (all with the frame `KX`, `KY`, `KZ`) against the `count` triangles
+    /// The lanes of `active` (all with the frame `KX`, `KY`, `KZ`) against the `count` triangles
     /// of `groups`; returns the lanes hit.
     #[inline(always)]
     fn intersect_in_frame<const ANY_HIT: bool, const KX: usize, const KY: usize, const KZ: usize>(
         &mut self,
         groups: &[Group<W>],
         count: usize,
-        lanes: u32,
+        active: u32,
         tfar: &mut [f32; P],
     ) -> u32 {
         let l = self.lanes;
@@ -180,7 +180,7 @@ impl<'a, L: Lanes<W>, const W: usize, const P: usize> PacketGroupLeaves<'a, L, W
         let mut found = 0;
         for c in 0..P.div_ceil(W) {
             let shift = c * W;
-            let mut live = packet_bits::<W>(lanes >> shift);
+            let mut live = packet_bits::<W>(active >> shift);
             if live == 0 {
                 continue;
             }
@@ -267,11 +267,11 @@ fn frame_dot<L: Lanes<W>, const W: usize>(l: L, ng: [f32; 3], x: [L::F; 3]) -> L
     l.add(l.add(l.mul(n[0], x[0]), l.mul(n[1], x[1])), l.mul(n[2], x[2]))
 }
 
-/// The vectors of `W` lanes in which `lanes` has a lane.
+/// The vectors of `W` lanes in which `active` has a lane.
 #[inline(always)]
-fn vectors_with<const W: usize>(lanes: u32) -> usize {
+fn vectors_with<const W: usize>(active: u32) -> usize {
     let mut vectors = 0;
-    let mut rest = lanes;
+    let mut rest = active;
     while rest != 0 {
         vectors += 1;
         rest &= !(packet_bits::<W>(u32::MAX) << (rest.trailing_zeros() as usize / W * W));
@@ -285,15 +285,15 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketLeaves<P> for PacketGrou
         &mut self,
         first: usize,
         count: usize,
-        lanes: u32,
+        active: u32,
         _: &[Ray; P],
         tfar: &mut [f32; P],
     ) -> u32 {
         let groups = Packed::leaf(self.groups, first, count);
-        if lanes.count_ones() as usize * groups.len() <= count * vectors_with::<W>(lanes) {
-            self.intersect_lane_by_lane::<ANY_HIT>(groups, lanes, tfar)
+        if active.count_ones() as usize * groups.len() <= count * vectors_with::<W>(active) {
+            self.intersect_lane_by_lane::<ANY_HIT>(groups, active, tfar)
         } else {
-            self.intersect_together::<ANY_HIT>(groups, count, lanes, tfar)
+            self.intersect_together::<ANY_HIT>(groups, count, active, tfar)
         }
     }
 }

@@ -120,11 +120,11 @@ impl<L: Lanes<W>, const W: usize, const P: usize> PacketSteps<P> for LaneSteps<L
     #[inline(always)]
     fn cut(self, t: &[f32; P], down: f32, up: f32, tmin: &[f32; P], tmax: &[f32; P]) -> ([f32; P], [f32; P]) {
         let l = self.0;
-        let lanes = |a: &[f32; P], c| l.load(&vector(a, c));
+        let row = |a: &[f32; P], c| l.load(&vector(a, c));
         // `maxps(a, b)` and `minps(a, b)` are `a > b ? a : b` and `a < b ? a : b`, the trait's rule.
-        let enter = self.gather(|c| l.max(l.mul(lanes(t, c), l.splat(down)), lanes(tmin, c)));
+        let enter = self.gather(|c| l.max(l.mul(row(t, c), l.splat(down)), row(tmin, c)));
         let exit = self.gather(|c| {
-            let (t, tmax) = (lanes(t, c), lanes(tmax, c));
+            let (t, tmax) = (row(t, c), row(tmax, c));
             l.select(l.le(t, l.splat(0.0)), tmax, l.min(l.mul(t, l.splat(up)), tmax))
         });
         (enter, exit)

@@ -29,7 +29,7 @@ use super::leaf_path::LeafPath;
 use super::parts::PartLevel;
 use crate::geometry::{LeafTriangle, PreparedRay, ShearedRay};
 use crate::kdtree::KdTree;
-use crate::robust::{RobustPackedLeaves, RobustRay};
+use crate::robust::{RobustPackedPath, RobustRay};
 use crate::simd::PackedQuery;
 
 /// A query kind: what it runs on each leaf path of a committed scene and what it answers.
@@ -86,7 +86,7 @@ impl CommittedScene {
 /// [`CommittedScene::run`] in robust mode on a packed path: the 1:W watertight test, whose
 /// answers are the scalar one's bit for bit. Out of line, so the default paths stay small.
 #[inline(never)]
-fn robust_packed<Q: Query>(tree: &KdTree, packed: &RobustPackedLeaves, query: &Q) -> Q::Found {
+fn robust_packed<Q: Query>(tree: &KdTree, packed: &RobustPackedPath, query: &Q) -> Q::Found {
     packed.run(tree, query)
 }
 

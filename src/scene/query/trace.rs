@@ -6,7 +6,7 @@ use crate::geometry::{Hit, HitFilter, LeafTriangle, NoFilter, PreparedRay, Ray};
 use crate::kdtree::{self, KdTree};
 use crate::scene::CommittedScene;
 use crate::scene::parts::PartLevel;
-use crate::simd::{GroupLeaves, GroupTest, Lanes, PackedQuery, TriangleLeaves};
+use crate::simd::{GroupLeaves, GroupTest, Lanes, PackedQuery, ScalarLeaves};
 
 /// The hit of one ray among those `filter` accepts: the closest, or with `ANY_HIT` any hit,
 /// over what the [`Scope`] `S` takes in.
@@ -105,7 +105,7 @@ impl<F: HitFilter, const ANY_HIT: bool, S: Scope> Query for Trace<'_, F, ANY_HIT
 
     #[inline(always)]
     fn scalar<R: PreparedRay>(&self, tree: &KdTree, triangles: &[LeafTriangle]) -> Option<Hit> {
-        let mut leaves = TriangleLeaves::<R, F>::filtered(triangles, self.ray, self.filter);
+        let mut leaves = ScalarLeaves::<R, F>::filtered(triangles, self.ray, self.filter);
         kdtree::traverse::<_, ANY_HIT>(tree, self.ray, &mut leaves);
         leaves.hit
     }

@@ -10,7 +10,7 @@
 //! | [`kdtree`] | the packed node, the builder and its cost model, the traversal kernels, validation |
 //! | [`simd`] | leaf triangles packed in groups of 4, 8, 16, the 1:4/8/16 SIMD tests chosen at run time, and every leaf loop the traversal calls |
 //! | [`robust`] | robust mode: the watertight test with error bounds and its `f64` path, scalar and 1:W, and the default test's range |
-//! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`] |
+//! | [`scene`] | geometries by ID, committed into an immutable [`CommittedScene`], and its query kinds, each run by one dispatch |
 //! | [`rng`] | the deterministic random-number generator of the tests, benchmarks and tools |
 //! | [`capi`] | every `extern "C"` function and `#[repr(C)]` type |
 //!

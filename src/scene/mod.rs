@@ -1,4 +1,6 @@
-//! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`].
+//! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`]
+//! (`committed.rs`, its leaf path in `leaf_path.rs`), and the queries it answers (`query/`: one
+//! file per query kind, one dispatch for all).
 
 mod committed;
 mod gather;

@@ -4,8 +4,9 @@
 //! share it.
 //!
 //! A query is a [`PackedQuery`], generic over the [`Lanes`] of one width and the group layout,
-//! run as [`WithLanes`] work (`lanes.rs`). Each x86 file has one `#[target_feature]` entry point, `run`, that compiles the work
-//! together with its instruction set; the portable path runs it directly.
+//! run as [`WithLanes`] work (`lanes.rs`). Each x86 file has one `#[target_feature]` entry
+//! point, `run`, that compiles the work together with its instruction set; the portable path
+//! runs it directly. A new query kind implements [`PackedQuery`] and touches nothing here.
 
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable, WithLanes};
@@ -22,7 +23,9 @@ pub trait PackedQuery {
     /// What the query finds in the tree.
     type Found;
 
-    /// Runs the query through `tree`, whose leaves point at `groups`, with the lanes (the instruction-set token) `lanes`.
+    /// Runs the query through `tree`, whose leaves point at `groups`, with `lanes` (the token of
+    /// the path's instruction set). Inlined into the path's entry point, as every hook of a
+    /// query is, so that the whole query is compiled with its instruction set.
     fn run<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
         &self,
         lanes: L,

@@ -18,12 +18,12 @@
 //! `tfar` with the scalar test's own comparisons. The answer is the scalar loop's, bit for bit.
 
 use super::RobustRay;
-use super::ray::{
+use super::bounds::{
     BOUND_SAFETY, DET_OVER_EDGE_ERROR, EDGE_TO_DISTANCE, GAMMA_DEPTH, GAMMA_EDGE, GAMMA_SHEAR, MAX_RELATIVE_ERROR,
     SAFE_MAX, SAFE_MIN,
 };
 use crate::geometry::{Hit, TriangleHit};
-use crate::simd::{Group, GroupTest, LaneGroup, LaneHit, Lanes, LeafTriangles, SIGN_BIT};
+use crate::simd::{Group, GroupTest, LaneGroup, LaneHit, Lanes, SIGN_BIT, TriangleSource};
 use std::ops::Range;
 
 /// A robust scene's group of `W` lanes: the default layout, tested with the watertight test.
@@ -42,7 +42,7 @@ impl<const W: usize> LaneGroup for RobustGroup<W> {
     const EMPTY: RobustGroup<W> = RobustGroup(Group::EMPTY);
 
     #[inline]
-    fn fill(&mut self, source: impl LeafTriangles, refs: Range<usize>) {
+    fn fill(&mut self, source: impl TriangleSource, refs: Range<usize>) {
         self.0.write_refs(source, refs);
     }
 

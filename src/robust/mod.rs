@@ -6,16 +6,18 @@
 //!
 //! | file | what it holds |
 //! |---|---|
-//! | `ray.rs` | [`RobustRay`]: the ray prepared for the test, and the scalar test with its error bounds |
+//! | `ray.rs` | [`RobustRay`]: the ray prepared for the test, and the scalar test |
+//! | `bounds.rs` | the error bounds both forms of the test compare their values with |
 //! | `f64.rs` | the double-precision path the scalar test takes when a sign or a distance is in doubt |
 //! | `lanes.rs` | the 1:W form over [`crate::simd::Lanes`], lanes in doubt sent to the scalar test, and [`RobustGroup`], the default group layout traced with it |
 //! | `range.rs` | the coordinates and extents beyond which the default test's `f32` arithmetic fails |
 //! | `outliers.rs` | [`Outliers`]: the few triangles beyond that range, tested beside a default-mode tree |
 //!
 //! The traversal and the leaves' loops are the default mode's (`crate::kdtree::traverse`,
-//! `crate::simd::TriangleLeaves` and `GroupLeaves`), generic over the test; this module holds
+//! `crate::simd::ScalarLeaves` and `GroupLeaves`), generic over the test; this module holds
 //! only what differs.
 
+mod bounds;
 mod f64;
 mod lanes;
 mod outliers;
@@ -26,8 +28,8 @@ pub use lanes::{LaneDecisions, RobustGroup, decide, intersect_robust_group};
 pub use outliers::Outliers;
 pub use ray::RobustRay;
 
-use crate::simd::PackedLeaves;
+use crate::simd::PackedPath;
 
 /// A robust scene's leaves packed for a packed path for the 1:W watertight test; queries give
 /// the scalar robust path's answers bit for bit. Packed as the default leaves are.
-pub type RobustPackedLeaves = PackedLeaves<RobustGroup<4>, RobustGroup<8>, RobustGroup<16>>;
+pub type RobustPackedPath = PackedPath<RobustGroup<4>, RobustGroup<8>, RobustGroup<16>>;

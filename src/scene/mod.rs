@@ -1,17 +1,23 @@
-//! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`].
+//! Scenes: geometries by ID, committed into an immutable, shareable [`CommittedScene`]
+//! (`committed.rs`, its leaf path in `leaf_path.rs`), and the queries it answers (`query/`: one
+//! file per query kind, one dispatch for all).
 
 mod committed;
 mod gather;
 mod ids;
 mod instances;
 mod leaf;
+mod leaf_path;
 mod parts;
+mod query;
+mod stats;
 
-pub use committed::{CommittedScene, SceneStats};
+pub use committed::CommittedScene;
 pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
-pub use instances::{Instance, PlacedInstance, SharedScene};
+pub use instances::{Instance, InstancedScene, PlacedInstance};
 pub use leaf::LeafSource;
+pub use stats::SceneStats;
 
 use parts::PartCache;
 

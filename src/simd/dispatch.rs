@@ -1,90 +1,51 @@
 //! A scene's leaves packed for one packed path, and the one dispatch of a query to that path:
-//! [`PackedLeaves`], generic over the group layout, so the default test
-//! ([`super::DefaultPackedLeaves`]) and robust mode's (`crate::robust::RobustPackedLeaves`)
+//! [`PackedPath`], generic over the group layout, so the default test
+//! ([`super::DefaultPackedPath`]) and robust mode's (`crate::robust::RobustPackedPath`)
 //! share it.
 //!
-//! A query is [`WithLanes`] work (`lanes.rs`): what to run, generic over the [`Lanes`] of one
-//! width. Each x86 file has one `#[target_feature]` entry point, `run`, that compiles the work
-//! together with its instruction set; the portable path runs it directly.
+//! A query is a [`PackedQuery`], generic over the [`Lanes`] of one width and the group layout,
+//! run as [`WithLanes`] work (`lanes.rs`). Each x86 file has one `#[target_feature]` entry
+//! point, `run`, that compiles the work together with its instruction set; the portable path
+//! runs it directly. A new query kind implements [`PackedQuery`] and touches nothing here.
 
 use super::isa::Isa;
 use super::lanes::{Lanes, Portable, WithLanes};
-use super::leaves::trace_with;
-use super::pack::{GroupTest, LaneGroup, LeafTriangles, Packed};
+use super::pack::{GroupTest, LaneGroup, Packed, TriangleSource};
 #[cfg(target_arch = "x86_64")]
 use super::{Avx2, Avx512, Sse42, avx2, avx512, sse};
 use crate::Error;
-use crate::geometry::{Hit, HitFilter, Ray};
 use crate::kdtree::{KdTree, Node, Parallelism};
 
-/// The query of one ray ([`trace_with`]).
-struct Trace<'a, G, F, const ANY_HIT: bool> {
-    tree: &'a KdTree,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-    filter: &'a F,
+/// A query as it runs on a scene's packed groups: generic over the lanes of one width and the
+/// group layout, so one body serves every packed path of both modes. A query kind implements
+/// it once (the scene's query kinds, `crate::scene`); [`PackedPath::run`] picks the path.
+pub trait PackedQuery {
+    /// What the query finds in the tree.
+    type Found;
+
+    /// Runs the query through `tree`, whose leaves point at `groups`, with `lanes` (the token of
+    /// the path's instruction set). Inlined into the path's entry point, as every hook of a
+    /// query is, so that the whole query is compiled with its instruction set.
+    fn run<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
+        &self,
+        lanes: L,
+        tree: &KdTree,
+        groups: &Packed<G>,
+    ) -> Self::Found;
 }
 
-impl<G: GroupTest<W>, F: HitFilter, const W: usize, const ANY_HIT: bool> WithLanes<W> for Trace<'_, G, F, ANY_HIT> {
-    type Output = Option<Hit>;
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> Option<Hit> {
-        trace_with::<L, G, W, ANY_HIT, F>(lanes, self.tree, self.packed, self.ray, self.filter)
-    }
-}
-
-/// The closest-hit query that also gives the leaf of its hit ([`trace_reporting_with`]).
-struct TraceReporting<'a, G> {
-    tree: &'a KdTree,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-}
-
-impl<G: GroupTest<W>, const W: usize> WithLanes<W> for TraceReporting<'_, G> {
-    type Output = (Option<Hit>, u32);
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> (Option<Hit>, u32) {
-        super::trace_reporting_with::<L, G, W>(lanes, self.tree, self.packed, self.ray)
-    }
-}
-
-/// The query of a ray from a known leaf ([`trace_from_leaf_with`]).
-struct TraceFrom<'a, G, const ANY_HIT: bool> {
-    tree: &'a KdTree,
-    ropes: &'a crate::kdtree::Ropes,
-    start: u32,
-    packed: &'a Packed<G>,
-    ray: &'a Ray,
-}
-
-impl<G: GroupTest<W>, const W: usize, const ANY_HIT: bool> WithLanes<W> for TraceFrom<'_, G, ANY_HIT> {
-    type Output = Option<Option<Hit>>;
-    #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> Option<Option<Hit>> {
-        super::trace_from_leaf_with::<L, G, W, ANY_HIT>(
-            lanes,
-            (self.tree, self.ropes, self.start),
-            self.packed,
-            self.ray,
-        )
-    }
-}
-
-/// The query of the lanes `lanes` of a packet of `P` rays ([`GroupTest::trace_packet`]).
-struct TracePacket<'a, G, const P: usize, const ANY_HIT: bool> {
+/// A [`PackedQuery`] with the tree and the groups of one width it runs on: [`WithLanes`] work.
+struct OnGroups<'a, Q, G> {
+    query: &'a Q,
     tree: &'a KdTree,
     groups: &'a Packed<G>,
-    rays: &'a [Ray; P],
-    lanes: u32,
 }
 
-impl<G: GroupTest<W>, const W: usize, const P: usize, const ANY_HIT: bool> WithLanes<W>
-    for TracePacket<'_, G, P, ANY_HIT>
-{
-    type Output = [Option<Hit>; P];
+impl<Q: PackedQuery, G: GroupTest<W>, const W: usize> WithLanes<W> for OnGroups<'_, Q, G> {
+    type Output = Q::Found;
     #[inline(always)]
-    fn run<L: Lanes<W>>(self, lanes: L) -> [Option<Hit>; P] {
-        G::trace_packet::<L, P, ANY_HIT>(lanes, self.tree, self.groups, self.rays, self.lanes)
+    fn run<L: Lanes<W>>(self, lanes: L) -> Q::Found {
+        self.query.run::<L, G, W>(lanes, self.tree, self.groups)
     }
 }
 
@@ -105,7 +66,7 @@ enum IsaGroups<G4, G8, G16> {
 /// the group layouts `G4`, `G8`, `G16`, found through the scene's tree, whose leaves point at
 /// them. Immutable once packed, so safe to share between threads.
 #[derive(Clone, Debug)]
-pub struct PackedLeaves<G4, G8, G16> {
+pub struct PackedPath<G4, G8, G16> {
     groups: IsaGroups<G4, G8, G16>,
 }
 
@@ -133,7 +94,7 @@ fn unsupported(isa: Isa) -> Error {
     isa.checked().expect_err("called for unsupported paths only")
 }
 
-impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
+impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedPath<G4, G8, G16> {
     /// Packs the leaves of the tree `nodes`, whose references index `source`, for `isa`, into
     /// the memory of `spare` (see [`super::GroupBuffer::new`]; empty for fresh memory), and
     /// points the leaves at their groups ([`Packed::pack`]). `None`, the nodes untouched, for
@@ -143,7 +104,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
     pub fn new(
         isa: Isa,
         nodes: &mut [Node],
-        (source, spare): (impl LeafTriangles + Sync, Vec<f32>),
+        (source, spare): (impl TriangleSource + Sync, Vec<f32>),
         parallelism: Parallelism,
     ) -> Result<Option<Self>, Error> {
         let groups = match isa {
@@ -167,7 +128,7 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
             #[cfg(not(target_arch = "x86_64"))]
             Isa::Sse42 | Isa::Avx2 | Isa::Avx512 => return Err(unsupported(isa)),
         };
-        Ok(Some(PackedLeaves { groups }))
+        Ok(Some(PackedPath { groups }))
     }
 
     /// The path these leaves were packed for.
@@ -197,43 +158,12 @@ impl<G4: LaneGroup, G8: LaneGroup, G16: LaneGroup> PackedLeaves<G4, G8, G16> {
     }
 }
 
-impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedLeaves<G4, G8, G16> {
-    /// Traces a valid `ray` through `tree`, the tree these leaves were packed from, with the
+impl<G4: GroupTest<4>, G8: GroupTest<8>, G16: GroupTest<16>> PackedPath<G4, G8, G16> {
+    /// Runs `query` through `tree`, the tree these leaves were packed from, on their path: the
     /// layout's 1:W test ([`GroupTest`]; the robust layout's answers are the scalar robust
-    /// path's bit for bit), keeping the hits `filter` accepts; the hit recorded.
+    /// path's bit for bit) with the lanes of the path's instruction set.
     #[inline]
-    pub fn trace<const ANY_HIT: bool, F: HitFilter>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
-        dispatch!(&self.groups, |p| Trace::<_, F, ANY_HIT> { tree, packed: p, ray, filter })
-    }
-
-    /// [`PackedLeaves::trace`] of the closest hit (no filter), also giving the first group of
-    /// the leaf the hit was found in (`u32::MAX` for none).
-    #[inline]
-    pub fn trace_reporting(&self, tree: &KdTree, ray: &Ray) -> (Option<Hit>, u32) {
-        dispatch!(&self.groups, |p| TraceReporting { tree, packed: p, ray })
-    }
-
-    /// [`PackedLeaves::trace`] (no filter) of a ray whose origin lies in leaf `start` of
-    /// `tree`, walking `ropes` from there; `None` where the walk was in doubt.
-    #[inline]
-    pub fn trace_from_leaf<const ANY_HIT: bool>(
-        &self,
-        (tree, ropes, start): (&KdTree, &crate::kdtree::Ropes, u32),
-        ray: &Ray,
-    ) -> Option<Option<Hit>> {
-        dispatch!(&self.groups, |p| TraceFrom::<_, ANY_HIT> { tree, ropes, start, packed: p, ray })
-    }
-
-    /// Traces the lanes `lanes` of a packet of `P` rays (at most 32) through `tree` together;
-    /// the hit of each lane, exactly as [`PackedLeaves::trace`] finds it (`None` for an invalid
-    /// ray, see [`Ray::is_valid`]).
-    #[inline]
-    pub fn trace_packet<const P: usize, const ANY_HIT: bool>(
-        &self,
-        tree: &KdTree,
-        rays: &[Ray; P],
-        lanes: u32,
-    ) -> [Option<Hit>; P] {
-        dispatch!(&self.groups, |p| TracePacket::<_, P, ANY_HIT> { tree, groups: p, rays, lanes })
+    pub fn run<Q: PackedQuery>(&self, tree: &KdTree, query: &Q) -> Q::Found {
+        dispatch!(&self.groups, |p| OnGroups { query, tree, groups: p })
     }
 }

@@ -99,17 +99,10 @@ impl KDRTBufferTy {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> KDRTBuffer {
-    const FUNCTION: &str = "kdrtNewBuffer";
-    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+    entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let owner = unsafe { share(device) };
-        match KDRTBufferTy::allocate(owner, byteSize) {
-            Ok(buffer) => into_handle(Arc::new(buffer)),
-            Err(e) => {
-                dev.fail(FUNCTION, e);
-                std::ptr::null_mut()
-            }
-        }
+        Ok(into_handle(Arc::new(KDRTBufferTy::allocate(owner, byteSize)?)))
     })
 }
 
@@ -123,16 +116,14 @@ pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> K
 /// stay valid while the buffer lives.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_void, byteSize: usize) -> KDRTBuffer {
-    const FUNCTION: &str = "kdrtNewSharedBuffer";
-    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+    entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         if ptr.is_null() && byteSize > 0 {
-            dev.fail(FUNCTION, Error::invalid_argument("ptr is NULL"));
-            return std::ptr::null_mut();
+            return Err(Error::invalid_argument("ptr is NULL"));
         }
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let owner = unsafe { share(device) };
         let memory = Memory::Shared(ptr.cast());
-        into_handle(Arc::new(KDRTBufferTy { device: owner, memory, bytes: byteSize, _reservation: None }))
+        Ok(into_handle(Arc::new(KDRTBufferTy { device: owner, memory, bytes: byteSize, _reservation: None })))
     })
 }
 
@@ -143,7 +134,7 @@ pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_voi
 /// `buffer` is NULL or a live buffer handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetBufferData(buffer: KDRTBuffer) -> *mut c_void {
-    entry!(buffer, "kdrtGetBufferData", std::ptr::null_mut(), |b| b.data().cast())
+    entry!(buffer, std::ptr::null_mut(), |b| Ok(b.data().cast()))
 }
 
 /// Adds a reference to `buffer`. NULL is ignored. Thread-safe.
@@ -152,7 +143,7 @@ pub unsafe extern "C" fn kdrtGetBufferData(buffer: KDRTBuffer) -> *mut c_void {
 /// `buffer` is NULL or a live buffer handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainBuffer(buffer: KDRTBuffer) {
-    refcount!(retain, buffer, "kdrtRetainBuffer")
+    refcount!(retain, buffer)
 }
 
 /// Drops a reference to `buffer`; the last one frees it (geometries bound to it hold their
@@ -162,5 +153,5 @@ pub unsafe extern "C" fn kdrtRetainBuffer(buffer: KDRTBuffer) {
 /// `buffer` is NULL or a live buffer handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseBuffer(buffer: KDRTBuffer) {
-    refcount!(release, buffer, "kdrtReleaseBuffer")
+    refcount!(release, buffer)
 }

@@ -3,8 +3,7 @@
 //!
 //! Not in Embree: there is no `rtc` twin of these functions or types.
 
-use super::boundary::{DeviceOwned, entry, entry_global};
-use super::error::report;
+use super::boundary::{entry, entry_global};
 use super::scene::{KDRTScene, preset_quality};
 use super::types::RawBuildQuality;
 use crate::kdtree::builder::{Candidates, SplitMethod};
@@ -208,20 +207,16 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
 /// `KDRTBuildConfig`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
-    const FUNCTION: &str = "kdrtSetSceneBuildConfig";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         if config.is_null() {
-            return s.fail(FUNCTION, Error::invalid_argument("config is NULL"));
+            return Err(Error::invalid_argument("config is NULL"));
         }
         // SAFETY: non-NULL and readable, per the contract; `read_unaligned` asks nothing of its
         // alignment.
         let raw = unsafe { config.read_unaligned() };
-        let set = BuildConfig::try_from(&raw)
-            .map_err(|e| Error { message: format!("config.{}", e.message), ..e })
-            .and_then(|c| s.set_build_config(c));
-        if let Err(e) = set {
-            s.fail(FUNCTION, e);
-        }
+        let config =
+            BuildConfig::try_from(&raw).map_err(|e| Error { message: format!("config.{}", e.message), ..e })?;
+        s.set_build_config(config)
     })
 }
 
@@ -234,19 +229,18 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
 /// `config_o` is NULL or points to a writable `KDRTBuildConfig`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
-    const FUNCTION: &str = "kdrtGetDefaultBuildConfig";
-    entry_global!(FUNCTION, (), || {
-        let invalid = |message: String| report(None, FUNCTION, &Error::invalid_argument(message));
+    entry_global!((), || {
         let Some(quality) = preset_quality(quality.0) else {
-            return invalid(format!("quality {} has no preset (LOW, MEDIUM or HIGH)", quality.0));
+            return Err(Error::invalid_argument(format!("quality {} has no preset (LOW, MEDIUM or HIGH)", quality.0)));
         };
         if config_o.is_null() {
-            return invalid("config_o is NULL".to_string());
+            return Err(Error::invalid_argument("config_o is NULL"));
         }
         let preset = KDRTBuildConfig::from(&BuildConfig::preset(quality));
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
         // alignment.
         unsafe { config_o.write_unaligned(preset) };
+        Ok(())
     })
 }
 
@@ -259,12 +253,11 @@ pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, con
 /// `KDRTSceneStats`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
-    const FUNCTION: &str = "kdrtGetSceneStats";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         if stats_o.is_null() {
-            return s.fail(FUNCTION, Error::invalid_argument("stats_o is NULL"));
+            return Err(Error::invalid_argument("stats_o is NULL"));
         }
-        let Some(stats) = s.with_committed(FUNCTION, None, |c| Some(c.stats())) else { return };
+        let stats = s.with_committed(|c| c.stats())?;
         let out = KDRTSceneStats {
             nodes: stats.nodes,
             leaves: stats.leaves,
@@ -282,6 +275,7 @@ pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTS
         // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
         // alignment.
         unsafe { stats_o.write_unaligned(out) };
+        Ok(())
     })
 }
 

@@ -1,7 +1,7 @@
 //! Devices: `kdrtNewDevice`, refcounting, errors and properties.
 
 use super::boundary::{DeviceOwned, entry, entry_global, refcount};
-use super::error::{ErrorState, lock, report, take_global};
+use super::error::{ErrorState, lock, take_global};
 use super::handle::{borrow, into_handle};
 use super::memory::{MemoryMonitor, Reservation};
 use super::types::*;
@@ -124,36 +124,22 @@ fn build_threads(count: u32) -> Result<BuildThreads, Error> {
 /// `config` is NULL or points to a NUL-terminated string.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
-    entry_global!("kdrtNewDevice", std::ptr::null_mut(), || {
+    entry_global!(std::ptr::null_mut(), || {
         let text = if config.is_null() {
             String::new()
         } else {
             // SAFETY: the caller passes a NUL-terminated string.
             unsafe { CStr::from_ptr(config) }.to_string_lossy().into_owned()
         };
-        match parse_config(&text) {
-            Ok(DeviceConfig { isa: Some(isa), .. }) if !isa.is_supported() => {
-                let message = format!("config: this CPU does not support isa={isa}");
-                report(None, "kdrtNewDevice", &Error::unsupported_cpu(message));
-                std::ptr::null_mut()
-            }
-            Ok(DeviceConfig { isa, threads, .. }) => match build_threads(threads) {
-                Ok(threads) => into_handle(Arc::new(KDRTDeviceTy {
-                    errors: ErrorState::default(),
-                    memory_monitor: Mutex::new(None),
-                    isa,
-                    threads,
-                })),
-                Err(e) => {
-                    report(None, "kdrtNewDevice", &e);
-                    std::ptr::null_mut()
-                }
-            },
-            Err(e) => {
-                report(None, "kdrtNewDevice", &e);
-                std::ptr::null_mut()
-            }
+        let DeviceConfig { isa, threads, .. } = parse_config(&text)?;
+        if let Some(isa) = isa
+            && !isa.is_supported()
+        {
+            return Err(Error::unsupported_cpu(format!("config: this CPU does not support isa={isa}")));
         }
+        let threads = build_threads(threads)?;
+        let errors = ErrorState::default();
+        Ok(into_handle(Arc::new(KDRTDeviceTy { errors, memory_monitor: Mutex::new(None), isa, threads })))
     })
 }
 
@@ -163,7 +149,7 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
-    refcount!(retain, device, "kdrtRetainDevice")
+    refcount!(retain, device)
 }
 
 /// Drops a reference to `device`; the last reference frees it (scenes and geometries keep
@@ -173,7 +159,7 @@ pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
 /// `device` is NULL or a live device handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
-    refcount!(release, device, "kdrtReleaseDevice")
+    refcount!(release, device)
 }
 
 /// Returns the calling thread's first unread error on `device` and clears it; with NULL, the
@@ -183,12 +169,12 @@ pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
-    entry_global!("kdrtGetDeviceError", KDRTError::KDRT_ERROR_UNKNOWN, || {
+    entry_global!(KDRTError::KDRT_ERROR_UNKNOWN, || {
         // SAFETY: NULL (the thread's global error) or live, per the contract.
-        match unsafe { borrow(device) } {
+        Ok(match unsafe { borrow(device) } {
             Some(device) => device.errors.take(),
             None => take_global(),
-        }
+        })
     })
 }
 
@@ -204,7 +190,10 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
     error: KDRTErrorFunction,
     userPtr: *mut c_void,
 ) {
-    entry!(device, "kdrtSetDeviceErrorFunction", (), |d| d.errors.set_callback(error, userPtr))
+    entry!(device, (), |d| {
+        d.errors.set_callback(error, userPtr);
+        Ok(())
+    })
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
@@ -217,7 +206,7 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty) -> SsizeT {
-    entry!(device, "kdrtGetDeviceProperty", 0, |dev| {
+    entry!(device, 0, |_| {
         use KDRTDeviceProperty::*;
         const TASKING_SYSTEM_INTERNAL: SsizeT = 0;
         let value: Option<SsizeT> = match prop.0 {
@@ -257,11 +246,9 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
         // internal regression tests, of which kdrt has none (Embree answers 0 for a test it
         // lacks).
         let internal = DEBUG_PROPERTIES.contains(&prop.0) || REGRESSION_TESTS.contains(&prop.0);
-        value.or(internal.then_some(0)).unwrap_or_else(|| {
-            let message = format!("prop {} is not a device property", prop.0);
-            dev.fail("kdrtGetDeviceProperty", Error::invalid_argument(message));
-            0
-        })
+        value
+            .or(internal.then_some(0))
+            .ok_or_else(|| Error::invalid_argument(format!("prop {} is not a device property", prop.0)))
     })
 }
 
@@ -281,14 +268,11 @@ const REGRESSION_TESTS: std::ops::Range<u32> = 2_000_000..4_000_000;
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty, value: SsizeT) {
-    const FUNCTION: &str = "kdrtSetDeviceProperty";
     let _ = value;
     if DEBUG_PROPERTIES.contains(&prop.0) {
         return;
     }
-    entry!(device, FUNCTION, (), |dev| {
-        dev.fail(FUNCTION, Error::invalid_argument(format!("prop {} is not a writable device property", prop.0)));
-    })
+    entry!(device, (), |_| Err(Error::invalid_argument(format!("prop {} is not a writable device property", prop.0))))
 }
 
 /// Sets the function told of the memory kdrt takes and gives back for `device`'s scenes and
@@ -308,8 +292,9 @@ pub unsafe extern "C" fn kdrtSetDeviceMemoryMonitorFunction(
     memoryMonitor: KDRTMemoryMonitorFunction,
     userPtr: *mut c_void,
 ) {
-    entry!(device, "kdrtSetDeviceMemoryMonitorFunction", (), |d| {
+    entry!(device, (), |d| {
         *lock(&d.memory_monitor) = MemoryMonitor::new(memoryMonitor, userPtr);
+        Ok(())
     })
 }
 

@@ -87,35 +87,24 @@ impl GeometryState {
 
 impl KDRTGeometryTy {
     /// Checks the layout of `itemCount` items for a slot and binds them with `bind`, which
-    /// gets the slot's item size; or reports what is wrong, leaving the binding unchanged.
+    /// gets the slot's item size, returning the address of the first item; or the error of what
+    /// is wrong, leaving the binding unchanged.
     fn bind(
         &self,
-        function: &str,
         (kind, slot, format): (RawBufferType, u32, RawFormat),
         layout: (usize, usize, usize),
         memory: Memory,
         bind: impl FnOnce(usize) -> Result<Binding, Error>,
-    ) -> Option<*mut u8> {
+    ) -> Result<*mut u8, Error> {
         let mut state = lock(&self.state);
-        let bound = state.slot(kind, slot).and_then(|s| {
-            if state.instance.is_some() {
-                return Err(Error::invalid_operation("an instance has no buffers"));
-            }
-            let item = check_layout(s, format, layout, memory)?;
-            Ok((s, bind(item)?))
-        });
-        match bound {
-            Ok((s, binding)) => {
-                let data = binding.data();
-                state.bindings[s.index()] = Some(binding);
-                Some(data)
-            }
-            Err(e) => {
-                drop(state);
-                self.fail(function, e);
-                None
-            }
+        let s = state.slot(kind, slot)?;
+        if state.instance.is_some() {
+            return Err(Error::invalid_operation("an instance has no buffers"));
         }
+        let binding = bind(check_layout(s, format, layout, memory)?)?;
+        let data = binding.data();
+        state.bindings[s.index()] = Some(binding);
+        Ok(data)
     }
 }
 
@@ -144,18 +133,12 @@ impl KDRTGeometryTy {
         }
     }
 
-    /// Runs `body` on the settings of an instance, or reports under `function` that this
-    /// geometry is none.
-    pub(crate) fn with_instance<T>(&self, function: &str, body: impl FnOnce(&mut InstanceSettings) -> T) -> Option<T> {
+    /// Runs `body` on the settings of an instance; an error when this geometry is none.
+    pub(crate) fn with_instance<T>(&self, body: impl FnOnce(&mut InstanceSettings) -> T) -> Result<T, Error> {
         let mut state = lock(&self.state);
-        match state.instance.as_mut() {
-            Some(settings) => Some(body(settings)),
-            None => {
-                drop(state);
-                self.fail(function, Error::invalid_operation("the geometry is not an instance"));
-                None
-            }
-        }
+        let settings =
+            state.instance.as_mut().ok_or_else(|| Error::invalid_operation("the geometry is not an instance"))?;
+        Ok(body(settings))
     }
 }
 
@@ -229,16 +212,13 @@ fn unsupported_type(raw: u32) -> Error {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
-    entry!(device, "kdrtNewGeometry", std::ptr::null_mut(), |dev| {
+    entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         let instance = match r#type.0 {
             t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 => None,
             t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_INSTANCE as u32 => {
                 Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY })
             }
-            t => {
-                dev.fail("kdrtNewGeometry", unsupported_type(t));
-                return std::ptr::null_mut();
-            }
+            t => return Err(unsupported_type(t)),
         };
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
@@ -252,7 +232,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
-        into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) }))
+        Ok(into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) })))
     })
 }
 
@@ -262,7 +242,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
-    refcount!(retain, geometry, "kdrtRetainGeometry")
+    refcount!(retain, geometry)
 }
 
 /// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
@@ -272,7 +252,7 @@ pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
-    refcount!(release, geometry, "kdrtReleaseGeometry")
+    refcount!(release, geometry)
 }
 
 /// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
@@ -297,15 +277,15 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
     byteStride: usize,
     itemCount: usize,
 ) {
-    const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         let memory = Memory { base: ptr as usize, room: None };
-        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
+        g.bind((r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
             if ptr.is_null() && itemCount > 0 {
                 return Err(Error::invalid_argument("ptr is NULL"));
             }
             Ok(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount, item))
-        });
+        })?;
+        Ok(())
     })
 }
 
@@ -327,18 +307,17 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
     byteStride: usize,
     itemCount: usize,
 ) -> *mut c_void {
-    const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
-    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
+    entry!(geometry, std::ptr::null_mut(), |g| {
         // kdrt's allocations are 16-byte aligned.
         let memory = Memory { base: 0, room: None };
-        g.bind(FUNCTION, (r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
+        let data = g.bind((r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
             let bytes = byteStride.checked_mul(itemCount).ok_or_else(|| {
                 Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
             })?;
             let buffer = KDRTBufferTy::allocate(Arc::clone(&g.device), bytes)?;
             Ok(Binding::of_buffer(Arc::new(buffer), 0, byteStride, itemCount, item))
-        })
-        .map_or(std::ptr::null_mut(), |data| data.cast())
+        })?;
+        Ok(data.cast())
     })
 }
 
@@ -361,21 +340,19 @@ pub unsafe extern "C" fn kdrtSetGeometryBuffer(
     byteStride: usize,
     itemCount: usize,
 ) {
-    const FUNCTION: &str = "kdrtSetGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         // SAFETY: `buffer` is NULL or live, per the contract.
-        let Some(b) = (unsafe { borrow(buffer) }) else {
-            return g.fail(FUNCTION, Error::invalid_argument("buffer is NULL"));
-        };
+        let b = unsafe { borrow(buffer) }.ok_or_else(|| Error::invalid_argument("buffer is NULL"))?;
         if !Arc::ptr_eq(b.device(), &g.device) {
-            return g.fail(FUNCTION, Error::invalid_argument("buffer belongs to another device"));
+            return Err(Error::invalid_argument("buffer belongs to another device"));
         }
         let memory = Memory { base: b.data() as usize, room: Some(b.bytes()) };
-        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
+        g.bind((r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
             // SAFETY: live and non-NULL (borrowed above).
             let held = unsafe { share(buffer) };
             Ok(Binding::of_buffer(held, byteOffset, byteStride, itemCount, item))
-        });
+        })?;
+        Ok(())
     })
 }
 
@@ -389,8 +366,9 @@ pub unsafe extern "C" fn kdrtSetGeometryBuffer(
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
-    entry!(geometry, "kdrtSetGeometryVertexAttributeCount", (), |g| {
+    entry!(geometry, (), |g| {
         lock(&g.state).bindings.resize_with(FIXED_SLOTS + vertexAttributeCount as usize, || None);
+        Ok(())
     })
 }
 
@@ -406,17 +384,10 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
     r#type: RawBufferType,
     slot: u32,
 ) -> *mut c_void {
-    const FUNCTION: &str = "kdrtGetGeometryBufferData";
-    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
+    entry!(geometry, std::ptr::null_mut(), |g| {
         let state = lock(&g.state);
-        match state.slot(r#type, slot) {
-            Ok(s) => state.bindings[s.index()].as_ref().map_or(std::ptr::null_mut(), |b| b.data().cast()),
-            Err(e) => {
-                drop(state);
-                g.fail(FUNCTION, e);
-                std::ptr::null_mut()
-            }
-        }
+        let s = state.slot(r#type, slot)?;
+        Ok(state.bindings[s.index()].as_ref().map_or(std::ptr::null_mut(), |b| b.data().cast()))
     })
 }
 
@@ -428,19 +399,12 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
-    const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
-        let bound = {
-            let state = lock(&g.state);
-            state.slot(r#type, slot).and_then(|s| {
-                state.bindings[s.index()]
-                    .as_ref()
-                    .map(|_| ())
-                    .ok_or_else(|| Error::invalid_argument("no buffer is bound to this type and slot"))
-            })
-        };
-        if let Err(e) = bound {
-            g.fail(FUNCTION, e);
+    entry!(geometry, (), |g| {
+        let state = lock(&g.state);
+        let s = state.slot(r#type, slot)?;
+        match state.bindings[s.index()] {
+            Some(_) => Ok(()),
+            None => Err(Error::invalid_argument("no buffer is bound to this type and slot")),
         }
     })
 }
@@ -457,18 +421,15 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
 /// `geometry` is NULL or a live geometry handle; shared buffers are still valid.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
-    const FUNCTION: &str = "kdrtCommitGeometry";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         let mut state = lock(&g.state);
         if let Some(settings) = &state.instance {
             state.committed = Committed::Instance(settings.clone());
-            return;
+            return Ok(());
         }
         let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])
         else {
-            drop(state);
-            g.fail(FUNCTION, Error::invalid_operation("the vertex and index buffers must both be set"));
-            return;
+            return Err(Error::invalid_operation("the vertex and index buffers must both be set"));
         };
         let mut mesh = TriangleMesh::new(vertex.read(), index.read());
         mesh.attributes = state.bindings[FIXED_SLOTS..]
@@ -480,16 +441,15 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
         if !matches!(&state.committed, Committed::Mesh(last) if last.same_bits(&mesh)) {
             state.committed = Committed::Mesh(Arc::new(mesh));
         }
+        Ok(())
     })
 }
 
-/// Sets whether `geometry` takes part in the scenes it is attached to, from their next
+/// Sets whether `g` takes part in the scenes it is attached to, from their next
 /// `kdrtCommitScene` on.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
-    entry!(geometry, function, (), |g| lock(&g.state).enabled = enabled)
+fn set_enabled(g: &KDRTGeometryTy, enabled: bool) -> Result<(), Error> {
+    lock(&g.state).enabled = enabled;
+    Ok(())
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -498,8 +458,7 @@ unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
-    // SAFETY: forwarded contract.
-    unsafe { set_enabled(geometry, "kdrtEnableGeometry", true) }
+    entry!(geometry, (), |g| set_enabled(g, true))
 }
 
 /// Disables `geometry`: it vanishes from its scenes at their next commit.
@@ -508,8 +467,7 @@ pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
-    // SAFETY: forwarded contract.
-    unsafe { set_enabled(geometry, "kdrtDisableGeometry", false) }
+    entry!(geometry, (), |g| set_enabled(g, false))
 }
 
 /// Sets the mask of `geometry`: a ray hits it only when `ray.mask & mask != 0`. Takes effect
@@ -519,7 +477,10 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
-    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+    entry!(geometry, (), |g| {
+        lock(&g.state).mask = mask;
+        Ok(())
+    })
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.
@@ -528,7 +489,10 @@ pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) 
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
-    entry!(geometry, "kdrtSetGeometryUserData", (), |g| lock(&g.state).user_data = UserPtr(ptr))
+    entry!(geometry, (), |g| {
+        lock(&g.state).user_data = UserPtr(ptr);
+        Ok(())
+    })
 }
 
 /// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
@@ -537,7 +501,7 @@ pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *m
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
-    entry!(geometry, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| { lock(&g.state).user_data.0 })
+    entry!(geometry, std::ptr::null_mut(), |g| Ok(lock(&g.state).user_data.0))
 }
 
 /// Sets the build quality of `geometry`. Every tree of a scene (one, or one per geometry with
@@ -549,12 +513,11 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
-    const FUNCTION: &str = "kdrtSetGeometryBuildQuality";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |_| {
         if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
-            let message = format!("quality {} is not a build quality", quality.0);
-            g.fail(FUNCTION, Error::invalid_argument(message));
+            return Err(Error::invalid_argument(format!("quality {} is not a build quality", quality.0)));
         }
+        Ok(())
     })
 }
 
@@ -566,12 +529,12 @@ pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, qua
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, timeStepCount: u32) {
-    const FUNCTION: &str = "kdrtSetGeometryTimeStepCount";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |_| {
         if timeStepCount != 1 {
             let message = format!("{timeStepCount} time steps: kdrt does not model motion blur (one time step only)");
-            g.fail(FUNCTION, Error::invalid_operation(message));
+            return Err(Error::invalid_operation(message));
         }
+        Ok(())
     })
 }
 
@@ -583,11 +546,11 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, ti
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startTime: f32, endTime: f32) {
-    const FUNCTION: &str = "kdrtSetGeometryTimeRange";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |_| {
         if startTime > endTime {
-            g.fail(FUNCTION, Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
+            return Err(Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
         }
+        Ok(())
     })
 }
 
@@ -603,7 +566,10 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startT
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    entry!(geometry, "kdrtSetGeometryIntersectFilterFunction", (), |g| lock(&g.state).intersect_filter = filter)
+    entry!(geometry, (), |g| {
+        lock(&g.state).intersect_filter = filter;
+        Ok(())
+    })
 }
 
 /// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
@@ -614,5 +580,8 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGe
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryOccludedFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    entry!(geometry, "kdrtSetGeometryOccludedFilterFunction", (), |g| lock(&g.state).occluded_filter = filter)
+    entry!(geometry, (), |g| {
+        lock(&g.state).occluded_filter = filter;
+        Ok(())
+    })
 }

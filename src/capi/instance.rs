@@ -2,7 +2,7 @@
 //! in each of Embree's matrix formats or as a quaternion decomposition. The core places the
 //! committed scenes ([`crate::scene::Instance`]); this file reads and writes the C forms.
 
-use super::boundary::{DeviceOwned, entry};
+use super::boundary::entry;
 use super::geometry::KDRTGeometry;
 use super::handle::borrow;
 use super::scene::KDRTScene;
@@ -123,17 +123,14 @@ fn check_time_step(timeStep: u32) -> Result<(), Error> {
 /// `geometry` and `scene` are NULL or live handles.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, scene: KDRTScene) {
-    const FUNCTION: &str = "kdrtSetGeometryInstancedScene";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         // SAFETY: NULL or live, per the contract.
-        let Some(s) = (unsafe { borrow(scene) }) else {
-            return g.fail(FUNCTION, Error::invalid_argument("scene is NULL"));
-        };
+        let s = unsafe { borrow(scene) }.ok_or_else(|| Error::invalid_argument("scene is NULL"))?;
         if !std::sync::Arc::ptr_eq(s.device(), &g.device) {
-            return g.fail(FUNCTION, Error::invalid_argument("scene belongs to another device"));
+            return Err(Error::invalid_argument("scene belongs to another device"));
         }
         let commits = s.published();
-        g.with_instance(FUNCTION, |settings| settings.scene = Some(commits));
+        g.with_instance(|settings| settings.scene = Some(commits))
     })
 }
 
@@ -155,25 +152,18 @@ pub unsafe extern "C" fn kdrtSetGeometryTransform(
     format: RawFormat,
     xfm: *const c_void,
 ) {
-    const FUNCTION: &str = "kdrtSetGeometryTransform";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if xfm.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("xfm is NULL"));
+            return Err(Error::invalid_argument("xfm is NULL"));
         }
-        let transform = MatrixLayout::of(format).and_then(|layout| {
-            check_time_step(timeStep)?;
-            // SAFETY: non-NULL and covering the format's floats, per the contract; unaligned
-            // reads ask nothing of its alignment.
-            let floats: Vec<f32> =
-                (0..layout.floats).map(|i| unsafe { xfm.cast::<f32>().add(i).read_unaligned() }).collect();
-            Ok(layout.read(&floats))
-        });
-        match transform {
-            Ok(transform) => {
-                g.with_instance(FUNCTION, |settings| settings.object_to_world = transform);
-            }
-            Err(e) => g.fail(FUNCTION, e),
-        }
+        let layout = MatrixLayout::of(format)?;
+        check_time_step(timeStep)?;
+        // SAFETY: non-NULL and covering the format's floats, per the contract; unaligned reads
+        // ask nothing of its alignment.
+        let floats: Vec<f32> =
+            (0..layout.floats).map(|i| unsafe { xfm.cast::<f32>().add(i).read_unaligned() }).collect();
+        let transform = layout.read(&floats);
+        g.with_instance(|settings| settings.object_to_world = transform)
     })
 }
 
@@ -192,17 +182,14 @@ pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
     timeStep: u32,
     qd: *const KDRTQuaternionDecomposition,
 ) {
-    const FUNCTION: &str = "kdrtSetGeometryTransformQuaternion";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if qd.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("qd is NULL"));
+            return Err(Error::invalid_argument("qd is NULL"));
         }
-        if let Err(e) = check_time_step(timeStep) {
-            return g.fail(FUNCTION, e);
-        }
+        check_time_step(timeStep)?;
         // SAFETY: non-NULL and readable, per the contract; unaligned reads ask nothing of it.
         let transform = unsafe { qd.read_unaligned() }.transform();
-        g.with_instance(FUNCTION, |settings| settings.object_to_world = transform);
+        g.with_instance(|settings| settings.object_to_world = transform)
     })
 }
 
@@ -222,23 +209,19 @@ pub unsafe extern "C" fn kdrtGetGeometryTransform(
     format: RawFormat,
     xfm: *mut c_void,
 ) {
-    const FUNCTION: &str = "kdrtGetGeometryTransform";
     let _ = time;
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if xfm.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("xfm is NULL"));
+            return Err(Error::invalid_argument("xfm is NULL"));
         }
-        let Some(transform) = g.with_instance(FUNCTION, |settings| settings.object_to_world) else { return };
-        match MatrixLayout::of(format) {
-            Ok(layout) => {
-                let floats = layout.write(&transform);
-                for (i, value) in floats.iter().take(layout.floats).enumerate() {
-                    // SAFETY: non-NULL and covering the format's floats, per the contract.
-                    unsafe { xfm.cast::<f32>().add(i).write_unaligned(*value) };
-                }
-            }
-            Err(e) => g.fail(FUNCTION, e),
+        let transform = g.with_instance(|settings| settings.object_to_world)?;
+        let layout = MatrixLayout::of(format)?;
+        let floats = layout.write(&transform);
+        for (i, value) in floats.iter().take(layout.floats).enumerate() {
+            // SAFETY: non-NULL and covering the format's floats, per the contract.
+            unsafe { xfm.cast::<f32>().add(i).write_unaligned(*value) };
         }
+        Ok(())
     })
 }
 

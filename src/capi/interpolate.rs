@@ -1,8 +1,7 @@
 //! Interpolation of vertex data at a hit (Embree's `rtcInterpolate` and `rtcInterpolateN`),
 //! over the geometry's committed mesh ([`crate::TriangleMesh::interpolate`]).
 
-use super::boundary::{DeviceOwned, entry, entry_global};
-use super::error::report;
+use super::boundary::{entry, entry_global};
 use super::geometry::KDRTGeometry;
 use super::geometry::KDRTGeometryTy;
 use super::types::{KDRTBufferType, RawBufferType};
@@ -90,28 +89,19 @@ unsafe fn out<'a>(ptr: *mut f32, count: usize) -> Option<&'a mut [f32]> {
     (!ptr.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, count) })
 }
 
-/// Runs `body` on the geometry of an interpolation's arguments inside the boundary: NULL
-/// arguments and a NULL geometry are reported to the thread's error, the body's errors to the
-/// geometry's device.
+/// The arguments at `args`, `None` for NULL (which the exports report to the thread's error:
+/// there is no geometry to take a device from).
 ///
 /// # Safety
-/// `args` is NULL or readable; its geometry is NULL or a live geometry handle.
-unsafe fn with_geometry<A: Copy>(
-    function: &str,
-    args: *const A,
-    geometry: impl FnOnce(&A) -> *mut KDRTGeometryTy,
-    body: impl FnOnce(&KDRTGeometryTy, &A) -> Result<(), Error>,
-) {
+/// `args` is NULL or readable.
+unsafe fn read_args<A: Copy>(args: *const A) -> Option<A> {
     // SAFETY: NULL or readable, per the contract; `read_unaligned` asks nothing of alignment.
-    let Some(a) = (!args.is_null()).then(|| unsafe { args.read_unaligned() }) else {
-        return entry_global!(function, (), || report(None, function, &Error::invalid_argument("args is NULL")));
-    };
-    // `entry!` refuses a NULL geometry as every function refuses a NULL handle.
-    entry!(geometry(&a), function, (), |g| {
-        if let Err(e) = body(g, &a) {
-            g.fail(function, e);
-        }
-    })
+    (!args.is_null()).then(|| unsafe { args.read_unaligned() })
+}
+
+/// The error of NULL arguments.
+fn null_args() -> Result<(), Error> {
+    Err(Error::invalid_argument("args is NULL"))
 }
 
 /// Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
@@ -127,27 +117,25 @@ unsafe fn with_geometry<A: Copy>(
 /// output pointers is NULL or holds `valueCount` writable floats.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) {
-    // SAFETY: the contract: `args` readable, its geometry NULL or live, its outputs NULL or
-    // `valueCount` writable floats each.
-    unsafe {
-        with_geometry(
-            "kdrtInterpolate",
-            args,
-            |a| a.geometry,
-            |g, a| {
-                let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
-                let n = a.valueCount as usize;
-                let (p, du, dv) = (out(a.P, n), out(a.dPdu, n), out(a.dPdv, n));
-                mesh.interpolate(source, a.primID, a.u, a.v, [p, du, dv])?;
-                for second in [a.ddPdudu, a.ddPdvdv, a.ddPdudv] {
-                    if let Some(d) = out(second, n) {
-                        d.fill(FLAT);
-                    }
+    // SAFETY: the contract: `args` NULL or readable.
+    let Some(a) = (unsafe { read_args(args) }) else { return entry_global!((), null_args) };
+    // `entry!` refuses a NULL geometry as every function refuses a NULL handle.
+    entry!(a.geometry, (), |g| {
+        // SAFETY: the contract: the outputs of `args` are NULL or `valueCount` writable
+        // floats each.
+        unsafe {
+            let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
+            let n = a.valueCount as usize;
+            let (p, du, dv) = (out(a.P, n), out(a.dPdu, n), out(a.dPdv, n));
+            mesh.interpolate(source, a.primID, a.u, a.v, [p, du, dv])?;
+            for second in [a.ddPdudu, a.ddPdvdv, a.ddPdudv] {
+                if let Some(d) = out(second, n) {
+                    d.fill(FLAT);
                 }
-                Ok(())
-            },
-        )
-    }
+            }
+            Ok(())
+        }
+    })
 }
 
 /// [`kdrtInterpolate`] for `N` locations (Embree's `rtcInterpolateN`): location `i` (skipped
@@ -161,55 +149,53 @@ pub unsafe extern "C" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) 
 /// `N * valueCount` writable floats.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtInterpolateN(args: *const KDRTInterpolateNArguments) {
-    // SAFETY: the contract: `args` readable, its geometry NULL or live, its inputs `N` values
-    // each, its outputs NULL or `N * valueCount` writable floats each; every index below is
-    // under those counts.
-    unsafe {
-        with_geometry(
-            "kdrtInterpolateN",
-            args,
-            |a| a.geometry,
-            |g, a| {
-                let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
-                let (n, count) = (a.N as usize, a.valueCount as usize);
-                if n > 0 && (a.primIDs.is_null() || a.u.is_null() || a.v.is_null()) {
-                    return Err(Error::invalid_argument("primIDs, u and v must not be NULL"));
+    // SAFETY: the contract: `args` NULL or readable.
+    let Some(a) = (unsafe { read_args(args) }) else { return entry_global!((), null_args) };
+    // `entry!` refuses a NULL geometry as every function refuses a NULL handle.
+    entry!(a.geometry, (), |g| {
+        // SAFETY: the contract: the inputs of `args` hold `N` values each, its outputs are
+        // NULL or `N * valueCount` writable floats each; every index below is under those
+        // counts.
+        unsafe {
+            let (mesh, source) = (committed_mesh(g)?, source(a.bufferType, a.bufferSlot)?);
+            let (n, count) = (a.N as usize, a.valueCount as usize);
+            if n > 0 && (a.primIDs.is_null() || a.u.is_null() || a.v.is_null()) {
+                return Err(Error::invalid_argument("primIDs, u and v must not be NULL"));
+            }
+            let valid = a.valid.cast::<i32>();
+            let outputs = [a.P, a.dPdu, a.dPdv];
+            let seconds = [a.ddPdudu, a.ddPdvdv, a.ddPdudv];
+            let (mut value, mut du, mut dv) = (vec![0.0; count], vec![0.0; count], vec![0.0; count]);
+            for i in 0..n {
+                if !valid.is_null() && *valid.add(i) == 0 {
+                    continue;
                 }
-                let valid = a.valid.cast::<i32>();
-                let outputs = [a.P, a.dPdu, a.dPdv];
-                let seconds = [a.ddPdudu, a.ddPdvdv, a.ddPdudv];
-                let (mut value, mut du, mut dv) = (vec![0.0; count], vec![0.0; count], vec![0.0; count]);
-                for i in 0..n {
-                    if !valid.is_null() && *valid.add(i) == 0 {
-                        continue;
-                    }
-                    let want = |ptr: *mut f32, buf| (!ptr.is_null()).then_some(buf);
-                    mesh.interpolate(
-                        source,
-                        *a.primIDs.add(i),
-                        *a.u.add(i),
-                        *a.v.add(i),
-                        [
-                            want(outputs[0], value.as_mut_slice()),
-                            want(outputs[1], du.as_mut_slice()),
-                            want(outputs[2], dv.as_mut_slice()),
-                        ],
-                    )?;
-                    for (ptr, results) in outputs.into_iter().zip([&value, &du, &dv]) {
-                        if !ptr.is_null() {
-                            for (j, &r) in results.iter().enumerate() {
-                                *ptr.add(j * n + i) = r;
-                            }
-                        }
-                    }
-                    for ptr in seconds.into_iter().filter(|p| !p.is_null()) {
-                        for j in 0..count {
-                            *ptr.add(j * n + i) = FLAT;
+                let want = |ptr: *mut f32, buf| (!ptr.is_null()).then_some(buf);
+                mesh.interpolate(
+                    source,
+                    *a.primIDs.add(i),
+                    *a.u.add(i),
+                    *a.v.add(i),
+                    [
+                        want(outputs[0], value.as_mut_slice()),
+                        want(outputs[1], du.as_mut_slice()),
+                        want(outputs[2], dv.as_mut_slice()),
+                    ],
+                )?;
+                for (ptr, results) in outputs.into_iter().zip([&value, &du, &dv]) {
+                    if !ptr.is_null() {
+                        for (j, &r) in results.iter().enumerate() {
+                            *ptr.add(j * n + i) = r;
                         }
                     }
                 }
-                Ok(())
-            },
-        )
-    }
+                for ptr in seconds.into_iter().filter(|p| !p.is_null()) {
+                    for j in 0..count {
+                        *ptr.add(j * n + i) = FLAT;
+                    }
+                }
+            }
+            Ok(())
+        }
+    })
 }

@@ -6,7 +6,7 @@
 //! answers are `kdrtIntersect1`'s and `kdrtOccluded1`'s exactly; see
 //! `CommittedScene::occluded_from_leaf`.
 
-use super::boundary::{DeviceOwned, entry};
+use super::boundary::entry;
 use super::convert::{core_ray, write_hit};
 use super::scene::KDRTScene;
 use super::types::*;
@@ -24,11 +24,8 @@ use glam::Vec3;
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneLeaf(scene: KDRTScene, x: f32, y: f32, z: f32) -> u32 {
-    const FUNCTION: &str = "kdrtGetSceneLeaf";
-    entry!(scene, FUNCTION, INVALID_GEOMETRY_ID, |s| {
-        s.with_committed(FUNCTION, INVALID_GEOMETRY_ID, |c| {
-            c.scene.leaf_at(Vec3::new(x, y, z)).unwrap_or(INVALID_GEOMETRY_ID)
-        })
+    entry!(scene, INVALID_GEOMETRY_ID, |s| {
+        s.with_committed(|c| c.scene.leaf_at(Vec3::new(x, y, z)).unwrap_or(INVALID_GEOMETRY_ID))
     })
 }
 
@@ -45,14 +42,10 @@ pub unsafe extern "C" fn kdrtIntersect1WithLeaf(
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHit,
 ) -> u32 {
-    const FUNCTION: &str = "kdrtIntersect1WithLeaf";
-    entry!(scene, FUNCTION, INVALID_GEOMETRY_ID, |s| {
+    entry!(scene, INVALID_GEOMETRY_ID, |s| {
         // SAFETY: NULL or valid and writable, per the contract.
-        let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
-            s.fail(FUNCTION, Error::invalid_argument("rayhit is NULL"));
-            return INVALID_GEOMETRY_ID;
-        };
-        s.with_committed(FUNCTION, INVALID_GEOMETRY_ID, |c| {
+        let rayhit = unsafe { rayhit.as_mut() }.ok_or_else(|| Error::invalid_argument("rayhit is NULL"))?;
+        s.with_committed(|c| {
             let (hit, leaf) = if c.filtered(false, context) {
                 // SAFETY: `context` is NULL or readable, per the contract.
                 (unsafe { c.intersect(context, &rayhit.ray) }, None)
@@ -82,14 +75,10 @@ pub unsafe extern "C" fn kdrtIntersect1FromLeaf(
     rayhit: *mut KDRTRayHit,
     leaf: u32,
 ) {
-    const FUNCTION: &str = "kdrtIntersect1FromLeaf";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
-        let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
-            s.fail(FUNCTION, Error::invalid_argument("rayhit is NULL"));
-            return;
-        };
-        s.with_committed(FUNCTION, (), |c| {
+        let rayhit = unsafe { rayhit.as_mut() }.ok_or_else(|| Error::invalid_argument("rayhit is NULL"))?;
+        s.with_committed(|c| {
             let hit = if c.filtered(false, context) {
                 // SAFETY: `context` is NULL or readable, per the contract.
                 unsafe { c.intersect(context, &rayhit.ray) }
@@ -99,7 +88,7 @@ pub unsafe extern "C" fn kdrtIntersect1FromLeaf(
             if let Some(hit) = hit {
                 write_hit(rayhit, &hit);
             }
-        });
+        })
     })
 }
 
@@ -115,23 +104,20 @@ pub unsafe extern "C" fn kdrtOccluded1FromLeaf(
     ray: *mut KDRTRay,
     leaf: u32,
 ) {
-    const FUNCTION: &str = "kdrtOccluded1FromLeaf";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
-        let Some(ray) = (unsafe { ray.as_mut() }) else {
-            s.fail(FUNCTION, Error::invalid_argument("ray is NULL"));
-            return;
-        };
-        let blocked = s.with_committed(FUNCTION, false, |c| {
+        let ray = unsafe { ray.as_mut() }.ok_or_else(|| Error::invalid_argument("ray is NULL"))?;
+        let blocked = s.with_committed(|c| {
             if c.filtered(true, context) {
                 // SAFETY: `context` is NULL or readable, per the contract.
                 unsafe { c.occluded(context, ray) }
             } else {
                 c.scene.occluded_from_leaf(&core_ray(ray), leaf)
             }
-        });
+        })?;
         if blocked {
             ray.tfar = f32::NEG_INFINITY;
         }
+        Ok(())
     })
 }

@@ -9,7 +9,7 @@
 //! lanes reach it, which on tiles of primary rays is faster than tracing lane after lane at
 //! every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
-use super::boundary::{DeviceOwned, entry};
+use super::boundary::entry;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use crate::Error;
@@ -105,18 +105,16 @@ packet!(KDRTRay4, KDRTRayHit4, 4);
 packet!(KDRTRay8, KDRTRayHit8, 8);
 packet!(KDRTRay16, KDRTRayHit16, 16);
 
-/// The valid array and the packet behind checked pointers, or `None` after reporting
-/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or misaligned one.
+/// The valid array and the packet behind checked pointers; an invalid-argument error for a
+/// NULL or misaligned one.
 ///
 /// # Safety
 /// Each pointer is NULL, misaligned, or points to a readable `[c_int; W]` and a writable `P`
 /// that nothing else accesses during the call.
 unsafe fn checked<'a, P: Packet<W>, const W: usize>(
-    scene: &KDRTSceneTy,
-    function: &str,
     valid: *const c_int,
     packet: *mut P,
-) -> Option<(&'a [c_int; W], &'a mut P)> {
+) -> Result<(&'a [c_int; W], &'a mut P), Error> {
     let problem = [
         (valid.is_null(), "valid is NULL"),
         (packet.is_null(), "the packet is NULL"),
@@ -126,11 +124,10 @@ unsafe fn checked<'a, P: Packet<W>, const W: usize>(
     .into_iter()
     .find_map(|(bad, what)| bad.then_some(what));
     if let Some(what) = problem {
-        scene.fail(function, Error::invalid_argument(format!("{what} (it must be {}-byte aligned)", P::ALIGN)));
-        return None;
+        return Err(Error::invalid_argument(format!("{what} (it must be {}-byte aligned)", P::ALIGN)));
     }
     // SAFETY: both are non-NULL and aligned, hence (per the contract) valid for the call.
-    unsafe { Some((&*valid.cast::<[c_int; W]>(), &mut *packet)) }
+    unsafe { Ok((&*valid.cast::<[c_int; W]>(), &mut *packet)) }
 }
 
 /// The active lanes (`valid[i] == -1`) as a bit mask, and their rays (other lanes: a
@@ -146,33 +143,30 @@ fn active_rays<P: Packet<W>, const W: usize>(valid: &[c_int; W], packet: &P) -> 
 /// # Safety
 /// As for [`kdrtIntersect4`], with `W` lanes.
 unsafe fn intersect<P: HitPacket<W>, const W: usize>(
-    function: &str,
+    s: &KDRTSceneTy,
     valid: *const c_int,
-    scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     rayhit: *mut P,
-) {
-    entry!(scene, function, (), |s| {
-        // SAFETY: per the contract.
-        let Some((valid, rayhit)) = (unsafe { checked::<P, W>(s, function, valid, rayhit) }) else { return };
-        let (lanes, rays) = active_rays(valid, rayhit);
-        s.with_committed(function, (), |c| {
-            if c.filtered(false, context) {
-                // Filters see one ray at a time: the lanes go through the single-ray query.
-                for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
-                    // SAFETY: `context` is NULL or readable, per the contract.
-                    if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) } {
-                        rayhit.write_hit(i, &hit);
-                    }
-                }
-                return;
-            }
-            for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
-                if let Some(hit) = hit {
-                    rayhit.write_hit(i, hit);
+) -> Result<(), Error> {
+    // SAFETY: per the contract.
+    let (valid, rayhit) = unsafe { checked::<P, W>(valid, rayhit) }?;
+    let (lanes, rays) = active_rays(valid, rayhit);
+    s.with_committed(|c| {
+        if c.filtered(false, context) {
+            // Filters see one ray at a time: the lanes go through the single-ray query.
+            for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                // SAFETY: `context` is NULL or readable, per the contract.
+                if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) } {
+                    rayhit.write_hit(i, &hit);
                 }
             }
-        })
+            return;
+        }
+        for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
+            if let Some(hit) = hit {
+                rayhit.write_hit(i, hit);
+            }
+        }
     })
 }
 
@@ -181,28 +175,25 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
 /// # Safety
 /// As for [`kdrtOccluded4`], with `W` lanes.
 unsafe fn occluded<P: Packet<W>, const W: usize>(
-    function: &str,
+    s: &KDRTSceneTy,
     valid: *const c_int,
-    scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     ray: *mut P,
-) {
-    entry!(scene, function, (), |s| {
-        // SAFETY: per the contract.
-        let Some((valid, ray)) = (unsafe { checked::<P, W>(s, function, valid, ray) }) else { return };
-        let (lanes, rays) = active_rays(valid, ray);
-        s.with_committed(function, (), |c| {
-            let blocked = if c.filtered(true, context) {
-                // SAFETY: `context` is NULL or readable, per the contract.
-                let blocked = |i: usize| lanes & (1 << i) != 0 && unsafe { c.occluded(context, &ray.c_ray(i)) };
-                (0..W).fold(0, |bits, i| bits | (u32::from(blocked(i)) << i))
-            } else {
-                c.occluded_packet(&rays, lanes)
-            };
-            for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
-                ray.set_tfar(i, f32::NEG_INFINITY);
-            }
-        })
+) -> Result<(), Error> {
+    // SAFETY: per the contract.
+    let (valid, ray) = unsafe { checked::<P, W>(valid, ray) }?;
+    let (lanes, rays) = active_rays(valid, ray);
+    s.with_committed(|c| {
+        let blocked = if c.filtered(true, context) {
+            // SAFETY: `context` is NULL or readable, per the contract.
+            let blocked = |i: usize| lanes & (1 << i) != 0 && unsafe { c.occluded(context, &ray.c_ray(i)) };
+            (0..W).fold(0, |bits, i| bits | (u32::from(blocked(i)) << i))
+        } else {
+            c.occluded_packet(&rays, lanes)
+        };
+        for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
+            ray.set_tfar(i, f32::NEG_INFINITY);
+        }
     })
 }
 
@@ -225,7 +216,7 @@ pub unsafe extern "C" fn kdrtIntersect4(
     rayhit: *mut KDRTRayHit4,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 4>("kdrtIntersect4", valid, scene, context, rayhit) }
+    entry!(scene, (), |s| unsafe { intersect::<_, 4>(s, valid, context, rayhit) })
 }
 
 /// [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
@@ -240,7 +231,7 @@ pub unsafe extern "C" fn kdrtIntersect8(
     rayhit: *mut KDRTRayHit8,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 8>("kdrtIntersect8", valid, scene, context, rayhit) }
+    entry!(scene, (), |s| unsafe { intersect::<_, 8>(s, valid, context, rayhit) })
 }
 
 /// [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
@@ -255,7 +246,7 @@ pub unsafe extern "C" fn kdrtIntersect16(
     rayhit: *mut KDRTRayHit16,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { intersect::<_, 16>("kdrtIntersect16", valid, scene, context, rayhit) }
+    entry!(scene, (), |s| unsafe { intersect::<_, 16>(s, valid, context, rayhit) })
 }
 
 /// Tests each active ray of a packet of 4 for occlusion in the committed `scene`: lane `i` is
@@ -274,7 +265,7 @@ pub unsafe extern "C" fn kdrtOccluded4(
     ray: *mut KDRTRay4,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 4>("kdrtOccluded4", valid, scene, context, ray) }
+    entry!(scene, (), |s| unsafe { occluded::<_, 4>(s, valid, context, ray) })
 }
 
 /// [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
@@ -289,7 +280,7 @@ pub unsafe extern "C" fn kdrtOccluded8(
     ray: *mut KDRTRay8,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 8>("kdrtOccluded8", valid, scene, context, ray) }
+    entry!(scene, (), |s| unsafe { occluded::<_, 8>(s, valid, context, ray) })
 }
 
 /// [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
@@ -304,5 +295,5 @@ pub unsafe extern "C" fn kdrtOccluded16(
     ray: *mut KDRTRay16,
 ) {
     // SAFETY: the caller's contract is the helper's.
-    unsafe { occluded::<_, 16>("kdrtOccluded16", valid, scene, context, ray) }
+    entry!(scene, (), |s| unsafe { occluded::<_, 16>(s, valid, context, ray) })
 }

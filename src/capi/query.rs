@@ -1,6 +1,6 @@
 //! Ray queries: `kdrtInitIntersectContext`, `kdrtIntersect1`, `kdrtOccluded1`.
 
-use super::boundary::{DeviceOwned, entry, entry_global};
+use super::boundary::{entry, entry_global};
 use super::convert::write_hit;
 use super::scene::KDRTScene;
 use super::types::*;
@@ -19,11 +19,12 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
         filter: None,
         instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
     };
-    entry_global!("kdrtInitIntersectContext", (), || {
+    entry_global!((), || {
         if !context.is_null() {
             // SAFETY: non-NULL and writable, per the contract.
             unsafe { context.write_unaligned(fresh) }
         }
+        Ok(())
     })
 }
 
@@ -41,19 +42,15 @@ pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectCon
 /// points to a writable `KDRTRayHit` (16-byte aligned, as Embree requires).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTIntersectContext, rayhit: *mut KDRTRayHit) {
-    const FUNCTION: &str = "kdrtIntersect1";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
-        let Some(rayhit) = (unsafe { rayhit.as_mut() }) else {
-            s.fail(FUNCTION, Error::invalid_argument("rayhit is NULL"));
-            return;
-        };
-        s.with_committed(FUNCTION, (), |c| {
+        let rayhit = unsafe { rayhit.as_mut() }.ok_or_else(|| Error::invalid_argument("rayhit is NULL"))?;
+        s.with_committed(|c| {
             // SAFETY: `context` is NULL or readable, per the contract.
             if let Some(hit) = unsafe { c.intersect(context, &rayhit.ray) } {
                 write_hit(rayhit, &hit);
             }
-        });
+        })
     })
 }
 
@@ -66,16 +63,13 @@ pub unsafe extern "C" fn kdrtIntersect1(scene: KDRTScene, context: *mut KDRTInte
 /// points to a writable `KDRTRay`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtOccluded1(scene: KDRTScene, context: *mut KDRTIntersectContext, ray: *mut KDRTRay) {
-    const FUNCTION: &str = "kdrtOccluded1";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         // SAFETY: NULL or valid and writable, per the contract.
-        let Some(ray) = (unsafe { ray.as_mut() }) else {
-            s.fail(FUNCTION, Error::invalid_argument("ray is NULL"));
-            return;
-        };
+        let ray = unsafe { ray.as_mut() }.ok_or_else(|| Error::invalid_argument("ray is NULL"))?;
         // SAFETY: `context` is NULL or readable, per the contract.
-        if s.with_committed(FUNCTION, false, |c| unsafe { c.occluded(context, ray) }) {
+        if s.with_committed(|c| unsafe { c.occluded(context, ray) })? {
             ray.tfar = f32::NEG_INFINITY;
         }
+        Ok(())
     })
 }

@@ -44,23 +44,16 @@ pub type KDRTScene = *mut KDRTSceneTy;
 
 impl KDRTSceneTy {
     /// Runs `body` on the last committed state (see [`Published`]: no lock and no reference
-    /// count on this path), or reports an error naming `function` and returns `default` when
-    /// there is none.
+    /// count on this path); an invalid-operation error when there is none.
     #[inline]
-    pub(crate) fn with_committed<T>(&self, function: &str, default: T, body: impl FnOnce(&SceneCommit) -> T) -> T {
-        match self.committed.with(body) {
-            Some(value) => value,
-            None => {
-                /// The error, kept out of the query path.
-                #[cold]
-                #[inline(never)]
-                fn uncommitted(scene: &KDRTSceneTy, function: &str) {
-                    scene.fail(function, Error::invalid_operation("the scene is not committed"));
-                }
-                uncommitted(self, function);
-                default
-            }
+    pub(crate) fn with_committed<T>(&self, body: impl FnOnce(&SceneCommit) -> T) -> Result<T, Error> {
+        /// The error, kept out of the query path.
+        #[cold]
+        #[inline(never)]
+        fn uncommitted() -> Error {
+            Error::invalid_operation("the scene is not committed")
         }
+        self.committed.with(body).ok_or_else(uncommitted)
     }
 
     /// The scene's commits, for the instances of it.
@@ -97,24 +90,20 @@ pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
-    const FUNCTION: &str = "kdrtNewScene";
-    entry!(device, FUNCTION, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
+    entry!(device, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
         let mut scene = Scene::default();
         scene.set_threads(dev.threads.clone());
-        if let Some(isa) = dev.isa
-            && let Err(e) = scene.set_isa(isa)
-        {
-            dev.fail(FUNCTION, e);
-            return std::ptr::null_mut();
+        if let Some(isa) = dev.isa {
+            scene.set_isa(isa)?;
         }
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
-        into_handle(Arc::new(KDRTSceneTy {
+        Ok(into_handle(Arc::new(KDRTSceneTy {
             device,
             scene: Mutex::new(scene),
             flags: AtomicU32::new(KDRTSceneFlags::KDRT_SCENE_FLAG_NONE as u32),
             committed: Arc::default(),
-        }))
+        })))
     })
 }
 
@@ -124,7 +113,7 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
-    refcount!(retain, scene, "kdrtRetainScene")
+    refcount!(retain, scene)
 }
 
 /// Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
@@ -134,26 +123,21 @@ pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
 /// `scene` is NULL or a live scene handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
-    refcount!(release, scene, "kdrtReleaseScene")
+    refcount!(release, scene)
 }
 
-/// Checks that `geometry` is non-NULL and on the scene's device, and returns an owning
-/// reference to it.
+/// An owning reference to `geometry`; an error when it is NULL or not on the scene's device.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
-unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometry) -> Option<Arc<KDRTGeometryTy>> {
+unsafe fn geometry_of(scene: &KDRTSceneTy, geometry: KDRTGeometry) -> Result<Arc<KDRTGeometryTy>, Error> {
     // SAFETY: NULL or live, per the contract of the exported function passing it.
-    let Some(g) = (unsafe { borrow(geometry) }) else {
-        scene.fail(function, Error::invalid_argument("geometry is NULL"));
-        return None;
-    };
+    let g = unsafe { borrow(geometry) }.ok_or_else(|| Error::invalid_argument("geometry is NULL"))?;
     if !Arc::ptr_eq(&g.device, &scene.device) {
-        scene.fail(function, Error::invalid_argument("geometry belongs to another device"));
-        return None;
+        return Err(Error::invalid_argument("geometry belongs to another device"));
     }
     // SAFETY: live and non-NULL (borrowed above).
-    Some(unsafe { share(geometry) })
+    Ok(unsafe { share(geometry) })
 }
 
 /// Attaches `geometry` to `scene` at the lowest free ID (from 0; detached IDs are reused)
@@ -165,13 +149,10 @@ unsafe fn geometry_of(scene: &KDRTSceneTy, function: &str, geometry: KDRTGeometr
 /// `scene` and `geometry` are NULL or live handles.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
-    const FUNCTION: &str = "kdrtAttachGeometry";
-    entry!(scene, FUNCTION, INVALID_GEOMETRY_ID, |s| {
+    entry!(scene, INVALID_GEOMETRY_ID, |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
-        match unsafe { geometry_of(s, FUNCTION, geometry) } {
-            Some(g) => lock(&s.scene).attach_geometry(g),
-            None => INVALID_GEOMETRY_ID,
-        }
+        let g = unsafe { geometry_of(s, geometry) }?;
+        Ok(lock(&s.scene).attach_geometry(g))
     })
 }
 
@@ -182,14 +163,10 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
 /// `scene` and `geometry` are NULL or live handles.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
-    const FUNCTION: &str = "kdrtAttachGeometryByID";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
-        if let Some(g) = unsafe { geometry_of(s, FUNCTION, geometry) }
-            && let Err(e) = lock(&s.scene).attach_at(geomID, g)
-        {
-            s.fail(FUNCTION, e);
-        }
+        let g = unsafe { geometry_of(s, geometry) }?;
+        lock(&s.scene).attach_at(geomID, g)
     })
 }
 
@@ -200,12 +177,12 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
-    const FUNCTION: &str = "kdrtDetachGeometry";
-    entry!(scene, FUNCTION, (), |s| {
-        let removed = lock(&s.scene).detach(geomID);
-        if let Err(e) = removed {
-            s.fail(FUNCTION, e);
-        }
+    entry!(scene, (), |s| {
+        let removed = lock(&s.scene).detach(geomID)?;
+        // The scene's reference goes after the lock: the last one frees the geometry, whose
+        // buffers tell the memory monitor.
+        drop(removed);
+        Ok(())
     })
 }
 
@@ -216,8 +193,7 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryThreadSafe(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
-    // SAFETY: forwarded contract.
-    unsafe { get_geometry(scene, geomID, "kdrtGetGeometryThreadSafe") }
+    entry!(scene, std::ptr::null_mut(), |s| get_geometry(s, geomID))
 }
 
 /// The geometry attached at `geomID`, without adding a reference; NULL with
@@ -227,24 +203,15 @@ pub unsafe extern "C" fn kdrtGetGeometryThreadSafe(scene: KDRTScene, geomID: u32
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
-    // SAFETY: forwarded contract.
-    unsafe { get_geometry(scene, geomID, "kdrtGetGeometry") }
+    entry!(scene, std::ptr::null_mut(), |s| get_geometry(s, geomID))
 }
 
-/// The lookup of [`kdrtGetGeometry`], reported under `function`.
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-unsafe fn get_geometry(scene: KDRTScene, geomID: u32, function: &str) -> KDRTGeometry {
-    entry!(scene, function, std::ptr::null_mut(), |s| {
-        match lock(&s.scene).geometry(geomID) {
-            Some(g) => Arc::as_ptr(g).cast_mut(),
-            None => {
-                s.fail(function, Error::invalid_argument(format!("geomID {geomID} is not attached")));
-                std::ptr::null_mut()
-            }
-        }
-    })
+/// The lookup of [`kdrtGetGeometry`].
+fn get_geometry(s: &KDRTSceneTy, geomID: u32) -> Result<KDRTGeometry, Error> {
+    match lock(&s.scene).geometry(geomID) {
+        Some(g) => Ok(Arc::as_ptr(g).cast_mut()),
+        None => Err(Error::invalid_argument(format!("geomID {geomID} is not attached"))),
+    }
 }
 
 /// Sets the scene flags (a combination of `KDRT_SCENE_FLAG_*`); unknown bits set
@@ -258,16 +225,15 @@ unsafe fn get_geometry(scene: KDRTScene, geomID: u32, function: &str) -> KDRTGeo
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
-    const FUNCTION: &str = "kdrtSetSceneFlags";
-    entry!(scene, FUNCTION, (), |s| {
+    entry!(scene, (), |s| {
         if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
-            s.fail(FUNCTION, Error::invalid_argument(format!("flags 0x{:x} has unknown bits", flags.0)));
-        } else {
-            let mut scene = lock(&s.scene);
-            scene.set_robust(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
-            scene.set_dynamic(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_DYNAMIC as u32 != 0);
-            s.flags.store(flags.0, Ordering::Relaxed);
+            return Err(Error::invalid_argument(format!("flags 0x{:x} has unknown bits", flags.0)));
         }
+        let mut scene = lock(&s.scene);
+        scene.set_robust(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
+        scene.set_dynamic(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_DYNAMIC as u32 != 0);
+        s.flags.store(flags.0, Ordering::Relaxed);
+        Ok(())
     })
 }
 
@@ -277,7 +243,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
-    entry!(scene, "kdrtGetSceneFlags", RawEnum(0), |s| RawEnum(s.flags.load(Ordering::Relaxed)))
+    entry!(scene, RawEnum(0), |s| Ok(RawEnum(s.flags.load(Ordering::Relaxed))))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
@@ -287,15 +253,13 @@ pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
-    const FUNCTION: &str = "kdrtSetSceneBuildQuality";
-    entry!(scene, FUNCTION, (), |s| {
-        match preset_quality(quality.0) {
-            Some(q) => lock(&s.scene).set_build_quality(q),
-            None => {
-                let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
-                s.fail(FUNCTION, Error::invalid_argument(message));
-            }
-        }
+    entry!(scene, (), |s| {
+        let Some(q) = preset_quality(quality.0) else {
+            let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
+            return Err(Error::invalid_argument(message));
+        };
+        lock(&s.scene).set_build_quality(q);
+        Ok(())
     })
 }
 
@@ -307,8 +271,7 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
-    // SAFETY: forwarded contract.
-    unsafe { commit(scene, "kdrtCommitScene") }
+    entry!(scene, (), commit)
 }
 
 /// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
@@ -320,40 +283,44 @@ pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtJoinCommitScene(scene: KDRTScene) {
-    // SAFETY: forwarded contract.
-    unsafe { commit(scene, "kdrtJoinCommitScene") }
+    entry!(scene, (), commit)
 }
 
-/// The commit of [`kdrtCommitScene`], reported under `function`.
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-unsafe fn commit(scene: KDRTScene, function: &str) {
-    entry!(scene, function, (), |s| {
-        // The build runs outside the lock, and errors are reported after it is released: the
-        // user's callback may call kdrt.
-        let (snapshot, filters) = {
-            let scene = lock(&s.scene);
-            let context_filters =
-                s.flags.load(Ordering::Relaxed) & KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION as u32 != 0;
-            let filters = scene.geometries().map(|(id, g)| (id, g.filters()));
-            (scene.snapshot(), Filters::new(filters, context_filters))
-        };
-        for id in snapshot.skipped() {
-            let message = format!(
-                "geometry {id} was left out: it was never committed, or it instances no scene or one not committed"
-            );
-            s.fail(function, Error::invalid_operation(message));
+/// The commit of [`kdrtCommitScene`]. The build runs outside the scene's lock. Geometries left
+/// out are an error after the commit is published; a failed build's error is the one reported
+/// then (no commit was made).
+fn commit(s: &KDRTSceneTy) -> Result<(), Error> {
+    let (snapshot, filters) = {
+        let scene = lock(&s.scene);
+        let context_filters =
+            s.flags.load(Ordering::Relaxed) & KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION as u32 != 0;
+        let filters = scene.geometries().map(|(id, g)| (id, g.filters()));
+        (scene.snapshot(), Filters::new(filters, context_filters))
+    };
+    let built = snapshot.commit()?;
+    let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
+    s.committed.publish(SceneCommit { scene: built, filters, _memory: memory });
+    match snapshot.skipped() {
+        [] => Ok(()),
+        skipped => Err(left_out(skipped)),
+    }
+}
+
+/// The error of the geometries a commit left out, by ID.
+fn left_out(ids: &[u32]) -> Error {
+    let message = match ids {
+        [id] => {
+            format!("geometry {id} was left out: it was never committed, or it instances no scene or one not committed")
         }
-        let built = snapshot.commit().and_then(|built| {
-            let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
-            Ok(SceneCommit { scene: built, filters, _memory: memory })
-        });
-        match built {
-            Ok(commit) => s.committed.publish(commit),
-            Err(e) => s.fail(function, e),
+        _ => {
+            let ids: Vec<String> = ids.iter().map(u32::to_string).collect();
+            format!(
+                "geometries {} were left out: each geometry was never committed, or instances no scene or one not committed",
+                ids.join(", ")
+            )
         }
-    })
+    };
+    Error::invalid_operation(message)
 }
 
 /// The device `scene` was made on, with a reference the caller owns (release it with
@@ -363,7 +330,7 @@ unsafe fn commit(scene: KDRTScene, function: &str) {
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
-    entry!(scene, "kdrtGetSceneDevice", std::ptr::null_mut(), |s| into_handle(Arc::clone(&s.device)))
+    entry!(scene, std::ptr::null_mut(), |s| Ok(into_handle(Arc::clone(&s.device))))
 }
 
 /// Writes the bounds of the committed scene to `bounds_o` (lower `+inf`, upper `-inf` when
@@ -374,8 +341,8 @@ pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
-    // SAFETY: forwarded contract.
-    unsafe { write_bounds(scene, "kdrtGetSceneBounds", bounds_o, |bounds| bounds) }
+    // SAFETY: `bounds_o` is NULL or writable, per the contract.
+    entry!(scene, (), |s| unsafe { write_bounds(s, bounds_o, |bounds| bounds) })
 }
 
 /// Writes the bounds of the committed scene at the start and the end of the time range to
@@ -386,31 +353,26 @@ pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDR
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneLinearBounds(scene: KDRTScene, bounds_o: *mut KDRTLinearBounds) {
-    // SAFETY: forwarded contract.
-    unsafe {
-        write_bounds(scene, "kdrtGetSceneLinearBounds", bounds_o, |bounds| KDRTLinearBounds {
-            bounds0: bounds,
-            bounds1: bounds,
-        })
-    }
+    entry!(scene, (), |s| {
+        // SAFETY: `bounds_o` is NULL or writable, per the contract.
+        unsafe { write_bounds(s, bounds_o, |bounds| KDRTLinearBounds { bounds0: bounds, bounds1: bounds }) }
+    })
 }
 
-/// Writes `form` of the committed scene's bounds to `bounds_o`, reported under `function`:
-/// NULL arguments and an uncommitted scene are errors, `bounds_o` then untouched.
+/// Writes `form` of the committed scene's bounds to `bounds_o`: a NULL `bounds_o` and an
+/// uncommitted scene are errors, `bounds_o` then untouched.
 ///
 /// # Safety
-/// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
-unsafe fn write_bounds<T>(scene: KDRTScene, function: &str, bounds_o: *mut T, form: impl FnOnce(KDRTBounds) -> T) {
-    entry!(scene, function, (), |s| {
-        if bounds_o.is_null() {
-            s.fail(function, Error::invalid_argument("bounds_o is NULL"));
-            return;
-        }
-        let Some(bounds) = s.with_committed(function, None, |c| Some(c_bounds(c.bounds()))) else { return };
-        // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing
-        // of its alignment.
-        unsafe { bounds_o.write_unaligned(form(bounds)) };
-    })
+/// `bounds_o` is NULL or writable.
+unsafe fn write_bounds<T>(s: &KDRTSceneTy, bounds_o: *mut T, form: impl FnOnce(KDRTBounds) -> T) -> Result<(), Error> {
+    if bounds_o.is_null() {
+        return Err(Error::invalid_argument("bounds_o is NULL"));
+    }
+    let bounds = s.with_committed(|c| c_bounds(c.bounds()))?;
+    // SAFETY: non-NULL and writable, per the contract; `write_unaligned` asks nothing of its
+    // alignment.
+    unsafe { bounds_o.write_unaligned(form(bounds)) };
+    Ok(())
 }
 
 /// `b` as C reads it.
@@ -452,7 +414,7 @@ pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
     progress: KDRTProgressMonitorFunction,
     ptr: *mut std::ffi::c_void,
 ) {
-    entry!(scene, "kdrtSetSceneProgressMonitorFunction", (), |s| {
+    entry!(scene, (), |s| {
         let user = MonitorPtr(ptr);
         let monitor = progress.map(|f| {
             ProgressMonitor(Arc::new(move |done: f64| {
@@ -462,5 +424,6 @@ pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
             }))
         });
         lock(&s.scene).set_progress_monitor(monitor);
+        Ok(())
     })
 }

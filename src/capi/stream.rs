@@ -3,7 +3,7 @@
 //! up once per call. Each ray gets exactly the answer `kdrtIntersect1` or `kdrtOccluded1`
 //! gives it.
 
-use super::boundary::{DeviceOwned, entry};
+use super::boundary::entry;
 use super::convert::write_hit;
 use super::filter::SceneCommit;
 use super::scene::{KDRTScene, KDRTSceneTy};
@@ -25,27 +25,12 @@ const FLAGS: usize = 11;
 /// `geomID`, `instID`.
 const HIT: usize = RAY_COMPONENTS;
 
-/// Runs `body` on the committed scene, or reports what is missing: a NULL stream pointer (when
-/// there are rays), an uncommitted scene, or what `body` found wrong (reported once the
-/// committed state is let go).
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-unsafe fn with_stream(
-    scene: KDRTScene,
-    function: &str,
-    null: bool,
-    rays: usize,
-    body: impl FnOnce(&SceneCommit) -> Result<(), Error>,
-) {
-    entry!(scene, function, (), |s: &KDRTSceneTy| {
-        if null && rays > 0 {
-            return s.fail(function, Error::invalid_argument("the ray stream is NULL"));
-        }
-        if let Err(e) = s.with_committed(function, Ok(()), body) {
-            s.fail(function, e);
-        }
-    })
+/// The error of a NULL stream of `rays` rays (a NULL stream of none is no error).
+fn check_stream(null: bool, rays: usize) -> Result<(), Error> {
+    match null && rays > 0 {
+        true => Err(Error::invalid_argument("the ray stream is NULL")),
+        false => Ok(()),
+    }
 }
 
 /// The closest hit of the ray-hit at `at`, written back as `kdrtIntersect1` writes it.
@@ -169,15 +154,16 @@ pub unsafe extern "C" fn kdrtIntersect1M(
     M: u32,
     byteStride: usize,
 ) {
-    // SAFETY: the contract; each address below is one of the `M` ray-hits.
-    unsafe {
-        with_stream(scene, "kdrtIntersect1M", rayhit.is_null(), M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(rayhit.is_null(), M as usize)?;
+        // SAFETY: the contract; each address below is one of the `M` ray-hits.
+        s.with_committed(|c| unsafe {
             for i in 0..M as usize {
                 intersect_at(c, context, rayhit.cast::<u8>().add(i * byteStride).cast());
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// Tests each of `M` rays at `ray`, `byteStride` bytes apart, as `kdrtOccluded1` does for each
@@ -194,15 +180,16 @@ pub unsafe extern "C" fn kdrtOccluded1M(
     M: u32,
     byteStride: usize,
 ) {
-    // SAFETY: the contract; each address below is one of the `M` rays.
-    unsafe {
-        with_stream(scene, "kdrtOccluded1M", ray.is_null(), M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(ray.is_null(), M as usize)?;
+        // SAFETY: the contract; each address below is one of the `M` rays.
+        s.with_committed(|c| unsafe {
             for i in 0..M as usize {
                 occlude_at(c, context, ray.cast::<u8>().add(i * byteStride).cast());
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// [`kdrtIntersect1M`] over an array of `M` pointers to ray-hits. A NULL array with `M > 0`,
@@ -218,9 +205,10 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
     rayhit: *mut *mut KDRTRayHit,
     M: u32,
 ) {
-    // SAFETY: the contract; each entry is read within the `M` pointers.
-    unsafe {
-        with_stream(scene, "kdrtIntersect1Mp", rayhit.is_null(), M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(rayhit.is_null(), M as usize)?;
+        // SAFETY: the contract; each entry is read within the `M` pointers.
+        s.with_committed(|c| unsafe {
             for i in 0..M as usize {
                 let at = rayhit.add(i).read_unaligned();
                 if at.is_null() {
@@ -229,8 +217,8 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
                 intersect_at(c, context, at);
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// [`kdrtOccluded1M`] over an array of `M` pointers to rays; NULL as in [`kdrtIntersect1Mp`].
@@ -245,9 +233,10 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
     ray: *mut *mut KDRTRay,
     M: u32,
 ) {
-    // SAFETY: the contract; each entry is read within the `M` pointers.
-    unsafe {
-        with_stream(scene, "kdrtOccluded1Mp", ray.is_null(), M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(ray.is_null(), M as usize)?;
+        // SAFETY: the contract; each entry is read within the `M` pointers.
+        s.with_committed(|c| unsafe {
             for i in 0..M as usize {
                 let at = ray.add(i).read_unaligned();
                 if at.is_null() {
@@ -256,8 +245,8 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
                 occlude_at(c, context, at);
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// Finds the closest hits of `M` packets of `N` rays in SOA layout (`KDRTRayHitN`, each
@@ -276,9 +265,10 @@ pub unsafe extern "C" fn kdrtIntersectNM(
     byteStride: usize,
 ) {
     let n = N as usize;
-    // SAFETY: the contract; each block and index below is inside the stream.
-    unsafe {
-        with_stream(scene, "kdrtIntersectNM", rayhit.is_null(), n * M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(rayhit.is_null(), n * M as usize)?;
+        // SAFETY: the contract; each block and index below is inside the stream.
+        s.with_committed(|c| unsafe {
             for m in 0..M as usize {
                 let base = rayhit.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
@@ -288,8 +278,8 @@ pub unsafe extern "C" fn kdrtIntersectNM(
                 }
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// Tests `M` packets of `N` rays in SOA layout (`KDRTRayN`), as `kdrtOccluded1` does for each
@@ -308,9 +298,10 @@ pub unsafe extern "C" fn kdrtOccludedNM(
     byteStride: usize,
 ) {
     let n = N as usize;
-    // SAFETY: the contract; each block and index below is inside the stream.
-    unsafe {
-        with_stream(scene, "kdrtOccludedNM", ray.is_null(), n * M as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(ray.is_null(), n * M as usize)?;
+        // SAFETY: the contract; each block and index below is inside the stream.
+        s.with_committed(|c| unsafe {
             for m in 0..M as usize {
                 let base = ray.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
@@ -320,8 +311,8 @@ pub unsafe extern "C" fn kdrtOccludedNM(
                 }
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// Finds the closest hits of `N` rays in pointer SOA layout (`KDRTRayHitNp`), as
@@ -337,9 +328,10 @@ pub unsafe extern "C" fn kdrtIntersectNp(
     rayhit: *const KDRTRayHitNp,
     N: u32,
 ) {
-    // SAFETY: the contract; each index below is under `N`.
-    unsafe {
-        with_stream(scene, "kdrtIntersectNp", rayhit.is_null(), N as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(rayhit.is_null(), N as usize)?;
+        // SAFETY: the contract; each index below is under `N`.
+        s.with_committed(|c| unsafe {
             let KDRTRayHitNp { ray: r, hit: h } = rayhit.read_unaligned();
             for i in 0..N as usize {
                 let Some(hit) = c.intersect(context, &np_ray(&r, i)) else { continue };
@@ -354,8 +346,8 @@ pub unsafe extern "C" fn kdrtIntersectNp(
                 h.instID[0].add(i).write_unaligned(hit.inst_id);
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }
 
 /// Tests `N` rays in pointer SOA layout (`KDRTRayNp`), as `kdrtOccluded1` does for each.
@@ -370,9 +362,10 @@ pub unsafe extern "C" fn kdrtOccludedNp(
     ray: *const KDRTRayNp,
     N: u32,
 ) {
-    // SAFETY: the contract; each index below is under `N`.
-    unsafe {
-        with_stream(scene, "kdrtOccludedNp", ray.is_null(), N as usize, |c| {
+    entry!(scene, (), |s: &KDRTSceneTy| {
+        check_stream(ray.is_null(), N as usize)?;
+        // SAFETY: the contract; each index below is under `N`.
+        s.with_committed(|c| unsafe {
             let r = ray.read_unaligned();
             for i in 0..N as usize {
                 if c.occluded(context, &np_ray(&r, i)) {
@@ -380,6 +373,6 @@ pub unsafe extern "C" fn kdrtOccludedNp(
                 }
             }
             Ok(())
-        })
-    }
+        })?
+    })
 }

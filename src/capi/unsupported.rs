@@ -8,9 +8,8 @@
 //!
 //! The argument types these functions name but kdrt never reads are declared opaque.
 
-use super::boundary::{DeviceOwned, entry, entry_global};
+use super::boundary::{entry, entry_global};
 use super::device::KDRTDevice;
-use super::error::report;
 use super::geometry::KDRTGeometry;
 use super::scene::KDRTScene;
 use super::types::KDRTFilterFunctionNArguments;
@@ -121,24 +120,21 @@ pub enum KDRTSubdivisionMode {
 /// `enum KDRTSubdivisionMode` as passed by C (never read).
 pub type RawSubdivisionMode = super::types::RawEnum;
 
-/// `reject!(handle, function, why, default)`: reports `why` as `KDRT_ERROR_INVALID_OPERATION`
-/// to the device of `handle` (a NULL handle is refused as every function refuses it) and
-/// returns `default`.
+/// `reject!(handle, why, default)`: reports `why` as `KDRT_ERROR_INVALID_OPERATION` to the
+/// device of `handle` (a NULL handle is refused as every function refuses it) and returns
+/// `default`.
 macro_rules! reject {
-    ($handle:expr, $function:expr, $why:expr, $default:expr) => {
-        entry!($handle, $function, $default, |h| {
-            h.fail($function, Error::invalid_operation($why));
-            $default
-        })
+    ($handle:expr, $why:expr, $default:expr) => {
+        entry!($handle, $default, |_| Err(Error::invalid_operation($why)))
     };
 }
 
-/// [`reject!`] for a function with no handle: the report goes to the thread's error.
-fn reject_global<T: Copy>(function: &str, why: &str, default: T) -> T {
-    entry_global!(function, default, || {
-        report(None, function, &Error::invalid_operation(why));
-        default
-    })
+/// `reject_global!(why, default)`: [`reject!`] for a function with no handle: the report goes
+/// to the thread's error.
+macro_rules! reject_global {
+    ($why:expr, $default:expr $(,)?) => {
+        entry_global!($default, || Err(Error::invalid_operation($why)))
+    };
 }
 
 /// Embree's `rtcNewBVH`: kdrt does not model the BVH builder API, so it fails with
@@ -148,7 +144,7 @@ fn reject_global<T: Copy>(function: &str, why: &str, default: T) -> T {
 /// `device` is NULL or a live handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
-    reject!(device, "kdrtNewBVH", "kdrt does not model the BVH builder API", std::ptr::null_mut())
+    reject!(device, "kdrt does not model the BVH builder API", std::ptr::null_mut())
 }
 
 /// Embree's `rtcRetainBVH`: kdrt does not model the BVH builder API, so it fails with
@@ -159,7 +155,7 @@ pub unsafe extern "C" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainBVH(bvh: KDRTBVH) {
     let _ = (bvh,);
-    reject_global("kdrtRetainBVH", "kdrt does not model the BVH builder API", ())
+    reject_global!("kdrt does not model the BVH builder API", ())
 }
 
 /// Embree's `rtcReleaseBVH`: kdrt does not model the BVH builder API, so it fails with
@@ -170,7 +166,7 @@ pub unsafe extern "C" fn kdrtRetainBVH(bvh: KDRTBVH) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseBVH(bvh: KDRTBVH) {
     let _ = (bvh,);
-    reject_global("kdrtReleaseBVH", "kdrt does not model the BVH builder API", ())
+    reject_global!("kdrt does not model the BVH builder API", ())
 }
 
 /// Embree's `rtcMakeStaticBVH`: kdrt does not model the BVH builder API, so it fails with
@@ -181,7 +177,7 @@ pub unsafe extern "C" fn kdrtReleaseBVH(bvh: KDRTBVH) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
     let _ = (bvh,);
-    reject_global("kdrtMakeStaticBVH", "kdrt does not model the BVH builder API", ())
+    reject_global!("kdrt does not model the BVH builder API", ())
 }
 
 /// Embree's `rtcBuildBVH`: kdrt does not model the BVH builder API, so it fails with
@@ -192,7 +188,7 @@ pub unsafe extern "C" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtBuildBVH(args: *const KDRTBuildArguments) -> *mut c_void {
     let _ = (args,);
-    reject_global("kdrtBuildBVH", "kdrt does not model the BVH builder API", std::ptr::null_mut())
+    reject_global!("kdrt does not model the BVH builder API", std::ptr::null_mut())
 }
 
 /// Embree's `rtcThreadLocalAlloc`: kdrt does not model the BVH builder API, so it fails with
@@ -207,7 +203,7 @@ pub unsafe extern "C" fn kdrtThreadLocalAlloc(
     align: usize,
 ) -> *mut c_void {
     let _ = (allocator, bytes, align);
-    reject_global("kdrtThreadLocalAlloc", "kdrt does not model the BVH builder API", std::ptr::null_mut())
+    reject_global!("kdrt does not model the BVH builder API", std::ptr::null_mut())
 }
 
 /// Embree's `rtcCollide`: kdrt does not model collision detection, so it fails with
@@ -223,7 +219,7 @@ pub unsafe extern "C" fn kdrtCollide(
     userPtr: *mut c_void,
 ) {
     let _ = (scene1, callback, userPtr);
-    reject!(scene0, "kdrtCollide", "kdrt does not model collision detection", ())
+    reject!(scene0, "kdrt does not model collision detection", ())
 }
 
 /// Embree's `rtcPointQuery`: kdrt does not model point queries, so it fails with
@@ -240,7 +236,7 @@ pub unsafe extern "C" fn kdrtPointQuery(
     userPtr: *mut c_void,
 ) -> bool {
     let _ = (query, context, queryFunc, userPtr);
-    reject!(scene, "kdrtPointQuery", "kdrt does not model point queries", false)
+    reject!(scene, "kdrt does not model point queries", false)
 }
 
 /// Embree's `rtcPointQuery4`: kdrt does not model point queries, so it fails with
@@ -259,7 +255,7 @@ pub unsafe extern "C" fn kdrtPointQuery4(
     userPtr: *mut *mut c_void,
 ) -> bool {
     let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrtPointQuery4", "kdrt does not model point queries", false)
+    reject!(scene, "kdrt does not model point queries", false)
 }
 
 /// Embree's `rtcPointQuery8`: kdrt does not model point queries, so it fails with
@@ -278,7 +274,7 @@ pub unsafe extern "C" fn kdrtPointQuery8(
     userPtr: *mut *mut c_void,
 ) -> bool {
     let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrtPointQuery8", "kdrt does not model point queries", false)
+    reject!(scene, "kdrt does not model point queries", false)
 }
 
 /// Embree's `rtcPointQuery16`: kdrt does not model point queries, so it fails with
@@ -297,7 +293,7 @@ pub unsafe extern "C" fn kdrtPointQuery16(
     userPtr: *mut *mut c_void,
 ) -> bool {
     let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrtPointQuery16", "kdrt does not model point queries", false)
+    reject!(scene, "kdrt does not model point queries", false)
 }
 
 /// Embree's `rtcSetGeometryPointQueryFunction`: kdrt does not model point queries, so it fails with
@@ -308,7 +304,7 @@ pub unsafe extern "C" fn kdrtPointQuery16(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryPointQueryFunction(geometry: KDRTGeometry, pointQuery: KDRTPointQueryFunction) {
     let _ = (pointQuery,);
-    reject!(geometry, "kdrtSetGeometryPointQueryFunction", "kdrt does not model point queries", ())
+    reject!(geometry, "kdrt does not model point queries", ())
 }
 
 /// Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
@@ -322,11 +318,7 @@ pub unsafe extern "C" fn kdrtFilterIntersection(
     filterArgs: *const KDRTFilterFunctionNArguments,
 ) {
     let _ = (args, filterArgs);
-    reject_global(
-        "kdrtFilterIntersection",
-        "kdrt does not model user geometry (no intersect callback to call this from)",
-        (),
-    )
+    reject_global!("kdrt does not model user geometry (no intersect callback to call this from)", (),)
 }
 
 /// Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
@@ -340,11 +332,7 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
     filterArgs: *const KDRTFilterFunctionNArguments,
 ) {
     let _ = (args, filterArgs);
-    reject_global(
-        "kdrtFilterOcclusion",
-        "kdrt does not model user geometry (no occluded callback to call this from)",
-        (),
-    )
+    reject_global!("kdrt does not model user geometry (no occluded callback to call this from)", (),)
 }
 
 /// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
@@ -355,7 +343,7 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometry, userPrimitiveCount: u32) {
     let _ = (userPrimitiveCount,);
-    reject!(geometry, "kdrtSetGeometryUserPrimitiveCount", "kdrt does not model user geometry", ())
+    reject!(geometry, "kdrt does not model user geometry", ())
 }
 
 /// Embree's `rtcSetGeometryBoundsFunction`: kdrt does not model user geometry, so it fails with
@@ -370,7 +358,7 @@ pub unsafe extern "C" fn kdrtSetGeometryBoundsFunction(
     userPtr: *mut c_void,
 ) {
     let _ = (bounds, userPtr);
-    reject!(geometry, "kdrtSetGeometryBoundsFunction", "kdrt does not model user geometry", ())
+    reject!(geometry, "kdrt does not model user geometry", ())
 }
 
 /// Embree's `rtcSetGeometryIntersectFunction`: kdrt does not model user geometry, so it fails with
@@ -381,7 +369,7 @@ pub unsafe extern "C" fn kdrtSetGeometryBoundsFunction(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryIntersectFunction(geometry: KDRTGeometry, intersect: KDRTIntersectFunctionN) {
     let _ = (intersect,);
-    reject!(geometry, "kdrtSetGeometryIntersectFunction", "kdrt does not model user geometry", ())
+    reject!(geometry, "kdrt does not model user geometry", ())
 }
 
 /// Embree's `rtcSetGeometryOccludedFunction`: kdrt does not model user geometry, so it fails with
@@ -392,7 +380,7 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFunction(geometry: KDRTGeometry
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry, occluded: KDRTOccludedFunctionN) {
     let _ = (occluded,);
-    reject!(geometry, "kdrtSetGeometryOccludedFunction", "kdrt does not model user geometry", ())
+    reject!(geometry, "kdrt does not model user geometry", ())
 }
 
 /// Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
@@ -406,7 +394,7 @@ pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
     displacement: KDRTDisplacementFunctionN,
 ) {
     let _ = (displacement,);
-    reject!(geometry, "kdrtSetGeometryDisplacementFunction", "kdrt does not model subdivision surfaces", ())
+    reject!(geometry, "kdrt does not model subdivision surfaces", ())
 }
 
 /// Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
@@ -417,7 +405,7 @@ pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry, tessellationRate: f32) {
     let _ = (tessellationRate,);
-    reject!(geometry, "kdrtSetGeometryTessellationRate", "kdrt does not model subdivision surfaces and curves", ())
+    reject!(geometry, "kdrt does not model subdivision surfaces and curves", ())
 }
 
 /// Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
@@ -428,7 +416,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry,
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, topologyCount: u32) {
     let _ = (topologyCount,);
-    reject!(geometry, "kdrtSetGeometryTopologyCount", "kdrt does not model subdivision surfaces", ())
+    reject!(geometry, "kdrt does not model subdivision surfaces", ())
 }
 
 /// Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
@@ -443,7 +431,7 @@ pub unsafe extern "C" fn kdrtSetGeometrySubdivisionMode(
     mode: RawSubdivisionMode,
 ) {
     let _ = (topologyID, mode);
-    reject!(geometry, "kdrtSetGeometrySubdivisionMode", "kdrt does not model subdivision surfaces", ())
+    reject!(geometry, "kdrt does not model subdivision surfaces", ())
 }
 
 /// Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
@@ -458,7 +446,7 @@ pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
     topologyID: u32,
 ) {
     let _ = (vertexAttributeID, topologyID);
-    reject!(geometry, "kdrtSetGeometryVertexAttributeTopology", "kdrt does not model subdivision surfaces", ())
+    reject!(geometry, "kdrt does not model subdivision surfaces", ())
 }
 
 /// Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
@@ -469,7 +457,7 @@ pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, faceID: u32) -> u32 {
     let _ = (faceID,);
-    reject!(geometry, "kdrtGetGeometryFirstHalfEdge", "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
+    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
 }
 
 /// Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
@@ -480,7 +468,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, fa
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     let _ = (edgeID,);
-    reject!(geometry, "kdrtGetGeometryFace", "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
+    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
 }
 
 /// Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
@@ -491,7 +479,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     let _ = (edgeID,);
-    reject!(geometry, "kdrtGetGeometryNextHalfEdge", "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
+    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
 }
 
 /// Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
@@ -502,12 +490,7 @@ pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edg
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     let _ = (edgeID,);
-    reject!(
-        geometry,
-        "kdrtGetGeometryPreviousHalfEdge",
-        "kdrt does not model subdivision surfaces (half edges)",
-        u32::MAX
-    )
+    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
 }
 
 /// Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
@@ -518,12 +501,7 @@ pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry,
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryOppositeHalfEdge(geometry: KDRTGeometry, topologyID: u32, edgeID: u32) -> u32 {
     let _ = (topologyID, edgeID);
-    reject!(
-        geometry,
-        "kdrtGetGeometryOppositeHalfEdge",
-        "kdrt does not model subdivision surfaces (half edges)",
-        u32::MAX
-    )
+    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
 }
 
 /// Embree's `rtcSetGeometryMaxRadiusScale`: kdrt does not model curves and points, so it fails with
@@ -534,5 +512,5 @@ pub unsafe extern "C" fn kdrtGetGeometryOppositeHalfEdge(geometry: KDRTGeometry,
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMaxRadiusScale(geometry: KDRTGeometry, maxRadiusScale: f32) {
     let _ = (maxRadiusScale,);
-    reject!(geometry, "kdrtSetGeometryMaxRadiusScale", "kdrt does not model curves and points", ())
+    reject!(geometry, "kdrt does not model curves and points", ())
 }

@@ -41,8 +41,8 @@ use embree::{
     RTC_INVALID_GEOMETRY_ID,
 };
 use kdrt::capi::{
-    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum, kdrtIntersect1,
-    kdrtOccluded1,
+    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawIntersectContextFlags,
+    kdrtIntersect1, kdrtOccluded1,
 };
 use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
 use kdrt_c::KdrtScene;
@@ -112,7 +112,7 @@ fn fresh_rayhit(ray: &KDRTRay) -> KDRTRayHit {
 /// no instance.
 fn context(flags: u32) -> KDRTIntersectContext {
     KDRTIntersectContext {
-        flags: RawEnum(flags),
+        flags: RawIntersectContextFlags(flags),
         filter: None,
         instID: [RTC_INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
     }

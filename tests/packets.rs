@@ -300,7 +300,7 @@ fn misaligned_or_null_pointers_are_refused_and_nothing_is_written() {
             KDRTDeviceProperty::KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED,
             KDRTDeviceProperty::KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED,
         ] {
-            assert_eq!(kdrtGetDeviceProperty(device, RawEnum(prop as u32)), 1, "{prop:?}");
+            assert_eq!(kdrtGetDeviceProperty(device, RawDeviceProperty::from(prop)), 1, "{prop:?}");
         }
         kdrtReleaseScene(scene);
         kdrtReleaseDevice(device);

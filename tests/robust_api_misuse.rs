@@ -8,9 +8,9 @@ use kdrt::TriangleMesh;
 use kdrt::capi::*;
 use std::ffi::c_void;
 
-const TRIANGLE: RawEnum = RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
-const VERTEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
-const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
+const TRIANGLE: RawGeometryType = RawGeometryType(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
+const VERTEX: RawBufferType = RawBufferType(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
+const FLOAT3: RawFormat = RawFormat(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
 
 /// One triangle under (0.25, 0.25).
 fn triangle() -> TriangleMesh {

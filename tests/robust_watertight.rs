@@ -18,7 +18,9 @@ mod embree;
 
 use common::robust::{commit, random_direction, subdivided_cube, uv_sphere};
 use glam::Vec3;
-use kdrt::capi::{KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawEnum};
+use kdrt::capi::{
+    KDRT_MAX_INSTANCE_LEVEL_COUNT, KDRTHit, KDRTIntersectContext, KDRTRay, KDRTRayHit, RawIntersectContextFlags,
+};
 use kdrt::{CommittedScene, Ray, TriangleMesh};
 use kdrt_cli::workload::{SplitMix64, load_scene};
 
@@ -68,8 +70,11 @@ fn kdrt_escapes(scene: &CommittedScene, rays: &[Ray]) -> Vec<bool> {
 fn embree_escapes(mesh: &TriangleMesh, rays: &[Ray]) -> Vec<bool> {
     let (scene, _) = embree::EmbreeScene::build(mesh);
     let invalid = u32::MAX;
-    let mut context =
-        KDRTIntersectContext { flags: RawEnum(0), filter: None, instID: [invalid; KDRT_MAX_INSTANCE_LEVEL_COUNT] };
+    let mut context = KDRTIntersectContext {
+        flags: RawIntersectContextFlags(0),
+        filter: None,
+        instID: [invalid; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    };
     let trace = |r: &Ray| {
         let (o, d) = (r.origin, r.direction);
         let ray = KDRTRay {

@@ -6,7 +6,8 @@
 mod capi;
 
 use kdrt::capi::{
-    KDRTDevice, KDRTError, KDRTScene, RawEnum, kdrtGetDeviceError, kdrtNewDevice, kdrtReleaseDevice, kdrtReleaseScene,
+    KDRTDevice, KDRTError, KDRTScene, RawBuildQuality, kdrtGetDeviceError, kdrtNewDevice, kdrtReleaseDevice,
+    kdrtReleaseScene,
 };
 use kdrt::{Isa, TriangleMesh};
 use std::ffi::CString;
@@ -36,8 +37,9 @@ impl KdrtScene {
         let device = unsafe { kdrtNewDevice(config.as_ptr()) };
         assert!(!device.is_null(), "kdrtNewDevice failed");
         // SAFETY: `device` is live.
-        let (scene, wall, on_cpu) =
-            kdrt_cli::workload::timed_on_cpu(|| unsafe { capi::build_scene(device, mesh, Some(RawEnum(quality))) });
+        let (scene, wall, on_cpu) = kdrt_cli::workload::timed_on_cpu(|| unsafe {
+            capi::build_scene(device, mesh, Some(RawBuildQuality(quality)))
+        });
         let elapsed = on_cpu.unwrap_or(wall);
         let built = KdrtScene { device, scene };
         // SAFETY: `device` is live.

@@ -35,10 +35,10 @@ impl Slot {
     /// The slot for a buffer type and slot number of a geometry with `attributes` vertex
     /// attribute slots, or an error naming what is wrong.
     pub(crate) fn from_raw(kind: RawBufferType, slot: u32, attributes: u32) -> Result<Slot, Error> {
-        let found = match kind.0 {
-            k if k == KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32 => Slot::Index,
-            k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Slot::Vertex,
-            k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE as u32 => {
+        let found = match KDRTBufferType::try_from(kind) {
+            Ok(KDRTBufferType::KDRT_BUFFER_TYPE_INDEX) => Slot::Index,
+            Ok(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX) => Slot::Vertex,
+            Ok(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE) => {
                 if slot >= attributes {
                     return Err(Error::invalid_operation(format!(
                         "vertex attribute slot {slot} is out of range: the geometry has {attributes} \
@@ -47,9 +47,10 @@ impl Slot {
                 }
                 return Ok(Slot::VertexAttribute(slot));
             }
-            k => {
+            Ok(_) | Err(_) => {
                 return Err(Error::invalid_argument(format!(
-                    "type {k} is not a buffer type of triangle geometries (INDEX, VERTEX or VERTEX_ATTRIBUTE)"
+                    "type {} is not a buffer type of triangle geometries (INDEX, VERTEX or VERTEX_ATTRIBUTE)",
+                    kind.0
                 )));
             }
         };
@@ -64,21 +65,21 @@ impl Slot {
     /// Bytes of one item of this slot in `format`, or an error when the slot does not take it:
     /// `UINT3` indices, `FLOAT3` vertices, attributes of 1 to 16 floats.
     pub(crate) fn item_bytes(self, format: RawFormat) -> Result<usize, Error> {
-        let (float, float16) = (KDRTFormat::KDRT_FORMAT_FLOAT as u32, KDRTFormat::KDRT_FORMAT_FLOAT16 as u32);
+        let known = KDRTFormat::try_from(format).ok();
         let expected = match self {
             Slot::Index => KDRTFormat::KDRT_FORMAT_UINT3,
             Slot::Vertex => KDRTFormat::KDRT_FORMAT_FLOAT3,
-            Slot::VertexAttribute(_) if (float..=float16).contains(&format.0) => {
-                return Ok((format.0 - float + 1) as usize * COMPONENT_BYTES);
-            }
             Slot::VertexAttribute(_) => {
+                if let Some(floats) = known.and_then(float_count) {
+                    return Ok(floats * COMPONENT_BYTES);
+                }
                 return Err(Error::invalid_operation(format!(
                     "format 0x{:x} is not supported for a vertex attribute: it must be FLOAT to FLOAT16",
                     format.0
                 )));
             }
         };
-        if format.0 != expected as u32 {
+        if known != Some(expected) {
             return Err(Error::invalid_operation(format!(
                 "format 0x{:x} is not supported for this buffer: it must be {expected:?}",
                 format.0
@@ -95,6 +96,31 @@ impl Slot {
             Slot::VertexAttribute(k) => 2 + k as usize,
         }
     }
+}
+
+/// The floats of one item of `format`: 1 for `FLOAT` to 16 for `FLOAT16`, `None` for other
+/// formats.
+fn float_count(format: KDRTFormat) -> Option<usize> {
+    use KDRTFormat::*;
+    let floats = [
+        KDRT_FORMAT_FLOAT,
+        KDRT_FORMAT_FLOAT2,
+        KDRT_FORMAT_FLOAT3,
+        KDRT_FORMAT_FLOAT4,
+        KDRT_FORMAT_FLOAT5,
+        KDRT_FORMAT_FLOAT6,
+        KDRT_FORMAT_FLOAT7,
+        KDRT_FORMAT_FLOAT8,
+        KDRT_FORMAT_FLOAT9,
+        KDRT_FORMAT_FLOAT10,
+        KDRT_FORMAT_FLOAT11,
+        KDRT_FORMAT_FLOAT12,
+        KDRT_FORMAT_FLOAT13,
+        KDRT_FORMAT_FLOAT14,
+        KDRT_FORMAT_FLOAT15,
+        KDRT_FORMAT_FLOAT16,
+    ];
+    floats.iter().position(|&f| f == format).map(|i| i + 1)
 }
 
 /// Bindings a geometry has before its vertex attributes: index and vertex.

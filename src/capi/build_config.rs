@@ -230,7 +230,7 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
     entry_global!((), || {
-        let Some(quality) = preset_quality(quality.0) else {
+        let Some(quality) = preset_quality(quality) else {
             return Err(Error::invalid_argument(format!("quality {} has no preset (LOW, MEDIUM or HIGH)", quality.0)));
         };
         if config_o.is_null() {

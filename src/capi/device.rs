@@ -209,46 +209,40 @@ pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDevi
     entry!(device, 0, |_| {
         use KDRTDeviceProperty::*;
         const TASKING_SYSTEM_INTERNAL: SsizeT = 0;
-        let value: Option<SsizeT> = match prop.0 {
-            p if p == KDRT_DEVICE_PROPERTY_VERSION as u32 => Some(KDRT_VERSION as SsizeT),
-            p if p == KDRT_DEVICE_PROPERTY_VERSION_MAJOR as u32 => Some(KDRT_VERSION_MAJOR as SsizeT),
-            p if p == KDRT_DEVICE_PROPERTY_VERSION_MINOR as u32 => Some(KDRT_VERSION_MINOR as SsizeT),
-            p if p == KDRT_DEVICE_PROPERTY_VERSION_PATCH as u32 => Some(KDRT_VERSION_PATCH as SsizeT),
-            p if p == KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED as u32 => Some(1),
-            p if p == KDRT_DEVICE_PROPERTY_TASKING_SYSTEM as u32 => Some(TASKING_SYSTEM_INTERNAL),
-            p if [
-                KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
-                KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
-                KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED,
-                KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED,
-                KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED,
-                KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED,
-            ]
-            .iter()
-            .any(|&q| q as u32 == p) =>
-            {
-                Some(0)
-            }
-            _ => None,
+        let Ok(known) = KDRTDeviceProperty::try_from(prop) else {
+            // Embree's hidden properties: its debug values, and the names and results of its
+            // internal regression tests, of which kdrt has none (Embree answers 0 for a test it
+            // lacks).
+            return match DEBUG_PROPERTIES.contains(&prop.0) || REGRESSION_TESTS.contains(&prop.0) {
+                true => Ok(0),
+                false => Err(Error::invalid_argument(format!("prop {} is not a device property", prop.0))),
+            };
         };
-        // Embree's hidden properties: its debug values, and the names and results of its
-        // internal regression tests, of which kdrt has none (Embree answers 0 for a test it
-        // lacks).
-        let internal = DEBUG_PROPERTIES.contains(&prop.0) || REGRESSION_TESTS.contains(&prop.0);
-        value
-            .or(internal.then_some(0))
-            .ok_or_else(|| Error::invalid_argument(format!("prop {} is not a device property", prop.0)))
+        Ok(match known {
+            KDRT_DEVICE_PROPERTY_VERSION => KDRT_VERSION as SsizeT,
+            KDRT_DEVICE_PROPERTY_VERSION_MAJOR => KDRT_VERSION_MAJOR as SsizeT,
+            KDRT_DEVICE_PROPERTY_VERSION_MINOR => KDRT_VERSION_MINOR as SsizeT,
+            KDRT_DEVICE_PROPERTY_VERSION_PATCH => KDRT_VERSION_PATCH as SsizeT,
+            KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED => 1,
+            KDRT_DEVICE_PROPERTY_TASKING_SYSTEM => TASKING_SYSTEM_INTERNAL,
+            KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED
+            | KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED
+            | KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED
+            | KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED
+            | KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED => 0,
+        })
     })
 }
 

@@ -164,41 +164,42 @@ impl SceneMember for Arc<KDRTGeometryTy> {
     }
 }
 
-/// The error for a geometry type other than triangles: what kdrt does not model, or a value
-/// that is no geometry type at all.
-fn unsupported_type(raw: u32) -> Error {
+/// What a new geometry of `kind` holds: a mesh's (`None`) or an instance's settings; for the
+/// other types, an error naming what kdrt does not model.
+fn new_instance(kind: KDRTGeometryType) -> Result<Option<InstanceSettings>, Error> {
     use KDRTGeometryType::*;
-    const CURVES: [KDRTGeometryType; 15] = [
-        KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE,
-    ];
-    let what = match raw {
-        r if r == KDRT_GEOMETRY_TYPE_QUAD as u32 => "quads",
-        r if r == KDRT_GEOMETRY_TYPE_GRID as u32 => "grids",
-        r if r == KDRT_GEOMETRY_TYPE_SUBDIVISION as u32 => "subdivision surfaces",
-        r if (KDRT_GEOMETRY_TYPE_SPHERE_POINT as u32..=KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT as u32).contains(&r) => {
+    let what = match kind {
+        KDRT_GEOMETRY_TYPE_TRIANGLE => return Ok(None),
+        KDRT_GEOMETRY_TYPE_INSTANCE => {
+            return Ok(Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY }));
+        }
+        KDRT_GEOMETRY_TYPE_QUAD => "quads",
+        KDRT_GEOMETRY_TYPE_GRID => "grids",
+        KDRT_GEOMETRY_TYPE_SUBDIVISION => "subdivision surfaces",
+        KDRT_GEOMETRY_TYPE_SPHERE_POINT | KDRT_GEOMETRY_TYPE_DISC_POINT | KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT => {
             "points"
         }
-        r if CURVES.iter().any(|&c| c as u32 == r) => "curves",
-        r if r == KDRT_GEOMETRY_TYPE_USER as u32 => "user geometry",
-        r => return Error::invalid_argument(format!("type {r} is not a geometry type")),
+        KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE
+        | KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE
+        | KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE
+        | KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE
+        | KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE
+        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE
+        | KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE
+        | KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE
+        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE
+        | KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE
+        | KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE
+        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE
+        | KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE
+        | KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE
+        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE => "curves",
+        KDRT_GEOMETRY_TYPE_USER => "user geometry",
     };
-    Error::invalid_operation(format!(
-        "type {raw}: kdrt does not model {what}; it builds kd-trees over triangles and instances"
-    ))
+    Err(Error::invalid_operation(format!(
+        "type {}: kdrt does not model {what}; it builds kd-trees over triangles and instances",
+        kind as u32
+    )))
 }
 
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
@@ -213,13 +214,9 @@ fn unsupported_type(raw: u32) -> Error {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
-        let instance = match r#type.0 {
-            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 => None,
-            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_INSTANCE as u32 => {
-                Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY })
-            }
-            t => return Err(unsupported_type(t)),
-        };
+        let kind = KDRTGeometryType::try_from(r#type)
+            .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
+        let instance = new_instance(kind)?;
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
@@ -514,9 +511,8 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
     entry!(geometry, (), |_| {
-        if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
-            return Err(Error::invalid_argument(format!("quality {} is not a build quality", quality.0)));
-        }
+        KDRTBuildQuality::try_from(quality)
+            .map_err(|e| Error::invalid_argument(format!("quality {} is not a build quality", e.value)))?;
         Ok(())
     })
 }

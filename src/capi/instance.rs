@@ -50,16 +50,13 @@ impl MatrixLayout {
     /// any other value (Embree's code for it).
     fn of(format: RawFormat) -> Result<MatrixLayout, Error> {
         use KDRTFormat::*;
-        match format.0 {
-            f if f == KDRT_FORMAT_FLOAT3X4_ROW_MAJOR as u32 => Ok(MatrixLayout { floats: 12, index: |c, r| r * 4 + c }),
-            f if f == KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR as u32 => {
-                Ok(MatrixLayout { floats: 12, index: |c, r| c * 3 + r })
-            }
-            f if f == KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR as u32 => {
-                Ok(MatrixLayout { floats: 16, index: |c, r| c * 4 + r })
-            }
-            f => Err(Error::invalid_operation(format!(
-                "format 0x{f:x} is not a transform format (FLOAT3X4_ROW_MAJOR, FLOAT3X4_COLUMN_MAJOR or FLOAT4X4_COLUMN_MAJOR)"
+        match KDRTFormat::try_from(format) {
+            Ok(KDRT_FORMAT_FLOAT3X4_ROW_MAJOR) => Ok(MatrixLayout { floats: 12, index: |c, r| r * 4 + c }),
+            Ok(KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR) => Ok(MatrixLayout { floats: 12, index: |c, r| c * 3 + r }),
+            Ok(KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR) => Ok(MatrixLayout { floats: 16, index: |c, r| c * 4 + r }),
+            Ok(_) | Err(_) => Err(Error::invalid_operation(format!(
+                "format 0x{:x} is not a transform format (FLOAT3X4_ROW_MAJOR, FLOAT3X4_COLUMN_MAJOR or FLOAT4X4_COLUMN_MAJOR)",
+                format.0
             ))),
         }
     }
@@ -238,7 +235,7 @@ mod tests {
             KDRTFormat::KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR,
             KDRTFormat::KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR,
         ] {
-            let layout = MatrixLayout::of(super::super::types::RawEnum(format as u32)).unwrap();
+            let layout = MatrixLayout::of(RawFormat::from(format)).unwrap();
             let floats = layout.write(&transform);
             assert_eq!(layout.read(&floats), transform, "{format:?}");
         }
@@ -246,7 +243,7 @@ mod tests {
 
     #[test]
     fn row_major_puts_the_translation_in_the_last_column() {
-        let layout = MatrixLayout::of(super::super::types::RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3X4_ROW_MAJOR as u32));
+        let layout = MatrixLayout::of(RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3X4_ROW_MAJOR));
         let floats = [1.0, 0.0, 0.0, 5.0, 0.0, 1.0, 0.0, 6.0, 0.0, 0.0, 1.0, 7.0];
         let transform = layout.unwrap().read(&floats);
         assert_eq!(transform.transform_point3(Vec3::ZERO), Vec3::new(5.0, 6.0, 7.0));

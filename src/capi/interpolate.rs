@@ -60,15 +60,15 @@ const FLAT: f32 = 0.0;
 
 /// The source a buffer type and slot name.
 fn source(kind: RawBufferType, slot: u32) -> Result<Interpolated, Error> {
-    match kind.0 {
-        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 && slot == 0 => Ok(Interpolated::Positions),
-        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32 => Err(Error::invalid_argument(format!(
+    match (KDRTBufferType::try_from(kind), slot) {
+        (Ok(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX), 0) => Ok(Interpolated::Positions),
+        (Ok(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX), _) => Err(Error::invalid_argument(format!(
             "vertex buffer slot {slot}: kdrt's geometries have one time step, slot 0"
         ))),
-        k if k == KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE as u32 => {
-            Ok(Interpolated::Attribute(slot as usize))
+        (Ok(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE), _) => Ok(Interpolated::Attribute(slot as usize)),
+        (Ok(_) | Err(_), _) => {
+            Err(Error::invalid_argument(format!("type {} cannot be interpolated (VERTEX or VERTEX_ATTRIBUTE)", kind.0)))
         }
-        k => Err(Error::invalid_argument(format!("type {k} cannot be interpolated (VERTEX or VERTEX_ATTRIBUTE)"))),
     }
 }
 

@@ -23,6 +23,7 @@ mod memory;
 pub mod packet;
 mod published;
 pub mod query;
+mod raw_enum;
 pub mod scene;
 pub mod stream;
 pub mod types;

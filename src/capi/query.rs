@@ -15,7 +15,7 @@ use crate::scene::INVALID_GEOMETRY_ID;
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtInitIntersectContext(context: *mut KDRTIntersectContext) {
     let fresh = KDRTIntersectContext {
-        flags: RawEnum(KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT),
+        flags: RawIntersectContextFlags(KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT),
         filter: None,
         instID: [INVALID_GEOMETRY_ID; KDRT_MAX_INSTANCE_LEVEL_COUNT],
     };

@@ -56,6 +56,11 @@ impl KDRTSceneTy {
         self.committed.with(body).ok_or_else(uncommitted)
     }
 
+    /// The flags as last set.
+    fn flags(&self) -> RawSceneFlags {
+        RawSceneFlags(self.flags.load(Ordering::Relaxed))
+    }
+
     /// The scene's commits, for the instances of it.
     pub(crate) fn published(&self) -> Arc<Published> {
         Arc::clone(&self.committed)
@@ -74,12 +79,12 @@ impl KDRTSceneTy {
 
 /// The builder preset of a `KDRT_BUILD_QUALITY_*` value: the one mapping of the C qualities to
 /// the core's; `None` for `REFIT` and unknown values, which have no preset.
-pub(crate) fn preset_quality(raw: u32) -> Option<BuildQuality> {
-    match raw {
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW as u32 => Some(BuildQuality::Low),
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM as u32 => Some(BuildQuality::Medium),
-        q if q == KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH as u32 => Some(BuildQuality::High),
-        _ => None,
+pub(crate) fn preset_quality(raw: RawBuildQuality) -> Option<BuildQuality> {
+    match KDRTBuildQuality::try_from(raw).ok()? {
+        KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW => Some(BuildQuality::Low),
+        KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM => Some(BuildQuality::Medium),
+        KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH => Some(BuildQuality::High),
+        KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT => None,
     }
 }
 
@@ -226,12 +231,11 @@ fn get_geometry(s: &KDRTSceneTy, geomID: u32) -> Result<KDRTGeometry, Error> {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
     entry!(scene, (), |s| {
-        if flags.0 & !KDRT_SCENE_FLAGS_ALL != 0 {
-            return Err(Error::invalid_argument(format!("flags 0x{:x} has unknown bits", flags.0)));
-        }
+        let flags =
+            flags.checked().map_err(|e| Error::invalid_argument(format!("flags 0x{:x} has unknown bits", e.value)))?;
         let mut scene = lock(&s.scene);
-        scene.set_robust(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST as u32 != 0);
-        scene.set_dynamic(flags.0 & KDRTSceneFlags::KDRT_SCENE_FLAG_DYNAMIC as u32 != 0);
+        scene.set_robust(flags.contains(KDRTSceneFlags::KDRT_SCENE_FLAG_ROBUST));
+        scene.set_dynamic(flags.contains(KDRTSceneFlags::KDRT_SCENE_FLAG_DYNAMIC));
         s.flags.store(flags.0, Ordering::Relaxed);
         Ok(())
     })
@@ -243,7 +247,7 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
-    entry!(scene, RawEnum(0), |s| Ok(RawEnum(s.flags.load(Ordering::Relaxed))))
+    entry!(scene, RawSceneFlags::from(KDRTSceneFlags::KDRT_SCENE_FLAG_NONE), |s| Ok(s.flags()))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
@@ -254,7 +258,7 @@ pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
     entry!(scene, (), |s| {
-        let Some(q) = preset_quality(quality.0) else {
+        let Some(q) = preset_quality(quality) else {
             let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
             return Err(Error::invalid_argument(message));
         };
@@ -292,8 +296,7 @@ pub unsafe extern "C" fn kdrtJoinCommitScene(scene: KDRTScene) {
 fn commit(s: &KDRTSceneTy) -> Result<(), Error> {
     let (snapshot, filters) = {
         let scene = lock(&s.scene);
-        let context_filters =
-            s.flags.load(Ordering::Relaxed) & KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION as u32 != 0;
+        let context_filters = s.flags().contains(KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
         let filters = scene.geometries().map(|(id, g)| (id, g.filters()));
         (scene.snapshot(), Filters::new(filters, context_filters))
     };

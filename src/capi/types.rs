@@ -1,11 +1,13 @@
 //! The C-facing types: Embree 3's structs and enums, renamed, with their exact layouts.
 //!
-//! Enum parameters arrive from C as plain integers ([`RawEnum`] newtypes that the header
-//! declares as the enum type): a Rust enum receiving a value outside its variants would be
-//! undefined behaviour, so the C layer converts them with `TryFrom` and reports bad values.
+//! Enum parameters arrive from C as plain integers, each enum's its own raw type (`RawFormat`,
+//! declared in the header as `enum KDRTFormat`), converted with the one `TryFrom` of
+//! [`raw_enum!`](super::raw_enum): a Rust enum receiving a value outside its variants would be
+//! undefined behaviour.
 //! Field names follow Embree's (`Ng_x`, `primID`), hence the lint allowance.
 #![allow(non_snake_case, non_camel_case_types, missing_docs)]
 
+use super::raw_enum::raw_enum;
 use std::ffi::{c_char, c_void};
 
 /// Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
@@ -100,6 +102,80 @@ pub enum KDRTFormat {
     KDRT_FORMAT_GRID = 0xA001,
 }
 
+raw_enum! {
+    /// `enum KDRTFormat` as C passes it.
+    RawFormat => KDRTFormat [
+    KDRT_FORMAT_UNDEFINED,
+    KDRT_FORMAT_UCHAR,
+    KDRT_FORMAT_UCHAR2,
+    KDRT_FORMAT_UCHAR3,
+    KDRT_FORMAT_UCHAR4,
+    KDRT_FORMAT_CHAR,
+    KDRT_FORMAT_CHAR2,
+    KDRT_FORMAT_CHAR3,
+    KDRT_FORMAT_CHAR4,
+    KDRT_FORMAT_USHORT,
+    KDRT_FORMAT_USHORT2,
+    KDRT_FORMAT_USHORT3,
+    KDRT_FORMAT_USHORT4,
+    KDRT_FORMAT_SHORT,
+    KDRT_FORMAT_SHORT2,
+    KDRT_FORMAT_SHORT3,
+    KDRT_FORMAT_SHORT4,
+    KDRT_FORMAT_UINT,
+    KDRT_FORMAT_UINT2,
+    KDRT_FORMAT_UINT3,
+    KDRT_FORMAT_UINT4,
+    KDRT_FORMAT_INT,
+    KDRT_FORMAT_INT2,
+    KDRT_FORMAT_INT3,
+    KDRT_FORMAT_INT4,
+    KDRT_FORMAT_ULLONG,
+    KDRT_FORMAT_ULLONG2,
+    KDRT_FORMAT_ULLONG3,
+    KDRT_FORMAT_ULLONG4,
+    KDRT_FORMAT_LLONG,
+    KDRT_FORMAT_LLONG2,
+    KDRT_FORMAT_LLONG3,
+    KDRT_FORMAT_LLONG4,
+    KDRT_FORMAT_FLOAT,
+    KDRT_FORMAT_FLOAT2,
+    KDRT_FORMAT_FLOAT3,
+    KDRT_FORMAT_FLOAT4,
+    KDRT_FORMAT_FLOAT5,
+    KDRT_FORMAT_FLOAT6,
+    KDRT_FORMAT_FLOAT7,
+    KDRT_FORMAT_FLOAT8,
+    KDRT_FORMAT_FLOAT9,
+    KDRT_FORMAT_FLOAT10,
+    KDRT_FORMAT_FLOAT11,
+    KDRT_FORMAT_FLOAT12,
+    KDRT_FORMAT_FLOAT13,
+    KDRT_FORMAT_FLOAT14,
+    KDRT_FORMAT_FLOAT15,
+    KDRT_FORMAT_FLOAT16,
+    KDRT_FORMAT_FLOAT2X2_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT2X3_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT2X4_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT3X2_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT3X3_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT3X4_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT4X2_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT4X3_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT4X4_ROW_MAJOR,
+    KDRT_FORMAT_FLOAT2X2_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT2X3_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT2X4_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT3X2_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT3X3_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT4X2_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT4X3_COLUMN_MAJOR,
+    KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+    KDRT_FORMAT_GRID,
+    ]
+}
+
 /// Build quality (Embree's `RTCBuildQuality`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,6 +184,16 @@ pub enum KDRTBuildQuality {
     KDRT_BUILD_QUALITY_MEDIUM = 1,
     KDRT_BUILD_QUALITY_HIGH = 2,
     KDRT_BUILD_QUALITY_REFIT = 3,
+}
+
+raw_enum! {
+    /// `enum KDRTBuildQuality` as C passes it.
+    RawBuildQuality => KDRTBuildQuality [
+    KDRT_BUILD_QUALITY_LOW,
+    KDRT_BUILD_QUALITY_MEDIUM,
+    KDRT_BUILD_QUALITY_HIGH,
+    KDRT_BUILD_QUALITY_REFIT,
+    ]
 }
 
 /// Bounding box (Embree's `RTCBounds`).
@@ -130,6 +216,14 @@ pub struct KDRTBounds {
 pub enum KDRTIntersectContextFlags {
     KDRT_INTERSECT_CONTEXT_FLAG_NONE = 0,
     KDRT_INTERSECT_CONTEXT_FLAG_COHERENT = 1,
+}
+
+raw_enum! {
+    /// `enum KDRTIntersectContextFlags` as a context holds it.
+    RawIntersectContextFlags => KDRTIntersectContextFlags [
+    KDRT_INTERSECT_CONTEXT_FLAG_NONE,
+    KDRT_INTERSECT_CONTEXT_FLAG_COHERENT,
+    ]
 }
 
 /// `KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT` equals `..._NONE` in Embree; a C enum may repeat a
@@ -360,6 +454,35 @@ pub enum KDRTDeviceProperty {
     KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED = 130,
 }
 
+raw_enum! {
+    /// `enum KDRTDeviceProperty` as C passes it.
+    RawDeviceProperty => KDRTDeviceProperty [
+    KDRT_DEVICE_PROPERTY_VERSION,
+    KDRT_DEVICE_PROPERTY_VERSION_MAJOR,
+    KDRT_DEVICE_PROPERTY_VERSION_MINOR,
+    KDRT_DEVICE_PROPERTY_VERSION_PATCH,
+    KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED,
+    KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED,
+    KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED,
+    KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED,
+    KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_TASKING_SYSTEM,
+    KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED,
+    KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED,
+    ]
+}
+
 /// Error codes (Embree's `RTCError`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -405,6 +528,27 @@ pub enum KDRTBufferType {
     KDRT_BUFFER_TYPE_FLAGS = 32,
 }
 
+raw_enum! {
+    /// `enum KDRTBufferType` as C passes it.
+    RawBufferType => KDRTBufferType [
+    KDRT_BUFFER_TYPE_INDEX,
+    KDRT_BUFFER_TYPE_VERTEX,
+    KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE,
+    KDRT_BUFFER_TYPE_NORMAL,
+    KDRT_BUFFER_TYPE_TANGENT,
+    KDRT_BUFFER_TYPE_NORMAL_DERIVATIVE,
+    KDRT_BUFFER_TYPE_GRID,
+    KDRT_BUFFER_TYPE_FACE,
+    KDRT_BUFFER_TYPE_LEVEL,
+    KDRT_BUFFER_TYPE_EDGE_CREASE_INDEX,
+    KDRT_BUFFER_TYPE_EDGE_CREASE_WEIGHT,
+    KDRT_BUFFER_TYPE_VERTEX_CREASE_INDEX,
+    KDRT_BUFFER_TYPE_VERTEX_CREASE_WEIGHT,
+    KDRT_BUFFER_TYPE_HOLE,
+    KDRT_BUFFER_TYPE_FLAGS,
+    ]
+}
+
 /// Geometry types (Embree's `RTCGeometryType`; kdrt supports `TRIANGLE` only).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -435,6 +579,36 @@ pub enum KDRTGeometryType {
     KDRT_GEOMETRY_TYPE_INSTANCE = 121,
 }
 
+raw_enum! {
+    /// `enum KDRTGeometryType` as C passes it.
+    RawGeometryType => KDRTGeometryType [
+    KDRT_GEOMETRY_TYPE_TRIANGLE,
+    KDRT_GEOMETRY_TYPE_QUAD,
+    KDRT_GEOMETRY_TYPE_GRID,
+    KDRT_GEOMETRY_TYPE_SUBDIVISION,
+    KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE,
+    KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE,
+    KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE,
+    KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE,
+    KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE,
+    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE,
+    KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE,
+    KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE,
+    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE,
+    KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE,
+    KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE,
+    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE,
+    KDRT_GEOMETRY_TYPE_SPHERE_POINT,
+    KDRT_GEOMETRY_TYPE_DISC_POINT,
+    KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT,
+    KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE,
+    KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE,
+    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE,
+    KDRT_GEOMETRY_TYPE_USER,
+    KDRT_GEOMETRY_TYPE_INSTANCE,
+    ]
+}
+
 /// Scene flags (Embree's `RTCSceneFlags`), a bit set.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -446,29 +620,20 @@ pub enum KDRTSceneFlags {
     KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION = 8,
 }
 
+raw_enum! {
+    /// `enum KDRTSceneFlags` as C passes it: a combination of the flags.
+    RawSceneFlags => KDRTSceneFlags bits [
+    KDRT_SCENE_FLAG_NONE,
+    KDRT_SCENE_FLAG_DYNAMIC,
+    KDRT_SCENE_FLAG_COMPACT,
+    KDRT_SCENE_FLAG_ROBUST,
+    KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION,
+    ]
+}
+
 /// Every scene flag bit Embree defines.
 pub const KDRT_SCENE_FLAGS_ALL: u32 = 0xF;
-
-/// An enum value as C passes it: a plain integer, checked before use. Each alias below is
-/// declared in the header as the corresponding `enum KDRTFoo` (see `cbindgen.toml`).
-#[repr(transparent)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RawEnum(pub u32);
-
-/// `enum KDRTFormat` as passed by C.
-pub type RawFormat = RawEnum;
-/// `enum KDRTBuildQuality` as passed by C.
-pub type RawBuildQuality = RawEnum;
-/// `enum KDRTBufferType` as passed by C.
-pub type RawBufferType = RawEnum;
-/// `enum KDRTGeometryType` as passed by C.
-pub type RawGeometryType = RawEnum;
-/// `enum KDRTSceneFlags` as passed by C.
-pub type RawSceneFlags = RawEnum;
-/// `enum KDRTDeviceProperty` as passed by C.
-pub type RawDeviceProperty = RawEnum;
-/// `enum KDRTIntersectContextFlags` as stored in a context.
-pub type RawIntersectContextFlags = RawEnum;
+const _: () = assert!(KDRT_SCENE_FLAGS_ALL == RawSceneFlags::ALL, "the C constant names every flag");
 
 /// Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
 /// components, `N` of each, then the hit components.
@@ -542,14 +707,8 @@ const _: () = {
     assert!(size_of::<KDRTRay16>() == 768 && align_of::<KDRTRay16>() == 64);
     assert!(size_of::<KDRTHit16>() == 512 && align_of::<KDRTHit16>() == 64);
     assert!(size_of::<KDRTRayHit16>() == 1280);
-    assert!(size_of::<KDRTError>() == 4 && size_of::<RawEnum>() == 4);
+    assert!(size_of::<KDRTError>() == 4 && size_of::<RawFormat>() == 4 && size_of::<RawSceneFlags>() == 4);
 };
-
-impl From<KDRTFormat> for RawEnum {
-    fn from(format: KDRTFormat) -> Self {
-        RawEnum(format as u32)
-    }
-}
 
 /// `ssize_t` of the C signatures (the header spells it `ssize_t`, see `cbindgen.toml`).
 pub type SsizeT = isize;

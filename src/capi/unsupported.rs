@@ -11,6 +11,7 @@
 use super::boundary::{entry, entry_global};
 use super::device::KDRTDevice;
 use super::geometry::KDRTGeometry;
+use super::raw_enum::raw_enum;
 use super::scene::KDRTScene;
 use super::types::KDRTFilterFunctionNArguments;
 use crate::Error;
@@ -117,8 +118,16 @@ pub enum KDRTSubdivisionMode {
     KDRT_SUBDIVISION_MODE_PIN_ALL = 4,
 }
 
-/// `enum KDRTSubdivisionMode` as passed by C (never read).
-pub type RawSubdivisionMode = super::types::RawEnum;
+raw_enum! {
+    /// `enum KDRTSubdivisionMode` as C passes it (never read).
+    RawSubdivisionMode => KDRTSubdivisionMode [
+        KDRT_SUBDIVISION_MODE_NO_BOUNDARY,
+        KDRT_SUBDIVISION_MODE_SMOOTH_BOUNDARY,
+        KDRT_SUBDIVISION_MODE_PIN_CORNERS,
+        KDRT_SUBDIVISION_MODE_PIN_BOUNDARY,
+        KDRT_SUBDIVISION_MODE_PIN_ALL,
+    ]
+}
 
 /// `reject!(handle, why, default)`: reports `why` as `KDRT_ERROR_INVALID_OPERATION` to the
 /// device of `handle` (a NULL handle is refused as every function refuses it) and returns

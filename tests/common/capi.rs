@@ -6,11 +6,11 @@ use kdrt::TriangleMesh;
 use kdrt::capi::*;
 use std::ffi::c_void;
 
-const TRIANGLE: RawEnum = RawEnum(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
-const INDEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32);
-const VERTEX: RawEnum = RawEnum(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
-const UINT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
-const FLOAT3: RawEnum = RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
+const TRIANGLE: RawGeometryType = RawGeometryType(KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32);
+const INDEX: RawBufferType = RawBufferType(KDRTBufferType::KDRT_BUFFER_TYPE_INDEX as u32);
+const VERTEX: RawBufferType = RawBufferType(KDRTBufferType::KDRT_BUFFER_TYPE_VERTEX as u32);
+const UINT3: RawFormat = RawFormat(KDRTFormat::KDRT_FORMAT_UINT3 as u32);
+const FLOAT3: RawFormat = RawFormat(KDRTFormat::KDRT_FORMAT_FLOAT3 as u32);
 /// Bytes of one index triple or vertex.
 const ITEM_BYTES: usize = 12;
 
@@ -21,7 +21,11 @@ const ITEM_BYTES: usize = 12;
 /// # Safety
 /// `device` is live, and `mesh` outlives every later commit of the geometry (a commit reads the
 /// shared buffers).
-pub unsafe fn committed_geometry(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawEnum>) -> KDRTGeometry {
+pub unsafe fn committed_geometry(
+    device: KDRTDevice,
+    mesh: &TriangleMesh,
+    quality: Option<RawBuildQuality>,
+) -> KDRTGeometry {
     // SAFETY: `device` is live and the buffers outlive the commit that copies them, per the
     // contract; `geometry` is used while alive.
     unsafe {
@@ -44,7 +48,7 @@ pub unsafe fn committed_geometry(device: KDRTDevice, mesh: &TriangleMesh, qualit
 ///
 /// # Safety
 /// `device` is live.
-pub unsafe fn build_scene(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawEnum>) -> KDRTScene {
+pub unsafe fn build_scene(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawBuildQuality>) -> KDRTScene {
     // SAFETY: `device` is live; the geometry's last commit is the one below, while `mesh` is
     // borrowed; every handle is used while alive.
     unsafe {

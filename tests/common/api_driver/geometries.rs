@@ -21,9 +21,18 @@ impl Driver {
         let imem: Vec<u32> = indices.iter().flatten().copied().collect();
         // SAFETY: a held device; the buffers hold the items described and outlive the commit.
         let h = unsafe {
-            let h = kdrtNewGeometry(dev, RawEnum(0));
-            kdrtSetSharedGeometryBuffer(h, RawEnum(VERTEX), 0, RawEnum(FLOAT3), vmem.as_ptr().cast(), 0, 12, 3 * n);
-            kdrtSetSharedGeometryBuffer(h, RawEnum(INDEX), 0, RawEnum(UINT3), imem.as_ptr().cast(), 0, 12, n);
+            let h = kdrtNewGeometry(dev, RawGeometryType(0));
+            kdrtSetSharedGeometryBuffer(
+                h,
+                RawBufferType(VERTEX),
+                0,
+                RawFormat(FLOAT3),
+                vmem.as_ptr().cast(),
+                0,
+                12,
+                3 * n,
+            );
+            kdrtSetSharedGeometryBuffer(h, RawBufferType(INDEX), 0, RawFormat(UINT3), imem.as_ptr().cast(), 0, 12, n);
             kdrtCommitGeometry(h);
             h
         };
@@ -88,7 +97,7 @@ impl Driver {
         let kind = if b.u8().is_multiple_of(8) { b.u8() as u32 + 1 } else { 0 };
         self.log(format!("kdrtNewGeometry(dev{}, type {kind})", i.map_or(-1, |i| i as i64)));
         // SAFETY: NULL or a held device.
-        let handle = unsafe { kdrtNewGeometry(dev, RawEnum(kind)) };
+        let handle = unsafe { kdrtNewGeometry(dev, RawGeometryType(kind)) };
         let modelled = kind == TRIANGLE || kind == INSTANCE;
         if handle.is_null() != (dev.is_null() || !modelled) {
             self.fail(
@@ -218,9 +227,9 @@ impl Driver {
             unsafe {
                 kdrtSetSharedGeometryBuffer(
                     std::ptr::null_mut(),
-                    RawEnum(1),
+                    RawBufferType(1),
                     0,
-                    RawEnum(FLOAT3),
+                    RawFormat(FLOAT3),
                     [0u32; 9].as_ptr().cast(),
                     0,
                     12,
@@ -257,7 +266,16 @@ impl Driver {
         };
         // SAFETY: a held geometry; when the layout is valid `ptr` covers offset + span bytes.
         unsafe {
-            kdrtSetSharedGeometryBuffer(h, RawEnum(kind), slot, RawEnum(format), ptr.cast(), offset, stride, count)
+            kdrtSetSharedGeometryBuffer(
+                h,
+                RawBufferType(kind),
+                slot,
+                RawFormat(format),
+                ptr.cast(),
+                offset,
+                stride,
+                count,
+            )
         };
         match layout {
             Ok(_) => {
@@ -274,7 +292,9 @@ impl Driver {
         let call = "kdrtSetNewGeometryBuffer";
         let Some(i) = self.geometry_or_null(b, call, || {
             // SAFETY: NULL is refused.
-            let p = unsafe { kdrtSetNewGeometryBuffer(std::ptr::null_mut(), RawEnum(1), 0, RawEnum(FLOAT3), 12, 3) };
+            let p = unsafe {
+                kdrtSetNewGeometryBuffer(std::ptr::null_mut(), RawBufferType(1), 0, RawFormat(FLOAT3), 12, 3)
+            };
             assert!(p.is_null());
         }) else {
             return;
@@ -287,7 +307,7 @@ impl Driver {
             (g.handle, g.device)
         };
         // SAFETY: a held geometry.
-        let p = unsafe { kdrtSetNewGeometryBuffer(h, RawEnum(kind), slot, RawEnum(format), stride, count) };
+        let p = unsafe { kdrtSetNewGeometryBuffer(h, RawBufferType(kind), slot, RawFormat(format), stride, count) };
         let layout = ok_layout(kind, slot, format, 0, stride, count);
         let valid = layout.is_ok();
         let huge = stride.saturating_mul(count) > 1 << 30;

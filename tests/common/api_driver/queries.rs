@@ -32,7 +32,7 @@ impl Driver {
         };
         self.aim(b, s, &mut before.ray);
         let (sh, dev) = (self.scenes[s].handle, self.scenes[s].device);
-        let mut context = KDRTIntersectContext { flags: RawEnum(0), filter: None, instID: [0] };
+        let mut context = KDRTIntersectContext { flags: RawIntersectContextFlags(0), filter: None, instID: [0] };
         // SAFETY: a writable context.
         unsafe { kdrtInitIntersectContext(&mut context) };
         let mut after = before;

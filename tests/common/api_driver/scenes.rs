@@ -134,7 +134,7 @@ impl Driver {
         let value = b.u8() as u32 % 20;
         let Some(s) = self.scene_or_null(b, "kdrtSetSceneFlags", || {
             // SAFETY: NULL is refused.
-            unsafe { kdrtSetSceneFlags(std::ptr::null_mut(), RawEnum(0)) }
+            unsafe { kdrtSetSceneFlags(std::ptr::null_mut(), RawSceneFlags(0)) }
         }) else {
             return;
         };
@@ -142,13 +142,13 @@ impl Driver {
         let bad = if flags_call {
             self.log(format!("kdrtSetSceneFlags(scene{s}, {value})"));
             // SAFETY: a held scene.
-            unsafe { kdrtSetSceneFlags(sh, RawEnum(value)) };
+            unsafe { kdrtSetSceneFlags(sh, RawSceneFlags(value)) };
             value > 15
         } else {
             let q = value % 5;
             self.log(format!("kdrtSetSceneBuildQuality(scene{s}, {q})"));
             // SAFETY: a held scene.
-            unsafe { kdrtSetSceneBuildQuality(sh, RawEnum(q)) };
+            unsafe { kdrtSetSceneBuildQuality(sh, RawBuildQuality(q)) };
             q > 2
         };
         self.expect(dev, if bad { &[INVALID_ARGUMENT] } else { &[NONE] });

@@ -16,7 +16,7 @@ mod rtc;
 use crate::trade::machine;
 use clap::Args;
 use glam::Vec3;
-use kdrt::capi::{KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawEnum};
+use kdrt::capi::{KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawBuildQuality};
 use kdrt::{BuildQuality, TriangleMesh};
 use kdrt_cli::workload::{self, View};
 use motion::{Animated, Motion};
@@ -80,13 +80,13 @@ fn load(name: &str) -> Result<(String, TriangleMesh), String> {
 }
 
 /// The value of the build quality called `name`, as both libraries' headers define it.
-fn quality_value(name: &str) -> Result<RawEnum, String> {
+fn quality_value(name: &str) -> Result<RawBuildQuality, String> {
     let value = match crate::workset::parse_quality(name)? {
         BuildQuality::Low => KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW,
         BuildQuality::Medium => KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM,
         BuildQuality::High => KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH,
     };
-    Ok(RawEnum(value as u32))
+    Ok(RawBuildQuality::from(value))
 }
 
 /// A scene handle the trace threads share. Queries on a committed scene may run on any thread

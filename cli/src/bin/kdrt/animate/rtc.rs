@@ -4,25 +4,29 @@
 //! calls. The two share signatures and struct layouts, which kdrt asserts at compile time; the
 //! enum arguments are the values of Embree's headers, which kdrt's enums repeat.
 
-use kdrt::capi::{self, KDRTDevice, KDRTGeometry, KDRTIntersectContext, KDRTRayHit, KDRTScene, RawEnum};
+use kdrt::capi::{
+    self, KDRTDevice, KDRTGeometry, KDRTIntersectContext, KDRTRayHit, KDRTScene, RawBufferType, RawBuildQuality,
+    RawDeviceProperty, RawFormat, RawGeometryType, RawIntersectContextFlags, RawSceneFlags,
+};
 use std::ffi::{CString, c_char, c_void};
 
 /// The shared library Embree 3's programs link against (Debian's `libembree3-3`).
 const EMBREE_LIBRARY: &str = "libembree3.so.3";
 
-pub const GEOMETRY_TYPE_TRIANGLE: RawEnum = RawEnum(0);
-pub const BUFFER_TYPE_INDEX: RawEnum = RawEnum(0);
-pub const BUFFER_TYPE_VERTEX: RawEnum = RawEnum(1);
-pub const FORMAT_UINT3: RawEnum = RawEnum(0x5003);
-pub const FORMAT_FLOAT3: RawEnum = RawEnum(0x9003);
-pub const SCENE_FLAG_NONE: RawEnum = RawEnum(0);
-pub const SCENE_FLAG_DYNAMIC: RawEnum = RawEnum(1);
-pub const CONTEXT_FLAG_COHERENT: RawEnum = RawEnum(1);
-const DEVICE_PROPERTY_VERSION: RawEnum = RawEnum(0);
+pub const GEOMETRY_TYPE_TRIANGLE: RawGeometryType = RawGeometryType(0);
+pub const BUFFER_TYPE_INDEX: RawBufferType = RawBufferType(0);
+pub const BUFFER_TYPE_VERTEX: RawBufferType = RawBufferType(1);
+pub const FORMAT_UINT3: RawFormat = RawFormat(0x5003);
+pub const FORMAT_FLOAT3: RawFormat = RawFormat(0x9003);
+pub const SCENE_FLAG_NONE: RawSceneFlags = RawSceneFlags(0);
+pub const SCENE_FLAG_DYNAMIC: RawSceneFlags = RawSceneFlags(1);
+pub const CONTEXT_FLAG_COHERENT: RawIntersectContextFlags = RawIntersectContextFlags(1);
+const DEVICE_PROPERTY_VERSION: RawDeviceProperty = RawDeviceProperty(0);
 const ERROR_NONE: u32 = 0;
 const INVALID_GEOMETRY_ID: u32 = u32::MAX;
 
-type SetSharedBuffer = unsafe extern "C" fn(KDRTGeometry, RawEnum, u32, RawEnum, *const c_void, usize, usize, usize);
+type SetSharedBuffer =
+    unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32, RawFormat, *const c_void, usize, usize, usize);
 
 /// One library's functions.
 #[derive(Clone, Copy)]
@@ -32,15 +36,15 @@ pub struct Rtc {
     pub new_device: unsafe extern "C" fn(*const c_char) -> KDRTDevice,
     pub release_device: unsafe extern "C" fn(KDRTDevice),
     get_device_error: unsafe extern "C" fn(KDRTDevice) -> u32,
-    get_device_property: unsafe extern "C" fn(KDRTDevice, RawEnum) -> isize,
+    get_device_property: unsafe extern "C" fn(KDRTDevice, RawDeviceProperty) -> isize,
     pub new_scene: unsafe extern "C" fn(KDRTDevice) -> KDRTScene,
     pub release_scene: unsafe extern "C" fn(KDRTScene),
-    pub set_scene_flags: unsafe extern "C" fn(KDRTScene, RawEnum),
-    pub set_scene_build_quality: unsafe extern "C" fn(KDRTScene, RawEnum),
-    pub new_geometry: unsafe extern "C" fn(KDRTDevice, RawEnum) -> KDRTGeometry,
-    pub set_geometry_build_quality: unsafe extern "C" fn(KDRTGeometry, RawEnum),
+    pub set_scene_flags: unsafe extern "C" fn(KDRTScene, RawSceneFlags),
+    pub set_scene_build_quality: unsafe extern "C" fn(KDRTScene, RawBuildQuality),
+    pub new_geometry: unsafe extern "C" fn(KDRTDevice, RawGeometryType) -> KDRTGeometry,
+    pub set_geometry_build_quality: unsafe extern "C" fn(KDRTGeometry, RawBuildQuality),
     pub set_shared_geometry_buffer: SetSharedBuffer,
-    pub update_geometry_buffer: unsafe extern "C" fn(KDRTGeometry, RawEnum, u32),
+    pub update_geometry_buffer: unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32),
     pub commit_geometry: unsafe extern "C" fn(KDRTGeometry),
     pub attach_geometry: unsafe extern "C" fn(KDRTScene, KDRTGeometry) -> u32,
     pub release_geometry: unsafe extern "C" fn(KDRTGeometry),
@@ -168,6 +172,6 @@ impl Drop for Device {
 
 /// A context for `intersect1` with `flags` (Embree's `rtcInitIntersectContext` is inline in its
 /// header, so it is written out here).
-pub fn context(flags: RawEnum) -> KDRTIntersectContext {
+pub fn context(flags: RawIntersectContextFlags) -> KDRTIntersectContext {
     KDRTIntersectContext { flags, filter: None, instID: [INVALID_GEOMETRY_ID; 1] }
 }

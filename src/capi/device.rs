@@ -1,8 +1,9 @@
 //! Devices: `kdrtNewDevice`, refcounting, errors and properties.
 
 use super::boundary::{DeviceOwned, entry, entry_global, refcount};
-use super::error::{ErrorState, lock, take_global};
+use super::error::{ErrorState, take_global};
 use super::handle::{borrow, into_handle};
+use super::locks::lock;
 use super::memory::{MemoryMonitor, Reservation};
 use super::types::*;
 use crate::Error;

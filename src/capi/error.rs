@@ -3,6 +3,7 @@
 //! Errors with no device (a NULL handle, a failed `kdrtNewDevice`) go to a per-thread global
 //! code, read with `kdrtGetDeviceError(NULL)`.
 
+use super::locks::{lock, user_callback};
 use super::types::{KDRTError, KDRTErrorFunction};
 use crate::{Error, ErrorKind};
 use std::cell::Cell;
@@ -53,11 +54,6 @@ impl ErrorState {
     }
 }
 
-/// Locks `mutex`, recovering the data if a panic poisoned it (error state stays usable).
-pub(crate) fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    mutex.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
 /// Takes the calling thread's global error code.
 pub(crate) fn take_global() -> KDRTError {
     GLOBAL_ERROR.with(|e| e.replace(KDRTError::KDRT_ERROR_NONE))
@@ -86,7 +82,7 @@ fn record(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
         // SAFETY: the user registered `function` for this device and promised it accepts
         // (userPtr, code, message); `text` outlives the call.
-        unsafe { function(user_ptr, code, text.as_ptr()) };
+        user_callback(|| unsafe { function(user_ptr, code, text.as_ptr()) });
     }
 }
 

@@ -12,6 +12,7 @@
 //! the instance's ID in the context's `instID[0]` while they run, as Embree offers it.
 
 use super::convert::{c_hit, core_ray};
+use super::locks::user_callback;
 use super::memory::Reservation;
 use super::types::{
     KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
@@ -223,7 +224,7 @@ impl HitFilter for CFilter<'_> {
         let _instance = unsafe { InstanceStack::push(self.context, hit.inst_id) };
         for filter in [own, context].into_iter().flatten() {
             // SAFETY: the user's callback with Embree's arguments, all live for the call.
-            unsafe { filter(&args) };
+            user_callback(|| unsafe { filter(&args) });
             if valid == 0 {
                 return false;
             }

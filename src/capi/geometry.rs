@@ -6,9 +6,10 @@ use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
 use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
-use super::error::{ErrorState, lock};
+use super::error::ErrorState;
 use super::filter::GeometryFilters;
 use super::handle::{borrow, into_handle, share};
+use super::locks::lock;
 use super::published::Published;
 use super::types::*;
 use crate::scene::{Instance, SceneMember, Shape};
@@ -88,7 +89,8 @@ impl GeometryState {
 impl KDRTGeometryTy {
     /// Checks the layout of `itemCount` items for a slot and binds them with `bind`, which
     /// gets the slot's item size, returning the address of the first item; or the error of what
-    /// is wrong, leaving the binding unchanged.
+    /// is wrong, leaving the binding unchanged. `bind` runs outside the geometry's lock: making
+    /// a buffer asks the memory monitor.
     fn bind(
         &self,
         (kind, slot, format): (RawBufferType, u32, RawFormat),
@@ -96,14 +98,23 @@ impl KDRTGeometryTy {
         memory: Memory,
         bind: impl FnOnce(usize) -> Result<Binding, Error>,
     ) -> Result<*mut u8, Error> {
-        let mut state = lock(&self.state);
-        let s = state.slot(kind, slot)?;
-        if state.instance.is_some() {
-            return Err(Error::invalid_operation("an instance has no buffers"));
-        }
-        let binding = bind(check_layout(s, format, layout, memory)?)?;
+        let (s, item) = {
+            let state = lock(&self.state);
+            let s = state.slot(kind, slot)?;
+            if state.instance.is_some() {
+                return Err(Error::invalid_operation("an instance has no buffers"));
+            }
+            (s, check_layout(s, format, layout, memory)?)
+        };
+        let binding = bind(item)?;
         let data = binding.data();
-        state.bindings[s.index()] = Some(binding);
+        let mut state = lock(&self.state);
+        // The slot is checked again: the attribute count may have changed meanwhile.
+        let attributes = state.bindings.len() - FIXED_SLOTS;
+        let bound = state.bindings.get_mut(s.index()).ok_or_else(|| {
+            Error::invalid_operation(format!("slot {slot} is out of range: the geometry has {attributes}"))
+        })?;
+        *bound = Some(binding);
         Ok(data)
     }
 }

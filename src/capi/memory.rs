@@ -3,6 +3,7 @@
 //! `post` false) and give back (when freed, with a negative count and `post` true). A false
 //! answer to a request fails it with `KDRT_ERROR_OUT_OF_MEMORY` and what was taken is freed.
 
+use super::locks::{user_callback, when_unlocked};
 use super::types::{KDRTMemoryMonitorFunction, SsizeT};
 use crate::Error;
 use std::ffi::c_void;
@@ -31,7 +32,7 @@ impl MemoryMonitor {
     pub(crate) fn reserve(self, bytes: usize, what: &str) -> Result<Reservation, Error> {
         let signed = SsizeT::try_from(bytes).unwrap_or(SsizeT::MAX);
         // SAFETY: the user's callback with the user's pointer, as they set them.
-        if unsafe { (self.function)(self.user, signed, false) } {
+        if user_callback(|| unsafe { (self.function)(self.user, signed, false) }) {
             Ok(Reservation { monitor: self, bytes: signed })
         } else {
             Err(Error::out_of_memory(format!("the memory monitor refused the {bytes} bytes of {what}")))
@@ -47,8 +48,13 @@ pub(crate) struct Reservation {
 }
 
 impl Drop for Reservation {
+    /// Tells the monitor, once this thread holds no kdrt lock: a buffer or a commit may be
+    /// freed while one is held (a binding replaced, a commit published over).
     fn drop(&mut self) {
-        // SAFETY: the user's callback with the user's pointer, as they set them.
-        unsafe { (self.monitor.function)(self.monitor.user, -self.bytes, true) };
+        let (monitor, bytes) = (self.monitor, self.bytes);
+        when_unlocked(move || {
+            // SAFETY: the user's callback with the user's pointer, as they set them.
+            unsafe { (monitor.function)(monitor.user, -bytes, true) };
+        });
     }
 }

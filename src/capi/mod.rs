@@ -19,6 +19,7 @@ mod handle;
 pub mod instance;
 pub mod interpolate;
 pub mod leaf_start;
+mod locks;
 mod memory;
 pub mod packet;
 mod published;

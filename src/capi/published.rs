@@ -15,6 +15,7 @@
 //! exits.
 
 use super::filter::SceneCommit;
+use super::locks::{read, write};
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, RwLock};
@@ -42,7 +43,7 @@ impl Published {
     /// Makes `scene` the state later queries see.
     pub(crate) fn publish(&self, scene: SceneCommit) {
         let number = NEXT_NUMBER.fetch_add(1, Ordering::Relaxed);
-        let mut current = self.current.write().unwrap_or_else(|p| p.into_inner());
+        let mut current = write(&self.current);
         *current = Some((number, Arc::new(scene)));
         self.number.store(number, Ordering::Release);
     }
@@ -50,7 +51,7 @@ impl Published {
     /// The current state (taking the lock: not for the query path), `None` when nothing was
     /// committed.
     pub(crate) fn current(&self) -> Option<Arc<SceneCommit>> {
-        let current = self.current.read().unwrap_or_else(|p| p.into_inner());
+        let current = read(&self.current);
         current.as_ref().map(|(_, scene)| Arc::clone(scene))
     }
 
@@ -76,13 +77,14 @@ impl Published {
             return Some(value);
         }
         let body = body.take()?;
-        let (number, scene) = self.current.read().unwrap_or_else(|p| p.into_inner()).clone()?;
-        // Dropping the previous copy may free a whole tree: it happens here, off the fast path.
-        let _ = LAST_QUERIED.try_with(|last| {
-            if let Ok(mut copy) = last.try_borrow_mut() {
-                *copy = Some((number, Arc::clone(&scene)));
-            }
+        let (number, scene) = read(&self.current).clone()?;
+        // Dropping the previous copy may free a whole tree: it happens here, off the fast path,
+        // once the copy is no longer borrowed (freeing a commit tells the memory monitor).
+        let previous = LAST_QUERIED.try_with(|last| match last.try_borrow_mut() {
+            Ok(mut copy) => copy.replace((number, Arc::clone(&scene))),
+            Err(_) => None,
         });
+        drop(previous);
         Some(body(&scene))
     }
 }
@@ -90,11 +92,9 @@ impl Published {
 /// Drops this thread's copy of a committed state, so a released scene's memory goes at once
 /// when this thread held the last reference to it.
 pub(crate) fn forget_on_this_thread() {
-    let _ = LAST_QUERIED.try_with(|last| {
-        if let Ok(mut copy) = last.try_borrow_mut() {
-            copy.take();
-        }
-    });
+    // Taken out first: freeing a commit tells the memory monitor, which may query.
+    let copy = LAST_QUERIED.try_with(|last| last.try_borrow_mut().ok().and_then(|mut copy| copy.take()));
+    drop(copy);
 }
 
 #[cfg(test)]

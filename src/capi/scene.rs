@@ -2,10 +2,12 @@
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::device::{KDRTDevice, KDRTDeviceTy};
-use super::error::{ErrorState, lock};
+use super::error::ErrorState;
 use super::filter::{Filters, SceneCommit};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
+use super::locks::lock;
+use super::locks::user_callback;
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
 use crate::scene::{INVALID_GEOMETRY_ID, ProgressMonitor};
@@ -183,10 +185,7 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     entry!(scene, (), |s| {
-        let removed = lock(&s.scene).detach(geomID)?;
-        // The scene's reference goes after the lock: the last one frees the geometry, whose
-        // buffers tell the memory monitor.
-        drop(removed);
+        lock(&s.scene).detach(geomID)?;
         Ok(())
     })
 }
@@ -423,7 +422,7 @@ pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
             ProgressMonitor(Arc::new(move |done: f64| {
                 let user = user;
                 // SAFETY: the user's callback, with the user's pointer, per the contract.
-                unsafe { f(user.0, done) }
+                user_callback(|| unsafe { f(user.0, done) })
             }))
         });
         lock(&s.scene).set_progress_monitor(monitor);

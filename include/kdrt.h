@@ -50,6 +50,13 @@ typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *a
 // perfect splits below.
 #define KDRT_CANDIDATES_HYBRID 2
 
+// `KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT` equals `..._NONE` in Embree; a C enum may repeat a
+// value but a Rust one may not, so it is a constant.
+#define KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT 0
+
+// Every scene flag bit Embree defines.
+#define KDRT_SCENE_FLAGS_ALL 15
+
 // Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
 #define KDRT_MAX_INSTANCE_LEVEL_COUNT 1
 
@@ -68,13 +75,6 @@ typedef void (*KDRTFilterFunctionN)(const struct KDRTFilterFunctionNArguments *a
 
 // Version of kdrt as `major * 10000 + minor * 100 + patch`, Embree's encoding.
 #define KDRT_VERSION (((KDRT_VERSION_MAJOR * 10000) + (KDRT_VERSION_MINOR * 100)) + KDRT_VERSION_PATCH)
-
-// `KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT` equals `..._NONE` in Embree; a C enum may repeat a
-// value but a Rust one may not, so it is a constant.
-#define KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT 0
-
-// Every scene flag bit Embree defines.
-#define KDRT_SCENE_FLAGS_ALL 15
 
 // Error codes (Embree's `RTCError`).
 enum KDRTError {
@@ -885,66 +885,6 @@ void kdrtRetainGeometry(KDRTGeometry geometry);
 // `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 void kdrtReleaseGeometry(KDRTGeometry geometry);
 
-// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
-// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
-// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
-// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-// must be multiples of 4 and strides at least 12; any other value, another type, slot or
-// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
-// binding unchanged. Not thread-safe for one geometry.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
-// the items described.
-void kdrtSetSharedGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, const void *ptr, uintptr_t byteOffset, uintptr_t byteStride, uintptr_t itemCount);
-
-// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
-// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
-// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
-// the binding is replaced or the geometry freed). Returns NULL with
-// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
-// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle.
-void *kdrtSetNewGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, uintptr_t byteStride, uintptr_t itemCount);
-
-// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
-// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
-// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
-// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
-// unchanged, for any bad argument, a NULL buffer or one of another device.
-//
-// # Safety
-// `geometry` and `buffer` are NULL or live handles.
-void kdrtSetGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, KDRTBuffer buffer, uintptr_t byteOffset, uintptr_t byteStride, uintptr_t itemCount);
-
-// Sets the number of vertex attribute slots of `geometry` (Embree's
-// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
-// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
-// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
-// their bindings.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle.
-void kdrtSetGeometryVertexAttributeCount(KDRTGeometry geometry, uint32_t vertexAttributeCount);
-
-// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
-// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
-// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle.
-void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
-
-// Marks a bound buffer of `geometry` as changed; the change reaches the tree after
-// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
-// slot or an unbound buffer.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle.
-void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
-
 // Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
 // transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
 // geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
@@ -1032,6 +972,66 @@ void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFun
 // `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
 // `KDRTFilterFunctionN` signature, callable from any thread that queries.
 void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
+// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
+// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
+// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
+// must be multiples of 4 and strides at least 12; any other value, another type, slot or
+// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
+// binding unchanged. Not thread-safe for one geometry.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
+// the items described.
+void kdrtSetSharedGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, const void *ptr, uintptr_t byteOffset, uintptr_t byteStride, uintptr_t itemCount);
+
+// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
+// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
+// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
+// the binding is replaced or the geometry freed). Returns NULL with
+// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
+// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void *kdrtSetNewGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, uintptr_t byteStride, uintptr_t itemCount);
+
+// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
+// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
+// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
+// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
+// unchanged, for any bad argument, a NULL buffer or one of another device.
+//
+// # Safety
+// `geometry` and `buffer` are NULL or live handles.
+void kdrtSetGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot, enum KDRTFormat format, KDRTBuffer buffer, uintptr_t byteOffset, uintptr_t byteStride, uintptr_t itemCount);
+
+// Sets the number of vertex attribute slots of `geometry` (Embree's
+// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
+// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
+// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
+// their bindings.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtSetGeometryVertexAttributeCount(KDRTGeometry geometry, uint32_t vertexAttributeCount);
+
+// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
+// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
+// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
+
+// Marks a bound buffer of `geometry` as changed; the change reaches the tree after
+// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
+// slot or an unbound buffer.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
 
 // Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
 // each commit of a scene holding the instance places `scene`'s commit as of then (commit it

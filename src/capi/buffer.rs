@@ -6,7 +6,7 @@
 //! out at `kdrtCommitGeometry`.
 
 use super::buffer_object::KDRTBufferTy;
-use super::types::{KDRTBufferType, KDRTFormat, RawBufferType, RawFormat};
+use super::enums::{KDRTBufferType, KDRTFormat, RawBufferType, RawFormat};
 use crate::Error;
 use bytemuck::Pod;
 use std::sync::Arc;

@@ -4,8 +4,8 @@
 //! Not in Embree: there is no `rtc` twin of these functions or types.
 
 use super::boundary::{entry, entry_global};
+use super::enums::RawBuildQuality;
 use super::scene::{KDRTScene, preset_quality};
-use super::types::RawBuildQuality;
 use crate::kdtree::builder::{Candidates, SplitMethod};
 use crate::{BuildConfig, Error};
 

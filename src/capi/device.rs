@@ -1,6 +1,7 @@
 //! Devices: `kdrtNewDevice`, refcounting, errors and properties.
 
 use super::boundary::{DeviceOwned, entry, entry_global, refcount};
+use super::enums::*;
 use super::error::{ErrorState, take_global};
 use super::handle::{borrow, into_handle};
 use super::locks::lock;

@@ -3,8 +3,9 @@
 //! Errors with no device (a NULL handle, a failed `kdrtNewDevice`) go to a per-thread global
 //! code, read with `kdrtGetDeviceError(NULL)`.
 
+use super::enums::KDRTError;
 use super::locks::{lock, user_callback};
-use super::types::{KDRTError, KDRTErrorFunction};
+use super::types::KDRTErrorFunction;
 use crate::{Error, ErrorKind};
 use std::cell::Cell;
 use std::collections::HashMap;

@@ -1,14 +1,16 @@
-//! Geometries: triangle meshes with their buffers, and instances of scenes (their transforms
-//! are set in `instance.rs`), with their mask, user data and enabled state.
+//! Geometries: triangle meshes and instances of scenes (their buffers are set in
+//! `geometry_buffers.rs`, their transforms in `instance.rs`), with their commit, mask, user
+//! data, enabled state and filters.
 
 use super::boundary::{DeviceOwned, entry, refcount};
-use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
-use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
+use super::buffer::{Binding, FIXED_SLOTS, Slot};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
+use super::enums::*;
 use super::error::ErrorState;
 use super::filter::GeometryFilters;
-use super::handle::{borrow, into_handle, share};
+use super::geometry_type::is_instance;
+use super::handle::{into_handle, share};
 use super::locks::lock;
 use super::published::Published;
 use super::types::*;
@@ -48,11 +50,11 @@ enum Committed {
 
 /// What a geometry holds, behind its lock: what its scenes build from (committed, mask,
 /// enabled), and the C side's buffer bindings or instance settings, user pointer and filters.
-struct GeometryState {
+pub(super) struct GeometryState {
     /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
-    bindings: Vec<Option<Binding>>,
+    pub(super) bindings: Vec<Option<Binding>>,
     /// For an instance, its settings as last set; `None` for triangles.
-    instance: Option<InstanceSettings>,
+    pub(super) instance: Option<InstanceSettings>,
     committed: Committed,
     mask: u32,
     enabled: bool,
@@ -64,7 +66,7 @@ struct GeometryState {
 /// A triangle geometry. Opaque to C.
 pub struct KDRTGeometryTy {
     pub(crate) device: Arc<KDRTDeviceTy>,
-    state: Mutex<GeometryState>,
+    pub(super) state: Mutex<GeometryState>,
 }
 
 impl DeviceOwned for KDRTGeometryTy {
@@ -77,47 +79,6 @@ impl DeviceOwned for KDRTGeometryTy {
 
 /// Handle to a geometry (Embree's `RTCGeometry`).
 pub type KDRTGeometry = *mut KDRTGeometryTy;
-
-impl GeometryState {
-    /// The slot of a buffer type and slot number of this geometry.
-    fn slot(&self, kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
-        let attributes = (self.bindings.len() - FIXED_SLOTS) as u32;
-        Slot::from_raw(kind, slot, attributes)
-    }
-}
-
-impl KDRTGeometryTy {
-    /// Checks the layout of `itemCount` items for a slot and binds them with `bind`, which
-    /// gets the slot's item size, returning the address of the first item; or the error of what
-    /// is wrong, leaving the binding unchanged. `bind` runs outside the geometry's lock: making
-    /// a buffer asks the memory monitor.
-    fn bind(
-        &self,
-        (kind, slot, format): (RawBufferType, u32, RawFormat),
-        layout: (usize, usize, usize),
-        memory: Memory,
-        bind: impl FnOnce(usize) -> Result<Binding, Error>,
-    ) -> Result<*mut u8, Error> {
-        let (s, item) = {
-            let state = lock(&self.state);
-            let s = state.slot(kind, slot)?;
-            if state.instance.is_some() {
-                return Err(Error::invalid_operation("an instance has no buffers"));
-            }
-            (s, check_layout(s, format, layout, memory)?)
-        };
-        let binding = bind(item)?;
-        let data = binding.data();
-        let mut state = lock(&self.state);
-        // The slot is checked again: the attribute count may have changed meanwhile.
-        let attributes = state.bindings.len() - FIXED_SLOTS;
-        let bound = state.bindings.get_mut(s.index()).ok_or_else(|| {
-            Error::invalid_operation(format!("slot {slot} is out of range: the geometry has {attributes}"))
-        })?;
-        *bound = Some(binding);
-        Ok(data)
-    }
-}
 
 impl KDRTGeometryTy {
     /// The filters and user pointer a scene commit takes (for an instance, with the filters of
@@ -175,44 +136,6 @@ impl SceneMember for Arc<KDRTGeometryTy> {
     }
 }
 
-/// What a new geometry of `kind` holds: a mesh's (`None`) or an instance's settings; for the
-/// other types, an error naming what kdrt does not model.
-fn new_instance(kind: KDRTGeometryType) -> Result<Option<InstanceSettings>, Error> {
-    use KDRTGeometryType::*;
-    let what = match kind {
-        KDRT_GEOMETRY_TYPE_TRIANGLE => return Ok(None),
-        KDRT_GEOMETRY_TYPE_INSTANCE => {
-            return Ok(Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY }));
-        }
-        KDRT_GEOMETRY_TYPE_QUAD => "quads",
-        KDRT_GEOMETRY_TYPE_GRID => "grids",
-        KDRT_GEOMETRY_TYPE_SUBDIVISION => "subdivision surfaces",
-        KDRT_GEOMETRY_TYPE_SPHERE_POINT | KDRT_GEOMETRY_TYPE_DISC_POINT | KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT => {
-            "points"
-        }
-        KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE
-        | KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE
-        | KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE
-        | KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE
-        | KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE
-        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE
-        | KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE
-        | KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE
-        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE
-        | KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE
-        | KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE
-        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE
-        | KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE
-        | KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE
-        | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE => "curves",
-        KDRT_GEOMETRY_TYPE_USER => "user geometry",
-    };
-    Err(Error::invalid_operation(format!(
-        "type {}: kdrt does not model {what}; it builds kd-trees over triangles and instances",
-        kind as u32
-    )))
-}
-
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
 /// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
 /// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
@@ -227,7 +150,8 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         let kind = KDRTGeometryType::try_from(r#type)
             .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
-        let instance = new_instance(kind)?;
+        let instance =
+            is_instance(kind)?.then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
@@ -261,160 +185,6 @@ pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
     refcount!(release, geometry)
-}
-
-/// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
-/// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
-/// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
-/// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-/// must be multiples of 4 and strides at least 12; any other value, another type, slot or
-/// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
-/// binding unchanged. Not thread-safe for one geometry.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
-/// the items described.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    ptr: *const c_void,
-    byteOffset: usize,
-    byteStride: usize,
-    itemCount: usize,
-) {
-    entry!(geometry, (), |g| {
-        let memory = Memory { base: ptr as usize, room: None };
-        g.bind((r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
-            if ptr.is_null() && itemCount > 0 {
-                return Err(Error::invalid_argument("ptr is NULL"));
-            }
-            Ok(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount, item))
-        })?;
-        Ok(())
-    })
-}
-
-/// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
-/// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
-/// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
-/// the binding is replaced or the geometry freed). Returns NULL with
-/// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
-/// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    byteStride: usize,
-    itemCount: usize,
-) -> *mut c_void {
-    entry!(geometry, std::ptr::null_mut(), |g| {
-        // kdrt's allocations are 16-byte aligned.
-        let memory = Memory { base: 0, room: None };
-        let data = g.bind((r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
-            let bytes = byteStride.checked_mul(itemCount).ok_or_else(|| {
-                Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
-            })?;
-            let buffer = KDRTBufferTy::allocate(Arc::clone(&g.device), bytes)?;
-            Ok(Binding::of_buffer(Arc::new(buffer), 0, byteStride, itemCount, item))
-        })?;
-        Ok(data.cast())
-    })
-}
-
-/// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
-/// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
-/// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
-/// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
-/// unchanged, for any bad argument, a NULL buffer or one of another device.
-///
-/// # Safety
-/// `geometry` and `buffer` are NULL or live handles.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    buffer: KDRTBuffer,
-    byteOffset: usize,
-    byteStride: usize,
-    itemCount: usize,
-) {
-    entry!(geometry, (), |g| {
-        // SAFETY: `buffer` is NULL or live, per the contract.
-        let b = unsafe { borrow(buffer) }.ok_or_else(|| Error::invalid_argument("buffer is NULL"))?;
-        if !Arc::ptr_eq(b.device(), &g.device) {
-            return Err(Error::invalid_argument("buffer belongs to another device"));
-        }
-        let memory = Memory { base: b.data() as usize, room: Some(b.bytes()) };
-        g.bind((r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
-            // SAFETY: live and non-NULL (borrowed above).
-            let held = unsafe { share(buffer) };
-            Ok(Binding::of_buffer(held, byteOffset, byteStride, itemCount, item))
-        })?;
-        Ok(())
-    })
-}
-
-/// Sets the number of vertex attribute slots of `geometry` (Embree's
-/// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
-/// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
-/// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
-/// their bindings.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
-    entry!(geometry, (), |g| {
-        lock(&g.state).bindings.resize_with(FIXED_SLOTS + vertexAttributeCount as usize, || None);
-        Ok(())
-    })
-}
-
-/// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
-/// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
-/// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryBufferData(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-) -> *mut c_void {
-    entry!(geometry, std::ptr::null_mut(), |g| {
-        let state = lock(&g.state);
-        let s = state.slot(r#type, slot)?;
-        Ok(state.bindings[s.index()].as_ref().map_or(std::ptr::null_mut(), |b| b.data().cast()))
-    })
-}
-
-/// Marks a bound buffer of `geometry` as changed; the change reaches the tree after
-/// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
-/// slot or an unbound buffer.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
-    entry!(geometry, (), |g| {
-        let state = lock(&g.state);
-        let s = state.slot(r#type, slot)?;
-        match state.bindings[s.index()] {
-            Some(_) => Ok(()),
-            None => Err(Error::invalid_argument("no buffer is bound to this type and slot")),
-        }
-    })
 }
 
 /// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and

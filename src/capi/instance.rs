@@ -3,10 +3,10 @@
 //! committed scenes ([`crate::scene::Instance`]); this file reads and writes the C forms.
 
 use super::boundary::entry;
+use super::enums::{KDRTFormat, RawFormat};
 use super::geometry::KDRTGeometry;
 use super::handle::borrow;
 use super::scene::KDRTScene;
-use super::types::{KDRTFormat, RawFormat};
 use crate::Error;
 use glam::{Affine3A, Mat3A, Quat, Vec3A};
 use std::ffi::c_void;

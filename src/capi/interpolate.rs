@@ -2,9 +2,9 @@
 //! over the geometry's committed mesh ([`crate::TriangleMesh::interpolate`]).
 
 use super::boundary::{entry, entry_global};
+use super::enums::{KDRTBufferType, RawBufferType};
 use super::geometry::KDRTGeometry;
 use super::geometry::KDRTGeometryTy;
-use super::types::{KDRTBufferType, RawBufferType};
 use crate::{Error, Interpolated, TriangleMesh};
 use std::ffi::c_void;
 use std::sync::Arc;

@@ -2,6 +2,7 @@
 
 use super::boundary::{entry, entry_global};
 use super::convert::write_hit;
+use super::enums::*;
 use super::scene::KDRTScene;
 use super::types::*;
 use crate::Error;

@@ -2,6 +2,7 @@
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::device::{KDRTDevice, KDRTDeviceTy};
+use super::enums::*;
 use super::error::ErrorState;
 use super::filter::{Filters, SceneCommit};
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};

@@ -10,8 +10,8 @@
 
 use super::boundary::{entry, entry_global};
 use super::device::KDRTDevice;
+use super::enums::RawSubdivisionMode;
 use super::geometry::KDRTGeometry;
-use super::raw_enum::raw_enum;
 use super::scene::KDRTScene;
 use super::types::KDRTFilterFunctionNArguments;
 use crate::Error;
@@ -104,30 +104,6 @@ pub type KDRTIntersectFunctionN = Option<unsafe extern "C" fn(args: *const KDRTI
 pub type KDRTOccludedFunctionN = Option<unsafe extern "C" fn(args: *const KDRTOccludedFunctionNArguments)>;
 /// A displacement callback (Embree's `RTCDisplacementFunctionN`).
 pub type KDRTDisplacementFunctionN = Option<unsafe extern "C" fn(args: *const KDRTDisplacementFunctionNArguments)>;
-
-/// Subdivision modes (Embree's `RTCSubdivisionMode`), for the signature of
-/// `kdrtSetGeometrySubdivisionMode`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(non_camel_case_types, missing_docs)]
-pub enum KDRTSubdivisionMode {
-    KDRT_SUBDIVISION_MODE_NO_BOUNDARY = 0,
-    KDRT_SUBDIVISION_MODE_SMOOTH_BOUNDARY = 1,
-    KDRT_SUBDIVISION_MODE_PIN_CORNERS = 2,
-    KDRT_SUBDIVISION_MODE_PIN_BOUNDARY = 3,
-    KDRT_SUBDIVISION_MODE_PIN_ALL = 4,
-}
-
-raw_enum! {
-    /// `enum KDRTSubdivisionMode` as C passes it (never read).
-    RawSubdivisionMode => KDRTSubdivisionMode [
-        KDRT_SUBDIVISION_MODE_NO_BOUNDARY,
-        KDRT_SUBDIVISION_MODE_SMOOTH_BOUNDARY,
-        KDRT_SUBDIVISION_MODE_PIN_CORNERS,
-        KDRT_SUBDIVISION_MODE_PIN_BOUNDARY,
-        KDRT_SUBDIVISION_MODE_PIN_ALL,
-    ]
-}
 
 /// `reject!(handle, why, default)`: reports `why` as `KDRT_ERROR_INVALID_OPERATION` to the
 /// device of `handle` (a NULL handle is refused as every function refuses it) and returns

@@ -1410,210 +1410,260 @@ void kdrtIntersectNp(KDRTScene scene, struct KDRTIntersectContext *context, cons
 // holds `N` values (`tfar` writable).
 void kdrtOccludedNp(KDRTScene scene, struct KDRTIntersectContext *context, const struct KDRTRayNp *ray, uint32_t N);
 
-// Embree's `rtcNewBVH`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+// Embree's `rtcNewBVH`, of the BVH builder API, which kdrt does not model. NULL: a NULL `device`
+// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
+// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `device`, always and returns NULL.
+// Thread safety: thread-safe.
 //
 // # Safety
-// `device` is NULL or a live handle.
+// `device` is NULL or a live handle; the other arguments are not read.
 KDRTBVH kdrtNewBVH(KDRTDevice device);
 
-// Embree's `rtcRetainBVH`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcRetainBVH`, of the BVH builder API, which kdrt does not model. NULL: any argument
+// may be NULL: none is read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the thread's error
+// (`kdrtGetDeviceError(NULL)`), always. Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtRetainBVH(KDRTBVH bvh);
 
-// Embree's `rtcReleaseBVH`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcReleaseBVH`, of the BVH builder API, which kdrt does not model. NULL: any argument
+// may be NULL: none is read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the thread's error
+// (`kdrtGetDeviceError(NULL)`), always. Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtReleaseBVH(KDRTBVH bvh);
 
-// Embree's `rtcMakeStaticBVH`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcMakeStaticBVH`, of the BVH builder API, which kdrt does not model. NULL: any
+// argument may be NULL: none is read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the thread's error
+// (`kdrtGetDeviceError(NULL)`), always. Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtMakeStaticBVH(KDRTBVH bvh);
 
-// Embree's `rtcBuildBVH`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+// Embree's `rtcBuildBVH`, of the BVH builder API, which kdrt does not model. NULL: any argument
+// may be NULL: none is read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the thread's error
+// (`kdrtGetDeviceError(NULL)`), always and returns NULL. Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void *kdrtBuildBVH(const struct KDRTBuildArguments *args);
 
-// Embree's `rtcThreadLocalAlloc`: kdrt does not model the BVH builder API, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
+// Embree's `rtcThreadLocalAlloc`, of the BVH builder API, which kdrt does not model. NULL: any
+// argument may be NULL: none is read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the thread's error
+// (`kdrtGetDeviceError(NULL)`), always and returns NULL. Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void *kdrtThreadLocalAlloc(KDRTThreadLocalAllocator allocator, uintptr_t bytes, uintptr_t align);
 
-// Embree's `rtcCollide`: kdrt does not model collision detection, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcCollide`, of collision detection, which kdrt does not model. NULL: a NULL `scene0`
+// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
+// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene0`, always. Thread safety:
+// thread-safe.
 //
 // # Safety
-// `scene0` is NULL or a live handle; `scene1`, `callback`, `userPtr` are not read.
+// `scene0` is NULL or a live handle; the other arguments are not read.
 void kdrtCollide(KDRTScene scene0, KDRTScene scene1, KDRTCollideFunc callback, void *userPtr);
 
-// Embree's `rtcPointQuery`: kdrt does not model point queries, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+// Embree's `rtcPointQuery`, of point queries, which kdrt does not model. NULL: a NULL `scene` sets
+// `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not read.
+// Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns `false`.
+// Thread safety: thread-safe.
 //
 // # Safety
-// `scene` is NULL or a live handle; `query`, `context`, `queryFunc`, `userPtr` are not read.
+// `scene` is NULL or a live handle; the other arguments are not read.
 bool kdrtPointQuery(KDRTScene scene, struct KDRTPointQuery *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void *userPtr);
 
-// Embree's `rtcPointQuery4`: kdrt does not model point queries, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+// Embree's `rtcPointQuery4`, of point queries, which kdrt does not model. NULL: a NULL `scene`
+// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
+// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
+// `false`. Thread safety: thread-safe.
 //
 // # Safety
-// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-// read.
+// `scene` is NULL or a live handle; the other arguments are not read.
 bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
 
-// Embree's `rtcPointQuery8`: kdrt does not model point queries, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+// Embree's `rtcPointQuery8`, of point queries, which kdrt does not model. NULL: a NULL `scene`
+// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
+// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
+// `false`. Thread safety: thread-safe.
 //
 // # Safety
-// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-// read.
+// `scene` is NULL or a live handle; the other arguments are not read.
 bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
 
-// Embree's `rtcPointQuery16`: kdrt does not model point queries, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
+// Embree's `rtcPointQuery16`, of point queries, which kdrt does not model. NULL: a NULL `scene`
+// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
+// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
+// `false`. Thread safety: thread-safe.
 //
 // # Safety
-// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-// read.
+// `scene` is NULL or a live handle; the other arguments are not read.
 bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
 
-// Embree's `rtcSetGeometryPointQueryFunction`: kdrt does not model point queries, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryPointQueryFunction`, of point queries, which kdrt does not model. NULL:
+// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `pointQuery` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
 
-// Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
-// call this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcFilterIntersection`, of user geometry (no intersect callback to call this from),
+// which kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
+// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
+// Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
 
-// Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
-// this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcFilterOcclusion`, of user geometry (no occluded callback to call this from), which
+// kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
+// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
+// Thread safety: thread-safe.
 //
 // # Safety
 // Any arguments: none is read.
 void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
 
-// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryUserPrimitiveCount`, of user geometry, which kdrt does not model. NULL:
+// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `userPrimitiveCount` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
 
-// Embree's `rtcSetGeometryBoundsFunction`: kdrt does not model user geometry, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryBoundsFunction`, of user geometry, which kdrt does not model. NULL: a
+// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `bounds`, `userPtr` are not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryBoundsFunction(KDRTGeometry geometry, KDRTBoundsFunction bounds, void *userPtr);
 
-// Embree's `rtcSetGeometryIntersectFunction`: kdrt does not model user geometry, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryIntersectFunction`, of user geometry, which kdrt does not model. NULL: a
+// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `intersect` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryIntersectFunction(KDRTGeometry geometry, KDRTIntersectFunctionN intersect);
 
-// Embree's `rtcSetGeometryOccludedFunction`: kdrt does not model user geometry, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryOccludedFunction`, of user geometry, which kdrt does not model. NULL: a
+// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `occluded` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryOccludedFunction(KDRTGeometry geometry, KDRTOccludedFunctionN occluded);
 
-// Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
-// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryDisplacementFunction`, of subdivision surfaces, which kdrt does not
+// model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead;
+// the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `displacement` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryDisplacementFunction(KDRTGeometry geometry, KDRTDisplacementFunctionN displacement);
 
-// Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
-// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryTessellationRate`, of subdivision surfaces and curves, which kdrt does
+// not model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// instead; the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device
+// of `geometry`, always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `tessellationRate` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryTessellationRate(KDRTGeometry geometry, float tessellationRate);
 
-// Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
-// with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryTopologyCount`, of subdivision surfaces, which kdrt does not model.
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the
+// other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `topologyCount` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryTopologyCount(KDRTGeometry geometry, uint32_t topologyCount);
 
-// Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
-// with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometrySubdivisionMode`, of subdivision surfaces, which kdrt does not model.
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the
+// other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `topologyID`, `mode` are not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometrySubdivisionMode(KDRTGeometry geometry, uint32_t topologyID, enum KDRTSubdivisionMode mode);
 
-// Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
-// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryVertexAttributeTopology`, of subdivision surfaces, which kdrt does not
+// model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead;
+// the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `vertexAttributeID`, `topologyID` are not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryVertexAttributeTopology(KDRTGeometry geometry, uint32_t vertexAttributeID, uint32_t topologyID);
 
-// Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
-// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// Embree's `rtcGetGeometryFirstHalfEdge`, of subdivision surfaces (half edges), which kdrt does
+// not model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// instead; the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device
+// of `geometry`, always and returns `UINT32_MAX`. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `faceID` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 uint32_t kdrtGetGeometryFirstHalfEdge(KDRTGeometry geometry, uint32_t faceID);
 
-// Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
-// fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// Embree's `rtcGetGeometryFace`, of subdivision surfaces (half edges), which kdrt does not model.
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the
+// other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always and returns `UINT32_MAX`. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `edgeID` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 uint32_t kdrtGetGeometryFace(KDRTGeometry geometry, uint32_t edgeID);
 
-// Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
-// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// Embree's `rtcGetGeometryNextHalfEdge`, of subdivision surfaces (half edges), which kdrt does not
+// model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead;
+// the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
+// `geometry`, always and returns `UINT32_MAX`. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `edgeID` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 uint32_t kdrtGetGeometryNextHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
 
-// Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
-// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// Embree's `rtcGetGeometryPreviousHalfEdge`, of subdivision surfaces (half edges), which kdrt does
+// not model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// instead; the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device
+// of `geometry`, always and returns `UINT32_MAX`. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `edgeID` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 uint32_t kdrtGetGeometryPreviousHalfEdge(KDRTGeometry geometry, uint32_t edgeID);
 
-// Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
-// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
+// Embree's `rtcGetGeometryOppositeHalfEdge`, of subdivision surfaces (half edges), which kdrt does
+// not model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// instead; the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device
+// of `geometry`, always and returns `UINT32_MAX`. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `topologyID`, `edgeID` are not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 uint32_t kdrtGetGeometryOppositeHalfEdge(KDRTGeometry geometry, uint32_t topologyID, uint32_t edgeID);
 
-// Embree's `rtcSetGeometryMaxRadiusScale`: kdrt does not model curves and points, so it fails with
-// `KDRT_ERROR_INVALID_OPERATION` naming that.
+// Embree's `rtcSetGeometryMaxRadiusScale`, of curves and points, which kdrt does not model. NULL:
+// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
+// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
+// always. Thread safety: thread-safe.
 //
 // # Safety
-// `geometry` is NULL or a live handle; `maxRadiusScale` is not read.
+// `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryMaxRadiusScale(KDRTGeometry geometry, float maxRadiusScale);
 
 #ifdef __cplusplus

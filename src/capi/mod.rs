@@ -32,6 +32,8 @@ pub mod scene;
 pub mod stream;
 pub mod types;
 pub mod unsupported;
+pub mod unsupported_builder;
+pub mod unsupported_geometry;
 
 pub use buffer_object::*;
 pub use build_config::*;
@@ -48,3 +50,5 @@ pub use scene::*;
 pub use stream::*;
 pub use types::*;
 pub use unsupported::*;
+pub use unsupported_builder::*;
+pub use unsupported_geometry::*;

@@ -1,19 +1,14 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
 //! collision, user geometry, subdivision surfaces, curves): each has its `kdrt` twin with
-//! Embree's signature, which
-//! fails with `KDRT_ERROR_INVALID_OPERATION` and a message naming what is not supported,
-//! reported to the device of its handle argument (or, with none, the thread's error), and
-//! returns its default. A program written for Embree links and runs up to the first such call,
-//! and learns there exactly why it cannot go on.
+//! Embree's signature (in `unsupported_builder.rs` and `unsupported_geometry.rs`), whose body
+//! is one line of [`unsupported!`]: it fails with `KDRT_ERROR_INVALID_OPERATION` and the
+//! message of its area in the table [`Unmodelled`], reported to the device of its handle
+//! argument (or, with none, the thread's error), and returns its default. A program written for
+//! Embree links and runs up to the first such call, and learns there exactly why it cannot go
+//! on. The signatures are written out, not made by a macro: cbindgen reads them.
 //!
-//! The argument types these functions name but kdrt never reads are declared opaque.
+//! The argument types these functions name but kdrt never reads are declared opaque here.
 
-use super::boundary::{entry, entry_global};
-use super::device::KDRTDevice;
-use super::enums::RawSubdivisionMode;
-use super::geometry::KDRTGeometry;
-use super::scene::KDRTScene;
-use super::types::KDRTFilterFunctionNArguments;
 use crate::Error;
 use std::ffi::c_void;
 
@@ -105,397 +100,64 @@ pub type KDRTOccludedFunctionN = Option<unsafe extern "C" fn(args: *const KDRTOc
 /// A displacement callback (Embree's `RTCDisplacementFunctionN`).
 pub type KDRTDisplacementFunctionN = Option<unsafe extern "C" fn(args: *const KDRTDisplacementFunctionNArguments)>;
 
-/// `reject!(handle, why, default)`: reports `why` as `KDRT_ERROR_INVALID_OPERATION` to the
-/// device of `handle` (a NULL handle is refused as every function refuses it) and returns
-/// `default`.
-macro_rules! reject {
-    ($handle:expr, $why:expr, $default:expr) => {
-        entry!($handle, $default, |_| Err(Error::invalid_operation($why)))
-    };
+/// What kdrt does not model, by area of Embree's API: the table of the message each function
+/// below fails with.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Unmodelled {
+    /// the BVH builder API.
+    BvhBuilder,
+    /// collision detection.
+    Collision,
+    /// point queries.
+    PointQueries,
+    /// user geometry (no intersect callback to call this from).
+    IntersectCallback,
+    /// user geometry (no occluded callback to call this from).
+    OccludedCallback,
+    /// user geometry.
+    UserGeometry,
+    /// subdivision surfaces.
+    Subdivision,
+    /// subdivision surfaces and curves.
+    Tessellation,
+    /// subdivision surfaces (half edges).
+    HalfEdges,
+    /// curves and points.
+    CurvesAndPoints,
 }
 
-/// `reject_global!(why, default)`: [`reject!`] for a function with no handle: the report goes
-/// to the thread's error.
-macro_rules! reject_global {
-    ($why:expr, $default:expr $(,)?) => {
-        entry_global!($default, || Err(Error::invalid_operation($why)))
-    };
+impl Unmodelled {
+    /// The error every function of the area sets.
+    #[cold]
+    pub(super) fn error(self) -> Error {
+        let what = match self {
+            Unmodelled::BvhBuilder => "the BVH builder API",
+            Unmodelled::Collision => "collision detection",
+            Unmodelled::PointQueries => "point queries",
+            Unmodelled::IntersectCallback => "user geometry (no intersect callback to call this from)",
+            Unmodelled::OccludedCallback => "user geometry (no occluded callback to call this from)",
+            Unmodelled::UserGeometry => "user geometry",
+            Unmodelled::Subdivision => "subdivision surfaces",
+            Unmodelled::Tessellation => "subdivision surfaces and curves",
+            Unmodelled::HalfEdges => "subdivision surfaces (half edges)",
+            Unmodelled::CurvesAndPoints => "curves and points",
+        };
+        Error::invalid_operation(format!("kdrt does not model {what}"))
+    }
 }
 
-/// Embree's `rtcNewBVH`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
-///
-/// # Safety
-/// `device` is NULL or a live handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
-    reject!(device, "kdrt does not model the BVH builder API", std::ptr::null_mut())
+/// `unsupported!(Area, default, report to handle, unread args...)`: fails with the area's
+/// `KDRT_ERROR_INVALID_OPERATION` on the device of `handle` (a NULL handle is refused as every
+/// function refuses it) and returns `default`; without `report to`, on the thread's error.
+/// The other arguments are not read.
+macro_rules! unsupported {
+    ($area:ident, $default:expr, report to $handle:ident $(, unread $($arg:ident),+)?) => {{
+        $(let _ = ($($arg,)+);)?
+        entry!($handle, $default, |_| Err(Unmodelled::$area.error()))
+    }};
+    ($area:ident, $default:expr $(, unread $($arg:ident),+)?) => {{
+        $(let _ = ($($arg,)+);)?
+        entry_global!($default, || Err(Unmodelled::$area.error()))
+    }};
 }
-
-/// Embree's `rtcRetainBVH`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainBVH(bvh: KDRTBVH) {
-    let _ = (bvh,);
-    reject_global!("kdrt does not model the BVH builder API", ())
-}
-
-/// Embree's `rtcReleaseBVH`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseBVH(bvh: KDRTBVH) {
-    let _ = (bvh,);
-    reject_global!("kdrt does not model the BVH builder API", ())
-}
-
-/// Embree's `rtcMakeStaticBVH`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
-    let _ = (bvh,);
-    reject_global!("kdrt does not model the BVH builder API", ())
-}
-
-/// Embree's `rtcBuildBVH`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtBuildBVH(args: *const KDRTBuildArguments) -> *mut c_void {
-    let _ = (args,);
-    reject_global!("kdrt does not model the BVH builder API", std::ptr::null_mut())
-}
-
-/// Embree's `rtcThreadLocalAlloc`: kdrt does not model the BVH builder API, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `NULL`.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtThreadLocalAlloc(
-    allocator: KDRTThreadLocalAllocator,
-    bytes: usize,
-    align: usize,
-) -> *mut c_void {
-    let _ = (allocator, bytes, align);
-    reject_global!("kdrt does not model the BVH builder API", std::ptr::null_mut())
-}
-
-/// Embree's `rtcCollide`: kdrt does not model collision detection, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `scene0` is NULL or a live handle; `scene1`, `callback`, `userPtr` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtCollide(
-    scene0: KDRTScene,
-    scene1: KDRTScene,
-    callback: KDRTCollideFunc,
-    userPtr: *mut c_void,
-) {
-    let _ = (scene1, callback, userPtr);
-    reject!(scene0, "kdrt does not model collision detection", ())
-}
-
-/// Embree's `rtcPointQuery`: kdrt does not model point queries, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; `query`, `context`, `queryFunc`, `userPtr` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery(
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut c_void,
-) -> bool {
-    let _ = (query, context, queryFunc, userPtr);
-    reject!(scene, "kdrt does not model point queries", false)
-}
-
-/// Embree's `rtcPointQuery4`: kdrt does not model point queries, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-/// read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery4(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery4,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrt does not model point queries", false)
-}
-
-/// Embree's `rtcPointQuery8`: kdrt does not model point queries, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-/// read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery8(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery8,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrt does not model point queries", false)
-}
-
-/// Embree's `rtcPointQuery16`: kdrt does not model point queries, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that and returns `false`.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; `valid`, `query`, `context`, `queryFunc`, `userPtr` are not
-/// read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery16(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery16,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    let _ = (valid, query, context, queryFunc, userPtr);
-    reject!(scene, "kdrt does not model point queries", false)
-}
-
-/// Embree's `rtcSetGeometryPointQueryFunction`: kdrt does not model point queries, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `pointQuery` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryPointQueryFunction(geometry: KDRTGeometry, pointQuery: KDRTPointQueryFunction) {
-    let _ = (pointQuery,);
-    reject!(geometry, "kdrt does not model point queries", ())
-}
-
-/// Embree's `rtcFilterIntersection`: kdrt does not model user geometry (no intersect callback to
-/// call this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtFilterIntersection(
-    args: *const KDRTIntersectFunctionNArguments,
-    filterArgs: *const KDRTFilterFunctionNArguments,
-) {
-    let _ = (args, filterArgs);
-    reject_global!("kdrt does not model user geometry (no intersect callback to call this from)", (),)
-}
-
-/// Embree's `rtcFilterOcclusion`: kdrt does not model user geometry (no occluded callback to call
-/// this from), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtFilterOcclusion(
-    args: *const KDRTOccludedFunctionNArguments,
-    filterArgs: *const KDRTFilterFunctionNArguments,
-) {
-    let _ = (args, filterArgs);
-    reject_global!("kdrt does not model user geometry (no occluded callback to call this from)", (),)
-}
-
-/// Embree's `rtcSetGeometryUserPrimitiveCount`: kdrt does not model user geometry, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `userPrimitiveCount` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometry, userPrimitiveCount: u32) {
-    let _ = (userPrimitiveCount,);
-    reject!(geometry, "kdrt does not model user geometry", ())
-}
-
-/// Embree's `rtcSetGeometryBoundsFunction`: kdrt does not model user geometry, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `bounds`, `userPtr` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBoundsFunction(
-    geometry: KDRTGeometry,
-    bounds: KDRTBoundsFunction,
-    userPtr: *mut c_void,
-) {
-    let _ = (bounds, userPtr);
-    reject!(geometry, "kdrt does not model user geometry", ())
-}
-
-/// Embree's `rtcSetGeometryIntersectFunction`: kdrt does not model user geometry, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `intersect` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryIntersectFunction(geometry: KDRTGeometry, intersect: KDRTIntersectFunctionN) {
-    let _ = (intersect,);
-    reject!(geometry, "kdrt does not model user geometry", ())
-}
-
-/// Embree's `rtcSetGeometryOccludedFunction`: kdrt does not model user geometry, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `occluded` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry, occluded: KDRTOccludedFunctionN) {
-    let _ = (occluded,);
-    reject!(geometry, "kdrt does not model user geometry", ())
-}
-
-/// Embree's `rtcSetGeometryDisplacementFunction`: kdrt does not model subdivision surfaces, so it
-/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `displacement` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
-    geometry: KDRTGeometry,
-    displacement: KDRTDisplacementFunctionN,
-) {
-    let _ = (displacement,);
-    reject!(geometry, "kdrt does not model subdivision surfaces", ())
-}
-
-/// Embree's `rtcSetGeometryTessellationRate`: kdrt does not model subdivision surfaces and curves,
-/// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `tessellationRate` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry, tessellationRate: f32) {
-    let _ = (tessellationRate,);
-    reject!(geometry, "kdrt does not model subdivision surfaces and curves", ())
-}
-
-/// Embree's `rtcSetGeometryTopologyCount`: kdrt does not model subdivision surfaces, so it fails
-/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `topologyCount` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, topologyCount: u32) {
-    let _ = (topologyCount,);
-    reject!(geometry, "kdrt does not model subdivision surfaces", ())
-}
-
-/// Embree's `rtcSetGeometrySubdivisionMode`: kdrt does not model subdivision surfaces, so it fails
-/// with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `topologyID`, `mode` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometrySubdivisionMode(
-    geometry: KDRTGeometry,
-    topologyID: u32,
-    mode: RawSubdivisionMode,
-) {
-    let _ = (topologyID, mode);
-    reject!(geometry, "kdrt does not model subdivision surfaces", ())
-}
-
-/// Embree's `rtcSetGeometryVertexAttributeTopology`: kdrt does not model subdivision surfaces, so
-/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `vertexAttributeID`, `topologyID` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
-    geometry: KDRTGeometry,
-    vertexAttributeID: u32,
-    topologyID: u32,
-) {
-    let _ = (vertexAttributeID, topologyID);
-    reject!(geometry, "kdrt does not model subdivision surfaces", ())
-}
-
-/// Embree's `rtcGetGeometryFirstHalfEdge`: kdrt does not model subdivision surfaces (half edges),
-/// so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `faceID` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, faceID: u32) -> u32 {
-    let _ = (faceID,);
-    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
-}
-
-/// Embree's `rtcGetGeometryFace`: kdrt does not model subdivision surfaces (half edges), so it
-/// fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `edgeID` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32) -> u32 {
-    let _ = (edgeID,);
-    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
-}
-
-/// Embree's `rtcGetGeometryNextHalfEdge`: kdrt does not model subdivision surfaces (half edges), so
-/// it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `edgeID` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
-    let _ = (edgeID,);
-    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
-}
-
-/// Embree's `rtcGetGeometryPreviousHalfEdge`: kdrt does not model subdivision surfaces (half
-/// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `edgeID` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
-    let _ = (edgeID,);
-    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
-}
-
-/// Embree's `rtcGetGeometryOppositeHalfEdge`: kdrt does not model subdivision surfaces (half
-/// edges), so it fails with `KDRT_ERROR_INVALID_OPERATION` naming that and returns `u32::MAX`.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `topologyID`, `edgeID` are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryOppositeHalfEdge(geometry: KDRTGeometry, topologyID: u32, edgeID: u32) -> u32 {
-    let _ = (topologyID, edgeID);
-    reject!(geometry, "kdrt does not model subdivision surfaces (half edges)", u32::MAX)
-}
-
-/// Embree's `rtcSetGeometryMaxRadiusScale`: kdrt does not model curves and points, so it fails with
-/// `KDRT_ERROR_INVALID_OPERATION` naming that.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; `maxRadiusScale` is not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryMaxRadiusScale(geometry: KDRTGeometry, maxRadiusScale: f32) {
-    let _ = (maxRadiusScale,);
-    reject!(geometry, "kdrt does not model curves and points", ())
-}
+pub(super) use unsupported;

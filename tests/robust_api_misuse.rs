@@ -9,9 +9,9 @@ use kdrt::capi::*;
 use kdrt_support::constants::kdrt as raw;
 use std::ffi::c_void;
 
-const TRIANGLE: RawEnum = RawEnum(raw::TRIANGLE);
-const VERTEX: RawEnum = RawEnum(raw::VERTEX);
-const FLOAT3: RawEnum = RawEnum(raw::FLOAT3);
+const TRIANGLE: RawGeometryType = RawGeometryType(raw::TRIANGLE);
+const VERTEX: RawBufferType = RawBufferType(raw::VERTEX);
+const FLOAT3: RawFormat = RawFormat(raw::FLOAT3);
 
 /// One triangle under (0.25, 0.25).
 fn triangle() -> TriangleMesh {

@@ -1,14 +1,17 @@
-//! Geometries: triangle meshes with their buffers, and instances of scenes (their transforms
-//! are set in `instance.rs`), with their mask, user data and enabled state.
+//! Geometries: triangle meshes and instances of scenes (their buffers are set in
+//! `geometry_buffers.rs`, their transforms in `instance.rs`), with their commit, mask, user
+//! data, enabled state and filters.
 
 use super::boundary::{DeviceOwned, entry, refcount};
-use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
-use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
+use super::buffer::{Binding, FIXED_SLOTS, Slot};
 use super::device::KDRTDevice;
 use super::device::KDRTDeviceTy;
-use super::error::{ErrorState, lock};
+use super::enums::*;
+use super::error::ErrorState;
 use super::filter::GeometryFilters;
-use super::handle::{borrow, into_handle, share};
+use super::geometry_type::is_instance;
+use super::handle::{into_handle, share};
+use super::locks::lock;
 use super::published::Published;
 use super::types::*;
 use crate::scene::{Instance, SceneMember, Shape};
@@ -47,11 +50,11 @@ enum Committed {
 
 /// What a geometry holds, behind its lock: what its scenes build from (committed, mask,
 /// enabled), and the C side's buffer bindings or instance settings, user pointer and filters.
-struct GeometryState {
+pub(super) struct GeometryState {
     /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
-    bindings: Vec<Option<Binding>>,
+    pub(super) bindings: Vec<Option<Binding>>,
     /// For an instance, its settings as last set; `None` for triangles.
-    instance: Option<InstanceSettings>,
+    pub(super) instance: Option<InstanceSettings>,
     committed: Committed,
     mask: u32,
     enabled: bool,
@@ -63,7 +66,7 @@ struct GeometryState {
 /// A triangle geometry. Opaque to C.
 pub struct KDRTGeometryTy {
     pub(crate) device: Arc<KDRTDeviceTy>,
-    state: Mutex<GeometryState>,
+    pub(super) state: Mutex<GeometryState>,
 }
 
 impl DeviceOwned for KDRTGeometryTy {
@@ -76,48 +79,6 @@ impl DeviceOwned for KDRTGeometryTy {
 
 /// Handle to a geometry (Embree's `RTCGeometry`).
 pub type KDRTGeometry = *mut KDRTGeometryTy;
-
-impl GeometryState {
-    /// The slot of a buffer type and slot number of this geometry.
-    fn slot(&self, kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
-        let attributes = (self.bindings.len() - FIXED_SLOTS) as u32;
-        Slot::from_raw(kind, slot, attributes)
-    }
-}
-
-impl KDRTGeometryTy {
-    /// Checks the layout of `itemCount` items for a slot and binds them with `bind`, which
-    /// gets the slot's item size; or reports what is wrong, leaving the binding unchanged.
-    fn bind(
-        &self,
-        function: &str,
-        (kind, slot, format): (RawBufferType, u32, RawFormat),
-        layout: (usize, usize, usize),
-        memory: Memory,
-        bind: impl FnOnce(usize) -> Result<Binding, Error>,
-    ) -> Option<*mut u8> {
-        let mut state = lock(&self.state);
-        let bound = state.slot(kind, slot).and_then(|s| {
-            if state.instance.is_some() {
-                return Err(Error::invalid_operation("an instance has no buffers"));
-            }
-            let item = check_layout(s, format, layout, memory)?;
-            Ok((s, bind(item)?))
-        });
-        match bound {
-            Ok((s, binding)) => {
-                let data = binding.data();
-                state.bindings[s.index()] = Some(binding);
-                Some(data)
-            }
-            Err(e) => {
-                drop(state);
-                self.fail(function, e);
-                None
-            }
-        }
-    }
-}
 
 impl KDRTGeometryTy {
     /// The filters and user pointer a scene commit takes (for an instance, with the filters of
@@ -144,18 +105,12 @@ impl KDRTGeometryTy {
         }
     }
 
-    /// Runs `body` on the settings of an instance, or reports under `function` that this
-    /// geometry is none.
-    pub(crate) fn with_instance<T>(&self, function: &str, body: impl FnOnce(&mut InstanceSettings) -> T) -> Option<T> {
+    /// Runs `body` on the settings of an instance; an error when this geometry is none.
+    pub(crate) fn with_instance<T>(&self, body: impl FnOnce(&mut InstanceSettings) -> T) -> Result<T, Error> {
         let mut state = lock(&self.state);
-        match state.instance.as_mut() {
-            Some(settings) => Some(body(settings)),
-            None => {
-                drop(state);
-                self.fail(function, Error::invalid_operation("the geometry is not an instance"));
-                None
-            }
-        }
+        let settings =
+            state.instance.as_mut().ok_or_else(|| Error::invalid_operation("the geometry is not an instance"))?;
+        Ok(body(settings))
     }
 }
 
@@ -181,43 +136,6 @@ impl SceneMember for Arc<KDRTGeometryTy> {
     }
 }
 
-/// The error for a geometry type other than triangles: what kdrt does not model, or a value
-/// that is no geometry type at all.
-fn unsupported_type(raw: u32) -> Error {
-    use KDRTGeometryType::*;
-    const CURVES: [KDRTGeometryType; 15] = [
-        KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE,
-        KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE,
-        KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE,
-        KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE,
-    ];
-    let what = match raw {
-        r if r == KDRT_GEOMETRY_TYPE_QUAD as u32 => "quads",
-        r if r == KDRT_GEOMETRY_TYPE_GRID as u32 => "grids",
-        r if r == KDRT_GEOMETRY_TYPE_SUBDIVISION as u32 => "subdivision surfaces",
-        r if (KDRT_GEOMETRY_TYPE_SPHERE_POINT as u32..=KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT as u32).contains(&r) => {
-            "points"
-        }
-        r if CURVES.iter().any(|&c| c as u32 == r) => "curves",
-        r if r == KDRT_GEOMETRY_TYPE_USER as u32 => "user geometry",
-        r => return Error::invalid_argument(format!("type {r} is not a geometry type")),
-    };
-    Error::invalid_operation(format!(
-        "type {raw}: kdrt does not model {what}; it builds kd-trees over triangles and instances"
-    ))
-}
-
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
 /// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
 /// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
@@ -229,17 +147,11 @@ fn unsupported_type(raw: u32) -> Error {
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
-    entry!(device, "kdrtNewGeometry", std::ptr::null_mut(), |dev| {
-        let instance = match r#type.0 {
-            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_TRIANGLE as u32 => None,
-            t if t == KDRTGeometryType::KDRT_GEOMETRY_TYPE_INSTANCE as u32 => {
-                Some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY })
-            }
-            t => {
-                dev.fail("kdrtNewGeometry", unsupported_type(t));
-                return std::ptr::null_mut();
-            }
-        };
+    entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
+        let kind = KDRTGeometryType::try_from(r#type)
+            .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
+        let instance =
+            is_instance(kind)?.then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
@@ -252,7 +164,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };
-        into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) }))
+        Ok(into_handle(Arc::new(KDRTGeometryTy { device, state: Mutex::new(state) })))
     })
 }
 
@@ -262,7 +174,7 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
-    refcount!(retain, geometry, "kdrtRetainGeometry")
+    refcount!(retain, geometry)
 }
 
 /// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
@@ -272,177 +184,7 @@ pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
-    refcount!(release, geometry, "kdrtReleaseGeometry")
-}
-
-/// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
-/// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
-/// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
-/// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-/// must be multiples of 4 and strides at least 12; any other value, another type, slot or
-/// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
-/// binding unchanged. Not thread-safe for one geometry.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
-/// the items described.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    ptr: *const c_void,
-    byteOffset: usize,
-    byteStride: usize,
-    itemCount: usize,
-) {
-    const FUNCTION: &str = "kdrtSetSharedGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
-        let memory = Memory { base: ptr as usize, room: None };
-        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
-            if ptr.is_null() && itemCount > 0 {
-                return Err(Error::invalid_argument("ptr is NULL"));
-            }
-            Ok(Binding::shared(ptr.cast(), byteOffset, byteStride, itemCount, item))
-        });
-    })
-}
-
-/// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
-/// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
-/// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
-/// the binding is replaced or the geometry freed). Returns NULL with
-/// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
-/// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    byteStride: usize,
-    itemCount: usize,
-) -> *mut c_void {
-    const FUNCTION: &str = "kdrtSetNewGeometryBuffer";
-    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
-        // kdrt's allocations are 16-byte aligned.
-        let memory = Memory { base: 0, room: None };
-        g.bind(FUNCTION, (r#type, slot, format), (0, byteStride, itemCount), memory, |item| {
-            let bytes = byteStride.checked_mul(itemCount).ok_or_else(|| {
-                Error::out_of_memory(format!("cannot allocate {itemCount} items of {byteStride} bytes"))
-            })?;
-            let buffer = KDRTBufferTy::allocate(Arc::clone(&g.device), bytes)?;
-            Ok(Binding::of_buffer(Arc::new(buffer), 0, byteStride, itemCount, item))
-        })
-        .map_or(std::ptr::null_mut(), |data| data.cast())
-    })
-}
-
-/// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
-/// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
-/// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
-/// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
-/// unchanged, for any bad argument, a NULL buffer or one of another device.
-///
-/// # Safety
-/// `geometry` and `buffer` are NULL or live handles.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBuffer(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-    format: RawFormat,
-    buffer: KDRTBuffer,
-    byteOffset: usize,
-    byteStride: usize,
-    itemCount: usize,
-) {
-    const FUNCTION: &str = "kdrtSetGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
-        // SAFETY: `buffer` is NULL or live, per the contract.
-        let Some(b) = (unsafe { borrow(buffer) }) else {
-            return g.fail(FUNCTION, Error::invalid_argument("buffer is NULL"));
-        };
-        if !Arc::ptr_eq(b.device(), &g.device) {
-            return g.fail(FUNCTION, Error::invalid_argument("buffer belongs to another device"));
-        }
-        let memory = Memory { base: b.data() as usize, room: Some(b.bytes()) };
-        g.bind(FUNCTION, (r#type, slot, format), (byteOffset, byteStride, itemCount), memory, |item| {
-            // SAFETY: live and non-NULL (borrowed above).
-            let held = unsafe { share(buffer) };
-            Ok(Binding::of_buffer(held, byteOffset, byteStride, itemCount, item))
-        });
-    })
-}
-
-/// Sets the number of vertex attribute slots of `geometry` (Embree's
-/// `rtcSetGeometryVertexAttributeCount`; 0 by default): `KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE`
-/// slots `0 .. vertexAttributeCount` take buffers of `FLOAT` to `FLOAT16` items, which
-/// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
-/// their bindings.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
-    entry!(geometry, "kdrtSetGeometryVertexAttributeCount", (), |g| {
-        lock(&g.state).bindings.resize_with(FIXED_SLOTS + vertexAttributeCount as usize, || None);
-    })
-}
-
-/// The address of the first item of a bound buffer of `geometry` (for a shared buffer,
-/// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
-/// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryBufferData(
-    geometry: KDRTGeometry,
-    r#type: RawBufferType,
-    slot: u32,
-) -> *mut c_void {
-    const FUNCTION: &str = "kdrtGetGeometryBufferData";
-    entry!(geometry, FUNCTION, std::ptr::null_mut(), |g| {
-        let state = lock(&g.state);
-        match state.slot(r#type, slot) {
-            Ok(s) => state.bindings[s.index()].as_ref().map_or(std::ptr::null_mut(), |b| b.data().cast()),
-            Err(e) => {
-                drop(state);
-                g.fail(FUNCTION, e);
-                std::ptr::null_mut()
-            }
-        }
-    })
-}
-
-/// Marks a bound buffer of `geometry` as changed; the change reaches the tree after
-/// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
-/// slot or an unbound buffer.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
-    const FUNCTION: &str = "kdrtUpdateGeometryBuffer";
-    entry!(geometry, FUNCTION, (), |g| {
-        let bound = {
-            let state = lock(&g.state);
-            state.slot(r#type, slot).and_then(|s| {
-                state.bindings[s.index()]
-                    .as_ref()
-                    .map(|_| ())
-                    .ok_or_else(|| Error::invalid_argument("no buffer is bound to this type and slot"))
-            })
-        };
-        if let Err(e) = bound {
-            g.fail(FUNCTION, e);
-        }
-    })
+    refcount!(release, geometry)
 }
 
 /// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
@@ -457,18 +199,15 @@ pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type
 /// `geometry` is NULL or a live geometry handle; shared buffers are still valid.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
-    const FUNCTION: &str = "kdrtCommitGeometry";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         let mut state = lock(&g.state);
         if let Some(settings) = &state.instance {
             state.committed = Committed::Instance(settings.clone());
-            return;
+            return Ok(());
         }
         let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])
         else {
-            drop(state);
-            g.fail(FUNCTION, Error::invalid_operation("the vertex and index buffers must both be set"));
-            return;
+            return Err(Error::invalid_operation("the vertex and index buffers must both be set"));
         };
         let mut mesh = TriangleMesh::new(vertex.read(), index.read());
         mesh.attributes = state.bindings[FIXED_SLOTS..]
@@ -480,16 +219,15 @@ pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
         if !matches!(&state.committed, Committed::Mesh(last) if last.same_bits(&mesh)) {
             state.committed = Committed::Mesh(Arc::new(mesh));
         }
+        Ok(())
     })
 }
 
-/// Sets whether `geometry` takes part in the scenes it is attached to, from their next
+/// Sets whether `g` takes part in the scenes it is attached to, from their next
 /// `kdrtCommitScene` on.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle.
-unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
-    entry!(geometry, function, (), |g| lock(&g.state).enabled = enabled)
+fn set_enabled(g: &KDRTGeometryTy, enabled: bool) -> Result<(), Error> {
+    lock(&g.state).enabled = enabled;
+    Ok(())
 }
 
 /// Enables `geometry` (the default) from the next scene commit on.
@@ -498,8 +236,7 @@ unsafe fn set_enabled(geometry: KDRTGeometry, function: &str, enabled: bool) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
-    // SAFETY: forwarded contract.
-    unsafe { set_enabled(geometry, "kdrtEnableGeometry", true) }
+    entry!(geometry, (), |g| set_enabled(g, true))
 }
 
 /// Disables `geometry`: it vanishes from its scenes at their next commit.
@@ -508,8 +245,7 @@ pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
-    // SAFETY: forwarded contract.
-    unsafe { set_enabled(geometry, "kdrtDisableGeometry", false) }
+    entry!(geometry, (), |g| set_enabled(g, false))
 }
 
 /// Sets the mask of `geometry`: a ray hits it only when `ray.mask & mask != 0`. Takes effect
@@ -519,7 +255,10 @@ pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
-    entry!(geometry, "kdrtSetGeometryMask", (), |g| lock(&g.state).mask = mask)
+    entry!(geometry, (), |g| {
+        lock(&g.state).mask = mask;
+        Ok(())
+    })
 }
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.
@@ -528,7 +267,10 @@ pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) 
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
-    entry!(geometry, "kdrtSetGeometryUserData", (), |g| lock(&g.state).user_data = UserPtr(ptr))
+    entry!(geometry, (), |g| {
+        lock(&g.state).user_data = UserPtr(ptr);
+        Ok(())
+    })
 }
 
 /// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
@@ -537,7 +279,7 @@ pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *m
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
-    entry!(geometry, "kdrtGetGeometryUserData", std::ptr::null_mut(), |g| { lock(&g.state).user_data.0 })
+    entry!(geometry, std::ptr::null_mut(), |g| Ok(lock(&g.state).user_data.0))
 }
 
 /// Sets the build quality of `geometry`. Every tree of a scene (one, or one per geometry with
@@ -549,12 +291,10 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
-    const FUNCTION: &str = "kdrtSetGeometryBuildQuality";
-    entry!(geometry, FUNCTION, (), |g| {
-        if quality.0 > KDRTBuildQuality::KDRT_BUILD_QUALITY_REFIT as u32 {
-            let message = format!("quality {} is not a build quality", quality.0);
-            g.fail(FUNCTION, Error::invalid_argument(message));
-        }
+    entry!(geometry, (), |_| {
+        KDRTBuildQuality::try_from(quality)
+            .map_err(|e| Error::invalid_argument(format!("quality {} is not a build quality", e.value)))?;
+        Ok(())
     })
 }
 
@@ -566,12 +306,12 @@ pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, qua
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, timeStepCount: u32) {
-    const FUNCTION: &str = "kdrtSetGeometryTimeStepCount";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |_| {
         if timeStepCount != 1 {
             let message = format!("{timeStepCount} time steps: kdrt does not model motion blur (one time step only)");
-            g.fail(FUNCTION, Error::invalid_operation(message));
+            return Err(Error::invalid_operation(message));
         }
+        Ok(())
     })
 }
 
@@ -583,11 +323,11 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, ti
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startTime: f32, endTime: f32) {
-    const FUNCTION: &str = "kdrtSetGeometryTimeRange";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |_| {
         if startTime > endTime {
-            g.fail(FUNCTION, Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
+            return Err(Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
         }
+        Ok(())
     })
 }
 
@@ -603,7 +343,10 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startT
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    entry!(geometry, "kdrtSetGeometryIntersectFilterFunction", (), |g| lock(&g.state).intersect_filter = filter)
+    entry!(geometry, (), |g| {
+        lock(&g.state).intersect_filter = filter;
+        Ok(())
+    })
 }
 
 /// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
@@ -614,5 +357,8 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGe
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryOccludedFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
-    entry!(geometry, "kdrtSetGeometryOccludedFilterFunction", (), |g| lock(&g.state).occluded_filter = filter)
+    entry!(geometry, (), |g| {
+        lock(&g.state).occluded_filter = filter;
+        Ok(())
+    })
 }

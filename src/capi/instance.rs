@@ -2,11 +2,11 @@
 //! in each of Embree's matrix formats or as a quaternion decomposition. The core places the
 //! committed scenes ([`crate::scene::Instance`]); this file reads and writes the C forms.
 
-use super::boundary::{DeviceOwned, entry};
+use super::boundary::entry;
+use super::enums::{KDRTFormat, RawFormat};
 use super::geometry::KDRTGeometry;
 use super::handle::borrow;
 use super::scene::KDRTScene;
-use super::types::{KDRTFormat, RawFormat};
 use crate::Error;
 use glam::{Affine3A, Mat3A, Quat, Vec3A};
 use std::ffi::c_void;
@@ -50,16 +50,13 @@ impl MatrixLayout {
     /// any other value (Embree's code for it).
     fn of(format: RawFormat) -> Result<MatrixLayout, Error> {
         use KDRTFormat::*;
-        match format.0 {
-            f if f == KDRT_FORMAT_FLOAT3X4_ROW_MAJOR as u32 => Ok(MatrixLayout { floats: 12, index: |c, r| r * 4 + c }),
-            f if f == KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR as u32 => {
-                Ok(MatrixLayout { floats: 12, index: |c, r| c * 3 + r })
-            }
-            f if f == KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR as u32 => {
-                Ok(MatrixLayout { floats: 16, index: |c, r| c * 4 + r })
-            }
-            f => Err(Error::invalid_operation(format!(
-                "format 0x{f:x} is not a transform format (FLOAT3X4_ROW_MAJOR, FLOAT3X4_COLUMN_MAJOR or FLOAT4X4_COLUMN_MAJOR)"
+        match KDRTFormat::try_from(format) {
+            Ok(KDRT_FORMAT_FLOAT3X4_ROW_MAJOR) => Ok(MatrixLayout { floats: 12, index: |c, r| r * 4 + c }),
+            Ok(KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR) => Ok(MatrixLayout { floats: 12, index: |c, r| c * 3 + r }),
+            Ok(KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR) => Ok(MatrixLayout { floats: 16, index: |c, r| c * 4 + r }),
+            Ok(_) | Err(_) => Err(Error::invalid_operation(format!(
+                "format 0x{:x} is not a transform format (FLOAT3X4_ROW_MAJOR, FLOAT3X4_COLUMN_MAJOR or FLOAT4X4_COLUMN_MAJOR)",
+                format.0
             ))),
         }
     }
@@ -123,17 +120,14 @@ fn check_time_step(timeStep: u32) -> Result<(), Error> {
 /// `geometry` and `scene` are NULL or live handles.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, scene: KDRTScene) {
-    const FUNCTION: &str = "kdrtSetGeometryInstancedScene";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         // SAFETY: NULL or live, per the contract.
-        let Some(s) = (unsafe { borrow(scene) }) else {
-            return g.fail(FUNCTION, Error::invalid_argument("scene is NULL"));
-        };
+        let s = unsafe { borrow(scene) }.ok_or_else(|| Error::invalid_argument("scene is NULL"))?;
         if !std::sync::Arc::ptr_eq(s.device(), &g.device) {
-            return g.fail(FUNCTION, Error::invalid_argument("scene belongs to another device"));
+            return Err(Error::invalid_argument("scene belongs to another device"));
         }
         let commits = s.published();
-        g.with_instance(FUNCTION, |settings| settings.scene = Some(commits));
+        g.with_instance(|settings| settings.scene = Some(commits))
     })
 }
 
@@ -155,25 +149,18 @@ pub unsafe extern "C" fn kdrtSetGeometryTransform(
     format: RawFormat,
     xfm: *const c_void,
 ) {
-    const FUNCTION: &str = "kdrtSetGeometryTransform";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if xfm.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("xfm is NULL"));
+            return Err(Error::invalid_argument("xfm is NULL"));
         }
-        let transform = MatrixLayout::of(format).and_then(|layout| {
-            check_time_step(timeStep)?;
-            // SAFETY: non-NULL and covering the format's floats, per the contract; unaligned
-            // reads ask nothing of its alignment.
-            let floats: Vec<f32> =
-                (0..layout.floats).map(|i| unsafe { xfm.cast::<f32>().add(i).read_unaligned() }).collect();
-            Ok(layout.read(&floats))
-        });
-        match transform {
-            Ok(transform) => {
-                g.with_instance(FUNCTION, |settings| settings.object_to_world = transform);
-            }
-            Err(e) => g.fail(FUNCTION, e),
-        }
+        let layout = MatrixLayout::of(format)?;
+        check_time_step(timeStep)?;
+        // SAFETY: non-NULL and covering the format's floats, per the contract; unaligned reads
+        // ask nothing of its alignment.
+        let floats: Vec<f32> =
+            (0..layout.floats).map(|i| unsafe { xfm.cast::<f32>().add(i).read_unaligned() }).collect();
+        let transform = layout.read(&floats);
+        g.with_instance(|settings| settings.object_to_world = transform)
     })
 }
 
@@ -192,17 +179,14 @@ pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
     timeStep: u32,
     qd: *const KDRTQuaternionDecomposition,
 ) {
-    const FUNCTION: &str = "kdrtSetGeometryTransformQuaternion";
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if qd.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("qd is NULL"));
+            return Err(Error::invalid_argument("qd is NULL"));
         }
-        if let Err(e) = check_time_step(timeStep) {
-            return g.fail(FUNCTION, e);
-        }
+        check_time_step(timeStep)?;
         // SAFETY: non-NULL and readable, per the contract; unaligned reads ask nothing of it.
         let transform = unsafe { qd.read_unaligned() }.transform();
-        g.with_instance(FUNCTION, |settings| settings.object_to_world = transform);
+        g.with_instance(|settings| settings.object_to_world = transform)
     })
 }
 
@@ -222,23 +206,19 @@ pub unsafe extern "C" fn kdrtGetGeometryTransform(
     format: RawFormat,
     xfm: *mut c_void,
 ) {
-    const FUNCTION: &str = "kdrtGetGeometryTransform";
     let _ = time;
-    entry!(geometry, FUNCTION, (), |g| {
+    entry!(geometry, (), |g| {
         if xfm.is_null() {
-            return g.fail(FUNCTION, Error::invalid_argument("xfm is NULL"));
+            return Err(Error::invalid_argument("xfm is NULL"));
         }
-        let Some(transform) = g.with_instance(FUNCTION, |settings| settings.object_to_world) else { return };
-        match MatrixLayout::of(format) {
-            Ok(layout) => {
-                let floats = layout.write(&transform);
-                for (i, value) in floats.iter().take(layout.floats).enumerate() {
-                    // SAFETY: non-NULL and covering the format's floats, per the contract.
-                    unsafe { xfm.cast::<f32>().add(i).write_unaligned(*value) };
-                }
-            }
-            Err(e) => g.fail(FUNCTION, e),
+        let transform = g.with_instance(|settings| settings.object_to_world)?;
+        let layout = MatrixLayout::of(format)?;
+        let floats = layout.write(&transform);
+        for (i, value) in floats.iter().take(layout.floats).enumerate() {
+            // SAFETY: non-NULL and covering the format's floats, per the contract.
+            unsafe { xfm.cast::<f32>().add(i).write_unaligned(*value) };
         }
+        Ok(())
     })
 }
 
@@ -255,7 +235,7 @@ mod tests {
             KDRTFormat::KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR,
             KDRTFormat::KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR,
         ] {
-            let layout = MatrixLayout::of(super::super::types::RawEnum(format as u32)).unwrap();
+            let layout = MatrixLayout::of(RawFormat::from(format)).unwrap();
             let floats = layout.write(&transform);
             assert_eq!(layout.read(&floats), transform, "{format:?}");
         }
@@ -263,7 +243,7 @@ mod tests {
 
     #[test]
     fn row_major_puts_the_translation_in_the_last_column() {
-        let layout = MatrixLayout::of(super::super::types::RawEnum(KDRTFormat::KDRT_FORMAT_FLOAT3X4_ROW_MAJOR as u32));
+        let layout = MatrixLayout::of(RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3X4_ROW_MAJOR));
         let floats = [1.0, 0.0, 0.0, 5.0, 0.0, 1.0, 0.0, 6.0, 0.0, 0.0, 1.0, 7.0];
         let transform = layout.unwrap().read(&floats);
         assert_eq!(transform.transform_point3(Vec3::ZERO), Vec3::new(5.0, 6.0, 7.0));

@@ -1,11 +1,9 @@
-//! The C-facing types: Embree 3's structs and enums, renamed, with their exact layouts.
-//!
-//! Enum parameters arrive from C as plain integers ([`RawEnum`] newtypes that the header
-//! declares as the enum type): a Rust enum receiving a value outside its variants would be
-//! undefined behaviour, so the C layer converts them with `TryFrom` and reports bad values.
+//! The C-facing structs: Embree 3's rays, hits, packets, context and bounds, renamed, with
+//! their exact layouts, and the callback types (the enums are in `enums.rs`).
 //! Field names follow Embree's (`Ng_x`, `primID`), hence the lint allowance.
 #![allow(non_snake_case, non_camel_case_types, missing_docs)]
 
+use super::enums::{KDRTError, RawIntersectContextFlags};
 use std::ffi::{c_char, c_void};
 
 /// Embree's `RTC_MAX_INSTANCE_LEVEL_COUNT` in the Debian build: one instance level.
@@ -25,91 +23,6 @@ pub const KDRT_VERSION_PATCH: u32 = 0;
 /// Version of kdrt as `major * 10000 + minor * 100 + patch`, Embree's encoding.
 pub const KDRT_VERSION: u32 = KDRT_VERSION_MAJOR * 10000 + KDRT_VERSION_MINOR * 100 + KDRT_VERSION_PATCH;
 
-/// Buffer element formats (Embree's `RTCFormat`; kdrt reads `FLOAT3` vertices and `UINT3`
-/// indices and refuses the others with an error).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTFormat {
-    KDRT_FORMAT_UNDEFINED = 0x0000,
-    KDRT_FORMAT_UCHAR = 0x1001,
-    KDRT_FORMAT_UCHAR2 = 0x1002,
-    KDRT_FORMAT_UCHAR3 = 0x1003,
-    KDRT_FORMAT_UCHAR4 = 0x1004,
-    KDRT_FORMAT_CHAR = 0x2001,
-    KDRT_FORMAT_CHAR2 = 0x2002,
-    KDRT_FORMAT_CHAR3 = 0x2003,
-    KDRT_FORMAT_CHAR4 = 0x2004,
-    KDRT_FORMAT_USHORT = 0x3001,
-    KDRT_FORMAT_USHORT2 = 0x3002,
-    KDRT_FORMAT_USHORT3 = 0x3003,
-    KDRT_FORMAT_USHORT4 = 0x3004,
-    KDRT_FORMAT_SHORT = 0x4001,
-    KDRT_FORMAT_SHORT2 = 0x4002,
-    KDRT_FORMAT_SHORT3 = 0x4003,
-    KDRT_FORMAT_SHORT4 = 0x4004,
-    KDRT_FORMAT_UINT = 0x5001,
-    KDRT_FORMAT_UINT2 = 0x5002,
-    KDRT_FORMAT_UINT3 = 0x5003,
-    KDRT_FORMAT_UINT4 = 0x5004,
-    KDRT_FORMAT_INT = 0x6001,
-    KDRT_FORMAT_INT2 = 0x6002,
-    KDRT_FORMAT_INT3 = 0x6003,
-    KDRT_FORMAT_INT4 = 0x6004,
-    KDRT_FORMAT_ULLONG = 0x7001,
-    KDRT_FORMAT_ULLONG2 = 0x7002,
-    KDRT_FORMAT_ULLONG3 = 0x7003,
-    KDRT_FORMAT_ULLONG4 = 0x7004,
-    KDRT_FORMAT_LLONG = 0x8001,
-    KDRT_FORMAT_LLONG2 = 0x8002,
-    KDRT_FORMAT_LLONG3 = 0x8003,
-    KDRT_FORMAT_LLONG4 = 0x8004,
-    KDRT_FORMAT_FLOAT = 0x9001,
-    KDRT_FORMAT_FLOAT2 = 0x9002,
-    KDRT_FORMAT_FLOAT3 = 0x9003,
-    KDRT_FORMAT_FLOAT4 = 0x9004,
-    KDRT_FORMAT_FLOAT5 = 0x9005,
-    KDRT_FORMAT_FLOAT6 = 0x9006,
-    KDRT_FORMAT_FLOAT7 = 0x9007,
-    KDRT_FORMAT_FLOAT8 = 0x9008,
-    KDRT_FORMAT_FLOAT9 = 0x9009,
-    KDRT_FORMAT_FLOAT10 = 0x900A,
-    KDRT_FORMAT_FLOAT11 = 0x900B,
-    KDRT_FORMAT_FLOAT12 = 0x900C,
-    KDRT_FORMAT_FLOAT13 = 0x900D,
-    KDRT_FORMAT_FLOAT14 = 0x900E,
-    KDRT_FORMAT_FLOAT15 = 0x900F,
-    KDRT_FORMAT_FLOAT16 = 0x9010,
-    KDRT_FORMAT_FLOAT2X2_ROW_MAJOR = 0x9122,
-    KDRT_FORMAT_FLOAT2X3_ROW_MAJOR = 0x9123,
-    KDRT_FORMAT_FLOAT2X4_ROW_MAJOR = 0x9124,
-    KDRT_FORMAT_FLOAT3X2_ROW_MAJOR = 0x9132,
-    KDRT_FORMAT_FLOAT3X3_ROW_MAJOR = 0x9133,
-    KDRT_FORMAT_FLOAT3X4_ROW_MAJOR = 0x9134,
-    KDRT_FORMAT_FLOAT4X2_ROW_MAJOR = 0x9142,
-    KDRT_FORMAT_FLOAT4X3_ROW_MAJOR = 0x9143,
-    KDRT_FORMAT_FLOAT4X4_ROW_MAJOR = 0x9144,
-    KDRT_FORMAT_FLOAT2X2_COLUMN_MAJOR = 0x9222,
-    KDRT_FORMAT_FLOAT2X3_COLUMN_MAJOR = 0x9223,
-    KDRT_FORMAT_FLOAT2X4_COLUMN_MAJOR = 0x9224,
-    KDRT_FORMAT_FLOAT3X2_COLUMN_MAJOR = 0x9232,
-    KDRT_FORMAT_FLOAT3X3_COLUMN_MAJOR = 0x9233,
-    KDRT_FORMAT_FLOAT3X4_COLUMN_MAJOR = 0x9234,
-    KDRT_FORMAT_FLOAT4X2_COLUMN_MAJOR = 0x9242,
-    KDRT_FORMAT_FLOAT4X3_COLUMN_MAJOR = 0x9243,
-    KDRT_FORMAT_FLOAT4X4_COLUMN_MAJOR = 0x9244,
-    KDRT_FORMAT_GRID = 0xA001,
-}
-
-/// Build quality (Embree's `RTCBuildQuality`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTBuildQuality {
-    KDRT_BUILD_QUALITY_LOW = 0,
-    KDRT_BUILD_QUALITY_MEDIUM = 1,
-    KDRT_BUILD_QUALITY_HIGH = 2,
-    KDRT_BUILD_QUALITY_REFIT = 3,
-}
-
 /// Bounding box (Embree's `RTCBounds`).
 #[repr(C, align(16))]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -123,18 +36,6 @@ pub struct KDRTBounds {
     pub upper_z: f32,
     pub align1: f32,
 }
-
-/// Intersection context flags (Embree's `RTCIntersectContextFlags`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTIntersectContextFlags {
-    KDRT_INTERSECT_CONTEXT_FLAG_NONE = 0,
-    KDRT_INTERSECT_CONTEXT_FLAG_COHERENT = 1,
-}
-
-/// `KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT` equals `..._NONE` in Embree; a C enum may repeat a
-/// value but a Rust one may not, so it is a constant.
-pub const KDRT_INTERSECT_CONTEXT_FLAG_INCOHERENT: u32 = 0;
 
 /// Opaque packet of N rays handed to filter functions (kdrt calls none).
 pub struct KDRTRayN {
@@ -331,48 +232,6 @@ pub struct KDRTRayHit16 {
     pub hit: KDRTHit16,
 }
 
-/// Device properties (Embree's `RTCDeviceProperty`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTDeviceProperty {
-    KDRT_DEVICE_PROPERTY_VERSION = 0,
-    KDRT_DEVICE_PROPERTY_VERSION_MAJOR = 1,
-    KDRT_DEVICE_PROPERTY_VERSION_MINOR = 2,
-    KDRT_DEVICE_PROPERTY_VERSION_PATCH = 3,
-    KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED = 32,
-    KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED = 33,
-    KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED = 34,
-    KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED = 35,
-    KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED = 63,
-    KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED = 64,
-    KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED = 65,
-    KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED = 66,
-    KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED = 67,
-    KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED = 68,
-    KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED = 96,
-    KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED = 97,
-    KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED = 98,
-    KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED = 99,
-    KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED = 100,
-    KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED = 101,
-    KDRT_DEVICE_PROPERTY_TASKING_SYSTEM = 128,
-    KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED = 129,
-    KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED = 130,
-}
-
-/// Error codes (Embree's `RTCError`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTError {
-    KDRT_ERROR_NONE = 0,
-    KDRT_ERROR_UNKNOWN = 1,
-    KDRT_ERROR_INVALID_ARGUMENT = 2,
-    KDRT_ERROR_INVALID_OPERATION = 3,
-    KDRT_ERROR_OUT_OF_MEMORY = 4,
-    KDRT_ERROR_UNSUPPORTED_CPU = 5,
-    KDRT_ERROR_CANCELLED = 6,
-}
-
 /// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
 /// of the commit done; returning false cancels it.
 pub type KDRTProgressMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, n: f64) -> bool>;
@@ -383,92 +242,6 @@ pub type KDRTMemoryMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_voi
 
 /// The error callback (Embree's `RTCErrorFunction`).
 pub type KDRTErrorFunction = Option<unsafe extern "C" fn(userPtr: *mut c_void, code: KDRTError, str: *const c_char)>;
-
-/// Geometry buffer types (Embree's `RTCBufferType`; kdrt uses `INDEX` and `VERTEX`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTBufferType {
-    KDRT_BUFFER_TYPE_INDEX = 0,
-    KDRT_BUFFER_TYPE_VERTEX = 1,
-    KDRT_BUFFER_TYPE_VERTEX_ATTRIBUTE = 2,
-    KDRT_BUFFER_TYPE_NORMAL = 3,
-    KDRT_BUFFER_TYPE_TANGENT = 4,
-    KDRT_BUFFER_TYPE_NORMAL_DERIVATIVE = 5,
-    KDRT_BUFFER_TYPE_GRID = 8,
-    KDRT_BUFFER_TYPE_FACE = 16,
-    KDRT_BUFFER_TYPE_LEVEL = 17,
-    KDRT_BUFFER_TYPE_EDGE_CREASE_INDEX = 18,
-    KDRT_BUFFER_TYPE_EDGE_CREASE_WEIGHT = 19,
-    KDRT_BUFFER_TYPE_VERTEX_CREASE_INDEX = 20,
-    KDRT_BUFFER_TYPE_VERTEX_CREASE_WEIGHT = 21,
-    KDRT_BUFFER_TYPE_HOLE = 22,
-    KDRT_BUFFER_TYPE_FLAGS = 32,
-}
-
-/// Geometry types (Embree's `RTCGeometryType`; kdrt supports `TRIANGLE` only).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTGeometryType {
-    KDRT_GEOMETRY_TYPE_TRIANGLE = 0,
-    KDRT_GEOMETRY_TYPE_QUAD = 1,
-    KDRT_GEOMETRY_TYPE_GRID = 2,
-    KDRT_GEOMETRY_TYPE_SUBDIVISION = 8,
-    KDRT_GEOMETRY_TYPE_CONE_LINEAR_CURVE = 15,
-    KDRT_GEOMETRY_TYPE_ROUND_LINEAR_CURVE = 16,
-    KDRT_GEOMETRY_TYPE_FLAT_LINEAR_CURVE = 17,
-    KDRT_GEOMETRY_TYPE_ROUND_BEZIER_CURVE = 24,
-    KDRT_GEOMETRY_TYPE_FLAT_BEZIER_CURVE = 25,
-    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE = 26,
-    KDRT_GEOMETRY_TYPE_ROUND_BSPLINE_CURVE = 32,
-    KDRT_GEOMETRY_TYPE_FLAT_BSPLINE_CURVE = 33,
-    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_BSPLINE_CURVE = 34,
-    KDRT_GEOMETRY_TYPE_ROUND_HERMITE_CURVE = 40,
-    KDRT_GEOMETRY_TYPE_FLAT_HERMITE_CURVE = 41,
-    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_HERMITE_CURVE = 42,
-    KDRT_GEOMETRY_TYPE_SPHERE_POINT = 50,
-    KDRT_GEOMETRY_TYPE_DISC_POINT = 51,
-    KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT = 52,
-    KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE = 58,
-    KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE = 59,
-    KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE = 60,
-    KDRT_GEOMETRY_TYPE_USER = 120,
-    KDRT_GEOMETRY_TYPE_INSTANCE = 121,
-}
-
-/// Scene flags (Embree's `RTCSceneFlags`), a bit set.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KDRTSceneFlags {
-    KDRT_SCENE_FLAG_NONE = 0,
-    KDRT_SCENE_FLAG_DYNAMIC = 1,
-    KDRT_SCENE_FLAG_COMPACT = 2,
-    KDRT_SCENE_FLAG_ROBUST = 4,
-    KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION = 8,
-}
-
-/// Every scene flag bit Embree defines.
-pub const KDRT_SCENE_FLAGS_ALL: u32 = 0xF;
-
-/// An enum value as C passes it: a plain integer, checked before use. Each alias below is
-/// declared in the header as the corresponding `enum KDRTFoo` (see `cbindgen.toml`).
-#[repr(transparent)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RawEnum(pub u32);
-
-/// `enum KDRTFormat` as passed by C.
-pub type RawFormat = RawEnum;
-/// `enum KDRTBuildQuality` as passed by C.
-pub type RawBuildQuality = RawEnum;
-/// `enum KDRTBufferType` as passed by C.
-pub type RawBufferType = RawEnum;
-/// `enum KDRTGeometryType` as passed by C.
-pub type RawGeometryType = RawEnum;
-/// `enum KDRTSceneFlags` as passed by C.
-pub type RawSceneFlags = RawEnum;
-/// `enum KDRTDeviceProperty` as passed by C.
-pub type RawDeviceProperty = RawEnum;
-/// `enum KDRTIntersectContextFlags` as stored in a context.
-pub type RawIntersectContextFlags = RawEnum;
 
 /// Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
 /// components, `N` of each, then the hit components.
@@ -542,14 +315,8 @@ const _: () = {
     assert!(size_of::<KDRTRay16>() == 768 && align_of::<KDRTRay16>() == 64);
     assert!(size_of::<KDRTHit16>() == 512 && align_of::<KDRTHit16>() == 64);
     assert!(size_of::<KDRTRayHit16>() == 1280);
-    assert!(size_of::<KDRTError>() == 4 && size_of::<RawEnum>() == 4);
+    assert!(size_of::<KDRTError>() == 4 && size_of::<RawIntersectContextFlags>() == 4);
 };
-
-impl From<KDRTFormat> for RawEnum {
-    fn from(format: KDRTFormat) -> Self {
-        RawEnum(format as u32)
-    }
-}
 
 /// `ssize_t` of the C signatures (the header spells it `ssize_t`, see `cbindgen.toml`).
 pub type SsizeT = isize;

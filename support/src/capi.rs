@@ -8,11 +8,11 @@ use kdrt::{Isa, TriangleMesh};
 use std::ffi::{CString, c_void};
 use std::time::Duration;
 
-const TRIANGLE: RawEnum = RawEnum(raw::TRIANGLE);
-const INDEX: RawEnum = RawEnum(raw::INDEX);
-const VERTEX: RawEnum = RawEnum(raw::VERTEX);
-const UINT3: RawEnum = RawEnum(raw::UINT3);
-const FLOAT3: RawEnum = RawEnum(raw::FLOAT3);
+const TRIANGLE: RawGeometryType = RawGeometryType(raw::TRIANGLE);
+const INDEX: RawBufferType = RawBufferType(raw::INDEX);
+const VERTEX: RawBufferType = RawBufferType(raw::VERTEX);
+const UINT3: RawFormat = RawFormat(raw::UINT3);
+const FLOAT3: RawFormat = RawFormat(raw::FLOAT3);
 /// Bytes of one index triple or vertex.
 const ITEM_BYTES: usize = 12;
 
@@ -23,7 +23,11 @@ const ITEM_BYTES: usize = 12;
 /// # Safety
 /// `device` is live, and `mesh` outlives every later commit of the geometry (a commit reads the
 /// shared buffers).
-pub unsafe fn committed_geometry(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawEnum>) -> KDRTGeometry {
+pub unsafe fn committed_geometry(
+    device: KDRTDevice,
+    mesh: &TriangleMesh,
+    quality: Option<RawBuildQuality>,
+) -> KDRTGeometry {
     // SAFETY: `device` is live and the buffers outlive the commit that copies them, per the
     // contract; `geometry` is used while alive.
     unsafe {
@@ -46,7 +50,7 @@ pub unsafe fn committed_geometry(device: KDRTDevice, mesh: &TriangleMesh, qualit
 ///
 /// # Safety
 /// `device` is live.
-pub unsafe fn build_scene(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawEnum>) -> KDRTScene {
+pub unsafe fn build_scene(device: KDRTDevice, mesh: &TriangleMesh, quality: Option<RawBuildQuality>) -> KDRTScene {
     // SAFETY: `device` is live; the geometry's last commit is the one below, while `mesh` is
     // borrowed; every handle is used while alive.
     unsafe {
@@ -101,7 +105,7 @@ impl KdrtScene {
         assert!(!device.is_null(), "kdrtNewDevice failed");
         // SAFETY: `device` is live.
         let (scene, wall, on_cpu) =
-            crate::clock::timed_on_cpu(|| unsafe { build_scene(device, mesh, Some(RawEnum(quality))) });
+            crate::clock::timed_on_cpu(|| unsafe { build_scene(device, mesh, Some(RawBuildQuality(quality))) });
         let elapsed = on_cpu.unwrap_or(wall);
         let built = KdrtScene { device, scene };
         // SAFETY: `device` is live.

@@ -2,7 +2,7 @@
 
 use super::Rtc;
 use crate::constants::rtc::{RTC_DEVICE_PROPERTY_VERSION, RTC_ERROR_NONE, RTC_INVALID_GEOMETRY_ID};
-use kdrt::capi::{KDRTDevice, KDRTIntersectContext, RawEnum};
+use kdrt::capi::{KDRTDevice, KDRTIntersectContext, RawDeviceProperty, RawIntersectContextFlags};
 use std::ffi::CString;
 
 /// A device of one library, released when dropped.
@@ -30,7 +30,7 @@ impl Device {
     /// The library's version as `major.minor.patch`.
     pub fn version(&self) -> String {
         // SAFETY: a live device.
-        let v = unsafe { (self.rtc.get_device_property)(self.handle, RawEnum(RTC_DEVICE_PROPERTY_VERSION)) };
+        let v = unsafe { (self.rtc.get_device_property)(self.handle, RawDeviceProperty(RTC_DEVICE_PROPERTY_VERSION)) };
         format!("{}.{}.{}", v / 10000, v / 100 % 100, v % 100)
     }
 
@@ -61,7 +61,7 @@ impl Drop for Device {
 /// no filter, no instance.
 pub fn context(flags: u32) -> KDRTIntersectContext {
     KDRTIntersectContext {
-        flags: RawEnum(flags),
+        flags: RawIntersectContextFlags(flags),
         filter: None,
         instID: [RTC_INVALID_GEOMETRY_ID; kdrt::capi::KDRT_MAX_INSTANCE_LEVEL_COUNT],
     }

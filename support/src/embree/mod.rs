@@ -19,7 +19,8 @@ pub use scene::EmbreeScene;
 
 use kdrt::capi::{
     self, KDRTDevice, KDRTGeometry, KDRTIntersectContext, KDRTRay, KDRTRay4, KDRTRay8, KDRTRay16, KDRTRayHit,
-    KDRTRayHit4, KDRTRayHit8, KDRTRayHit16, KDRTScene, RawEnum,
+    KDRTRayHit4, KDRTRayHit8, KDRTRayHit16, KDRTScene, RawBufferType, RawBuildQuality, RawDeviceProperty, RawFormat,
+    RawGeometryType, RawSceneFlags,
 };
 use std::ffi::{c_char, c_int, c_void};
 use std::sync::OnceLock;
@@ -27,7 +28,8 @@ use std::sync::OnceLock;
 /// The shared library Embree 3's programs link against (Debian's `libembree3-3`).
 pub const EMBREE_LIBRARY: &str = "libembree3.so.3";
 
-type SetSharedBuffer = unsafe extern "C" fn(KDRTGeometry, RawEnum, u32, RawEnum, *const c_void, usize, usize, usize);
+type SetSharedBuffer =
+    unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32, RawFormat, *const c_void, usize, usize, usize);
 type Query1<R> = unsafe extern "C" fn(KDRTScene, *mut KDRTIntersectContext, *mut R);
 type QueryN<R> = unsafe extern "C" fn(*const c_int, KDRTScene, *mut KDRTIntersectContext, *mut R);
 
@@ -39,15 +41,15 @@ pub struct Rtc {
     pub new_device: unsafe extern "C" fn(*const c_char) -> KDRTDevice,
     pub release_device: unsafe extern "C" fn(KDRTDevice),
     pub get_device_error: unsafe extern "C" fn(KDRTDevice) -> u32,
-    pub get_device_property: unsafe extern "C" fn(KDRTDevice, RawEnum) -> isize,
+    pub get_device_property: unsafe extern "C" fn(KDRTDevice, RawDeviceProperty) -> isize,
     pub new_scene: unsafe extern "C" fn(KDRTDevice) -> KDRTScene,
     pub release_scene: unsafe extern "C" fn(KDRTScene),
-    pub set_scene_flags: unsafe extern "C" fn(KDRTScene, RawEnum),
-    pub set_scene_build_quality: unsafe extern "C" fn(KDRTScene, RawEnum),
-    pub new_geometry: unsafe extern "C" fn(KDRTDevice, RawEnum) -> KDRTGeometry,
-    pub set_geometry_build_quality: unsafe extern "C" fn(KDRTGeometry, RawEnum),
+    pub set_scene_flags: unsafe extern "C" fn(KDRTScene, RawSceneFlags),
+    pub set_scene_build_quality: unsafe extern "C" fn(KDRTScene, RawBuildQuality),
+    pub new_geometry: unsafe extern "C" fn(KDRTDevice, RawGeometryType) -> KDRTGeometry,
+    pub set_geometry_build_quality: unsafe extern "C" fn(KDRTGeometry, RawBuildQuality),
     pub set_shared_geometry_buffer: SetSharedBuffer,
-    pub update_geometry_buffer: unsafe extern "C" fn(KDRTGeometry, RawEnum, u32),
+    pub update_geometry_buffer: unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32),
     pub commit_geometry: unsafe extern "C" fn(KDRTGeometry),
     pub attach_geometry: unsafe extern "C" fn(KDRTScene, KDRTGeometry) -> u32,
     pub release_geometry: unsafe extern "C" fn(KDRTGeometry),

@@ -6,7 +6,7 @@ use crate::constants::rtc::*;
 use kdrt::TriangleMesh;
 use kdrt::capi::{
     KDRTDevice, KDRTIntersectContext, KDRTRay, KDRTRay4, KDRTRay8, KDRTRay16, KDRTRayHit, KDRTRayHit4, KDRTRayHit8,
-    KDRTRayHit16, KDRTScene, RawEnum,
+    KDRTRayHit16, KDRTScene, RawBufferType, RawBuildQuality, RawDeviceProperty, RawFormat, RawGeometryType,
 };
 use std::ffi::CString;
 use std::time::Duration;
@@ -61,18 +61,18 @@ impl EmbreeScene {
         // SAFETY: a NUL-terminated configuration string.
         let device = unsafe { (rtc.new_device)(config.as_ptr()) };
         assert!(!device.is_null(), "rtcNewDevice failed");
-        let quality = RawEnum(quality);
+        let quality = RawBuildQuality(quality);
         // SAFETY: `device` is live. The shared buffers hold `positions.len()` (padded) vertices
         // and `indices.len()` triples of 12 bytes; they live in `self` as long as the scene.
         // The geometry reference is given up after attaching (the scene keeps its own).
         let (scene, wall, on_cpu) = crate::clock::timed_on_cpu(|| unsafe {
             let scene = (rtc.new_scene)(device);
             (rtc.set_scene_build_quality)(scene, quality);
-            let geometry = (rtc.new_geometry)(device, RawEnum(RTC_GEOMETRY_TYPE_TRIANGLE));
+            let geometry = (rtc.new_geometry)(device, RawGeometryType(RTC_GEOMETRY_TYPE_TRIANGLE));
             (rtc.set_geometry_build_quality)(geometry, quality);
             let (vertex_ptr, index_ptr) = (vertices.as_ptr().cast(), indices.as_ptr().cast());
-            let (vertex, index) = (RawEnum(RTC_BUFFER_TYPE_VERTEX), RawEnum(RTC_BUFFER_TYPE_INDEX));
-            let (float3, uint3) = (RawEnum(RTC_FORMAT_FLOAT3), RawEnum(RTC_FORMAT_UINT3));
+            let (vertex, index) = (RawBufferType(RTC_BUFFER_TYPE_VERTEX), RawBufferType(RTC_BUFFER_TYPE_INDEX));
+            let (float3, uint3) = (RawFormat(RTC_FORMAT_FLOAT3), RawFormat(RTC_FORMAT_UINT3));
             let set_buffer = rtc.set_shared_geometry_buffer;
             set_buffer(geometry, vertex, 0, float3, vertex_ptr, 0, ITEM_BYTES, mesh.positions.len());
             set_buffer(geometry, index, 0, uint3, index_ptr, 0, ITEM_BYTES, indices.len());
@@ -93,7 +93,8 @@ impl EmbreeScene {
     /// Embree's version as `major.minor.patch`.
     pub fn version(&self) -> String {
         // SAFETY: `self.device` is live.
-        let version = unsafe { (self.rtc.get_device_property)(self.device, RawEnum(RTC_DEVICE_PROPERTY_VERSION)) };
+        let version =
+            unsafe { (self.rtc.get_device_property)(self.device, RawDeviceProperty(RTC_DEVICE_PROPERTY_VERSION)) };
         format!("{}.{}.{}", version / 10000, version / 100 % 100, version % 100)
     }
 

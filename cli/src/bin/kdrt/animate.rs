@@ -16,7 +16,10 @@ mod report;
 use crate::trade::machine;
 use clap::Args;
 use glam::Vec3;
-use kdrt::capi::{KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawEnum};
+use kdrt::capi::{
+    KDRTBuildQuality, KDRTGeometry, KDRTRayHit, KDRTScene, RawBufferType, RawBuildQuality, RawFormat, RawGeometryType,
+    RawSceneFlags,
+};
 use kdrt::{BuildQuality, TriangleMesh};
 use kdrt_cli::workload::{self, View};
 use kdrt_support::constants::rtc::{
@@ -86,13 +89,13 @@ fn load(name: &str) -> Result<(String, TriangleMesh), String> {
 }
 
 /// The value of the build quality called `name`, as both libraries' headers define it.
-fn quality_value(name: &str) -> Result<RawEnum, String> {
+fn quality_value(name: &str) -> Result<RawBuildQuality, String> {
     let value = match crate::workset::parse_quality(name)? {
         BuildQuality::Low => KDRTBuildQuality::KDRT_BUILD_QUALITY_LOW,
         BuildQuality::Medium => KDRTBuildQuality::KDRT_BUILD_QUALITY_MEDIUM,
         BuildQuality::High => KDRTBuildQuality::KDRT_BUILD_QUALITY_HIGH,
     };
-    Ok(RawEnum(value as u32))
+    Ok(RawBuildQuality::from(value))
 }
 
 /// A scene handle the trace threads share. Queries on a committed scene may run on any thread
@@ -129,7 +132,7 @@ impl Animation {
     fn new(rtc: Rtc, threads: usize, meshes: &[&TriangleMesh], args: &AnimateArgs) -> Result<Self, String> {
         let device = Device::new(rtc, &format!("threads={threads}"))?;
         let quality = quality_value(&args.quality)?;
-        let flags = RawEnum(if args.static_scene { RTC_SCENE_FLAG_NONE } else { RTC_SCENE_FLAG_DYNAMIC });
+        let flags = RawSceneFlags(if args.static_scene { RTC_SCENE_FLAG_NONE } else { RTC_SCENE_FLAG_DYNAMIC });
         // SAFETY: a live device; every buffer shared below lives in the returned value, with
         // the scene, and holds the item counts given.
         unsafe {
@@ -142,16 +145,16 @@ impl Animation {
                 let mut vertices: Vec<f32> = mesh.positions.as_flattened().to_vec();
                 vertices.extend([0.0; VERTEX_PADDING_FLOATS]);
                 let indices = mesh.indices.clone();
-                let geometry = (rtc.new_geometry)(device.handle, RawEnum(RTC_GEOMETRY_TYPE_TRIANGLE));
+                let geometry = (rtc.new_geometry)(device.handle, RawGeometryType(RTC_GEOMETRY_TYPE_TRIANGLE));
                 (rtc.set_geometry_build_quality)(geometry, quality);
                 let (vertex_count, triangle_count) = (mesh.positions.len(), indices.len());
                 let (vertex_bytes, index_bytes) = (std::mem::size_of::<[f32; 3]>(), std::mem::size_of::<[u32; 3]>());
                 let set = rtc.set_shared_geometry_buffer;
                 set(
                     geometry,
-                    RawEnum(RTC_BUFFER_TYPE_VERTEX),
+                    RawBufferType(RTC_BUFFER_TYPE_VERTEX),
                     0,
-                    RawEnum(RTC_FORMAT_FLOAT3),
+                    RawFormat(RTC_FORMAT_FLOAT3),
                     vertices.as_ptr().cast(),
                     0,
                     vertex_bytes,
@@ -159,9 +162,9 @@ impl Animation {
                 );
                 set(
                     geometry,
-                    RawEnum(RTC_BUFFER_TYPE_INDEX),
+                    RawBufferType(RTC_BUFFER_TYPE_INDEX),
                     0,
-                    RawEnum(RTC_FORMAT_UINT3),
+                    RawFormat(RTC_FORMAT_UINT3),
                     indices.as_ptr().cast(),
                     0,
                     index_bytes,
@@ -196,7 +199,7 @@ impl Animation {
         // SAFETY: the geometry and scene are live; the vertex buffer they share was written
         // above and is announced as changed.
         unsafe {
-            (rtc.update_geometry_buffer)(self.moving, RawEnum(RTC_BUFFER_TYPE_VERTEX), 0);
+            (rtc.update_geometry_buffer)(self.moving, RawBufferType(RTC_BUFFER_TYPE_VERTEX), 0);
             (rtc.commit_geometry)(self.moving);
             (rtc.commit_scene)(self.scene);
         }

@@ -1,5 +1,12 @@
-//! Looks for the system's Embree 3, which only the tests and benchmarks use: they compare kdrt
-//! with it ray by ray and in speed. The library itself never links it.
+//! Compiles the one C++ file of the library, and looks for the system's Embree 3.
+//!
+//! `src/capi/callback.cpp` is the frame kdrt calls a host's filters and monitors from, which
+//! catches what a C++ host throws (see `src/capi/callback.rs`); it links the C++ runtime. Without
+//! a C++ compiler kdrt builds all the same, with `cfg(kdrt_no_cxx)`, and calls them directly (an
+//! exception thrown from one then ends the process); the build says so.
+//!
+//! Embree 3 is used only by the tests and benchmarks: they compare kdrt with it ray by ray and
+//! in speed. The library itself never links it.
 //!
 //! Debian's `libembree-dev` ships no pkg-config file, so the check is the one that matters: the
 //! C compiler the tests use compiles and links a call of Embree (`-lembree3`). Where it cannot,
@@ -27,9 +34,13 @@ const NEVER_WRITTEN: &str = "rerun-until-embree-is-found";
 /// The probe: the smallest program that needs Embree's header and library.
 const PROBE: &str = "#include <embree3/rtcore.h>\nint main(void) { return (int)rtcGetDeviceError(NULL); }\n";
 
+/// The C++ frame host callbacks are called from.
+const CALLBACK_FRAME: &str = "src/capi/callback.cpp";
+
 fn main() {
-    println!("cargo::rustc-check-cfg=cfg(kdrt_no_embree)");
     println!("cargo::rerun-if-changed=build.rs");
+    compile_callback_frame();
+    println!("cargo::rustc-check-cfg=cfg(kdrt_no_embree)");
     match probe_embree() {
         Ok(()) => println!("cargo::rerun-if-changed={DEBIAN_EMBREE_HEADER}"),
         Err(why) => {
@@ -60,4 +71,20 @@ fn probe_embree() -> Result<(), String> {
     }
     let stderr = String::from_utf8_lossy(&output.stderr);
     Err(stderr.lines().find(|l| l.contains("error")).unwrap_or("the probe failed").trim().to_string())
+}
+
+/// Compiles [`CALLBACK_FRAME`] into the library, or sets `cfg(kdrt_no_cxx)` where no C++
+/// compiler can.
+fn compile_callback_frame() {
+    println!("cargo::rustc-check-cfg=cfg(kdrt_no_cxx)");
+    println!("cargo::rerun-if-changed={CALLBACK_FRAME}");
+    let compiled =
+        cc::Build::new().cpp(true).std("c++11").warnings(true).file(CALLBACK_FRAME).try_compile("kdrt_callback");
+    if let Err(error) = compiled {
+        println!(
+            "cargo::warning=kdrt is built without its C++ callback frame ({error}): a C++ exception thrown from a \
+             filter or monitor will end the process. Install a C++ compiler (Debian: apt-get install g++) to build it"
+        );
+        println!("cargo::rustc-cfg=kdrt_no_cxx");
+    }
 }

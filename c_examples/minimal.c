@@ -6,7 +6,7 @@
  *
  * Build (from the repository, after `cargo build`):
  *   cc -std=c99 -Wall -Wextra -Werror -Iinclude c_examples/minimal.c \
- *      target/debug/libkdrt.a -lpthread -ldl -lm -o minimal
+ *      target/debug/libkdrt.a -lstdc++ -lpthread -ldl -lm -o minimal
  * or, against an installed kdrt (./install --prefix DIR), with the Makefile:
  *   PKG_CONFIG_PATH=DIR/lib/pkgconfig make -C c_examples
  *

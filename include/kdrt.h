@@ -411,6 +411,10 @@ struct KDRTSceneStats {
   uint32_t parts_rebuilt;
 };
 
+// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
+// of the commit done; returning false cancels it.
+typedef bool (*KDRTProgressMonitorFunction)(void *ptr, double n);
+
 // The error callback (Embree's `RTCErrorFunction`).
 typedef void (*KDRTErrorFunction)(void *userPtr, enum KDRTError code, const char *str);
 
@@ -639,10 +643,6 @@ struct KDRTLinearBounds {
   struct KDRTBounds bounds1;
 };
 
-// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
-// of the commit done; returning false cancels it.
-typedef bool (*KDRTProgressMonitorFunction)(void *ptr, double n);
-
 // Rays in pointer SOA layout (Embree's `RTCRayNp`).
 struct KDRTRayNp {
   float *org_x;
@@ -720,6 +720,12 @@ extern "C" {
 // allocated or the device's memory monitor refuses it, or `KDRT_ERROR_INVALID_ARGUMENT` for a
 // NULL device. The caller owns one reference.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+// `KDRT_ERROR_OUT_OF_MEMORY` on the device, NULL returned, when `byteSize` bytes cannot be
+// allocated or the device's memory monitor refuses them. Thread safety: thread-safe; the memory
+// monitor, if any, is called on the calling thread with no kdrt lock held.
+//
 // # Safety
 // `device` is NULL or a live device handle.
 KDRTBuffer kdrtNewBuffer(KDRTDevice device, uintptr_t byteSize);
@@ -729,6 +735,13 @@ KDRTBuffer kdrtNewBuffer(KDRTDevice device, uintptr_t byteSize);
 // with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device, or a NULL `ptr` with a non-zero size.
 // The caller owns one reference.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL; a NULL `ptr` is accepted
+// with a `byteSize` of 0 and sets `KDRT_ERROR_INVALID_ARGUMENT` on the device otherwise (NULL
+// returned). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the device for a NULL `ptr` with a non-zero
+// `byteSize`, and no other. Thread safety: thread-safe (the memory monitor is not asked: the
+// memory stays the user's).
+//
 // # Safety
 // `device` is NULL or a live device handle; `ptr` points to `byteSize` readable bytes that
 // stay valid while the buffer lives.
@@ -737,11 +750,19 @@ KDRTBuffer kdrtNewSharedBuffer(KDRTDevice device, void *ptr, uintptr_t byteSize)
 // The address of the first byte of `buffer` (for a shared buffer, the user's pointer); NULL
 // with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL buffer.
 //
+// NULL: a NULL `buffer` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+// NULL case. Thread safety: thread-safe: a buffer's address never changes; writes through it must
+// not overlap a `kdrtCommitGeometry` of a geometry bound to the buffer, which reads it.
+//
 // # Safety
 // `buffer` is NULL or a live buffer handle.
 void *kdrtGetBufferData(KDRTBuffer buffer);
 
 // Adds a reference to `buffer`. NULL is ignored. Thread-safe.
+//
+// NULL: a NULL `buffer` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic.
 //
 // # Safety
 // `buffer` is NULL or a live buffer handle.
@@ -749,6 +770,10 @@ void kdrtRetainBuffer(KDRTBuffer buffer);
 
 // Drops a reference to `buffer`; the last one frees it (geometries bound to it hold their
 // own). NULL is ignored. Thread-safe.
+//
+// NULL: a NULL `buffer` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic; freeing memory kdrt allocated tells the device's memory monitor, on
+// the releasing thread once it holds no kdrt lock.
 //
 // # Safety
 // `buffer` is NULL or a live buffer handle whose reference the caller gives up.
@@ -758,7 +783,13 @@ void kdrtReleaseBuffer(KDRTBuffer buffer);
 // build quality (`kdrtSetSceneBuildQuality` no longer matters for this scene). The
 // configuration is copied; the caller keeps ownership of `config`. An invalid configuration
 // sets `KDRT_ERROR_INVALID_ARGUMENT` with a message naming the first bad field and changes
-// nothing; so does a NULL `config`. Not thread-safe against a commit of the same scene.
+// nothing; so does a NULL `config`.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `config` sets it on the scene's
+// device. Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device for a NULL or invalid
+// `config`, and no other. Thread safety: thread-safe: the scene's lock orders it with a commit
+// of the same scene, which builds with the configuration from before the call or after it.
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `config` is NULL or points to a readable
@@ -770,18 +801,82 @@ void kdrtSetSceneBuildConfig(KDRTScene scene, const struct KDRTBuildConfig *conf
 // `config_o` set the thread's `KDRT_ERROR_INVALID_ARGUMENT` (read with
 // `kdrtGetDeviceError(NULL)`: there is no device) and leave `config_o` untouched. Thread-safe.
 //
+// NULL: a NULL `config_o` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and writes nothing. Errors:
+// `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error (there is no device) for `REFIT`, an unknown
+// quality or a NULL `config_o`. Thread safety: thread-safe: it writes only `*config_o`.
+//
 // # Safety
 // `config_o` is NULL or points to a writable `KDRTBuildConfig`.
 void kdrtGetDefaultBuildConfig(enum KDRTBuildQuality quality, struct KDRTBuildConfig *config_o);
 
-// Writes the figures of the last commit of `scene` to `stats_o`. `KDRT_ERROR_INVALID_OPERATION`
-// for a scene never committed, `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `stats_o` is
-// then untouched. Thread-safe with queries; not with a commit of the same scene.
+// Writes the figures of the last commit of `scene` to `stats_o`; on an error `stats_o` is
+// untouched.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `stats_o` sets it on the scene's
+// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+// NULL `stats_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+// thread-safe with queries; with a commit of the same scene running, it reads one whole commit,
+// the previous or the new one, which of the two unspecified.
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `stats_o` is NULL or points to a writable
 // `KDRTSceneStats`.
 void kdrtGetSceneStats(KDRTScene scene, struct KDRTSceneStats *stats_o);
+
+// Builds the kd-tree over the committed triangles of all enabled attached geometries and
+// makes it the one queries use. A geometry never committed is left out with
+// `KDRT_ERROR_INVALID_OPERATION`. Queries on other threads meanwhile see the previous commit, then this one.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: on the scene's device,
+// `KDRT_ERROR_INVALID_OPERATION` for geometries left out (never committed, or instances of no
+// scene or of one not committed: the commit is made without them) and for an instance of a scene
+// that holds instances; `KDRT_ERROR_CANCELLED` when the progress monitor returns false;
+// `KDRT_ERROR_OUT_OF_MEMORY` when the tree outgrows the node format or the device's memory monitor
+// refuses it; on these last three the scene keeps its previous commit. Thread safety: thread-safe,
+// beyond Embree's contract (a commit must not overlap other changes of the scene): the scene's
+// lock is held only while the commit takes its snapshot, so other threads may query the previous
+// commit or change the scene meanwhile (a change reaches this commit or the next), and several
+// threads may commit one scene at once (queries then see the commit published last); the progress
+// and memory monitors run on the calling thread with no kdrt lock held.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+void kdrtCommitScene(KDRTScene scene);
+
+// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
+// commits run on the device's build threads (`threads=`), so this commits as
+// [`kdrtCommitScene`] does, waiting for them; threads calling it at once each commit the same
+// state (the same tree), and queries see one of the results.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: those of `kdrtCommitScene`
+// (`KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_CANCELLED`, `KDRT_ERROR_OUT_OF_MEMORY`), on the
+// scene's device, for each calling thread's commit. Thread safety: thread-safe, as in Embree:
+// several threads may call it on one scene at once, and as `kdrtCommitScene` otherwise.
+//
+// # Safety
+// `scene` is NULL or a live scene handle.
+void kdrtJoinCommitScene(KDRTScene scene);
+
+// Sets the function called with the progress of `scene`'s commits, from 0 to 1, with `ptr`
+// handed back (NULL removes it), as Embree's `rtcSetSceneProgressMonitorFunction`. kdrt calls
+// it on the committing thread when a commit starts and when its tree is built; when it returns
+// false the commit fails with `KDRT_ERROR_CANCELLED` and the scene keeps its previous commit
+// (a later commit works).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `progress` removes
+// the monitor. Errors: none besides the NULL case. Thread safety: thread-safe: the scene's lock
+// orders it with other changes of the scene; a commit already running keeps the monitor it started
+// with, and a monitor runs on the committing thread with no kdrt lock held.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `progress` is NULL or a function with the
+// `KDRTProgressMonitorFunction` signature, callable while the scene lives.
+void kdrtSetSceneProgressMonitorFunction(KDRTScene scene, KDRTProgressMonitorFunction progress, void *ptr);
 
 // Creates a device.
 //
@@ -798,11 +893,20 @@ void kdrtGetSceneStats(KDRTScene scene, struct KDRTSceneStats *stats_o);
 // lacks the ISA asked for. The caller owns one
 // reference. Thread-safe.
 //
+// NULL: a NULL `config` is the empty configuration (every default). Errors: on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback: there is no device yet), NULL returned:
+// `KDRT_ERROR_INVALID_ARGUMENT` for a malformed value of a known key, `KDRT_ERROR_UNSUPPORTED_CPU`
+// for an `isa=` this CPU lacks, `KDRT_ERROR_OUT_OF_MEMORY` when the pool of `threads=N` cannot be
+// started. Thread safety: thread-safe; devices share nothing.
+//
 // # Safety
 // `config` is NULL or points to a NUL-terminated string.
 KDRTDevice kdrtNewDevice(const char *config);
 
 // Adds a reference to `device`. NULL is ignored. Thread-safe.
+//
+// NULL: a NULL `device` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic.
 //
 // # Safety
 // `device` is NULL or a live device handle.
@@ -811,6 +915,10 @@ void kdrtRetainDevice(KDRTDevice device);
 // Drops a reference to `device`; the last reference frees it (scenes and geometries keep
 // their device alive). NULL is ignored. Thread-safe.
 //
+// NULL: a NULL `device` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic, and the scenes, geometries and buffers of the device hold references
+// of their own.
+//
 // # Safety
 // `device` is NULL or a live device handle whose reference the caller gives up.
 void kdrtReleaseDevice(KDRTDevice device);
@@ -818,12 +926,23 @@ void kdrtReleaseDevice(KDRTDevice device);
 // Returns the calling thread's first unread error on `device` and clears it; with NULL, the
 // thread's global error (from calls that had no device). Thread-safe.
 //
+// NULL: a NULL `device` reads and clears the calling thread's global error, where the errors with
+// no device go (NULL handles, a failed `kdrtNewDevice`). Errors: none: the call sets no error, and
+// returns `KDRT_ERROR_NONE` when there is none to read. Thread safety: thread-safe: the codes are
+// kept per thread, and each thread reads and clears only its own.
+//
 // # Safety
 // `device` is NULL or a live device handle.
 enum KDRTError kdrtGetDeviceError(KDRTDevice device);
 
 // Sets the function called with every error reported on `device` (NULL removes it), with
 // `userPtr` passed back untouched. The callback may be called from any thread that calls kdrt.
+//
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `error` removes the
+// callback. Errors: none besides the NULL case. Thread safety: thread-safe: the device's lock
+// orders it with the errors other threads report, though one being reported as it runs may still
+// reach the previous callback; a callback runs on the reporting thread with no kdrt lock held.
 //
 // # Safety
 // `device` is NULL or a live device handle; `error` is NULL or a function with the
@@ -836,6 +955,12 @@ void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void
 // not). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns 0. Errors:
+// `KDRT_ERROR_INVALID_ARGUMENT` on the device, 0 returned, for a value that is no property
+// (Embree's hidden debug and regression-test properties answer 0 with no error). Thread safety:
+// thread-safe: the answers are constants.
+//
 // # Safety
 // `device` is NULL or a live device handle.
 ssize_t kdrtGetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop);
@@ -843,6 +968,12 @@ ssize_t kdrtGetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop);
 // Embree's `rtcSetDeviceProperty`: every documented property is read-only, so any other than
 // Embree's internal debug values sets `KDRT_ERROR_INVALID_ARGUMENT` ("not a writable
 // property"), as in Embree; the debug values are accepted and have no effect.
+//
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback), except with one of Embree's debug properties
+// (1000000 to 1000003), accepted with no error whatever `device` is, NULL too. Errors:
+// `KDRT_ERROR_INVALID_ARGUMENT` on the device, always, for every other property. Thread safety:
+// thread-safe: the call changes nothing.
 //
 // # Safety
 // `device` is NULL or a live device handle.
@@ -856,6 +987,13 @@ void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssiz
 // is freed), and the same counts negated with `post` true when they are freed. A commit keeps
 // the monitor it was made with.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `memoryMonitor`
+// removes the monitor. Errors: none besides the NULL case. Thread safety: thread-safe: the
+// device's lock orders it with the requests of commits and buffers on other threads, which ask the
+// monitor set before the call or after it; memory already granted is given back to the monitor
+// that granted it.
+//
 // # Safety
 // `device` is NULL or a live device handle; `memoryMonitor` is NULL or a function with the
 // `KDRTMemoryMonitorFunction` signature, callable from any thread that calls kdrt.
@@ -868,11 +1006,19 @@ void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunc
 // device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
 // reference. Thread-safe.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the device, NULL
+// returned: `KDRT_ERROR_INVALID_ARGUMENT` for a value that is no geometry type,
+// `KDRT_ERROR_INVALID_OPERATION` for a type kdrt does not model. Thread safety: thread-safe.
+//
 // # Safety
 // `device` is NULL or a live device handle.
 KDRTGeometry kdrtNewGeometry(KDRTDevice device, enum KDRTGeometryType type);
 
 // Adds a reference to `geometry`. NULL is ignored. Thread-safe.
+//
+// NULL: a NULL `geometry` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -880,6 +1026,10 @@ void kdrtRetainGeometry(KDRTGeometry geometry);
 
 // Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
 // Thread-safe.
+//
+// NULL: a NULL `geometry` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic; freeing the geometry releases its buffer objects, and the memory
+// monitor hears of those freed on the releasing thread.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle whose reference the caller gives up.
@@ -893,17 +1043,34 @@ void kdrtReleaseGeometry(KDRTGeometry geometry);
 // both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
 // indices out of range or vertices that are not finite are kept here and left out of trees.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+// the geometry's device for a mesh without both an index and a vertex buffer, and no other (an
+// instance always commits). Thread safety: thread-safe with queries and scene commits, which see
+// the copy from before the call or after it; the geometry's lock orders it with other calls on the
+// geometry, but nothing may write the memory its buffers view while it copies.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle; shared buffers are still valid.
 void kdrtCommitGeometry(KDRTGeometry geometry);
 
 // Enables `geometry` (the default) from the next scene commit on.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+// commit running at the same time sees the geometry as before the call or as after it.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtEnableGeometry(KDRTGeometry geometry);
 
 // Disables `geometry`: it vanishes from its scenes at their next commit.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+// commit running at the same time sees the geometry as before the call or as after it.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -912,17 +1079,32 @@ void kdrtDisableGeometry(KDRTGeometry geometry);
 // Sets the mask of `geometry`: a ray hits it only when `ray.mask & mask != 0`. Takes effect
 // at the next scene commit.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+// commit running at the same time sees the geometry as before the call or as after it.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryMask(KDRTGeometry geometry, uint32_t mask);
 
 // Stores a user pointer in `geometry`; kdrt never dereferences it.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters get
+// the pointer as the scene commit they run in took it.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryUserData(KDRTGeometry geometry, void *ptr);
 
 // The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+// NULL case. Thread safety: thread-safe: it returns the pointer last set, read under the
+// geometry's lock.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -933,6 +1115,11 @@ void *kdrtGetGeometryUserData(KDRTGeometry geometry);
 // `MEDIUM`, `HIGH` or `REFIT`, else `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no
 // effect.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+// geometry's device for a value that is no build quality. Thread safety: thread-safe: the call
+// changes nothing.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryBuildQuality(KDRTGeometry geometry, enum KDRTBuildQuality quality);
@@ -941,6 +1128,10 @@ void kdrtSetGeometryBuildQuality(KDRTGeometry geometry, enum KDRTBuildQuality qu
 // models no motion blur: 1, the default, is accepted; any other count sets
 // `KDRT_ERROR_INVALID_OPERATION` naming that.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+// the geometry's device for any count but 1. Thread safety: thread-safe: the call changes nothing.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount);
@@ -948,6 +1139,11 @@ void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount)
 // Sets the time range of `geometry` (Embree's `rtcSetGeometryTimeRange`). With one time step
 // the range changes nothing; it is checked (`startTime <= endTime`, else
 // `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+// geometry's device when `startTime` is greater than `endTime` (a NaN passes). Thread safety:
+// thread-safe: the call changes nothing.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -960,6 +1156,12 @@ void kdrtSetGeometryTimeRange(KDRTGeometry geometry, float startTime, float endT
 // the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
 // left it.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
 // `KDRTFilterFunctionN` signature, callable from any thread that queries.
@@ -967,6 +1169,12 @@ void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFun
 
 // [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
 // `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
@@ -977,9 +1185,20 @@ void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunc
 // a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
 // `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
 // must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-// must be multiples of 4 and strides at least 12; any other value, another type, slot or
-// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
-// binding unchanged. Not thread-safe for one geometry.
+// must be multiples of 4 and strides at least 12; a bad argument leaves the binding unchanged.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ptr` is accepted with an `itemCount`
+// of 0 and sets it on the geometry's device otherwise. Errors: on the geometry's device, the
+// binding unchanged: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
+// `VERTEX_ATTRIBUTE`, a slot other than 0 of `INDEX` or `VERTEX`, a `byteStride` smaller than an
+// item or items past the end of the address space, or a NULL `ptr` with items;
+// `KDRT_ERROR_INVALID_OPERATION` for a vertex attribute slot past the count of
+// `kdrtSetGeometryVertexAttributeCount`, a format the slot does not take, `ptr + byteOffset` or a
+// `byteStride` not a multiple of 4, or a geometry that is an instance. Thread safety: thread-safe
+// in kdrt (Embree's contract does not let calls on one geometry overlap): the geometry's lock
+// orders it with other calls on the geometry, the binding set last winning, and queries and scene
+// commits read only what `kdrtCommitGeometry` copied.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
@@ -989,9 +1208,15 @@ void kdrtSetSharedGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type
 // Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
 // binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
 // the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
-// the binding is replaced or the geometry freed). Returns NULL with
-// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
-// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
+// the binding is replaced or the geometry freed).
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the geometry's
+// device, NULL returned and the binding unchanged: those of `kdrtSetSharedGeometryBuffer`
+// (`KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`) but for `ptr` and `byteOffset`,
+// and `KDRT_ERROR_OUT_OF_MEMORY` when the memory cannot be allocated or the device's memory
+// monitor refuses it. Thread safety: thread-safe in kdrt, as `kdrtSetSharedGeometryBuffer`; the
+// memory monitor is called on the calling thread with no kdrt lock held.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -1000,8 +1225,15 @@ void *kdrtSetNewGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, 
 // Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
 // slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
 // of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
-// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
-// unchanged, for any bad argument, a NULL buffer or one of another device.
+// holds a reference to the buffer while bound.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `buffer` sets it on the geometry's
+// device. Errors: on the geometry's device, the binding unchanged: those of
+// `kdrtSetSharedGeometryBuffer` (`KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`,
+// the alignment counted from the buffer's address), and `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
+// `buffer`, one of another device, or items past its end. Thread safety: thread-safe in kdrt, as
+// `kdrtSetSharedGeometryBuffer`.
 //
 // # Safety
 // `geometry` and `buffer` are NULL or live handles.
@@ -1013,6 +1245,12 @@ void kdrtSetGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint
 // `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
 // their bindings.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case (an
+// instance takes the count too, though it has no buffers to bind). Thread safety: thread-safe: the
+// geometry's lock orders it with other calls on the geometry; a binding made on another thread
+// meanwhile to a slot this call removes fails with `KDRT_ERROR_INVALID_OPERATION`.
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryVertexAttributeCount(KDRTGeometry geometry, uint32_t vertexAttributeCount);
@@ -1021,6 +1259,14 @@ void kdrtSetGeometryVertexAttributeCount(KDRTGeometry geometry, uint32_t vertexA
 // `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
 // with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the geometry's
+// device, NULL returned: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
+// `VERTEX_ATTRIBUTE` or a slot other than 0 of `INDEX` or `VERTEX`, `KDRT_ERROR_INVALID_OPERATION`
+// for a vertex attribute slot past the count of `kdrtSetGeometryVertexAttributeCount`; an unbound
+// slot returns NULL with no error. Thread safety: thread-safe: it reads the binding under the
+// geometry's lock (a binding replaced on another thread may free the memory it returned).
+//
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
@@ -1028,6 +1274,13 @@ void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type,
 // Marks a bound buffer of `geometry` as changed; the change reaches the tree after
 // `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
 // slot or an unbound buffer.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: on the geometry's device,
+// `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and `VERTEX_ATTRIBUTE` or
+// a slot other than 0 of `INDEX` or `VERTEX`, or an unbound slot, `KDRT_ERROR_INVALID_OPERATION`
+// for a vertex attribute slot past the count of `kdrtSetGeometryVertexAttributeCount`. Thread
+// safety: thread-safe: it only checks the binding, under the geometry's lock.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -1038,6 +1291,13 @@ void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, u
 // first). The instance keeps `scene`'s commits alive, not its handle. `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
 // scene or one of another device, `KDRT_ERROR_INVALID_OPERATION` when `geometry` is no
 // instance; the setting is then unchanged.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `scene` sets it on the geometry's
+// device. Errors: on the geometry's device, the setting unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+// for a NULL `scene` or one of another device, `KDRT_ERROR_INVALID_OPERATION` for a geometry that
+// is no instance. Thread safety: thread-safe: the geometry's lock orders it with other calls on
+// the geometry, and scenes see it only after `kdrtCommitGeometry`.
 //
 // # Safety
 // `geometry` and `scene` are NULL or live handles.
@@ -1051,6 +1311,13 @@ void kdrtSetGeometryInstancedScene(KDRTGeometry geometry, KDRTScene scene);
 // `KDRT_ERROR_INVALID_OPERATION` for another format, a time step other than 0 or a geometry
 // that is no instance; the transform is then unchanged.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `xfm` sets it on the geometry's
+// device. Errors: on the geometry's device, the transform unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+// for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for a format not among the three, a `timeStep`
+// other than 0 or a geometry that is no instance. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry, and scenes see it only after `kdrtCommitGeometry`.
+//
 // # Safety
 // `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
 // readable floats.
@@ -1062,6 +1329,13 @@ void kdrtSetGeometryTransform(KDRTGeometry geometry, uint32_t timeStep, enum KDR
 // [`kdrtGetGeometryTransform`] returns. The errors of [`kdrtSetGeometryTransform`], for a NULL
 // `qd` among them.
 //
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `qd` sets it on the geometry's
+// device. Errors: on the geometry's device, the transform unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+// for a NULL `qd`, `KDRT_ERROR_INVALID_OPERATION` for a `timeStep` other than 0 or a geometry that
+// is no instance. Thread safety: thread-safe: the geometry's lock orders it with other calls on
+// the geometry, and scenes see it only after `kdrtCommitGeometry`.
+//
 // # Safety
 // `geometry` is NULL or a live handle; `qd` is NULL or points to a readable
 // `KDRTQuaternionDecomposition`.
@@ -1072,6 +1346,13 @@ void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep
 // with the bottom row `0 0 0 1`): the transform as last set, at any `time` (one time step).
 // `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for another
 // format or a geometry that is no instance; `xfm` is then untouched.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `xfm` sets it on the geometry's
+// device; nothing is written. Errors: on the geometry's device, `xfm` untouched:
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for a geometry
+// that is no instance or a format not among the three. Thread safety: thread-safe: it reads the
+// transform under the geometry's lock.
 //
 // # Safety
 // `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
@@ -1086,6 +1367,15 @@ void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat
 // source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
 // committed, `KDRT_ERROR_INVALID_OPERATION`.
 //
+// NULL: a NULL `args` or `args->geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL output is not written. Errors: on the
+// geometry's device, nothing written: `KDRT_ERROR_INVALID_OPERATION` for a geometry never
+// committed as a mesh (an instance among them), `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
+// slot (a vertex slot other than 0, an attribute slot with no values), a `primID` or index out of
+// range, or a `valueCount` over the source's values per vertex. Thread safety: thread-safe: it
+// reads the mesh of the last `kdrtCommitGeometry`, which a commit on another thread replaces
+// whole, and writes only the outputs.
+//
 // # Safety
 // `args` is NULL or readable; its geometry is NULL or a live geometry handle, and each of its
 // output pointers is NULL or holds `valueCount` writable floats.
@@ -1095,6 +1385,14 @@ void kdrtInterpolate(const struct KDRTInterpolateArguments *args);
 // where `valid[i]` is 0, when `valid` is not NULL) is triangle `primIDs[i]` at
 // `(u[i], v[i])`, and value `j` of its results goes to index `j * N + i` of each output. The
 // same errors; a bad location stops the call there, the locations before it written.
+//
+// NULL: a NULL `args` or `args->geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `primIDs`, `u` or `v` with `N > 0`
+// sets it on the geometry's device; a NULL `valid` makes every location valid, and a NULL output
+// is not written. Errors: on the geometry's device, those of `kdrtInterpolate`
+// (`KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_INVALID_ARGUMENT`) and
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `primIDs`, `u` or `v`. Thread safety: thread-safe, as
+// `kdrtInterpolate`.
 //
 // # Safety
 // `args` is NULL or readable; its geometry is NULL or a live geometry handle; `primIDs`, `u`,
@@ -1108,6 +1406,13 @@ void kdrtInterpolateN(const struct KDRTInterpolateNArguments *args);
 // (those queries then trace from the root whatever leaf they are given). An uncommitted scene
 // sets `KDRT_ERROR_INVALID_OPERATION`. A leaf is valid for the commit it was found in.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns `KDRT_INVALID_GEOMETRY_ID`.
+// Errors: `KDRT_ERROR_INVALID_OPERATION` on the scene's device for a scene never committed
+// (`KDRT_INVALID_GEOMETRY_ID` returned). Thread safety: thread-safe, as a query: it reads the
+// current commit whole, also while another thread commits the scene (the leaf is then of the
+// commit it read).
+//
 // # Safety
 // `scene` is NULL or a live scene handle.
 uint32_t kdrtGetSceneLeaf(KDRTScene scene, float x, float y, float z);
@@ -1116,6 +1421,15 @@ uint32_t kdrtGetSceneLeaf(KDRTScene scene, float x, float y, float z);
 // hit's secondary rays start ([`kdrtIntersect1FromLeaf`], [`kdrtOccluded1FromLeaf`]), at no
 // extra cost; `KDRT_INVALID_GEOMETRY_ID` on a miss, an error, where filters are called or the
 // scene's queries do not start in leaves (instanced, robust mode).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns `KDRT_INVALID_GEOMETRY_ID`; a
+// NULL `rayhit` sets it on the scene's device, writing nothing (returning
+// `KDRT_INVALID_GEOMETRY_ID`); a NULL `context` is allowed (no context filter). Errors: on the
+// scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
 //
 // # Safety
 // As `kdrtIntersect1`'s.
@@ -1127,12 +1441,30 @@ uint32_t kdrtIntersect1WithLeaf(KDRTScene scene, struct KDRTIntersectContext *co
 // Where the origin is not in that leaf's cell, the scene is instanced or in robust mode, or
 // filters are called, the ray is traced from the root. The same errors as `kdrtIntersect1`.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` sets it on the scene's
+// device, writing nothing; a NULL `context` is allowed (no context filter). Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit`, `KDRT_ERROR_INVALID_OPERATION` for a
+// scene never committed. Thread safety: thread-safe, as `kdrtIntersect1` (threads may query one
+// scene at once, also while it is committed again; they do not share a `context` a filter may
+// see). A `leaf` from an earlier commit is no error: where it is not the current commit's leaf
+// holding the origin, the ray is traced from the root.
+//
 // # Safety
 // As `kdrtIntersect1`'s.
 void kdrtIntersect1FromLeaf(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit *rayhit, uint32_t leaf);
 
 // [`kdrtOccluded1`](super::kdrtOccluded1) of a ray whose origin lies in the cell of `leaf`,
 // traced from that leaf, as [`kdrtIntersect1FromLeaf`].
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` sets it on the scene's device,
+// writing nothing; a NULL `context` is allowed (no context filter). Errors: on the scene's device,
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray`, `KDRT_ERROR_INVALID_OPERATION` for a scene never
+// committed. Thread safety: thread-safe, as `kdrtIntersect1` (threads may query one scene at once,
+// also while it is committed again; they do not share a `context` a filter may see). A `leaf` from
+// an earlier commit is no error: where it is not the current commit's leaf holding the origin, the
+// ray is traced from the root.
 //
 // # Safety
 // As `kdrtOccluded1`'s.
@@ -1146,6 +1478,14 @@ void kdrtOccluded1FromLeaf(KDRTScene scene, struct KDRTIntersectContext *context
 // `rayhit` set `KDRT_ERROR_INVALID_ARGUMENT` (the packet is untouched); an uncommitted scene
 // `KDRT_ERROR_INVALID_OPERATION`. Thread-safe for a committed scene.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 16-byte aligned `valid` or `rayhit`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
 // `rayhit` is NULL or points to a writable `KDRTRayHit4`.
@@ -1153,11 +1493,27 @@ void kdrtIntersect4(const int *valid, KDRTScene scene, struct KDRTIntersectConte
 
 // [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 32-byte aligned `valid` or `rayhit`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
+//
 // # Safety
 // As for [`kdrtIntersect4`], with 8 lanes and a `KDRTRayHit8`.
 void kdrtIntersect8(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit8 *rayhit);
 
 // [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 64-byte aligned `valid` or `rayhit`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
 //
 // # Safety
 // As for [`kdrtIntersect4`], with 16 lanes and a `KDRTRayHit16`.
@@ -1168,6 +1524,14 @@ void kdrtIntersect16(const int *valid, KDRTScene scene, struct KDRTIntersectCont
 // `kdrtOccluded1` does; nothing else is written. Inactive lanes are neither read nor written.
 // Same rules for NULL, alignment (16 bytes), errors and threads as [`kdrtIntersect4`].
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 16-byte aligned `valid` or `ray`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
 // `ray` is NULL or points to a writable `KDRTRay4`.
@@ -1175,11 +1539,27 @@ void kdrtOccluded4(const int *valid, KDRTScene scene, struct KDRTIntersectContex
 
 // [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 32-byte aligned `valid` or `ray`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
+//
 // # Safety
 // As for [`kdrtOccluded4`], with 8 lanes and a `KDRTRay8`.
 void kdrtOccluded8(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay8 *ray);
 
 // [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 64-byte aligned `valid` or `ray`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
 //
 // # Safety
 // As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
@@ -1187,6 +1567,9 @@ void kdrtOccluded16(const int *valid, KDRTScene scene, struct KDRTIntersectConte
 
 // Resets `context` as Embree's inline function does: incoherent flags, no filter, no
 // instance. NULL is ignored.
+//
+// NULL: a NULL `context` is ignored, with no error. Errors: none. Thread safety: thread-safe: it
+// writes only `*context`.
 //
 // # Safety
 // `context` is NULL or writable.
@@ -1201,6 +1584,15 @@ void kdrtInitIntersectContext(struct KDRTIntersectContext *context);
 // keep. `context` may be NULL. NULL `scene` or `rayhit`, or an uncommitted scene, set an error. Thread-safe
 // for a committed scene.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` sets it on the scene's
+// device, writing nothing; a NULL `context` is allowed (no context filter). Errors: on the scene's
+// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit`, `KDRT_ERROR_INVALID_OPERATION` for a
+// scene never committed. Thread safety: thread-safe: threads may query one scene at once, also
+// while another thread commits it again (a query sees the previous commit or the new one, whole);
+// filters run on the querying thread, and threads do not share a `context` a filter may see (kdrt
+// writes its `instID[0]` while an instanced scene's filters run).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `context` is NULL or readable; `rayhit` is NULL or
 // points to a writable `KDRTRayHit` (16-byte aligned, as Embree requires).
@@ -1210,6 +1602,13 @@ void kdrtIntersect1(KDRTScene scene, struct KDRTIntersectContext *context, struc
 // sets `ray->tfar = -inf` and touches nothing else, otherwise writes nothing. Same rules for
 // invalid rays, masks, NULL arguments and threads as [`kdrtIntersect1`].
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` sets it on the scene's device,
+// writing nothing; a NULL `context` is allowed (no context filter). Errors: on the scene's device,
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray`, `KDRT_ERROR_INVALID_OPERATION` for a scene never
+// committed. Thread safety: thread-safe, as `kdrtIntersect1` (threads may query one scene at once,
+// also while it is committed again; they do not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `context` is NULL or readable; `ray` is NULL or
 // points to a writable `KDRTRay`.
@@ -1218,11 +1617,19 @@ void kdrtOccluded1(KDRTScene scene, struct KDRTIntersectContext *context, struct
 // Creates an empty, uncommitted scene on `device` (flags `NONE`, quality `MEDIUM`). NULL
 // with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
 //
+// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+// NULL case (the device's `isa=` was checked when the device was made). Thread safety:
+// thread-safe.
+//
 // # Safety
 // `device` is NULL or a live device handle.
 KDRTScene kdrtNewScene(KDRTDevice device);
 
 // Adds a reference to `scene`. NULL is ignored. Thread-safe.
+//
+// NULL: a NULL `scene` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.
@@ -1230,6 +1637,12 @@ void kdrtRetainScene(KDRTScene scene);
 
 // Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
 // ignored. Thread-safe.
+//
+// NULL: a NULL `scene` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+// reference count is atomic; the scene's commit goes when nothing holds it any more: an instance
+// of the scene, a commit of a scene instancing it, or another thread that queried it last (until
+// that thread queries another commit, releases a scene or exits; the memory monitor hears of it
+// then, on that thread).
 //
 // # Safety
 // `scene` is NULL or a live scene handle whose reference the caller gives up.
@@ -1240,12 +1653,27 @@ void kdrtReleaseScene(KDRTScene scene);
 // `KDRT_INVALID_GEOMETRY_ID` with `KDRT_ERROR_INVALID_ARGUMENT` for NULL handles or a
 // geometry of another device.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback), a NULL `geometry` sets it on the scene's
+// device; both return `KDRT_INVALID_GEOMETRY_ID`. Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+// scene's device for a NULL `geometry` or one of another device. Thread safety: thread-safe, as in
+// Embree: the scene's lock lets several threads attach at once, each geometry getting an ID of its
+// own, also while the scene is queried or committed (the geometry takes part from the commit that
+// takes the scene after it).
+//
 // # Safety
 // `scene` and `geometry` are NULL or live handles.
 uint32_t kdrtAttachGeometry(KDRTScene scene, KDRTGeometry geometry);
 
 // Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_OPERATION` when the ID is
 // taken, `KDRT_ERROR_INVALID_ARGUMENT` when it is `KDRT_INVALID_GEOMETRY_ID` or for NULL handles.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `geometry` sets it on the scene's
+// device; nothing is attached. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+// NULL `geometry`, one of another device or a `geomID` of `KDRT_INVALID_GEOMETRY_ID`,
+// `KDRT_ERROR_INVALID_OPERATION` for an ID taken. Thread safety: thread-safe, as
+// `kdrtAttachGeometry` (of two threads attaching at one ID, one fails).
 //
 // # Safety
 // `scene` and `geometry` are NULL or live handles.
@@ -1254,6 +1682,12 @@ void kdrtAttachGeometryByID(KDRTScene scene, KDRTGeometry geometry, uint32_t geo
 // Detaches the geometry at `geomID` from `scene`, dropping the scene's reference; the ID
 // becomes free. `KDRT_ERROR_INVALID_OPERATION` when nothing is attached there.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+// the scene's device when nothing is attached at `geomID`. Thread safety: thread-safe, as in
+// Embree: the scene's lock orders it with the attaching and detaching of other threads; queries go
+// on seeing the last commit, and the commits that take the scene after it leave the geometry out.
+//
 // # Safety
 // `scene` is NULL or a live scene handle.
 void kdrtDetachGeometry(KDRTScene scene, uint32_t geomID);
@@ -1261,12 +1695,25 @@ void kdrtDetachGeometry(KDRTScene scene, uint32_t geomID);
 // [`kdrtGetGeometry`] (Embree's `rtcGetGeometryThreadSafe`): kdrt's lookup takes the
 // scene's lock, so both are safe to call while other threads attach and detach.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+// `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device, NULL returned, when nothing is attached at
+// `geomID`. Thread safety: thread-safe: the lookup takes the scene's lock; the pointer holds no
+// reference, so a detach on another thread may free the geometry.
+//
 // # Safety
 // `scene` is NULL or a live scene handle.
 KDRTGeometry kdrtGetGeometryThreadSafe(KDRTScene scene, uint32_t geomID);
 
 // The geometry attached at `geomID`, without adding a reference; NULL with
 // `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+// `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device, NULL returned, when nothing is attached at
+// `geomID`. Thread safety: thread-safe, unlike Embree's `rtcGetGeometry`: the lookup takes the
+// scene's lock; the pointer holds no reference, so a detach on another thread may free the
+// geometry.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.
@@ -1279,11 +1726,21 @@ KDRTGeometry kdrtGetGeometry(KDRTScene scene, uint32_t geomID);
 // mesh into a kd-tree of its own, kept while its buffers do not change, and a tree over them,
 // with the `LOW` quality unless one is set (see `docs/builders.md`); the others trace alike.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+// scene's device for unknown bits, the flags then unchanged. Thread safety: thread-safe: the
+// scene's lock orders it with other changes of the scene, and a commit running at the same time
+// builds with the flags from before the call or after it.
+//
 // # Safety
 // `scene` is NULL or a live scene handle.
 void kdrtSetSceneFlags(KDRTScene scene, enum KDRTSceneFlags flags);
 
 // The scene flags last set (`KDRT_SCENE_FLAG_NONE` for a NULL scene, with an error).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns `KDRT_SCENE_FLAG_NONE`. Errors:
+// none besides the NULL case. Thread safety: thread-safe: it reads the flags last set, atomically.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.
@@ -1292,29 +1749,22 @@ enum KDRTSceneFlags kdrtGetSceneFlags(KDRTScene scene);
 // Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
 // values set `KDRT_ERROR_INVALID_ARGUMENT`.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+// scene's device for `REFIT` or a value that is no quality, the quality then unchanged. Thread
+// safety: thread-safe: the scene's lock orders it with other changes of the scene, and a commit
+// running at the same time builds at the quality from before the call or after it.
+//
 // # Safety
 // `scene` is NULL or a live scene handle.
 void kdrtSetSceneBuildQuality(KDRTScene scene, enum KDRTBuildQuality quality);
 
-// Builds the kd-tree over the committed triangles of all enabled attached geometries and
-// makes it the one queries use. A geometry never committed is left out with
-// `KDRT_ERROR_INVALID_OPERATION`. Queries on other threads meanwhile see the previous commit, then this one.
-//
-// # Safety
-// `scene` is NULL or a live scene handle.
-void kdrtCommitScene(KDRTScene scene);
-
-// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
-// commits run on the device's build threads (`threads=`), so this commits as
-// [`kdrtCommitScene`] does, waiting for them; threads calling it at once each commit the same
-// state (the same tree), and queries see one of the results.
-//
-// # Safety
-// `scene` is NULL or a live scene handle.
-void kdrtJoinCommitScene(KDRTScene scene);
-
 // The device `scene` was made on, with a reference the caller owns (release it with
 // `kdrtReleaseDevice`), as Embree's `rtcGetSceneDevice`; NULL for a NULL scene.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+// NULL case. Thread safety: thread-safe: the reference it adds to the device is atomic.
 //
 // # Safety
 // `scene` is NULL or a live scene handle.
@@ -1324,6 +1774,13 @@ KDRTDevice kdrtGetSceneDevice(KDRTScene scene);
 // empty). `KDRT_ERROR_INVALID_OPERATION` for an uncommitted scene,
 // `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `bounds_o` is then untouched.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds_o` sets it on the scene's
+// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+// NULL `bounds_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+// thread-safe, as a query: it reads the current commit whole, also while another thread commits
+// the scene.
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 void kdrtGetSceneBounds(KDRTScene scene, struct KDRTBounds *bounds_o);
@@ -1332,24 +1789,28 @@ void kdrtGetSceneBounds(KDRTScene scene, struct KDRTBounds *bounds_o);
 // `bounds_o` (Embree's `rtcGetSceneLinearBounds`): kdrt's geometries have one time step, so
 // both are [`kdrtGetSceneBounds`]'s. The same errors, and `bounds_o` untouched on them.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds_o` sets it on the scene's
+// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+// NULL `bounds_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+// thread-safe, as a query: it reads the current commit whole, also while another thread commits
+// the scene.
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 void kdrtGetSceneLinearBounds(KDRTScene scene, struct KDRTLinearBounds *bounds_o);
 
-// Sets the function called with the progress of `scene`'s commits, from 0 to 1, with `ptr`
-// handed back (NULL removes it), as Embree's `rtcSetSceneProgressMonitorFunction`. kdrt calls
-// it on the committing thread when a commit starts and when its tree is built; when it returns
-// false the commit fails with `KDRT_ERROR_CANCELLED` and the scene keeps its previous commit
-// (a later commit works).
-//
-// # Safety
-// `scene` is NULL or a live scene handle; `progress` is NULL or a function with the
-// `KDRTProgressMonitorFunction` signature, callable while the scene lives.
-void kdrtSetSceneProgressMonitorFunction(KDRTScene scene, KDRTProgressMonitorFunction progress, void *ptr);
-
 // Finds the closest hit of each of `M` rays at `rayhit`, `byteStride` bytes apart, as
 // `kdrtIntersect1` does for each. NULL `rayhit` with `M > 0` sets
 // `KDRT_ERROR_INVALID_ARGUMENT`; `context` may be NULL.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `M > 0` sets it on the
+// scene's device, and a NULL `rayhit` with `M = 0` is no error; a NULL `context` is allowed.
+// Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `M > 0`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+// committed again; they do not share a `context` a filter may see).
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHit`s
@@ -1359,6 +1820,14 @@ void kdrtIntersect1M(KDRTScene scene, struct KDRTIntersectContext *context, stru
 // Tests each of `M` rays at `ray`, `byteStride` bytes apart, as `kdrtOccluded1` does for each
 // (`tfar = -inf` where blocked). NULL `ray` with `M > 0` sets `KDRT_ERROR_INVALID_ARGUMENT`.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `M > 0` sets it on the
+// scene's device, and a NULL `ray` with `M = 0` is no error; a NULL `context` is allowed. Errors:
+// on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `M > 0`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+// committed again; they do not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRay`s
 // `byteStride` bytes apart.
@@ -1367,12 +1836,30 @@ void kdrtOccluded1M(KDRTScene scene, struct KDRTIntersectContext *context, struc
 // [`kdrtIntersect1M`] over an array of `M` pointers to ray-hits. A NULL array with `M > 0`,
 // or a NULL entry, sets `KDRT_ERROR_INVALID_ARGUMENT` (the entries before it are traced).
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `M > 0` or a NULL entry
+// (the entries before it are traced) sets it on the scene's device, and a NULL `rayhit` with
+// `M = 0` is no error; a NULL `context` is allowed. Errors: on the scene's device,
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `M > 0` or a NULL entry,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+// committed again; they do not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `rayhit` holds `M` pointers, each NULL or to a
 // writable `KDRTRayHit`.
 void kdrtIntersect1Mp(KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRayHit **rayhit, uint32_t M);
 
 // [`kdrtOccluded1M`] over an array of `M` pointers to rays; NULL as in [`kdrtIntersect1Mp`].
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `M > 0` or a NULL entry
+// (the entries before it are traced) sets it on the scene's device, and a NULL `ray` with `M = 0`
+// is no error; a NULL `context` is allowed. Errors: on the scene's device,
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `M > 0` or a NULL entry,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+// committed again; they do not share a `context` a filter may see).
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `ray` holds `M` pointers, each NULL or to a
@@ -1382,6 +1869,14 @@ void kdrtOccluded1Mp(KDRTScene scene, struct KDRTIntersectContext *context, stru
 // Finds the closest hits of `M` packets of `N` rays in SOA layout (`KDRTRayHitN`, each
 // packet `byteStride` bytes after the one before), as `kdrtIntersect1` does for each ray.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `N * M > 0` sets it on
+// the scene's device, and a NULL `rayhit` with `N * M = 0` is no error; a NULL `context` is
+// allowed. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with
+// `N * M > 0`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too).
+// Thread safety: thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while
+// it is committed again; they do not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHitN`
 // blocks of `N` rays, `byteStride` bytes apart.
@@ -1389,6 +1884,14 @@ void kdrtIntersectNM(KDRTScene scene, struct KDRTIntersectContext *context, stru
 
 // Tests `M` packets of `N` rays in SOA layout (`KDRTRayN`), as `kdrtOccluded1` does for each
 // ray (`tfar = -inf` where blocked).
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `N * M > 0` sets it on the
+// scene's device, and a NULL `ray` with `N * M = 0` is no error; a NULL `context` is allowed.
+// Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `N * M > 0`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+// committed again; they do not share a `context` a filter may see).
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRayN` blocks of
@@ -1398,12 +1901,30 @@ void kdrtOccludedNM(KDRTScene scene, struct KDRTIntersectContext *context, struc
 // Finds the closest hits of `N` rays in pointer SOA layout (`KDRTRayHitNp`), as
 // `kdrtIntersect1` does for each.
 //
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `N > 0` sets it on the
+// scene's device, but with `N = 0` it is read all the same on a committed scene (pass a readable
+// `rayhit`); the pointers inside it are not checked; a NULL `context` is allowed. Errors: on the
+// scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `N > 0`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
+//
 // # Safety
 // `scene` is NULL or a live scene handle; `rayhit` is NULL or readable, and each of its
 // pointers holds `N` values (the ray's readable, the hit's and `tfar` writable).
 void kdrtIntersectNp(KDRTScene scene, struct KDRTIntersectContext *context, const struct KDRTRayHitNp *rayhit, uint32_t N);
 
 // Tests `N` rays in pointer SOA layout (`KDRTRayNp`), as `kdrtOccluded1` does for each.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `N > 0` sets it on the
+// scene's device, but with `N = 0` it is read all the same on a committed scene (pass a readable
+// `ray`); the pointers inside it are not checked; a NULL `context` is allowed. Errors: on the
+// scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `N > 0`,
+// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+// not share a `context` a filter may see).
 //
 // # Safety
 // `scene` is NULL or a live scene handle; `ray` is NULL or readable, and each of its pointers

@@ -48,6 +48,7 @@ kdrt_and_embree!(api_instances, "tests/c/api_instances.c");
 kdrt_and_embree!(api_dynamic, "tests/c/api_dynamic.c");
 kdrt_and_embree!(header_c, "tests/c/header_c.c");
 kdrt_and_embree!(header_cpp, "tests/c/header_cpp.cpp");
+kdrt_and_embree!(api_exceptions, "tests/c/api_exceptions.cpp");
 
 mod api_bad_args {
     use super::*;

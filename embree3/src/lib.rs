@@ -13,7 +13,7 @@ macro_rules! forward {
         #[doc = concat!("Embree's `", stringify!($embree), "`: enters `", stringify!($kdrt), "`.")]
         #[unsafe(naked)]
         #[unsafe(no_mangle)]
-        pub extern "C" fn $embree() {
+        pub extern "C-unwind" fn $embree() {
             core::arch::naked_asm!("jmp {}@PLT", sym kdrt::capi::$kdrt)
         }
     )*};

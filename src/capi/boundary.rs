@@ -41,13 +41,18 @@ pub(crate) use here;
 
 /// Runs `body` inside the panic guard: its value, or, when it fails or panics, `default` after
 /// reporting the error to `sink` under `function`'s name. The report comes after `body` has
-/// returned, its guards dropped. `catch_unwind` costs nothing on the normal path; the reports
-/// are kept out of line.
+/// returned, its guards dropped, and outside the panic guard: an exception the user's error
+/// callback throws unwinds from the report to the exported function's caller (`catch_unwind`
+/// would abort on it; see `callback.rs`). `catch_unwind` costs nothing on the normal path; the
+/// reports are kept out of line.
 #[inline]
 pub(crate) fn run<T>(sink: ErrorSink<'_>, function: Name, default: T, body: impl FnOnce() -> Result<T, Error>) -> T {
-    match catch_unwind(AssertUnwindSafe(|| body().map_err(|error| fail(sink, function, error)))) {
+    match catch_unwind(AssertUnwindSafe(body)) {
         Ok(Ok(value)) => value,
-        Ok(Err(())) => default,
+        Ok(Err(error)) => {
+            fail(sink, function, error);
+            default
+        }
         Err(payload) => {
             report_panic(sink, function, payload);
             default

@@ -95,10 +95,16 @@ impl KDRTBufferTy {
 /// allocated or the device's memory monitor refuses it, or `KDRT_ERROR_INVALID_ARGUMENT` for a
 /// NULL device. The caller owns one reference.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+/// `KDRT_ERROR_OUT_OF_MEMORY` on the device, NULL returned, when `byteSize` bytes cannot be
+/// allocated or the device's memory monitor refuses them. Thread safety: thread-safe; the memory
+/// monitor, if any, is called on the calling thread with no kdrt lock held.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> KDRTBuffer {
+pub unsafe extern "C-unwind" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> KDRTBuffer {
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let owner = unsafe { share(device) };
@@ -111,11 +117,22 @@ pub unsafe extern "C" fn kdrtNewBuffer(device: KDRTDevice, byteSize: usize) -> K
 /// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device, or a NULL `ptr` with a non-zero size.
 /// The caller owns one reference.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL; a NULL `ptr` is accepted
+/// with a `byteSize` of 0 and sets `KDRT_ERROR_INVALID_ARGUMENT` on the device otherwise (NULL
+/// returned). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the device for a NULL `ptr` with a non-zero
+/// `byteSize`, and no other. Thread safety: thread-safe (the memory monitor is not asked: the
+/// memory stays the user's).
+///
 /// # Safety
 /// `device` is NULL or a live device handle; `ptr` points to `byteSize` readable bytes that
 /// stay valid while the buffer lives.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_void, byteSize: usize) -> KDRTBuffer {
+pub unsafe extern "C-unwind" fn kdrtNewSharedBuffer(
+    device: KDRTDevice,
+    ptr: *mut c_void,
+    byteSize: usize,
+) -> KDRTBuffer {
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         if ptr.is_null() && byteSize > 0 {
             return Err(Error::invalid_argument("ptr is NULL"));
@@ -130,28 +147,40 @@ pub unsafe extern "C" fn kdrtNewSharedBuffer(device: KDRTDevice, ptr: *mut c_voi
 /// The address of the first byte of `buffer` (for a shared buffer, the user's pointer); NULL
 /// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL buffer.
 ///
+/// NULL: a NULL `buffer` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+/// NULL case. Thread safety: thread-safe: a buffer's address never changes; writes through it must
+/// not overlap a `kdrtCommitGeometry` of a geometry bound to the buffer, which reads it.
+///
 /// # Safety
 /// `buffer` is NULL or a live buffer handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetBufferData(buffer: KDRTBuffer) -> *mut c_void {
+pub unsafe extern "C-unwind" fn kdrtGetBufferData(buffer: KDRTBuffer) -> *mut c_void {
     entry!(buffer, std::ptr::null_mut(), |b| Ok(b.data().cast()))
 }
 
 /// Adds a reference to `buffer`. NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `buffer` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic.
+///
 /// # Safety
 /// `buffer` is NULL or a live buffer handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainBuffer(buffer: KDRTBuffer) {
+pub unsafe extern "C-unwind" fn kdrtRetainBuffer(buffer: KDRTBuffer) {
     refcount!(retain, buffer)
 }
 
 /// Drops a reference to `buffer`; the last one frees it (geometries bound to it hold their
 /// own). NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `buffer` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic; freeing memory kdrt allocated tells the device's memory monitor, on
+/// the releasing thread once it holds no kdrt lock.
+///
 /// # Safety
 /// `buffer` is NULL or a live buffer handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseBuffer(buffer: KDRTBuffer) {
+pub unsafe extern "C-unwind" fn kdrtReleaseBuffer(buffer: KDRTBuffer) {
     refcount!(release, buffer)
 }

@@ -200,13 +200,19 @@ impl TryFrom<&KDRTBuildConfig> for BuildConfig {
 /// build quality (`kdrtSetSceneBuildQuality` no longer matters for this scene). The
 /// configuration is copied; the caller keeps ownership of `config`. An invalid configuration
 /// sets `KDRT_ERROR_INVALID_ARGUMENT` with a message naming the first bad field and changes
-/// nothing; so does a NULL `config`. Not thread-safe against a commit of the same scene.
+/// nothing; so does a NULL `config`.
+///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `config` sets it on the scene's
+/// device. Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device for a NULL or invalid
+/// `config`, and no other. Thread safety: thread-safe: the scene's lock orders it with a commit
+/// of the same scene, which builds with the configuration from before the call or after it.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `config` is NULL or points to a readable
 /// `KDRTBuildConfig`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
+pub unsafe extern "C-unwind" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *const KDRTBuildConfig) {
     entry!(scene, (), |s| {
         if config.is_null() {
             return Err(Error::invalid_argument("config is NULL"));
@@ -225,10 +231,15 @@ pub unsafe extern "C" fn kdrtSetSceneBuildConfig(scene: KDRTScene, config: *cons
 /// `config_o` set the thread's `KDRT_ERROR_INVALID_ARGUMENT` (read with
 /// `kdrtGetDeviceError(NULL)`: there is no device) and leave `config_o` untouched. Thread-safe.
 ///
+/// NULL: a NULL `config_o` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and writes nothing. Errors:
+/// `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error (there is no device) for `REFIT`, an unknown
+/// quality or a NULL `config_o`. Thread safety: thread-safe: it writes only `*config_o`.
+///
 /// # Safety
 /// `config_o` is NULL or points to a writable `KDRTBuildConfig`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
+pub unsafe extern "C-unwind" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, config_o: *mut KDRTBuildConfig) {
     entry_global!((), || {
         let Some(quality) = preset_quality(quality) else {
             return Err(Error::invalid_argument(format!("quality {} has no preset (LOW, MEDIUM or HIGH)", quality.0)));
@@ -244,15 +255,21 @@ pub unsafe extern "C" fn kdrtGetDefaultBuildConfig(quality: RawBuildQuality, con
     })
 }
 
-/// Writes the figures of the last commit of `scene` to `stats_o`. `KDRT_ERROR_INVALID_OPERATION`
-/// for a scene never committed, `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `stats_o` is
-/// then untouched. Thread-safe with queries; not with a commit of the same scene.
+/// Writes the figures of the last commit of `scene` to `stats_o`; on an error `stats_o` is
+/// untouched.
+///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `stats_o` sets it on the scene's
+/// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+/// NULL `stats_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+/// thread-safe with queries; with a commit of the same scene running, it reads one whole commit,
+/// the previous or the new one, which of the two unspecified.
 ///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `stats_o` is NULL or points to a writable
 /// `KDRTSceneStats`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
+pub unsafe extern "C-unwind" fn kdrtGetSceneStats(scene: KDRTScene, stats_o: *mut KDRTSceneStats) {
     entry!(scene, (), |s| {
         if stats_o.is_null() {
             return Err(Error::invalid_argument("stats_o is NULL"));

@@ -122,10 +122,16 @@ fn build_threads(count: u32) -> Result<BuildThreads, Error> {
 /// lacks the ISA asked for. The caller owns one
 /// reference. Thread-safe.
 ///
+/// NULL: a NULL `config` is the empty configuration (every default). Errors: on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback: there is no device yet), NULL returned:
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a malformed value of a known key, `KDRT_ERROR_UNSUPPORTED_CPU`
+/// for an `isa=` this CPU lacks, `KDRT_ERROR_OUT_OF_MEMORY` when the pool of `threads=N` cannot be
+/// started. Thread safety: thread-safe; devices share nothing.
+///
 /// # Safety
 /// `config` is NULL or points to a NUL-terminated string.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
+pub unsafe extern "C-unwind" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
     entry_global!(std::ptr::null_mut(), || {
         let text = if config.is_null() {
             String::new()
@@ -147,30 +153,42 @@ pub unsafe extern "C" fn kdrtNewDevice(config: *const c_char) -> KDRTDevice {
 
 /// Adds a reference to `device`. NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `device` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainDevice(device: KDRTDevice) {
+pub unsafe extern "C-unwind" fn kdrtRetainDevice(device: KDRTDevice) {
     refcount!(retain, device)
 }
 
 /// Drops a reference to `device`; the last reference frees it (scenes and geometries keep
 /// their device alive). NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `device` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic, and the scenes, geometries and buffers of the device hold references
+/// of their own.
+///
 /// # Safety
 /// `device` is NULL or a live device handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseDevice(device: KDRTDevice) {
+pub unsafe extern "C-unwind" fn kdrtReleaseDevice(device: KDRTDevice) {
     refcount!(release, device)
 }
 
 /// Returns the calling thread's first unread error on `device` and clears it; with NULL, the
 /// thread's global error (from calls that had no device). Thread-safe.
 ///
+/// NULL: a NULL `device` reads and clears the calling thread's global error, where the errors with
+/// no device go (NULL handles, a failed `kdrtNewDevice`). Errors: none: the call sets no error, and
+/// returns `KDRT_ERROR_NONE` when there is none to read. Thread safety: thread-safe: the codes are
+/// kept per thread, and each thread reads and clears only its own.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
+pub unsafe extern "C-unwind" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
     entry_global!(KDRTError::KDRT_ERROR_UNKNOWN, || {
         // SAFETY: NULL (the thread's global error) or live, per the contract.
         Ok(match unsafe { borrow(device) } {
@@ -183,11 +201,17 @@ pub unsafe extern "C" fn kdrtGetDeviceError(device: KDRTDevice) -> KDRTError {
 /// Sets the function called with every error reported on `device` (NULL removes it), with
 /// `userPtr` passed back untouched. The callback may be called from any thread that calls kdrt.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `error` removes the
+/// callback. Errors: none besides the NULL case. Thread safety: thread-safe: the device's lock
+/// orders it with the errors other threads report, though one being reported as it runs may still
+/// reach the previous callback; a callback runs on the reporting thread with no kdrt lock held.
+///
 /// # Safety
 /// `device` is NULL or a live device handle; `error` is NULL or a function with the
 /// `KDRTErrorFunction` signature.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
+pub unsafe extern "C-unwind" fn kdrtSetDeviceErrorFunction(
     device: KDRTDevice,
     error: KDRTErrorFunction,
     userPtr: *mut c_void,
@@ -204,10 +228,16 @@ pub unsafe extern "C" fn kdrtSetDeviceErrorFunction(
 /// not). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns 0. Errors:
+/// `KDRT_ERROR_INVALID_ARGUMENT` on the device, 0 returned, for a value that is no property
+/// (Embree's hidden debug and regression-test properties answer 0 with no error). Thread safety:
+/// thread-safe: the answers are constants.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty) -> SsizeT {
+pub unsafe extern "C-unwind" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty) -> SsizeT {
     entry!(device, 0, |_| {
         use KDRTDeviceProperty::*;
         const TASKING_SYSTEM_INTERNAL: SsizeT = 0;
@@ -260,10 +290,16 @@ const REGRESSION_TESTS: std::ops::Range<u32> = 2_000_000..4_000_000;
 /// Embree's internal debug values sets `KDRT_ERROR_INVALID_ARGUMENT` ("not a writable
 /// property"), as in Embree; the debug values are accepted and have no effect.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback), except with one of Embree's debug properties
+/// (1000000 to 1000003), accepted with no error whatever `device` is, NULL too. Errors:
+/// `KDRT_ERROR_INVALID_ARGUMENT` on the device, always, for every other property. Thread safety:
+/// thread-safe: the call changes nothing.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty, value: SsizeT) {
+pub unsafe extern "C-unwind" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDeviceProperty, value: SsizeT) {
     let _ = value;
     if DEBUG_PROPERTIES.contains(&prop.0) {
         return;
@@ -279,11 +315,18 @@ pub unsafe extern "C" fn kdrtSetDeviceProperty(device: KDRTDevice, prop: RawDevi
 /// is freed), and the same counts negated with `post` true when they are freed. A commit keeps
 /// the monitor it was made with.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `memoryMonitor`
+/// removes the monitor. Errors: none besides the NULL case. Thread safety: thread-safe: the
+/// device's lock orders it with the requests of commits and buffers on other threads, which ask the
+/// monitor set before the call or after it; memory already granted is given back to the monitor
+/// that granted it.
+///
 /// # Safety
 /// `device` is NULL or a live device handle; `memoryMonitor` is NULL or a function with the
 /// `KDRTMemoryMonitorFunction` signature, callable from any thread that calls kdrt.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetDeviceMemoryMonitorFunction(
+pub unsafe extern "C-unwind" fn kdrtSetDeviceMemoryMonitorFunction(
     device: KDRTDevice,
     memoryMonitor: KDRTMemoryMonitorFunction,
     userPtr: *mut c_void,

@@ -4,7 +4,7 @@
 //! code, read with `kdrtGetDeviceError(NULL)`.
 
 use super::enums::KDRTError;
-use super::locks::{lock, user_callback};
+use super::locks::{error_callback, lock};
 use super::types::KDRTErrorFunction;
 use crate::{Error, ErrorKind};
 use std::cell::Cell;
@@ -82,8 +82,9 @@ fn record(sink: ErrorSink<'_>, code: KDRTError, message: &str) {
     if let Some(Callback { function: Some(function), user_ptr }) = callback {
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
         // SAFETY: the user registered `function` for this device and promised it accepts
-        // (userPtr, code, message); `text` outlives the call.
-        user_callback(|| unsafe { function(user_ptr, code, text.as_ptr()) });
+        // (userPtr, code, message); `text` outlives the call. What it throws unwinds from here
+        // to the exported function's caller (see `callback.rs`).
+        error_callback(|| unsafe { function(user_ptr, code, text.as_ptr()) });
     }
 }
 

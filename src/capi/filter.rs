@@ -9,7 +9,8 @@
 //! A commit takes each geometry's filters as they are then, with its user pointer
 //! ([`Filters`]), and publishes them with the tree ([`SceneCommit`]). A hit on an instanced
 //! scene's triangle is offered to that scene's filters, with the ray in its object space and
-//! the instance's ID in the context's `instID[0]` while they run, as Embree offers it.
+//! the instance's ID in the context's `instID[0]` while they run, as Embree offers it. A filter
+//! that throws ends its query with `KDRT_ERROR_UNKNOWN`, writing nothing (see `callback.rs`).
 
 use super::convert::{c_hit, core_ray};
 use super::locks::user_callback;
@@ -19,8 +20,9 @@ use super::types::{
 };
 use crate::geometry::NO_INSTANCE;
 use crate::scene::IdTable;
-use crate::{CommittedScene, Hit, HitFilter};
+use crate::{CommittedScene, Error, Hit, HitFilter};
 use glam::Vec3;
+use std::cell::Cell;
 use std::ffi::c_void;
 use std::ops::Deref;
 use std::sync::Arc;
@@ -132,32 +134,40 @@ impl Deref for SceneCommit {
 }
 
 impl SceneCommit {
-    /// The closest hit of the C ray `ray` with this commit's filters and `context`'s.
+    /// The closest hit of the C ray `ray` with this commit's filters and `context`'s; an error
+    /// when a filter threw.
     ///
     /// # Safety
     /// `context` is NULL or readable.
     #[inline]
-    pub(crate) unsafe fn intersect(&self, context: *mut KDRTIntersectContext, ray: &KDRTRay) -> Option<Hit> {
+    pub(crate) unsafe fn intersect(
+        &self,
+        context: *mut KDRTIntersectContext,
+        ray: &KDRTRay,
+    ) -> Result<Option<Hit>, Error> {
         let core = core_ray(ray);
         if !self.filters.apply(false, context) {
-            return self.scene.intersect(&core);
+            return Ok(self.scene.intersect(&core));
         }
-        let filter = CFilter { commit: self, context, ray, occlusion: false };
-        self.scene.intersect_filtered(&core, &filter)
+        let filter = CFilter::new(self, context, ray, false);
+        let hit = self.scene.intersect_filtered(&core, &filter);
+        filter.answer(hit)
     }
 
-    /// True when something the filters accept blocks the C ray `ray`.
+    /// True when something the filters accept blocks the C ray `ray`; an error when a filter
+    /// threw.
     ///
     /// # Safety
     /// `context` is NULL or readable.
     #[inline]
-    pub(crate) unsafe fn occluded(&self, context: *mut KDRTIntersectContext, ray: &KDRTRay) -> bool {
+    pub(crate) unsafe fn occluded(&self, context: *mut KDRTIntersectContext, ray: &KDRTRay) -> Result<bool, Error> {
         let core = core_ray(ray);
         if !self.filters.apply(true, context) {
-            return self.scene.occluded(&core);
+            return Ok(self.scene.occluded(&core));
         }
-        let filter = CFilter { commit: self, context, ray, occlusion: true };
-        self.scene.occluded_filtered(&core, &filter)
+        let filter = CFilter::new(self, context, ray, true);
+        let blocked = self.scene.occluded_filtered(&core, &filter);
+        filter.answer(blocked)
     }
 
     /// True when queries of this kind with `context` call filters (packets then go ray by ray).
@@ -166,15 +176,35 @@ impl SceneCommit {
     }
 }
 
-/// The user's filters for one query of the C ray `ray` in `commit`.
+/// The user's filters for one query of the C ray `ray` in `commit`, and the error of the first
+/// exception one threw: from then on the query calls no filter and refuses every hit, and its
+/// answer is that error.
 struct CFilter<'a> {
     commit: &'a SceneCommit,
     context: *mut KDRTIntersectContext,
     ray: &'a KDRTRay,
     occlusion: bool,
+    thrown: Cell<Option<Error>>,
 }
 
-impl CFilter<'_> {
+impl<'a> CFilter<'a> {
+    fn new(commit: &'a SceneCommit, context: *mut KDRTIntersectContext, ray: &'a KDRTRay, occlusion: bool) -> Self {
+        CFilter { commit, context, ray, occlusion, thrown: Cell::new(None) }
+    }
+
+    /// True once a filter threw.
+    fn threw(&self) -> bool {
+        let thrown = self.thrown.take();
+        let threw = thrown.is_some();
+        self.thrown.set(thrown);
+        threw
+    }
+
+    /// `answer`, or the error of the exception a filter threw meanwhile.
+    fn answer<T>(self, answer: T) -> Result<T, Error> {
+        self.thrown.into_inner().map_or(Ok(answer), Err)
+    }
+
     /// The filters that decide on `hit` and the ray they are shown: this commit's and the
     /// user's ray, or for a hit through an instance its scene's and the ray in its object space.
     fn for_hit(&self, hit: &Hit) -> (Option<&Filters>, KDRTRay) {
@@ -198,6 +228,9 @@ impl CFilter<'_> {
 
 impl HitFilter for CFilter<'_> {
     fn accept(&self, hit: &mut Hit) -> bool {
+        if self.threw() {
+            return false;
+        }
         let (filters, ray) = self.for_hit(hit);
         let Some(filters) = filters else { return true };
         let geometry = filters.by_geometry.get(hit.geom_id);
@@ -224,7 +257,10 @@ impl HitFilter for CFilter<'_> {
         let _instance = unsafe { InstanceStack::push(self.context, hit.inst_id) };
         for filter in [own, context].into_iter().flatten() {
             // SAFETY: the user's callback with Embree's arguments, all live for the call.
-            user_callback(|| unsafe { filter(&args) });
+            if let Err(thrown) = user_callback(|| unsafe { filter(&args) }) {
+                self.thrown.set(Some(thrown));
+                return false;
+            }
             if valid == 0 {
                 return false;
             }

@@ -143,10 +143,15 @@ impl SceneMember for Arc<KDRTGeometryTy> {
 /// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
 /// reference. Thread-safe.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the device, NULL
+/// returned: `KDRT_ERROR_INVALID_ARGUMENT` for a value that is no geometry type,
+/// `KDRT_ERROR_INVALID_OPERATION` for a type kdrt does not model. Thread safety: thread-safe.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
+pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometryType) -> KDRTGeometry {
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         let kind = KDRTGeometryType::try_from(r#type)
             .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
@@ -170,20 +175,27 @@ pub unsafe extern "C" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawGeometry
 
 /// Adds a reference to `geometry`. NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `geometry` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
+pub unsafe extern "C-unwind" fn kdrtRetainGeometry(geometry: KDRTGeometry) {
     refcount!(retain, geometry)
 }
 
 /// Drops a reference to `geometry` (scenes it is attached to keep their own). NULL is ignored.
 /// Thread-safe.
 ///
+/// NULL: a NULL `geometry` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic; freeing the geometry releases its buffer objects, and the memory
+/// monitor hears of those freed on the releasing thread.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
+pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
     refcount!(release, geometry)
 }
 
@@ -195,10 +207,17 @@ pub unsafe extern "C" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
 /// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
 /// indices out of range or vertices that are not finite are kept here and left out of trees.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+/// the geometry's device for a mesh without both an index and a vertex buffer, and no other (an
+/// instance always commits). Thread safety: thread-safe with queries and scene commits, which see
+/// the copy from before the call or after it; the geometry's lock orders it with other calls on the
+/// geometry, but nothing may write the memory its buffers view while it copies.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; shared buffers are still valid.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
+pub unsafe extern "C-unwind" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
     entry!(geometry, (), |g| {
         let mut state = lock(&g.state);
         if let Some(settings) = &state.instance {
@@ -232,29 +251,44 @@ fn set_enabled(g: &KDRTGeometryTy, enabled: bool) -> Result<(), Error> {
 
 /// Enables `geometry` (the default) from the next scene commit on.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+/// commit running at the same time sees the geometry as before the call or as after it.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
+pub unsafe extern "C-unwind" fn kdrtEnableGeometry(geometry: KDRTGeometry) {
     entry!(geometry, (), |g| set_enabled(g, true))
 }
 
 /// Disables `geometry`: it vanishes from its scenes at their next commit.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+/// commit running at the same time sees the geometry as before the call or as after it.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
+pub unsafe extern "C-unwind" fn kdrtDisableGeometry(geometry: KDRTGeometry) {
     entry!(geometry, (), |g| set_enabled(g, false))
 }
 
 /// Sets the mask of `geometry`: a ray hits it only when `ray.mask & mask != 0`. Takes effect
 /// at the next scene commit.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry, and a scene
+/// commit running at the same time sees the geometry as before the call or as after it.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) {
     entry!(geometry, (), |g| {
         lock(&g.state).mask = mask;
         Ok(())
@@ -263,10 +297,15 @@ pub unsafe extern "C" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask: u32) 
 
 /// Stores a user pointer in `geometry`; kdrt never dereferences it.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
+/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters get
+/// the pointer as the scene commit they run in took it.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *mut c_void) {
     entry!(geometry, (), |g| {
         lock(&g.state).user_data = UserPtr(ptr);
         Ok(())
@@ -275,10 +314,15 @@ pub unsafe extern "C" fn kdrtSetGeometryUserData(geometry: KDRTGeometry, ptr: *m
 
 /// The user pointer stored in `geometry` (NULL by default, and for a NULL geometry).
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+/// NULL case. Thread safety: thread-safe: it returns the pointer last set, read under the
+/// geometry's lock.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut c_void {
     entry!(geometry, std::ptr::null_mut(), |g| Ok(lock(&g.state).user_data.0))
 }
 
@@ -287,10 +331,15 @@ pub unsafe extern "C" fn kdrtGetGeometryUserData(geometry: KDRTGeometry) -> *mut
 /// `MEDIUM`, `HIGH` or `REFIT`, else `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no
 /// effect.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+/// geometry's device for a value that is no build quality. Thread safety: thread-safe: the call
+/// changes nothing.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, quality: RawBuildQuality) {
     entry!(geometry, (), |_| {
         KDRTBuildQuality::try_from(quality)
             .map_err(|e| Error::invalid_argument(format!("quality {} is not a build quality", e.value)))?;
@@ -302,10 +351,14 @@ pub unsafe extern "C" fn kdrtSetGeometryBuildQuality(geometry: KDRTGeometry, qua
 /// models no motion blur: 1, the default, is accepted; any other count sets
 /// `KDRT_ERROR_INVALID_OPERATION` naming that.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+/// the geometry's device for any count but 1. Thread safety: thread-safe: the call changes nothing.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, timeStepCount: u32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, timeStepCount: u32) {
     entry!(geometry, (), |_| {
         if timeStepCount != 1 {
             let message = format!("{timeStepCount} time steps: kdrt does not model motion blur (one time step only)");
@@ -319,10 +372,15 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeStepCount(geometry: KDRTGeometry, ti
 /// the range changes nothing; it is checked (`startTime <= endTime`, else
 /// `KDRT_ERROR_INVALID_ARGUMENT`) and otherwise has no effect.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+/// geometry's device when `startTime` is greater than `endTime` (a NaN passes). Thread safety:
+/// thread-safe: the call changes nothing.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startTime: f32, endTime: f32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startTime: f32, endTime: f32) {
     entry!(geometry, (), |_| {
         if startTime > endTime {
             return Err(Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
@@ -338,11 +396,20 @@ pub unsafe extern "C" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry, startT
 /// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
 /// left it.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+/// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+/// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+/// queries of earlier commits go on calling the one those took.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryIntersectFilterFunction(
+    geometry: KDRTGeometry,
+    filter: KDRTFilterFunctionN,
+) {
     entry!(geometry, (), |g| {
         lock(&g.state).intersect_filter = filter;
         Ok(())
@@ -352,11 +419,20 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFilterFunction(geometry: KDRTGe
 /// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
 /// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+/// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+/// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+/// queries of earlier commits go on calling the one those took.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
 /// `KDRTFilterFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryOccludedFilterFunction(geometry: KDRTGeometry, filter: KDRTFilterFunctionN) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFilterFunction(
+    geometry: KDRTGeometry,
+    filter: KDRTFilterFunctionN,
+) {
     entry!(geometry, (), |g| {
         lock(&g.state).occluded_filter = filter;
         Ok(())

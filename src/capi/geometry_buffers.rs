@@ -58,15 +58,26 @@ impl KDRTGeometryTy {
 /// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
 /// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
 /// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-/// must be multiples of 4 and strides at least 12; any other value, another type, slot or
-/// format, or a NULL `ptr` with items sets `KDRT_ERROR_INVALID_ARGUMENT` and leaves the
-/// binding unchanged. Not thread-safe for one geometry.
+/// must be multiples of 4 and strides at least 12; a bad argument leaves the binding unchanged.
+///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ptr` is accepted with an `itemCount`
+/// of 0 and sets it on the geometry's device otherwise. Errors: on the geometry's device, the
+/// binding unchanged: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
+/// `VERTEX_ATTRIBUTE`, a slot other than 0 of `INDEX` or `VERTEX`, a `byteStride` smaller than an
+/// item or items past the end of the address space, or a NULL `ptr` with items;
+/// `KDRT_ERROR_INVALID_OPERATION` for a vertex attribute slot past the count of
+/// `kdrtSetGeometryVertexAttributeCount`, a format the slot does not take, `ptr + byteOffset` or a
+/// `byteStride` not a multiple of 4, or a geometry that is an instance. Thread safety: thread-safe
+/// in kdrt (Embree's contract does not let calls on one geometry overlap): the geometry's lock
+/// orders it with other calls on the geometry, the binding set last winning, and queries and scene
+/// commits read only what `kdrtCommitGeometry` copied.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; `ptr` points to readable memory covering
 /// the items described.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
+pub unsafe extern "C-unwind" fn kdrtSetSharedGeometryBuffer(
     geometry: KDRTGeometry,
     r#type: RawBufferType,
     slot: u32,
@@ -91,14 +102,20 @@ pub unsafe extern "C" fn kdrtSetSharedGeometryBuffer(
 /// Allocates a buffer of `itemCount` items of `byteStride` bytes (16-byte aligned, zeroed),
 /// binds it to `geometry` like [`kdrtSetSharedGeometryBuffer`] and returns its address for
 /// the user to fill before `kdrtCommitGeometry`. The geometry owns the memory (it lives until
-/// the binding is replaced or the geometry freed). Returns NULL with
-/// `KDRT_ERROR_INVALID_ARGUMENT` for a bad type, slot, format or stride, or
-/// `KDRT_ERROR_OUT_OF_MEMORY` when it cannot be allocated.
+/// the binding is replaced or the geometry freed).
+///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the geometry's
+/// device, NULL returned and the binding unchanged: those of `kdrtSetSharedGeometryBuffer`
+/// (`KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`) but for `ptr` and `byteOffset`,
+/// and `KDRT_ERROR_OUT_OF_MEMORY` when the memory cannot be allocated or the device's memory
+/// monitor refuses it. Thread safety: thread-safe in kdrt, as `kdrtSetSharedGeometryBuffer`; the
+/// memory monitor is called on the calling thread with no kdrt lock held.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
+pub unsafe extern "C-unwind" fn kdrtSetNewGeometryBuffer(
     geometry: KDRTGeometry,
     r#type: RawBufferType,
     slot: u32,
@@ -123,13 +140,20 @@ pub unsafe extern "C" fn kdrtSetNewGeometryBuffer(
 /// Binds `itemCount` items of `buffer` at `byteOffset`, `byteStride` bytes apart, to a buffer
 /// slot of `geometry` (Embree's `rtcSetGeometryBuffer`): the types, slots, formats and layouts
 /// of [`kdrtSetSharedGeometryBuffer`], and the items must lie inside the buffer. The geometry
-/// holds a reference to the buffer while bound. `KDRT_ERROR_INVALID_ARGUMENT`, the binding
-/// unchanged, for any bad argument, a NULL buffer or one of another device.
+/// holds a reference to the buffer while bound.
+///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `buffer` sets it on the geometry's
+/// device. Errors: on the geometry's device, the binding unchanged: those of
+/// `kdrtSetSharedGeometryBuffer` (`KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`,
+/// the alignment counted from the buffer's address), and `KDRT_ERROR_INVALID_ARGUMENT` for a NULL
+/// `buffer`, one of another device, or items past its end. Thread safety: thread-safe in kdrt, as
+/// `kdrtSetSharedGeometryBuffer`.
 ///
 /// # Safety
 /// `geometry` and `buffer` are NULL or live handles.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBuffer(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryBuffer(
     geometry: KDRTGeometry,
     r#type: RawBufferType,
     slot: u32,
@@ -161,10 +185,16 @@ pub unsafe extern "C" fn kdrtSetGeometryBuffer(
 /// `kdrtCommitGeometry` copies and `kdrtInterpolate` reads. Slots past a smaller count lose
 /// their bindings.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case (an
+/// instance takes the count too, though it has no buffers to bind). Thread safety: thread-safe: the
+/// geometry's lock orders it with other calls on the geometry; a binding made on another thread
+/// meanwhile to a slot this call removes fails with `KDRT_ERROR_INVALID_OPERATION`.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeometry, vertexAttributeCount: u32) {
     entry!(geometry, (), |g| {
         lock(&g.state).bindings.resize_with(FIXED_SLOTS + vertexAttributeCount as usize, || None);
         Ok(())
@@ -175,10 +205,18 @@ pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeCount(geometry: KDRTGeome
 /// `ptr + byteOffset`). NULL when nothing is bound there (no error, as in Embree), and NULL
 /// with `KDRT_ERROR_INVALID_ARGUMENT` when the type or slot is bad.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: on the geometry's
+/// device, NULL returned: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
+/// `VERTEX_ATTRIBUTE` or a slot other than 0 of `INDEX` or `VERTEX`, `KDRT_ERROR_INVALID_OPERATION`
+/// for a vertex attribute slot past the count of `kdrtSetGeometryVertexAttributeCount`; an unbound
+/// slot returns NULL with no error. Thread safety: thread-safe: it reads the binding under the
+/// geometry's lock (a binding replaced on another thread may free the memory it returned).
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryBufferData(
+pub unsafe extern "C-unwind" fn kdrtGetGeometryBufferData(
     geometry: KDRTGeometry,
     r#type: RawBufferType,
     slot: u32,
@@ -194,10 +232,17 @@ pub unsafe extern "C" fn kdrtGetGeometryBufferData(
 /// `kdrtCommitGeometry` and `kdrtCommitScene`. `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
 /// slot or an unbound buffer.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: on the geometry's device,
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and `VERTEX_ATTRIBUTE` or
+/// a slot other than 0 of `INDEX` or `VERTEX`, or an unbound slot, `KDRT_ERROR_INVALID_OPERATION`
+/// for a vertex attribute slot past the count of `kdrtSetGeometryVertexAttributeCount`. Thread
+/// safety: thread-safe: it only checks the binding, under the geometry's lock.
+///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
+pub unsafe extern "C-unwind" fn kdrtUpdateGeometryBuffer(geometry: KDRTGeometry, r#type: RawBufferType, slot: u32) {
     entry!(geometry, (), |g| {
         let state = lock(&g.state);
         let s = state.slot(r#type, slot)?;

@@ -116,10 +116,17 @@ fn check_time_step(timeStep: u32) -> Result<(), Error> {
 /// scene or one of another device, `KDRT_ERROR_INVALID_OPERATION` when `geometry` is no
 /// instance; the setting is then unchanged.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `scene` sets it on the geometry's
+/// device. Errors: on the geometry's device, the setting unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+/// for a NULL `scene` or one of another device, `KDRT_ERROR_INVALID_OPERATION` for a geometry that
+/// is no instance. Thread safety: thread-safe: the geometry's lock orders it with other calls on
+/// the geometry, and scenes see it only after `kdrtCommitGeometry`.
+///
 /// # Safety
 /// `geometry` and `scene` are NULL or live handles.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, scene: KDRTScene) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, scene: KDRTScene) {
     entry!(geometry, (), |g| {
         // SAFETY: NULL or live, per the contract.
         let s = unsafe { borrow(scene) }.ok_or_else(|| Error::invalid_argument("scene is NULL"))?;
@@ -139,11 +146,18 @@ pub unsafe extern "C" fn kdrtSetGeometryInstancedScene(geometry: KDRTGeometry, s
 /// `KDRT_ERROR_INVALID_OPERATION` for another format, a time step other than 0 or a geometry
 /// that is no instance; the transform is then unchanged.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `xfm` sets it on the geometry's
+/// device. Errors: on the geometry's device, the transform unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+/// for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for a format not among the three, a `timeStep`
+/// other than 0 or a geometry that is no instance. Thread safety: thread-safe: the geometry's lock
+/// orders it with other calls on the geometry, and scenes see it only after `kdrtCommitGeometry`.
+///
 /// # Safety
 /// `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
 /// readable floats.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTransform(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTransform(
     geometry: KDRTGeometry,
     timeStep: u32,
     format: RawFormat,
@@ -170,11 +184,18 @@ pub unsafe extern "C" fn kdrtSetGeometryTransform(
 /// [`kdrtGetGeometryTransform`] returns. The errors of [`kdrtSetGeometryTransform`], for a NULL
 /// `qd` among them.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `qd` sets it on the geometry's
+/// device. Errors: on the geometry's device, the transform unchanged: `KDRT_ERROR_INVALID_ARGUMENT`
+/// for a NULL `qd`, `KDRT_ERROR_INVALID_OPERATION` for a `timeStep` other than 0 or a geometry that
+/// is no instance. Thread safety: thread-safe: the geometry's lock orders it with other calls on
+/// the geometry, and scenes see it only after `kdrtCommitGeometry`.
+///
 /// # Safety
 /// `geometry` is NULL or a live handle; `qd` is NULL or points to a readable
 /// `KDRTQuaternionDecomposition`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTransformQuaternion(
     geometry: KDRTGeometry,
     timeStep: u32,
     qd: *const KDRTQuaternionDecomposition,
@@ -196,11 +217,18 @@ pub unsafe extern "C" fn kdrtSetGeometryTransformQuaternion(
 /// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for another
 /// format or a geometry that is no instance; `xfm` is then untouched.
 ///
+/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `xfm` sets it on the geometry's
+/// device; nothing is written. Errors: on the geometry's device, `xfm` untouched:
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `xfm`, `KDRT_ERROR_INVALID_OPERATION` for a geometry
+/// that is no instance or a format not among the three. Thread safety: thread-safe: it reads the
+/// transform under the geometry's lock.
+///
 /// # Safety
 /// `geometry` is NULL or a live handle; `xfm` is NULL or points to the format's 12 or 16
 /// writable floats.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryTransform(
+pub unsafe extern "C-unwind" fn kdrtGetGeometryTransform(
     geometry: KDRTGeometry,
     time: f32,
     format: RawFormat,

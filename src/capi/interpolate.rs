@@ -112,11 +112,20 @@ fn null_args() -> Result<(), Error> {
 /// source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
 /// committed, `KDRT_ERROR_INVALID_OPERATION`.
 ///
+/// NULL: a NULL `args` or `args->geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL output is not written. Errors: on the
+/// geometry's device, nothing written: `KDRT_ERROR_INVALID_OPERATION` for a geometry never
+/// committed as a mesh (an instance among them), `KDRT_ERROR_INVALID_ARGUMENT` for a bad type or
+/// slot (a vertex slot other than 0, an attribute slot with no values), a `primID` or index out of
+/// range, or a `valueCount` over the source's values per vertex. Thread safety: thread-safe: it
+/// reads the mesh of the last `kdrtCommitGeometry`, which a commit on another thread replaces
+/// whole, and writes only the outputs.
+///
 /// # Safety
 /// `args` is NULL or readable; its geometry is NULL or a live geometry handle, and each of its
 /// output pointers is NULL or holds `valueCount` writable floats.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) {
+pub unsafe extern "C-unwind" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) {
     // SAFETY: the contract: `args` NULL or readable.
     let Some(a) = (unsafe { read_args(args) }) else { return entry_global!((), null_args) };
     // `entry!` refuses a NULL geometry as every function refuses a NULL handle.
@@ -143,12 +152,20 @@ pub unsafe extern "C" fn kdrtInterpolate(args: *const KDRTInterpolateArguments) 
 /// `(u[i], v[i])`, and value `j` of its results goes to index `j * N + i` of each output. The
 /// same errors; a bad location stops the call there, the locations before it written.
 ///
+/// NULL: a NULL `args` or `args->geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `primIDs`, `u` or `v` with `N > 0`
+/// sets it on the geometry's device; a NULL `valid` makes every location valid, and a NULL output
+/// is not written. Errors: on the geometry's device, those of `kdrtInterpolate`
+/// (`KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_INVALID_ARGUMENT`) and
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `primIDs`, `u` or `v`. Thread safety: thread-safe, as
+/// `kdrtInterpolate`.
+///
 /// # Safety
 /// `args` is NULL or readable; its geometry is NULL or a live geometry handle; `primIDs`, `u`,
 /// `v` (and `valid`, if not NULL) hold `N` values; each output is NULL or holds
 /// `N * valueCount` writable floats.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtInterpolateN(args: *const KDRTInterpolateNArguments) {
+pub unsafe extern "C-unwind" fn kdrtInterpolateN(args: *const KDRTInterpolateNArguments) {
     // SAFETY: the contract: `args` NULL or readable.
     let Some(a) = (unsafe { read_args(args) }) else { return entry_global!((), null_args) };
     // `entry!` refuses a NULL geometry as every function refuses a NULL handle.

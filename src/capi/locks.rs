@@ -1,13 +1,17 @@
 //! The C layer's locks, and the rule that no user callback runs while one is held: a callback
-//! may call kdrt again (even on the same object), and a C++ callback may throw through kdrt.
+//! may call kdrt again (even on the same object), and a C++ callback may throw.
 //!
 //! Every lock of the C layer is taken through [`lock`], [`read`] or [`write`], which count the
-//! locks the calling thread holds. The user's callbacks are called through [`user_callback`],
-//! which checks (in debug builds) that the count is zero; the callbacks kdrt runs from a
-//! destructor (the memory monitor told of memory given back, when a buffer or a commit is freed,
-//! which may happen while a lock is held: replacing a binding, publishing a commit) go through
-//! [`when_unlocked`], which defers them until the thread's last lock is released.
+//! locks the calling thread holds. The user's callbacks are called through [`user_callback`]
+//! (which catches what they throw, see `callback.rs`) or, the error callback alone,
+//! [`error_callback`] (which lets it through); both check (in debug builds) that the count is
+//! zero. The callbacks kdrt runs from a destructor (the memory monitor told of memory given
+//! back, when a buffer or a commit is freed, which may happen while a lock is held: replacing a
+//! binding, publishing a commit) go through [`when_unlocked`], which defers them until the
+//! thread's last lock is released.
 
+use super::callback::catching;
+use crate::Error;
 use std::cell::{Cell, RefCell};
 use std::ops::{Deref, DerefMut};
 use std::sync::{Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
@@ -77,18 +81,28 @@ fn unlocked() -> bool {
     HELD.try_with(|held| held.get() == 0).unwrap_or(true)
 }
 
-/// Calls the user's `callback`, the one way kdrt calls one: never with a lock held (checked in
-/// debug builds).
+/// Calls the user's `callback` (a call of the host's function and nothing else), never with a
+/// lock held (checked in debug builds): its value, or the error to report when it threw.
 #[inline]
-pub(crate) fn user_callback<R>(callback: impl FnOnce() -> R) -> R {
+pub(crate) fn user_callback<R>(callback: impl FnOnce() -> R) -> Result<R, Error> {
     debug_assert!(unlocked(), "a user callback is called with a kdrt lock held");
+    catching(callback)
+}
+
+/// Calls the user's error callback, never with a lock held (checked in debug builds), and lets
+/// what it throws unwind to the caller of the exported function that failed.
+pub(crate) fn error_callback(callback: impl FnOnce()) {
+    debug_assert!(unlocked(), "the error callback is called with a kdrt lock held");
     callback()
 }
 
-/// Calls the user's `callback` now, or, when this thread holds a lock, once it holds none.
+/// Calls the user's `callback` now, or, when this thread holds a lock, once it holds none. It
+/// tells the host of something done (memory given back) and has no one to fail: what it throws
+/// is dropped.
 pub(crate) fn when_unlocked(callback: impl FnOnce() + 'static) {
     if unlocked() {
-        return user_callback(callback);
+        let _ = user_callback(callback);
+        return;
     }
     let deferred = DEFERRED.try_with(|deferred| deferred.borrow_mut().push(Box::new(callback)));
     debug_assert!(deferred.is_ok(), "a thread that holds a lock has its thread-locals");
@@ -98,7 +112,7 @@ pub(crate) fn when_unlocked(callback: impl FnOnce() + 'static) {
 fn run_deferred() {
     loop {
         let Ok(Some(callback)) = DEFERRED.try_with(|deferred| deferred.borrow_mut().pop()) else { return };
-        user_callback(callback);
+        let _ = user_callback(callback);
     }
 }
 

@@ -1,7 +1,9 @@
 //! The device's memory monitor (Embree's `rtcSetDeviceMemoryMonitorFunction`): told of the
 //! memory a commit's tree and leaf data and a buffer object take (before they are kept, with
 //! `post` false) and give back (when freed, with a negative count and `post` true). A false
-//! answer to a request fails it with `KDRT_ERROR_OUT_OF_MEMORY` and what was taken is freed.
+//! answer to a request fails it with `KDRT_ERROR_OUT_OF_MEMORY`, an exception the monitor throws
+//! with `KDRT_ERROR_UNKNOWN`, and what was taken is freed; an exception thrown when told of
+//! memory given back has no call to fail and is dropped.
 
 use super::locks::{user_callback, when_unlocked};
 use super::types::{KDRTMemoryMonitorFunction, SsizeT};
@@ -11,7 +13,7 @@ use std::ffi::c_void;
 /// A monitor function with the user's pointer.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MemoryMonitor {
-    function: unsafe extern "C" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool,
+    function: unsafe extern "C-unwind" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool,
     user: *mut c_void,
 }
 
@@ -32,7 +34,7 @@ impl MemoryMonitor {
     pub(crate) fn reserve(self, bytes: usize, what: &str) -> Result<Reservation, Error> {
         let signed = SsizeT::try_from(bytes).unwrap_or(SsizeT::MAX);
         // SAFETY: the user's callback with the user's pointer, as they set them.
-        if user_callback(|| unsafe { (self.function)(self.user, signed, false) }) {
+        if user_callback(|| unsafe { (self.function)(self.user, signed, false) })? {
             Ok(Reservation { monitor: self, bytes: signed })
         } else {
             Err(Error::out_of_memory(format!("the memory monitor refused the {bytes} bytes of {what}")))

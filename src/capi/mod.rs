@@ -10,6 +10,8 @@ mod boundary;
 mod buffer;
 pub mod buffer_object;
 pub mod build_config;
+mod callback;
+pub mod commit;
 mod convert;
 pub mod device;
 pub mod enums;
@@ -37,6 +39,7 @@ pub mod unsupported_geometry;
 
 pub use buffer_object::*;
 pub use build_config::*;
+pub use commit::*;
 pub use device::*;
 pub use enums::*;
 pub use geometry::*;

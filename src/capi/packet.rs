@@ -156,18 +156,19 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
             // Filters see one ray at a time: the lanes go through the single-ray query.
             for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
                 // SAFETY: `context` is NULL or readable, per the contract.
-                if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) } {
+                if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) }? {
                     rayhit.write_hit(i, &hit);
                 }
             }
-            return;
+            return Ok(());
         }
         for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
             if let Some(hit) = hit {
                 rayhit.write_hit(i, hit);
             }
         }
-    })
+        Ok(())
+    })?
 }
 
 /// The body of `kdrtOccludedW`: each active lane through the any-hit query.
@@ -185,16 +186,20 @@ unsafe fn occluded<P: Packet<W>, const W: usize>(
     let (lanes, rays) = active_rays(valid, ray);
     s.with_committed(|c| {
         let blocked = if c.filtered(true, context) {
-            // SAFETY: `context` is NULL or readable, per the contract.
-            let blocked = |i: usize| lanes & (1 << i) != 0 && unsafe { c.occluded(context, &ray.c_ray(i)) };
-            (0..W).fold(0, |bits, i| bits | (u32::from(blocked(i)) << i))
+            let mut bits = 0;
+            for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                // SAFETY: `context` is NULL or readable, per the contract.
+                bits |= u32::from(unsafe { c.occluded(context, &ray.c_ray(i)) }?) << i;
+            }
+            bits
         } else {
             c.occluded_packet(&rays, lanes)
         };
         for i in (0..W).filter(|&i| blocked & (1 << i) != 0) {
             ray.set_tfar(i, f32::NEG_INFINITY);
         }
-    })
+        Ok(())
+    })?
 }
 
 /// Finds the closest hit of each active ray of a packet of 4 in the committed `scene`: lane
@@ -205,11 +210,19 @@ unsafe fn occluded<P: Packet<W>, const W: usize>(
 /// `rayhit` set `KDRT_ERROR_INVALID_ARGUMENT` (the packet is untouched); an uncommitted scene
 /// `KDRT_ERROR_INVALID_OPERATION`. Thread-safe for a committed scene.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 16-byte aligned `valid` or `rayhit`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
 /// `rayhit` is NULL or points to a writable `KDRTRayHit4`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersect4(
+pub unsafe extern "C-unwind" fn kdrtIntersect4(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
@@ -221,10 +234,18 @@ pub unsafe extern "C" fn kdrtIntersect4(
 
 /// [`kdrtIntersect4`] for a packet of 8 (`valid` and `rayhit` 32-byte aligned).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 32-byte aligned `valid` or `rayhit`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// As for [`kdrtIntersect4`], with 8 lanes and a `KDRTRayHit8`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersect8(
+pub unsafe extern "C-unwind" fn kdrtIntersect8(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
@@ -236,10 +257,18 @@ pub unsafe extern "C" fn kdrtIntersect8(
 
 /// [`kdrtIntersect4`] for a packet of 16 (`valid` and `rayhit` 64-byte aligned).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `rayhit` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 64-byte aligned `valid` or `rayhit`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// As for [`kdrtIntersect4`], with 16 lanes and a `KDRTRayHit16`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersect16(
+pub unsafe extern "C-unwind" fn kdrtIntersect16(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
@@ -254,11 +283,19 @@ pub unsafe extern "C" fn kdrtIntersect16(
 /// `kdrtOccluded1` does; nothing else is written. Inactive lanes are neither read nor written.
 /// Same rules for NULL, alignment (16 bytes), errors and threads as [`kdrtIntersect4`].
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 16-byte aligned `valid` or `ray`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `valid` is NULL or points to 4 readable ints;
 /// `ray` is NULL or points to a writable `KDRTRay4`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccluded4(
+pub unsafe extern "C-unwind" fn kdrtOccluded4(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
@@ -270,10 +307,18 @@ pub unsafe extern "C" fn kdrtOccluded4(
 
 /// [`kdrtOccluded4`] for a packet of 8 (`valid` and `ray` 32-byte aligned).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 32-byte aligned `valid` or `ray`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// As for [`kdrtOccluded4`], with 8 lanes and a `KDRTRay8`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccluded8(
+pub unsafe extern "C-unwind" fn kdrtOccluded8(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
@@ -285,10 +330,18 @@ pub unsafe extern "C" fn kdrtOccluded8(
 
 /// [`kdrtOccluded4`] for a packet of 16 (`valid` and `ray` 64-byte aligned).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid` or `ray` sets it on the
+/// scene's device, the packet untouched; a NULL `context` is allowed. Errors: on the scene's
+/// device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL or not 64-byte aligned `valid` or `ray`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccluded16(
+pub unsafe extern "C-unwind" fn kdrtOccluded16(
     valid: *const c_int,
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,

@@ -1,17 +1,16 @@
-//! Scenes: attaching geometries, flags, build quality, commit and bounds.
+//! Scenes: attaching geometries, flags, build quality and bounds (the commit is in `commit.rs`).
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::device::{KDRTDevice, KDRTDeviceTy};
 use super::enums::*;
 use super::error::ErrorState;
-use super::filter::{Filters, SceneCommit};
+use super::filter::SceneCommit;
 use super::geometry::{KDRTGeometry, KDRTGeometryTy};
 use super::handle::{borrow, into_handle, share};
 use super::locks::lock;
-use super::locks::user_callback;
 use super::published::{Published, forget_on_this_thread};
 use super::types::*;
-use crate::scene::{INVALID_GEOMETRY_ID, ProgressMonitor};
+use crate::scene::INVALID_GEOMETRY_ID;
 use crate::{Aabb, Error};
 use crate::{BuildConfig, BuildQuality, Scene};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -20,11 +19,11 @@ use std::sync::{Arc, Mutex};
 /// A scene. Opaque to C.
 // The core scene over the C geometries, behind its lock, and its last commit as queries read it.
 pub struct KDRTSceneTy {
-    device: Arc<KDRTDeviceTy>,
-    scene: Mutex<Scene<Arc<KDRTGeometryTy>>>,
+    pub(super) device: Arc<KDRTDeviceTy>,
+    pub(super) scene: Mutex<Scene<Arc<KDRTGeometryTy>>>,
     /// The flags as last set, for `kdrtGetSceneFlags` (the core scene takes the robust bit).
     flags: AtomicU32,
-    committed: Arc<Published>,
+    pub(super) committed: Arc<Published>,
 }
 
 impl Drop for KDRTSceneTy {
@@ -60,7 +59,7 @@ impl KDRTSceneTy {
     }
 
     /// The flags as last set.
-    fn flags(&self) -> RawSceneFlags {
+    pub(super) fn flags(&self) -> RawSceneFlags {
         RawSceneFlags(self.flags.load(Ordering::Relaxed))
     }
 
@@ -94,10 +93,15 @@ pub(crate) fn preset_quality(raw: RawBuildQuality) -> Option<BuildQuality> {
 /// Creates an empty, uncommitted scene on `device` (flags `NONE`, quality `MEDIUM`). NULL
 /// with `KDRT_ERROR_INVALID_ARGUMENT` for a NULL device. The caller owns one reference.
 ///
+/// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+/// NULL case (the device's `isa=` was checked when the device was made). Thread safety:
+/// thread-safe.
+///
 /// # Safety
 /// `device` is NULL or a live device handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
+pub unsafe extern "C-unwind" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
     entry!(device, std::ptr::null_mut(), |dev: &KDRTDeviceTy| {
         let mut scene = Scene::default();
         scene.set_threads(dev.threads.clone());
@@ -117,20 +121,29 @@ pub unsafe extern "C" fn kdrtNewScene(device: KDRTDevice) -> KDRTScene {
 
 /// Adds a reference to `scene`. NULL is ignored. Thread-safe.
 ///
+/// NULL: a NULL `scene` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainScene(scene: KDRTScene) {
+pub unsafe extern "C-unwind" fn kdrtRetainScene(scene: KDRTScene) {
     refcount!(retain, scene)
 }
 
 /// Drops a reference to `scene`; the last one frees it and releases its geometries. NULL is
 /// ignored. Thread-safe.
 ///
+/// NULL: a NULL `scene` is ignored, with no error. Errors: none. Thread safety: thread-safe: the
+/// reference count is atomic; the scene's commit goes when nothing holds it any more: an instance
+/// of the scene, a commit of a scene instancing it, or another thread that queried it last (until
+/// that thread queries another commit, releases a scene or exits; the memory monitor hears of it
+/// then, on that thread).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle whose reference the caller gives up.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseScene(scene: KDRTScene) {
+pub unsafe extern "C-unwind" fn kdrtReleaseScene(scene: KDRTScene) {
     refcount!(release, scene)
 }
 
@@ -153,10 +166,18 @@ unsafe fn geometry_of(scene: &KDRTSceneTy, geometry: KDRTGeometry) -> Result<Arc
 /// `KDRT_INVALID_GEOMETRY_ID` with `KDRT_ERROR_INVALID_ARGUMENT` for NULL handles or a
 /// geometry of another device.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback), a NULL `geometry` sets it on the scene's
+/// device; both return `KDRT_INVALID_GEOMETRY_ID`. Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+/// scene's device for a NULL `geometry` or one of another device. Thread safety: thread-safe, as in
+/// Embree: the scene's lock lets several threads attach at once, each geometry getting an ID of its
+/// own, also while the scene is queried or committed (the geometry takes part from the commit that
+/// takes the scene after it).
+///
 /// # Safety
 /// `scene` and `geometry` are NULL or live handles.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeometry) -> u32 {
     entry!(scene, INVALID_GEOMETRY_ID, |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
         let g = unsafe { geometry_of(s, geometry) }?;
@@ -167,10 +188,17 @@ pub unsafe extern "C" fn kdrtAttachGeometry(scene: KDRTScene, geometry: KDRTGeom
 /// Attaches `geometry` to `scene` at `geomID`. `KDRT_ERROR_INVALID_OPERATION` when the ID is
 /// taken, `KDRT_ERROR_INVALID_ARGUMENT` when it is `KDRT_INVALID_GEOMETRY_ID` or for NULL handles.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `geometry` sets it on the scene's
+/// device; nothing is attached. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+/// NULL `geometry`, one of another device or a `geomID` of `KDRT_INVALID_GEOMETRY_ID`,
+/// `KDRT_ERROR_INVALID_OPERATION` for an ID taken. Thread safety: thread-safe, as
+/// `kdrtAttachGeometry` (of two threads attaching at one ID, one fails).
+///
 /// # Safety
 /// `scene` and `geometry` are NULL or live handles.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
+pub unsafe extern "C-unwind" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRTGeometry, geomID: u32) {
     entry!(scene, (), |s| {
         // SAFETY: `geometry` is NULL or live, per the contract.
         let g = unsafe { geometry_of(s, geometry) }?;
@@ -181,10 +209,16 @@ pub unsafe extern "C" fn kdrtAttachGeometryByID(scene: KDRTScene, geometry: KDRT
 /// Detaches the geometry at `geomID` from `scene`, dropping the scene's reference; the ID
 /// becomes free. `KDRT_ERROR_INVALID_OPERATION` when nothing is attached there.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+/// the scene's device when nothing is attached at `geomID`. Thread safety: thread-safe, as in
+/// Embree: the scene's lock orders it with the attaching and detaching of other threads; queries go
+/// on seeing the last commit, and the commits that take the scene after it leave the geometry out.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
+pub unsafe extern "C-unwind" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
     entry!(scene, (), |s| {
         lock(&s.scene).detach(geomID)?;
         Ok(())
@@ -194,20 +228,33 @@ pub unsafe extern "C" fn kdrtDetachGeometry(scene: KDRTScene, geomID: u32) {
 /// [`kdrtGetGeometry`] (Embree's `rtcGetGeometryThreadSafe`): kdrt's lookup takes the
 /// scene's lock, so both are safe to call while other threads attach and detach.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+/// `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device, NULL returned, when nothing is attached at
+/// `geomID`. Thread safety: thread-safe: the lookup takes the scene's lock; the pointer holds no
+/// reference, so a detach on another thread may free the geometry.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryThreadSafe(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryThreadSafe(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
     entry!(scene, std::ptr::null_mut(), |s| get_geometry(s, geomID))
 }
 
 /// The geometry attached at `geomID`, without adding a reference; NULL with
 /// `KDRT_ERROR_INVALID_ARGUMENT` when nothing is attached there.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors:
+/// `KDRT_ERROR_INVALID_ARGUMENT` on the scene's device, NULL returned, when nothing is attached at
+/// `geomID`. Thread safety: thread-safe, unlike Embree's `rtcGetGeometry`: the lookup takes the
+/// scene's lock; the pointer holds no reference, so a detach on another thread may free the
+/// geometry.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
+pub unsafe extern "C-unwind" fn kdrtGetGeometry(scene: KDRTScene, geomID: u32) -> KDRTGeometry {
     entry!(scene, std::ptr::null_mut(), |s| get_geometry(s, geomID))
 }
 
@@ -226,10 +273,16 @@ fn get_geometry(s: &KDRTSceneTy, geomID: u32) -> Result<KDRTGeometry, Error> {
 /// mesh into a kd-tree of its own, kept while its buffers do not change, and a tree over them,
 /// with the `LOW` quality unless one is set (see `docs/builders.md`); the others trace alike.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+/// scene's device for unknown bits, the flags then unchanged. Thread safety: thread-safe: the
+/// scene's lock orders it with other changes of the scene, and a commit running at the same time
+/// builds with the flags from before the call or after it.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
+pub unsafe extern "C-unwind" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlags) {
     entry!(scene, (), |s| {
         let flags =
             flags.checked().map_err(|e| Error::invalid_argument(format!("flags 0x{:x} has unknown bits", e.value)))?;
@@ -243,20 +296,30 @@ pub unsafe extern "C" fn kdrtSetSceneFlags(scene: KDRTScene, flags: RawSceneFlag
 
 /// The scene flags last set (`KDRT_SCENE_FLAG_NONE` for a NULL scene, with an error).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns `KDRT_SCENE_FLAG_NONE`. Errors:
+/// none besides the NULL case. Thread safety: thread-safe: it reads the flags last set, atomically.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
+pub unsafe extern "C-unwind" fn kdrtGetSceneFlags(scene: KDRTScene) -> RawSceneFlags {
     entry!(scene, RawSceneFlags::from(KDRTSceneFlags::KDRT_SCENE_FLAG_NONE), |s| Ok(s.flags()))
 }
 
 /// Sets the build quality of the next commit: `LOW`, `MEDIUM` or `HIGH`. `REFIT` and unknown
 /// values set `KDRT_ERROR_INVALID_ARGUMENT`.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_ARGUMENT` on the
+/// scene's device for `REFIT` or a value that is no quality, the quality then unchanged. Thread
+/// safety: thread-safe: the scene's lock orders it with other changes of the scene, and a commit
+/// running at the same time builds at the quality from before the call or after it.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
+pub unsafe extern "C-unwind" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: RawBuildQuality) {
     entry!(scene, (), |s| {
         let Some(q) = preset_quality(quality) else {
             let message = format!("quality {} is not a scene build quality (LOW, MEDIUM or HIGH)", quality.0);
@@ -267,72 +330,17 @@ pub unsafe extern "C" fn kdrtSetSceneBuildQuality(scene: KDRTScene, quality: Raw
     })
 }
 
-/// Builds the kd-tree over the committed triangles of all enabled attached geometries and
-/// makes it the one queries use. A geometry never committed is left out with
-/// `KDRT_ERROR_INVALID_OPERATION`. Queries on other threads meanwhile see the previous commit, then this one.
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtCommitScene(scene: KDRTScene) {
-    entry!(scene, (), commit)
-}
-
-/// Embree's `rtcJoinCommitScene`: the calling thread takes part in the scene's commit. kdrt's
-/// commits run on the device's build threads (`threads=`), so this commits as
-/// [`kdrtCommitScene`] does, waiting for them; threads calling it at once each commit the same
-/// state (the same tree), and queries see one of the results.
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtJoinCommitScene(scene: KDRTScene) {
-    entry!(scene, (), commit)
-}
-
-/// The commit of [`kdrtCommitScene`]. The build runs outside the scene's lock. Geometries left
-/// out are an error after the commit is published; a failed build's error is the one reported
-/// then (no commit was made).
-fn commit(s: &KDRTSceneTy) -> Result<(), Error> {
-    let (snapshot, filters) = {
-        let scene = lock(&s.scene);
-        let context_filters = s.flags().contains(KDRTSceneFlags::KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-        let filters = scene.geometries().map(|(id, g)| (id, g.filters()));
-        (scene.snapshot(), Filters::new(filters, context_filters))
-    };
-    let built = snapshot.commit()?;
-    let memory = s.device.reserve(built.bytes(), "the committed tree and leaves")?;
-    s.committed.publish(SceneCommit { scene: built, filters, _memory: memory });
-    match snapshot.skipped() {
-        [] => Ok(()),
-        skipped => Err(left_out(skipped)),
-    }
-}
-
-/// The error of the geometries a commit left out, by ID.
-fn left_out(ids: &[u32]) -> Error {
-    let message = match ids {
-        [id] => {
-            format!("geometry {id} was left out: it was never committed, or it instances no scene or one not committed")
-        }
-        _ => {
-            let ids: Vec<String> = ids.iter().map(u32::to_string).collect();
-            format!(
-                "geometries {} were left out: each geometry was never committed, or instances no scene or one not committed",
-                ids.join(", ")
-            )
-        }
-    };
-    Error::invalid_operation(message)
-}
-
 /// The device `scene` was made on, with a reference the caller owns (release it with
 /// `kdrtReleaseDevice`), as Embree's `rtcGetSceneDevice`; NULL for a NULL scene.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and returns NULL. Errors: none besides the
+/// NULL case. Thread safety: thread-safe: the reference it adds to the device is atomic.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
+pub unsafe extern "C-unwind" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
     entry!(scene, std::ptr::null_mut(), |s| Ok(into_handle(Arc::clone(&s.device))))
 }
 
@@ -340,10 +348,17 @@ pub unsafe extern "C" fn kdrtGetSceneDevice(scene: KDRTScene) -> KDRTDevice {
 /// empty). `KDRT_ERROR_INVALID_OPERATION` for an uncommitted scene,
 /// `KDRT_ERROR_INVALID_ARGUMENT` for NULL arguments; `bounds_o` is then untouched.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds_o` sets it on the scene's
+/// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+/// NULL `bounds_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+/// thread-safe, as a query: it reads the current commit whole, also while another thread commits
+/// the scene.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
+pub unsafe extern "C-unwind" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDRTBounds) {
     // SAFETY: `bounds_o` is NULL or writable, per the contract.
     entry!(scene, (), |s| unsafe { write_bounds(s, bounds_o, |bounds| bounds) })
 }
@@ -352,10 +367,17 @@ pub unsafe extern "C" fn kdrtGetSceneBounds(scene: KDRTScene, bounds_o: *mut KDR
 /// `bounds_o` (Embree's `rtcGetSceneLinearBounds`): kdrt's geometries have one time step, so
 /// both are [`kdrtGetSceneBounds`]'s. The same errors, and `bounds_o` untouched on them.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds_o` sets it on the scene's
+/// device; nothing is written. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a
+/// NULL `bounds_o`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety:
+/// thread-safe, as a query: it reads the current commit whole, also while another thread commits
+/// the scene.
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `bounds_o` is NULL or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetSceneLinearBounds(scene: KDRTScene, bounds_o: *mut KDRTLinearBounds) {
+pub unsafe extern "C-unwind" fn kdrtGetSceneLinearBounds(scene: KDRTScene, bounds_o: *mut KDRTLinearBounds) {
     entry!(scene, (), |s| {
         // SAFETY: `bounds_o` is NULL or writable, per the contract.
         unsafe { write_bounds(s, bounds_o, |bounds| KDRTLinearBounds { bounds0: bounds, bounds1: bounds }) }
@@ -390,43 +412,4 @@ fn c_bounds(b: Aabb) -> KDRTBounds {
         upper_z: b.max.z,
         align1: 0.0,
     }
-}
-
-/// The user's pointer for a progress monitor, handed back untouched.
-#[derive(Clone, Copy)]
-struct MonitorPtr(*mut std::ffi::c_void);
-
-// SAFETY: kdrt never dereferences the pointer; it passes it back to the user's own callback,
-// which Embree's contract allows on any thread.
-unsafe impl Send for MonitorPtr {}
-// SAFETY: as above.
-unsafe impl Sync for MonitorPtr {}
-
-/// Sets the function called with the progress of `scene`'s commits, from 0 to 1, with `ptr`
-/// handed back (NULL removes it), as Embree's `rtcSetSceneProgressMonitorFunction`. kdrt calls
-/// it on the committing thread when a commit starts and when its tree is built; when it returns
-/// false the commit fails with `KDRT_ERROR_CANCELLED` and the scene keeps its previous commit
-/// (a later commit works).
-///
-/// # Safety
-/// `scene` is NULL or a live scene handle; `progress` is NULL or a function with the
-/// `KDRTProgressMonitorFunction` signature, callable while the scene lives.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetSceneProgressMonitorFunction(
-    scene: KDRTScene,
-    progress: KDRTProgressMonitorFunction,
-    ptr: *mut std::ffi::c_void,
-) {
-    entry!(scene, (), |s| {
-        let user = MonitorPtr(ptr);
-        let monitor = progress.map(|f| {
-            ProgressMonitor(Arc::new(move |done: f64| {
-                let user = user;
-                // SAFETY: the user's callback, with the user's pointer, per the contract.
-                user_callback(|| unsafe { f(user.0, done) })
-            }))
-        });
-        lock(&s.scene).set_progress_monitor(monitor);
-        Ok(())
-    })
 }

@@ -37,30 +37,32 @@ fn check_stream(null: bool, rays: usize) -> Result<(), Error> {
 ///
 /// # Safety
 /// `at` points to a readable and writable `KDRTRayHit`; `context` is NULL or readable.
-unsafe fn intersect_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRayHit) {
+unsafe fn intersect_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRayHit) -> Result<(), Error> {
     // SAFETY: per the contract; `*_unaligned` ask nothing of the stream's alignment.
     unsafe {
         let mut rh = at.read_unaligned();
-        if let Some(hit) = c.intersect(context, &rh.ray) {
+        if let Some(hit) = c.intersect(context, &rh.ray)? {
             write_hit(&mut rh, &hit);
             at.write_unaligned(rh);
         }
     }
+    Ok(())
 }
 
 /// The occlusion test of the ray at `at`: `tfar = -inf` when blocked, as `kdrtOccluded1` sets it.
 ///
 /// # Safety
 /// `at` points to a readable and writable `KDRTRay`; `context` is NULL or readable.
-unsafe fn occlude_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRay) {
+unsafe fn occlude_at(c: &SceneCommit, context: *mut KDRTIntersectContext, at: *mut KDRTRay) -> Result<(), Error> {
     // SAFETY: per the contract; `*_unaligned` ask nothing of the stream's alignment.
     unsafe {
         let mut r = at.read_unaligned();
-        if c.occluded(context, &r) {
+        if c.occluded(context, &r)? {
             r.tfar = f32::NEG_INFINITY;
             at.write_unaligned(r);
         }
     }
+    Ok(())
 }
 
 /// The error of a pointer stream's NULL entry.
@@ -143,11 +145,19 @@ unsafe fn np_ray(r: &KDRTRayNp, i: usize) -> KDRTRay {
 /// `kdrtIntersect1` does for each. NULL `rayhit` with `M > 0` sets
 /// `KDRT_ERROR_INVALID_ARGUMENT`; `context` may be NULL.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `M > 0` sets it on the
+/// scene's device, and a NULL `rayhit` with `M = 0` is no error; a NULL `context` is allowed.
+/// Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `M > 0`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+/// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+/// committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHit`s
 /// `byteStride` bytes apart.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersect1M(
+pub unsafe extern "C-unwind" fn kdrtIntersect1M(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHit,
@@ -159,7 +169,7 @@ pub unsafe extern "C" fn kdrtIntersect1M(
         // SAFETY: the contract; each address below is one of the `M` ray-hits.
         s.with_committed(|c| unsafe {
             for i in 0..M as usize {
-                intersect_at(c, context, rayhit.cast::<u8>().add(i * byteStride).cast());
+                intersect_at(c, context, rayhit.cast::<u8>().add(i * byteStride).cast())?;
             }
             Ok(())
         })?
@@ -169,11 +179,19 @@ pub unsafe extern "C" fn kdrtIntersect1M(
 /// Tests each of `M` rays at `ray`, `byteStride` bytes apart, as `kdrtOccluded1` does for each
 /// (`tfar = -inf` where blocked). NULL `ray` with `M > 0` sets `KDRT_ERROR_INVALID_ARGUMENT`.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `M > 0` sets it on the
+/// scene's device, and a NULL `ray` with `M = 0` is no error; a NULL `context` is allowed. Errors:
+/// on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `M > 0`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+/// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+/// committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRay`s
 /// `byteStride` bytes apart.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccluded1M(
+pub unsafe extern "C-unwind" fn kdrtOccluded1M(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     ray: *mut KDRTRay,
@@ -185,7 +203,7 @@ pub unsafe extern "C" fn kdrtOccluded1M(
         // SAFETY: the contract; each address below is one of the `M` rays.
         s.with_committed(|c| unsafe {
             for i in 0..M as usize {
-                occlude_at(c, context, ray.cast::<u8>().add(i * byteStride).cast());
+                occlude_at(c, context, ray.cast::<u8>().add(i * byteStride).cast())?;
             }
             Ok(())
         })?
@@ -195,11 +213,20 @@ pub unsafe extern "C" fn kdrtOccluded1M(
 /// [`kdrtIntersect1M`] over an array of `M` pointers to ray-hits. A NULL array with `M > 0`,
 /// or a NULL entry, sets `KDRT_ERROR_INVALID_ARGUMENT` (the entries before it are traced).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `M > 0` or a NULL entry
+/// (the entries before it are traced) sets it on the scene's device, and a NULL `rayhit` with
+/// `M = 0` is no error; a NULL `context` is allowed. Errors: on the scene's device,
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `M > 0` or a NULL entry,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+/// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+/// committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `rayhit` holds `M` pointers, each NULL or to a
 /// writable `KDRTRayHit`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersect1Mp(
+pub unsafe extern "C-unwind" fn kdrtIntersect1Mp(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     rayhit: *mut *mut KDRTRayHit,
@@ -214,7 +241,7 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
                 if at.is_null() {
                     return Err(null_entry());
                 }
-                intersect_at(c, context, at);
+                intersect_at(c, context, at)?;
             }
             Ok(())
         })?
@@ -223,11 +250,20 @@ pub unsafe extern "C" fn kdrtIntersect1Mp(
 
 /// [`kdrtOccluded1M`] over an array of `M` pointers to rays; NULL as in [`kdrtIntersect1Mp`].
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `M > 0` or a NULL entry
+/// (the entries before it are traced) sets it on the scene's device, and a NULL `ray` with `M = 0`
+/// is no error; a NULL `context` is allowed. Errors: on the scene's device,
+/// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `M > 0` or a NULL entry,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+/// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+/// committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `ray` holds `M` pointers, each NULL or to a
 /// writable `KDRTRay`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccluded1Mp(
+pub unsafe extern "C-unwind" fn kdrtOccluded1Mp(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     ray: *mut *mut KDRTRay,
@@ -242,7 +278,7 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
                 if at.is_null() {
                     return Err(null_entry());
                 }
-                occlude_at(c, context, at);
+                occlude_at(c, context, at)?;
             }
             Ok(())
         })?
@@ -252,11 +288,19 @@ pub unsafe extern "C" fn kdrtOccluded1Mp(
 /// Finds the closest hits of `M` packets of `N` rays in SOA layout (`KDRTRayHitN`, each
 /// packet `byteStride` bytes after the one before), as `kdrtIntersect1` does for each ray.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `N * M > 0` sets it on
+/// the scene's device, and a NULL `rayhit` with `N * M = 0` is no error; a NULL `context` is
+/// allowed. Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with
+/// `N * M > 0`, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too).
+/// Thread safety: thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while
+/// it is committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `rayhit` points to `M` writable `KDRTRayHitN`
 /// blocks of `N` rays, `byteStride` bytes apart.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersectNM(
+pub unsafe extern "C-unwind" fn kdrtIntersectNM(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     rayhit: *mut KDRTRayHitN,
@@ -272,7 +316,7 @@ pub unsafe extern "C" fn kdrtIntersectNM(
             for m in 0..M as usize {
                 let base = rayhit.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
-                    if let Some(hit) = c.intersect(context, &soa_ray(base, n, i)) {
+                    if let Some(hit) = c.intersect(context, &soa_ray(base, n, i))? {
                         write_soa_hit(base, n, i, &hit);
                     }
                 }
@@ -285,11 +329,19 @@ pub unsafe extern "C" fn kdrtIntersectNM(
 /// Tests `M` packets of `N` rays in SOA layout (`KDRTRayN`), as `kdrtOccluded1` does for each
 /// ray (`tfar = -inf` where blocked).
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `N * M > 0` sets it on the
+/// scene's device, and a NULL `ray` with `N * M = 0` is no error; a NULL `context` is allowed.
+/// Errors: on the scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `N * M > 0`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed (with no rays too). Thread safety:
+/// thread-safe, as `kdrtIntersect1` (threads may query one scene at once, also while it is
+/// committed again; they do not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `ray` points to `M` writable `KDRTRayN` blocks of
 /// `N` rays, `byteStride` bytes apart.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccludedNM(
+pub unsafe extern "C-unwind" fn kdrtOccludedNM(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     ray: *mut KDRTRayN,
@@ -305,7 +357,7 @@ pub unsafe extern "C" fn kdrtOccludedNM(
             for m in 0..M as usize {
                 let base = ray.cast::<u8>().add(m * byteStride).cast::<f32>();
                 for i in 0..n {
-                    if c.occluded(context, &soa_ray(base, n, i)) {
+                    if c.occluded(context, &soa_ray(base, n, i))? {
                         base.add(TFAR * n + i).write_unaligned(f32::NEG_INFINITY);
                     }
                 }
@@ -318,11 +370,20 @@ pub unsafe extern "C" fn kdrtOccludedNM(
 /// Finds the closest hits of `N` rays in pointer SOA layout (`KDRTRayHitNp`), as
 /// `kdrtIntersect1` does for each.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `rayhit` with `N > 0` sets it on the
+/// scene's device, but with `N = 0` it is read all the same on a committed scene (pass a readable
+/// `rayhit`); the pointers inside it are not checked; a NULL `context` is allowed. Errors: on the
+/// scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `rayhit` with `N > 0`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `rayhit` is NULL or readable, and each of its
 /// pointers holds `N` values (the ray's readable, the hit's and `tfar` writable).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtIntersectNp(
+pub unsafe extern "C-unwind" fn kdrtIntersectNp(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     rayhit: *const KDRTRayHitNp,
@@ -332,9 +393,12 @@ pub unsafe extern "C" fn kdrtIntersectNp(
         check_stream(rayhit.is_null(), N as usize)?;
         // SAFETY: the contract; each index below is under `N`.
         s.with_committed(|c| unsafe {
+            if N == 0 {
+                return Ok(());
+            }
             let KDRTRayHitNp { ray: r, hit: h } = rayhit.read_unaligned();
             for i in 0..N as usize {
-                let Some(hit) = c.intersect(context, &np_ray(&r, i)) else { continue };
+                let Some(hit) = c.intersect(context, &np_ray(&r, i))? else { continue };
                 r.tfar.add(i).write_unaligned(hit.t);
                 h.Ng_x.add(i).write_unaligned(hit.ng.x);
                 h.Ng_y.add(i).write_unaligned(hit.ng.y);
@@ -352,11 +416,20 @@ pub unsafe extern "C" fn kdrtIntersectNp(
 
 /// Tests `N` rays in pointer SOA layout (`KDRTRayNp`), as `kdrtOccluded1` does for each.
 ///
+/// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ray` with `N > 0` sets it on the
+/// scene's device, but with `N = 0` it is read all the same on a committed scene (pass a readable
+/// `ray`); the pointers inside it are not checked; a NULL `context` is allowed. Errors: on the
+/// scene's device, `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `ray` with `N > 0`,
+/// `KDRT_ERROR_INVALID_OPERATION` for a scene never committed. Thread safety: thread-safe, as
+/// `kdrtIntersect1` (threads may query one scene at once, also while it is committed again; they do
+/// not share a `context` a filter may see).
+///
 /// # Safety
 /// `scene` is NULL or a live scene handle; `ray` is NULL or readable, and each of its pointers
 /// holds `N` values (`tfar` writable).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtOccludedNp(
+pub unsafe extern "C-unwind" fn kdrtOccludedNp(
     scene: KDRTScene,
     context: *mut KDRTIntersectContext,
     ray: *const KDRTRayNp,
@@ -368,7 +441,7 @@ pub unsafe extern "C" fn kdrtOccludedNp(
         s.with_committed(|c| unsafe {
             let r = ray.read_unaligned();
             for i in 0..N as usize {
-                if c.occluded(context, &np_ray(&r, i)) {
+                if c.occluded(context, &np_ray(&r, i))? {
                     r.tfar.add(i).write_unaligned(f32::NEG_INFINITY);
                 }
             }

@@ -61,7 +61,7 @@ pub struct KDRTFilterFunctionNArguments {
 /// A filter callback (Embree's `RTCFilterFunctionN`), called with each hit a query finds (see
 /// `kdrtSetGeometryIntersectFilterFunction`). Declared in the header by `cbindgen.toml`, ahead
 /// of the types that use it.
-pub type KDRTFilterFunctionN = Option<unsafe extern "C" fn(args: *const KDRTFilterFunctionNArguments)>;
+pub type KDRTFilterFunctionN = Option<unsafe extern "C-unwind" fn(args: *const KDRTFilterFunctionNArguments)>;
 
 /// Per-query context (Embree's `RTCIntersectContext`): 24 bytes.
 #[repr(C)]
@@ -234,14 +234,16 @@ pub struct KDRTRayHit16 {
 
 /// A build progress monitor (Embree's `RTCProgressMonitorFunction`): called with the fraction
 /// of the commit done; returning false cancels it.
-pub type KDRTProgressMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, n: f64) -> bool>;
+pub type KDRTProgressMonitorFunction = Option<unsafe extern "C-unwind" fn(ptr: *mut c_void, n: f64) -> bool>;
 
 /// A memory monitor (Embree's `RTCMemoryMonitorFunction`): told of `bytes` taken (`post`
 /// false; returning false refuses them) or given back (negative, `post` true).
-pub type KDRTMemoryMonitorFunction = Option<unsafe extern "C" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool>;
+pub type KDRTMemoryMonitorFunction =
+    Option<unsafe extern "C-unwind" fn(ptr: *mut c_void, bytes: SsizeT, post: bool) -> bool>;
 
 /// The error callback (Embree's `RTCErrorFunction`).
-pub type KDRTErrorFunction = Option<unsafe extern "C" fn(userPtr: *mut c_void, code: KDRTError, str: *const c_char)>;
+pub type KDRTErrorFunction =
+    Option<unsafe extern "C-unwind" fn(userPtr: *mut c_void, code: KDRTError, str: *const c_char)>;
 
 /// Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
 /// components, `N` of each, then the hit components.

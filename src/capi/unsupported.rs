@@ -88,17 +88,19 @@ pub type KDRTBVH = *mut KDRTBVHTy;
 pub type KDRTThreadLocalAllocator = *mut KDRTThreadLocalAllocatorTy;
 /// A collision callback (Embree's `RTCCollideFunc`).
 pub type KDRTCollideFunc =
-    Option<unsafe extern "C" fn(userPtr: *mut c_void, collisions: *mut KDRTCollision, num_collisions: u32)>;
+    Option<unsafe extern "C-unwind" fn(userPtr: *mut c_void, collisions: *mut KDRTCollision, num_collisions: u32)>;
 /// A point-query callback (Embree's `RTCPointQueryFunction`).
-pub type KDRTPointQueryFunction = Option<unsafe extern "C" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
+pub type KDRTPointQueryFunction =
+    Option<unsafe extern "C-unwind" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
 /// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
-pub type KDRTBoundsFunction = Option<unsafe extern "C" fn(args: *const KDRTBoundsFunctionArguments)>;
+pub type KDRTBoundsFunction = Option<unsafe extern "C-unwind" fn(args: *const KDRTBoundsFunctionArguments)>;
 /// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
-pub type KDRTIntersectFunctionN = Option<unsafe extern "C" fn(args: *const KDRTIntersectFunctionNArguments)>;
+pub type KDRTIntersectFunctionN = Option<unsafe extern "C-unwind" fn(args: *const KDRTIntersectFunctionNArguments)>;
 /// A user geometry's occluded callback (Embree's `RTCOccludedFunctionN`).
-pub type KDRTOccludedFunctionN = Option<unsafe extern "C" fn(args: *const KDRTOccludedFunctionNArguments)>;
+pub type KDRTOccludedFunctionN = Option<unsafe extern "C-unwind" fn(args: *const KDRTOccludedFunctionNArguments)>;
 /// A displacement callback (Embree's `RTCDisplacementFunctionN`).
-pub type KDRTDisplacementFunctionN = Option<unsafe extern "C" fn(args: *const KDRTDisplacementFunctionNArguments)>;
+pub type KDRTDisplacementFunctionN =
+    Option<unsafe extern "C-unwind" fn(args: *const KDRTDisplacementFunctionNArguments)>;
 
 /// What kdrt does not model, by area of Embree's API: the table of the message each function
 /// below fails with.

@@ -17,7 +17,7 @@ use std::ffi::c_void;
 /// # Safety
 /// `device` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
+pub unsafe extern "C-unwind" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
     unsupported!(BvhBuilder, std::ptr::null_mut(), report to device)
 }
 
@@ -28,7 +28,7 @@ pub unsafe extern "C" fn kdrtNewBVH(device: KDRTDevice) -> KDRTBVH {
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtRetainBVH(bvh: KDRTBVH) {
+pub unsafe extern "C-unwind" fn kdrtRetainBVH(bvh: KDRTBVH) {
     unsupported!(BvhBuilder, (), unread bvh)
 }
 
@@ -39,7 +39,7 @@ pub unsafe extern "C" fn kdrtRetainBVH(bvh: KDRTBVH) {
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtReleaseBVH(bvh: KDRTBVH) {
+pub unsafe extern "C-unwind" fn kdrtReleaseBVH(bvh: KDRTBVH) {
     unsupported!(BvhBuilder, (), unread bvh)
 }
 
@@ -50,7 +50,7 @@ pub unsafe extern "C" fn kdrtReleaseBVH(bvh: KDRTBVH) {
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
+pub unsafe extern "C-unwind" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
     unsupported!(BvhBuilder, (), unread bvh)
 }
 
@@ -61,7 +61,7 @@ pub unsafe extern "C" fn kdrtMakeStaticBVH(bvh: KDRTBVH) {
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtBuildBVH(args: *const KDRTBuildArguments) -> *mut c_void {
+pub unsafe extern "C-unwind" fn kdrtBuildBVH(args: *const KDRTBuildArguments) -> *mut c_void {
     unsupported!(BvhBuilder, std::ptr::null_mut(), unread args)
 }
 
@@ -72,7 +72,7 @@ pub unsafe extern "C" fn kdrtBuildBVH(args: *const KDRTBuildArguments) -> *mut c
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtThreadLocalAlloc(
+pub unsafe extern "C-unwind" fn kdrtThreadLocalAlloc(
     allocator: KDRTThreadLocalAllocator,
     bytes: usize,
     align: usize,
@@ -88,7 +88,7 @@ pub unsafe extern "C" fn kdrtThreadLocalAlloc(
 /// # Safety
 /// `scene0` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtCollide(
+pub unsafe extern "C-unwind" fn kdrtCollide(
     scene0: KDRTScene,
     scene1: KDRTScene,
     callback: KDRTCollideFunc,
@@ -105,7 +105,7 @@ pub unsafe extern "C" fn kdrtCollide(
 /// # Safety
 /// `scene` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery(
+pub unsafe extern "C-unwind" fn kdrtPointQuery(
     scene: KDRTScene,
     query: *mut KDRTPointQuery,
     context: *mut KDRTPointQueryContext,
@@ -123,7 +123,7 @@ pub unsafe extern "C" fn kdrtPointQuery(
 /// # Safety
 /// `scene` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery4(
+pub unsafe extern "C-unwind" fn kdrtPointQuery4(
     valid: *const i32,
     scene: KDRTScene,
     query: *mut KDRTPointQuery4,
@@ -142,7 +142,7 @@ pub unsafe extern "C" fn kdrtPointQuery4(
 /// # Safety
 /// `scene` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery8(
+pub unsafe extern "C-unwind" fn kdrtPointQuery8(
     valid: *const i32,
     scene: KDRTScene,
     query: *mut KDRTPointQuery8,
@@ -161,7 +161,7 @@ pub unsafe extern "C" fn kdrtPointQuery8(
 /// # Safety
 /// `scene` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtPointQuery16(
+pub unsafe extern "C-unwind" fn kdrtPointQuery16(
     valid: *const i32,
     scene: KDRTScene,
     query: *mut KDRTPointQuery16,
@@ -180,6 +180,9 @@ pub unsafe extern "C" fn kdrtPointQuery16(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryPointQueryFunction(geometry: KDRTGeometry, pointQuery: KDRTPointQueryFunction) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryPointQueryFunction(
+    geometry: KDRTGeometry,
+    pointQuery: KDRTPointQueryFunction,
+) {
     unsupported!(PointQueries, (), report to geometry, unread pointQuery)
 }

@@ -17,7 +17,7 @@ use std::ffi::c_void;
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtFilterIntersection(
+pub unsafe extern "C-unwind" fn kdrtFilterIntersection(
     args: *const KDRTIntersectFunctionNArguments,
     filterArgs: *const KDRTFilterFunctionNArguments,
 ) {
@@ -32,7 +32,7 @@ pub unsafe extern "C" fn kdrtFilterIntersection(
 /// # Safety
 /// Any arguments: none is read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtFilterOcclusion(
+pub unsafe extern "C-unwind" fn kdrtFilterOcclusion(
     args: *const KDRTOccludedFunctionNArguments,
     filterArgs: *const KDRTFilterFunctionNArguments,
 ) {
@@ -47,7 +47,7 @@ pub unsafe extern "C" fn kdrtFilterOcclusion(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometry, userPrimitiveCount: u32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometry, userPrimitiveCount: u32) {
     unsupported!(UserGeometry, (), report to geometry, unread userPrimitiveCount)
 }
 
@@ -59,7 +59,7 @@ pub unsafe extern "C" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometr
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryBoundsFunction(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryBoundsFunction(
     geometry: KDRTGeometry,
     bounds: KDRTBoundsFunction,
     userPtr: *mut c_void,
@@ -75,7 +75,10 @@ pub unsafe extern "C" fn kdrtSetGeometryBoundsFunction(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryIntersectFunction(geometry: KDRTGeometry, intersect: KDRTIntersectFunctionN) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryIntersectFunction(
+    geometry: KDRTGeometry,
+    intersect: KDRTIntersectFunctionN,
+) {
     unsupported!(UserGeometry, (), report to geometry, unread intersect)
 }
 
@@ -87,7 +90,10 @@ pub unsafe extern "C" fn kdrtSetGeometryIntersectFunction(geometry: KDRTGeometry
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry, occluded: KDRTOccludedFunctionN) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFunction(
+    geometry: KDRTGeometry,
+    occluded: KDRTOccludedFunctionN,
+) {
     unsupported!(UserGeometry, (), report to geometry, unread occluded)
 }
 
@@ -99,7 +105,7 @@ pub unsafe extern "C" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry,
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryDisplacementFunction(
     geometry: KDRTGeometry,
     displacement: KDRTDisplacementFunctionN,
 ) {
@@ -114,7 +120,7 @@ pub unsafe extern "C" fn kdrtSetGeometryDisplacementFunction(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry, tessellationRate: f32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry, tessellationRate: f32) {
     unsupported!(Tessellation, (), report to geometry, unread tessellationRate)
 }
 
@@ -126,7 +132,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTessellationRate(geometry: KDRTGeometry,
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, topologyCount: u32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, topologyCount: u32) {
     unsupported!(Subdivision, (), report to geometry, unread topologyCount)
 }
 
@@ -138,7 +144,7 @@ pub unsafe extern "C" fn kdrtSetGeometryTopologyCount(geometry: KDRTGeometry, to
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometrySubdivisionMode(
+pub unsafe extern "C-unwind" fn kdrtSetGeometrySubdivisionMode(
     geometry: KDRTGeometry,
     topologyID: u32,
     mode: RawSubdivisionMode,
@@ -154,7 +160,7 @@ pub unsafe extern "C" fn kdrtSetGeometrySubdivisionMode(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
+pub unsafe extern "C-unwind" fn kdrtSetGeometryVertexAttributeTopology(
     geometry: KDRTGeometry,
     vertexAttributeID: u32,
     topologyID: u32,
@@ -170,7 +176,7 @@ pub unsafe extern "C" fn kdrtSetGeometryVertexAttributeTopology(
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, faceID: u32) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, faceID: u32) -> u32 {
     unsupported!(HalfEdges, u32::MAX, report to geometry, unread faceID)
 }
 
@@ -182,7 +188,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFirstHalfEdge(geometry: KDRTGeometry, fa
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     unsupported!(HalfEdges, u32::MAX, report to geometry, unread edgeID)
 }
 
@@ -194,7 +200,7 @@ pub unsafe extern "C" fn kdrtGetGeometryFace(geometry: KDRTGeometry, edgeID: u32
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     unsupported!(HalfEdges, u32::MAX, report to geometry, unread edgeID)
 }
 
@@ -206,7 +212,7 @@ pub unsafe extern "C" fn kdrtGetGeometryNextHalfEdge(geometry: KDRTGeometry, edg
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry, edgeID: u32) -> u32 {
     unsupported!(HalfEdges, u32::MAX, report to geometry, unread edgeID)
 }
 
@@ -218,7 +224,11 @@ pub unsafe extern "C" fn kdrtGetGeometryPreviousHalfEdge(geometry: KDRTGeometry,
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtGetGeometryOppositeHalfEdge(geometry: KDRTGeometry, topologyID: u32, edgeID: u32) -> u32 {
+pub unsafe extern "C-unwind" fn kdrtGetGeometryOppositeHalfEdge(
+    geometry: KDRTGeometry,
+    topologyID: u32,
+    edgeID: u32,
+) -> u32 {
     unsupported!(HalfEdges, u32::MAX, report to geometry, unread topologyID, edgeID)
 }
 
@@ -230,6 +240,6 @@ pub unsafe extern "C" fn kdrtGetGeometryOppositeHalfEdge(geometry: KDRTGeometry,
 /// # Safety
 /// `geometry` is NULL or a live handle; the other arguments are not read.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn kdrtSetGeometryMaxRadiusScale(geometry: KDRTGeometry, maxRadiusScale: f32) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryMaxRadiusScale(geometry: KDRTGeometry, maxRadiusScale: f32) {
     unsupported!(CurvesAndPoints, (), report to geometry, unread maxRadiusScale)
 }

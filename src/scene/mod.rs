@@ -101,11 +101,11 @@ impl BuildThreads {
 }
 
 /// A commit's progress monitor (Embree's `rtcSetSceneProgressMonitorFunction`): called on the
-/// committing thread with the fraction of the commit done, from 0 to 1; returning false
-/// cancels the commit, which then fails with a cancelled error and leaves the previous commit
-/// in place.
+/// committing thread with the fraction of the commit done, from 0 to 1; returning `Ok(false)`
+/// cancels the commit, which then fails with a cancelled error, and an error fails it with that
+/// error (a C++ monitor that threw), both leaving the previous commit in place.
 #[derive(Clone)]
-pub struct ProgressMonitor(pub Arc<dyn Fn(f64) -> bool + Send + Sync>);
+pub struct ProgressMonitor(pub Arc<dyn Fn(f64) -> Result<bool, Error> + Send + Sync>);
 
 impl std::fmt::Debug for ProgressMonitor {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -114,9 +114,9 @@ impl std::fmt::Debug for ProgressMonitor {
 }
 
 impl ProgressMonitor {
-    /// Reports `done`; an error when the monitor cancels.
+    /// Reports `done`; an error when the monitor cancels or fails.
     fn report(&self, done: f64) -> Result<(), Error> {
-        match (self.0)(done) {
+        match (self.0)(done)? {
             true => Ok(()),
             false => Err(Error::cancelled(format!("the progress monitor cancelled the commit at {done}"))),
         }
@@ -279,7 +279,7 @@ impl<G: SceneMember> Scene<G> {
 
     /// Selects the leaf-test path of the next commit (default [`Isa::best`], the fastest this
     /// CPU supports). All paths give the same answers; [`Isa::Scalar`] is the unpacked
-    /// reference. Fails with an invalid-argument error, changing nothing, when this CPU lacks
+    /// reference. Fails with an unsupported-CPU error, changing nothing, when this CPU lacks
     /// `isa`.
     pub fn set_isa(&mut self, isa: Isa) -> Result<(), Error> {
         self.isa = Some(isa.checked()?);

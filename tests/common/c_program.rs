@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 const RUN_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// Libraries a Rust `staticlib` needs on the link line after it (Linux).
-const RUST_STATICLIB_DEPENDENCIES: &[&str] = &["-lpthread", "-ldl", "-lm"];
+const RUST_STATICLIB_DEPENDENCIES: &[&str] = &["-lstdc++", "-lpthread", "-ldl", "-lm"];
 
 /// What a C program is built against.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

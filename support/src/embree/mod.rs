@@ -29,31 +29,31 @@ use std::sync::OnceLock;
 pub const EMBREE_LIBRARY: &str = "libembree3.so.3";
 
 type SetSharedBuffer =
-    unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32, RawFormat, *const c_void, usize, usize, usize);
-type Query1<R> = unsafe extern "C" fn(KDRTScene, *mut KDRTIntersectContext, *mut R);
-type QueryN<R> = unsafe extern "C" fn(*const c_int, KDRTScene, *mut KDRTIntersectContext, *mut R);
+    unsafe extern "C-unwind" fn(KDRTGeometry, RawBufferType, u32, RawFormat, *const c_void, usize, usize, usize);
+type Query1<R> = unsafe extern "C-unwind" fn(KDRTScene, *mut KDRTIntersectContext, *mut R);
+type QueryN<R> = unsafe extern "C-unwind" fn(*const c_int, KDRTScene, *mut KDRTIntersectContext, *mut R);
 
 /// One library's functions.
 #[derive(Clone, Copy)]
 pub struct Rtc {
     /// True for kdrt's functions.
     pub is_kdrt: bool,
-    pub new_device: unsafe extern "C" fn(*const c_char) -> KDRTDevice,
-    pub release_device: unsafe extern "C" fn(KDRTDevice),
-    pub get_device_error: unsafe extern "C" fn(KDRTDevice) -> u32,
-    pub get_device_property: unsafe extern "C" fn(KDRTDevice, RawDeviceProperty) -> isize,
-    pub new_scene: unsafe extern "C" fn(KDRTDevice) -> KDRTScene,
-    pub release_scene: unsafe extern "C" fn(KDRTScene),
-    pub set_scene_flags: unsafe extern "C" fn(KDRTScene, RawSceneFlags),
-    pub set_scene_build_quality: unsafe extern "C" fn(KDRTScene, RawBuildQuality),
-    pub new_geometry: unsafe extern "C" fn(KDRTDevice, RawGeometryType) -> KDRTGeometry,
-    pub set_geometry_build_quality: unsafe extern "C" fn(KDRTGeometry, RawBuildQuality),
+    pub new_device: unsafe extern "C-unwind" fn(*const c_char) -> KDRTDevice,
+    pub release_device: unsafe extern "C-unwind" fn(KDRTDevice),
+    pub get_device_error: unsafe extern "C-unwind" fn(KDRTDevice) -> u32,
+    pub get_device_property: unsafe extern "C-unwind" fn(KDRTDevice, RawDeviceProperty) -> isize,
+    pub new_scene: unsafe extern "C-unwind" fn(KDRTDevice) -> KDRTScene,
+    pub release_scene: unsafe extern "C-unwind" fn(KDRTScene),
+    pub set_scene_flags: unsafe extern "C-unwind" fn(KDRTScene, RawSceneFlags),
+    pub set_scene_build_quality: unsafe extern "C-unwind" fn(KDRTScene, RawBuildQuality),
+    pub new_geometry: unsafe extern "C-unwind" fn(KDRTDevice, RawGeometryType) -> KDRTGeometry,
+    pub set_geometry_build_quality: unsafe extern "C-unwind" fn(KDRTGeometry, RawBuildQuality),
     pub set_shared_geometry_buffer: SetSharedBuffer,
-    pub update_geometry_buffer: unsafe extern "C" fn(KDRTGeometry, RawBufferType, u32),
-    pub commit_geometry: unsafe extern "C" fn(KDRTGeometry),
-    pub attach_geometry: unsafe extern "C" fn(KDRTScene, KDRTGeometry) -> u32,
-    pub release_geometry: unsafe extern "C" fn(KDRTGeometry),
-    pub commit_scene: unsafe extern "C" fn(KDRTScene),
+    pub update_geometry_buffer: unsafe extern "C-unwind" fn(KDRTGeometry, RawBufferType, u32),
+    pub commit_geometry: unsafe extern "C-unwind" fn(KDRTGeometry),
+    pub attach_geometry: unsafe extern "C-unwind" fn(KDRTScene, KDRTGeometry) -> u32,
+    pub release_geometry: unsafe extern "C-unwind" fn(KDRTGeometry),
+    pub commit_scene: unsafe extern "C-unwind" fn(KDRTScene),
     pub intersect1: Query1<KDRTRayHit>,
     pub occluded1: Query1<KDRTRay>,
     pub intersect4: QueryN<KDRTRayHit4>,
@@ -65,7 +65,7 @@ pub struct Rtc {
 }
 
 /// kdrt's error code as the `u32` Embree returns.
-unsafe extern "C" fn kdrt_device_error(device: KDRTDevice) -> u32 {
+unsafe extern "C-unwind" fn kdrt_device_error(device: KDRTDevice) -> u32 {
     // SAFETY: forwarded contract (NULL or a live device).
     unsafe { capi::kdrtGetDeviceError(device) as u32 }
 }

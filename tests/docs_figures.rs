@@ -114,7 +114,9 @@ fn performance_summary_cells_are_the_bench_tables() {
                 let (size, shapes) = shapes.split_once(": ").expect("`packets of N: AxB / CxD`");
                 let expected = shapes
                     .split(" / ")
-                    .map(|shape| ratio(packets, &[("scene", scene), ("packet", size), ("shape", shape)]))
+                    .map(|shape| {
+                        ratio(packets, &[("scene", scene), ("rays", "primary"), ("packet", size), ("shape", shape)])
+                    })
                     .collect();
                 (expected, format!("the packet table's {scene} rows of {size}, {shapes}"))
             } else {

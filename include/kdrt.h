@@ -270,9 +270,6 @@ enum KDRTSubdivisionMode {
 // A BVH of the builder API (Embree's `RTCBVHTy`).
 struct KDRTBVHTy;
 
-// Arguments of a user geometry's bounds callback (Embree's `RTCBoundsFunctionArguments`).
-struct KDRTBoundsFunctionArguments;
-
 // A buffer. Opaque to C.
 struct KDRTBufferTy;
 
@@ -288,17 +285,11 @@ struct KDRTDeviceTy;
 // Arguments of a displacement callback (Embree's `RTCDisplacementFunctionNArguments`).
 struct KDRTDisplacementFunctionNArguments;
 
-// A triangle geometry. Opaque to C.
+// A geometry: triangles, an instance or user geometry. Opaque to C.
 struct KDRTGeometryTy;
 
 // Opaque packet of N hits handed to filter functions (kdrt calls none).
 struct KDRTHitN;
-
-// Arguments of a user geometry's intersect callback (Embree's `RTCIntersectFunctionNArguments`).
-struct KDRTIntersectFunctionNArguments;
-
-// Arguments of a user geometry's occluded callback (Embree's `RTCOccludedFunctionNArguments`).
-struct KDRTOccludedFunctionNArguments;
 
 // A point query (Embree's `RTCPointQuery`).
 struct KDRTPointQuery;
@@ -689,6 +680,23 @@ typedef void (*KDRTCollideFunc)(void *userPtr, struct KDRTCollision *collisions,
 // A point-query callback (Embree's `RTCPointQueryFunction`).
 typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
 
+// A displacement callback (Embree's `RTCDisplacementFunctionN`).
+typedef void (*KDRTDisplacementFunctionN)(const struct KDRTDisplacementFunctionNArguments *args);
+
+// Arguments of a user geometry's intersect callback (Embree's
+// `RTCIntersectFunctionNArguments`): `N` rays with their hits in SOA layout, lane `i` to be
+// intersected when `valid[i] == -1`. The pointer kdrt passes is the one
+// `kdrtFilterIntersection` must be given.
+struct KDRTIntersectFunctionNArguments {
+  int32_t *valid;
+  void *geometryUserPtr;
+  uint32_t primID;
+  struct KDRTIntersectContext *context;
+  struct KDRTRayHitN *rayhit;
+  uint32_t N;
+  uint32_t geomID;
+};
+
 // Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
 struct KDRTFilterFunctionNArguments {
   int32_t *valid;
@@ -699,6 +707,29 @@ struct KDRTFilterFunctionNArguments {
   uint32_t N;
 };
 
+// Arguments of a user geometry's occluded callback (Embree's
+// `RTCOccludedFunctionNArguments`): as the intersect callback's, with rays only. The pointer
+// kdrt passes is the one `kdrtFilterOcclusion` must be given.
+struct KDRTOccludedFunctionNArguments {
+  int32_t *valid;
+  void *geometryUserPtr;
+  uint32_t primID;
+  struct KDRTIntersectContext *context;
+  struct KDRTRayN *ray;
+  uint32_t N;
+  uint32_t geomID;
+};
+
+// Arguments of a user geometry's bounds callback (Embree's `RTCBoundsFunctionArguments`): the
+// geometry's user pointer, the primitive, the time step (always 0: one time step) and the box
+// to write.
+struct KDRTBoundsFunctionArguments {
+  void *geometryUserPtr;
+  uint32_t primID;
+  uint32_t timeStep;
+  struct KDRTBounds *bounds_o;
+};
+
 // A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 typedef void (*KDRTBoundsFunction)(const struct KDRTBoundsFunctionArguments *args);
 
@@ -707,9 +738,6 @@ typedef void (*KDRTIntersectFunctionN)(const struct KDRTIntersectFunctionNArgume
 
 // A user geometry's occluded callback (Embree's `RTCOccludedFunctionN`).
 typedef void (*KDRTOccludedFunctionN)(const struct KDRTOccludedFunctionNArguments *args);
-
-// A displacement callback (Embree's `RTCDisplacementFunctionN`).
-typedef void (*KDRTDisplacementFunctionN)(const struct KDRTDisplacementFunctionNArguments *args);
 
 #ifdef __cplusplus
 extern "C" {
@@ -950,9 +978,9 @@ enum KDRTError kdrtGetDeviceError(KDRTDevice device);
 void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void *userPtr);
 
 // The value of a device property: versions of kdrt (`VERSION` is
-// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
-// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
-// not). An unknown property or a NULL device sets
+// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, user
+// geometry, ray masks, filter functions, the packets of 4, 8 and 16 and ray streams are; other
+// geometry types are not). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
 // NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
@@ -1000,7 +1028,8 @@ void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssiz
 void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
 
 // Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
-// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+// buffers yet), `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform) or
+// `KDRT_GEOMETRY_TYPE_USER` (no primitives and no callbacks yet). Any
 // other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
 // a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
 // device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
@@ -1035,9 +1064,11 @@ void kdrtRetainGeometry(KDRTGeometry geometry);
 // `geometry` is NULL or a live geometry handle whose reference the caller gives up.
 void kdrtReleaseGeometry(KDRTGeometry geometry);
 
-// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
-// transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
-// geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
+// Copies the vertex and index buffers of a mesh into kdrt, takes an instance's scene and
+// transform as they are set, or a user geometry's primitive count; that is what the next
+// `kdrtCommitScene` of any scene holding the geometry builds from (for an instance, with its
+// scene's commit as of then; for a user geometry, with the boxes its bounds callback gives
+// then, and its callbacks as set then). A mesh whose
 // buffers hold what they held at the last commit keeps what was made of it: in a scene with
 // `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
 // both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
@@ -1046,7 +1077,7 @@ void kdrtReleaseGeometry(KDRTGeometry geometry);
 // NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 // (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
 // the geometry's device for a mesh without both an index and a vertex buffer, and no other (an
-// instance always commits). Thread safety: thread-safe with queries and scene commits, which see
+// instance and a user geometry always commit). Thread safety: thread-safe with queries and scene commits, which see
 // the copy from before the call or after it; the geometry's lock orders it with other calls on the
 // geometry, but nothing may write the memory its buffers view while it copies.
 //
@@ -2034,60 +2065,6 @@ bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQue
 // `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
 
-// Embree's `rtcFilterIntersection`, of user geometry (no intersect callback to call this from),
-// which kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
-// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
-// Thread safety: thread-safe.
-//
-// # Safety
-// Any arguments: none is read.
-void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
-
-// Embree's `rtcFilterOcclusion`, of user geometry (no occluded callback to call this from), which
-// kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
-// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
-// Thread safety: thread-safe.
-//
-// # Safety
-// Any arguments: none is read.
-void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
-
-// Embree's `rtcSetGeometryUserPrimitiveCount`, of user geometry, which kdrt does not model. NULL:
-// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-// always. Thread safety: thread-safe.
-//
-// # Safety
-// `geometry` is NULL or a live handle; the other arguments are not read.
-void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
-
-// Embree's `rtcSetGeometryBoundsFunction`, of user geometry, which kdrt does not model. NULL: a
-// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-// always. Thread safety: thread-safe.
-//
-// # Safety
-// `geometry` is NULL or a live handle; the other arguments are not read.
-void kdrtSetGeometryBoundsFunction(KDRTGeometry geometry, KDRTBoundsFunction bounds, void *userPtr);
-
-// Embree's `rtcSetGeometryIntersectFunction`, of user geometry, which kdrt does not model. NULL: a
-// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-// always. Thread safety: thread-safe.
-//
-// # Safety
-// `geometry` is NULL or a live handle; the other arguments are not read.
-void kdrtSetGeometryIntersectFunction(KDRTGeometry geometry, KDRTIntersectFunctionN intersect);
-
-// Embree's `rtcSetGeometryOccludedFunction`, of user geometry, which kdrt does not model. NULL: a
-// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-// always. Thread safety: thread-safe.
-//
-// # Safety
-// `geometry` is NULL or a live handle; the other arguments are not read.
-void kdrtSetGeometryOccludedFunction(KDRTGeometry geometry, KDRTOccludedFunctionN occluded);
-
 // Embree's `rtcSetGeometryDisplacementFunction`, of subdivision surfaces, which kdrt does not
 // model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead;
 // the other arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of
@@ -2186,6 +2163,109 @@ uint32_t kdrtGetGeometryOppositeHalfEdge(KDRTGeometry geometry, uint32_t topolog
 // # Safety
 // `geometry` is NULL or a live handle; the other arguments are not read.
 void kdrtSetGeometryMaxRadiusScale(KDRTGeometry geometry, float maxRadiusScale);
+
+// Asks the geometry's intersection filter and then the context's about the hit a user
+// geometry's intersect callback found (Embree's `rtcFilterIntersection`), from inside that
+// callback: `filterArgs` as the callback made them (its `valid`, the ray with `tfar` at the
+// hit, the candidate hit, `N`); the answer is what the filters leave in `valid` (-1: kept).
+// The context's filter runs whenever the context has one, whatever the scene's flags, and
+// after the geometry's even when that refused, as in Embree; no hit is copied and no `tfar`
+// changed: the callback records a kept hit itself.
+//
+// NULL: a NULL `args` or `filterArgs` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and calls nothing. Errors: none besides the
+// NULL case; a filter that throws refuses every lane and ends the query with
+// `KDRT_ERROR_UNKNOWN` on the scene's device. Thread safety: thread-safe: it runs on the querying
+// thread, inside the callback, with no kdrt lock held.
+//
+// # Safety
+// `args` is NULL or the very pointer kdrt passed the running intersect callback (kdrt keeps
+// its own field behind the arguments, as Embree does); `filterArgs` is NULL or points to live
+// filter arguments.
+void kdrtFilterIntersection(const struct KDRTIntersectFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
+
+// [`kdrtFilterIntersection`] from inside an occluded callback (Embree's
+// `rtcFilterOcclusion`): the geometry's occlusion filter, then the context's; a lane they
+// leave at -1 is a blocking hit, which the callback marks with `tfar = -inf`.
+//
+// NULL: a NULL `args` or `filterArgs` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and calls nothing. Errors: none besides the
+// NULL case; a filter that throws refuses every lane and ends the query with
+// `KDRT_ERROR_UNKNOWN` on the scene's device. Thread safety: thread-safe: it runs on the querying
+// thread, inside the callback, with no kdrt lock held.
+//
+// # Safety
+// `args` is NULL or the very pointer kdrt passed the running occluded callback; `filterArgs` is
+// NULL or points to live filter arguments.
+void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, const struct KDRTFilterFunctionNArguments *filterArgs);
+
+// Sets the number of primitives of the user geometry `geometry` (Embree's
+// `rtcSetGeometryUserPrimitiveCount`; 0 at first), taken by the next `kdrtCommitGeometry`.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
+// the geometry's device when it is not a user geometry. Thread safety: thread-safe: the
+// geometry's lock orders it with other calls on the geometry.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle.
+void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
+
+// Sets the bounds callback of the user geometry `geometry` (Embree's
+// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on the
+// committing thread, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
+// primitive whose box is not finite (a coordinate at 1.844e18 or beyond, or NaN) or not
+// ordered (a lower coordinate above the upper) is left out, and a flat or point-like box is
+// kept. Without one the geometry has no primitives.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds` removes the callback, and
+// `userPtr` is never read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when
+// it is not a user geometry. Thread safety: thread-safe: the geometry's lock orders it with other
+// calls on the geometry; the scene commits after it call the new callback, with no kdrt lock held.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `bounds` is NULL or a function with the
+// `KDRTBoundsFunction` signature, callable from any thread that commits.
+void kdrtSetGeometryBoundsFunction(KDRTGeometry geometry, KDRTBoundsFunction bounds, void *userPtr);
+
+// Sets the intersect callback of the user geometry `geometry` (Embree's
+// `rtcSetGeometryIntersectFunction`), from the next commit of its scenes on. A closest-hit
+// query calls it once per primitive whose box its ray meets (and whose geometry's mask meets
+// the ray's), with one active lane: `N = 1` for single rays and streams, the packet's width
+// for `kdrtIntersect4/8/16`. The ray is in the space of the scene holding the geometry (an
+// instanced scene's object space, with the instance's ID in `context->instID[0]`), its `tfar`
+// at the nearest hit found so far; the callback records a hit by lowering `tfar` and writing
+// the whole hit (`Ng`, `u`, `v`, `primID`, `geomID`, `instID`), and may ask the geometry's and
+// the context's filters with `kdrtFilterIntersection`. A NULL callback hits nothing.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `intersect` removes the callback.
+// Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when it is not a user geometry.
+// Thread safety: thread-safe: the geometry's lock orders it with other calls on the geometry; the
+// callback runs on the querying threads with no kdrt lock held, and may query again.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `intersect` is NULL or a function with the
+// `KDRTIntersectFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryIntersectFunction(KDRTGeometry geometry, KDRTIntersectFunctionN intersect);
+
+// Sets the occluded callback of the user geometry `geometry` (Embree's
+// `rtcSetGeometryOccludedFunction`), called by occlusion queries as
+// [`kdrtSetGeometryIntersectFunction`]'s callback is by closest-hit ones; the callback marks
+// its ray blocked by setting `tfar = -inf` (any negative `tfar` counts), and may ask the
+// filters with `kdrtFilterOcclusion`. A NULL callback blocks nothing.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `occluded` removes the callback.
+// Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when it is not a user geometry.
+// Thread safety: thread-safe: the geometry's lock orders it with other calls on the geometry; the
+// callback runs on the querying threads with no kdrt lock held, and may query again.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `occluded` is NULL or a function with the
+// `KDRTOccludedFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryOccludedFunction(KDRTGeometry geometry, KDRTOccludedFunctionN occluded);
 
 #ifdef __cplusplus
 }  // extern "C"

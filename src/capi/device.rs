@@ -223,9 +223,9 @@ pub unsafe extern "C-unwind" fn kdrtSetDeviceErrorFunction(
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
-/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
-/// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
-/// not). An unknown property or a NULL device sets
+/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, user
+/// geometry, ray masks, filter functions, the packets of 4, 8 and 16 and ray streams are; other
+/// geometry types are not). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
 /// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
@@ -261,7 +261,8 @@ pub unsafe extern "C-unwind" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: 
             | KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
             | KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED
             | KDRT_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED
-            | KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED => 1,
+            | KDRT_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED => 1,
             KDRT_DEVICE_PROPERTY_TASKING_SYSTEM => TASKING_SYSTEM_INTERNAL,
             KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_CURVES_ENABLED
             | KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED
@@ -270,7 +271,6 @@ pub unsafe extern "C-unwind" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: 
             | KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED
-            | KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_POINT_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_JOIN_COMMIT_SUPPORTED
             | KDRT_DEVICE_PROPERTY_PARALLEL_COMMIT_SUPPORTED => 0,

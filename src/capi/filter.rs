@@ -11,6 +11,12 @@
 //! scene's triangle is offered to that scene's filters, with the ray in its object space and
 //! the instance's ID in the context's `instID[0]` while they run, as Embree offers it. A filter
 //! that throws ends its query with `KDRT_ERROR_UNKNOWN`, writing nothing (see `callback.rs`).
+//!
+//! The same per-query object ([`CFilter`]) calls the user geometries' intersect and occluded
+//! callbacks (`user_calls.rs`) with the query's context, so a commit with user geometry takes
+//! this path even without filters. The hits of built-in triangles report the context's
+//! `instID[0]` (a host that instances scenes itself pushes its instance's ID there before it
+//! queries), as Embree's do.
 
 use super::convert::{c_hit, core_ray};
 use super::locks::user_callback;
@@ -18,9 +24,11 @@ use super::memory::Reservation;
 use super::types::{
     KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
 };
+use super::user_calls::{self, CallSite, Lane};
+use super::user_geometry::UserFunctions;
 use crate::geometry::NO_INSTANCE;
-use crate::scene::IdTable;
-use crate::{CommittedScene, Error, Hit, HitFilter};
+use crate::scene::{IdTable, UserCalls, UserPrimitive, UserPrimitives};
+use crate::{CommittedScene, Error, Hit, HitFilter, Ray};
 use glam::Vec3;
 use std::cell::Cell;
 use std::ffi::c_void;
@@ -39,12 +47,18 @@ pub(crate) struct GeometryFilters {
     pub(crate) user_ptr: *mut c_void,
     /// The instanced scene's commit, whose filters decide on the hits through the instance.
     pub(crate) instanced: Option<Arc<SceneCommit>>,
+    /// A user geometry's callbacks.
+    pub(crate) user: Option<UserFunctions>,
 }
 
 impl GeometryFilters {
-    /// True when a hit through this geometry may be offered to a filter.
+    /// True when a hit through this geometry may be offered to a filter, or a query calls the
+    /// host for it.
     fn any(&self) -> bool {
-        self.intersect.is_some() || self.occluded.is_some() || self.instanced.as_ref().is_some_and(|c| c.filters.any())
+        self.intersect.is_some()
+            || self.occluded.is_some()
+            || self.user.is_some()
+            || self.instanced.as_ref().is_some_and(|c| c.filters.any())
     }
 }
 
@@ -63,6 +77,8 @@ pub(crate) struct Filters {
     context_filters: bool,
     /// This scene or an instanced one has `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`.
     any_context_filters: bool,
+    /// This scene or an instanced one has user geometry, whose callbacks its queries call.
+    any_user: bool,
 }
 
 // SAFETY: the user pointers are handed back to the user's own callbacks, never dereferenced by
@@ -81,14 +97,15 @@ impl Filters {
             filters.any_intersect |= f.intersect.is_some() || instanced.is_some_and(|i| i.any_intersect);
             filters.any_occluded |= f.occluded.is_some() || instanced.is_some_and(|i| i.any_occluded);
             filters.any_context_filters |= instanced.is_some_and(|i| i.any_context_filters);
+            filters.any_user |= f.user.is_some() || instanced.is_some_and(|i| i.any_user);
             filters.by_geometry.insert_at(id, f).expect("IDs of one scene are distinct");
         }
         filters
     }
 
-    /// True when a query of some kind may call a filter.
+    /// True when a query of some kind may call a filter or a user geometry's callback.
     fn any(&self) -> bool {
-        self.any_intersect || self.any_occluded || self.any_context_filters
+        self.any_intersect || self.any_occluded || self.any_context_filters || self.any_user
     }
 
     /// True when a query of this kind with `context` has a filter to call.
@@ -103,7 +120,7 @@ impl Filters {
 ///
 /// # Safety
 /// `context` is NULL or readable.
-unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFunctionN {
+pub(super) unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFunctionN {
     // SAFETY: per the contract; `read_unaligned` asks nothing of alignment.
     (!context.is_null()).then(|| unsafe { context.read_unaligned() }.filter).flatten()
 }
@@ -134,8 +151,9 @@ impl Deref for SceneCommit {
 }
 
 impl SceneCommit {
-    /// The closest hit of the C ray `ray` with this commit's filters and `context`'s; an error
-    /// when a filter threw.
+    /// The closest hit of the C ray `ray` with this commit's filters and `context`'s, its
+    /// `inst_id` the context's for a hit on the scene's own triangles; an error when a filter
+    /// or a user geometry's callback threw.
     ///
     /// # Safety
     /// `context` is NULL or readable.
@@ -145,35 +163,93 @@ impl SceneCommit {
         context: *mut KDRTIntersectContext,
         ray: &KDRTRay,
     ) -> Result<Option<Hit>, Error> {
+        // SAFETY: per the contract.
+        unsafe { self.intersect_lane(context, ray, Lane::SINGLE) }
+    }
+
+    /// [`Self::intersect`] of a packet's lane: the user geometries' callbacks are shown the
+    /// packet's width with this lane active.
+    ///
+    /// # Safety
+    /// `context` is NULL or readable.
+    #[inline]
+    pub(crate) unsafe fn intersect_lane(
+        &self,
+        context: *mut KDRTIntersectContext,
+        ray: &KDRTRay,
+        lane: Lane,
+    ) -> Result<Option<Hit>, Error> {
         let core = core_ray(ray);
-        if !self.filters.apply(false, context) {
-            return Ok(self.scene.intersect(&core));
+        let filtered = self.filters.apply(false, context);
+        if !filtered && !self.filters.any_user {
+            // SAFETY: per the contract.
+            return Ok(self.scene.intersect(&core).map(|hit| unsafe { in_context(hit, context) }));
         }
-        let filter = CFilter::new(self, context, ray, false);
-        let hit = self.scene.intersect_filtered(&core, &filter);
-        filter.answer(hit)
+        let filter = CFilter::new(self, context, ray, false, lane);
+        let hit = match filtered {
+            true => self.scene.intersect_filtered(&core, &filter),
+            false => self.scene.intersect_calling(&core, &filter),
+        };
+        // SAFETY: per the contract.
+        filter.answer(hit).map(|hit| hit.map(|hit| unsafe { in_context(hit, context) }))
     }
 
     /// True when something the filters accept blocks the C ray `ray`; an error when a filter
-    /// threw.
+    /// or a user geometry's callback threw.
     ///
     /// # Safety
     /// `context` is NULL or readable.
     #[inline]
     pub(crate) unsafe fn occluded(&self, context: *mut KDRTIntersectContext, ray: &KDRTRay) -> Result<bool, Error> {
+        // SAFETY: per the contract.
+        unsafe { self.occluded_lane(context, ray, Lane::SINGLE) }
+    }
+
+    /// [`Self::occluded`] of a packet's lane, as [`Self::intersect_lane`].
+    ///
+    /// # Safety
+    /// `context` is NULL or readable.
+    #[inline]
+    pub(crate) unsafe fn occluded_lane(
+        &self,
+        context: *mut KDRTIntersectContext,
+        ray: &KDRTRay,
+        lane: Lane,
+    ) -> Result<bool, Error> {
         let core = core_ray(ray);
-        if !self.filters.apply(true, context) {
+        let filtered = self.filters.apply(true, context);
+        if !filtered && !self.filters.any_user {
             return Ok(self.scene.occluded(&core));
         }
-        let filter = CFilter::new(self, context, ray, true);
-        let blocked = self.scene.occluded_filtered(&core, &filter);
+        let filter = CFilter::new(self, context, ray, true, lane);
+        let blocked = match filtered {
+            true => self.scene.occluded_filtered(&core, &filter),
+            false => self.scene.occluded_calling(&core, &filter),
+        };
         filter.answer(blocked)
     }
 
-    /// True when queries of this kind with `context` call filters (packets then go ray by ray).
+    /// True when queries of this kind with `context` call filters or user geometries'
+    /// callbacks (packets then go ray by ray).
     pub(crate) fn filtered(&self, occlusion: bool, context: *mut KDRTIntersectContext) -> bool {
-        self.filters.apply(occlusion, context)
+        self.filters.any_user || self.filters.apply(occlusion, context)
     }
+}
+
+/// `hit` as the C API reports it: a hit on the scene's own triangles gets `context`'s
+/// `instID[0]` (the instance a host that instances scenes itself is tracing, or
+/// `KDRT_INVALID_GEOMETRY_ID`), as Embree copies the context's instance stack into its hits.
+///
+/// # Safety
+/// `context` is NULL or readable.
+#[inline]
+pub(crate) unsafe fn in_context(hit: Hit, context: *const KDRTIntersectContext) -> Hit {
+    if hit.inst_id != NO_INSTANCE || context.is_null() {
+        return hit;
+    }
+    // SAFETY: non-NULL and readable, per the contract; unaligned reads ask nothing of it.
+    let [inst_id] = unsafe { std::ptr::addr_of!((*context).instID).read_unaligned() };
+    Hit { inst_id, ..hit }
 }
 
 /// The user's filters for one query of the C ray `ray` in `commit`, and the error of the first
@@ -184,12 +260,20 @@ struct CFilter<'a> {
     context: *mut KDRTIntersectContext,
     ray: &'a KDRTRay,
     occlusion: bool,
+    /// The lane of a packet the ray is, as user geometries' callbacks are shown it.
+    lane: Lane,
     thrown: Cell<Option<Error>>,
 }
 
 impl<'a> CFilter<'a> {
-    fn new(commit: &'a SceneCommit, context: *mut KDRTIntersectContext, ray: &'a KDRTRay, occlusion: bool) -> Self {
-        CFilter { commit, context, ray, occlusion, thrown: Cell::new(None) }
+    fn new(
+        commit: &'a SceneCommit,
+        context: *mut KDRTIntersectContext,
+        ray: &'a KDRTRay,
+        occlusion: bool,
+        lane: Lane,
+    ) -> Self {
+        CFilter { commit, context, ray, occlusion, lane, thrown: Cell::new(None) }
     }
 
     /// True once a filter threw.
@@ -198,6 +282,27 @@ impl<'a> CFilter<'a> {
         let threw = thrown.is_some();
         self.thrown.set(thrown);
         threw
+    }
+
+    /// The filters of the scene holding a geometry reached through instance `inst_id`: this
+    /// commit's for [`NO_INSTANCE`], else the instanced scene's.
+    fn filters_of(&self, inst_id: u32) -> Option<&Filters> {
+        if inst_id == NO_INSTANCE {
+            return Some(&self.commit.filters);
+        }
+        let instanced = self.commit.filters.by_geometry.get(inst_id)?.instanced.as_ref()?;
+        Some(&instanced.filters)
+    }
+
+    /// The user geometry of the primitive `at`, and how its callbacks are called; `None` once a
+    /// callback threw, or for a geometry without callbacks.
+    fn user_call(&self, at: UserPrimitive) -> Option<(&GeometryFilters, CallSite<'_>)> {
+        if self.threw() {
+            return None;
+        }
+        let geometry = self.filters_of(at.inst_id)?.by_geometry.get(at.geom_id)?;
+        let (context, lane, thrown) = (self.context, self.lane, &self.thrown);
+        Some((geometry, CallSite { context, id: self.ray.id, flags: self.ray.flags, lane, thrown }))
     }
 
     /// `answer`, or the error of the exception a filter threw meanwhile.
@@ -242,7 +347,8 @@ impl HitFilter for CFilter<'_> {
         }
         // The ray as the filter sees it, with `tfar` at the hit, as Embree passes it.
         let mut ray = KDRTRay { tfar: hit.t, ..ray };
-        let mut c_hit = c_hit(hit);
+        // SAFETY: NULL or readable, the contract of every query.
+        let mut c_hit = c_hit(&unsafe { in_context(*hit, self.context) });
         let mut valid = VALID;
         let args = KDRTFilterFunctionNArguments {
             valid: &mut valid,
@@ -279,16 +385,28 @@ impl HitFilter for CFilter<'_> {
     }
 }
 
-/// The context's `instID[0]` set to an instance's ID while its scene's filters run, as
-/// Embree's instance stack sets it, and set back to `KDRT_INVALID_GEOMETRY_ID` on drop.
-struct InstanceStack(*mut KDRTIntersectContext);
+/// The user primitives a query meets are intersected by their geometries' callbacks.
+impl UserCalls for CFilter<'_> {
+    fn intersect(&self, _: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
+        let (geometry, site) = self.user_call(at)?;
+        user_calls::intersect(&site, geometry, at, ray)
+    }
+
+    fn occluded(&self, _: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> bool {
+        self.user_call(at).is_some_and(|(geometry, site)| user_calls::occluded(&site, geometry, at, ray))
+    }
+}
+
+/// The context's `instID[0]` set to an instance's ID while its scene's filters or callbacks run,
+/// as Embree's instance stack sets it, and set back to `KDRT_INVALID_GEOMETRY_ID` on drop.
+pub(super) struct InstanceStack(*mut KDRTIntersectContext);
 
 impl InstanceStack {
     /// Pushes `inst_id` onto `context`'s stack; nothing for [`NO_INSTANCE`] or a NULL context.
     ///
     /// # Safety
     /// `context` is NULL or writable until the guard drops.
-    unsafe fn push(context: *mut KDRTIntersectContext, inst_id: u32) -> Option<InstanceStack> {
+    pub(super) unsafe fn push(context: *mut KDRTIntersectContext, inst_id: u32) -> Option<InstanceStack> {
         if context.is_null() || inst_id == NO_INSTANCE {
             return None;
         }

@@ -1,6 +1,6 @@
-//! Geometries: triangle meshes and instances of scenes (their buffers are set in
-//! `geometry_buffers.rs`, their transforms in `instance.rs`), with their commit, mask, user
-//! data, enabled state and filters.
+//! Geometries: triangle meshes, instances of scenes and user geometry (their buffers are set in
+//! `geometry_buffers.rs`, their transforms in `instance.rs`, their callbacks in
+//! `user_geometry.rs`), with their commit, mask, user data, enabled state and filters.
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, FIXED_SLOTS, Slot};
@@ -14,6 +14,7 @@ use super::handle::{into_handle, share};
 use super::locks::lock;
 use super::published::Published;
 use super::types::*;
+use super::user_geometry::{HostPrimitives, UserSettings};
 use crate::scene::{Instance, SceneMember, Shape};
 use crate::{Error, SceneGeometry, TriangleMesh, VertexAttribute};
 use glam::Affine3A;
@@ -46,6 +47,8 @@ enum Committed {
     Mesh(Arc<TriangleMesh>),
     /// The instance's settings.
     Instance(InstanceSettings),
+    /// A user geometry's primitive count.
+    User(u32),
 }
 
 /// What a geometry holds, behind its lock: what its scenes build from (committed, mask,
@@ -53,8 +56,10 @@ enum Committed {
 pub(super) struct GeometryState {
     /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
     pub(super) bindings: Vec<Option<Binding>>,
-    /// For an instance, its settings as last set; `None` for triangles.
+    /// For an instance, its settings as last set; `None` for the other types.
     pub(super) instance: Option<InstanceSettings>,
+    /// For a user geometry, its count and callbacks as last set; `None` for the other types.
+    pub(super) user: Option<UserSettings>,
     committed: Committed,
     mask: u32,
     enabled: bool,
@@ -63,7 +68,7 @@ pub(super) struct GeometryState {
     occluded_filter: KDRTFilterFunctionN,
 }
 
-/// A triangle geometry. Opaque to C.
+/// A geometry: triangles, an instance or user geometry. Opaque to C.
 pub struct KDRTGeometryTy {
     pub(crate) device: Arc<KDRTDeviceTy>,
     pub(super) state: Mutex<GeometryState>,
@@ -82,11 +87,15 @@ pub type KDRTGeometry = *mut KDRTGeometryTy;
 
 impl KDRTGeometryTy {
     /// The filters and user pointer a scene commit takes (for an instance, with the filters of
-    /// its scene's current commit).
+    /// its scene's current commit; for a user geometry, with its callbacks as now set).
     pub(crate) fn filters(&self) -> GeometryFilters {
         let state = lock(&self.state);
         let instanced = match &state.committed {
             Committed::Instance(InstanceSettings { scene: Some(scene), .. }) => scene.current(),
+            _ => None,
+        };
+        let user = match (&state.committed, &state.user) {
+            (Committed::User(_), Some(settings)) => Some(settings.functions),
             _ => None,
         };
         GeometryFilters {
@@ -94,6 +103,7 @@ impl KDRTGeometryTy {
             occluded: state.occluded_filter,
             user_ptr: state.user_data.0,
             instanced,
+            user,
         }
     }
 
@@ -101,7 +111,7 @@ impl KDRTGeometryTy {
     pub(crate) fn committed_mesh(&self) -> Option<Arc<TriangleMesh>> {
         match &lock(&self.state).committed {
             Committed::Mesh(mesh) => Some(Arc::clone(mesh)),
-            Committed::Nothing | Committed::Instance(_) => None,
+            Committed::Nothing | Committed::Instance(_) | Committed::User(_) => None,
         }
     }
 
@@ -116,7 +126,9 @@ impl KDRTGeometryTy {
 
 impl SceneMember for Arc<KDRTGeometryTy> {
     /// The geometry as a scene commit builds it now: its last `kdrtCommitGeometry`, for an
-    /// instance with its scene's current commit. `None` when there is nothing to build yet
+    /// instance with its scene's current commit, for a user geometry with its bounds callback
+    /// and user pointer as now set (a commit reads the boxes anew). `None` when there is
+    /// nothing to build yet
     /// (never committed; an instance of no scene or of one not committed); a disabled geometry
     /// takes no part either way.
     fn current(&self) -> Option<SceneGeometry> {
@@ -131,13 +143,18 @@ impl SceneMember for Arc<KDRTGeometryTy> {
                 let commit = settings.scene.as_ref()?.current()?;
                 Shape::Instance(Instance::shared(commit, settings.object_to_world))
             }
+            Committed::User(count) => {
+                let bounds = state.user.as_ref().and_then(|u| u.functions.bounds);
+                Shape::User(Arc::new(HostPrimitives::new(*count, bounds, state.user_data.0)))
+            }
         };
         Some(SceneGeometry { shape, mask: state.mask, enabled: true })
     }
 }
 
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
-/// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+/// buffers yet), `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform) or
+/// `KDRT_GEOMETRY_TYPE_USER` (no primitives and no callbacks yet). Any
 /// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
 /// a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
 /// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
@@ -157,9 +174,11 @@ pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawG
             .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
         let instance =
             is_instance(kind)?.then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
+        let user = matches!(kind, KDRTGeometryType::KDRT_GEOMETRY_TYPE_USER).then(UserSettings::default);
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
+            user,
             committed: Committed::Nothing,
             mask: u32::MAX,
             enabled: true,
@@ -199,9 +218,11 @@ pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
     refcount!(release, geometry)
 }
 
-/// Copies the vertex and index buffers of a mesh into kdrt, or takes an instance's scene and
-/// transform as they are set; that is what the next `kdrtCommitScene` of any scene holding the
-/// geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
+/// Copies the vertex and index buffers of a mesh into kdrt, takes an instance's scene and
+/// transform as they are set, or a user geometry's primitive count; that is what the next
+/// `kdrtCommitScene` of any scene holding the geometry builds from (for an instance, with its
+/// scene's commit as of then; for a user geometry, with the boxes its bounds callback gives
+/// then, and its callbacks as set then). A mesh whose
 /// buffers hold what they held at the last commit keeps what was made of it: in a scene with
 /// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
 /// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
@@ -210,7 +231,7 @@ pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
 /// the geometry's device for a mesh without both an index and a vertex buffer, and no other (an
-/// instance always commits). Thread safety: thread-safe with queries and scene commits, which see
+/// instance and a user geometry always commit). Thread safety: thread-safe with queries and scene commits, which see
 /// the copy from before the call or after it; the geometry's lock orders it with other calls on the
 /// geometry, but nothing may write the memory its buffers view while it copies.
 ///
@@ -222,6 +243,10 @@ pub unsafe extern "C-unwind" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
         let mut state = lock(&g.state);
         if let Some(settings) = &state.instance {
             state.committed = Committed::Instance(settings.clone());
+            return Ok(());
+        }
+        if let Some(settings) = &state.user {
+            state.committed = Committed::User(settings.count);
             return Ok(());
         }
         let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])

@@ -36,6 +36,9 @@ pub mod types;
 pub mod unsupported;
 pub mod unsupported_builder;
 pub mod unsupported_geometry;
+pub mod user_calls;
+pub mod user_geometry;
+pub mod user_types;
 
 pub use buffer_object::*;
 pub use build_config::*;
@@ -55,3 +58,6 @@ pub use types::*;
 pub use unsupported::*;
 pub use unsupported_builder::*;
 pub use unsupported_geometry::*;
+pub use user_calls::*;
+pub use user_geometry::*;
+pub use user_types::*;

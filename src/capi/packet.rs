@@ -10,8 +10,10 @@
 //! every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
 use super::boundary::entry;
+use super::filter::in_context;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
+use super::user_calls::Lane;
 use crate::Error;
 use crate::{Hit, Ray};
 use glam::Vec3;
@@ -153,10 +155,12 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
     let (lanes, rays) = active_rays(valid, rayhit);
     s.with_committed(|c| {
         if c.filtered(false, context) {
-            // Filters see one ray at a time: the lanes go through the single-ray query.
+            // Filters see one ray at a time, user geometries' callbacks the packet with one lane
+            // active: the lanes go through the single-ray query.
             for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                let lane = Lane { width: W as u32, lane: i as u32 };
                 // SAFETY: `context` is NULL or readable, per the contract.
-                if let Some(hit) = unsafe { c.intersect(context, &rayhit.c_ray(i)) }? {
+                if let Some(hit) = unsafe { c.intersect_lane(context, &rayhit.c_ray(i), lane) }? {
                     rayhit.write_hit(i, &hit);
                 }
             }
@@ -164,7 +168,8 @@ unsafe fn intersect<P: HitPacket<W>, const W: usize>(
         }
         for (i, hit) in c.intersect_packet(&rays, lanes).iter().enumerate() {
             if let Some(hit) = hit {
-                rayhit.write_hit(i, hit);
+                // SAFETY: `context` is NULL or readable, per the contract.
+                rayhit.write_hit(i, &unsafe { in_context(*hit, context) });
             }
         }
         Ok(())
@@ -188,8 +193,9 @@ unsafe fn occluded<P: Packet<W>, const W: usize>(
         let blocked = if c.filtered(true, context) {
             let mut bits = 0;
             for i in (0..W).filter(|&i| lanes & (1 << i) != 0) {
+                let lane = Lane { width: W as u32, lane: i as u32 };
                 // SAFETY: `context` is NULL or readable, per the contract.
-                bits |= u32::from(unsafe { c.occluded(context, &ray.c_ray(i)) }?) << i;
+                bits |= u32::from(unsafe { c.occluded_lane(context, &ray.c_ray(i), lane) }?) << i;
             }
             bits
         } else {

@@ -1,5 +1,5 @@
 //! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, user geometry, subdivision surfaces, curves): each has its `kdrt` twin with
+//! collision, subdivision surfaces, curves): each has its `kdrt` twin with
 //! Embree's signature (in `unsupported_builder.rs` and `unsupported_geometry.rs`), whose body
 //! is one line of [`unsupported!`]: it fails with `KDRT_ERROR_INVALID_OPERATION` and the
 //! message of its area in the table [`Unmodelled`], reported to the device of its handle
@@ -24,21 +24,6 @@ pub struct KDRTThreadLocalAllocatorTy {
 
 /// Arguments of the builder API (Embree's `RTCBuildArguments`).
 pub struct KDRTBuildArguments {
-    _private: [u8; 0],
-}
-
-/// Arguments of a user geometry's intersect callback (Embree's `RTCIntersectFunctionNArguments`).
-pub struct KDRTIntersectFunctionNArguments {
-    _private: [u8; 0],
-}
-
-/// Arguments of a user geometry's occluded callback (Embree's `RTCOccludedFunctionNArguments`).
-pub struct KDRTOccludedFunctionNArguments {
-    _private: [u8; 0],
-}
-
-/// Arguments of a user geometry's bounds callback (Embree's `RTCBoundsFunctionArguments`).
-pub struct KDRTBoundsFunctionArguments {
     _private: [u8; 0],
 }
 
@@ -92,12 +77,6 @@ pub type KDRTCollideFunc =
 /// A point-query callback (Embree's `RTCPointQueryFunction`).
 pub type KDRTPointQueryFunction =
     Option<unsafe extern "C-unwind" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
-/// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
-pub type KDRTBoundsFunction = Option<unsafe extern "C-unwind" fn(args: *const KDRTBoundsFunctionArguments)>;
-/// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
-pub type KDRTIntersectFunctionN = Option<unsafe extern "C-unwind" fn(args: *const KDRTIntersectFunctionNArguments)>;
-/// A user geometry's occluded callback (Embree's `RTCOccludedFunctionN`).
-pub type KDRTOccludedFunctionN = Option<unsafe extern "C-unwind" fn(args: *const KDRTOccludedFunctionNArguments)>;
 /// A displacement callback (Embree's `RTCDisplacementFunctionN`).
 pub type KDRTDisplacementFunctionN =
     Option<unsafe extern "C-unwind" fn(args: *const KDRTDisplacementFunctionNArguments)>;
@@ -112,12 +91,6 @@ pub(super) enum Unmodelled {
     Collision,
     /// point queries.
     PointQueries,
-    /// user geometry (no intersect callback to call this from).
-    IntersectCallback,
-    /// user geometry (no occluded callback to call this from).
-    OccludedCallback,
-    /// user geometry.
-    UserGeometry,
     /// subdivision surfaces.
     Subdivision,
     /// subdivision surfaces and curves.
@@ -136,9 +109,6 @@ impl Unmodelled {
             Unmodelled::BvhBuilder => "the BVH builder API",
             Unmodelled::Collision => "collision detection",
             Unmodelled::PointQueries => "point queries",
-            Unmodelled::IntersectCallback => "user geometry (no intersect callback to call this from)",
-            Unmodelled::OccludedCallback => "user geometry (no occluded callback to call this from)",
-            Unmodelled::UserGeometry => "user geometry",
             Unmodelled::Subdivision => "subdivision surfaces",
             Unmodelled::Tessellation => "subdivision surfaces and curves",
             Unmodelled::HalfEdges => "subdivision surfaces (half edges)",

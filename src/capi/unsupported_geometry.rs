@@ -1,101 +1,11 @@
-//! Embree's user geometry, subdivision surfaces and curves, which kdrt does not model: each
-//! function fails as the table of `unsupported.rs` says.
+//! Embree's subdivision surfaces and curves, which kdrt does not model: each function fails as
+//! the table of `unsupported.rs` says.
 
-use super::boundary::{entry, entry_global};
+use super::boundary::entry;
 use super::enums::RawSubdivisionMode;
 use super::geometry::KDRTGeometry;
-use super::types::KDRTFilterFunctionNArguments;
 use super::unsupported::*;
 use super::unsupported::{Unmodelled, unsupported};
-use std::ffi::c_void;
-
-/// Embree's `rtcFilterIntersection`, of user geometry (no intersect callback to call this from),
-/// which kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
-/// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
-/// Thread safety: thread-safe.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtFilterIntersection(
-    args: *const KDRTIntersectFunctionNArguments,
-    filterArgs: *const KDRTFilterFunctionNArguments,
-) {
-    unsupported!(IntersectCallback, (), unread args, filterArgs)
-}
-
-/// Embree's `rtcFilterOcclusion`, of user geometry (no occluded callback to call this from), which
-/// kdrt does not model. NULL: any argument may be NULL: none is read. Errors:
-/// `KDRT_ERROR_INVALID_OPERATION` on the thread's error (`kdrtGetDeviceError(NULL)`), always.
-/// Thread safety: thread-safe.
-///
-/// # Safety
-/// Any arguments: none is read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtFilterOcclusion(
-    args: *const KDRTOccludedFunctionNArguments,
-    filterArgs: *const KDRTFilterFunctionNArguments,
-) {
-    unsupported!(OccludedCallback, (), unread args, filterArgs)
-}
-
-/// Embree's `rtcSetGeometryUserPrimitiveCount`, of user geometry, which kdrt does not model. NULL:
-/// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-/// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-/// always. Thread safety: thread-safe.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRTGeometry, userPrimitiveCount: u32) {
-    unsupported!(UserGeometry, (), report to geometry, unread userPrimitiveCount)
-}
-
-/// Embree's `rtcSetGeometryBoundsFunction`, of user geometry, which kdrt does not model. NULL: a
-/// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-/// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-/// always. Thread safety: thread-safe.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryBoundsFunction(
-    geometry: KDRTGeometry,
-    bounds: KDRTBoundsFunction,
-    userPtr: *mut c_void,
-) {
-    unsupported!(UserGeometry, (), report to geometry, unread bounds, userPtr)
-}
-
-/// Embree's `rtcSetGeometryIntersectFunction`, of user geometry, which kdrt does not model. NULL: a
-/// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-/// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-/// always. Thread safety: thread-safe.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryIntersectFunction(
-    geometry: KDRTGeometry,
-    intersect: KDRTIntersectFunctionN,
-) {
-    unsupported!(UserGeometry, (), report to geometry, unread intersect)
-}
-
-/// Embree's `rtcSetGeometryOccludedFunction`, of user geometry, which kdrt does not model. NULL: a
-/// NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-/// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-/// always. Thread safety: thread-safe.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFunction(
-    geometry: KDRTGeometry,
-    occluded: KDRTOccludedFunctionN,
-) {
-    unsupported!(UserGeometry, (), report to geometry, unread occluded)
-}
 
 /// Embree's `rtcSetGeometryDisplacementFunction`, of subdivision surfaces, which kdrt does not
 /// model. NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead;

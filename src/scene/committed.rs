@@ -2,7 +2,8 @@
 //! threads, and the commit that builds it. Queries are `&self` and take no lock; each kind is
 //! in `query/`.
 
-use super::SceneGeometry;
+use super::user::UserLevel;
+use super::{SceneGeometry, Shape};
 use super::gather::CommitTriangles;
 use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
@@ -32,13 +33,16 @@ pub struct CommittedScene {
     pub(super) outliers: Outliers,
     /// The instances, with their own tree; empty in a scene without.
     pub(super) instances: InstanceLevel,
+    /// The user primitives, with their own tree; empty in a scene without.
+    pub(super) user: UserLevel,
     /// Neighbour links of the leaves, made when a query from a leaf first needs them.
     pub(super) ropes: std::sync::OnceLock<kdtree::Ropes>,
 }
 
 impl CommittedScene {
     /// Builds the tree over the triangles of the given `(geomID, geometry)` pairs and packs its
-    /// leaves for `isa` (nothing for [`Isa::Scalar`]), and the tree over their instances;
+    /// leaves for `isa` (nothing for [`Isa::Scalar`]), the tree over their instances and the
+    /// one over their user primitives (whose boxes it reads now);
     /// `robust` selects robust mode, which a scene beyond the default test's range gets anyway
     /// (see [`range`]). With `parts` (a dynamic scene), each mesh gets a tree of its own, kept
     /// from the cache where it did not change, and the tree is over their boxes. An
@@ -53,11 +57,16 @@ impl CommittedScene {
         let start = Instant::now();
         let isa = isa.checked()?;
         let instances = InstanceLevel::build(geometries, config, parallelism)?;
+        let user = geometries.iter().filter_map(|(id, g)| match &g.shape {
+            Shape::User(primitives) => Some((*id, g.mask, primitives)),
+            Shape::Triangles(_) | Shape::Instance(_) => None,
+        });
+        let user = UserLevel::build(user, config, parallelism)?;
         if let Some(cache) = parts {
             let settings = PartSettings { config: *config, robust, isa };
             if let Some((level, boxes)) = PartLevel::build(geometries, settings, parallelism, cache)? {
                 let (tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
-                return Ok(Self::of_parts(tree, level, *config, instances, start));
+                return Ok(Self::of_parts(tree, level, *config, (instances, user), start));
             }
         }
         let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)), parallelism);
@@ -89,18 +98,32 @@ impl CommittedScene {
             leaves: tree.leaf_count(),
             references: refs.len(),
             depth: tree.depth,
-            bytes: tree.bytes() + leaves.bytes() + outliers.bytes() + instances.bytes(),
+            bytes: tree.bytes() + leaves.bytes() + outliers.bytes() + instances.bytes() + user.bytes(),
             ..SceneStats::default()
         };
-        let mut scene =
-            CommittedScene { tree, config: *config, leaves, stats, outliers, instances, ropes: Default::default() };
+        let mut scene = CommittedScene {
+            tree,
+            config: *config,
+            leaves,
+            stats,
+            outliers,
+            instances,
+            user,
+            ropes: Default::default(),
+        };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
 
     /// A dynamic scene's commit: `tree` over the boxes of `level`'s parts, its figures those
-    /// of the parts and the tree together.
-    fn of_parts(tree: KdTree, level: PartLevel, config: BuildConfig, instances: InstanceLevel, start: Instant) -> Self {
+    /// of the parts and the tree together, beside the instances and the user primitives.
+    fn of_parts(
+        tree: KdTree,
+        level: PartLevel,
+        config: BuildConfig,
+        (instances, user): (InstanceLevel, UserLevel),
+        start: Instant,
+    ) -> Self {
         let own = level.parts().iter().map(|p| p.stats).fold(SceneStats::default(), |sum, part| SceneStats {
             triangles: sum.triangles + part.triangles,
             nodes: sum.nodes + part.nodes,
@@ -116,7 +139,7 @@ impl CommittedScene {
             nodes: own.nodes + tree.nodes.len(),
             leaves: own.leaves + tree.leaf_count(),
             depth: own.depth + tree.depth,
-            bytes: tree.bytes() + leaves.bytes() + instances.bytes(),
+            bytes: tree.bytes() + leaves.bytes() + instances.bytes() + user.bytes(),
             parts,
             parts_rebuilt,
             ..own
@@ -128,6 +151,7 @@ impl CommittedScene {
             stats,
             outliers: Outliers::default(),
             instances,
+            user,
             ropes: Default::default(),
         };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
@@ -147,9 +171,10 @@ impl CommittedScene {
         self.leaves.is_robust()
     }
 
-    /// Bounds of all triangles in the tree and all instances (empty for an empty scene).
+    /// Bounds of all triangles in the tree, all instances and all user primitives (empty for
+    /// an empty scene).
     pub fn bounds(&self) -> Aabb {
-        self.tree.bounds.union(self.instances.bounds())
+        self.tree.bounds.union(self.instances.bounds()).union(self.user.bounds())
     }
 
     /// The instance placed with geometry ID `inst_id` by this commit, if any (to take a ray into
@@ -158,7 +183,7 @@ impl CommittedScene {
         self.instances.get(inst_id)
     }
 
-    /// Bytes of the tree, the leaf data, the outliers and the instance level (what
+    /// Bytes of the tree, the leaf data, the outliers, the instance and user levels (what
     /// [`SceneStats::bytes`] says, without the SAH walk of [`Self::stats`]).
     pub fn bytes(&self) -> usize {
         self.stats.bytes

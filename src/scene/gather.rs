@@ -91,7 +91,7 @@ impl<'a> CommitTriangles<'a> {
         let meshes: Vec<(u32, u32, &TriangleMesh)> = geometries
             .filter_map(|(id, g)| match &g.shape {
                 Shape::Triangles(mesh) => Some((id, g.mask, mesh.as_ref())),
-                Shape::Instance(_) => None,
+                Shape::Instance(_) | Shape::User(_) => None,
             })
             .collect();
         let plain = parallelism == Parallelism::Pool && meshes.iter().all(|(_, _, mesh)| all_plain(mesh));

@@ -8,7 +8,7 @@
 //! triangle's IDs, normal and barycentrics in object space, and the instance's geometry ID in
 //! [`Hit::inst_id`], as Embree reports them.
 
-use super::{CommittedScene, SceneGeometry, Shape};
+use super::{CommittedScene, SceneGeometry, Shape, UserCalls, UserPrimitive, UserPrimitives};
 use crate::Error;
 use crate::geometry::{Aabb, Hit, HitFilter, Ray};
 use crate::kdtree::{self, BuildConfig, KdTree, Leaves, Parallelism};
@@ -182,7 +182,7 @@ impl InstanceLevel {
     /// nearer than `found` (the scene's own triangles' answer), else `found`; for `ANY_HIT`, any
     /// hit. Out of line: scenes without instances never call it.
     #[inline(never)]
-    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter>(
+    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter + UserCalls>(
         &self,
         ray: &Ray,
         found: Option<Hit>,
@@ -206,7 +206,7 @@ struct InstanceLeaves<'a, F> {
     filter: &'a F,
 }
 
-impl<F: HitFilter> Leaves for InstanceLeaves<'_, F> {
+impl<F: HitFilter + UserCalls> Leaves for InstanceLeaves<'_, F> {
     #[inline]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
         let mut found = false;
@@ -233,19 +233,29 @@ impl<F: HitFilter> Leaves for InstanceLeaves<'_, F> {
     }
 }
 
-/// A query's filter as an instanced scene's triangles are offered to it: with the instance's
-/// ID in the hit.
+/// A query's filter as an instanced scene's triangles are offered to it, and its calls as the
+/// scene's user primitives are: with the instance's ID in the hit and in the primitive.
 struct Instanced<'a, F> {
     filter: &'a F,
     inst_id: u32,
 }
 
-impl<F: HitFilter> HitFilter for Instanced<'_, F> {
+impl<F: HitFilter + UserCalls> HitFilter for Instanced<'_, F> {
     const ACTIVE: bool = F::ACTIVE;
 
     #[inline]
     fn accept(&self, hit: &mut Hit) -> bool {
         hit.inst_id = self.inst_id;
         self.filter.accept(hit)
+    }
+}
+
+impl<F: UserCalls> UserCalls for Instanced<'_, F> {
+    fn intersect(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
+        self.filter.intersect(primitives, UserPrimitive { inst_id: self.inst_id, ..at }, ray)
+    }
+
+    fn occluded(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> bool {
+        self.filter.occluded(primitives, UserPrimitive { inst_id: self.inst_id, ..at }, ray)
     }
 }

@@ -11,6 +11,7 @@ mod leaf_path;
 mod parts;
 mod query;
 mod stats;
+mod user;
 
 pub use committed::CommittedScene;
 pub use gather::CommitTriangles;
@@ -18,6 +19,7 @@ pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, InstancedScene, PlacedInstance};
 pub use leaf::LeafSource;
 pub use stats::SceneStats;
+pub use user::{USER_BOUNDS_LIMIT, UserCalls, UserPrimitive, UserPrimitives};
 
 use parts::PartCache;
 
@@ -33,6 +35,8 @@ pub enum Shape {
     Triangles(Arc<TriangleMesh>),
     /// A committed scene placed by a transform (Embree's `RTC_GEOMETRY_TYPE_INSTANCE`).
     Instance(Instance),
+    /// Primitives the host defines (Embree's `RTC_GEOMETRY_TYPE_USER`), in a tree of their own.
+    User(Arc<dyn UserPrimitives>),
 }
 
 /// A geometry as a scene builds it: its shape, mask and whether it takes part in the next
@@ -57,6 +61,11 @@ impl SceneGeometry {
     /// An enabled instance with every mask bit set.
     pub fn instance(instance: Instance) -> Self {
         SceneGeometry { shape: Shape::Instance(instance), mask: u32::MAX, enabled: true }
+    }
+
+    /// An enabled user geometry with every mask bit set.
+    pub fn user(primitives: Arc<dyn UserPrimitives>) -> Self {
+        SceneGeometry { shape: Shape::User(primitives), mask: u32::MAX, enabled: true }
     }
 }
 

@@ -8,7 +8,7 @@
 //! The cost is on the rays: a ray descends the top tree first, and where parts overlap it
 //! traces each of them, where one tree over all triangles would have split them apart.
 
-use super::{CommittedScene, SceneGeometry, Shape};
+use super::{CommittedScene, SceneGeometry, Shape, UserCalls};
 use crate::geometry::{Aabb, Hit, HitFilter, Ray};
 use crate::kdtree::{BuildConfig, KdTree, Leaves, Parallelism};
 use crate::simd::Isa;
@@ -84,7 +84,7 @@ impl PartLevel {
     ) -> Result<Option<(Self, Vec<Aabb>)>, Error> {
         let meshes = geometries.iter().filter_map(|(id, g)| match &g.shape {
             Shape::Triangles(mesh) => Some((*id, g, mesh)),
-            Shape::Instance(_) => None,
+            Shape::Instance(_) | Shape::User(_) => None,
         });
         let wanted: Vec<_> = meshes.map(|(id, g, mesh)| (id, g, cache.find(id, mesh, g.mask, &settings))).collect();
         let make = |(id, geometry, kept): &(u32, &SceneGeometry, Option<Part>)| -> Result<Part, Error> {
@@ -131,7 +131,7 @@ impl PartLevel {
     /// The hit of `ray` on the parts, descending `tree` (the tree over their boxes, whose
     /// references index them), among those `filter` accepts; for `ANY_HIT`, any hit.
     #[inline(never)]
-    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
+    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter + UserCalls>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
         let mut leaves = PartLeaves { parts: &self.parts, refs: &tree.refs, hit: None, filter };
         crate::kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
         leaves.hit
@@ -146,7 +146,7 @@ struct PartLeaves<'a, F> {
     filter: &'a F,
 }
 
-impl<F: HitFilter> Leaves for PartLeaves<'_, F> {
+impl<F: HitFilter + UserCalls> Leaves for PartLeaves<'_, F> {
     #[inline]
     fn intersect<const ANY_HIT: bool>(&mut self, first: usize, count: usize, ray: &Ray, tfar: &mut f32) -> bool {
         let mut found = false;

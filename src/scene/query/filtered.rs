@@ -3,7 +3,8 @@
 
 use super::trace::Trace;
 use crate::geometry::{Hit, HitFilter, Ray};
-use crate::scene::CommittedScene;
+use crate::scene::user::Unfiltered;
+use crate::scene::{CommittedScene, UserCalls, UserPrimitive, UserPrimitives};
 use std::cell::RefCell;
 
 impl CommittedScene {
@@ -13,15 +14,28 @@ impl CommittedScene {
     /// call. Each triangle is offered once per query (a kd-tree references a triangle from
     /// every leaf it crosses; a repeat gets the first answer). The answer is the closest
     /// accepted hit, as the filter left it.
-    pub fn intersect_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> Option<Hit> {
+    pub fn intersect_filtered(&self, ray: &Ray, filter: &(impl HitFilter + UserCalls)) -> Option<Hit> {
         self.run(&Trace::<_, false>::new(ray, &Once::new(filter)))
     }
 
     /// [`Self::occluded`] counting only the hits `filter` accepts (Embree's occlusion filters):
     /// the hits found are offered to it in traversal order until it accepts one, each triangle
     /// once.
-    pub fn occluded_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> bool {
+    pub fn occluded_filtered(&self, ray: &Ray, filter: &(impl HitFilter + UserCalls)) -> bool {
         self.run(&Trace::<_, true>::new(ray, &Once::new(filter))).is_some()
+    }
+
+    /// [`Self::intersect`] with the user primitives intersected by `calls` (the C layer's
+    /// calls of the host's functions) instead of by the primitives themselves; no hit is
+    /// filtered.
+    pub fn intersect_calling(&self, ray: &Ray, calls: &impl UserCalls) -> Option<Hit> {
+        self.run(&Trace::<_, false>::new(ray, &Unfiltered(calls)))
+    }
+
+    /// [`Self::occluded`] with the user primitives tested by `calls`, as
+    /// [`Self::intersect_calling`].
+    pub fn occluded_calling(&self, ray: &Ray, calls: &impl UserCalls) -> bool {
+        self.run(&Trace::<_, true>::new(ray, &Unfiltered(calls))).is_some()
     }
 }
 
@@ -36,13 +50,13 @@ struct Once<'a, F> {
     answers: RefCell<Vec<Answer>>,
 }
 
-impl<'a, F: HitFilter> Once<'a, F> {
+impl<'a, F: HitFilter + UserCalls> Once<'a, F> {
     fn new(filter: &'a F) -> Self {
         Once { filter, answers: RefCell::new(Vec::new()) }
     }
 }
 
-impl<F: HitFilter> HitFilter for Once<'_, F> {
+impl<F: HitFilter + UserCalls> HitFilter for Once<'_, F> {
     fn accept(&self, hit: &mut Hit) -> bool {
         let key = (hit.inst_id, hit.geom_id, hit.prim_id);
         if let Some((_, answer)) = self.answers.borrow().iter().find(|(k, _)| *k == key) {
@@ -57,5 +71,17 @@ impl<F: HitFilter> HitFilter for Once<'_, F> {
         let kept = self.filter.accept(hit);
         self.answers.borrow_mut().push((key, kept.then_some(*hit)));
         kept
+    }
+}
+
+/// User primitives are asked through the filter's own calls, once per query already (the user
+/// level's own rule).
+impl<F: UserCalls> UserCalls for Once<'_, F> {
+    fn intersect(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
+        self.filter.intersect(primitives, at, ray)
+    }
+
+    fn occluded(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> bool {
+        self.filter.occluded(primitives, at, ray)
     }
 }

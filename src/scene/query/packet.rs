@@ -75,7 +75,7 @@ impl<const P: usize, const ANY_HIT: bool> Query for Packet<'_, P, ANY_HIT> {
 
     #[inline(always)]
     fn finish(&self, scene: &CommittedScene, found: [Option<Hit>; P]) -> [Option<Hit>; P] {
-        if scene.outliers.is_empty() && scene.instances.is_empty() {
+        if scene.outliers.is_empty() && scene.instances.is_empty() && scene.user.is_empty() {
             // Lanes outside `active` and invalid rays were never traced, so they are `None`.
             return found;
         }

@@ -12,11 +12,14 @@ impl CommittedScene {
         Ropes::leaf_at(&self.tree, point)
     }
 
-    /// True when the scene's queries may start in leaves: packed in the default mode, with
-    /// neither outliers nor instances (whose hits a walk along the ropes would miss).
+    /// True when the scene's queries may start in leaves: packed in the default mode, with no
+    /// outliers, instances or user primitives (whose hits a walk along the ropes would miss).
     #[inline(always)]
     pub(super) fn starts_in_leaves(&self) -> bool {
-        matches!(self.leaves, LeafPath::Packed(_)) && self.outliers.is_empty() && self.instances.is_empty()
+        matches!(self.leaves, LeafPath::Packed(_))
+            && self.outliers.is_empty()
+            && self.instances.is_empty()
+            && self.user.is_empty()
     }
 
     /// The ropes of the tree, made on first use.

@@ -5,6 +5,7 @@ use super::Query;
 use crate::geometry::{Hit, HitFilter, LeafTriangle, NoFilter, PreparedRay, Ray};
 use crate::kdtree::{self, KdTree};
 use crate::scene::CommittedScene;
+use crate::scene::UserCalls;
 use crate::scene::parts::PartLevel;
 use crate::simd::{GroupLeaves, GroupTest, Lanes, PackedQuery, ScalarLeaves};
 
@@ -25,7 +26,7 @@ pub(in crate::scene) trait Scope {
 
     /// `found`, what the tree gave `ray`, or a nearer hit (for `ANY_HIT`, any hit) among
     /// those `filter` accepts of what the scope takes in beside the tree.
-    fn beside_tree<const ANY_HIT: bool, F: HitFilter>(
+    fn beside_tree<const ANY_HIT: bool, F: HitFilter + UserCalls>(
         scene: &CommittedScene,
         ray: &Ray,
         found: Option<Hit>,
@@ -33,18 +34,19 @@ pub(in crate::scene) trait Scope {
     ) -> Option<Hit>;
 }
 
-/// The whole scene, for a query of its own: the ray to be checked, then the outliers and the
-/// instances.
+/// The whole scene, for a query of its own: the ray to be checked, then the outliers, the
+/// instances and the user primitives.
 pub(in crate::scene) struct Whole;
 
-/// A scene's own triangles (the tree and the outliers) traced for another scene, an instance's
-/// or a part's ray: valid already, and no instances (one level of instancing).
+/// A scene's own primitives (the tree, the outliers and the user primitives) traced for another
+/// scene, an instance's or a part's ray: valid already, and no instances (one level of
+/// instancing).
 pub(in crate::scene) struct Own;
 
 impl Scope for Whole {
     const CHECKS: bool = true;
     #[inline(always)]
-    fn beside_tree<const ANY_HIT: bool, F: HitFilter>(
+    fn beside_tree<const ANY_HIT: bool, F: HitFilter + UserCalls>(
         scene: &CommittedScene,
         ray: &Ray,
         found: Option<Hit>,
@@ -57,17 +59,17 @@ impl Scope for Whole {
 impl Scope for Own {
     const CHECKS: bool = false;
     #[inline(always)]
-    fn beside_tree<const ANY_HIT: bool, F: HitFilter>(
+    fn beside_tree<const ANY_HIT: bool, F: HitFilter + UserCalls>(
         scene: &CommittedScene,
         ray: &Ray,
         found: Option<Hit>,
         filter: &F,
     ) -> Option<Hit> {
-        scene.outliers.trace::<ANY_HIT, F>(ray, found, filter)
+        scene.own_beside_tree::<ANY_HIT, F>(ray, found, filter)
     }
 }
 
-impl<'a, F: HitFilter, const ANY_HIT: bool, S: Scope> Trace<'a, F, ANY_HIT, S> {
+impl<'a, F: HitFilter + UserCalls, const ANY_HIT: bool, S: Scope> Trace<'a, F, ANY_HIT, S> {
     /// The query of `ray`, keeping the hits `filter` accepts.
     #[inline(always)]
     pub(in crate::scene) fn new(ray: &'a Ray, filter: &'a F) -> Self {
@@ -75,7 +77,7 @@ impl<'a, F: HitFilter, const ANY_HIT: bool, S: Scope> Trace<'a, F, ANY_HIT, S> {
     }
 }
 
-impl<F: HitFilter, const ANY_HIT: bool, S: Scope> PackedQuery for Trace<'_, F, ANY_HIT, S> {
+impl<F: HitFilter + UserCalls, const ANY_HIT: bool, S: Scope> PackedQuery for Trace<'_, F, ANY_HIT, S> {
     type Found = Option<Hit>;
     #[inline(always)]
     fn run<L: Lanes<W>, G: GroupTest<W>, const W: usize>(
@@ -90,7 +92,7 @@ impl<F: HitFilter, const ANY_HIT: bool, S: Scope> PackedQuery for Trace<'_, F, A
     }
 }
 
-impl<F: HitFilter, const ANY_HIT: bool, S: Scope> Query for Trace<'_, F, ANY_HIT, S> {
+impl<F: HitFilter + UserCalls, const ANY_HIT: bool, S: Scope> Query for Trace<'_, F, ANY_HIT, S> {
     type Answer = Option<Hit>;
 
     #[inline(always)]
@@ -135,24 +137,38 @@ impl CommittedScene {
         self.run(&Trace::<_, true>::new(ray, &NoFilter)).is_some()
     }
 
-    /// The hit recorded on the scene's own triangles (the tree and the outliers), if any,
+    /// The hit recorded on the scene's own primitives (the tree, the outliers and the user
+    /// primitives), if any,
     /// among those `filter` accepts, of a valid `ray`: what an instance of the scene, or a
     /// dynamic scene's part, traces.
     #[inline(always)]
-    pub(in crate::scene) fn trace_own<const ANY_HIT: bool, F: HitFilter>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
+    pub(in crate::scene) fn trace_own<const ANY_HIT: bool, F: HitFilter + UserCalls>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
         self.run(&Trace::<F, ANY_HIT, Own>::new(ray, filter))
     }
 
     /// `found`, what the tree gave a valid `ray`, or a nearer hit (for `ANY_HIT`, any hit)
-    /// among the outliers and then through the instances, among those `filter` accepts.
+    /// among the outliers, the user primitives and then through the instances, among those
+    /// `filter` accepts (and, on user primitives, as `filter`'s [`UserCalls`] find them).
     #[inline(always)]
-    pub(super) fn beside_tree<const ANY_HIT: bool, F: HitFilter>(
+    pub(super) fn beside_tree<const ANY_HIT: bool, F: HitFilter + UserCalls>(
+        &self,
+        ray: &Ray,
+        found: Option<Hit>,
+        filter: &F,
+    ) -> Option<Hit> {
+        let own = self.own_beside_tree::<ANY_HIT, F>(ray, found, filter);
+        if self.instances.is_empty() { own } else { self.instances.trace::<ANY_HIT, F>(ray, own, filter) }
+    }
+
+    /// [`Self::beside_tree`] without the instances: the outliers and the user primitives.
+    #[inline(always)]
+    fn own_beside_tree<const ANY_HIT: bool, F: HitFilter + UserCalls>(
         &self,
         ray: &Ray,
         found: Option<Hit>,
         filter: &F,
     ) -> Option<Hit> {
         let own = self.outliers.trace::<ANY_HIT, F>(ray, found, filter);
-        if self.instances.is_empty() { own } else { self.instances.trace::<ANY_HIT, F>(ray, own, filter) }
+        if self.user.is_empty() { own } else { self.user.trace::<ANY_HIT, F>(ray, own, filter) }
     }
 }

@@ -49,6 +49,7 @@ kdrt_and_embree!(api_dynamic, "tests/c/api_dynamic.c");
 kdrt_and_embree!(header_c, "tests/c/header_c.c");
 kdrt_and_embree!(header_cpp, "tests/c/header_cpp.cpp");
 kdrt_and_embree!(api_exceptions, "tests/c/api_exceptions.cpp");
+kdrt_and_embree!(api_user_geometry, "tests/c/api_user_geometry.c");
 
 mod api_bad_args {
     use super::*;

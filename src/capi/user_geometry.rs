@@ -62,7 +62,12 @@ impl UserPrimitives for HostPrimitives {
         let (inf, neg_inf) = (f32::INFINITY, f32::NEG_INFINITY);
         let mut b = KDRTBounds { lower_x: inf, lower_y: inf, lower_z: inf, upper_x: neg_inf, ..KDRTBounds::default() };
         (b.upper_y, b.upper_z) = (neg_inf, neg_inf);
-        let args = KDRTBoundsFunctionArguments { geometryUserPtr: self.user_ptr, primID: prim_id, timeStep: 0, bounds_o: &mut b };
+        let args = KDRTBoundsFunctionArguments {
+            geometryUserPtr: self.user_ptr,
+            primID: prim_id,
+            timeStep: 0,
+            bounds_o: &mut b,
+        };
         // SAFETY: the host's callback with Embree's arguments, live for the call.
         user_callback(|| unsafe { bounds(&args) })?;
         Ok(Aabb::new(Vec3::new(b.lower_x, b.lower_y, b.lower_z), Vec3::new(b.upper_x, b.upper_y, b.upper_z)))
@@ -73,7 +78,8 @@ impl UserPrimitives for HostPrimitives {
 /// is of another type.
 fn with_user(g: &KDRTGeometryTy, change: impl FnOnce(&mut UserSettings)) -> Result<(), Error> {
     let mut state = lock(&g.state);
-    let settings = state.user.as_mut().ok_or_else(|| Error::invalid_operation("the geometry is not a user geometry"))?;
+    let settings =
+        state.user.as_mut().ok_or_else(|| Error::invalid_operation("the geometry is not a user geometry"))?;
     change(settings);
     Ok(())
 }
@@ -162,6 +168,9 @@ pub unsafe extern "C-unwind" fn kdrtSetGeometryIntersectFunction(
 /// `geometry` is NULL or a live geometry handle; `occluded` is NULL or a function with the
 /// `KDRTOccludedFunctionN` signature, callable from any thread that queries.
 #[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFunction(geometry: KDRTGeometry, occluded: KDRTOccludedFunctionN) {
+pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFunction(
+    geometry: KDRTGeometry,
+    occluded: KDRTOccludedFunctionN,
+) {
     entry!(geometry, (), |g| with_user(g, |u| u.functions.occluded = occluded))
 }

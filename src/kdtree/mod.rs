@@ -31,7 +31,7 @@ pub mod validate;
 pub use builder::{BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_with};
 pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use ropes::Ropes;
-pub use traverse::{Leaves, STACK_CAPACITY, traverse};
+pub use traverse::{Leaves, STACK_CAPACITY, ray_meets, traverse};
 pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketLeaves, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
 
 use crate::geometry::Aabb;

@@ -36,6 +36,15 @@ fn clip_widened(bounds: &Aabb, origin: Vec3, inv_dir: Vec3, tmin: f32, tmax: f32
     (lo <= hi).then_some((lo, hi))
 }
 
+/// True when `ray` may meet `bounds` over `(ray.tnear, ray.tfar]`, decided as the traversal
+/// decides a cell (widened, so a ray grazing the box is never rejected by rounding): for the
+/// primitives of a leaf whose boxes are worth testing before a costly intersection (the host's
+/// callback of a user primitive).
+#[inline]
+pub fn ray_meets(bounds: &Aabb, ray: &Ray) -> bool {
+    clip_widened(bounds, ray.origin, Vec3::ONE / ray.direction, ray.tnear, ray.tfar).is_some()
+}
+
 /// A ray as the single-ray kernel reads it, made once per query: the components by axis, for
 /// the node steps' indexing by split axis, and `1 / direction` (the packet kernel's lanes are
 /// `PacketRays`).

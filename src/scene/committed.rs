@@ -2,14 +2,14 @@
 //! threads, and the commit that builds it. Queries are `&self` and take no lock; each kind is
 //! in `query/`.
 
-use super::user::UserLevel;
-use super::{SceneGeometry, Shape};
 use super::gather::CommitTriangles;
 use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
 use super::leaf_path::LeafPath;
 use super::parts::{PartCache, PartLevel, PartSettings};
 use super::stats::SceneStats;
+use super::user::UserLevel;
+use super::{SceneGeometry, Shape};
 use crate::Error;
 use crate::geometry::Aabb;
 use crate::kdtree::{self, BuildConfig, KdTree, Parallelism};

@@ -131,7 +131,12 @@ impl PartLevel {
     /// The hit of `ray` on the parts, descending `tree` (the tree over their boxes, whose
     /// references index them), among those `filter` accepts; for `ANY_HIT`, any hit.
     #[inline(never)]
-    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter + UserCalls>(&self, tree: &KdTree, ray: &Ray, filter: &F) -> Option<Hit> {
+    pub(super) fn trace<const ANY_HIT: bool, F: HitFilter + UserCalls>(
+        &self,
+        tree: &KdTree,
+        ray: &Ray,
+        filter: &F,
+    ) -> Option<Hit> {
         let mut leaves = PartLeaves { parts: &self.parts, refs: &tree.refs, hit: None, filter };
         crate::kdtree::traverse::<_, ANY_HIT>(tree, ray, &mut leaves);
         leaves.hit

@@ -124,11 +124,17 @@ pub(super) struct UserLevel {
     geometries: Vec<PlacedUser>,
     /// Each primitive in the tree: its geometry's index in [`Self::geometries`] and its ID.
     primitives: Vec<(u32, u32)>,
+    /// Each primitive's box: a leaf holds primitives whose boxes the ray may miss, and the
+    /// host's function costs far more than a box test.
+    boxes: Vec<Aabb>,
 }
 
 impl std::fmt::Debug for UserLevel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("UserLevel").field("geometries", &self.geometries.len()).field("primitives", &self.len()).finish()
+        f.debug_struct("UserLevel")
+            .field("geometries", &self.geometries.len())
+            .field("primitives", &self.len())
+            .finish()
     }
 }
 
@@ -147,14 +153,13 @@ impl UserLevel {
         parallelism: Parallelism,
     ) -> Result<Self, Error> {
         let mut level = UserLevel::default();
-        let mut boxes = Vec::new();
         for (geom_id, mask, primitives) in geometries {
             let index = level.geometries.len() as u32;
             for prim_id in 0..primitives.count() {
                 let bounds = primitives.bounds(prim_id)?;
                 if is_kept(&bounds) {
                     level.primitives.push((index, prim_id));
-                    boxes.push(bounds);
+                    level.boxes.push(bounds);
                 }
             }
             level.geometries.push(PlacedUser { primitives: Arc::clone(primitives), geom_id, mask });
@@ -162,7 +167,7 @@ impl UserLevel {
         if level.primitives.is_empty() {
             return Ok(UserLevel::default());
         }
-        (level.tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
+        (level.tree, _) = kdtree::build_with(&level.boxes.as_slice(), config, parallelism)?;
         Ok(level)
     }
 
@@ -186,6 +191,7 @@ impl UserLevel {
     pub(super) fn bytes(&self) -> usize {
         self.tree.bytes()
             + std::mem::size_of_val(self.primitives.as_slice())
+            + std::mem::size_of_val(self.boxes.as_slice())
             + std::mem::size_of_val(self.geometries.as_slice())
     }
 
@@ -193,7 +199,12 @@ impl UserLevel {
     /// than `found`, else `found`; for `ANY_HIT`, any hit. Out of line: scenes without user
     /// primitives never call it.
     #[inline(never)]
-    pub(super) fn trace<const ANY_HIT: bool, U: UserCalls>(&self, ray: &Ray, found: Option<Hit>, calls: &U) -> Option<Hit> {
+    pub(super) fn trace<const ANY_HIT: bool, U: UserCalls>(
+        &self,
+        ray: &Ray,
+        found: Option<Hit>,
+        calls: &U,
+    ) -> Option<Hit> {
         if ANY_HIT && found.is_some() {
             return found;
         }
@@ -234,11 +245,12 @@ impl<U: UserCalls> Leaves for UserLeaves<'_, U> {
         for &index in &self.level.tree.refs[first..first + count] {
             let (geometry, prim_id) = self.level.primitives[index as usize];
             let placed = &self.level.geometries[geometry as usize];
-            if ray.mask & placed.mask == 0 || !self.first_meeting(index) {
+            let ray = Ray { tfar: *tfar, ..*ray };
+            let meets = || kdtree::ray_meets(&self.level.boxes[index as usize], &ray);
+            if ray.mask & placed.mask == 0 || !meets() || !self.first_meeting(index) {
                 continue;
             }
             let at = UserPrimitive { prim_id, geom_id: placed.geom_id, inst_id: NO_INSTANCE };
-            let ray = Ray { tfar: *tfar, ..*ray };
             if ANY_HIT {
                 if self.calls.occluded(placed.primitives.as_ref(), at, &ray) {
                     let (ng, u, v) = (glam::Vec3::ZERO, 0.0, 0.0);

@@ -183,6 +183,18 @@
 #define kdrtGetGeometryTransform rtcGetGeometryTransform
 #define kdrtSetGeometryTransformQuaternion rtcSetGeometryTransformQuaternion
 
+/* User geometry. */
+#define KDRTBoundsFunctionArguments RTCBoundsFunctionArguments
+#define KDRTIntersectFunctionNArguments RTCIntersectFunctionNArguments
+#define KDRTOccludedFunctionNArguments RTCOccludedFunctionNArguments
+#define KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED RTC_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED
+#define kdrtSetGeometryUserPrimitiveCount rtcSetGeometryUserPrimitiveCount
+#define kdrtSetGeometryBoundsFunction rtcSetGeometryBoundsFunction
+#define kdrtSetGeometryIntersectFunction rtcSetGeometryIntersectFunction
+#define kdrtSetGeometryOccludedFunction rtcSetGeometryOccludedFunction
+#define kdrtFilterIntersection rtcFilterIntersection
+#define kdrtFilterOcclusion rtcFilterOcclusion
+
 /* The C++ helpers over rays and hits in SOA layout. */
 #define KDRTHitN RTCHitN
 #define kdrtGetRayFromRayN rtcGetRayFromRayN

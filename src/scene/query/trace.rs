@@ -142,7 +142,11 @@ impl CommittedScene {
     /// among those `filter` accepts, of a valid `ray`: what an instance of the scene, or a
     /// dynamic scene's part, traces.
     #[inline(always)]
-    pub(in crate::scene) fn trace_own<const ANY_HIT: bool, F: HitFilter + UserCalls>(&self, ray: &Ray, filter: &F) -> Option<Hit> {
+    pub(in crate::scene) fn trace_own<const ANY_HIT: bool, F: HitFilter + UserCalls>(
+        &self,
+        ray: &Ray,
+        filter: &F,
+    ) -> Option<Hit> {
         self.run(&Trace::<F, ANY_HIT, Own>::new(ray, filter))
     }
 

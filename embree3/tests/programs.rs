@@ -127,6 +127,29 @@ fn triangle_filter_and_instance_tutorials_render_what_embree_renders() {
     }
 }
 
+#[test]
+fn the_user_geometry_tutorials_render_what_embree_renders() {
+    let dir = scratch("user-geometry");
+    let size = ["--size", TUTORIAL_SIZE, TUTORIAL_SIZE];
+    // user_geometry's stream modes are compared with its normal mode's image, as Embree's own
+    // tests compare them; lazy_geometry commits scenes from inside its intersect callback.
+    renders_as_embree_does("user_geometry", &size, &dir);
+    for mode in ["--coherent", "--incoherent"] {
+        let kdrt = run(
+            "user_geometry",
+            &[&size[..], &["--mode", "stream", mode, "--compare", "user_geometry-embree.ppm"]].concat(),
+            &dir,
+            true,
+        );
+        let said = format!("{}{}", String::from_utf8_lossy(&kdrt.stdout), String::from_utf8_lossy(&kdrt.stderr));
+        assert!(
+            kdrt.status.success(),
+            "user_geometry --mode stream {mode} on kdrt differs from Embree's image: {said}"
+        );
+    }
+    renders_as_embree_does("lazy_geometry", &size, &dir);
+}
+
 /// Writes the shared scene `name` as a plain OBJ in `dir` (Embree's programs read no gzip).
 fn unpacked(name: &str, dir: &Path) -> PathBuf {
     let obj = dir.join(format!("{name}.obj"));
@@ -167,8 +190,6 @@ fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
     let dir = scratch("unsupported");
     let programs = [
         ("curve_geometry", "curves"),
-        ("lazy_geometry", "user geometry"),
-        ("user_geometry", "user geometry"),
         ("point_geometry", "points"),
         ("subdivision_geometry", "subdivision surfaces"),
         ("motion_blur_geometry", "motion blur"),

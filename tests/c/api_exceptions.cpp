@@ -7,7 +7,9 @@
 // every callback's exception at the call it made. This program checks that,
 // for the error callback itself (an invalid geometry type), intersection and
 // occlusion filters of a geometry and of the context, on single rays, packets
-// of 4, 8 and 16 and streams, the progress monitor and the memory monitor; and
+// of 4, 8 and 16 and streams, the progress monitor and the memory monitor, a
+// user geometry's bounds, intersect and occluded callbacks and a filter they
+// call through kdrtFilterIntersection; and
 // that afterwards the device and the scene answer as before: the same query
 // gives the right hit, a later commit works. With an error callback that does
 // not throw, the call returns and the callback hears KDRT_ERROR_UNKNOWN with
@@ -36,6 +38,8 @@ struct Host {
     bool error_throws = true;       // the error callback rethrows the error as an exception
     bool filter_throws = false;     // filters throw
     bool throw_non_standard = false;  // filters throw an int, not a std::exception
+    bool user_throws = false;       // the user geometry's intersect and occluded callbacks throw
+    bool bounds_throws = false;     // the user geometry's bounds callback throws
     int errors = 0;                 // errors heard
     KDRTError last_code = KDRT_ERROR_NONE;
     std::string last_message;
@@ -65,6 +69,55 @@ void throwing_filter(const KDRTFilterFunctionNArguments *)
     if (host.throw_non_standard)
         throw 42;
     throw std::runtime_error("thrown by the filter");
+}
+
+// A user geometry of one primitive, the box over the triangle's square from z = -1 to 0 (below
+// the triangle), hit at z = -0.5 by the rays below; its callbacks throw when the host says.
+void user_bounds(const KDRTBoundsFunctionArguments *args)
+{
+    if (host.bounds_throws)
+        throw std::runtime_error("thrown by the bounds callback");
+    KDRTBounds *b = args->bounds_o;
+    b->lower_x = 0, b->lower_y = 0, b->lower_z = -1;
+    b->upper_x = 1, b->upper_y = 1, b->upper_z = 0;
+}
+
+void user_intersect(const KDRTIntersectFunctionNArguments *args)
+{
+    if (host.user_throws)
+        throw std::runtime_error("thrown by the intersect callback");
+    float *ray = reinterpret_cast<float *>(args->rayhit);
+    unsigned n = args->N;
+    for (unsigned i = 0; i < n; i++) {
+        float t = (ray[2 * n + i] + 0.5f) / -ray[6 * n + i];  // where z = -0.5
+        if (args->valid[i] != -1 || !(t > ray[3 * n + i] && t < ray[8 * n + i]))
+            continue;
+        KDRTHit hit;
+        std::memset(&hit, 0, sizeof hit);
+        hit.geomID = args->geomID;
+        hit.instID[0] = args->context->instID[0];
+        int keep = -1;
+        KDRTFilterFunctionNArguments filter = {&keep, args->geometryUserPtr, args->context,
+                                               reinterpret_cast<KDRTRayN *>(args->rayhit),
+                                               reinterpret_cast<KDRTHitN *>(&hit), 1};
+        kdrtFilterIntersection(args, &filter);
+        if (keep != -1)
+            continue;
+        ray[8 * n + i] = t;
+        float *h = reinterpret_cast<float *>(&hit);
+        for (unsigned k = 0; k < 8; k++)
+            ray[(12 + k) * n + i] = h[k];
+    }
+}
+
+void user_occluded(const KDRTOccludedFunctionNArguments *args)
+{
+    if (host.user_throws)
+        throw std::runtime_error("thrown by the occluded callback");
+    float *ray = reinterpret_cast<float *>(args->ray);
+    for (unsigned i = 0; i < args->N; i++)
+        if (args->valid[i] == -1)
+            ray[8 * args->N + i] = -INFINITY;
 }
 
 bool throwing_progress(void *, double)
@@ -236,6 +289,78 @@ void queries_pass_the_exception(KDRTScene scene, bool context_filter, const char
     CHECK(p8.hit.geomID[0] == 0, (what + ": and so does the same packet").c_str());
 }
 
+// A scene of the user geometry alone, whose filter throws when the host says.
+KDRTScene user_scene(KDRTDevice device)
+{
+    KDRTScene scene = kdrtNewScene(device);
+    KDRTGeometry geometry = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_USER);
+    kdrtSetGeometryUserPrimitiveCount(geometry, 1);
+    kdrtSetGeometryBoundsFunction(geometry, user_bounds, nullptr);
+    kdrtSetGeometryIntersectFunction(geometry, user_intersect);
+    kdrtSetGeometryOccludedFunction(geometry, user_occluded);
+    kdrtSetGeometryIntersectFilterFunction(geometry, throwing_filter);
+    kdrtCommitGeometry(geometry);
+    kdrtAttachGeometry(scene, geometry);
+    kdrtReleaseGeometry(geometry);
+    kdrtCommitScene(scene);
+    return scene;
+}
+
+// A user geometry's callbacks throw, and a filter one calls: each query's caller catches the
+// host's error; the bounds callback throws: the commit's caller catches it.
+void user_geometry_passes_the_exception(KDRTDevice device)
+{
+    KDRTScene scene = user_scene(device);
+    expect_no_error(device, "a scene of user geometry commits");
+    KDRTIntersectContext context;
+    kdrtInitIntersectContext(&context);
+
+    host.user_throws = true;
+    KDRTRayHit rayhit = down();
+    CHECK(throws_host_error([&] { kdrtIntersect1(scene, &context, &rayhit); }, KDRT_ERROR_UNKNOWN,
+                            "thrown by the intersect callback"),
+          "user geometry: kdrtIntersect1's caller catches the intersect callback's exception");
+    CHECK(rayhit.hit.geomID == KDRT_INVALID_GEOMETRY_ID, "user geometry: the ray's hit is left as it was");
+    KDRTRay ray = down().ray;
+    CHECK(throws_host_error([&] { kdrtOccluded1(scene, &context, &ray); }, KDRT_ERROR_UNKNOWN,
+                            "thrown by the occluded callback"),
+          "user geometry: kdrtOccluded1's caller catches the occluded callback's exception");
+    alignas(16) KDRTRayHit4 p4;
+    int valid[4];
+    fill_packet<KDRTRayHit4, 4>(p4, valid);
+    CHECK(throws_host_error([&] { kdrtIntersect4(valid, scene, &context, &p4); }, KDRT_ERROR_UNKNOWN, "callback"),
+          "user geometry: kdrtIntersect4's caller catches it");
+    host.user_throws = false;
+
+    host.filter_throws = true;
+    rayhit = down();
+    CHECK(throws_host_error([&] { kdrtIntersect1(scene, &context, &rayhit); }, KDRT_ERROR_UNKNOWN,
+                            "thrown by the filter"),
+          "user geometry: a filter that throws inside kdrtFilterIntersection reaches kdrtIntersect1's caller");
+    CHECK(rayhit.hit.geomID == KDRT_INVALID_GEOMETRY_ID, "user geometry: and the hit is left as it was");
+    host.filter_throws = false;
+
+    rayhit = down();
+    kdrtIntersect1(scene, &context, &rayhit);
+    CHECK(rayhit.hit.geomID == 0 && std::fabs(rayhit.ray.tfar - 1.5f) <= 1e-6f,
+          "user geometry: afterwards the same ray hits the primitive");
+
+    host.bounds_throws = true;
+    KDRTGeometry geometry = kdrtGetGeometry(scene, 0);
+    kdrtCommitGeometry(geometry);
+    kdrtGetDeviceError(device);
+    CHECK(throws_host_error([&] { kdrtCommitScene(scene); }, KDRT_ERROR_UNKNOWN, "thrown by the bounds callback"),
+          "user geometry: kdrtCommitScene's caller catches the bounds callback's exception");
+    host.bounds_throws = false;
+    kdrtGetDeviceError(device);
+    kdrtCommitScene(scene);
+    expect_no_error(device, "user geometry: a commit with a quiet bounds callback works");
+    rayhit = down();
+    kdrtIntersect1(scene, &context, &rayhit);
+    CHECK(rayhit.hit.geomID == 0, "user geometry: and its scene answers");
+    kdrtReleaseScene(scene);
+}
+
 }  // namespace
 
 int main()
@@ -283,6 +408,8 @@ int main()
               hit_id(scene, 10.25f, 0.25f, 1.0f, 0.0f, 0.0f, -1.0f) == 1,
           "and the new commit answers, with the second triangle");
     kdrtReleaseScene(scene);
+
+    user_geometry_passes_the_exception(device);
 
     // The memory monitor throws when asked for a new buffer's bytes.
     kdrtGetDeviceError(device);

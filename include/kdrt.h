@@ -288,7 +288,7 @@ struct KDRTDeviceTy;
 // Arguments of a displacement callback (Embree's `RTCDisplacementFunctionNArguments`).
 struct KDRTDisplacementFunctionNArguments;
 
-// A triangle geometry. Opaque to C.
+// A geometry: a triangle or quad mesh, or an instance. Opaque to C.
 struct KDRTGeometryTy;
 
 // Opaque packet of N hits handed to filter functions (kdrt calls none).
@@ -950,9 +950,9 @@ enum KDRTError kdrtGetDeviceError(KDRTDevice device);
 void kdrtSetDeviceErrorFunction(KDRTDevice device, KDRTErrorFunction error, void *userPtr);
 
 // The value of a device property: versions of kdrt (`VERSION` is
-// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
-// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
-// not). An unknown property or a NULL device sets
+// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, quads, ray
+// masks, filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types
+// are not). An unknown property or a NULL device sets
 // `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 //
 // NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
@@ -1000,7 +1000,10 @@ void kdrtSetDeviceProperty(KDRTDevice device, enum KDRTDeviceProperty prop, ssiz
 void kdrtSetDeviceMemoryMonitorFunction(KDRTDevice device, KDRTMemoryMonitorFunction memoryMonitor, void *userPtr);
 
 // Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
-// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+// buffers yet), `KDRT_GEOMETRY_TYPE_QUAD` (a quad mesh, as Embree's: `UINT4` indices, each quad
+// `v0 v1 v2 v3` the triangles `v0 v1 v3` and `v2 v3 v1`, hits reported on the quad with its
+// `u`, `v`, a triangle stored as `v0 v1 v2 v2`) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene
+// yet, the identity transform). Any
 // other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
 // a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
 // device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
@@ -1040,8 +1043,9 @@ void kdrtReleaseGeometry(KDRTGeometry geometry);
 // geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
 // buffers hold what they held at the last commit keeps what was made of it: in a scene with
 // `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
-// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
-// indices out of range or vertices that are not finite are kept here and left out of trees.
+// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles (and
+// quads, whole) with indices out of range or vertices that are not finite are kept here and
+// left out of trees.
 //
 // NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 // (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
@@ -1183,16 +1187,18 @@ void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunc
 
 // Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
 // a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
-// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
-// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-// must be multiples of 4 and strides at least 12; a bad argument leaves the binding unchanged.
+// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`; `KDRT_FORMAT_UINT4` for a quad mesh), slot 0.
+// The memory stays the user's and must stay valid until the next `kdrtCommitGeometry`, which
+// copies it, and must hold the whole of the last item. Offsets and strides must be multiples of
+// 4; a triangle mesh's strides must be at least an item, while a quad mesh takes any, items
+// overlapping, as Embree does; a bad argument leaves the binding unchanged.
 //
 // NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 // (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ptr` is accepted with an `itemCount`
 // of 0 and sets it on the geometry's device otherwise. Errors: on the geometry's device, the
 // binding unchanged: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
 // `VERTEX_ATTRIBUTE`, a slot other than 0 of `INDEX` or `VERTEX`, a `byteStride` smaller than an
-// item or items past the end of the address space, or a NULL `ptr` with items;
+// item (triangle meshes) or items past the end of the address space, or a NULL `ptr` with items;
 // `KDRT_ERROR_INVALID_OPERATION` for a vertex attribute slot past the count of
 // `kdrtSetGeometryVertexAttributeCount`, a format the slot does not take, `ptr + byteOffset` or a
 // `byteStride` not a multiple of 4, or a geometry that is an instance. Thread safety: thread-safe
@@ -1360,10 +1366,12 @@ void kdrtSetGeometryTransformQuaternion(KDRTGeometry geometry, uint32_t timeStep
 void kdrtGetGeometryTransform(KDRTGeometry geometry, float time, enum KDRTFormat format, void *xfm);
 
 // Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
-// geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
-// floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second derivatives
-// asked for (a triangle is flat). Reads the data of the last `kdrtCommitGeometry`. NULL
-// arguments, a bad type or slot, a triangle or index out of range, or more values than the
+// or quad geometry at `(u, v)` of triangle or quad `primID`, as Embree's `rtcInterpolate`:
+// `valueCount` floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second
+// derivatives asked for (a triangle is flat). A quad is interpolated as Embree does, linearly
+// over the half `(u, v)` lies in: `(v0, v1, v3)` where `u + v <= 1`, else `(v2, v3, v1)` at
+// `(1 - u, 1 - v)`, with that half's derivatives (not the bilinear blend of the corners). Reads the data of the last `kdrtCommitGeometry`. NULL
+// arguments, a bad type or slot, a triangle (quad) or index out of range, or more values than the
 // source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
 // committed, `KDRT_ERROR_INVALID_OPERATION`.
 //

@@ -17,13 +17,39 @@ pub(crate) const REQUIRED_ALIGNMENT: usize = 4;
 /// Bytes of one vertex (FLOAT3) or index triple (UINT3).
 pub(crate) const ITEM_BYTES: usize = 12;
 
+/// Bytes of one quad's indices (UINT4).
+const QUAD_BYTES: usize = 16;
+
 /// Bytes of one `f32` component of a vertex attribute.
 const COMPONENT_BYTES: usize = 4;
 
-/// The buffer slots a triangle geometry has.
+/// What a mesh geometry's index items are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Polygon {
+    /// `KDRT_GEOMETRY_TYPE_TRIANGLE`: `UINT3` triangles.
+    Triangle,
+    /// `KDRT_GEOMETRY_TYPE_QUAD`: `UINT4` quads.
+    Quad,
+}
+
+impl Polygon {
+    /// The smallest stride a binding of items of `item` bytes takes. Embree compares no stride
+    /// of a quad mesh with its format (its verify program binds `UINT4` indices 12 bytes apart
+    /// and expects no error), so a quad mesh takes items that overlap, as Embree does; a
+    /// triangle mesh refuses them, kdrt's own check of a layout that reads an item's bytes as
+    /// part of the next.
+    fn min_stride(self, item: usize) -> usize {
+        match self {
+            Polygon::Triangle => item,
+            Polygon::Quad => 0,
+        }
+    }
+}
+
+/// The buffer slots a mesh geometry has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Slot {
-    /// `KDRT_BUFFER_TYPE_INDEX`, slot 0, `UINT3`.
+    /// `KDRT_BUFFER_TYPE_INDEX`, slot 0, `UINT3` (`UINT4` for quads).
     Index,
     /// `KDRT_BUFFER_TYPE_VERTEX`, slot 0, `FLOAT3`.
     Vertex,
@@ -49,27 +75,29 @@ impl Slot {
             }
             Ok(_) | Err(_) => {
                 return Err(Error::invalid_argument(format!(
-                    "type {} is not a buffer type of triangle geometries (INDEX, VERTEX or VERTEX_ATTRIBUTE)",
+                    "type {} is not a buffer type of mesh geometries (INDEX, VERTEX or VERTEX_ATTRIBUTE)",
                     kind.0
                 )));
             }
         };
         if slot != 0 {
             return Err(Error::invalid_argument(format!(
-                "slot {slot} is out of range: triangle geometries have slot 0 only"
+                "slot {slot} is out of range: mesh geometries have slot 0 only"
             )));
         }
         Ok(found)
     }
 
-    /// Bytes of one item of this slot in `format`, or an error when the slot does not take it:
-    /// `UINT3` indices, `FLOAT3` vertices, attributes of 1 to 16 floats.
-    pub(crate) fn item_bytes(self, format: RawFormat) -> Result<usize, Error> {
+    /// Bytes of one item of this slot of a mesh of `polygon`s in `format`, or an error when the
+    /// slot does not take it: `UINT3` indices (`UINT4` for quads), `FLOAT3` vertices,
+    /// attributes of 1 to 16 floats.
+    pub(crate) fn item_bytes(self, polygon: Polygon, format: RawFormat) -> Result<usize, Error> {
         let known = KDRTFormat::try_from(format).ok();
-        let expected = match self {
-            Slot::Index => KDRTFormat::KDRT_FORMAT_UINT3,
-            Slot::Vertex => KDRTFormat::KDRT_FORMAT_FLOAT3,
-            Slot::VertexAttribute(_) => {
+        let (expected, bytes) = match (self, polygon) {
+            (Slot::Index, Polygon::Triangle) => (KDRTFormat::KDRT_FORMAT_UINT3, ITEM_BYTES),
+            (Slot::Index, Polygon::Quad) => (KDRTFormat::KDRT_FORMAT_UINT4, QUAD_BYTES),
+            (Slot::Vertex, _) => (KDRTFormat::KDRT_FORMAT_FLOAT3, ITEM_BYTES),
+            (Slot::VertexAttribute(_), _) => {
                 if let Some(floats) = known.and_then(float_count) {
                     return Ok(floats * COMPONENT_BYTES);
                 }
@@ -85,7 +113,7 @@ impl Slot {
                 format.0
             )));
         }
-        Ok(ITEM_BYTES)
+        Ok(bytes)
     }
 
     /// Index of the slot in a geometry's bindings: index, vertex, then the attributes.
@@ -161,17 +189,17 @@ pub(crate) struct Memory {
     pub(crate) room: Option<usize>,
 }
 
-/// Checks format, offset, stride and count for `slot` over `memory`; returns the bytes of one
-/// item, or an error naming the argument at fault, with Embree's codes: a format the slot does
-/// not take, or items not 4-byte aligned (`base + byteOffset` or `byteStride`), are invalid
-/// operations; the rest invalid arguments.
+/// Checks format, offset, stride and count for `slot` of a mesh of `polygon`s over `memory`;
+/// returns the bytes of one item, or an error naming the argument at fault, with Embree's
+/// codes: a format the slot does not take, or items not 4-byte aligned (`base + byteOffset` or
+/// `byteStride`), are invalid operations; the rest invalid arguments.
 pub(crate) fn check_layout(
-    slot: Slot,
+    (slot, polygon): (Slot, Polygon),
     format: RawFormat,
     (offset, stride, count): (usize, usize, usize),
     memory: Memory,
 ) -> Result<usize, Error> {
-    let item = slot.item_bytes(format)?;
+    let item = slot.item_bytes(polygon, format)?;
     if !memory.base.wrapping_add(offset).is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(Error::invalid_operation(format!(
             "byteOffset {offset}: the items must be {REQUIRED_ALIGNMENT}-byte aligned"
@@ -180,7 +208,7 @@ pub(crate) fn check_layout(
     if !stride.is_multiple_of(REQUIRED_ALIGNMENT) {
         return Err(Error::invalid_operation(format!("byteStride {stride} is not a multiple of {REQUIRED_ALIGNMENT}")));
     }
-    if stride < item {
+    if stride < polygon.min_stride(item) {
         return Err(Error::invalid_argument(format!("byteStride {stride} is smaller than an item ({item} bytes)")));
     }
     let span = match count {
@@ -241,7 +269,7 @@ impl Binding {
         unsafe { std::slice::from_raw_parts(self.data().cast_const(), span) }
     }
 
-    /// Copies the items out as `T` (12-byte `[f32; 3]` or `[u32; 3]`).
+    /// Copies the items out as `T` (12-byte `[f32; 3]` or `[u32; 3]`, 16-byte `[u32; 4]`).
     pub(crate) fn read<T: Pod>(&self) -> Vec<T> {
         debug_assert_eq!(std::mem::size_of::<T>(), self.item);
         let bytes = self.bytes();
@@ -273,7 +301,9 @@ mod tests {
     fn layout_checks_name_the_argument() {
         let float3 = RawFormat::from(KDRTFormat::KDRT_FORMAT_FLOAT3);
         let anywhere = Memory { base: 0, room: None };
-        let check = |slot, format, offset, stride, count| check_layout(slot, format, (offset, stride, count), anywhere);
+        let check = |slot, format, offset, stride, count| {
+            check_layout((slot, Polygon::Triangle), format, (offset, stride, count), anywhere)
+        };
         assert_eq!(check(Slot::Vertex, float3, 0, 12, 3).unwrap(), 12);
         assert!(check(Slot::Vertex, float3, 2, 12, 3).unwrap_err().message.contains("byteOffset"));
         assert!(check(Slot::Vertex, float3, 0, 14, 3).unwrap_err().message.contains("byteStride"));
@@ -284,9 +314,19 @@ mod tests {
         assert_eq!(check(Slot::VertexAttribute(0), float2, 0, 8, 3).unwrap(), 8);
         assert!(check(Slot::VertexAttribute(0), RawFormat::from(KDRTFormat::KDRT_FORMAT_UINT3), 0, 12, 3).is_err());
         let room = |bytes| Memory { base: 0, room: Some(bytes) };
-        assert!(check_layout(Slot::Vertex, float3, (4, 12, 3), room(39)).unwrap_err().message.contains("past the end"));
-        assert!(check_layout(Slot::Vertex, float3, (4, 12, 3), room(40)).is_ok());
+        let vertex = (Slot::Vertex, Polygon::Triangle);
+        assert!(check_layout(vertex, float3, (4, 12, 3), room(39)).unwrap_err().message.contains("past the end"));
+        assert!(check_layout(vertex, float3, (4, 12, 3), room(40)).is_ok());
         let odd = Memory { base: 2, room: None };
-        assert!(check_layout(Slot::Vertex, float3, (2, 12, 3), odd).is_ok(), "the address is what must be aligned");
+        assert!(check_layout(vertex, float3, (2, 12, 3), odd).is_ok(), "the address is what must be aligned");
+        // A quad mesh's layouts: UINT4 indices, overlapping items allowed as Embree allows them.
+        let (uint3, uint4) =
+            (RawFormat::from(KDRTFormat::KDRT_FORMAT_UINT3), RawFormat::from(KDRTFormat::KDRT_FORMAT_UINT4));
+        let quads = |slot, format, stride| check_layout((slot, Polygon::Quad), format, (0, stride, 3), anywhere);
+        assert_eq!(quads(Slot::Index, uint4, 16).unwrap(), 16);
+        assert_eq!(quads(Slot::Index, uint4, 12).unwrap(), 16, "Embree's verify binds UINT4 at stride 12");
+        assert!(quads(Slot::Index, uint3, 12).unwrap_err().message.contains("format"));
+        assert!(quads(Slot::Index, uint4, 15).unwrap_err().message.contains("byteStride"));
+        assert!(check(Slot::Index, uint4, 0, 16, 3).unwrap_err().message.contains("format"), "triangles take UINT3");
     }
 }

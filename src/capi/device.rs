@@ -223,9 +223,9 @@ pub unsafe extern "C-unwind" fn kdrtSetDeviceErrorFunction(
 }
 
 /// The value of a device property: versions of kdrt (`VERSION` is
-/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, ray masks,
-/// filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types are
-/// not). An unknown property or a NULL device sets
+/// `major * 10000 + minor * 100 + patch`), 1 or 0 for supported features (triangles, quads, ray
+/// masks, filter functions, the packets of 4, 8 and 16 and ray streams are; other geometry types
+/// are not). An unknown property or a NULL device sets
 /// `KDRT_ERROR_INVALID_ARGUMENT` and returns 0. Thread-safe.
 ///
 /// NULL: a NULL `device` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
@@ -257,6 +257,7 @@ pub unsafe extern "C-unwind" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: 
             KDRT_DEVICE_PROPERTY_VERSION_PATCH => KDRT_VERSION_PATCH as SsizeT,
             KDRT_DEVICE_PROPERTY_RAY_MASK_SUPPORTED
             | KDRT_DEVICE_PROPERTY_TRIANGLE_GEOMETRY_SUPPORTED
+            | KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED
             | KDRT_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
             | KDRT_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED
@@ -267,7 +268,6 @@ pub unsafe extern "C-unwind" fn kdrtGetDeviceProperty(device: KDRTDevice, prop: 
             | KDRT_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED
             | KDRT_DEVICE_PROPERTY_IGNORE_INVALID_RAYS_ENABLED
             | KDRT_DEVICE_PROPERTY_COMPACT_POLYS_ENABLED
-            | KDRT_DEVICE_PROPERTY_QUAD_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_SUBDIVISION_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_CURVE_GEOMETRY_SUPPORTED
             | KDRT_DEVICE_PROPERTY_USER_GEOMETRY_SUPPORTED

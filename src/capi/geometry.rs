@@ -1,4 +1,4 @@
-//! Geometries: triangle meshes and instances of scenes (their buffers are set in
+//! Geometries: triangle and quad meshes and instances of scenes (their buffers are set in
 //! `geometry_buffers.rs`, their transforms in `instance.rs`), with their commit, mask, user
 //! data, enabled state and filters.
 
@@ -9,7 +9,7 @@ use super::device::KDRTDeviceTy;
 use super::enums::*;
 use super::error::ErrorState;
 use super::filter::GeometryFilters;
-use super::geometry_type::is_instance;
+use super::geometry_type::{Modelled, modelled};
 use super::handle::{into_handle, share};
 use super::locks::lock;
 use super::published::Published;
@@ -42,7 +42,7 @@ pub(crate) struct InstanceSettings {
 enum Committed {
     /// Nothing yet.
     Nothing,
-    /// The triangles, copied out of the buffers.
+    /// The triangles (a quad mesh's halves), copied out of the buffers.
     Mesh(Arc<TriangleMesh>),
     /// The instance's settings.
     Instance(InstanceSettings),
@@ -53,8 +53,10 @@ enum Committed {
 pub(super) struct GeometryState {
     /// Index, vertex, then one per vertex attribute slot ([`Slot::index`]).
     pub(super) bindings: Vec<Option<Binding>>,
-    /// For an instance, its settings as last set; `None` for triangles.
+    /// For an instance, its settings as last set; `None` for a mesh.
     pub(super) instance: Option<InstanceSettings>,
+    /// A quad mesh (`KDRT_GEOMETRY_TYPE_QUAD`): `UINT4` indices, built as two triangles a quad.
+    pub(super) quads: bool,
     committed: Committed,
     mask: u32,
     enabled: bool,
@@ -63,7 +65,7 @@ pub(super) struct GeometryState {
     occluded_filter: KDRTFilterFunctionN,
 }
 
-/// A triangle geometry. Opaque to C.
+/// A geometry: a triangle or quad mesh, or an instance. Opaque to C.
 pub struct KDRTGeometryTy {
     pub(crate) device: Arc<KDRTDeviceTy>,
     pub(super) state: Mutex<GeometryState>,
@@ -137,7 +139,10 @@ impl SceneMember for Arc<KDRTGeometryTy> {
 }
 
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
-/// buffers yet) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform). Any
+/// buffers yet), `KDRT_GEOMETRY_TYPE_QUAD` (a quad mesh, as Embree's: `UINT4` indices, each quad
+/// `v0 v1 v2 v3` the triangles `v0 v1 v3` and `v2 v3 v1`, hits reported on the quad with its
+/// `u`, `v`, a triangle stored as `v0 v1 v2 v2`) or `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene
+/// yet, the identity transform). Any
 /// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
 /// a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
 /// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
@@ -155,11 +160,13 @@ pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawG
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         let kind = KDRTGeometryType::try_from(r#type)
             .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
-        let instance =
-            is_instance(kind)?.then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
+        let modelled = modelled(kind)?;
+        let instance = (modelled == Modelled::Instance)
+            .then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
+            quads: modelled == Modelled::Quads,
             committed: Committed::Nothing,
             mask: u32::MAX,
             enabled: true,
@@ -204,8 +211,9 @@ pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
 /// geometry builds from (for an instance, with its scene's commit as of then). A mesh whose
 /// buffers hold what they held at the last commit keeps what was made of it: in a scene with
 /// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
-/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
-/// indices out of range or vertices that are not finite are kept here and left out of trees.
+/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles (and
+/// quads, whole) with indices out of range or vertices that are not finite are kept here and
+/// left out of trees.
 ///
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
@@ -228,7 +236,10 @@ pub unsafe extern "C-unwind" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
         else {
             return Err(Error::invalid_operation("the vertex and index buffers must both be set"));
         };
-        let mut mesh = TriangleMesh::new(vertex.read(), index.read());
+        let mut mesh = match state.quads {
+            true => TriangleMesh::from_quads(vertex.read(), index.read()),
+            false => TriangleMesh::new(vertex.read(), index.read()),
+        };
         mesh.attributes = state.bindings[FIXED_SLOTS..]
             .iter()
             .map(|b| b.as_ref().map(|b| VertexAttribute { components: b.components(), values: b.read_floats() }))

@@ -3,7 +3,7 @@
 //! the checks and reads of one binding).
 
 use super::boundary::entry;
-use super::buffer::{Binding, FIXED_SLOTS, Memory, Slot, check_layout};
+use super::buffer::{Binding, FIXED_SLOTS, Memory, Polygon, Slot, check_layout};
 use super::buffer_object::{KDRTBuffer, KDRTBufferTy};
 use super::enums::{RawBufferType, RawFormat};
 use super::geometry::{GeometryState, KDRTGeometry, KDRTGeometryTy};
@@ -18,6 +18,11 @@ impl GeometryState {
     fn slot(&self, kind: RawBufferType, slot: u32) -> Result<Slot, Error> {
         let attributes = (self.bindings.len() - FIXED_SLOTS) as u32;
         Slot::from_raw(kind, slot, attributes)
+    }
+
+    /// What the geometry's index items are.
+    pub(super) fn polygon(&self) -> Polygon {
+        if self.quads { Polygon::Quad } else { Polygon::Triangle }
     }
 }
 
@@ -39,7 +44,7 @@ impl KDRTGeometryTy {
             if state.instance.is_some() {
                 return Err(Error::invalid_operation("an instance has no buffers"));
             }
-            (s, check_layout(s, format, layout, memory)?)
+            (s, check_layout((s, state.polygon()), format, layout, memory)?)
         };
         let binding = bind(item)?;
         let data = binding.data();
@@ -56,16 +61,18 @@ impl KDRTGeometryTy {
 
 /// Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
 /// a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
-/// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
-/// must stay valid until the next `kdrtCommitGeometry`, which copies it. Offsets and strides
-/// must be multiples of 4 and strides at least 12; a bad argument leaves the binding unchanged.
+/// `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`; `KDRT_FORMAT_UINT4` for a quad mesh), slot 0.
+/// The memory stays the user's and must stay valid until the next `kdrtCommitGeometry`, which
+/// copies it, and must hold the whole of the last item. Offsets and strides must be multiples of
+/// 4; a triangle mesh's strides must be at least an item, while a quad mesh takes any, items
+/// overlapping, as Embree does; a bad argument leaves the binding unchanged.
 ///
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `ptr` is accepted with an `itemCount`
 /// of 0 and sets it on the geometry's device otherwise. Errors: on the geometry's device, the
 /// binding unchanged: `KDRT_ERROR_INVALID_ARGUMENT` for a type other than `INDEX`, `VERTEX` and
 /// `VERTEX_ATTRIBUTE`, a slot other than 0 of `INDEX` or `VERTEX`, a `byteStride` smaller than an
-/// item or items past the end of the address space, or a NULL `ptr` with items;
+/// item (triangle meshes) or items past the end of the address space, or a NULL `ptr` with items;
 /// `KDRT_ERROR_INVALID_OPERATION` for a vertex attribute slot past the count of
 /// `kdrtSetGeometryVertexAttributeCount`, a format the slot does not take, `ptr + byteOffset` or a
 /// `byteStride` not a multiple of 4, or a geometry that is an instance. Thread safety: thread-safe

@@ -1,17 +1,28 @@
-//! The geometry types of Embree's that kdrt does not model, and what each is: a geometry is
-//! triangles or an instance, and `kdrtNewGeometry` of any other type says why it fails.
+//! The geometry types of Embree's and which kdrt models: a geometry is triangles, quads or an
+//! instance, and `kdrtNewGeometry` of any other type says why it fails.
 
 use super::enums::KDRTGeometryType;
 use crate::Error;
 
-/// Whether a new geometry of `kind` is an instance (true) or triangles (false); for the other
-/// types of Embree's, an error naming what kdrt does not model.
-pub(super) fn is_instance(kind: KDRTGeometryType) -> Result<bool, Error> {
+/// The kinds of geometry kdrt models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Modelled {
+    /// `KDRT_GEOMETRY_TYPE_TRIANGLE`.
+    Triangles,
+    /// `KDRT_GEOMETRY_TYPE_QUAD`: built as two triangles a quad (`TriangleMesh::from_quads`).
+    Quads,
+    /// `KDRT_GEOMETRY_TYPE_INSTANCE`.
+    Instance,
+}
+
+/// What a new geometry of `kind` is; for the other types of Embree's, an error naming what
+/// kdrt does not model.
+pub(super) fn modelled(kind: KDRTGeometryType) -> Result<Modelled, Error> {
     use KDRTGeometryType::*;
     let what = match kind {
-        KDRT_GEOMETRY_TYPE_TRIANGLE => return Ok(false),
-        KDRT_GEOMETRY_TYPE_INSTANCE => return Ok(true),
-        KDRT_GEOMETRY_TYPE_QUAD => "quads",
+        KDRT_GEOMETRY_TYPE_TRIANGLE => return Ok(Modelled::Triangles),
+        KDRT_GEOMETRY_TYPE_QUAD => return Ok(Modelled::Quads),
+        KDRT_GEOMETRY_TYPE_INSTANCE => return Ok(Modelled::Instance),
         KDRT_GEOMETRY_TYPE_GRID => "grids",
         KDRT_GEOMETRY_TYPE_SUBDIVISION => "subdivision surfaces",
         KDRT_GEOMETRY_TYPE_SPHERE_POINT | KDRT_GEOMETRY_TYPE_DISC_POINT | KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT => {
@@ -35,7 +46,7 @@ pub(super) fn is_instance(kind: KDRTGeometryType) -> Result<bool, Error> {
         KDRT_GEOMETRY_TYPE_USER => "user geometry",
     };
     Err(Error::invalid_operation(format!(
-        "type {}: kdrt does not model {what}; it builds kd-trees over triangles and instances",
+        "type {}: kdrt does not model {what}; it builds kd-trees over triangles, quads and instances",
         kind as u32
     )))
 }

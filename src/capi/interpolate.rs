@@ -105,10 +105,12 @@ fn null_args() -> Result<(), Error> {
 }
 
 /// Interpolates the vertex buffer (slot 0) or a vertex attribute slot of a committed triangle
-/// geometry at `(u, v)` of triangle `primID`, as Embree's `rtcInterpolate`: `valueCount`
-/// floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second derivatives
-/// asked for (a triangle is flat). Reads the data of the last `kdrtCommitGeometry`. NULL
-/// arguments, a bad type or slot, a triangle or index out of range, or more values than the
+/// or quad geometry at `(u, v)` of triangle or quad `primID`, as Embree's `rtcInterpolate`:
+/// `valueCount` floats to each of `P`, `dPdu`, `dPdv` that is not NULL, and zeros to the second
+/// derivatives asked for (a triangle is flat). A quad is interpolated as Embree does, linearly
+/// over the half `(u, v)` lies in: `(v0, v1, v3)` where `u + v <= 1`, else `(v2, v3, v1)` at
+/// `(1 - u, 1 - v)`, with that half's derivatives (not the bilinear blend of the corners). Reads the data of the last `kdrtCommitGeometry`. NULL
+/// arguments, a bad type or slot, a triangle (quad) or index out of range, or more values than the
 /// source has per vertex set `KDRT_ERROR_INVALID_ARGUMENT` and write nothing; a geometry never
 /// committed, `KDRT_ERROR_INVALID_OPERATION`.
 ///

@@ -13,7 +13,10 @@ pub const NO_INSTANCE: u32 = u32::MAX;
 /// The fields are in the order of Embree's `RTCHit` (normal, `u`, `v`, primitive, geometry,
 /// instance), `t` last, so the C layer writes a hit with a few wide moves. A hit on an
 /// instanced scene's triangle has `ng`, `u`, `v`, `prim_id` and `geom_id` of that scene, in
-/// its object space, and the instance's geometry ID in `inst_id` (Embree's conventions).
+/// its object space, and the instance's geometry ID in `inst_id` (Embree's conventions). A
+/// hit on a quad mesh is reported on the quad (`TriangleMesh::from_quads`): `prim_id` is the
+/// quad's, `u` and `v` its coordinates (from its first vertex toward its second and its
+/// fourth), `ng` the normal of the half that was hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct Hit {
@@ -23,7 +26,7 @@ pub struct Hit {
     pub u: f32,
     /// Barycentric weight of `p2`.
     pub v: f32,
-    /// Index of the triangle in its geometry.
+    /// Index of the triangle (of the quad, in a quad mesh) in its geometry.
     pub prim_id: u32,
     /// Geometry the triangle belongs to.
     pub geom_id: u32,

@@ -8,6 +8,7 @@ use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
 use super::leaf_path::LeafPath;
 use super::parts::{PartCache, PartLevel, PartSettings};
+use super::quads::QuadGeometries;
 use super::stats::SceneStats;
 use crate::Error;
 use crate::geometry::Aabb;
@@ -34,6 +35,8 @@ pub struct CommittedScene {
     pub(super) instances: InstanceLevel,
     /// Neighbour links of the leaves, made when a query from a leaf first needs them.
     pub(super) ropes: std::sync::OnceLock<kdtree::Ropes>,
+    /// The quad meshes, whose hits the queries report as hits on their quads.
+    pub(super) quads: QuadGeometries,
 }
 
 impl CommittedScene {
@@ -53,11 +56,12 @@ impl CommittedScene {
         let start = Instant::now();
         let isa = isa.checked()?;
         let instances = InstanceLevel::build(geometries, config, parallelism)?;
+        let quads = QuadGeometries::new(geometries, instances.has_quads());
         if let Some(cache) = parts {
             let settings = PartSettings { config: *config, robust, isa };
             if let Some((level, boxes)) = PartLevel::build(geometries, settings, parallelism, cache)? {
                 let (tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
-                return Ok(Self::of_parts(tree, level, *config, instances, start));
+                return Ok(Self::of_parts(tree, level, *config, (instances, quads), start));
             }
         }
         let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)), parallelism);
@@ -92,15 +96,21 @@ impl CommittedScene {
             bytes: tree.bytes() + leaves.bytes() + outliers.bytes() + instances.bytes(),
             ..SceneStats::default()
         };
-        let mut scene =
-            CommittedScene { tree, config: *config, leaves, stats, outliers, instances, ropes: Default::default() };
+        let ropes = Default::default();
+        let mut scene = CommittedScene { tree, config: *config, leaves, stats, outliers, instances, ropes, quads };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
     }
 
     /// A dynamic scene's commit: `tree` over the boxes of `level`'s parts, its figures those
     /// of the parts and the tree together.
-    fn of_parts(tree: KdTree, level: PartLevel, config: BuildConfig, instances: InstanceLevel, start: Instant) -> Self {
+    fn of_parts(
+        tree: KdTree,
+        level: PartLevel,
+        config: BuildConfig,
+        (instances, quads): (InstanceLevel, QuadGeometries),
+        start: Instant,
+    ) -> Self {
         let own = level.parts().iter().map(|p| p.stats).fold(SceneStats::default(), |sum, part| SceneStats {
             triangles: sum.triangles + part.triangles,
             nodes: sum.nodes + part.nodes,
@@ -129,6 +139,7 @@ impl CommittedScene {
             outliers: Outliers::default(),
             instances,
             ropes: Default::default(),
+            quads,
         };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         scene

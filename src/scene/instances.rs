@@ -82,6 +82,11 @@ impl std::fmt::Debug for PlacedInstance {
 }
 
 impl PlacedInstance {
+    /// The instanced scene.
+    pub(super) fn committed(&self) -> &CommittedScene {
+        committed(&self.scene)
+    }
+
     /// `ray` in the instanced scene's object space (its interval and mask unchanged).
     #[inline]
     pub fn object_ray(&self, ray: &Ray) -> Ray {
@@ -154,6 +159,12 @@ impl InstanceLevel {
     #[inline(always)]
     pub(super) fn is_empty(&self) -> bool {
         self.placed.is_empty()
+    }
+
+    /// True when an instanced scene has quad meshes of its own (its hits are then mapped to
+    /// their quads by the instancing scene's queries).
+    pub(super) fn has_quads(&self) -> bool {
+        self.placed.iter().any(|p| p.committed().quads.has_own())
     }
 
     /// Number of instances placed.

@@ -9,6 +9,7 @@ mod instances;
 mod leaf;
 mod leaf_path;
 mod parts;
+mod quads;
 mod query;
 mod stats;
 

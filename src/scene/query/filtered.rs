@@ -1,6 +1,7 @@
 //! Queries whose hits a filter decides on (Embree's intersection and occlusion filters):
 //! [`super::trace::Trace`] with a filter asked about each triangle once ([`Once`]).
 
+use super::super::quads::Reported;
 use super::trace::Trace;
 use crate::geometry::{Hit, HitFilter, Ray};
 use crate::scene::CommittedScene;
@@ -12,16 +13,17 @@ impl CommittedScene {
     /// offered to it, and a refused one is passed over, the traversal going on in the same
     /// call. Each triangle is offered once per query (a kd-tree references a triangle from
     /// every leaf it crosses; a repeat gets the first answer). The answer is the closest
-    /// accepted hit, as the filter left it.
+    /// accepted hit, as the filter left it. A hit on a quad mesh is offered as a hit on its
+    /// quad (each half of the quad once).
     pub fn intersect_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> Option<Hit> {
-        self.run(&Trace::<_, false>::new(ray, &Once::new(filter)))
+        self.run(&Trace::<_, false>::new(ray, &Once::new(&Reported { scene: self, filter })))
     }
 
     /// [`Self::occluded`] counting only the hits `filter` accepts (Embree's occlusion filters):
     /// the hits found are offered to it in traversal order until it accepts one, each triangle
     /// once.
     pub fn occluded_filtered(&self, ray: &Ray, filter: &impl HitFilter) -> bool {
-        self.run(&Trace::<_, true>::new(ray, &Once::new(filter))).is_some()
+        self.run(&Trace::<_, true>::new(ray, &Once::new(&Reported { scene: self, filter }))).is_some()
     }
 }
 
@@ -29,7 +31,9 @@ impl CommittedScene {
 type Answer = ((u32, u32, u32), Option<Hit>);
 
 /// A filter that is asked about each triangle once per query: a triangle met again (from
-/// another leaf that references it) gets the answer, and the hit, of the first time.
+/// another leaf that references it) gets the answer, and the hit, of the first time. It is
+/// asked before the hit is mapped to its quad ([`Reported`]), so the two halves of a quad are
+/// two triangles here.
 struct Once<'a, F> {
     filter: &'a F,
     /// The answer about each triangle offered so far.

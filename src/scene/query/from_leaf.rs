@@ -88,6 +88,6 @@ impl CommittedScene {
     /// [`Self::intersect`] of a ray whose origin lies in the cell of `leaf`, as
     /// [`Self::occluded_from_leaf`].
     pub fn intersect_from_leaf(&self, ray: &Ray, leaf: u32) -> Option<Hit> {
-        self.run(&FromLeaf::<false> { scene: self, ray, leaf })
+        self.run(&FromLeaf::<false> { scene: self, ray, leaf }).map(|hit| self.reported(hit))
     }
 }

@@ -95,7 +95,8 @@ impl CommittedScene {
     /// ([`crate::kdtree::traverse_packet`]): exactly [`Self::intersect`] of each ray. Other
     /// lanes and invalid rays get `None`.
     pub fn intersect_packet<const P: usize>(&self, rays: &[Ray; P], active: u32) -> [Option<Hit>; P] {
-        self.run(&Packet::<P, false> { rays, active })
+        let hits = self.run(&Packet::<P, false> { rays, active });
+        hits.map(|hit| hit.map(|hit| self.reported(hit)))
     }
 
     /// The lanes among `active` of a packet of `P` (at most 32) whose rays are blocked, traced

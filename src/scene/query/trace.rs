@@ -123,10 +123,10 @@ impl<F: HitFilter, const ANY_HIT: bool, S: Scope> Query for Trace<'_, F, ANY_HIT
 
 impl CommittedScene {
     /// The closest hit of `ray` over `(tnear, tfar]`, or `None`. Invalid rays (see
-    /// [`Ray::is_valid`]) miss.
+    /// [`Ray::is_valid`]) miss. A hit on a quad mesh is reported on its quad (see [`Hit`]).
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.run(&Trace::<_, false>::new(ray, &NoFilter))
+        self.run(&Trace::<_, false>::new(ray, &NoFilter)).map(|hit| self.reported(hit))
     }
 
     /// True when anything blocks `ray` over `(tnear, tfar]`. Invalid rays are not blocked.

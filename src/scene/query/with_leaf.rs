@@ -78,6 +78,6 @@ impl CommittedScene {
     /// the hit may lie outside the leaf's cell (a triangle found in a cell before the one its hit
     /// lies in), and a secondary ray whose origin does then is traced from the root.
     pub fn intersect_with_leaf(&self, ray: &Ray) -> Option<(Hit, Option<u32>)> {
-        self.run(&WithLeaf { ray })
+        self.run(&WithLeaf { ray }).map(|(hit, leaf)| (self.reported(hit), leaf))
     }
 }

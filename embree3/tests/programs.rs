@@ -114,7 +114,11 @@ fn renders_as_embree_does(program: &str, args: &[&str], dir: &Path) {
     assert!(embree.status.success(), "{program} on Embree: {embree:?}");
     let kdrt = run(program, &[args, &["--compare", reference]].concat(), dir, true);
     let said = format!("{}{}", String::from_utf8_lossy(&kdrt.stdout), String::from_utf8_lossy(&kdrt.stderr));
-    assert!(kdrt.status.success(), "{program} on kdrt differs from Embree's image or failed: {said}");
+    assert!(
+        kdrt.status.success(),
+        "{program} {} on kdrt differs from Embree's image or failed: {said}",
+        args.join(" ")
+    );
 }
 
 #[test]
@@ -148,18 +152,47 @@ fn the_path_tracer_the_stream_viewer_and_next_hit_render_what_embree_renders() {
     }
 }
 
-#[test]
-fn the_viewer_renders_the_shared_scenes_as_embree_does() {
-    let dir = scratch("viewer");
-    for name in ["cornell_box", "sponza", "sibenik", "bunny", "dragon"] {
+/// The shared scenes the viewer renders.
+const VIEWER_SCENES: [&str; 5] = ["cornell_box", "sponza", "sibenik", "bunny", "dragon"];
+
+/// The viewer on `scenes`' standard views, with `extra` arguments, against Embree.
+fn viewer_renders_as_embree_does(test: &str, scenes: &[&str], extra: &[&str]) {
+    let dir = scratch(test);
+    for &name in scenes {
         let obj = unpacked(name, &dir);
         let view = View::for_scene(name, &load_scene(name).expect("the scene loads"));
         let (eye, at) = (view.eye.to_array().map(|x| x.to_string()), view.look_at.to_array().map(|x| x.to_string()));
         let fov = view.fov_y_degrees.to_string();
         let mut args = vec!["-i", obj.to_str().expect("a UTF-8 path"), "--size", VIEWER_SIZE[0], VIEWER_SIZE[1]];
         args.extend(["--vp", &eye[0], &eye[1], &eye[2], "--vi", &at[0], &at[1], &at[2], "--fov", &fov]);
+        args.extend(extra);
         renders_as_embree_does("viewer", &args, &dir);
     }
+}
+
+#[test]
+fn the_viewer_renders_the_shared_scenes_as_embree_does() {
+    viewer_renders_as_embree_does("viewer", &VIEWER_SCENES, &[]);
+}
+
+/// `--convert-triangles-to-quads` makes every mesh a quad mesh (consecutive triangles sharing
+/// an edge paired, the rest `v0 v1 v2 v2`), `--convert-triangles-to-triangles-and-quads` some
+/// of them: the viewer then traces `RTC_GEOMETRY_TYPE_QUAD`. Its `uv` and `primID` shaders
+/// paint the hits' `u`, `v` and primIDs, which differ between a quad and its triangles (the
+/// `uv` picture of the quads is not the triangles'), so those hold kdrt to Embree's quad hits.
+/// They run on the scenes where the same shader passes on the scene's triangles: elsewhere a
+/// ray through an edge or coincident faces reports the other side's IDs and `u`, `v` in a few
+/// hundred pixels, on triangles as on quads, which is more than `--compare` allows.
+#[test]
+fn the_viewer_renders_the_shared_scenes_made_quads_as_embree_does() {
+    let quads = "--convert-triangles-to-quads";
+    viewer_renders_as_embree_does("viewer-quads", &VIEWER_SCENES, &[quads]);
+    let (uv, prim) = (["cornell_box", "bunny", "dragon"], ["sponza", "bunny", "dragon"]);
+    viewer_renders_as_embree_does("viewer-quads-uv", &uv, &[quads, "--shader", "uv"]);
+    viewer_renders_as_embree_does("viewer-quads-prim", &prim, &[quads, "--shader", "primID"]);
+    let mixed = "--convert-triangles-to-triangles-and-quads";
+    viewer_renders_as_embree_does("viewer-mixed", &VIEWER_SCENES, &[mixed]);
+    viewer_renders_as_embree_does("viewer-mixed-uv", &uv, &[mixed, "--shader", "uv"]);
 }
 
 #[test]

@@ -7,6 +7,7 @@ use super::instances::{InstanceLevel, PlacedInstance};
 use super::leaf::LeafSource;
 use super::leaf_path::LeafPath;
 use super::parts::{PartCache, PartLevel, PartSettings};
+use super::quads::QuadGeometries;
 use super::stats::SceneStats;
 use super::user::UserLevel;
 use super::{SceneGeometry, Shape};
@@ -37,6 +38,8 @@ pub struct CommittedScene {
     pub(super) user: UserLevel,
     /// Neighbour links of the leaves, made when a query from a leaf first needs them.
     pub(super) ropes: std::sync::OnceLock<kdtree::Ropes>,
+    /// The quad meshes, whose hits the queries report as hits on their quads.
+    pub(super) quads: QuadGeometries,
 }
 
 impl CommittedScene {
@@ -62,11 +65,12 @@ impl CommittedScene {
             Shape::Triangles(_) | Shape::Instance(_) => None,
         });
         let user = UserLevel::build(user, config, parallelism)?;
+        let quads = QuadGeometries::new(geometries, instances.has_quads());
         if let Some(cache) = parts {
             let settings = PartSettings { config: *config, robust, isa };
             if let Some((level, boxes)) = PartLevel::build(geometries, settings, parallelism, cache)? {
                 let (tree, _) = kdtree::build_with(&boxes.as_slice(), config, parallelism)?;
-                return Ok(Self::of_parts(tree, level, *config, (instances, user), start));
+                return Ok(Self::of_parts(tree, level, *config, (instances, user, quads), start));
             }
         }
         let mut triangles = CommitTriangles::gather(geometries.iter().map(|(id, g)| (*id, g)), parallelism);
@@ -110,6 +114,7 @@ impl CommittedScene {
             instances,
             user,
             ropes: Default::default(),
+            quads,
         };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(scene)
@@ -121,7 +126,7 @@ impl CommittedScene {
         tree: KdTree,
         level: PartLevel,
         config: BuildConfig,
-        (instances, user): (InstanceLevel, UserLevel),
+        (instances, user, quads): (InstanceLevel, UserLevel, QuadGeometries),
         start: Instant,
     ) -> Self {
         let own = level.parts().iter().map(|p| p.stats).fold(SceneStats::default(), |sum, part| SceneStats {
@@ -153,6 +158,7 @@ impl CommittedScene {
             instances,
             user,
             ropes: Default::default(),
+            quads,
         };
         scene.stats.build_seconds = start.elapsed().as_secs_f64();
         scene

@@ -300,24 +300,6 @@ struct KDRTIntersectFunctionNArguments;
 // Arguments of a user geometry's occluded callback (Embree's `RTCOccludedFunctionNArguments`).
 struct KDRTOccludedFunctionNArguments;
 
-// A point query (Embree's `RTCPointQuery`).
-struct KDRTPointQuery;
-
-// Sixteen point queries (Embree's `RTCPointQuery16`).
-struct KDRTPointQuery16;
-
-// Four point queries (Embree's `RTCPointQuery4`).
-struct KDRTPointQuery4;
-
-// Eight point queries (Embree's `RTCPointQuery8`).
-struct KDRTPointQuery8;
-
-// A point query's context (Embree's `RTCPointQueryContext`).
-struct KDRTPointQueryContext;
-
-// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`).
-struct KDRTPointQueryFunctionArguments;
-
 // Opaque stream of N rays with their hits, in SOA layout (Embree's `RTCRayHitN`): the ray
 // components, `N` of each, then the hit components.
 struct KDRTRayHitN;
@@ -625,6 +607,71 @@ struct KDRTRayHit16 {
   struct KDRTHit16 hit;
 };
 
+// A point query's instance stack (Embree's `RTCPointQueryContext`): for each level the map
+// from world space into the instance's space and back, as 4 x 4 column-major matrices (the
+// last row 0, 0, 0, 1), and the instance's geometry ID; `instStackSize` levels are in use.
+// 144 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTPointQueryContext {
+  float world2inst[KDRT_MAX_INSTANCE_LEVEL_COUNT][16];
+  float inst2world[KDRT_MAX_INSTANCE_LEVEL_COUNT][16];
+  uint32_t instID[KDRT_MAX_INSTANCE_LEVEL_COUNT];
+  uint32_t instStackSize;
+};
+
+// A point query (Embree's `RTCPointQuery`): the point, the time (kdrt has no motion blur and
+// reads none) and the radius, which callbacks shrink. 32 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTPointQuery {
+  float x;
+  float y;
+  float z;
+  float time;
+  float radius;
+};
+
+// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`): the query
+// as the caller passed it (world space), the caller's pointer, the primitive, the context
+// with its instance stack, and the scale of the map into the primitive's space when it is a
+// similarity (1 with no instance), else 0. 48 bytes, aligned to 16.
+struct KDRT_ALIGN(16) KDRTPointQueryFunctionArguments {
+  struct KDRTPointQuery *query;
+  void *userPtr;
+  uint32_t primID;
+  uint32_t geomID;
+  struct KDRTPointQueryContext *context;
+  float similarityScale;
+};
+
+// A point-query callback (Embree's `RTCPointQueryFunction`), called with each primitive a
+// point query offers (see `kdrtPointQuery`); true when it shrank `args->query->radius`.
+typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
+
+// Four point queries in structure-of-arrays layout (Embree's `RTCPointQuery4`).
+struct KDRT_ALIGN(16) KDRTPointQuery4 {
+  float x[4];
+  float y[4];
+  float z[4];
+  float time[4];
+  float radius[4];
+};
+
+// Eight point queries (Embree's `RTCPointQuery8`).
+struct KDRT_ALIGN(32) KDRTPointQuery8 {
+  float x[8];
+  float y[8];
+  float z[8];
+  float time[8];
+  float radius[8];
+};
+
+// Sixteen point queries (Embree's `RTCPointQuery16`).
+struct KDRT_ALIGN(64) KDRTPointQuery16 {
+  float x[16];
+  float y[16];
+  float z[16];
+  float time[16];
+  float radius[16];
+};
+
 // Bounding box (Embree's `RTCBounds`).
 struct KDRT_ALIGN(16) KDRTBounds {
   float lower_x;
@@ -685,9 +732,6 @@ typedef struct KDRTThreadLocalAllocatorTy *KDRTThreadLocalAllocator;
 
 // A collision callback (Embree's `RTCCollideFunc`).
 typedef void (*KDRTCollideFunc)(void *userPtr, struct KDRTCollision *collisions, uint32_t num_collisions);
-
-// A point-query callback (Embree's `RTCPointQueryFunction`).
-typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
 
 // Arguments of a filter function (Embree's `RTCFilterFunctionNArguments`).
 struct KDRTFilterFunctionNArguments {
@@ -1565,6 +1609,100 @@ void kdrtOccluded8(const int *valid, KDRTScene scene, struct KDRTIntersectContex
 // As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
 void kdrtOccluded16(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay16 *ray);
 
+// Resets `context` as Embree's inline function does: an empty instance stack
+// (`instStackSize = 0`, `instID[0] = KDRT_INVALID_GEOMETRY_ID`); the matrices are left as they
+// are.
+//
+// NULL: a NULL `context` is ignored, with no error. Errors: none. Thread safety: thread-safe: it
+// writes only `*context`.
+//
+// # Safety
+// `context` is NULL or writable.
+void kdrtInitPointQueryContext(struct KDRTPointQueryContext *context);
+
+// Calls `queryFunc` and then the primitive's geometry's point-query function (set with
+// `kdrtSetGeometryPointQueryFunction` before the scene's commit) for every triangle of the
+// committed `scene` and of its instances whose bounding box meets the sphere of
+// `query->radius` round `query`'s point, each triangle once, nearer cells of the tree first.
+// A function that shrinks `query->radius` returns true, and the rest of the search is pruned
+// by the new radius. Through an instance whose transform is a similarity the sphere is the
+// sphere scaled into object space and `similarityScale` is the scale of the map into it;
+// through any other it is the box bounding the sphere's image, and `similarityScale` is 0
+// (measure in world space, through `context->inst2world`). While an instance's triangles are
+// offered, its level of `context`'s instance stack holds its ID and both matrices. When the
+// stack is not empty (a function searching a scene of its own instance), the query is taken
+// through the top `world2inst`, and the scene's own instances are not entered (the stack has
+// one level). `query->time` is not read. Returns true when some function returned true.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `query` or `context` sets it on the
+// scene's device; both return false, calling nothing. A NULL `queryFunc` calls only the
+// geometries' functions; `userPtr` may be NULL. Errors: on the scene's device, false returned:
+// `KDRT_ERROR_INVALID_ARGUMENT` for a NULL `query` or `context` or an `instStackSize` beyond the
+// stack, `KDRT_ERROR_INVALID_OPERATION` for a scene never committed, `KDRT_ERROR_UNKNOWN` when a
+// function threw (the query stops there). A query with a point that is not finite or a negative
+// or NaN radius calls nothing, with no error. Thread safety: thread-safe: threads may query one
+// scene at once (also while it is committed again), each with its own `query` and `context`; the
+// functions run on the querying thread and may query again.
+//
+// # Safety
+// `scene` is NULL or a live scene handle; `query` and `context` are NULL or writable (16-byte
+// aligned, as Embree requires); `queryFunc` and the geometries' functions are callable with
+// them.
+bool kdrtPointQuery(KDRTScene scene, struct KDRTPointQuery *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void *userPtr);
+
+// [`kdrtPointQuery`] for the lanes of a packet of 4 whose `valid` entry is not 0, one after
+// another in lane order with the same `context`, lane `i` with `userPtr[i]` (NULL when
+// `userPtr` is NULL); each function is given a copy of its lane as `query`, which is written
+// back into the packet after the lane's query (its shrunk radius with it). Returns true when
+// some function returned true for some lane.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid`, `query` or `context` sets
+// it on the scene's device, returning false; `queryFunc` and `userPtr` may be NULL. Errors: as
+// `kdrtPointQuery`, on the scene's device (`KDRT_ERROR_INVALID_ARGUMENT` for a NULL `valid`
+// too), the lanes after a failing one not queried. Thread safety: thread-safe, as
+// `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery`; `valid` is NULL or holds 4 ints, `query` is NULL or a writable packet of
+// 4, `userPtr` is NULL or holds 4 pointers.
+bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// [`kdrtPointQuery4`] for a packet of 8.
+//
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
+// `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery4`, with 8 lanes.
+bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// [`kdrtPointQuery4`] for a packet of 16.
+//
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
+// `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery4`, with 16 lanes.
+bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// Sets the function point queries call for each primitive of `geometry` they offer, after
+// the query's own function (Embree's `rtcSetGeometryPointQueryFunction`); NULL removes it.
+// Through an instance, the function of the instanced scene's geometry is called; one set on
+// the instance geometry itself is never called, as in Embree.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `pointQuery`
+// removes the function. Errors: none besides the NULL case. Thread safety: thread-safe: the
+// geometry's lock orders it with other calls on the geometry; the scene commits after it take
+// the new function, and queries of earlier commits go on calling the one those took.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `pointQuery` is NULL or a function with the
+// `KDRTPointQueryFunction` signature, callable from any thread that queries.
+void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
+
 // Resets `context` as Embree's inline function does: incoherent flags, no filter, no
 // instance. NULL is ignored.
 //
@@ -1988,51 +2126,6 @@ void *kdrtThreadLocalAlloc(KDRTThreadLocalAllocator allocator, uintptr_t bytes, 
 // # Safety
 // `scene0` is NULL or a live handle; the other arguments are not read.
 void kdrtCollide(KDRTScene scene0, KDRTScene scene1, KDRTCollideFunc callback, void *userPtr);
-
-// Embree's `rtcPointQuery`, of point queries, which kdrt does not model. NULL: a NULL `scene` sets
-// `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not read.
-// Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns `false`.
-// Thread safety: thread-safe.
-//
-// # Safety
-// `scene` is NULL or a live handle; the other arguments are not read.
-bool kdrtPointQuery(KDRTScene scene, struct KDRTPointQuery *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void *userPtr);
-
-// Embree's `rtcPointQuery4`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-// `false`. Thread safety: thread-safe.
-//
-// # Safety
-// `scene` is NULL or a live handle; the other arguments are not read.
-bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
-
-// Embree's `rtcPointQuery8`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-// `false`. Thread safety: thread-safe.
-//
-// # Safety
-// `scene` is NULL or a live handle; the other arguments are not read.
-bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
-
-// Embree's `rtcPointQuery16`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-// `false`. Thread safety: thread-safe.
-//
-// # Safety
-// `scene` is NULL or a live handle; the other arguments are not read.
-bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
-
-// Embree's `rtcSetGeometryPointQueryFunction`, of point queries, which kdrt does not model. NULL:
-// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-// always. Thread safety: thread-safe.
-//
-// # Safety
-// `geometry` is NULL or a live handle; the other arguments are not read.
-void kdrtSetGeometryPointQueryFunction(KDRTGeometry geometry, KDRTPointQueryFunction pointQuery);
 
 // Embree's `rtcFilterIntersection`, of user geometry (no intersect callback to call this from),
 // which kdrt does not model. NULL: any argument may be NULL: none is read. Errors:

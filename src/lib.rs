@@ -50,5 +50,7 @@ pub use error::{Error, ErrorKind};
 pub use geometry::{Aabb, Hit, HitFilter, NoFilter, Ray};
 pub use kdtree::{BuildConfig, BuildQuality};
 pub use mesh::{Interpolated, TriangleMesh, VertexAttribute};
-pub use scene::{BuildThreads, CommittedScene, Scene, SceneGeometry, SceneStats};
+pub use scene::{
+    BuildThreads, CommittedScene, PointPrimitive, PointQuery, PointVisit, Scene, SceneGeometry, SceneStats,
+};
 pub use simd::Isa;

@@ -16,7 +16,8 @@ use super::convert::{c_hit, core_ray};
 use super::locks::user_callback;
 use super::memory::Reservation;
 use super::types::{
-    KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
+    KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTPointQueryFunction,
+    KDRTRay, KDRTRayN,
 };
 use crate::geometry::NO_INSTANCE;
 use crate::scene::IdTable;
@@ -30,12 +31,13 @@ use std::sync::Arc;
 /// `valid` of a hit a filter keeps; a filter clears it to refuse the hit.
 const VALID: i32 = -1;
 
-/// One geometry's filters and the user pointer they receive; for an instance, the filters of
-/// the instanced scene's commit.
+/// One geometry's filters and the user pointer they receive, and its point-query function;
+/// for an instance, the filters of the instanced scene's commit.
 #[derive(Clone, Debug)]
 pub(crate) struct GeometryFilters {
     pub(crate) intersect: KDRTFilterFunctionN,
     pub(crate) occluded: KDRTFilterFunctionN,
+    pub(crate) point_query: KDRTPointQueryFunction,
     pub(crate) user_ptr: *mut c_void,
     /// The instanced scene's commit, whose filters decide on the hits through the instance.
     pub(crate) instanced: Option<Arc<SceneCommit>>,
@@ -44,7 +46,8 @@ pub(crate) struct GeometryFilters {
 impl GeometryFilters {
     /// True when a hit through this geometry may be offered to a filter.
     fn any(&self) -> bool {
-        self.intersect.is_some() || self.occluded.is_some() || self.instanced.as_ref().is_some_and(|c| c.filters.any())
+        let own = self.intersect.is_some() || self.occluded.is_some() || self.point_query.is_some();
+        own || self.instanced.as_ref().is_some_and(|c| c.filters.any())
     }
 }
 
@@ -63,6 +66,8 @@ pub(crate) struct Filters {
     context_filters: bool,
     /// This scene or an instanced one has `KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION`.
     any_context_filters: bool,
+    /// Some geometry has a point-query function, here or in an instanced scene.
+    any_point_query: bool,
 }
 
 // SAFETY: the user pointers are handed back to the user's own callbacks, never dereferenced by
@@ -81,14 +86,27 @@ impl Filters {
             filters.any_intersect |= f.intersect.is_some() || instanced.is_some_and(|i| i.any_intersect);
             filters.any_occluded |= f.occluded.is_some() || instanced.is_some_and(|i| i.any_occluded);
             filters.any_context_filters |= instanced.is_some_and(|i| i.any_context_filters);
+            filters.any_point_query |= f.point_query.is_some() || instanced.is_some_and(|i| i.any_point_query);
             filters.by_geometry.insert_at(id, f).expect("IDs of one scene are distinct");
         }
         filters
     }
 
-    /// True when a query of some kind may call a filter.
+    /// True when a query of some kind may call a filter (or a point query a geometry's
+    /// function).
     fn any(&self) -> bool {
-        self.any_intersect || self.any_occluded || self.any_context_filters
+        self.any_intersect || self.any_occluded || self.any_context_filters || self.any_point_query
+    }
+
+    /// The point-query function of geometry `geom_id` of this commit, reached through the
+    /// instance `inst_id` of it (`NO_INSTANCE` for its own).
+    pub(crate) fn point_query(&self, inst_id: u32, geom_id: u32) -> KDRTPointQueryFunction {
+        if !self.any_point_query {
+            return None;
+        }
+        let filters =
+            if inst_id == NO_INSTANCE { self } else { &self.by_geometry.get(inst_id)?.instanced.as_ref()?.filters };
+        filters.by_geometry.get(geom_id)?.point_query
     }
 
     /// True when a query of this kind with `context` has a filter to call.

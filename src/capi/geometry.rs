@@ -1,6 +1,6 @@
 //! Geometries: triangle meshes and instances of scenes (their buffers are set in
 //! `geometry_buffers.rs`, their transforms in `instance.rs`), with their commit, mask, user
-//! data, enabled state and filters.
+//! data, enabled state and filters (and point-query functions, set in `point_query.rs`).
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, FIXED_SLOTS, Slot};
@@ -61,6 +61,8 @@ pub(super) struct GeometryState {
     user_data: UserPtr,
     intersect_filter: KDRTFilterFunctionN,
     occluded_filter: KDRTFilterFunctionN,
+    /// Set by `kdrtSetGeometryPointQueryFunction` (`point_query.rs`).
+    pub(super) point_query: KDRTPointQueryFunction,
 }
 
 /// A triangle geometry. Opaque to C.
@@ -92,6 +94,7 @@ impl KDRTGeometryTy {
         GeometryFilters {
             intersect: state.intersect_filter,
             occluded: state.occluded_filter,
+            point_query: state.point_query,
             user_ptr: state.user_data.0,
             instanced,
         }
@@ -166,6 +169,7 @@ pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawG
             user_data: UserPtr(std::ptr::null_mut()),
             intersect_filter: None,
             occluded_filter: None,
+            point_query: None,
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };

@@ -1,4 +1,4 @@
-//! The C-facing structs: Embree 3's rays, hits, packets, context and bounds, renamed, with
+//! The C-facing structs: Embree 3's rays, hits, packets, contexts, point queries and bounds, renamed, with
 //! their exact layouts, and the callback types (the enums are in `enums.rs`).
 //! Field names follow Embree's (`Ng_x`, `primID`), hence the lint allowance.
 #![allow(non_snake_case, non_camel_case_types, missing_docs)]
@@ -298,6 +298,104 @@ pub struct KDRTLinearBounds {
     pub bounds0: KDRTBounds,
     pub bounds1: KDRTBounds,
 }
+
+/// A point query (Embree's `RTCPointQuery`): the point, the time (kdrt has no motion blur and
+/// reads none) and the radius, which callbacks shrink. 32 bytes, aligned to 16.
+#[repr(C, align(16))]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KDRTPointQuery {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+    pub time: f32,
+    pub radius: f32,
+}
+
+/// Four point queries in structure-of-arrays layout (Embree's `RTCPointQuery4`).
+#[repr(C, align(16))]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTPointQuery4 {
+    pub x: [f32; 4],
+    pub y: [f32; 4],
+    pub z: [f32; 4],
+    pub time: [f32; 4],
+    pub radius: [f32; 4],
+}
+
+/// Eight point queries (Embree's `RTCPointQuery8`).
+#[repr(C, align(32))]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTPointQuery8 {
+    pub x: [f32; 8],
+    pub y: [f32; 8],
+    pub z: [f32; 8],
+    pub time: [f32; 8],
+    pub radius: [f32; 8],
+}
+
+/// Sixteen point queries (Embree's `RTCPointQuery16`).
+#[repr(C, align(64))]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTPointQuery16 {
+    pub x: [f32; 16],
+    pub y: [f32; 16],
+    pub z: [f32; 16],
+    pub time: [f32; 16],
+    pub radius: [f32; 16],
+}
+
+/// A point query's instance stack (Embree's `RTCPointQueryContext`): for each level the map
+/// from world space into the instance's space and back, as 4 x 4 column-major matrices (the
+/// last row 0, 0, 0, 1), and the instance's geometry ID; `instStackSize` levels are in use.
+/// 144 bytes, aligned to 16.
+#[repr(C, align(16))]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTPointQueryContext {
+    pub world2inst: [[f32; 16]; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    pub inst2world: [[f32; 16]; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    pub instID: [u32; KDRT_MAX_INSTANCE_LEVEL_COUNT],
+    pub instStackSize: u32,
+}
+
+/// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`): the query
+/// as the caller passed it (world space), the caller's pointer, the primitive, the context
+/// with its instance stack, and the scale of the map into the primitive's space when it is a
+/// similarity (1 with no instance), else 0. 48 bytes, aligned to 16.
+#[repr(C, align(16))]
+#[derive(Clone, Copy, Debug)]
+pub struct KDRTPointQueryFunctionArguments {
+    pub query: *mut KDRTPointQuery,
+    pub userPtr: *mut c_void,
+    pub primID: u32,
+    pub geomID: u32,
+    pub context: *mut KDRTPointQueryContext,
+    pub similarityScale: f32,
+}
+
+/// A point-query callback (Embree's `RTCPointQueryFunction`), called with each primitive a
+/// point query offers (see `kdrtPointQuery`); true when it shrank `args->query->radius`.
+pub type KDRTPointQueryFunction =
+    Option<unsafe extern "C-unwind" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
+
+const _: () = {
+    use std::mem::{align_of, offset_of, size_of};
+    assert!(size_of::<KDRTPointQuery>() == 32 && align_of::<KDRTPointQuery>() == 16);
+    assert!(offset_of!(KDRTPointQuery, time) == 12 && offset_of!(KDRTPointQuery, radius) == 16);
+    assert!(size_of::<KDRTPointQuery4>() == 80 && align_of::<KDRTPointQuery4>() == 16);
+    assert!(size_of::<KDRTPointQuery8>() == 160 && align_of::<KDRTPointQuery8>() == 32);
+    assert!(size_of::<KDRTPointQuery16>() == 320 && align_of::<KDRTPointQuery16>() == 64);
+    assert!(offset_of!(KDRTPointQuery16, radius) == 256);
+    assert!(size_of::<KDRTPointQueryContext>() == 144 && align_of::<KDRTPointQueryContext>() == 16);
+    assert!(offset_of!(KDRTPointQueryContext, inst2world) == 64);
+    assert!(
+        offset_of!(KDRTPointQueryContext, instID) == 128 && offset_of!(KDRTPointQueryContext, instStackSize) == 132
+    );
+    assert!(size_of::<KDRTPointQueryFunctionArguments>() == 48);
+    assert!(align_of::<KDRTPointQueryFunctionArguments>() == 16);
+    assert!(offset_of!(KDRTPointQueryFunctionArguments, primID) == 16);
+    assert!(offset_of!(KDRTPointQueryFunctionArguments, context) == 24);
+    assert!(offset_of!(KDRTPointQueryFunctionArguments, similarityScale) == 32);
+};
 
 const _: () = {
     use std::mem::{align_of, size_of};

@@ -1,6 +1,5 @@
-//! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, user geometry, subdivision surfaces, curves): each has its `kdrt` twin with
-//! Embree's signature (in `unsupported_builder.rs` and `unsupported_geometry.rs`), whose body
+//! The functions of Embree 3 that kdrt does not model (the BVH builder, collision, user
+//! geometry, subdivision surfaces, curves): each has its `kdrt` twin with Embree's signature (in `unsupported_builder.rs` and `unsupported_geometry.rs`), whose body
 //! is one line of [`unsupported!`]: it fails with `KDRT_ERROR_INVALID_OPERATION` and the
 //! message of its area in the table [`Unmodelled`], reported to the device of its handle
 //! argument (or, with none, the thread's error), and returns its default. A program written for
@@ -47,36 +46,6 @@ pub struct KDRTDisplacementFunctionNArguments {
     _private: [u8; 0],
 }
 
-/// A point query (Embree's `RTCPointQuery`).
-pub struct KDRTPointQuery {
-    _private: [u8; 0],
-}
-
-/// Four point queries (Embree's `RTCPointQuery4`).
-pub struct KDRTPointQuery4 {
-    _private: [u8; 0],
-}
-
-/// Eight point queries (Embree's `RTCPointQuery8`).
-pub struct KDRTPointQuery8 {
-    _private: [u8; 0],
-}
-
-/// Sixteen point queries (Embree's `RTCPointQuery16`).
-pub struct KDRTPointQuery16 {
-    _private: [u8; 0],
-}
-
-/// A point query's context (Embree's `RTCPointQueryContext`).
-pub struct KDRTPointQueryContext {
-    _private: [u8; 0],
-}
-
-/// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`).
-pub struct KDRTPointQueryFunctionArguments {
-    _private: [u8; 0],
-}
-
 /// One collision (Embree's `RTCCollision`).
 pub struct KDRTCollision {
     _private: [u8; 0],
@@ -89,9 +58,6 @@ pub type KDRTThreadLocalAllocator = *mut KDRTThreadLocalAllocatorTy;
 /// A collision callback (Embree's `RTCCollideFunc`).
 pub type KDRTCollideFunc =
     Option<unsafe extern "C-unwind" fn(userPtr: *mut c_void, collisions: *mut KDRTCollision, num_collisions: u32)>;
-/// A point-query callback (Embree's `RTCPointQueryFunction`).
-pub type KDRTPointQueryFunction =
-    Option<unsafe extern "C-unwind" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
 /// A user geometry's bounds callback (Embree's `RTCBoundsFunction`).
 pub type KDRTBoundsFunction = Option<unsafe extern "C-unwind" fn(args: *const KDRTBoundsFunctionArguments)>;
 /// A user geometry's intersect callback (Embree's `RTCIntersectFunctionN`).
@@ -110,8 +76,6 @@ pub(super) enum Unmodelled {
     BvhBuilder,
     /// collision detection.
     Collision,
-    /// point queries.
-    PointQueries,
     /// user geometry (no intersect callback to call this from).
     IntersectCallback,
     /// user geometry (no occluded callback to call this from).
@@ -135,7 +99,6 @@ impl Unmodelled {
         let what = match self {
             Unmodelled::BvhBuilder => "the BVH builder API",
             Unmodelled::Collision => "collision detection",
-            Unmodelled::PointQueries => "point queries",
             Unmodelled::IntersectCallback => "user geometry (no intersect callback to call this from)",
             Unmodelled::OccludedCallback => "user geometry (no occluded callback to call this from)",
             Unmodelled::UserGeometry => "user geometry",

@@ -1,9 +1,8 @@
-//! Embree's BVH builder API, collision detection and point queries, which kdrt does not model:
-//! each function fails as the table of `unsupported.rs` says.
+//! Embree's BVH builder API and collision detection, which kdrt does not model: each
+//! function fails as the table of `unsupported.rs` says.
 
 use super::boundary::{entry, entry_global};
 use super::device::KDRTDevice;
-use super::geometry::KDRTGeometry;
 use super::scene::KDRTScene;
 use super::unsupported::*;
 use super::unsupported::{Unmodelled, unsupported};
@@ -95,94 +94,4 @@ pub unsafe extern "C-unwind" fn kdrtCollide(
     userPtr: *mut c_void,
 ) {
     unsupported!(Collision, (), report to scene0, unread scene1, callback, userPtr)
-}
-
-/// Embree's `rtcPointQuery`, of point queries, which kdrt does not model. NULL: a NULL `scene` sets
-/// `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not read.
-/// Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns `false`.
-/// Thread safety: thread-safe.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtPointQuery(
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut c_void,
-) -> bool {
-    unsupported!(PointQueries, false, report to scene, unread query, context, queryFunc, userPtr)
-}
-
-/// Embree's `rtcPointQuery4`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-/// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-/// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-/// `false`. Thread safety: thread-safe.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtPointQuery4(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery4,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    unsupported!(PointQueries, false, report to scene, unread valid, query, context, queryFunc, userPtr)
-}
-
-/// Embree's `rtcPointQuery8`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-/// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-/// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-/// `false`. Thread safety: thread-safe.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtPointQuery8(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery8,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    unsupported!(PointQueries, false, report to scene, unread valid, query, context, queryFunc, userPtr)
-}
-
-/// Embree's `rtcPointQuery16`, of point queries, which kdrt does not model. NULL: a NULL `scene`
-/// sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other arguments are not
-/// read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `scene`, always and returns
-/// `false`. Thread safety: thread-safe.
-///
-/// # Safety
-/// `scene` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtPointQuery16(
-    valid: *const i32,
-    scene: KDRTScene,
-    query: *mut KDRTPointQuery16,
-    context: *mut KDRTPointQueryContext,
-    queryFunc: KDRTPointQueryFunction,
-    userPtr: *mut *mut c_void,
-) -> bool {
-    unsupported!(PointQueries, false, report to scene, unread valid, query, context, queryFunc, userPtr)
-}
-
-/// Embree's `rtcSetGeometryPointQueryFunction`, of point queries, which kdrt does not model. NULL:
-/// a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error instead; the other
-/// arguments are not read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the device of `geometry`,
-/// always. Thread safety: thread-safe.
-///
-/// # Safety
-/// `geometry` is NULL or a live handle; the other arguments are not read.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryPointQueryFunction(
-    geometry: KDRTGeometry,
-    pointQuery: KDRTPointQueryFunction,
-) {
-    unsupported!(PointQueries, (), report to geometry, unread pointQuery)
 }

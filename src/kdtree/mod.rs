@@ -12,6 +12,9 @@
 //!   links, with no stack and no descent from the root; it can give up where rounding leaves
 //!   the next cell in doubt, which the other two never do.
 //!
+//! Point queries, which have no ray, walk the tree with a fourth loop, `traverse_reach.rs`,
+//! [`traverse_reach`]: every leaf whose cell meets a sphere or a box, nearer cells first.
+//!
 //! Their state and their steps differ (a stack of intervals, of lane masks, none), so one loop
 //! over all three would branch on the way of walking at every node. What must not differ, the
 //! rounding bound of a plane distance, the widening of the intervals made from it and the side
@@ -26,6 +29,7 @@ mod ropes;
 mod rules;
 mod traverse;
 mod traverse_packet;
+mod traverse_reach;
 pub mod validate;
 
 pub use builder::{BuildConfig, BuildQuality, Parallelism, Primitives, Triangles, build, build_with};
@@ -33,6 +37,7 @@ pub use node::{AXIS_MASK, LEAF_TAG, MAX_PAYLOAD, Node};
 pub use ropes::Ropes;
 pub use traverse::{Leaves, STACK_CAPACITY, traverse};
 pub use traverse_packet::{PACKET_STACK_CAPACITY, PacketLeaves, PacketRays, PacketSteps, ScalarSteps, traverse_packet};
+pub use traverse_reach::{ReachLeaves, traverse_reach};
 
 use crate::geometry::Aabb;
 

@@ -252,6 +252,11 @@ impl<const W: usize> GroupTest<W> for RobustGroup<W> {
     type Ray = RobustRay;
 
     #[inline(always)]
+    fn group(&self) -> &Group<W> {
+        &self.0
+    }
+
+    #[inline(always)]
     fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
         &self,
         lanes: L,

@@ -30,6 +30,11 @@ impl Outliers {
         self.triangles.is_empty()
     }
 
+    /// The triangles.
+    pub fn triangles(&self) -> &[LeafTriangle] {
+        &self.triangles
+    }
+
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         std::mem::size_of_val(self.triangles.as_slice())

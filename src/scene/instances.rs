@@ -71,6 +71,7 @@ impl Instance {
 pub struct PlacedInstance {
     scene: InstancedScene,
     world_to_object: Affine3A,
+    object_to_world: Affine3A,
     inst_id: u32,
     mask: u32,
 }
@@ -82,6 +83,26 @@ impl std::fmt::Debug for PlacedInstance {
 }
 
 impl PlacedInstance {
+    /// The instance's geometry ID in the scene that places it.
+    pub fn inst_id(&self) -> u32 {
+        self.inst_id
+    }
+
+    /// The transform from the instanced scene's object space to the placing scene's, as set.
+    pub fn object_to_world(&self) -> &Affine3A {
+        &self.object_to_world
+    }
+
+    /// Its inverse, which takes queries into object space.
+    pub fn world_to_object(&self) -> &Affine3A {
+        &self.world_to_object
+    }
+
+    /// The instanced scene, as committed.
+    pub(super) fn scene(&self) -> &CommittedScene {
+        committed(&self.scene)
+    }
+
     /// `ray` in the instanced scene's object space (its interval and mask unchanged).
     #[inline]
     pub fn object_ray(&self, ray: &Ray) -> Ray {
@@ -140,7 +161,14 @@ impl InstanceLevel {
                 continue;
             }
             let scene = Arc::clone(&instance.scene);
-            placed.push(PlacedInstance { scene, world_to_object, inst_id: *inst_id, mask: geometry.mask });
+            let object_to_world = instance.object_to_world;
+            placed.push(PlacedInstance {
+                scene,
+                world_to_object,
+                object_to_world,
+                inst_id: *inst_id,
+                mask: geometry.mask,
+            });
             boxes.push(bounds);
         }
         if placed.is_empty() {
@@ -170,6 +198,16 @@ impl InstanceLevel {
     /// own commits).
     pub(super) fn bytes(&self) -> usize {
         self.tree.bytes() + std::mem::size_of_val(self.placed.as_slice())
+    }
+
+    /// The tree over the instances' boxes, whose references index [`Self::placed`].
+    pub(super) fn tree(&self) -> &KdTree {
+        &self.tree
+    }
+
+    /// The instances, in geometry ID order.
+    pub(super) fn placed(&self) -> &[PlacedInstance] {
+        &self.placed
     }
 
     /// The instance placed with geometry ID `inst_id`, if any.

@@ -17,6 +17,7 @@ pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, InstancedScene, PlacedInstance};
 pub use leaf::LeafSource;
+pub use query::{PointPrimitive, PointQuery, PointVisit};
 pub use stats::SceneStats;
 
 use parts::PartCache;

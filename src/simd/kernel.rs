@@ -139,6 +139,11 @@ impl<const W: usize> GroupTest<W> for Group<W> {
     type Ray = ShearedRay;
 
     #[inline(always)]
+    fn group(&self) -> &Group<W> {
+        self
+    }
+
+    #[inline(always)]
     fn intersect<L: Lanes<W>, const ANY_HIT: bool>(
         &self,
         lanes: L,

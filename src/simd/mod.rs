@@ -15,6 +15,7 @@
 //! | `dispatch.rs` | [`PackedPath`] ([`DefaultPackedPath`], `crate::robust::RobustPackedPath`): a scene's packed leaves for one path, and the one dispatch of a [`PackedQuery`] to its lanes |
 //! | `packet_steps.rs` | the packet kernel's per-lane node arithmetic on the path's lanes |
 //! | `packet_leaf.rs` | the default layout's N:1 leaf test of packets: one triangle against all the packet's lanes |
+//! | `reach.rs` | [`reached_lanes`]: a point query's test of a group's triangle boxes, 1:W |
 //!
 //! Robust mode's 1:W test builds on these in `crate::robust`. Every path computes its scalar
 //! reference's bits ([`crate::geometry::Triangle::intersect_sheared`] for the default test):
@@ -29,6 +30,7 @@ mod leaves;
 mod pack;
 mod packet_leaf;
 mod packet_steps;
+mod reach;
 #[cfg(test)]
 pub(crate) mod testing;
 
@@ -46,6 +48,7 @@ pub use kernel::intersect_group;
 pub use lanes::{Lanes, Portable, SIGN_BIT, WithLanes};
 pub use leaves::{GroupLeaves, ScalarLeaves, trace_packet_with};
 pub use pack::{Group, GroupTest, LaneGroup, LaneHit, Packed, PackedGroups, TriangleSource};
+pub use reach::reached_lanes;
 
 #[cfg(target_arch = "x86_64")]
 pub use {avx2::Avx2, avx512::Avx512, sse::Sse42};

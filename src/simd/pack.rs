@@ -144,6 +144,10 @@ pub trait GroupTest<const W: usize>: LaneGroup {
     /// type per test).
     type Ray: PreparedRay;
 
+    /// The lanes as stored, for the queries that read the triangles rather than test a ray
+    /// against them (a point query).
+    fn group(&self) -> &Group<W>;
+
     /// Tests the prepared `ray` against this group's `W` triangles over `(tnear, tfar]`, the
     /// lanes of `exclude` left out: the closest hit (the last lane among equal distances) or,
     /// with `ANY_HIT`, the first lane hit.

@@ -13,13 +13,16 @@
 //! | `with_leaf.rs` | the closest hit and the leaf it was found in | `intersect_with_leaf` |
 //! | `from_leaf.rs` | a ray from a known leaf along the ropes (`ropes.rs`) | `intersect_from_leaf`, `occluded_from_leaf` |
 //! | `packet.rs` | the rays of a packet traced together | `intersect_packet`, `occluded_packet` |
+//! | `point.rs` | a point query: the triangles within a radius of a point, each offered once (`offered.rs`) | `point_query` |
 //!
 //! A new kind (a point query, a beam) is a file here implementing [`Query`] and its entry
 //! points, and one `mod` line below.
 
 mod filtered;
 mod from_leaf;
+mod offered;
 mod packet;
+mod point;
 mod ropes;
 mod trace;
 mod with_leaf;
@@ -31,6 +34,8 @@ use crate::geometry::{LeafTriangle, PreparedRay, ShearedRay};
 use crate::kdtree::KdTree;
 use crate::robust::{RobustPackedPath, RobustRay};
 use crate::simd::PackedQuery;
+
+pub use point::{PointPrimitive, PointQuery, PointVisit};
 
 /// A query kind: what it runs on each leaf path of a committed scene and what it answers.
 /// [`PackedQuery::Found`] is what the tree gives, before the outliers and instances.

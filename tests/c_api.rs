@@ -46,6 +46,7 @@ kdrt_and_embree!(api_objects_streams, "tests/c/api_objects_streams.c");
 kdrt_and_embree!(api_filters, "tests/c/api_filters.c");
 kdrt_and_embree!(api_instances, "tests/c/api_instances.c");
 kdrt_and_embree!(api_dynamic, "tests/c/api_dynamic.c");
+kdrt_and_embree!(api_point_query, "tests/c/api_point_query.c");
 kdrt_and_embree!(header_c, "tests/c/header_c.c");
 kdrt_and_embree!(header_cpp, "tests/c/header_cpp.cpp");
 kdrt_and_embree!(api_exceptions, "tests/c/api_exceptions.cpp");

@@ -162,6 +162,7 @@
 #define KDRT_SCENE_FLAG_NONE RTC_SCENE_FLAG_NONE
 #define KDRT_SCENE_FLAG_CONTEXT_FILTER_FUNCTION RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
 #define KDRT_SCENE_FLAG_DYNAMIC RTC_SCENE_FLAG_DYNAMIC
+#define KDRT_SCENE_FLAG_ROBUST RTC_SCENE_FLAG_ROBUST
 #define kdrtSetSceneBuildQuality rtcSetSceneBuildQuality
 #define KDRT_BUILD_QUALITY_LOW RTC_BUILD_QUALITY_LOW
 #define KDRT_BUILD_QUALITY_MEDIUM RTC_BUILD_QUALITY_MEDIUM
@@ -182,6 +183,23 @@
 #define kdrtSetGeometryTransform rtcSetGeometryTransform
 #define kdrtGetGeometryTransform rtcGetGeometryTransform
 #define kdrtSetGeometryTransformQuaternion rtcSetGeometryTransformQuaternion
+
+/* Point queries. Embree's rtcInitPointQueryContext is an inline function;
+ * kdrt's twin is an exported one. */
+#define KDRTPointQuery RTCPointQuery
+#define KDRTPointQuery4 RTCPointQuery4
+#define KDRTPointQuery8 RTCPointQuery8
+#define KDRTPointQuery16 RTCPointQuery16
+#define KDRTPointQueryContext RTCPointQueryContext
+#define KDRTPointQueryFunctionArguments RTCPointQueryFunctionArguments
+#define KDRTPointQueryFunction RTCPointQueryFunction
+#define KDRT_MAX_INSTANCE_LEVEL_COUNT RTC_MAX_INSTANCE_LEVEL_COUNT
+#define kdrtInitPointQueryContext rtcInitPointQueryContext
+#define kdrtPointQuery rtcPointQuery
+#define kdrtPointQuery4 rtcPointQuery4
+#define kdrtPointQuery8 rtcPointQuery8
+#define kdrtPointQuery16 rtcPointQuery16
+#define kdrtSetGeometryPointQueryFunction rtcSetGeometryPointQueryFunction
 
 /* The C++ helpers over rays and hits in SOA layout. */
 #define KDRTHitN RTCHitN

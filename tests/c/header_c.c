@@ -71,6 +71,28 @@ ASSERT_OFFSET(struct KDRTRay16, tfar, 512);
 ASSERT_OFFSET(struct KDRTHit16, geomID, 384);
 ASSERT_OFFSET(struct KDRTRayHit16, hit, 768);
 
+/* Point queries, their packets, context and callback arguments. */
+ASSERT_LAYOUT(struct KDRTPointQuery, 32, 16);
+ASSERT_LAYOUT(struct KDRTPointQuery4, 80, 16);
+ASSERT_LAYOUT(struct KDRTPointQuery8, 160, 32);
+ASSERT_LAYOUT(struct KDRTPointQuery16, 320, 64);
+ASSERT_LAYOUT(struct KDRTPointQueryContext, 144, 16);
+ASSERT_LAYOUT(struct KDRTPointQueryFunctionArguments, 48, 16);
+
+ASSERT_OFFSET(struct KDRTPointQuery, time, 12);
+ASSERT_OFFSET(struct KDRTPointQuery, radius, 16);
+ASSERT_OFFSET(struct KDRTPointQuery4, radius, 64);
+ASSERT_OFFSET(struct KDRTPointQuery8, radius, 128);
+ASSERT_OFFSET(struct KDRTPointQuery16, radius, 256);
+ASSERT_OFFSET(struct KDRTPointQueryContext, inst2world, 64);
+ASSERT_OFFSET(struct KDRTPointQueryContext, instID, 128);
+ASSERT_OFFSET(struct KDRTPointQueryContext, instStackSize, 132);
+ASSERT_OFFSET(struct KDRTPointQueryFunctionArguments, userPtr, 8);
+ASSERT_OFFSET(struct KDRTPointQueryFunctionArguments, primID, 16);
+ASSERT_OFFSET(struct KDRTPointQueryFunctionArguments, geomID, 20);
+ASSERT_OFFSET(struct KDRTPointQueryFunctionArguments, context, 24);
+ASSERT_OFFSET(struct KDRTPointQueryFunctionArguments, similarityScale, 32);
+
 _Static_assert(KDRT_INVALID_GEOMETRY_ID == 0xFFFFFFFFu, "KDRT_INVALID_GEOMETRY_ID is (unsigned)-1");
 _Static_assert(KDRT_ERROR_NONE == 0 && KDRT_ERROR_UNKNOWN == 1 && KDRT_ERROR_INVALID_ARGUMENT == 2 &&
                    KDRT_ERROR_INVALID_OPERATION == 3 && KDRT_ERROR_OUT_OF_MEMORY == 4 &&
@@ -123,9 +145,19 @@ struct kdrt_api_table {
 
     void (*intersect1)(KDRTScene, struct KDRTIntersectContext *, struct KDRTRayHit *);
     void (*occluded1)(KDRTScene, struct KDRTIntersectContext *, struct KDRTRay *);
+    bool (*point_query)(KDRTScene, struct KDRTPointQuery *, struct KDRTPointQueryContext *, KDRTPointQueryFunction,
+                        void *);
+    bool (*point_query4)(const int *, KDRTScene, struct KDRTPointQuery4 *, struct KDRTPointQueryContext *,
+                         KDRTPointQueryFunction, void **);
+    bool (*point_query8)(const int *, KDRTScene, struct KDRTPointQuery8 *, struct KDRTPointQueryContext *,
+                         KDRTPointQueryFunction, void **);
+    bool (*point_query16)(const int *, KDRTScene, struct KDRTPointQuery16 *, struct KDRTPointQueryContext *,
+                          KDRTPointQueryFunction, void **);
+    void (*set_geometry_point_query_function)(KDRTGeometry, KDRTPointQueryFunction);
 #ifndef KDRT_TEST_AGAINST_EMBREE
-    /* A real exported function in kdrt; an inline one in Embree. */
+    /* Real exported functions in kdrt; inline ones in Embree. */
     void (*init_intersect_context)(struct KDRTIntersectContext *);
+    void (*init_point_query_context)(struct KDRTPointQueryContext *);
 #endif
 };
 
@@ -160,8 +192,14 @@ const struct kdrt_api_table kdrt_api_table = {
     .update_geometry_buffer = kdrtUpdateGeometryBuffer,
     .intersect1 = kdrtIntersect1,
     .occluded1 = kdrtOccluded1,
+    .point_query = kdrtPointQuery,
+    .point_query4 = kdrtPointQuery4,
+    .point_query8 = kdrtPointQuery8,
+    .point_query16 = kdrtPointQuery16,
+    .set_geometry_point_query_function = kdrtSetGeometryPointQueryFunction,
 #ifndef KDRT_TEST_AGAINST_EMBREE
     .init_intersect_context = kdrtInitIntersectContext,
+    .init_point_query_context = kdrtInitPointQueryContext,
 #endif
 };
 

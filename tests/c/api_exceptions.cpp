@@ -7,7 +7,8 @@
 // every callback's exception at the call it made. This program checks that,
 // for the error callback itself (an invalid geometry type), intersection and
 // occlusion filters of a geometry and of the context, on single rays, packets
-// of 4, 8 and 16 and streams, the progress monitor and the memory monitor; and
+// of 4, 8 and 16 and streams, point queries' functions (of the query and of the geometry, on
+// single queries and packets), the progress monitor and the memory monitor; and
 // that afterwards the device and the scene answer as before: the same query
 // gives the right hit, a later commit works. With an error callback that does
 // not throw, the call returns and the callback hears KDRT_ERROR_UNKNOWN with
@@ -65,6 +66,16 @@ void throwing_filter(const KDRTFilterFunctionNArguments *)
     if (host.throw_non_standard)
         throw 42;
     throw std::runtime_error("thrown by the filter");
+}
+
+// A point-query function: throws while the filters do, else counts the call.
+int point_query_calls = 0;
+bool throwing_point_query(KDRTPointQueryFunctionArguments *)
+{
+    if (host.filter_throws)
+        throw std::runtime_error("thrown by the point query");
+    point_query_calls++;
+    return false;
 }
 
 bool throwing_progress(void *, double)
@@ -236,6 +247,44 @@ void queries_pass_the_exception(KDRTScene scene, bool context_filter, const char
     CHECK(p8.hit.geomID[0] == 0, (what + ": and so does the same packet").c_str());
 }
 
+// Point queries whose function throws, as the query's function and as the geometry's (set on
+// `scene`'s geometry 0 by the caller): the caller catches the host's error; afterwards the same
+// query calls the functions again.
+void point_queries_pass_the_exception(KDRTScene scene)
+{
+    KDRTPointQueryContext context;
+    kdrtInitPointQueryContext(&context);
+    host.filter_throws = true;
+    for (int own = 0; own < 2; own++) {
+        std::string what = own ? "the geometry's point-query function" : "the point query's function";
+        KDRTPointQueryFunction function = own ? nullptr : throwing_point_query;
+        KDRTPointQuery query = {0.25f, 0.25f, 1.0f, 0.0f, INFINITY};
+        CHECK(throws_host_error([&] { kdrtPointQuery(scene, &query, &context, function, nullptr); },
+                                KDRT_ERROR_UNKNOWN, "thrown by the point query"),
+              (what + ": kdrtPointQuery's caller catches its exception").c_str());
+        alignas(16) KDRTPointQuery4 packet = {};
+        int valid[4] = {-1, 0, 0, 0};
+        packet.radius[0] = INFINITY;
+        CHECK(throws_host_error([&] { kdrtPointQuery4(valid, scene, &packet, &context, function, nullptr); },
+                                KDRT_ERROR_UNKNOWN, "thrown by the point query"),
+              (what + ": kdrtPointQuery4's caller catches it").c_str());
+    }
+#ifndef KDRT_TEST_AGAINST_EMBREE
+    CHECK(context.instStackSize == 0, "the context's stack is left empty");
+#endif
+    host.error_throws = false;
+    host.errors = 0;
+    KDRTPointQuery query = {0.25f, 0.25f, 1.0f, 0.0f, INFINITY};
+    CHECK(!kdrtPointQuery(scene, &query, &context, throwing_point_query, nullptr) && host.errors == 1 &&
+              host.last_code == KDRT_ERROR_UNKNOWN && host.last_message.find("thrown by the point query") != std::string::npos,
+          "with a quiet error callback, kdrtPointQuery returns false and the callback hears the message");
+    host.error_throws = true;
+    host.filter_throws = false;
+    point_query_calls = 0;
+    kdrtPointQuery(scene, &query, &context, throwing_point_query, nullptr);
+    CHECK_EQ_U(point_query_calls, 2, "afterwards the query's function and the geometry's are called again");
+}
+
 }  // namespace
 
 int main()
@@ -258,6 +307,18 @@ int main()
 
     scene = filtered_scene(device, true);
     queries_pass_the_exception(scene, true, "the context filter");
+    kdrtReleaseScene(scene);
+
+    // A scene whose triangle has a throwing point-query function.
+    scene = kdrtNewScene(device);
+    KDRTGeometry triangle = new_triangles(device, VERTICES, 3, INDICES, 1);
+    kdrtSetGeometryPointQueryFunction(triangle, throwing_point_query);
+    kdrtAttachGeometry(scene, triangle);
+    kdrtReleaseGeometry(triangle);
+    kdrtCommitScene(scene);
+    point_queries_pass_the_exception(scene);
+    kdrtReleaseScene(scene);
+    scene = filtered_scene(device, true);
 
     // The progress monitor throws from the commit of a changed scene (a second triangle, 10 to
     // the right): the commit's caller catches it; a commit without the monitor works.

@@ -1,6 +1,7 @@
 //! Geometries: triangle and quad meshes, instances of scenes and user geometry (their buffers
 //! are set in `geometry_buffers.rs`, their transforms in `instance.rs`, their callbacks in
-//! `user_geometry.rs`), with their commit, mask, user data, enabled state and filters.
+//! `user_geometry.rs`, their point-query functions in `point_query.rs`), with their commit,
+//! mask, user data, enabled state and filters.
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, FIXED_SLOTS, Slot};
@@ -68,6 +69,8 @@ pub(super) struct GeometryState {
     user_data: UserPtr,
     intersect_filter: KDRTFilterFunctionN,
     occluded_filter: KDRTFilterFunctionN,
+    /// Set by `kdrtSetGeometryPointQueryFunction` (`point_query.rs`).
+    pub(super) point_query: KDRTPointQueryFunction,
 }
 
 /// A geometry: a triangle or quad mesh, an instance or user geometry. Opaque to C.
@@ -103,6 +106,7 @@ impl KDRTGeometryTy {
         GeometryFilters {
             intersect: state.intersect_filter,
             occluded: state.occluded_filter,
+            point_query: state.point_query,
             user_ptr: state.user_data.0,
             instanced,
             user,
@@ -191,6 +195,7 @@ pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawG
             user_data: UserPtr(std::ptr::null_mut()),
             intersect_filter: None,
             occluded_filter: None,
+            point_query: None,
         };
         // SAFETY: `device` is live and non-NULL (`entry!` borrowed it).
         let device = unsafe { share(device) };

@@ -1,5 +1,5 @@
-//! The functions of Embree 3 that kdrt does not model (the BVH builder, point queries,
-//! collision, subdivision surfaces, curves): each has its `kdrt` twin with
+//! The functions of Embree 3 that kdrt does not model (the BVH builder, collision,
+//! subdivision surfaces, curves): each has its `kdrt` twin with
 //! Embree's signature (in `unsupported_builder.rs` and `unsupported_geometry.rs`), whose body
 //! is one line of [`unsupported!`]: it fails with `KDRT_ERROR_INVALID_OPERATION` and the
 //! message of its area in the table [`Unmodelled`], reported to the device of its handle
@@ -32,36 +32,6 @@ pub struct KDRTDisplacementFunctionNArguments {
     _private: [u8; 0],
 }
 
-/// A point query (Embree's `RTCPointQuery`).
-pub struct KDRTPointQuery {
-    _private: [u8; 0],
-}
-
-/// Four point queries (Embree's `RTCPointQuery4`).
-pub struct KDRTPointQuery4 {
-    _private: [u8; 0],
-}
-
-/// Eight point queries (Embree's `RTCPointQuery8`).
-pub struct KDRTPointQuery8 {
-    _private: [u8; 0],
-}
-
-/// Sixteen point queries (Embree's `RTCPointQuery16`).
-pub struct KDRTPointQuery16 {
-    _private: [u8; 0],
-}
-
-/// A point query's context (Embree's `RTCPointQueryContext`).
-pub struct KDRTPointQueryContext {
-    _private: [u8; 0],
-}
-
-/// Arguments of a point-query callback (Embree's `RTCPointQueryFunctionArguments`).
-pub struct KDRTPointQueryFunctionArguments {
-    _private: [u8; 0],
-}
-
 /// One collision (Embree's `RTCCollision`).
 pub struct KDRTCollision {
     _private: [u8; 0],
@@ -74,9 +44,6 @@ pub type KDRTThreadLocalAllocator = *mut KDRTThreadLocalAllocatorTy;
 /// A collision callback (Embree's `RTCCollideFunc`).
 pub type KDRTCollideFunc =
     Option<unsafe extern "C-unwind" fn(userPtr: *mut c_void, collisions: *mut KDRTCollision, num_collisions: u32)>;
-/// A point-query callback (Embree's `RTCPointQueryFunction`).
-pub type KDRTPointQueryFunction =
-    Option<unsafe extern "C-unwind" fn(args: *mut KDRTPointQueryFunctionArguments) -> bool>;
 /// A displacement callback (Embree's `RTCDisplacementFunctionN`).
 pub type KDRTDisplacementFunctionN =
     Option<unsafe extern "C-unwind" fn(args: *const KDRTDisplacementFunctionNArguments)>;
@@ -89,8 +56,6 @@ pub(super) enum Unmodelled {
     BvhBuilder,
     /// collision detection.
     Collision,
-    /// point queries.
-    PointQueries,
     /// subdivision surfaces.
     Subdivision,
     /// subdivision surfaces and curves.
@@ -108,7 +73,6 @@ impl Unmodelled {
         let what = match self {
             Unmodelled::BvhBuilder => "the BVH builder API",
             Unmodelled::Collision => "collision detection",
-            Unmodelled::PointQueries => "point queries",
             Unmodelled::Subdivision => "subdivision surfaces",
             Unmodelled::Tessellation => "subdivision surfaces and curves",
             Unmodelled::HalfEdges => "subdivision surfaces (half edges)",

@@ -19,6 +19,7 @@ pub use gather::CommitTriangles;
 pub use ids::{INVALID_GEOMETRY_ID, IdTable};
 pub use instances::{Instance, InstancedScene, PlacedInstance};
 pub use leaf::LeafSource;
+pub use query::{PointPrimitive, PointQuery, PointVisit};
 pub use stats::SceneStats;
 pub use user::{USER_BOUNDS_LIMIT, UserCalls, UserPrimitive, UserPrimitives};
 

@@ -56,6 +56,13 @@ impl QuadGeometries {
     fn is_quads(&self, geom_id: u32) -> bool {
         self.own.binary_search(&geom_id).is_ok()
     }
+
+    /// The primitive ID Embree reports for triangle `prim_id` of geometry `geom_id`: its quad's
+    /// on a quad mesh (one test of a flag in a scene without quads).
+    #[inline]
+    pub(super) fn reported_prim(&self, geom_id: u32, prim_id: u32) -> u32 {
+        if self.has_own() && self.is_quads(geom_id) { prim_id / QUAD_HALVES } else { prim_id }
+    }
 }
 
 impl CommittedScene {

@@ -175,14 +175,15 @@ fn api_coverage_counts_the_exported_functions() {
     let sentence = &coverage[at..at + coverage[at..].find(" extensions").unwrap_or(coverage.len() - at)];
     let stated = number_after(sentence, "kdrt exports ");
     let twins = number_after(sentence, "a twin of each of the ");
+    let inline = number_after(sentence, "one of each of the ");
     let extensions = number_after(sentence, "and kdrt's ");
     let exported = header_functions();
-    // Embree's exported symbols, rtcInitIntersectContext (inline in Embree, exported by kdrt),
-    // and kdrt's own functions.
+    // Embree's exported symbols, its inline functions kdrt exports (rtcInitIntersectContext,
+    // rtcInitPointQueryContext), and kdrt's own functions.
     assert_eq!(
         stated,
-        twins + 1 + extensions,
-        "docs/api-coverage.md: {stated} functions should be {twins} twins, rtcInitIntersectContext and {extensions} extensions"
+        twins + inline + extensions,
+        "docs/api-coverage.md: {stated} functions should be {twins} twins, {inline} inline ones and {extensions} extensions"
     );
     assert_eq!(
         exported.len(),

@@ -98,18 +98,19 @@ impl Driver {
         self.log(format!("kdrtNewGeometry(dev{}, type {kind})", i.map_or(-1, |i| i as i64)));
         // SAFETY: NULL or a held device.
         let handle = unsafe { kdrtNewGeometry(dev, RawGeometryType(kind)) };
-        let modelled = kind == TRIANGLE || kind == INSTANCE;
+        let modelled = [TRIANGLE, QUAD, USER, INSTANCE].contains(&kind);
         if handle.is_null() != (dev.is_null() || !modelled) {
             self.fail(
-                "kdrtNewGeometry returns NULL exactly for a NULL device or a type other than TRIANGLE and INSTANCE",
+                "kdrtNewGeometry returns NULL exactly for a NULL device or a type other than TRIANGLE, QUAD, USER and INSTANCE",
             );
         }
         match (dev.is_null(), kind) {
             (true, _) => self.expect(std::ptr::null_mut(), &[INVALID_ARGUMENT]),
             (false, TRIANGLE) => self.expect(dev, &[NONE]),
-            (false, INSTANCE) => {
+            (false, INSTANCE | QUAD | USER) => {
                 self.expect(dev, &[NONE]);
-                // The driver models triangle geometries; an instance is made and let go.
+                // The driver models triangle geometries; the other modelled types are made and
+                // let go.
                 // SAFETY: the handle just made, released once.
                 unsafe { kdrtReleaseGeometry(handle) };
                 return;
@@ -399,10 +400,12 @@ impl Driver {
     }
 }
 
-/// The values of Embree 3's geometry types other than triangles (`RTCGeometryType`).
-/// `KDRT_GEOMETRY_TYPE_TRIANGLE` and `KDRT_GEOMETRY_TYPE_INSTANCE`.
+// `KDRT_GEOMETRY_TYPE_TRIANGLE`, `_QUAD`, `_USER` and `_INSTANCE`, the types kdrt models.
 const TRIANGLE: u32 = 0;
+const QUAD: u32 = 1;
+const USER: u32 = 120;
 const INSTANCE: u32 = 121;
 
+/// The values of Embree 3's geometry types (`RTCGeometryType`) but triangles.
 const EMBREE_GEOMETRY_TYPES: [u32; 23] =
     [1, 2, 8, 15, 16, 17, 24, 25, 26, 32, 33, 34, 40, 41, 42, 50, 51, 52, 58, 59, 60, 120, 121];

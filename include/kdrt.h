@@ -1180,38 +1180,6 @@ void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount)
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryTimeRange(KDRTGeometry geometry, float startTime, float endTime);
 
-// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
-// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
-// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
-// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
-// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
-// left it.
-//
-// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-// queries of earlier commits go on calling the one those took.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
-
-// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
-// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
-//
-// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-// queries of earlier commits go on calling the one those took.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
-
 // Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
 // a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
 // `KDRT_BUFFER_TYPE_INDEX` (`KDRT_FORMAT_UINT3`), slot 0. The memory stays the user's and
@@ -1316,6 +1284,38 @@ void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type,
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
+
+// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
+// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
+// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
+// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
+// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
+// left it.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
+// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
 
 // Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
 // each commit of a scene holding the instance places `scene`'s commit as of then (commit it

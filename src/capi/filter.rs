@@ -18,14 +18,15 @@
 //! `instID[0]` (a host that instances scenes itself pushes its instance's ID there before it
 //! queries), as Embree's do.
 
+use super::context::{InstanceStack, context_filter, in_context};
 use super::convert::{c_hit, core_ray};
 use super::locks::user_callback;
 use super::memory::Reservation;
 use super::types::{
     KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTHit, KDRTHitN, KDRTIntersectContext, KDRTRay, KDRTRayN,
 };
-use super::user_calls::{self, CallSite, Lane};
-use super::user_geometry::UserFunctions;
+use super::user_calls::{self, CallSite, HostGeometry, Lane};
+use super::user_primitives::UserFunctions;
 use crate::geometry::NO_INSTANCE;
 use crate::scene::{IdTable, UserCalls, UserPrimitive, UserPrimitives};
 use crate::{CommittedScene, Error, Hit, HitFilter, Ray};
@@ -114,15 +115,6 @@ impl Filters {
         // SAFETY: NULL or readable, the contract of every query.
         geometry || (self.any_context_filters && unsafe { context_filter(context) }.is_some())
     }
-}
-
-/// The filter of `context`, if it is not NULL and has one.
-///
-/// # Safety
-/// `context` is NULL or readable.
-pub(super) unsafe fn context_filter(context: *mut KDRTIntersectContext) -> KDRTFilterFunctionN {
-    // SAFETY: per the contract; `read_unaligned` asks nothing of alignment.
-    (!context.is_null()).then(|| unsafe { context.read_unaligned() }.filter).flatten()
 }
 
 /// A commit as the queries read it: the tree and the filters taken with it, and the memory
@@ -236,22 +228,6 @@ impl SceneCommit {
     }
 }
 
-/// `hit` as the C API reports it: a hit on the scene's own triangles gets `context`'s
-/// `instID[0]` (the instance a host that instances scenes itself is tracing, or
-/// `KDRT_INVALID_GEOMETRY_ID`), as Embree copies the context's instance stack into its hits.
-///
-/// # Safety
-/// `context` is NULL or readable.
-#[inline]
-pub(crate) unsafe fn in_context(hit: Hit, context: *const KDRTIntersectContext) -> Hit {
-    if hit.inst_id != NO_INSTANCE || context.is_null() {
-        return hit;
-    }
-    // SAFETY: non-NULL and readable, per the contract; unaligned reads ask nothing of it.
-    let [inst_id] = unsafe { std::ptr::addr_of!((*context).instID).read_unaligned() };
-    Hit { inst_id, ..hit }
-}
-
 /// The user's filters for one query of the C ray `ray` in `commit`, and the error of the first
 /// exception one threw: from then on the query calls no filter and refuses every hit, and its
 /// answer is that error.
@@ -296,11 +272,13 @@ impl<'a> CFilter<'a> {
 
     /// The user geometry of the primitive `at`, and how its callbacks are called; `None` once a
     /// callback threw, or for a geometry without callbacks.
-    fn user_call(&self, at: UserPrimitive) -> Option<(&GeometryFilters, CallSite<'_>)> {
+    fn user_call(&self, at: UserPrimitive) -> Option<(HostGeometry, CallSite<'_>)> {
         if self.threw() {
             return None;
         }
-        let geometry = self.filters_of(at.inst_id)?.by_geometry.get(at.geom_id)?;
+        let g = self.filters_of(at.inst_id)?.by_geometry.get(at.geom_id)?;
+        let filters = (g.intersect, g.occluded);
+        let geometry = HostGeometry { functions: g.user?, user_ptr: g.user_ptr, filters };
         let (context, lane, thrown) = (self.context, self.lane, &self.thrown);
         Some((geometry, CallSite { context, id: self.ray.id, flags: self.ray.flags, lane, thrown }))
     }
@@ -389,36 +367,10 @@ impl HitFilter for CFilter<'_> {
 impl UserCalls for CFilter<'_> {
     fn intersect(&self, _: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
         let (geometry, site) = self.user_call(at)?;
-        user_calls::intersect(&site, geometry, at, ray)
+        user_calls::intersect(&site, &geometry, at, ray)
     }
 
     fn occluded(&self, _: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> bool {
-        self.user_call(at).is_some_and(|(geometry, site)| user_calls::occluded(&site, geometry, at, ray))
-    }
-}
-
-/// The context's `instID[0]` set to an instance's ID while its scene's filters or callbacks run,
-/// as Embree's instance stack sets it, and set back to `KDRT_INVALID_GEOMETRY_ID` on drop.
-pub(super) struct InstanceStack(*mut KDRTIntersectContext);
-
-impl InstanceStack {
-    /// Pushes `inst_id` onto `context`'s stack; nothing for [`NO_INSTANCE`] or a NULL context.
-    ///
-    /// # Safety
-    /// `context` is NULL or writable until the guard drops.
-    pub(super) unsafe fn push(context: *mut KDRTIntersectContext, inst_id: u32) -> Option<InstanceStack> {
-        if context.is_null() || inst_id == NO_INSTANCE {
-            return None;
-        }
-        // SAFETY: non-NULL and writable, per the contract; unaligned writes ask nothing of it.
-        unsafe { std::ptr::addr_of_mut!((*context).instID).write_unaligned([inst_id]) };
-        Some(InstanceStack(context))
-    }
-}
-
-impl Drop for InstanceStack {
-    fn drop(&mut self) {
-        // SAFETY: writable until now, per the contract of `push`.
-        unsafe { std::ptr::addr_of_mut!((*self.0).instID).write_unaligned([NO_INSTANCE]) };
+        self.user_call(at).is_some_and(|(geometry, site)| user_calls::occluded(&site, &geometry, at, ray))
     }
 }

@@ -1,6 +1,7 @@
 //! Geometries: triangle meshes, instances of scenes and user geometry (their buffers are set in
 //! `geometry_buffers.rs`, their transforms in `instance.rs`, their callbacks in
-//! `user_geometry.rs`), with their commit, mask, user data, enabled state and filters.
+//! `user_geometry.rs`, their filters in `geometry_filters.rs`), with their commit, mask, user
+//! data and enabled state.
 
 use super::boundary::{DeviceOwned, entry, refcount};
 use super::buffer::{Binding, FIXED_SLOTS, Slot};
@@ -14,7 +15,7 @@ use super::handle::{into_handle, share};
 use super::locks::lock;
 use super::published::Published;
 use super::types::*;
-use super::user_geometry::{HostPrimitives, UserSettings};
+use super::user_primitives::{HostPrimitives, UserSettings};
 use crate::scene::{Instance, SceneMember, Shape};
 use crate::{Error, SceneGeometry, TriangleMesh, VertexAttribute};
 use glam::Affine3A;
@@ -64,8 +65,8 @@ pub(super) struct GeometryState {
     mask: u32,
     enabled: bool,
     user_data: UserPtr,
-    intersect_filter: KDRTFilterFunctionN,
-    occluded_filter: KDRTFilterFunctionN,
+    pub(super) intersect_filter: KDRTFilterFunctionN,
+    pub(super) occluded_filter: KDRTFilterFunctionN,
 }
 
 /// A geometry: triangles, an instance or user geometry. Opaque to C.
@@ -410,56 +411,6 @@ pub unsafe extern "C-unwind" fn kdrtSetGeometryTimeRange(geometry: KDRTGeometry,
         if startTime > endTime {
             return Err(Error::invalid_argument(format!("startTime {startTime} is after endTime {endTime}")));
         }
-        Ok(())
-    })
-}
-
-/// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
-/// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
-/// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
-/// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
-/// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
-/// left it.
-///
-/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-/// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-/// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-/// queries of earlier commits go on calling the one those took.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-/// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryIntersectFilterFunction(
-    geometry: KDRTGeometry,
-    filter: KDRTFilterFunctionN,
-) {
-    entry!(geometry, (), |g| {
-        lock(&g.state).intersect_filter = filter;
-        Ok(())
-    })
-}
-
-/// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
-/// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
-///
-/// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-/// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-/// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-/// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-/// queries of earlier commits go on calling the one those took.
-///
-/// # Safety
-/// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-/// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-#[unsafe(no_mangle)]
-pub unsafe extern "C-unwind" fn kdrtSetGeometryOccludedFilterFunction(
-    geometry: KDRTGeometry,
-    filter: KDRTFilterFunctionN,
-) {
-    entry!(geometry, (), |g| {
-        lock(&g.state).occluded_filter = filter;
         Ok(())
     })
 }

@@ -10,7 +10,7 @@
 //! every packet width (`cargo bench --bench walk`; `docs/simd.md`).
 
 use super::boundary::entry;
-use super::filter::in_context;
+use super::context::in_context;
 use super::scene::{KDRTScene, KDRTSceneTy};
 use super::types::*;
 use super::user_calls::Lane;

@@ -13,14 +13,16 @@
 //! that throws there ends the query with `KDRT_ERROR_UNKNOWN`, as a throwing callback does.
 
 use super::boundary::entry_global;
-use super::filter::{GeometryFilters, InstanceStack, context_filter};
+use super::context::{InstanceStack, context_filter};
 use super::locks::user_callback;
 use super::types::{KDRTFilterFunctionN, KDRTFilterFunctionNArguments, KDRTIntersectContext, KDRTRayHitN, KDRTRayN};
+use super::user_primitives::UserFunctions;
 use super::user_types::{KDRTIntersectFunctionNArguments, KDRTOccludedFunctionNArguments};
 use crate::scene::{INVALID_GEOMETRY_ID, UserPrimitive};
 use crate::{Error, Hit, Ray};
 use glam::Vec3;
 use std::cell::Cell;
+use std::ffi::c_void;
 
 /// Components of a ray in Embree's SOA layout (`RTCRayN`): origin x, y, z, `tnear`, direction
 /// x, y, z, time, `tfar`, mask, id, flags, each `N` wide.
@@ -69,6 +71,17 @@ pub(crate) struct CallSite<'a> {
     pub(crate) flags: u32,
     pub(crate) lane: Lane,
     pub(crate) thrown: &'a Cell<Option<Error>>,
+}
+
+/// A user geometry as a query calls it: its callbacks and user pointer as the commit took them,
+/// and its intersection and occlusion filters, which `kdrtFilterIntersection` and
+/// `kdrtFilterOcclusion` call.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HostGeometry {
+    pub(crate) functions: UserFunctions,
+    pub(crate) user_ptr: *mut c_void,
+    /// The intersection filter, then the occlusion filter.
+    pub(crate) filters: (KDRTFilterFunctionN, KDRTFilterFunctionN),
 }
 
 /// A packet of rays with their hits in SOA layout, aligned as Embree's widest packet is.
@@ -147,7 +160,7 @@ struct WithTail<'a, A> {
 
 /// The geometry whose callback runs, and the query's error slot.
 struct Tail<'a> {
-    geometry: &'a GeometryFilters,
+    geometry: &'a HostGeometry,
     thrown: &'a Cell<Option<Error>>,
 }
 
@@ -169,8 +182,8 @@ fn call_host(site: &CallSite<'_>, inst_id: u32, call: impl FnOnce()) -> bool {
 
 /// The hit of `ray` on the user primitive `at` of `geometry` through its intersect callback,
 /// called as `site` says; `None` for no hit, no callback, or a callback that threw.
-pub(crate) fn intersect(site: &CallSite<'_>, geometry: &GeometryFilters, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
-    let function = geometry.user?.intersect?;
+pub(crate) fn intersect(site: &CallSite<'_>, geometry: &HostGeometry, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
+    let function = geometry.functions.intersect?;
     let (mut soa, mut valid) = (Soa::new(site, ray), Valid::of(site.lane));
     let tail = Tail { geometry, thrown: site.thrown };
     let call = WithTail {
@@ -194,8 +207,8 @@ pub(crate) fn intersect(site: &CallSite<'_>, geometry: &GeometryFilters, at: Use
 /// True when the occluded callback of `geometry` says its user primitive `at` blocks `ray`
 /// (a negative `tfar` after the call, as Embree reads it); false for no callback, or one that
 /// threw.
-pub(crate) fn occluded(site: &CallSite<'_>, geometry: &GeometryFilters, at: UserPrimitive, ray: &Ray) -> bool {
-    let Some(function) = geometry.user.and_then(|u| u.occluded) else { return false };
+pub(crate) fn occluded(site: &CallSite<'_>, geometry: &HostGeometry, at: UserPrimitive, ray: &Ray) -> bool {
+    let Some(function) = geometry.functions.occluded else { return false };
     let (mut soa, mut valid) = (Soa::new(site, ray), Valid::of(site.lane));
     let tail = Tail { geometry, thrown: site.thrown };
     let call = WithTail {
@@ -288,7 +301,7 @@ pub unsafe extern "C-unwind" fn kdrtFilterIntersection(
         // SAFETY: per the contract.
         let tail = unsafe { tail_of(args) }?;
         // SAFETY: `args` is live (per the contract), its context NULL or readable.
-        unsafe { run_filters(tail, tail.geometry.intersect, (*args).context, filterArgs) }
+        unsafe { run_filters(tail, tail.geometry.filters.0, (*args).context, filterArgs) }
     })
 }
 
@@ -314,6 +327,6 @@ pub unsafe extern "C-unwind" fn kdrtFilterOcclusion(
         // SAFETY: per the contract.
         let tail = unsafe { tail_of(args) }?;
         // SAFETY: `args` is live (per the contract), its context NULL or readable.
-        unsafe { run_filters(tail, tail.geometry.occluded, (*args).context, filterArgs) }
+        unsafe { run_filters(tail, tail.geometry.filters.1, (*args).context, filterArgs) }
     })
 }

@@ -260,7 +260,7 @@ impl<U: UserCalls> Leaves for UserLeaves<'_, U> {
             } else if let Some(hit) = self.calls.intersect(placed.primitives.as_ref(), at, &ray) {
                 // A hit beyond the ray's end (or NaN) is no hit: the traversal relies on `tfar`
                 // only shrinking.
-                if !(hit.t <= *tfar) {
+                if hit.t.partial_cmp(tfar).is_none_or(|order| order.is_gt()) {
                     continue;
                 }
                 *tfar = hit.t;

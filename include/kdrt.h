@@ -1123,8 +1123,8 @@ void kdrtSetGeometryMask(KDRTGeometry geometry, uint32_t mask);
 //
 // NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 // (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
-// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters get
-// the pointer as the scene commit they run in took it.
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters and
+// a user geometry's callbacks get the pointer as the scene commit they run in took it.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -2212,8 +2212,8 @@ void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, cons
 void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
 
 // Sets the bounds callback of the user geometry `geometry` (Embree's
-// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on the
-// committing thread, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
+// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on a thread
+// the commit builds on, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
 // primitive whose box is not finite (a coordinate at 1.844e18 or beyond, or NaN) or not
 // ordered (a lower coordinate above the upper) is left out, and a flat or point-like box is
 // kept. Without one the geometry has no primitives.
@@ -2222,7 +2222,8 @@ void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimi
 // (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds` removes the callback, and
 // `userPtr` is never read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when
 // it is not a user geometry. Thread safety: thread-safe: the geometry's lock orders it with other
-// calls on the geometry; the scene commits after it call the new callback, with no kdrt lock held.
+// calls on the geometry; the scene commits after it call the new callback, one primitive at a time
+// and with no kdrt lock held.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle; `bounds` is NULL or a function with the

@@ -325,8 +325,8 @@ pub unsafe extern "C-unwind" fn kdrtSetGeometryMask(geometry: KDRTGeometry, mask
 ///
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
-/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters get
-/// the pointer as the scene commit they run in took it.
+/// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters and
+/// a user geometry's callbacks get the pointer as the scene commit they run in took it.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle.

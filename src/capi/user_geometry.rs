@@ -39,8 +39,8 @@ pub unsafe extern "C-unwind" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRT
 }
 
 /// Sets the bounds callback of the user geometry `geometry` (Embree's
-/// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on the
-/// committing thread, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
+/// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on a thread
+/// the commit builds on, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
 /// primitive whose box is not finite (a coordinate at 1.844e18 or beyond, or NaN) or not
 /// ordered (a lower coordinate above the upper) is left out, and a flat or point-like box is
 /// kept. Without one the geometry has no primitives.
@@ -49,7 +49,8 @@ pub unsafe extern "C-unwind" fn kdrtSetGeometryUserPrimitiveCount(geometry: KDRT
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds` removes the callback, and
 /// `userPtr` is never read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when
 /// it is not a user geometry. Thread safety: thread-safe: the geometry's lock orders it with other
-/// calls on the geometry; the scene commits after it call the new callback, with no kdrt lock held.
+/// calls on the geometry; the scene commits after it call the new callback, one primitive at a time
+/// and with no kdrt lock held.
 ///
 /// # Safety
 /// `geometry` is NULL or a live geometry handle; `bounds` is NULL or a function with the

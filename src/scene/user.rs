@@ -209,7 +209,9 @@ impl UserLevel {
             return found;
         }
         let ray = Ray { tfar: found.map_or(ray.tfar, |h| h.t), ..*ray };
-        let mut leaves = UserLeaves { level: self, hit: found, calls, met: Vec::new() };
+        // A primitive in one leaf only is met once anyway: no need to note the meetings.
+        let once = self.tree.refs.len() == self.primitives.len();
+        let mut leaves = UserLeaves { level: self, hit: found, calls, met: Vec::new(), once };
         kdtree::traverse::<_, ANY_HIT>(&self.tree, &ray, &mut leaves);
         leaves.hit
     }
@@ -224,11 +226,16 @@ struct UserLeaves<'a, U> {
     /// its box meets, and the host's function is called once per primitive and query (a second
     /// call could only find the same hit, and would be seen by a host that counts its calls).
     met: Vec<u32>,
+    /// Every primitive is referenced by one leaf.
+    once: bool,
 }
 
 impl<U: UserCalls> UserLeaves<'_, U> {
     /// True the first time the query meets primitive `index`.
     fn first_meeting(&mut self, index: u32) -> bool {
+        if self.once {
+            return true;
+        }
         match self.met.binary_search(&index) {
             Ok(_) => false,
             Err(at) => {

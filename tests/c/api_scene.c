@@ -289,18 +289,19 @@ static void misuse(void)
 }
 
 #ifndef KDRT_TEST_AGAINST_EMBREE
-/* kdrt builds kd-trees over triangles only; Embree accepts other types. An
- * Embree type kdrt does not model is an invalid operation naming it; a value
- * that is no type is a bad argument. (Embree 3.13.5 answers a type it does
- * not know with KDRT_ERROR_UNKNOWN, "invalid geometry type".) */
+/* kdrt builds kd-trees over triangles, instances and user geometry; Embree
+ * accepts other types. An Embree type kdrt does not model is an invalid
+ * operation naming it; a value that is no type is a bad argument. (Embree
+ * 3.13.5 answers a type it does not know with KDRT_ERROR_UNKNOWN, "invalid
+ * geometry type".) */
 static void non_triangle_types_refused(void)
 {
     KDRTGeometry quad = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_QUAD);
     CHECK(quad == NULL, "a quad geometry is refused with NULL");
     expect_error(device, &log_, KDRT_ERROR_INVALID_OPERATION, "quads", "new quad geometry");
-    KDRTGeometry user = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_USER);
-    CHECK(user == NULL, "a user geometry is refused with NULL");
-    expect_error(device, &log_, KDRT_ERROR_INVALID_OPERATION, "user geometry", "new user geometry");
+    KDRTGeometry grid = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_GRID);
+    CHECK(grid == NULL, "a grid geometry is refused with NULL");
+    expect_error(device, &log_, KDRT_ERROR_INVALID_OPERATION, "grids", "new grid geometry");
     KDRTGeometry bogus = kdrtNewGeometry(device, (enum KDRTGeometryType)999);
     CHECK(bogus == NULL, "a type value that is no type is refused with NULL");
     expect_error(device, &log_, KDRT_ERROR_INVALID_ARGUMENT, "not a geometry type", "new geometry of type 999");

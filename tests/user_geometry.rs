@@ -238,6 +238,7 @@ fn boxes_are_read_at_every_commit_and_those_not_finite_or_not_ordered_are_left_o
     scene.attach_geometry(SceneGeometry::user(Arc::clone(&boxes) as Arc<dyn UserPrimitives>));
     let committed = scene.commit().unwrap();
     assert_eq!(committed.bounds(), Aabb::new(Vec3::ZERO, Vec3::splat(5.0)), "the finite, ordered boxes alone");
+    assert_eq!(committed.stats().user_primitives, kept.len());
     assert_eq!(boxes.1.load(Ordering::Relaxed), 6, "every box was read once");
     scene.commit().unwrap();
     assert_eq!(boxes.1.load(Ordering::Relaxed), 12, "and again at the next commit");

@@ -94,6 +94,7 @@ impl CommittedScene {
         let stats = SceneStats {
             triangles: triangles.len() + outliers.len(),
             instances: instances.len(),
+            user_primitives: user.len(),
             nodes: tree.nodes.len(),
             leaves: tree.leaf_count(),
             references: refs.len(),
@@ -136,6 +137,7 @@ impl CommittedScene {
         let leaves = LeafPath::Parts(level);
         let stats = SceneStats {
             instances: instances.len(),
+            user_primitives: user.len(),
             nodes: own.nodes + tree.nodes.len(),
             leaves: own.leaves + tree.leaf_count(),
             depth: own.depth + tree.depth,

@@ -7,6 +7,8 @@ pub struct SceneStats {
     pub triangles: usize,
     /// Instances placed (see [`super::Instance`]), in a tree of their own.
     pub instances: usize,
+    /// User primitives placed (see [`super::UserPrimitives`]), in a tree of their own.
+    pub user_primitives: usize,
     /// Nodes, interior and leaf.
     pub nodes: usize,
     /// Leaves.

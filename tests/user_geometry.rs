@@ -6,7 +6,7 @@
 
 use glam::{Affine3A, Vec3};
 use kdrt::scene::{Instance, UserPrimitive, UserPrimitives};
-use kdrt::{Aabb, CommittedScene, Error, ErrorKind, Hit, Isa, Ray, Scene, SceneGeometry, TriangleMesh};
+use kdrt::{Aabb, CommittedScene, Error, ErrorKind, Hit, Isa, NoFilter, Ray, Scene, SceneGeometry, TriangleMesh};
 use kdrt_cli::workload::{self, RANDOM_SEED};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -283,4 +283,32 @@ fn an_instanced_scene_of_spheres_answers_as_the_spheres_moved_with_the_instance_
     assert!(top.occluded(&ray));
     assert_ne!(hit.inst_id, NO_INSTANCE);
     assert_eq!(top.intersect(&Ray::new(Vec3::new(3.0, 0.0, -5.0), Vec3::Z)), None, "where the spheres were");
+}
+
+#[test]
+fn the_c_layers_calls_report_quad_hits_on_their_quads_as_the_plain_query_does() {
+    // A unit quad at z = 0 and a sphere above it: the C layer's queries of a scene with user
+    // geometry bring calls of their own (`intersect_calling`), and must map quad hits as
+    // `intersect` does.
+    let quad = TriangleMesh::from_quads(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        vec![[0, 1, 2, 3]],
+    );
+    let spheres = Spheres::new(vec![(Vec3::new(5.0, 5.0, 0.0), 1.0)]);
+    let mut scene = Scene::new();
+    scene.attach(quad);
+    scene.attach_geometry(SceneGeometry::user(Arc::clone(&spheres) as Arc<dyn UserPrimitives>));
+    let scene = scene.commit().unwrap();
+    let mut quad_hits = 0;
+    for (x, y) in [(0.25, 0.25), (0.75, 0.75), (0.2, 0.7), (5.0, 5.0), (3.0, 3.0)] {
+        let ray = Ray::new(Vec3::new(x, y, -5.0), Vec3::Z);
+        let plain = scene.intersect(&ray);
+        assert_eq!(scene.intersect_calling(&ray, &NoFilter), plain, "({x}, {y})");
+        assert_eq!(scene.occluded_calling(&ray, &NoFilter), plain.is_some(), "({x}, {y})");
+        quad_hits += usize::from(plain.is_some_and(|h| h.geom_id == 0));
+        if let Some(hit) = plain.filter(|h| h.geom_id == 0) {
+            assert_eq!(hit.prim_id, 0, "the quad's ID, not its half's");
+        }
+    }
+    assert_eq!(quad_hits, 3);
 }

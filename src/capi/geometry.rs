@@ -1,5 +1,5 @@
-//! Geometries: triangle meshes, instances of scenes and user geometry (their buffers are set in
-//! `geometry_buffers.rs`, their transforms in `instance.rs`, their callbacks in
+//! Geometries: triangle and quad meshes, instances of scenes and user geometry (their buffers
+//! are set in `geometry_buffers.rs`, their transforms in `instance.rs`, their callbacks in
 //! `user_geometry.rs`, their filters in `geometry_filters.rs`), with their commit, mask, user
 //! data and enabled state.
 
@@ -10,7 +10,7 @@ use super::device::KDRTDeviceTy;
 use super::enums::*;
 use super::error::ErrorState;
 use super::filter::GeometryFilters;
-use super::geometry_type::is_instance;
+use super::geometry_type::{Modelled, modelled};
 use super::handle::{into_handle, share};
 use super::locks::lock;
 use super::published::Published;
@@ -44,7 +44,7 @@ pub(crate) struct InstanceSettings {
 enum Committed {
     /// Nothing yet.
     Nothing,
-    /// The triangles, copied out of the buffers.
+    /// The triangles (a quad mesh's halves), copied out of the buffers.
     Mesh(Arc<TriangleMesh>),
     /// The instance's settings.
     Instance(InstanceSettings),
@@ -61,6 +61,8 @@ pub(super) struct GeometryState {
     pub(super) instance: Option<InstanceSettings>,
     /// For a user geometry, its count and callbacks as last set; `None` for the other types.
     pub(super) user: Option<UserSettings>,
+    /// A quad mesh (`KDRT_GEOMETRY_TYPE_QUAD`): `UINT4` indices, built as two triangles a quad.
+    pub(super) quads: bool,
     committed: Committed,
     mask: u32,
     enabled: bool,
@@ -69,7 +71,7 @@ pub(super) struct GeometryState {
     pub(super) occluded_filter: KDRTFilterFunctionN,
 }
 
-/// A geometry: triangles, an instance or user geometry. Opaque to C.
+/// A geometry: a triangle or quad mesh, an instance or user geometry. Opaque to C.
 pub struct KDRTGeometryTy {
     pub(crate) device: Arc<KDRTDeviceTy>,
     pub(super) state: Mutex<GeometryState>,
@@ -154,8 +156,10 @@ impl SceneMember for Arc<KDRTGeometryTy> {
 }
 
 /// Creates a geometry of `type` on `device`: `KDRT_GEOMETRY_TYPE_TRIANGLE` (a mesh, with no
-/// buffers yet), `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet, the identity transform) or
-/// `KDRT_GEOMETRY_TYPE_USER` (no primitives and no callbacks yet). Any
+/// buffers yet), `KDRT_GEOMETRY_TYPE_QUAD` (a quad mesh, as Embree's: `UINT4` indices, each quad
+/// `v0 v1 v2 v3` the triangles `v0 v1 v3` and `v2 v3 v1`, hits reported on the quad with its
+/// `u`, `v`, a triangle stored as `v0 v1 v2 v2`), `KDRT_GEOMETRY_TYPE_INSTANCE` (no scene yet,
+/// the identity transform) or `KDRT_GEOMETRY_TYPE_USER` (no primitives and no callbacks yet). Any
 /// other of Embree's types sets `KDRT_ERROR_INVALID_OPERATION` naming what kdrt does not model,
 /// a value that is no type `KDRT_ERROR_INVALID_ARGUMENT`, and both return NULL, as does a NULL
 /// device. The new geometry is enabled and has mask `0xFFFFFFFF`; the caller owns one
@@ -173,13 +177,15 @@ pub unsafe extern "C-unwind" fn kdrtNewGeometry(device: KDRTDevice, r#type: RawG
     entry!(device, std::ptr::null_mut(), |_: &KDRTDeviceTy| {
         let kind = KDRTGeometryType::try_from(r#type)
             .map_err(|e| Error::invalid_argument(format!("type {} is not a geometry type", e.value)))?;
-        let instance =
-            is_instance(kind)?.then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
-        let user = matches!(kind, KDRTGeometryType::KDRT_GEOMETRY_TYPE_USER).then(UserSettings::default);
+        let modelled = modelled(kind)?;
+        let instance = (modelled == Modelled::Instance)
+            .then_some(InstanceSettings { scene: None, object_to_world: Affine3A::IDENTITY });
+        let user = (modelled == Modelled::User).then(UserSettings::default);
         let state = GeometryState {
             bindings: (0..FIXED_SLOTS).map(|_| None).collect(),
             instance,
             user,
+            quads: modelled == Modelled::Quads,
             committed: Committed::Nothing,
             mask: u32::MAX,
             enabled: true,
@@ -226,8 +232,9 @@ pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
 /// then, and its callbacks as set then). A mesh whose
 /// buffers hold what they held at the last commit keeps what was made of it: in a scene with
 /// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
-/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles with
-/// indices out of range or vertices that are not finite are kept here and left out of trees.
+/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles (and
+/// quads, whole) with indices out of range or vertices that are not finite are kept here and
+/// left out of trees.
 ///
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 /// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
@@ -254,7 +261,10 @@ pub unsafe extern "C-unwind" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
         else {
             return Err(Error::invalid_operation("the vertex and index buffers must both be set"));
         };
-        let mut mesh = TriangleMesh::new(vertex.read(), index.read());
+        let mut mesh = match state.quads {
+            true => TriangleMesh::from_quads(vertex.read(), index.read()),
+            false => TriangleMesh::new(vertex.read(), index.read()),
+        };
         mesh.attributes = state.bindings[FIXED_SLOTS..]
             .iter()
             .map(|b| b.as_ref().map(|b| VertexAttribute { components: b.components(), values: b.read_floats() }))

@@ -1170,8 +1170,8 @@ void kdrtSetGeometryMask(KDRTGeometry geometry, uint32_t mask);
 //
 // NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
 // (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case. Thread
-// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters get
-// the pointer as the scene commit they run in took it.
+// safety: thread-safe: the geometry's lock orders it with other calls on the geometry; filters and
+// a user geometry's callbacks get the pointer as the scene commit they run in took it.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle.
@@ -1226,38 +1226,6 @@ void kdrtSetGeometryTimeStepCount(KDRTGeometry geometry, uint32_t timeStepCount)
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtSetGeometryTimeRange(KDRTGeometry geometry, float startTime, float endTime);
-
-// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
-// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
-// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
-// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
-// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
-// left it.
-//
-// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-// queries of earlier commits go on calling the one those took.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
-
-// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
-// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
-//
-// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
-// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
-// orders it with other calls on the geometry; the scene commits after it take the new filter, and
-// queries of earlier commits go on calling the one those took.
-//
-// # Safety
-// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
-// `KDRTFilterFunctionN` signature, callable from any thread that queries.
-void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
 
 // Binds `itemCount` items of user memory at `ptr + byteOffset`, `byteStride` bytes apart, to
 // a buffer of `geometry`: `KDRT_BUFFER_TYPE_VERTEX` (`KDRT_FORMAT_FLOAT3`) or
@@ -1365,6 +1333,38 @@ void *kdrtGetGeometryBufferData(KDRTGeometry geometry, enum KDRTBufferType type,
 // # Safety
 // `geometry` is NULL or a live geometry handle.
 void kdrtUpdateGeometryBuffer(KDRTGeometry geometry, enum KDRTBufferType type, uint32_t slot);
+
+// Sets the filter called with each hit a closest-hit query finds on `geometry` (Embree's
+// `rtcSetGeometryIntersectFilterFunction`; NULL removes it), from the next commit of its
+// scenes on. The filter gets the hit as a packet of one (`N = 1`: the ray with `tfar` at the
+// hit, the hit, the geometry's user pointer, the query's context); clearing `valid[0]` refuses
+// the hit, and the query goes on as if it were not there. A kept hit is reported as the filter
+// left it.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryIntersectFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
+
+// [`kdrtSetGeometryIntersectFilterFunction`] for occlusion queries (Embree's
+// `rtcSetGeometryOccludedFilterFunction`): a hit the filter keeps blocks the ray.
+//
+// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback) and sets nothing; a NULL `filter` removes the
+// filter. Errors: none besides the NULL case. Thread safety: thread-safe: the geometry's lock
+// orders it with other calls on the geometry; the scene commits after it take the new filter, and
+// queries of earlier commits go on calling the one those took.
+//
+// # Safety
+// `geometry` is NULL or a live geometry handle; `filter` is NULL or a function with the
+// `KDRTFilterFunctionN` signature, callable from any thread that queries.
+void kdrtSetGeometryOccludedFilterFunction(KDRTGeometry geometry, KDRTFilterFunctionN filter);
 
 // Sets the scene `geometry`, an instance, places (Embree's `rtcSetGeometryInstancedScene`):
 // each commit of a scene holding the instance places `scene`'s commit as of then (commit it
@@ -2312,8 +2312,8 @@ void kdrtFilterOcclusion(const struct KDRTOccludedFunctionNArguments *args, cons
 void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimitiveCount);
 
 // Sets the bounds callback of the user geometry `geometry` (Embree's
-// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on the
-// committing thread, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
+// `rtcSetGeometryBoundsFunction`). Every scene commit calls it for each primitive, on a thread
+// the commit builds on, with the geometry's user pointer (`userPtr` is not used, as in Embree); a
 // primitive whose box is not finite (a coordinate at 1.844e18 or beyond, or NaN) or not
 // ordered (a lower coordinate above the upper) is left out, and a flat or point-like box is
 // kept. Without one the geometry has no primitives.
@@ -2322,7 +2322,8 @@ void kdrtSetGeometryUserPrimitiveCount(KDRTGeometry geometry, uint32_t userPrimi
 // (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `bounds` removes the callback, and
 // `userPtr` is never read. Errors: `KDRT_ERROR_INVALID_OPERATION` on the geometry's device when
 // it is not a user geometry. Thread safety: thread-safe: the geometry's lock orders it with other
-// calls on the geometry; the scene commits after it call the new callback, with no kdrt lock held.
+// calls on the geometry; the scene commits after it call the new callback, one primitive at a time
+// and with no kdrt lock held.
 //
 // # Safety
 // `geometry` is NULL or a live geometry handle; `bounds` is NULL or a function with the

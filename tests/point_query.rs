@@ -97,7 +97,7 @@ fn radius_above(d: f64) -> f32 {
 
 /// The world-space vertices of `prim` in `f64`.
 fn world_triangle(prim: &PointPrimitive) -> [DVec3; 3] {
-    let t = prim.triangle;
+    let t = prim.triangle.expect("the scene holds triangles only");
     let place = prim.instance.map_or(DAffine3::IDENTITY, |i| i.object_to_world().as_daffine3());
     [t.p0, t.p1, t.p2].map(|v| place.transform_point3(v.as_dvec3()))
 }
@@ -107,7 +107,7 @@ fn world_triangle(prim: &PointPrimitive) -> [DVec3; 3] {
 fn measured(prim: &PointPrimitive, p: Vec3) -> f64 {
     if prim.similarity_scale > 0.0 {
         let to_object = prim.instance.map_or(DAffine3::IDENTITY, |i| i.world_to_object().as_daffine3());
-        let t = prim.triangle;
+        let t = prim.triangle.expect("the scene holds triangles only");
         let local = distance(to_object.transform_point3(p.as_dvec3()), [t.p0, t.p1, t.p2].map(|v| v.as_dvec3()));
         local / f64::from(prim.similarity_scale)
     } else {
@@ -154,7 +154,7 @@ fn closest(scene: &CommittedScene, p: Vec3) -> Closest {
 
 /// The distance from `p` to the box of `prim`'s triangle in its own space.
 fn box_distance(prim: &PointPrimitive, p: DVec3) -> f64 {
-    let t = prim.triangle;
+    let t = prim.triangle.expect("the scene holds triangles only");
     let (lo, hi) = (t.p0.min(t.p1).min(t.p2).as_dvec3(), t.p0.max(t.p1).max(t.p2).as_dvec3());
     (lo - p).max(p - hi).max(DVec3::ZERO).length()
 }

@@ -2,10 +2,12 @@
 //! answers as the triangles alone and a brute-force walk over the spheres together, on every
 //! leaf path (packed, scalar, robust, a dynamic scene's parts), for single rays, packets and
 //! occlusion, and through an instance; each primitive is asked once per query; boxes are read
-//! at every commit, and those that are not finite or not ordered are left out.
+//! at every commit, and those that are not finite or not ordered are left out; point queries
+//! offer user primitives (a nearest-point search over points, as Embree's voronoi tutorial
+//! makes one).
 
 use glam::{Affine3A, Vec3};
-use kdrt::scene::{Instance, UserPrimitive, UserPrimitives};
+use kdrt::scene::{Instance, PointQuery, PointVisit, UserPrimitive, UserPrimitives};
 use kdrt::{Aabb, CommittedScene, Error, ErrorKind, Hit, Isa, NoFilter, Ray, Scene, SceneGeometry, TriangleMesh};
 use kdrt_cli::workload::{self, RANDOM_SEED};
 use std::collections::HashMap;
@@ -311,4 +313,38 @@ fn the_c_layers_calls_report_quad_hits_on_their_quads_as_the_plain_query_does() 
         }
     }
     assert_eq!(quad_hits, 3);
+}
+
+#[test]
+fn a_point_query_finds_the_nearest_of_points_made_user_primitives_as_brute_force_does() {
+    let bounds = bunny_bounds();
+    // Points (boxes of no extent), as the voronoi tutorial makes them, among the bunny.
+    let points: Vec<Vec3> = spheres_in(&bounds, 128).into_iter().map(|(c, _)| c).collect();
+    let boxes = Arc::new(Boxes(points.iter().map(|&p| Aabb::new(p, p)).collect(), AtomicUsize::new(0)));
+    let mut scene = Scene::new();
+    scene.attach(workload::load_scene("bunny").unwrap());
+    let id = scene.attach_geometry(SceneGeometry::user(Arc::clone(&boxes) as Arc<dyn UserPrimitives>));
+    let scene = scene.commit().unwrap();
+    let mut rng = kdrt::rng::SplitMix64::new(RANDOM_SEED);
+    for _ in 0..256 {
+        let q = bounds.min + Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * bounds.extent();
+        let (mut nearest, mut offered) = ((f32::INFINITY, u32::MAX), HashMap::new());
+        scene.point_query(&PointQuery::new(q, f32::INFINITY), &mut |prim| {
+            if prim.geom_id != id {
+                return PointVisit::Continue;
+            }
+            assert!(prim.triangle.is_none(), "a user primitive has no triangle");
+            *offered.entry(prim.prim_id).or_insert(0) += 1;
+            let d = points[prim.prim_id as usize].distance(q);
+            if d < nearest.0 {
+                nearest = (d, prim.prim_id);
+                return PointVisit::Shrink(d);
+            }
+            PointVisit::Continue
+        });
+        let want = (0..points.len()).min_by(|&a, &b| points[a].distance(q).total_cmp(&points[b].distance(q))).unwrap();
+        assert_eq!(nearest.1, want as u32, "the nearest point to {q}");
+        assert!(offered.values().all(|&n| n == 1), "a point offered twice");
+        assert!(offered.len() < points.len(), "the shrinking radius pruned nothing");
+    }
 }

@@ -187,6 +187,18 @@ impl UserLevel {
         if self.is_empty() { Aabb::EMPTY } else { self.tree.bounds }
     }
 
+    /// The tree over the primitives' boxes, whose references index [`Self::primitive`]: for
+    /// the queries that walk it by another shape than a ray (point queries).
+    pub(super) fn tree(&self) -> &KdTree {
+        &self.tree
+    }
+
+    /// The primitive a reference of the tree names: its geometry ID, its ID and its box.
+    pub(super) fn primitive(&self, index: u32) -> (u32, u32, &Aabb) {
+        let (geometry, prim_id) = self.primitives[index as usize];
+        (self.geometries[geometry as usize].geom_id, prim_id, &self.boxes[index as usize])
+    }
+
     /// Bytes of the tree and the primitive list.
     pub(super) fn bytes(&self) -> usize {
         self.tree.bytes()

@@ -9,8 +9,9 @@
  * answer; streams do too; a scene of spheres instanced shows the callback the
  * ray in object space and the instance's ID in the context; the callbacks
  * reach the geometry's filters and the context's through
- * kdrtFilterIntersection and kdrtFilterOcclusion; the boxes are read again at
- * every scene commit; misuse is an error.
+ * kdrtFilterIntersection and kdrtFilterOcclusion; a point query offers the
+ * spheres by their IDs; the boxes are read again at every scene commit;
+ * misuse is an error.
  *
  * Every check here is Embree 3's own behaviour: compiled with
  * -DKDRT_TEST_AGAINST_EMBREE it runs against Embree through the shim.
@@ -21,6 +22,7 @@
 #include <kdrt.h>
 #endif
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "check.h"
@@ -588,6 +590,46 @@ static void test_filters_from_callbacks(void)
     kdrtReleaseScene(scene);
 }
 
+/* A point query's function: records the spheres offered and finds the nearest centre. */
+static unsigned offered_spheres, offered_other;
+static unsigned nearest_prim;
+
+static bool nearest_centre(struct KDRTPointQueryFunctionArguments *args)
+{
+    if (args->geomID != sphere_geom_id) {
+        offered_other++;
+        return false;
+    }
+    offered_spheres |= 1u << args->primID;
+    const struct sphere *s = &spheres[args->primID];
+    float dx = s->x - args->query->x, dy = s->y - args->query->y, dz = s->z - args->query->z;
+    float d = sqrtf(dx * dx + dy * dy + dz * dz);
+    if (d < args->query->radius) {
+        args->query->radius = d;
+        nearest_prim = args->primID;
+        return true;
+    }
+    return false;
+}
+
+static void test_point_query(void)
+{
+    KDRTScene scene = mixed_scene(NULL);
+    struct KDRTPointQueryContext context;
+    kdrtInitPointQueryContext(&context);
+    struct KDRTPointQuery query __attribute__((aligned(16)));
+    query.x = 5.5f, query.y = 0, query.z = 5, query.time = 0, query.radius = INFINITY;
+    offered_spheres = offered_other = 0;
+    nearest_prim = KDRT_INVALID_GEOMETRY_ID;
+    bool changed = kdrtPointQuery(scene, &query, &context, nearest_centre, NULL);
+    CHECK(changed, "the point query's function shrank the radius");
+    CHECK_EQ_U(nearest_prim, 2, "the nearest sphere centre to (5.5, 0, 5) is sphere 2's");
+    CHECK_NEAR(query.radius, 0.5, 1e-6, "at 0.5");
+    CHECK(offered_spheres & 4, "the point query offered the user primitive by its IDs");
+    expect_no_error(device, "a point query of user geometry");
+    kdrtReleaseScene(scene);
+}
+
 static void test_boxes_are_read_at_every_commit(void)
 {
     KDRTGeometry g;
@@ -649,6 +691,7 @@ int main(void)
     test_streams();
     test_instance();
     test_filters_from_callbacks();
+    test_point_query();
     test_boxes_are_read_at_every_commit();
     test_ids_reuse_the_smallest_freed();
     expect_no_error(device, "the whole run");

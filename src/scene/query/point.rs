@@ -1,5 +1,5 @@
-//! Point queries (Embree's `rtcPointQuery`): every triangle whose box meets a sphere round a
-//! point is offered to a visitor, once, nearer cells first, and the visitor may shrink the
+//! Point queries (Embree's `rtcPointQuery`): every triangle and user primitive whose box meets
+//! a sphere round a point is offered to a visitor, once, nearer cells first, and the visitor may shrink the
 //! radius as it goes (a closest-point search shrinks it to the nearest distance found), which
 //! prunes the rest of the walk. [`CommittedScene::point_query`].
 //!
@@ -17,6 +17,7 @@ use super::offered::{Offered, TriangleKey};
 use crate::geometry::{LeafTriangle, NO_INSTANCE, PointSpace, PreparedRay, Reach, Triangle, move_slack};
 use crate::kdtree::{KdTree, ReachLeaves, traverse_reach};
 use crate::scene::parts::PartLevel;
+use crate::scene::user::UserLevel;
 use crate::scene::{CommittedScene, PlacedInstance};
 use crate::simd::{GroupTest, Lanes, Packed, PackedQuery, reached_lanes};
 use glam::{Affine3A, Mat3, Vec3};
@@ -53,8 +54,9 @@ pub struct PointPrimitive<'a> {
     /// it).
     pub prim_id: u32,
     /// Its vertices, in the space of the scene holding it (an instance's object space); on a
-    /// quad mesh, those of the half of the quad met first (the quad's four are the mesh's).
-    pub triangle: Triangle,
+    /// quad mesh, those of the half of the quad met first (the quad's four are the mesh's);
+    /// `None` for a user primitive (the host knows its shape, by its IDs).
+    pub triangle: Option<Triangle>,
     /// The instance it was reached through; `None` for the searched scene's own.
     pub instance: Option<&'a PlacedInstance>,
     /// The scale of the map from world space into the triangle's space when it is a
@@ -154,7 +156,7 @@ impl<'s, 'v, const WHOLE: bool> PointIn<'s, 'v, WHOLE> {
     /// Offers the triangle `prim_id` of geometry `geom_id`, unless it was offered before; a
     /// half of a quad is offered as its quad (once, with the half met first).
     #[inline]
-    fn offer(&self, geom_id: u32, prim_id: u32, triangle: Triangle) -> After {
+    fn offer(&self, geom_id: u32, prim_id: u32, triangle: Option<Triangle>) -> After {
         let prim_id = self.quads.reported_prim(geom_id, prim_id);
         let key: TriangleKey = (self.instance.map_or(NO_INSTANCE, |i| i.inst_id()), geom_id, prim_id);
         if !self.search.offered.borrow_mut().first_time(key) {
@@ -182,7 +184,7 @@ impl<'s, 'v, const WHOLE: bool> PointIn<'s, 'v, WHOLE> {
         let mut reach = self.reach();
         for t in triangles {
             if reach.meets_triangle(&t.triangle) {
-                match self.offer(t.geom_id, t.prim_id, t.triangle) {
+                match self.offer(t.geom_id, t.prim_id, Some(t.triangle)) {
                     After::Unchanged => {}
                     After::Shrunk => reach = self.reach(),
                     After::Stopped => return false,
@@ -242,6 +244,11 @@ impl<const WHOLE: bool> Query for PointIn<'_, '_, WHOLE> {
         if self.search.stopped.get() || !self.offer_all(scene.outliers.triangles()) {
             return;
         }
+        if !scene.user.is_empty()
+            && !traverse_reach(scene.user.tree(), &mut UserPointLeaves { query: self, level: &scene.user })
+        {
+            return;
+        }
         if WHOLE && !scene.instances.is_empty() {
             self.instances(scene);
         }
@@ -294,7 +301,8 @@ impl<L: Lanes<W>, G: GroupTest<W>, const W: usize, const WHOLE: bool> ReachLeave
                 let lane = lanes.trailing_zeros() as usize;
                 lanes &= lanes - 1;
                 let [p0, p1, p2] = group.vertices(lane);
-                match self.query.offer(group.geom_id[lane], group.prim_id[lane], Triangle::new(p0, p1, p2)) {
+                let triangle = Some(Triangle::new(p0, p1, p2));
+                match self.query.offer(group.geom_id[lane], group.prim_id[lane], triangle) {
                     After::Unchanged => {}
                     After::Shrunk => {
                         reach = self.query.reach();
@@ -370,6 +378,35 @@ impl<const WHOLE: bool> ReachLeaves for InstanceLeaves<'_, '_, '_, WHOLE> {
             instance.committed().run(&local);
             if query.search.stopped.get() {
                 return false;
+            }
+        }
+        true
+    }
+}
+
+/// The tree over a scene's user primitives: each whose box meets the reach is offered (once:
+/// the offers are keyed by IDs).
+struct UserPointLeaves<'q, 's, 'v, const WHOLE: bool> {
+    query: &'q PointIn<'s, 'v, WHOLE>,
+    level: &'q UserLevel,
+}
+
+impl<const WHOLE: bool> ReachLeaves for UserPointLeaves<'_, '_, '_, WHOLE> {
+    fn reach(&self) -> Reach {
+        self.query.reach()
+    }
+
+    fn visit(&mut self, first: usize, count: usize) -> bool {
+        let mut reach = self.query.reach();
+        for &index in &self.level.tree().refs[first..first + count] {
+            let (geom_id, prim_id, bounds) = self.level.primitive(index);
+            if !reach.meets_box(bounds.min, bounds.max) {
+                continue;
+            }
+            match self.query.offer(geom_id, prim_id, None) {
+                After::Unchanged => {}
+                After::Shrunk => reach = self.query.reach(),
+                After::Stopped => return false,
             }
         }
         true

@@ -71,13 +71,21 @@ fn calls_in_the_wrong_order_are_refused() {
         let device = kdrtNewDevice(std::ptr::null());
         let scene = kdrtNewScene(device);
 
-        // A geometry committed without buffers: refused, and a scene holding it leaves it out.
-        let empty = kdrtNewGeometry(device, TRIANGLE);
-        kdrtCommitGeometry(empty);
-        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION);
-        let empty_id = kdrtAttachGeometry(scene, empty);
+        // A geometry committed without buffers is an empty mesh, as in Embree; a geometry never
+        // committed is left out of a scene's commit, which says so.
+        let never = kdrtNewGeometry(device, TRIANGLE);
+        let never_id = kdrtAttachGeometry(scene, never);
         kdrtCommitScene(scene);
         assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_INVALID_OPERATION, "an uncommitted geometry");
+        kdrtDetachGeometry(scene, never_id);
+        kdrtReleaseGeometry(never);
+        let empty = kdrtNewGeometry(device, TRIANGLE);
+        kdrtCommitGeometry(empty);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE, "a geometry without buffers commits");
+        let empty_id = kdrtAttachGeometry(scene, empty);
+        assert_eq!(empty_id, never_id, "the freed ID is given again");
+        kdrtCommitScene(scene);
+        assert_eq!(kdrtGetDeviceError(device), KDRTError::KDRT_ERROR_NONE, "and so does a scene holding it");
         let mut rayhit = down_ray();
         let before = rayhit;
         kdrtIntersect1(scene, std::ptr::null_mut(), &mut rayhit);

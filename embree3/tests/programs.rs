@@ -136,7 +136,8 @@ fn the_user_geometry_tutorials_render_what_embree_renders() {
     let dir = scratch("user-geometry");
     let size = ["--size", TUTORIAL_SIZE, TUTORIAL_SIZE];
     // user_geometry's stream modes are compared with its normal mode's image, as Embree's own
-    // tests compare them; lazy_geometry commits scenes from inside its intersect callback.
+    // tests compare them; lazy_geometry commits scenes from inside its intersect callback;
+    // voronoi finds the nearest of its points, user primitives of no extent, by point queries.
     renders_as_embree_does("user_geometry", &size, &dir);
     for mode in ["--coherent", "--incoherent"] {
         let kdrt = run(
@@ -152,6 +153,7 @@ fn the_user_geometry_tutorials_render_what_embree_renders() {
         );
     }
     renders_as_embree_does("lazy_geometry", &size, &dir);
+    renders_as_embree_does("voronoi", &size, &dir);
 }
 
 /// Writes the shared scene `name` as a plain OBJ in `dir` (Embree's programs read no gzip).
@@ -226,7 +228,8 @@ fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
         ("point_geometry", "points"),
         ("subdivision_geometry", "subdivision surfaces"),
         ("motion_blur_geometry", "motion blur"),
-        ("closest_point", "point queries"),
+        // Its point queries run; it ends at its point geometry.
+        ("closest_point", "points"),
     ];
     for (program, what) in programs {
         let out = run(program, &["--size", "16", "16", "-o", "out.ppm"], &dir, true);

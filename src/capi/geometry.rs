@@ -235,15 +235,13 @@ pub unsafe extern "C-unwind" fn kdrtReleaseGeometry(geometry: KDRTGeometry) {
 /// scene's commit as of then; for a user geometry, with the boxes its bounds callback gives
 /// then, and its callbacks as set then). A mesh whose
 /// buffers hold what they held at the last commit keeps what was made of it: in a scene with
-/// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A mesh without
-/// both buffers sets `KDRT_ERROR_INVALID_OPERATION` and keeps the previous copy. Triangles (and
-/// quads, whole) with indices out of range or vertices that are not finite are kept here and
-/// left out of trees.
+/// `KDRT_SCENE_FLAG_DYNAMIC`, its own kd-tree. A buffer not set holds nothing, as in Embree (a
+/// mesh without an index buffer commits with no triangles). Triangles (and quads, whole) with
+/// indices out of range or vertices that are not finite are kept here and left out of trees.
 ///
 /// NULL: a NULL `geometry` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: `KDRT_ERROR_INVALID_OPERATION` on
-/// the geometry's device for a mesh without both an index and a vertex buffer, and no other (an
-/// instance and a user geometry always commit). Thread safety: thread-safe with queries and scene commits, which see
+/// (`kdrtGetDeviceError(NULL)`, heard by no callback). Errors: none besides the NULL case (every
+/// geometry commits). Thread safety: thread-safe with queries and scene commits, which see
 /// the copy from before the call or after it; the geometry's lock orders it with other calls on the
 /// geometry, but nothing may write the memory its buffers view while it copies.
 ///
@@ -261,13 +259,13 @@ pub unsafe extern "C-unwind" fn kdrtCommitGeometry(geometry: KDRTGeometry) {
             state.committed = Committed::User(settings.count);
             return Ok(());
         }
-        let (Some(index), Some(vertex)) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()])
-        else {
-            return Err(Error::invalid_operation("the vertex and index buffers must both be set"));
-        };
+        // A buffer not set holds nothing, as in Embree: a mesh without indices has no triangles,
+        // one without vertices only triangles whose indices are out of range.
+        let (index, vertex) = (&state.bindings[Slot::Index.index()], &state.bindings[Slot::Vertex.index()]);
+        let vertices = vertex.as_ref().map_or_else(Vec::new, Binding::read);
         let mut mesh = match state.quads {
-            true => TriangleMesh::from_quads(vertex.read(), index.read()),
-            false => TriangleMesh::new(vertex.read(), index.read()),
+            true => TriangleMesh::from_quads(vertices, index.as_ref().map_or_else(Vec::new, Binding::read)),
+            false => TriangleMesh::new(vertices, index.as_ref().map_or_else(Vec::new, Binding::read)),
         };
         mesh.attributes = state.bindings[FIXED_SLOTS..]
             .iter()

@@ -349,19 +349,17 @@ impl Driver {
         };
         // SAFETY: a held geometry; its shared buffers are alive in the model.
         unsafe { kdrtCommitGeometry(h) };
+        // A buffer not set holds nothing (Embree's rule): the mesh has no triangles, or only
+        // triangles whose indices are out of range.
         let mesh = {
             let g = self.geoms[i].borrow();
-            match &g.bound {
-                [Some(index), Some(vertex)] => {
-                    Some(Rc::new((vertex.items.iter().map(|v| v.map(f32::from_bits)).collect(), index.items.clone())))
-                }
-                _ => None,
-            }
+            let [index, vertex] = &g.bound;
+            let vertices =
+                vertex.as_ref().map_or_else(Vec::new, |v| v.items.iter().map(|v| v.map(f32::from_bits)).collect());
+            Rc::new((vertices, index.as_ref().map_or_else(Vec::new, |i| i.items.clone())))
         };
-        self.expect(dev, if mesh.is_some() { &[NONE] } else { &[INVALID_OPERATION] });
-        if mesh.is_some() {
-            self.geoms[i].borrow_mut().committed = mesh;
-        }
+        self.expect(dev, &[NONE]);
+        self.geoms[i].borrow_mut().committed = Some(mesh);
     }
 
     pub(super) fn geometry_state(&mut self, b: &mut Bytes) {

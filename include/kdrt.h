@@ -1707,8 +1707,9 @@ bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuer
 
 // [`kdrtPointQuery4`] for a packet of 8.
 //
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-// `kdrtPointQuery`.
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4` (`KDRT_ERROR_INVALID_ARGUMENT`,
+// `KDRT_ERROR_INVALID_OPERATION` or `KDRT_ERROR_UNKNOWN` on the scene's device). Thread safety:
+// thread-safe, as `kdrtPointQuery`.
 //
 // # Safety
 // As `kdrtPointQuery4`, with 8 lanes.
@@ -1716,8 +1717,9 @@ bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuer
 
 // [`kdrtPointQuery4`] for a packet of 16.
 //
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-// `kdrtPointQuery`.
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4` (`KDRT_ERROR_INVALID_ARGUMENT`,
+// `KDRT_ERROR_INVALID_OPERATION` or `KDRT_ERROR_UNKNOWN` on the scene's device). Thread safety:
+// thread-safe, as `kdrtPointQuery`.
 //
 // # Safety
 // As `kdrtPointQuery4`, with 16 lanes.

@@ -1,5 +1,5 @@
-//! The geometry types of Embree's and which kdrt models: a geometry is triangles, quads or an
-//! instance, and `kdrtNewGeometry` of any other type says why it fails.
+//! The geometry types of Embree's and which kdrt models: a geometry is triangles, quads, an
+//! instance or user geometry, and `kdrtNewGeometry` of any other type says why it fails.
 
 use super::enums::KDRTGeometryType;
 use crate::Error;
@@ -13,6 +13,8 @@ pub(super) enum Modelled {
     Quads,
     /// `KDRT_GEOMETRY_TYPE_INSTANCE`.
     Instance,
+    /// `KDRT_GEOMETRY_TYPE_USER`: primitives the host's callbacks bound and intersect.
+    User,
 }
 
 /// What a new geometry of `kind` is; for the other types of Embree's, an error naming what
@@ -23,6 +25,7 @@ pub(super) fn modelled(kind: KDRTGeometryType) -> Result<Modelled, Error> {
         KDRT_GEOMETRY_TYPE_TRIANGLE => return Ok(Modelled::Triangles),
         KDRT_GEOMETRY_TYPE_QUAD => return Ok(Modelled::Quads),
         KDRT_GEOMETRY_TYPE_INSTANCE => return Ok(Modelled::Instance),
+        KDRT_GEOMETRY_TYPE_USER => return Ok(Modelled::User),
         KDRT_GEOMETRY_TYPE_GRID => "grids",
         KDRT_GEOMETRY_TYPE_SUBDIVISION => "subdivision surfaces",
         KDRT_GEOMETRY_TYPE_SPHERE_POINT | KDRT_GEOMETRY_TYPE_DISC_POINT | KDRT_GEOMETRY_TYPE_ORIENTED_DISC_POINT => {
@@ -43,10 +46,9 @@ pub(super) fn modelled(kind: KDRTGeometryType) -> Result<Modelled, Error> {
         | KDRT_GEOMETRY_TYPE_ROUND_CATMULL_ROM_CURVE
         | KDRT_GEOMETRY_TYPE_FLAT_CATMULL_ROM_CURVE
         | KDRT_GEOMETRY_TYPE_NORMAL_ORIENTED_CATMULL_ROM_CURVE => "curves",
-        KDRT_GEOMETRY_TYPE_USER => "user geometry",
     };
     Err(Error::invalid_operation(format!(
-        "type {}: kdrt does not model {what}; it builds kd-trees over triangles, quads and instances",
+        "type {}: kdrt does not model {what}; it builds kd-trees over triangles, quads, instances and user geometry",
         kind as u32
     )))
 }

@@ -9,7 +9,8 @@
 //! on the answer: the leaf loops are those of triangle scenes, untouched.
 
 use super::{CommittedScene, SceneGeometry, Shape};
-use crate::geometry::{Hit, HitFilter, NO_INSTANCE};
+use super::{UserCalls, UserPrimitive, UserPrimitives};
+use crate::geometry::{Hit, HitFilter, NO_INSTANCE, Ray};
 use crate::mesh::QUAD_HALVES;
 
 /// A hit on triangle `2q + h` of a quad mesh as a hit on quad `q`, in Embree's conventions:
@@ -98,6 +99,18 @@ impl<F: HitFilter> HitFilter for Reported<'_, F> {
     fn accept(&self, hit: &mut Hit) -> bool {
         *hit = self.scene.reported(*hit);
         self.filter.accept(hit)
+    }
+}
+
+/// The user primitives are the filter's to intersect (quads are triangles, never user
+/// primitives).
+impl<F: UserCalls> UserCalls for Reported<'_, F> {
+    fn intersect(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> Option<Hit> {
+        self.filter.intersect(primitives, at, ray)
+    }
+
+    fn occluded(&self, primitives: &dyn UserPrimitives, at: UserPrimitive, ray: &Ray) -> bool {
+        self.filter.occluded(primitives, at, ray)
     }
 }
 

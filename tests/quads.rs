@@ -6,14 +6,14 @@
 //! - against the quads' halves as a triangle mesh (the same triangles in the same order, hence
 //!   the same tree): the same hits bit for bit, the quad's primID the triangle's halved, its
 //!   `u`, `v` the first half's barycentrics or one minus the second's, the same normal; for
-//!   single rays, packets, occlusion, filters (which see the quad's hit), instances and
-//!   dynamic scenes;
+//!   single rays, packets, occlusion, filters (which see the quad's hit), the queries that call
+//!   a host for user primitives, instances and dynamic scenes;
 //! - against the scene's own triangles (paired into quads, the halves' vertices rotated): the
 //!   same rays hit, at the same distances to rounding, on the triangles the quads were made of.
 
 use glam::{Affine3A, Vec3};
 use kdrt::scene::Instance;
-use kdrt::{CommittedScene, Hit, Isa, Ray, Scene, TriangleMesh};
+use kdrt::{CommittedScene, Hit, Isa, NoFilter, Ray, Scene, TriangleMesh};
 use kdrt_cli::workload::{self, RANDOM_SEED, View};
 use std::cell::Cell;
 use std::sync::Arc;
@@ -136,6 +136,8 @@ fn same_as_halves(quads: &CommittedScene, halves: &CommittedScene, rays: &[Ray],
     for (i, ray) in rays.iter().enumerate() {
         let want = halves.intersect(ray).map(expected);
         assert_eq!(quads.intersect(ray), want, "{what}: ray {i}");
+        // What the C layer asks of a scene with user geometry and no filter.
+        assert_eq!(quads.intersect_calling(ray, &NoFilter), want, "{what}: ray {i} calling");
         assert_eq!(quads.occluded(ray), halves.occluded(ray), "{what}: ray {i} occluded");
         hits += usize::from(want.is_some());
     }

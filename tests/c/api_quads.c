@@ -7,8 +7,8 @@
  * second half u and v are one minus the half's barycentrics; Ng is the
  * unnormalised normal of the half hit. Rays through the diagonal, and
  * through an edge two quads share, never pass between them (default and
- * robust mode). Packets, streams, filters, instances and masks see the same
- * hits; kdrtInterpolate is piecewise linear over the two halves (not
+ * robust mode). Packets, streams, filters, instances, masks and scenes with
+ * user geometry beside the quads see the same hits; kdrtInterpolate is piecewise linear over the two halves (not
  * bilinear), with the half's derivatives; a quad v0 v1 v2 v2 is a triangle;
  * the index buffer is UINT4 (UINT3 is refused), and its stride is not
  * compared with the format.
@@ -446,6 +446,46 @@ static void filters_instances_masks(void)
     kdrtReleaseScene(scene);
 }
 
+/* A user primitive far from the quads, whose callbacks find nothing: a scene with user
+ * geometry answers its quads' hits as one without. */
+static void far_bounds(const struct KDRTBoundsFunctionArguments *args)
+{
+    args->bounds_o->lower_x = args->bounds_o->lower_y = args->bounds_o->lower_z = 1000;
+    args->bounds_o->upper_x = args->bounds_o->upper_y = args->bounds_o->upper_z = 1001;
+}
+static void find_nothing(const struct KDRTIntersectFunctionNArguments *args)
+{
+    (void)args;
+}
+static void block_nothing(const struct KDRTOccludedFunctionNArguments *args)
+{
+    (void)args;
+}
+
+static void beside_user_geometry(void)
+{
+    KDRTScene scene = kdrtNewScene(device);
+    KDRTGeometry quads = new_quads(quad_vertices, 8, quad_indices, 2);
+    kdrtAttachGeometryByID(scene, quads, 0);
+    kdrtReleaseGeometry(quads);
+    KDRTGeometry user = kdrtNewGeometry(device, KDRT_GEOMETRY_TYPE_USER);
+    kdrtSetGeometryUserPrimitiveCount(user, 1);
+    kdrtSetGeometryBoundsFunction(user, far_bounds, NULL);
+    kdrtSetGeometryIntersectFunction(user, find_nothing);
+    kdrtSetGeometryOccludedFunction(user, block_nothing);
+    kdrtCommitGeometry(user);
+    kdrtAttachGeometryByID(scene, user, 1);
+    kdrtReleaseGeometry(user);
+    kdrtCommitScene(scene);
+    expect_no_error(device, "a scene of quads and a user geometry");
+    for (size_t i = 0; i < POINTS; i++) {
+        struct KDRTRayHit rh = ray_onto(&points[i]);
+        trace(scene, &rh);
+        check_hit(&rh, &points[i], "beside a user geometry");
+    }
+    kdrtReleaseScene(scene);
+}
+
 /* The index buffer takes UINT4 only; its stride is not compared with the format. */
 static void index_formats(void)
 {
@@ -480,6 +520,7 @@ int main(void)
     interpolation();
     degenerate_quad();
     filters_instances_masks();
+    beside_user_geometry();
     index_formats();
     kdrtReleaseDevice(device);
     return check_summary();

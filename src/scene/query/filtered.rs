@@ -29,9 +29,9 @@ impl CommittedScene {
 
     /// [`Self::intersect`] with the user primitives intersected by `calls` (the C layer's
     /// calls of the host's functions) instead of by the primitives themselves; no hit is
-    /// filtered.
+    /// filtered. A hit on a quad mesh is reported on its quad, as by [`Self::intersect`].
     pub fn intersect_calling(&self, ray: &Ray, calls: &impl UserCalls) -> Option<Hit> {
-        self.run(&Trace::<_, false>::new(ray, &Unfiltered(calls)))
+        self.run(&Trace::<_, false>::new(ray, &Unfiltered(calls))).map(|hit| self.reported(hit))
     }
 
     /// [`Self::occluded`] with the user primitives tested by `calls`, as

@@ -1671,8 +1671,9 @@ bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuer
 
 // [`kdrtPointQuery4`] for a packet of 8.
 //
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-// `kdrtPointQuery`.
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
 //
 // # Safety
 // As `kdrtPointQuery4`, with 8 lanes.
@@ -1680,8 +1681,9 @@ bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuer
 
 // [`kdrtPointQuery4`] for a packet of 16.
 //
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-// `kdrtPointQuery`.
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
 //
 // # Safety
 // As `kdrtPointQuery4`, with 16 lanes.

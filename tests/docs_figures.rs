@@ -173,14 +173,15 @@ fn api_coverage_counts_the_exported_functions() {
     let sentence = &coverage[at..at + coverage[at..].find(" extensions").unwrap_or(coverage.len() - at)];
     let stated = number_after(sentence, "kdrt exports ");
     let twins = number_after(sentence, "a twin of each of the ");
+    let initialisers = number_after(sentence, "each of Embree's ");
     let extensions = number_after(sentence, "and kdrt's ");
     let exported = header_functions();
-    // Embree's exported symbols, rtcInitIntersectContext (inline in Embree, exported by kdrt),
-    // and kdrt's own functions.
+    // Embree's exported symbols, its inline context initialisers (exported by kdrt), and kdrt's
+    // own functions.
     assert_eq!(
         stated,
-        twins + 1 + extensions,
-        "docs/api-coverage.md: {stated} functions should be {twins} twins, rtcInitIntersectContext and {extensions} extensions"
+        twins + initialisers + extensions,
+        "docs/api-coverage.md: {stated} functions should be {twins} twins, {initialisers} initialisers and {extensions} extensions"
     );
     assert_eq!(
         exported.len(),

@@ -172,7 +172,6 @@ fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
         ("point_geometry", "points"),
         ("subdivision_geometry", "subdivision surfaces"),
         ("motion_blur_geometry", "motion blur"),
-        ("closest_point", "point queries"),
     ];
     for (program, what) in programs {
         let out = run(program, &["--size", "16", "16", "-o", "out.ppm"], &dir, true);
@@ -180,4 +179,19 @@ fn programs_needing_what_kdrt_does_not_model_end_with_its_error() {
         assert!(out.status.code().is_some(), "{program} was killed by a signal: {said}");
         assert!(said.contains("kdrt does not") && said.contains(what), "{program} should name {what:?}: {said}");
     }
+}
+
+/// Embree's `closest_point` tutorial cannot run on kdrt, though kdrt has point queries: it
+/// draws its points and lines with point and curve geometries and instances through user
+/// geometry, which kdrt does not model, and before those it commits its meshes ahead of
+/// setting their buffers, which Embree lets pass and kdrt refuses. It ends through the error
+/// callback, never with a signal, and never for want of point queries.
+#[test]
+fn closest_point_ends_with_an_error_that_is_not_point_queries() {
+    let dir = scratch("closest-point");
+    let out = run("closest_point", &["--size", "16", "16", "-o", "out.ppm"], &dir, true);
+    let said = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.code().is_some(), "closest_point was killed by a signal: {said}");
+    assert!(said.contains("Embree: RTC_ERROR"), "closest_point ends through the error callback: {said}");
+    assert!(!said.contains("point queries"), "kdrt models point queries: {said}");
 }

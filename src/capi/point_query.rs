@@ -372,8 +372,9 @@ pub unsafe extern "C-unwind" fn kdrtPointQuery4(
 
 /// [`kdrtPointQuery4`] for a packet of 8.
 ///
-/// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-/// `kdrtPointQuery`.
+/// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+/// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+/// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
 ///
 /// # Safety
 /// As `kdrtPointQuery4`, with 8 lanes.
@@ -394,8 +395,9 @@ pub unsafe extern "C-unwind" fn kdrtPointQuery8(
 
 /// [`kdrtPointQuery4`] for a packet of 16.
 ///
-/// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`. Thread safety: thread-safe, as
-/// `kdrtPointQuery`.
+/// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+/// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+/// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
 ///
 /// # Safety
 /// As `kdrtPointQuery4`, with 16 lanes.

@@ -15,7 +15,7 @@
 //! | `packet.rs` | the rays of a packet traced together | `intersect_packet`, `occluded_packet` |
 //! | `point.rs` | a point query: the triangles within a radius of a point, each offered once (`offered.rs`) | `point_query` |
 //!
-//! A new kind (a point query, a beam) is a file here implementing [`Query`] and its entry
+//! A new kind (a beam, a cone) is a file here implementing [`Query`] and its entry
 //! points, and one `mod` line below.
 
 mod filtered;

@@ -607,6 +607,15 @@ struct KDRTRayHit16 {
   struct KDRTHit16 hit;
 };
 
+// Four point queries in structure-of-arrays layout (Embree's `RTCPointQuery4`).
+struct KDRT_ALIGN(16) KDRTPointQuery4 {
+  float x[4];
+  float y[4];
+  float z[4];
+  float time[4];
+  float radius[4];
+};
+
 // A point query's instance stack (Embree's `RTCPointQueryContext`): for each level the map
 // from world space into the instance's space and back, as 4 x 4 column-major matrices (the
 // last row 0, 0, 0, 1), and the instance's geometry ID; `instStackSize` levels are in use.
@@ -644,15 +653,6 @@ struct KDRT_ALIGN(16) KDRTPointQueryFunctionArguments {
 // A point-query callback (Embree's `RTCPointQueryFunction`), called with each primitive a
 // point query offers (see `kdrtPointQuery`); true when it shrank `args->query->radius`.
 typedef bool (*KDRTPointQueryFunction)(struct KDRTPointQueryFunctionArguments *args);
-
-// Four point queries in structure-of-arrays layout (Embree's `RTCPointQuery4`).
-struct KDRT_ALIGN(16) KDRTPointQuery4 {
-  float x[4];
-  float y[4];
-  float z[4];
-  float time[4];
-  float radius[4];
-};
 
 // Eight point queries (Embree's `RTCPointQuery8`).
 struct KDRT_ALIGN(32) KDRTPointQuery8 {
@@ -1609,6 +1609,44 @@ void kdrtOccluded8(const int *valid, KDRTScene scene, struct KDRTIntersectContex
 // As for [`kdrtOccluded4`], with 16 lanes and a `KDRTRay16`.
 void kdrtOccluded16(const int *valid, KDRTScene scene, struct KDRTIntersectContext *context, struct KDRTRay16 *ray);
 
+// [`kdrtPointQuery`] for the lanes of a packet of 4 whose `valid` entry is not 0, one after
+// another in lane order with the same `context`, lane `i` with `userPtr[i]` (NULL when
+// `userPtr` is NULL); each function is given a copy of its lane as `query`, which is written
+// back into the packet after the lane's query (its shrunk radius with it). Returns true when
+// some function returned true for some lane.
+//
+// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
+// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid`, `query` or `context` sets
+// it on the scene's device, returning false; `queryFunc` and `userPtr` may be NULL. Errors: as
+// `kdrtPointQuery`, on the scene's device (`KDRT_ERROR_INVALID_ARGUMENT` for a NULL `valid`
+// too), the lanes after a failing one not queried. Thread safety: thread-safe, as
+// `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery`; `valid` is NULL or holds 4 ints, `query` is NULL or a writable packet of
+// 4, `userPtr` is NULL or holds 4 pointers.
+bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// [`kdrtPointQuery4`] for a packet of 8.
+//
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery4`, with 8 lanes.
+bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
+// [`kdrtPointQuery4`] for a packet of 16.
+//
+// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
+// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
+// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
+//
+// # Safety
+// As `kdrtPointQuery4`, with 16 lanes.
+bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
+
 // Resets `context` as Embree's inline function does: an empty instance stack
 // (`instStackSize = 0`, `instID[0] = KDRT_INVALID_GEOMETRY_ID`); the matrices are left as they
 // are.
@@ -1650,44 +1688,6 @@ void kdrtInitPointQueryContext(struct KDRTPointQueryContext *context);
 // aligned, as Embree requires); `queryFunc` and the geometries' functions are callable with
 // them.
 bool kdrtPointQuery(KDRTScene scene, struct KDRTPointQuery *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void *userPtr);
-
-// [`kdrtPointQuery`] for the lanes of a packet of 4 whose `valid` entry is not 0, one after
-// another in lane order with the same `context`, lane `i` with `userPtr[i]` (NULL when
-// `userPtr` is NULL); each function is given a copy of its lane as `query`, which is written
-// back into the packet after the lane's query (its shrunk radius with it). Returns true when
-// some function returned true for some lane.
-//
-// NULL: a NULL `scene` sets `KDRT_ERROR_INVALID_ARGUMENT` on the thread's error
-// (`kdrtGetDeviceError(NULL)`, heard by no callback); a NULL `valid`, `query` or `context` sets
-// it on the scene's device, returning false; `queryFunc` and `userPtr` may be NULL. Errors: as
-// `kdrtPointQuery`, on the scene's device (`KDRT_ERROR_INVALID_ARGUMENT` for a NULL `valid`
-// too), the lanes after a failing one not queried. Thread safety: thread-safe, as
-// `kdrtPointQuery`.
-//
-// # Safety
-// As `kdrtPointQuery`; `valid` is NULL or holds 4 ints, `query` is NULL or a writable packet of
-// 4, `userPtr` is NULL or holds 4 pointers.
-bool kdrtPointQuery4(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery4 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
-
-// [`kdrtPointQuery4`] for a packet of 8.
-//
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
-// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
-// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
-//
-// # Safety
-// As `kdrtPointQuery4`, with 8 lanes.
-bool kdrtPointQuery8(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery8 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
-
-// [`kdrtPointQuery4`] for a packet of 16.
-//
-// NULL: as `kdrtPointQuery4`. Errors: as `kdrtPointQuery4`, on the scene's device:
-// `KDRT_ERROR_INVALID_ARGUMENT`, `KDRT_ERROR_INVALID_OPERATION`, `KDRT_ERROR_UNKNOWN`, false
-// returned. Thread safety: thread-safe, as `kdrtPointQuery`.
-//
-// # Safety
-// As `kdrtPointQuery4`, with 16 lanes.
-bool kdrtPointQuery16(const int32_t *valid, KDRTScene scene, struct KDRTPointQuery16 *query, struct KDRTPointQueryContext *context, KDRTPointQueryFunction queryFunc, void **userPtr);
 
 // Sets the function point queries call for each primitive of `geometry` they offer, after
 // the query's own function (Embree's `rtcSetGeometryPointQueryFunction`); NULL removes it.

@@ -6,7 +6,9 @@
  * query's function first and then to its geometry's, with the same
  * arguments; through an instance the context's stack holds the instance's
  * ID and matrices and similarityScale is the map's scale (0 when it is no
- * similarity), and the stack is empty again after the query; packets of 4,
+ * similarity), and the stack is empty again after the query; a function may
+ * push an instance of its own and search another scene from there (the
+ * tutorial's user-defined instancing); packets of 4,
  * 8 and 16 query their valid lanes one by one, each lane's radius written
  * back; NULL arguments and an uncommitted scene are errors (kdrt only:
  * Embree's release build checks nothing).
@@ -104,6 +106,8 @@ struct closest {
     unsigned geom_id, prim_id, inst_id;
     vec3 point;
     int calls;
+    /* similarityScale of the last call. */
+    float scale;
 };
 
 /* Embree's tutorial's closestPointFunc: in object space divided by the scale for a similarity,
@@ -118,6 +122,7 @@ static bool closest_point(struct KDRTPointQueryFunctionArguments *args)
     vec3 q = v3(args->query->x, args->query->y, args->query->z);
     float s = args->similarityScale;
     found->calls++;
+    found->scale = s;
     if (level > 0 && s > 0) {
         q = transform(context->world2inst[level - 1], q);
     } else if (level > 0) {
@@ -183,7 +188,7 @@ static void closest_points(void)
         for (unsigned j = 0; j < 2 * LAYERS; j++) {
             struct KDRTPointQuery q = point_query_at(0.25f, 0.75f, -0.25f + 0.5f * (float)j, INFINITY);
             struct KDRTPointQueryContext context;
-            struct closest found = {1, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0};
+            struct closest found = {1, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0, -1.0f};
             kdrtInitPointQueryContext(&context);
             returned += kdrtPointQuery(scene, &q, &context, closest_point, &found);
             right += found.prim_id == j / 2 && fabsf(found.point.x - 0.25f) <= 1e-4f &&
@@ -378,7 +383,7 @@ static void instances(void)
         CHECK(context.instStackSize == 0 && context.instID[0] == KDRT_INVALID_GEOMETRY_ID, what);
 
         /* The closest point through the instance, measured as Embree's tutorial does. */
-        struct closest found = {0, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0};
+        struct closest found = {0, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0, -1.0f};
         q = point_query_at(pl->query.x, pl->query.y, pl->query.z, INFINITY);
         kdrtPointQuery(scene, &q, &context, closest_point, &found);
         snprintf(what, sizeof what, "%s: the closest point is on the instanced triangle", pl->name);
@@ -393,6 +398,81 @@ static void instances(void)
         kdrtReleaseScene(child);
     }
     expect_no_error(device, "instances");
+}
+
+/* ---- instancing of the caller's own (the tutorial's user-defined instances) ---------- */
+
+static KDRTScene user_child;
+static const struct placement *user_placement;
+
+/* The geometry function of a proxy triangle: pushes its own instance onto the context's stack
+ * and searches the instanced scene from there, as Embree's tutorial does from a user geometry. */
+static bool user_instance(struct KDRTPointQueryFunctionArguments *args)
+{
+    struct KDRTPointQueryContext *context = args->context;
+    unsigned n = context->instStackSize;
+    memcpy(context->world2inst[n], user_placement->world2inst, sizeof user_placement->world2inst);
+    memcpy(context->inst2world[n], user_placement->inst2world, sizeof user_placement->inst2world);
+    context->instID[n] = 7;
+    context->instStackSize = n + 1;
+    bool changed = kdrtPointQuery(user_child, args->query, context, closest_point, args->userPtr);
+    context->instStackSize = n;
+    context->instID[n] = KDRT_INVALID_GEOMETRY_ID;
+    return changed;
+}
+
+static void user_instancing(void)
+{
+    const struct placement placements[2] = {
+        {"user scale 2",
+         {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 10, 0, 0, 1},
+         {0.5f, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0, 0.5f, 0, -5, 0, 0, 1},
+         0.5f,
+         {10.5f, 0.5f, -3.0f},
+         {10.5f, 0.5f, 0.0f}},
+        {"user stretch",
+         {4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 10, 0, 0, 1},
+         {0.25f, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -2.5f, 0, 0, 1},
+         0.0f,
+         {11.0f, 0.25f, -3.0f},
+         {11.0f, 0.25f, 0.0f}},
+    };
+    user_child = kdrtNewScene(device);
+    KDRTGeometry triangle = new_triangles(device, unit_corners, 3, one, 1);
+    kdrtAttachGeometry(user_child, triangle);
+    kdrtReleaseGeometry(triangle);
+    kdrtCommitScene(user_child);
+    /* The proxy: a triangle far off whose function searches the instanced scene. */
+    static const float proxy_corners[9] = {100, 100, 100, 101, 100, 100, 100, 101, 100};
+    KDRTScene scene = kdrtNewScene(device);
+    KDRTGeometry proxy = new_triangles(device, proxy_corners, 3, one, 1);
+    kdrtSetGeometryPointQueryFunction(proxy, user_instance);
+    kdrtAttachGeometry(scene, proxy);
+    kdrtReleaseGeometry(proxy);
+    kdrtCommitScene(scene);
+    for (int k = 0; k < 2; k++) {
+        const struct placement *pl = &placements[k];
+        char what[160];
+        user_placement = pl;
+        struct KDRTPointQueryContext context;
+        kdrtInitPointQueryContext(&context);
+        struct closest found = {0, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0, -1.0f};
+        struct KDRTPointQuery q = point_query_at(pl->query.x, pl->query.y, pl->query.z, INFINITY);
+        bool changed = kdrtPointQuery(scene, &q, &context, NULL, &found);
+        snprintf(what, sizeof what, "%s: the nested query finds the instanced triangle through instID 7", pl->name);
+        CHECK(changed && found.calls == 1 && found.prim_id == 0 && found.inst_id == 7, what);
+        snprintf(what, sizeof what, "%s: similarityScale of the caller's world2inst", pl->name);
+        CHECK_EQ_F(found.scale, pl->scale, what);
+        snprintf(what, sizeof what, "%s: the closest world point", pl->name);
+        CHECK(fabsf(found.point.x - pl->expected.x) <= 1e-5f && fabsf(found.point.y - pl->expected.y) <= 1e-5f &&
+                  fabsf(found.point.z - pl->expected.z) <= 1e-5f,
+              what);
+        snprintf(what, sizeof what, "%s: the radius is the world distance, 3, and the stack empty after", pl->name);
+        CHECK(fabsf(q.radius - 3.0f) <= 1e-5f && context.instStackSize == 0, what);
+    }
+    kdrtReleaseScene(scene);
+    kdrtReleaseScene(user_child);
+    expect_no_error(device, "user instancing");
 }
 
 /* ---- packets -------------------------------------------------------------------- */
@@ -411,7 +491,7 @@ static void instances(void)
             packet.time[i] = 0.0f;                                                                             \
             packet.radius[i] = INFINITY;                                                                       \
             valid[i] = i % 2 == 0 ? -1 : 0;                                                                    \
-            struct closest empty = {1, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0};                          \
+            struct closest empty = {1, 0, KDRT_INVALID_GEOMETRY_ID, 0, {0, 0, 0}, 0, -1.0f};                          \
             found[i] = empty;                                                                                  \
             user[i] = &found[i];                                                                               \
         }                                                                                                      \
@@ -485,6 +565,7 @@ int main(void)
     closest_points();
     counts_with_an_infinite_radius();
     instances();
+    user_instancing();
     packets();
 #ifndef KDRT_TEST_AGAINST_EMBREE
     errors();

@@ -136,6 +136,24 @@ mod tests {
     }
 
     #[test]
+    fn a_near_similarity_by_embrees_tolerance_stretches_no_distance_beyond_its_bound() {
+        // Columns of squared lengths 1e-5 apart and a dot product just within the tolerance:
+        // a similarity by Embree's rule, which stretches some directions more than its scale.
+        let (a, b) = (1.0f32, (1.0f32 + 0.9e-5).sqrt());
+        let skew = 0.9e-5;
+        let linear = Mat3::from_cols(Vec3::new(a, 0.0, 0.0), Vec3::new(skew, b, 0.0), Vec3::new(0.0, 0.0, b));
+        assert!(similarity_scale(&linear) > 0.0);
+        let bound = stretch(&linear);
+        let mut rng = crate::rng::SplitMix64::new(3);
+        for _ in 0..10_000 {
+            let v = Vec3::new(rng.next_signed_f32(), rng.next_signed_f32(), rng.next_signed_f32());
+            let (v, stretched) = (v.as_dvec3(), (linear.as_dmat3() * v.as_dvec3()).length());
+            assert!(stretched <= f64::from(bound) * v.length(), "{v} is stretched beyond {bound}");
+        }
+        assert!(bound < 1.0 + 2e-5, "and the bound stays tight: {bound}");
+    }
+
+    #[test]
     fn a_similar_space_scales_the_radius() {
         let space = PointSpace::of(&Affine3A::from_scale(Vec3::splat(4.0)));
         let reach = space.reach(Vec3::ZERO, 1.0, Vec3::ZERO);
